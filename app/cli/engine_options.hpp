@@ -1,0 +1,21 @@
+#pragma once
+// Engine selection and engine settings shared by the verbs that run engines.
+
+#include "args.hpp"
+
+#include <pare/registration/engine.hpp>
+
+#include <memory>
+#include <string>
+
+namespace pare::cli {
+
+/// Options every engine-running verb accepts (added to its ArgSpec).
+void addEngineOptions(ArgSpec& spec);
+/// Help text for those options.
+[[nodiscard]] std::string engineOptionsHelp();
+/// Builds the engine named by --engine (default fpfh) from its config defaults and the options
+/// given. @throws UsageError for unknown names or invalid settings.
+[[nodiscard]] std::unique_ptr<Engine> makeEngine(const Args& args);
+
+}  // namespace pare::cli

@@ -1,0 +1,46 @@
+// pare: the command-line front end of PARE Workbench. Wiring only: verbs live in verb_*.cpp.
+#include "args.hpp"
+#include "verbs.hpp"
+
+#include <pare/error.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* kUsage =
+    "usage: pare <verb> [options]   (pare <verb> --help for details)\n\n"
+    "verbs:\n"
+    "  register SRC TGT   align one pair of clouds\n"
+    "  eval PAIRS|DIR     evaluate an engine over a pairs file or a 3DMatch benchmark folder\n\n"
+    "Clouds: .ply .pcd .xyz/.txt/.csv .npy .bin (KITTI), in metres. Transforms: 4x4 text,\n"
+    ".json, .npy; T_target_source maps source points into the target frame.\n";
+
+int dispatch(const std::string& verb, const std::vector<std::string>& rest) {
+  if (verb == "register") return pare::cli::runRegister(rest);
+  if (verb == "eval") return pare::cli::runEval(rest);
+  throw pare::cli::UsageError{"unknown verb '" + verb + "' (see pare --help)"};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::vector<std::string> rest(argv + 2, argv + argc);
+  try {
+    return dispatch(argv[1], rest);
+  } catch (const pare::cli::UsageError& e) {
+    std::fprintf(stderr, "pare: error: %s\n", e.message.c_str());
+  } catch (const pare::Error& e) {
+    std::fprintf(stderr, "pare: error: %s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pare: internal error: %s\n", e.what());
+  }
+  return 2;
+}

@@ -1,0 +1,186 @@
+// pare eval PAIRS_FILE|3DMATCH_DIR ...: runs an engine over many pairs and reports metrics.
+#include "args.hpp"
+#include "engine_options.hpp"
+#include "progress_printer.hpp"
+#include "verbs.hpp"
+
+#include <pare/error.hpp>
+#include <pare/eval/metrics.hpp>
+#include <pare/eval/threedmatch.hpp>
+#include <pare/io/atomic_file.hpp>
+#include <pare/io/cloud_io.hpp>
+#include <pare/io/pairs_file.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+namespace pare::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kHelp =
+    "usage: pare eval PAIRS_FILE|3DMATCH_DIR [options]\n"
+    "Registers every pair and reports TR, RR, IR/FMR, RE/TE and times (parenet-spec.md §8).\n\n"
+    "  PAIRS_FILE             lines 'SRC TGT [LABEL ...] T00 .. T33' (T = T_tgt_src)\n"
+    "  3DMATCH_DIR            a scene folder with gt.log (+gt.info, gt_overlap.log) or a folder\n"
+    "                         of such scenes; fragments cloud_bin_N.* next to gt.log or under\n"
+    "                         --fragments ROOT/<scene>/\n"
+    "  --fragments ROOT       where the 3DMatch fragments are\n"
+    "  --csv per_pair.csv     per-pair rows\n"
+    "  --limit N              only the first N pairs\n"
+    "  --quiet                no progress on stderr\n\n"
+    "Exit code 0 when the evaluation ran (failed pairs are results, not errors), 2 when it\n"
+    "could not run.\n\n";
+
+struct Job {
+  std::vector<io::PairEntry> pairs;
+  std::map<std::pair<std::string, eval::PairKey>, eval::InfoMatrix> info;  // (scene, ids)
+};
+
+Job loadJob(const fs::path& input, const Args& args) {
+  Job job;
+  if (!fs::is_directory(input)) {
+    job.pairs = io::readPairsFile(input);
+    return job;
+  }
+  const auto scenes = eval::readBenchmark(input);
+  int missing = 0;
+  job.pairs = eval::benchmarkPairs(scenes, args.value("--fragments", ""), &missing);
+  for (const auto& s : scenes) {
+    for (const auto& [key, m] : s.gtInfo) job.info[{s.name, key}] = m;
+  }
+  if (job.pairs.empty()) {
+    throw IoError(input, "no pair has its fragments (cloud_bin_N.*) beside gt.log or under --fragments");
+  }
+  if (missing > 0) std::fprintf(stderr, "pare eval: %d pairs skipped: fragments not found\n", missing);
+  return job;
+}
+
+std::shared_ptr<const PointCloud> cachedCloud(std::map<fs::path, std::shared_ptr<const PointCloud>>& cache,
+                                              const fs::path& file) {
+  auto it = cache.find(file);
+  if (it == cache.end()) {
+    it = cache.emplace(file, std::make_shared<PointCloud>(io::readCloud(file))).first;
+  }
+  return it->second;
+}
+
+eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const Job& job,
+                          std::map<fs::path, std::shared_ptr<const PointCloud>>& cache,
+                          const eval::MetricsConfig& mc, const ProgressFn& progress) {
+  eval::PairMetrics m;
+  try {
+    const auto src = cachedCloud(cache, pair.source);
+    const auto tgt = cachedCloud(cache, pair.target);
+    const RegistrationResult r = engine.run({src, tgt, Eigen::Isometry3d::Identity()}, progress);
+    const auto info = job.info.find({pair.scene, {pair.targetId, pair.sourceId}});
+    m = eval::evaluatePair(pair.T_target_source, r.T_target_source, mc,
+                           info == job.info.end() ? nullptr : &info->second, &src->points);
+    m.ran = true;
+    m.status = toString(r.status);
+    m.seconds = r.totalSeconds();
+    m.numInliers = static_cast<int>(r.numInliers);
+    if (!r.pointMatches.empty()) {
+      std::vector<Eigen::Vector3f> a, b;
+      for (const auto& pm : r.pointMatches) {
+        a.push_back(pm.source);
+        b.push_back(pm.target);
+      }
+      m.ir = eval::inlierRatio(a, b, pair.T_target_source, mc.inlierRadius);
+    }
+    if (r.status == RegistrationStatus::TooFewMatches || r.status == RegistrationStatus::Cancelled) {
+      m.transformOk = m.rmseOk = false;
+    }
+  } catch (const Error& e) {
+    m.ran = false;
+    m.status = e.what();
+  }
+  m.name = pair.name();
+  m.scene = pair.scene;
+  m.countsForRecall = pair.sourceId < 0 || pair.targetId < 0 || pair.sourceId > pair.targetId + 1;
+  return m;
+}
+
+std::string opt(const std::optional<double>& v, const char* fmt) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, fmt, *v);
+  return buf;
+}
+
+void printRow(std::size_t i, std::size_t n, const eval::PairMetrics& m) {
+  if (!m.ran) {
+    std::printf("[%zu/%zu] %-32s ERROR %s\n", i, n, m.name.c_str(), m.status.c_str());
+    return;
+  }
+  std::printf("[%zu/%zu] %-32s %-8s RE %7.3f deg  TE %6.3f m  RMSE %s  IR %s  inliers %5d  %6.2f s  %s\n",
+              i, n, m.name.c_str(), m.status.c_str(), m.re, m.te, opt(m.rmse, "%.3f").c_str(),
+              opt(m.ir, "%.3f").c_str(), m.numInliers, m.seconds, m.transformOk ? "OK" : "FAIL");
+}
+
+void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc, const std::string& engine) {
+  std::printf("\nsummary: engine %s, %d pairs\n", engine.c_str(), s.numPairs);
+  std::printf("  TR (RE < %g deg, TE < %g m): %d/%d = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
+              mc.reThresholdDeg, mc.teThreshold, s.numTransformOk, s.numPairs, 100.0 * s.trPair, 100.0 * s.trScene);
+  if (s.hasRmse) {
+    std::printf("  RR (RMSE < %g m, %d recall pairs): %d = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
+                mc.rmseThreshold, s.numRecallPairs, s.numRmseOk, 100.0 * s.rrPair, 100.0 * s.rrScene);
+  }
+  if (s.hasIr) {
+    std::printf("  IR (%g m): %.1f%%, FMR (IR >= %g): %.1f%% (pair-averaged)\n", mc.inlierRadius,
+                100.0 * s.irPair, mc.fmrThreshold, 100.0 * s.fmrPair);
+  }
+  std::printf("  median RE %.3f deg, median TE %.3f m, median time %.2f s\n", s.medianRe, s.medianTe, s.medianSeconds);
+  std::printf("  mean RE %.3f deg, mean TE %.3f m over the %d successful pairs\n", s.meanReOk, s.meanTeOk, s.numTransformOk);
+}
+
+void writeCsv(const fs::path& file, const std::vector<eval::PairMetrics>& rows) {
+  io::writeFileAtomically(file, [&rows](std::ostream& o) {
+    o << "pair,scene,ran,status,re_deg,te_m,rmse_m,ir,inliers,seconds,transform_ok,rmse_ok,counts_for_recall\n";
+    for (const auto& m : rows) {
+      std::string status = m.status;
+      for (char& c : status) if (c == ',' || c == '\n') c = ';';
+      o << m.name << ',' << m.scene << ',' << m.ran << ',' << status << ',' << m.re << ',' << m.te << ','
+        << opt(m.rmse, "%.6f") << ',' << opt(m.ir, "%.6f") << ',' << m.numInliers << ',' << m.seconds
+        << ',' << m.transformOk << ',' << m.rmseOk << ',' << m.countsForRecall << '\n';
+    }
+  });
+}
+
+}  // namespace
+
+int runEval(const std::vector<std::string>& argv) {
+  ArgSpec spec{{"--csv", "--fragments", "--limit"}, {"--quiet", "--help"}};
+  addEngineOptions(spec);
+  const Args args(argv, spec);
+  if (args.flag("--help")) {
+    std::cout << kHelp << engineOptionsHelp();
+    return 0;
+  }
+  if (args.positional().size() != 1) throw UsageError{"eval needs one PAIRS_FILE or 3DMATCH_DIR (see pare eval --help)"};
+  const auto engine = makeEngine(args);
+  Job job = loadJob(args.positional()[0], args);
+  if (const auto limit = args.integer("--limit"); limit && *limit >= 0 && static_cast<std::size_t>(*limit) < job.pairs.size()) {
+    job.pairs.resize(static_cast<std::size_t>(*limit));
+  }
+  const eval::MetricsConfig mc;
+  const bool showProgress = !args.flag("--quiet");
+  std::map<fs::path, std::shared_ptr<const PointCloud>> cache;
+  std::vector<eval::PairMetrics> rows;
+  for (std::size_t i = 0; i < job.pairs.size(); ++i) {
+    const std::string prefix = "[" + std::to_string(i + 1) + "/" + std::to_string(job.pairs.size()) + "] " + job.pairs[i].name();
+    rows.push_back(runPair(*engine, job.pairs[i], job, cache, mc, stderrProgress(prefix, showProgress)));
+    endProgressLine(showProgress);
+    printRow(i + 1, job.pairs.size(), rows.back());
+    std::fflush(stdout);
+  }
+  printSummary(eval::summarize(rows, mc), mc, engine->name());
+  if (const auto csv = args.value("--csv")) writeCsv(*csv, rows);
+  return 0;
+}
+
+}  // namespace pare::cli

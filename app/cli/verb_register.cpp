@@ -1,0 +1,94 @@
+// pare register SRC TGT ...: one pair, printed result, optional outputs.
+#include "args.hpp"
+#include "engine_options.hpp"
+#include "progress_printer.hpp"
+#include "verbs.hpp"
+
+#include <pare/eval/metrics.hpp>
+#include <pare/geometry/transform.hpp>
+#include <pare/io/cloud_io.hpp>
+#include <pare/io/result_json.hpp>
+#include <pare/io/transform_io.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+namespace pare::cli {
+namespace {
+
+const char* kHelp =
+    "usage: pare register SRC TGT [options]\n"
+    "Estimates T_target_source (p_tgt = T * p_src) for one pair of clouds.\n\n"
+    "  --init T.txt           initial alignment (4x4 text/json/npy); refiners start here\n"
+    "  --gt T.txt             ground truth: prints RE/TE/RMSE against it\n"
+    "  --out aligned.ply      every source point, in input order, transformed (binary PLY)\n"
+    "  --out-transform T.txt  the estimated T_target_source, 16 numbers row-major\n"
+    "  --json result.json     the full result (status, timings, hypotheses...)\n"
+    "  --quiet                no progress on stderr\n\n"
+    "Exit codes: 0 registered; 1 ran but found no trustworthy transform (nothing written but\n"
+    "--json); 2 could not run (bad input or options; nothing written).\n\n";
+
+void printResult(const RegistrationResult& r) {
+  std::printf("engine: %s\nstatus: %s\n", r.engine.c_str(), toString(r.status));
+  if (!r.message.empty()) std::printf("message: %s\n", r.message.c_str());
+  std::printf("T_target_source:\n%s", io::formatTransform(r.T_target_source).c_str());
+  std::printf("inliers: %zu of %zu correspondences (rmse %.4f m)\n", r.numInliers,
+              r.pointMatches.size(), r.inlierRmse);
+  if (r.numHypothesesScored > 0) {
+    std::printf("hypotheses: %zu scored, %zu recorded\n", r.numHypothesesScored, r.hypotheses.size());
+  }
+  std::printf("time: %.3f s (", r.totalSeconds());
+  for (std::size_t i = 0; i < r.timings.size(); ++i) {
+    std::printf("%s%s %.3f", i ? ", " : "", r.timings[i].stage.c_str(), r.timings[i].seconds);
+  }
+  std::printf(")\n");
+}
+
+void printErrors(const RegistrationResult& r, const Eigen::Isometry3d& gt, const PointCloud& src) {
+  const double re = eval::rotationErrorDeg(r.T_target_source.linear(), gt.linear());
+  const double te = eval::translationError(r.T_target_source.translation(), gt.translation());
+  const double rmse = eval::transformRmse(src.points, gt, r.T_target_source);
+  std::printf("RE: %.4f deg\nTE: %.4f m\nRMSE: %.4f m\n", re, te, rmse);
+}
+
+}  // namespace
+
+int runRegister(const std::vector<std::string>& argv) {
+  ArgSpec spec{{"--init", "--gt", "--out", "--out-transform", "--json"}, {"--quiet", "--help"}};
+  addEngineOptions(spec);
+  const Args args(argv, spec);
+  if (args.flag("--help")) {
+    std::cout << kHelp << engineOptionsHelp();
+    return 0;
+  }
+  if (args.positional().size() != 2) {
+    throw UsageError{"register needs exactly two clouds, SRC and TGT (see pare register --help)"};
+  }
+  const auto engine = makeEngine(args);
+  // Read everything first: a bad file must stop us before any work or output.
+  auto source = std::make_shared<PointCloud>(io::readCloud(args.positional()[0]));
+  auto target = std::make_shared<PointCloud>(io::readCloud(args.positional()[1]));
+  const auto init = args.value("--init");
+  const auto gtFile = args.value("--gt");
+  RegistrationInput input{source, target, init ? io::readTransform(*init) : Eigen::Isometry3d::Identity()};
+  const std::optional<Eigen::Isometry3d> gt = gtFile ? std::optional(io::readTransform(*gtFile)) : std::nullopt;
+
+  const bool showProgress = !args.flag("--quiet");
+  const RegistrationResult r = engine->run(input, stderrProgress("register", showProgress));
+  endProgressLine(showProgress);
+  printResult(r);
+  if (gt) printErrors(r, *gt, *source);
+
+  if (const auto json = args.value("--json")) {
+    io::ResultJsonOptions opt;
+    opt.T_groundTruth = gt;
+    io::writeResultJson(*json, r, opt);
+  }
+  const bool usable = r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged;
+  if (!usable) return 1;
+  if (const auto out = args.value("--out-transform")) io::writeTransformText(*out, r.T_target_source);
+  if (const auto out = args.value("--out")) io::writePly(*out, transformed(*source, r.T_target_source));
+  return 0;
+}
+
+}  // namespace pare::cli

@@ -1,0 +1,13 @@
+#pragma once
+// The pare verbs. Each returns the process exit code; UsageError and pare::Error propagate to
+// main(), which prints them as one line and exits 2.
+
+#include <string>
+#include <vector>
+
+namespace pare::cli {
+
+int runRegister(const std::vector<std::string>& args);
+int runEval(const std::vector<std::string>& args);
+
+}  // namespace pare::cli

@@ -1,0 +1,71 @@
+// pare-workbench [SRC TGT] [--gt T.txt] [--run] [--screenshot FILE]: wiring only.
+
+#include <pare/widgets/main_window.hpp>
+#include <pare/widgets/vtk_view.hpp>
+
+#include "screenshot_job.hpp"
+#include "workbench_options.hpp"
+
+#include <QApplication>
+#include <QTimer>
+
+#include <cstdio>
+#include <exception>
+
+namespace {
+
+constexpr int kScreenshotWidth = 1280;
+constexpr int kScreenshotHeight = 800;
+
+int runInteractive(QApplication& app, pare::ui::MainWindow& window,
+                   const pare::app::WorkbenchOptions& options) {
+  window.show();
+  // Each open* reports its own error in a message box and keeps what was loaded before.
+  const bool loaded = window.openSource(options.source) && window.openTarget(options.target);
+  if (!options.groundTruth.isEmpty()) {
+    window.openGroundTruth(options.groundTruth);
+  }
+  if (loaded && options.run) {
+    window.runRegistration(QStringLiteral("fpfh"));
+  }
+  return app.exec();
+}
+
+int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
+                  const pare::app::WorkbenchOptions& options) {
+  window.setErrorDialogsEnabled(false);
+  window.setFixedSize(kScreenshotWidth, kScreenshotHeight);
+  try {
+    window.loadSource(options.source);
+    window.loadTarget(options.target);
+    if (!options.groundTruth.isEmpty()) {
+      window.loadGroundTruth(options.groundTruth);
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "pare-workbench: %s\n", error.what());
+    return 2;
+  }
+  window.show();
+  auto* job = new pare::app::ScreenshotJob(window, options.screenshot, options.run);
+  QTimer::singleShot(0, job, &pare::app::ScreenshotJob::start);
+  return app.exec();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pare::ui::VtkView::setDefaultSurfaceFormat();  // before QApplication
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("pare-workbench"));
+  QApplication::setApplicationVersion(QStringLiteral("0.1.0"));
+
+  const auto options = pare::app::parseWorkbenchOptions(QApplication::arguments());
+  if (!options) {
+    return 2;
+  }
+  pare::ui::MainWindow window;
+  if (!options->screenshot.isEmpty()) {
+    return runScreenshot(app, window, *options);
+  }
+  return runInteractive(app, window, *options);
+}

@@ -1,0 +1,27 @@
+#pragma once
+// pare-workbench command line: [SRC TGT] [--gt T.txt] [--run] [--screenshot FILE].
+
+#include <QString>
+#include <QStringList>
+
+#include <optional>
+
+namespace pare::app {
+
+struct WorkbenchOptions {
+  QString source;      ///< cloud file; the bundled sample when no positional arguments
+  QString target;      ///< cloud file
+  QString groundTruth; ///< optional T_target_source file
+  bool run = false;    ///< start FPFH + RANSAC right after loading
+  QString screenshot;  ///< non-empty: render, save this PNG, exit
+};
+
+/// Parses @p arguments (argv as a list); handles --help / --version itself (prints, exits 0).
+/// Returns the options, or an empty optional after writing a one-line error to stderr.
+[[nodiscard]] std::optional<WorkbenchOptions> parseWorkbenchOptions(const QStringList& arguments);
+
+/// The resources folder: <exe dir>/../share/pare-workbench/resources when installed, else the
+/// source tree's resources/. Empty when neither exists.
+[[nodiscard]] QString findResourcesDir();
+
+}  // namespace pare::app

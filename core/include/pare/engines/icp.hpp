@@ -1,0 +1,48 @@
+#pragma once
+/// @file icp.hpp
+/// @brief Local refinement from the current alignment: ICP point-to-point, point-to-plane, or
+///        GICP, through PCL.
+
+#include <pare/registration/engine.hpp>
+
+#include <string>
+#include <vector>
+
+namespace pare {
+
+enum class IcpMethod { PointToPoint, PointToPlane, Gicp };
+
+[[nodiscard]] const char* toString(IcpMethod method) noexcept;
+/// @throws pare::InvalidInput for an unknown name ("point-to-point", "point-to-plane", "gicp").
+[[nodiscard]] IcpMethod icpMethodFromString(const std::string& name);
+
+struct IcpConfig {
+  IcpMethod method = IcpMethod::PointToPlane;
+  double voxelSize = 0.025;                 ///< [m] downsample both clouds first (0 = no)
+  double maxCorrespondenceDistance = 0.05;  ///< [m] pairs farther apart are ignored
+  int maxIterations = 60;                   ///<     outer iterations
+  double translationEpsilon = 1e-6;         ///< [m] stop when the update moves less than this
+  double rotationEpsilonDeg = 1e-4;         ///< [deg] ... and rotates less than this
+  double normalRadiusFactor = 2.0;          ///<     normal radius = factor * voxelSize (or 0.05 m)
+  int numThreads = 0;                       ///<     0 = all cores
+};
+
+[[nodiscard]] std::vector<std::string> validate(const IcpConfig& config);
+
+/// @brief Refines input.T_initial. Status NotConverged when maxIterations is reached first,
+///        TooFewMatches when fewer than 3 correspondences are found.
+/// @note Deterministic. The point matches of the result are the final correspondences (capped at
+///       5000, evenly sampled), so the GUI can show them.
+class IcpEngine final : public Engine {
+public:
+  explicit IcpEngine(IcpConfig config = {});
+  [[nodiscard]] std::string name() const override { return "icp"; }
+  [[nodiscard]] RegistrationResult run(const RegistrationInput& input,
+                                       const ProgressFn& progress = {}) const override;
+  [[nodiscard]] const IcpConfig& config() const noexcept { return config_; }
+
+private:
+  IcpConfig config_;
+};
+
+}  // namespace pare

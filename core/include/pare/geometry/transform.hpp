@@ -1,0 +1,38 @@
+#pragma once
+/// @file transform.hpp
+/// @brief Rigid transform utilities.
+
+#include <pare/point_cloud.hpp>
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <vector>
+
+namespace pare {
+
+/// @brief Applies T to points (and rotates normals) of a copy of @p cloud.
+[[nodiscard]] PointCloud transformed(const PointCloud& cloud, const Eigen::Isometry3d& T);
+/// @brief Applies T to points in place.
+void transformInPlace(std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T);
+
+/// @brief True if the linear part is a rotation (orthonormal, det +1) within @p tolerance and
+///        every entry is finite.
+[[nodiscard]] bool isRigid(const Eigen::Matrix4d& M, double tolerance = 1e-3);
+/// @brief Projects the linear part of @p M onto SO(3) (SVD) and returns the rigid transform.
+[[nodiscard]] Eigen::Isometry3d orthonormalized(const Eigen::Matrix4d& M);
+
+/// @brief Rotation angle of T in degrees.
+[[nodiscard]] double rotationAngleDeg(const Eigen::Isometry3d& T);
+
+/// @brief A uniformly random rotation (quaternion method), deterministic from @p seed.
+[[nodiscard]] Eigen::Matrix3d randomRotation(std::uint64_t seed);
+/// @brief T composed with a random rotation of exactly @p angleDeg about a random axis and a
+///        random translation of length @p translation, deterministic from @p seed.
+[[nodiscard]] Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T, double angleDeg,
+                                          double translation, std::uint64_t seed);
+
+/// @brief Centroid (float mean computed in double).
+[[nodiscard]] Eigen::Vector3d centroid(const std::vector<Eigen::Vector3f>& points);
+
+}  // namespace pare

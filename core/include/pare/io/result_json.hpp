@@ -1,0 +1,28 @@
+#pragma once
+/// @file result_json.hpp
+/// @brief RegistrationResult as JSON (summary fields, transform at full precision, timings,
+///        sizes, optionally the hypotheses and matches).
+
+#include <pare/registration/result.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace pare::io {
+
+struct ResultJsonOptions {
+  bool includeHypotheses = true;   ///< every recorded hypothesis (transform + inliers)
+  bool includeMatches = false;     ///< point matches (can be large)
+  /// Ground truth, when known: adds "ground_truth" and "errors" {re_deg, te_m}.
+  std::optional<Eigen::Isometry3d> T_groundTruth;
+};
+
+/// @brief The JSON text (UTF-8, numbers at %.17g).
+[[nodiscard]] std::string resultToJson(const RegistrationResult& result,
+                                       const ResultJsonOptions& options = {});
+/// @brief Writes resultToJson() atomically. @throws pare::IoError.
+void writeResultJson(const std::filesystem::path& file, const RegistrationResult& result,
+                     const ResultJsonOptions& options = {});
+
+}  // namespace pare::io

@@ -1,0 +1,82 @@
+#pragma once
+/// @file result.hpp
+/// @brief RegistrationResult: the contract between an engine and everything downstream
+///        (GUI layers, metrics, export). All coordinates are in the source / target frames as
+///        loaded (not recentred, not rescaled).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pare {
+
+enum class RegistrationStatus {
+  Ok,             ///< a transform was estimated
+  NotConverged,   ///< an iterative method stopped at its iteration limit
+  TooFewMatches,  ///< not enough correspondences / inliers to trust any transform
+  Cancelled,      ///< the progress callback asked to stop
+};
+
+[[nodiscard]] const char* toString(RegistrationStatus status) noexcept;
+
+/// @brief A superpoint correspondence (indices into the result's superpoint lists).
+struct SuperpointMatch {
+  int sourceIndex = -1;
+  int targetIndex = -1;
+  float score = 0.0f;
+};
+
+/// @brief A point correspondence in the loaded frames.
+struct PointMatch {
+  Eigen::Vector3f source = Eigen::Vector3f::Zero();
+  Eigen::Vector3f target = Eigen::Vector3f::Zero();
+  float score = 0.0f;        ///< engine-specific confidence, higher is better
+  int superpointMatch = -1;  ///< owning SuperpointMatch, or -1
+};
+
+/// @brief One scored rigid hypothesis.
+struct Hypothesis {
+  Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
+  int numInliers = 0;
+  /// Point matches (indices into RegistrationResult::pointMatches) the hypothesis was built from:
+  /// one for PARE-Net's per-correspondence proposer, three for a RANSAC sample.
+  std::vector<int> fromMatches;
+};
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0.0;
+};
+
+/// @brief Everything an engine knows about one registration. Fields an engine has no notion of
+///        stay empty (ICP has no superpoints); the GUI hides those layers.
+struct RegistrationResult {
+  Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  ///< winning, refined
+  RegistrationStatus status = RegistrationStatus::Ok;
+  std::string engine;   ///< engine name
+  std::string message;  ///< human-readable detail (why TooFewMatches, ...)
+
+  std::size_t numInliers = 0;  ///< inliers of the final transform among pointMatches
+  double inlierRmse = 0.0;     ///< [m] RMSE of those inliers (ICP: of the final correspondences)
+  double fitness = 0.0;        ///< ICP: fraction of source points with a correspondence
+
+  std::vector<Eigen::Vector3f> sourceSuperpoints;
+  std::vector<Eigen::Vector3f> targetSuperpoints;
+  std::vector<SuperpointMatch> superpointMatches;
+  std::vector<PointMatch> pointMatches;
+  std::vector<Hypothesis> hypotheses;  ///< as recorded (may be capped; see engine config)
+  std::size_t numHypothesesScored = 0; ///< how many the engine scored in total
+  int winningHypothesis = -1;          ///< index into hypotheses, or -1
+
+  std::vector<StageTiming> timings;                          ///< in execution order
+  std::vector<std::pair<std::string, std::size_t>> sizes;    ///< e.g. {"source points", 15953}
+
+  [[nodiscard]] double totalSeconds() const;
+  [[nodiscard]] bool succeeded() const noexcept { return status == RegistrationStatus::Ok; }
+};
+
+}  // namespace pare

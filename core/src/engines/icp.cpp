@@ -1,0 +1,165 @@
+#include <pare/engines/icp.hpp>
+#include <pare/error.hpp>
+#include <pare/geometry/kdtree.hpp>
+#include <pare/geometry/transform.hpp>
+#include <pare/geometry/voxel_grid.hpp>
+
+#include "engines/fpfh_features.hpp"
+#include "engines/stage_timer.hpp"
+#include "process_settings.hpp"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/gicp.h>
+#include <pcl/registration/icp.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pare {
+namespace {
+
+using PclNormalCloud = pcl::PointCloud<pcl::PointNormal>;
+
+PclNormalCloud::Ptr toPcl(const std::vector<Eigen::Vector3f>& pts,
+                          const std::vector<Eigen::Vector3f>& normals) {
+  PclNormalCloud::Ptr c(new PclNormalCloud);
+  c->resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    auto& q = (*c)[i];
+    q.x = pts[i].x();
+    q.y = pts[i].y();
+    q.z = pts[i].z();
+    const Eigen::Vector3f n = normals.empty() ? Eigen::Vector3f::UnitZ() : normals[i];
+    q.normal_x = n.x();
+    q.normal_y = n.y();
+    q.normal_z = n.z();
+  }
+  return c;
+}
+
+std::unique_ptr<pcl::Registration<pcl::PointNormal, pcl::PointNormal>> makeIcp(IcpMethod method) {
+  switch (method) {
+    case IcpMethod::PointToPoint:
+      return std::make_unique<pcl::IterativeClosestPoint<pcl::PointNormal, pcl::PointNormal>>();
+    case IcpMethod::PointToPlane:
+      return std::make_unique<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>();
+    case IcpMethod::Gicp:
+      return std::make_unique<pcl::GeneralizedIterativeClosestPoint<pcl::PointNormal, pcl::PointNormal>>();
+  }
+  throw InvalidInput("unknown ICP method");
+}
+
+/// Final correspondences under T: fills numInliers / inlierRmse / fitness / pointMatches.
+void describeFit(const std::vector<Eigen::Vector3f>& src, const KdTree& tgt,
+                 const Eigen::Isometry3d& T, double maxDist, RegistrationResult& r) {
+  const double d2max = maxDist * maxDist;
+  std::vector<PointMatch> matches;
+  double sum = 0.0;
+  for (const auto& p : src) {
+    const Eigen::Vector3f q = (T * p.cast<double>()).cast<float>();
+    const auto [idx, d2] = tgt.nearest(q);
+    if (idx < 0 || d2 >= d2max) continue;
+    sum += d2;
+    matches.push_back({p, tgt.points()[static_cast<std::size_t>(idx)],
+                       static_cast<float>(1.0 - std::sqrt(d2) / maxDist), -1});
+  }
+  r.numInliers = matches.size();
+  r.inlierRmse = matches.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(matches.size()));
+  r.fitness = src.empty() ? 0.0 : static_cast<double>(matches.size()) / static_cast<double>(src.size());
+  constexpr std::size_t kMaxShown = 5000;
+  const std::size_t step = std::max<std::size_t>(1, (matches.size() + kMaxShown - 1) / kMaxShown);
+  for (std::size_t i = 0; i < matches.size(); i += step) r.pointMatches.push_back(matches[i]);
+}
+
+}  // namespace
+
+const char* toString(IcpMethod method) noexcept {
+  switch (method) {
+    case IcpMethod::PointToPoint: return "point-to-point";
+    case IcpMethod::PointToPlane: return "point-to-plane";
+    case IcpMethod::Gicp: return "gicp";
+  }
+  return "unknown";
+}
+
+IcpMethod icpMethodFromString(const std::string& name) {
+  for (IcpMethod m : {IcpMethod::PointToPoint, IcpMethod::PointToPlane, IcpMethod::Gicp}) {
+    if (name == toString(m)) return m;
+  }
+  throw InvalidInput("unknown ICP method '" + name + "' (expected point-to-point, point-to-plane or gicp)");
+}
+
+std::vector<std::string> validate(const IcpConfig& c) {
+  std::vector<std::string> problems;
+  if (!(c.voxelSize >= 0.0) || !std::isfinite(c.voxelSize)) problems.push_back("voxelSize must be >= 0");
+  if (!(c.maxCorrespondenceDistance > 0.0)) problems.push_back("maxCorrespondenceDistance must be > 0");
+  if (c.maxIterations < 1) problems.push_back("maxIterations must be >= 1");
+  if (!(c.translationEpsilon >= 0.0) || !(c.rotationEpsilonDeg >= 0.0)) problems.push_back("epsilons must be >= 0");
+  if (!(c.normalRadiusFactor > 0.0)) problems.push_back("normalRadiusFactor must be > 0");
+  return problems;
+}
+
+IcpEngine::IcpEngine(IcpConfig config) : config_(config) {
+  if (const auto p = validate(config_); !p.empty()) throw InvalidInput("ICP config: " + p.front());
+}
+
+RegistrationResult IcpEngine::run(const RegistrationInput& input, const ProgressFn& progressFn) const {
+  validateInput(input);
+  RegistrationResult r;
+  r.engine = name();
+  detail::StageTimer timer(r);
+  ProgressScope progress(progressFn);
+  const auto v = static_cast<float>(config_.voxelSize);
+  const auto src = v > 0.0f ? gridSubsample(input.source->points, v) : input.source->points;
+  const auto tgt = v > 0.0f ? gridSubsample(input.target->points, v) : input.target->points;
+  r.sizes = {{"source points", input.source->size()}, {"target points", input.target->size()},
+             {"source points (voxelised)", src.size()}, {"target points (voxelised)", tgt.size()}};
+  timer.stop("voxelise");
+  const bool needNormals = config_.method == IcpMethod::PointToPlane;
+  const float normalRadius = static_cast<float>(config_.normalRadiusFactor * (v > 0.0f ? v : 0.025));
+  const auto srcN = needNormals ? detail::estimateNormals(src, normalRadius, 30, config_.numThreads) : std::vector<Eigen::Vector3f>{};
+  const auto tgtN = needNormals ? detail::estimateNormals(tgt, normalRadius, 30, config_.numThreads) : std::vector<Eigen::Vector3f>{};
+  timer.stop("normals");
+  detail::silencePclConsole();
+  auto icp = makeIcp(config_.method);
+  icp->setInputSource(toPcl(src, srcN));
+  icp->setInputTarget(toPcl(tgt, tgtN));
+  icp->setMaxCorrespondenceDistance(config_.maxCorrespondenceDistance);
+  icp->setMaximumIterations(1);  // we drive the loop: progress, cancel, our convergence test
+  PclNormalCloud aligned;
+  Eigen::Isometry3d T = input.T_initial;
+  r.status = RegistrationStatus::NotConverged;
+  for (int it = 0; it < config_.maxIterations; ++it) {
+    icp->align(aligned, T.matrix().cast<float>());
+    if (!icp->hasConverged()) {  // one iteration always "converges" unless PCL found no pairs
+      r.status = RegistrationStatus::TooFewMatches;
+      r.message = "no correspondences within " + std::to_string(config_.maxCorrespondenceDistance) + " m";
+      break;
+    }
+    const Eigen::Isometry3d next = orthonormalized(icp->getFinalTransformation().cast<double>());
+    const Eigen::Isometry3d delta = next * T.inverse();
+    T = next;
+    if (delta.translation().norm() < config_.translationEpsilon &&
+        rotationAngleDeg(delta) < config_.rotationEpsilonDeg) {
+      r.status = RegistrationStatus::Ok;
+      break;
+    }
+    if (!progress.report(static_cast<float>(it + 1) / static_cast<float>(config_.maxIterations), "icp")) {
+      r.status = RegistrationStatus::Cancelled;
+      break;
+    }
+  }
+  timer.stop("icp");
+  r.T_target_source = T;
+  const KdTree tgtTree(tgt);
+  describeFit(src, tgtTree, T, config_.maxCorrespondenceDistance, r);
+  if (r.status != RegistrationStatus::Cancelled && r.numInliers < 3) {
+    r.status = RegistrationStatus::TooFewMatches;
+    if (r.message.empty()) r.message = "fewer than 3 correspondences at the final pose";
+  }
+  timer.stop("evaluate");
+  return r;
+}
+
+}  // namespace pare

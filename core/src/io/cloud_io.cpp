@@ -1,0 +1,32 @@
+// Format dispatch for point-cloud files.
+
+#include <pare/io/cloud_io.hpp>
+
+#include "io_detail.hpp"
+
+namespace pare::io {
+
+CloudFormat formatFromExtension(const std::filesystem::path& file) {
+  const std::string ext = detail::toLower(file.extension().string());
+  if (ext == ".ply") return CloudFormat::Ply;
+  if (ext == ".pcd") return CloudFormat::Pcd;
+  if (ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".pts") return CloudFormat::Xyz;
+  if (ext == ".npy") return CloudFormat::Npy;
+  if (ext == ".bin") return CloudFormat::KittiBin;
+  throw IoError(file, ext.empty() ? std::string("no file extension: cannot tell the cloud format")
+                                  : "unknown cloud format extension " + detail::quoted(ext) +
+                                        " (supported: .ply .pcd .xyz .txt .csv .pts .npy .bin)");
+}
+
+PointCloud readCloud(const std::filesystem::path& file) {
+  switch (formatFromExtension(file)) {
+    case CloudFormat::Ply: return readPly(file);
+    case CloudFormat::Pcd: return readPcd(file);
+    case CloudFormat::Xyz: return readXyz(file);
+    case CloudFormat::Npy: return readNpyCloud(file);
+    case CloudFormat::KittiBin: return readKittiBin(file);
+  }
+  throw IoError(file, "unknown cloud format");
+}
+
+}  // namespace pare::io

@@ -1,0 +1,182 @@
+#include "io_detail.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <system_error>
+
+namespace pare::io::detail {
+
+namespace fs = std::filesystem;
+
+std::string readFileBytes(const fs::path& file) {
+  std::error_code ec;
+  const auto status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) throw IoError(file, "file not found");
+  if (fs::is_directory(status)) throw IoError(file, "is a directory, not a file");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(file.c_str(), "rb"), &std::fclose);
+  if (!f) throw IoError(file, "cannot open file for reading");
+  std::string bytes;
+  const auto size = fs::file_size(file, ec);
+  if (!ec && size > 0) bytes.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  std::size_t got = 0;
+  while ((got = std::fread(chunk, 1, sizeof chunk, f.get())) > 0) bytes.append(chunk, got);
+  if (std::ferror(f.get())) throw IoError(file, "read error");
+  if (bytes.empty()) throw IoError(file, "file is empty (0 bytes)");
+  return bytes;
+}
+
+bool LineReader::next(std::string_view& line) {
+  if (pos_ >= text_.size()) return false;
+  const std::size_t newline = text_.find('\n', pos_);
+  const std::size_t stop = newline == std::string_view::npos ? text_.size() : newline;
+  line = text_.substr(pos_, stop - pos_);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  pos_ = newline == std::string_view::npos ? text_.size() : newline + 1;
+  ++nextLineNumber_;
+  return true;
+}
+
+bool LineReader::nextContent(std::string_view& line) {
+  while (next(line)) {
+    const std::string_view t = trim(line);
+    if (!t.empty() && t.front() != '#') return true;
+  }
+  return false;
+}
+
+std::string_view trim(std::string_view s) noexcept {
+  const auto isSpace = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+  while (!s.empty() && isSpace(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::string toLower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::vector<std::string_view> splitWords(std::string_view s) {
+  std::vector<std::string_view> words;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && s[i] != ' ' && s[i] != '\t') ++i;
+    if (i > start) words.push_back(s.substr(start, i - start));
+  }
+  return words;
+}
+
+std::string quoted(std::string_view token) {
+  constexpr std::size_t kMax = 40;
+  std::string out = "'";
+  out += token.size() > kMax ? std::string(token.substr(0, kMax)) + "..." : std::string(token);
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+  }
+  return out + "'";
+}
+
+bool parseDouble(std::string_view token, double& value) noexcept {
+  const char* first = token.data();
+  const char* last = token.data() + token.size();
+  if (first != last && *first == '+') ++first;
+  if (first == last) return false;
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ptr != last) return false;
+  if (ec == std::errc::result_out_of_range) {
+    // Too small or too large for a double: decide from the exponent sign.
+    const std::string_view t(first, static_cast<std::size_t>(last - first));
+    const std::size_t e = t.find_first_of("eE");
+    const bool tiny = e != std::string_view::npos && e + 1 < t.size() && t[e + 1] == '-';
+    const bool negative = t.front() == '-';
+    value = tiny ? 0.0 : std::numeric_limits<double>::infinity();
+    if (negative) value = -value;
+    return true;
+  }
+  return ec == std::errc();
+}
+
+bool parseUnsigned(std::string_view token, std::uint64_t& value) noexcept {
+  if (token.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  return ec == std::errc() && ptr == token.data() + token.size();
+}
+
+int roleFromName(std::string_view name) {
+  const std::string n = toLower(trim(name));
+  struct Entry {
+    const char* name;
+    int role;
+  };
+  static const Entry kTable[] = {
+      {"x", kX},          {"y", kY},          {"z", kZ},
+      {"nx", kNx},        {"ny", kNy},        {"nz", kNz},
+      {"normal_x", kNx},  {"normal_y", kNy},  {"normal_z", kNz},
+      {"red", kRed},      {"green", kGreen},  {"blue", kBlue},
+      {"r", kRed},        {"g", kGreen},      {"b", kBlue},
+      {"intensity", kIntensity}, {"scalar_intensity", kIntensity},
+      {"reflectance", kIntensity}, {"scalar_reflectance", kIntensity}, {"i", kIntensity}};
+  for (const auto& e : kTable) {
+    if (n == e.name) return e.role;
+  }
+  return -1;
+}
+
+AttributeSet attributesFrom(const std::array<bool, kRoleCount>& present) {
+  AttributeSet a;
+  a.normals = present[kNx] && present[kNy] && present[kNz];
+  a.colors = present[kRed] && present[kGreen] && present[kBlue];
+  a.intensity = present[kIntensity];
+  return a;
+}
+
+CloudBuilder::CloudBuilder(AttributeSet attributes, std::size_t expectedPoints, bool dropNonFinite)
+    : attributes_(attributes), dropNonFinite_(dropNonFinite) {
+  cloud_.points.reserve(expectedPoints);
+  if (attributes_.normals) cloud_.normals.reserve(expectedPoints);
+  if (attributes_.colors) cloud_.colors.reserve(expectedPoints);
+  if (attributes_.intensity) cloud_.intensity.reserve(expectedPoints);
+}
+
+void CloudBuilder::add(const RoleValues& v) {
+  const Eigen::Vector3f p(static_cast<float>(v[kX]), static_cast<float>(v[kY]),
+                          static_cast<float>(v[kZ]));
+  if (dropNonFinite_ && !p.allFinite()) return;
+  cloud_.points.push_back(p);
+  if (attributes_.normals) {
+    cloud_.normals.emplace_back(static_cast<float>(v[kNx]), static_cast<float>(v[kNy]),
+                                static_cast<float>(v[kNz]));
+  }
+  if (attributes_.colors) {
+    const auto channel = [](double c) {
+      return static_cast<std::uint8_t>(std::isfinite(c) ? std::clamp(std::lround(c), 0L, 255L) : 0);
+    };
+    cloud_.colors.push_back({channel(v[kRed]), channel(v[kGreen]), channel(v[kBlue])});
+  }
+  if (attributes_.intensity) cloud_.intensity.push_back(static_cast<float>(v[kIntensity]));
+}
+
+double colorChannel(double value, bool isFloat, std::size_t byteSize) noexcept {
+  if (isFloat) return value * 255.0;
+  if (byteSize == 2) return value / 257.0;
+  return value;
+}
+
+void checkCloud(const fs::path& file, const PointCloud& cloud) {
+  if (cloud.empty()) throw IoError(file, "no points (the cloud is empty)");
+  const long bad = cloud.firstNonFinitePoint();
+  if (bad >= 0) {
+    throw IoError(file, "non-finite coordinate (NaN/Inf) at point " + std::to_string(bad));
+  }
+}
+
+}  // namespace pare::io::detail

@@ -1,0 +1,167 @@
+// NumPy .npy reading (format versions 1, 2 and 3) and N x 3 point clouds stored in it.
+
+#include <pare/io/cloud_io.hpp>
+#include <pare/io/npy.hpp>
+
+#include "io_detail.hpp"
+
+#include <limits>
+
+namespace pare::io {
+
+namespace {
+
+using namespace detail;
+namespace fs = std::filesystem;
+
+struct NpyHeader {
+  char kind = 'f';  ///< 'f', 'i' or 'u'
+  std::size_t itemSize = 8;
+  bool swap = false;
+  bool fortran = false;
+  std::vector<std::size_t> shape;
+};
+
+/// The text after `'key':` in the header dict, or an empty view.
+std::string_view dictValue(std::string_view dict, std::string_view key) {
+  for (const char quote : {'\'', '"'}) {
+    const std::string quotedKey = quote + std::string(key) + quote;
+    const std::size_t at = dict.find(quotedKey);
+    if (at == std::string_view::npos) continue;
+    std::string_view rest = trim(dict.substr(at + quotedKey.size()));
+    if (rest.empty() || rest.front() != ':') return {};
+    return trim(rest.substr(1));
+  }
+  return {};
+}
+
+void parseDescr(const fs::path& file, std::string_view value, NpyHeader& h) {
+  if (value.size() < 2 || (value.front() != '\'' && value.front() != '"')) {
+    throw IoError(file, "unsupported .npy dtype (structured or missing 'descr')");
+  }
+  const std::size_t close = value.find(value.front(), 1);
+  const std::string_view descr = value.substr(1, close == std::string_view::npos ? 0 : close - 1);
+  std::uint64_t size = 0;
+  const bool ok = descr.size() >= 3 && std::string_view("<>|=").find(descr[0]) != std::string_view::npos &&
+                  std::string_view("fiu").find(descr[1]) != std::string_view::npos &&
+                  parseUnsigned(descr.substr(2), size);
+  const bool okSize = descr.size() >= 3 && (descr[1] == 'f' ? (size == 4 || size == 8)
+                                                           : (size == 1 || size == 2 || size == 4 || size == 8));
+  if (!ok || !okSize) throw IoError(file, "unsupported .npy dtype " + detail::quoted(descr) + " (need <f4 or <f8)");
+  h.kind = descr[1];
+  h.itemSize = static_cast<std::size_t>(size);
+  // '|' (not applicable) and '=' (native) need no swap.
+  const bool big = descr[0] == '>';
+  const bool little = descr[0] == '<';
+  h.swap = size > 1 && ((big && hostIsLittleEndian()) || (little && !hostIsLittleEndian()));
+}
+
+void parseShape(const fs::path& file, std::string_view value, NpyHeader& h) {
+  if (value.empty() || value.front() != '(') throw IoError(file, "malformed .npy header (shape)");
+  const std::size_t close = value.find(')');
+  if (close == std::string_view::npos) throw IoError(file, "malformed .npy header (shape)");
+  std::string_view inner = value.substr(1, close - 1);
+  while (!inner.empty()) {
+    const std::size_t comma = inner.find(',');
+    const std::string_view item = trim(inner.substr(0, comma));
+    std::uint64_t n = 0;
+    if (!item.empty()) {
+      if (!parseUnsigned(item, n)) throw IoError(file, "malformed .npy header (shape)");
+      h.shape.push_back(static_cast<std::size_t>(n));
+    }
+    if (comma == std::string_view::npos) break;
+    inner.remove_prefix(comma + 1);
+  }
+}
+
+NpyHeader parseNpyHeader(const fs::path& file, std::string_view dict) {
+  NpyHeader h;
+  parseDescr(file, dictValue(dict, "descr"), h);
+  const std::string_view order = dictValue(dict, "fortran_order");
+  if (order.substr(0, 4) == "True") {
+    h.fortran = true;
+  } else if (order.substr(0, 5) != "False") {
+    throw IoError(file, "malformed .npy header (fortran_order)");
+  }
+  if (h.fortran) throw IoError(file, "Fortran-order .npy arrays are not supported (need C order)");
+  parseShape(file, dictValue(dict, "shape"), h);
+  if (h.shape.empty()) throw IoError(file, "0-dimensional .npy array (need 1-D or 2-D)");
+  if (h.shape.size() > 2) {
+    throw IoError(file, "unsupported .npy array with " + std::to_string(h.shape.size()) +
+                            " dimensions (need 1-D or 2-D)");
+  }
+  return h;
+}
+
+double npyValue(const char* p, const NpyHeader& h) {
+  const bool s = h.swap;
+  if (h.kind == 'f') return h.itemSize == 4 ? loadValue<float>(p, s) : loadValue<double>(p, s);
+  const bool u = h.kind == 'u';
+  switch (h.itemSize) {
+    case 1: return u ? loadValue<std::uint8_t>(p, false) : loadValue<std::int8_t>(p, false);
+    case 2: return u ? loadValue<std::uint16_t>(p, s) : loadValue<std::int16_t>(p, s);
+    case 4: return u ? loadValue<std::uint32_t>(p, s) : loadValue<std::int32_t>(p, s);
+    default:
+      return u ? static_cast<double>(loadValue<std::uint64_t>(p, s))
+               : static_cast<double>(loadValue<std::int64_t>(p, s));
+  }
+}
+
+std::string shapeText(const std::vector<std::size_t>& shape) {
+  std::string s = "(";
+  for (std::size_t k = 0; k < shape.size(); ++k) s += (k ? ", " : "") + std::to_string(shape[k]);
+  return s + (shape.size() == 1 ? ",)" : ")");
+}
+
+}  // namespace
+
+NpyArray readNpy(const fs::path& file) {
+  const std::string bytes = readFileBytes(file);
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) {
+    throw IoError(file, "not a .npy file (bad magic)");
+  }
+  const int major = static_cast<unsigned char>(bytes[6]);
+  if (major < 1 || major > 3) throw IoError(file, "unsupported .npy version " + std::to_string(major));
+  const std::size_t lengthBytes = major == 1 ? 2 : 4;
+  if (bytes.size() < 8 + lengthBytes) throw IoError(file, "truncated .npy header");
+  const std::size_t headerLength = major == 1 ? loadValue<std::uint16_t>(bytes.data() + 8, !hostIsLittleEndian())
+                                              : loadValue<std::uint32_t>(bytes.data() + 8, !hostIsLittleEndian());
+  const std::size_t dataOffset = 8 + lengthBytes + headerLength;
+  if (headerLength > bytes.size() || dataOffset > bytes.size()) throw IoError(file, "truncated .npy header");
+  const NpyHeader h = parseNpyHeader(file, std::string_view(bytes).substr(8 + lengthBytes, headerLength));
+  std::size_t count = 1;
+  for (const std::size_t n : h.shape) {
+    const bool overflows = n != 0 && count > std::numeric_limits<std::size_t>::max() / n;
+    count = overflows ? std::numeric_limits<std::size_t>::max() : count * n;
+  }
+  const std::size_t avail = bytes.size() - dataOffset;
+  if (count > avail / h.itemSize) {
+    throw IoError(file, "truncated data: shape " + shapeText(h.shape) + " needs more than the " +
+                            std::to_string(avail) + " bytes that follow the header");
+  }
+  NpyArray array;
+  array.shape = h.shape;
+  array.data.resize(count);
+  const char* p = bytes.data() + dataOffset;
+  for (std::size_t i = 0; i < count; ++i) array.data[i] = npyValue(p + i * h.itemSize, h);
+  return array;
+}
+
+PointCloud readNpyCloud(const fs::path& file) {
+  const NpyArray array = readNpy(file);
+  if (array.shape.size() != 2 || array.shape[1] < 3) {
+    throw IoError(file, "expected an N x 3 (or N x >=3) array, got shape " + shapeText(array.shape));
+  }
+  const std::size_t n = array.shape[0];
+  const std::size_t cols = array.shape[1];
+  PointCloud cloud;
+  cloud.points.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* row = array.data.data() + i * cols;
+    cloud.points[i] = Eigen::Vector3d(row[0], row[1], row[2]).cast<float>();
+  }
+  checkCloud(file, cloud);
+  return cloud;
+}
+
+}  // namespace pare::io

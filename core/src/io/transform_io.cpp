@@ -1,0 +1,199 @@
+// Rigid transform files: 4x4 text, JSON and NPY, validated and re-orthonormalised on reading.
+
+#include <pare/io/transform_io.hpp>
+
+#include <pare/io/atomic_file.hpp>
+#include <pare/io/npy.hpp>
+
+#include "io_detail.hpp"
+#include "mini_json.hpp"
+
+#include <Eigen/SVD>
+
+#include <charconv>
+#include <cmath>
+#include <ostream>
+
+namespace pare::io {
+
+namespace {
+
+using namespace detail;
+namespace fs = std::filesystem;
+
+constexpr double kLastRowTolerance = 1e-6;
+constexpr double kOrthonormalTolerance = 1e-3;
+/// Below this |R^T R - I| the rotation is kept bit for bit (it is as exact as a double allows).
+constexpr double kExactTolerance = 1e-12;
+
+std::string number(double v) {
+  char buf[40];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  return ec == std::errc() ? std::string(buf, end) : std::string("nan");
+}
+
+Eigen::Matrix4d fromRowMajor(const double* v) {
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) M(r, c) = v[4 * r + c];
+  }
+  return M;
+}
+
+/// Empty when @p M is a rigid transform within the tolerances, else what is wrong.
+std::string rigidProblem(const Eigen::Matrix4d& M) {
+  if (!M.allFinite()) return "matrix contains NaN or Inf";
+  const Eigen::RowVector4d last = M.row(3);
+  if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > kLastRowTolerance) {
+    return "last row is not 0 0 0 1 (got " + number(last[0]) + " " + number(last[1]) + " " +
+           number(last[2]) + " " + number(last[3]) + ")";
+  }
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  const double deviation = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (deviation > kOrthonormalTolerance) {
+    return "rotation part is not orthonormal (max |R^T R - I| = " + number(deviation) +
+           ", tolerance 1e-3): not a rigid transform";
+  }
+  if (R.determinant() <= 0.0) return "rotation part has a negative determinant (a reflection)";
+  return {};
+}
+
+/// @p M must pass rigidProblem(). Projects the rotation onto SO(3) unless it already is exact.
+Eigen::Isometry3d makeRigid(const Eigen::Matrix4d& M) {
+  Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  const double deviation = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (deviation > kExactTolerance) {
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d U = svd.matrixU();
+    if ((U * svd.matrixV().transpose()).determinant() < 0.0) U.col(2) = -U.col(2);
+    R = U * svd.matrixV().transpose();
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = M.topRightCorner<3, 1>();
+  return T;
+}
+
+/// The 16 numbers of a JSON matrix: 4 rows of 4, or 16 numbers. Empty vector when malformed.
+std::vector<double> jsonMatrix(const JsonValue& v) {
+  std::vector<double> out;
+  if (v.kind != JsonValue::Kind::Array) return {};
+  for (const JsonValue& item : v.items) {
+    if (item.kind == JsonValue::Kind::Number) {
+      out.push_back(item.number);
+    } else if (item.kind == JsonValue::Kind::Array && v.items.size() == 4 && item.items.size() == 4) {
+      for (const JsonValue& x : item.items) {
+        if (x.kind != JsonValue::Kind::Number) return {};
+        out.push_back(x.number);
+      }
+    } else {
+      return {};
+    }
+  }
+  return out.size() == 16 ? out : std::vector<double>{};
+}
+
+std::vector<double> readJsonNumbers(const fs::path& file) {
+  JsonValue doc;
+  try {
+    doc = parseJson(readFileBytes(file));
+  } catch (const JsonError& e) {
+    throw IoError(file, e.what());
+  }
+  const JsonValue* matrix = &doc;
+  if (doc.kind == JsonValue::Kind::Object) {
+    matrix = nullptr;
+    for (const char* key : {"T_target_source", "transform", "matrix"}) {
+      if (!matrix) matrix = doc.find(key);
+    }
+    if (!matrix) throw IoError(file, "JSON has no \"T_target_source\", \"transform\" or \"matrix\" key");
+  }
+  std::vector<double> values = jsonMatrix(*matrix);
+  if (values.empty()) {
+    throw IoError(file, "JSON matrix must be 4 arrays of 4 numbers or 16 numbers (wrong count)");
+  }
+  return values;
+}
+
+std::vector<double> readTextNumbers(const fs::path& file) {
+  const std::string bytes = readFileBytes(file);
+  LineReader lines(bytes);
+  std::string_view line;
+  std::vector<double> values;
+  while (lines.next(line)) {
+    line = line.substr(0, line.find('#'));
+    std::string cleaned(line);
+    for (char& c : cleaned) {
+      if (c == ',' || c == ';' || c == '[' || c == ']') c = ' ';
+    }
+    for (const std::string_view word : splitWords(cleaned)) {
+      double v = 0.0;
+      if (!parseDouble(word, v)) {
+        throw IoError(file, "line " + std::to_string(lines.lineNumber()) + ": " + detail::quoted(word) +
+                                " is not a number");
+      }
+      values.push_back(v);
+    }
+  }
+  if (values.size() != 16) {
+    throw IoError(file, "expected 16 numbers (a 4x4 matrix, row-major), found " +
+                            std::to_string(values.size()));
+  }
+  return values;
+}
+
+std::vector<double> readNpyNumbers(const fs::path& file) {
+  const NpyArray array = readNpy(file);
+  const bool is4x4 = array.shape.size() == 2 && array.shape[0] == 4 && array.shape[1] == 4;
+  const bool is16 = array.shape.size() == 1 && array.shape[0] == 16;
+  if (!is4x4 && !is16) throw IoError(file, "expected a 4x4 array (wrong shape or count)");
+  return array.data;
+}
+
+}  // namespace
+
+Eigen::Isometry3d readTransform(const fs::path& file) {
+  const std::string ext = toLower(file.extension().string());
+  const std::vector<double> values = ext == ".npy"    ? readNpyNumbers(file)
+                                     : ext == ".json" ? readJsonNumbers(file)
+                                                      : readTextNumbers(file);
+  const Eigen::Matrix4d M = fromRowMajor(values.data());
+  const std::string problem = rigidProblem(M);
+  if (!problem.empty()) throw IoError(file, problem);
+  return makeRigid(M);
+}
+
+Eigen::Isometry3d transformFromRowMajor(const double* values16, const std::string& what) {
+  const Eigen::Matrix4d M = fromRowMajor(values16);
+  const std::string problem = rigidProblem(M);
+  if (!problem.empty()) throw InvalidInput(what + ": " + problem);
+  return makeRigid(M);
+}
+
+std::string formatTransform(const Eigen::Isometry3d& T) {
+  const Eigen::Matrix4d M = T.matrix();
+  std::string out;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) out += number(M(r, c)) + (c < 3 ? " " : "\n");
+  }
+  return out;
+}
+
+void writeTransformText(const fs::path& file, const Eigen::Isometry3d& T) {
+  const std::string text = formatTransform(T);
+  writeFileAtomically(file, [&text](std::ostream& out) { out << text; });
+}
+
+void writeTransformJson(const fs::path& file, const Eigen::Isometry3d& T) {
+  const Eigen::Matrix4d M = T.matrix();
+  std::string text = "{\n  \"T_target_source\": [\n";
+  for (int r = 0; r < 4; ++r) {
+    text += "    [";
+    for (int c = 0; c < 4; ++c) text += number(M(r, c)) + (c < 3 ? ", " : "");
+    text += r < 3 ? "],\n" : "]\n";
+  }
+  text += "  ]\n}\n";
+  writeFileAtomically(file, [&text](std::ostream& out) { out << text; });
+}
+
+}  // namespace pare::io

@@ -1,0 +1,30 @@
+#include "test_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace pare::test {
+
+std::filesystem::path sharedDir() { return std::filesystem::path(PARE_SHARED_DIR); }
+std::filesystem::path testDataDir() { return std::filesystem::path(PARE_TEST_DATA_DIR); }
+std::filesystem::path resourcesDir() { return std::filesystem::path(PARE_RESOURCES_DIR); }
+
+double rotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  const Eigen::Matrix3d R = a.linear().transpose() * b.linear();
+  const double c = std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+double translationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm();
+}
+
+std::string poseErrorText(const Eigen::Isometry3d& expected, const Eigen::Isometry3d& actual) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "RE=%.4f deg TE=%.4f m", rotationErrorDeg(expected, actual),
+                translationError(expected, actual));
+  return buf;
+}
+
+}  // namespace pare::test

@@ -1,0 +1,80 @@
+#pragma once
+/// @file vtk_view.hpp
+/// @brief A Qt 6 QOpenGLWidget hosting a VTK render window (Debian's VTK Qt module is Qt 5, so
+///        QVTKOpenGLNativeWidget is not available; this is our own bridge).
+
+#include <QOpenGLWidget>
+#include <QPoint>
+
+#include <memory>
+
+class QKeyEvent;
+class QMouseEvent;
+class QWheelEvent;
+
+namespace pare::ui {
+
+namespace detail {
+struct VtkScene;  // VTK objects (render window, renderer); defined in widgets/src/vtk_scene.hpp
+}
+
+/// @brief Renders one VTK renderer into a QOpenGLWidget and drives its camera with the mouse:
+///        left drag orbits, middle drag or shift + left drag pans, wheel and right drag zoom,
+///        R resets the view.
+/// @note GUI thread only, like every VTK object. The public interface names no VTK type;
+///       subclasses inside pare_widgets reach the renderer through scene().
+class VtkView : public QOpenGLWidget {
+  Q_OBJECT
+
+public:
+  explicit VtkView(QWidget* parent = nullptr);
+  ~VtkView() override;
+
+  VtkView(const VtkView&) = delete;
+  VtkView& operator=(const VtkView&) = delete;
+
+  /// @brief Sets the default QSurfaceFormat VTK needs (OpenGL 3.2 core, depth 24, stencil 8).
+  ///        Call it once before constructing the QApplication.
+  static void setDefaultSurfaceFormat();
+
+  /// @brief Looks along +z with -y up (the sensor view of RGB-D / 3DMatch fragments) and fits
+  ///        every visible prop.
+  void resetView();
+  /// @brief Rotates the camera about the focal point [deg].
+  void orbit(double azimuthDeg, double elevationDeg);
+  /// @brief Moves camera and focal point in the view plane by a drag of (dx, dy) widget pixels.
+  void pan(double dxPixels, double dyPixels);
+  /// @brief Moves the camera towards the focal point; factor > 1 zooms in.
+  void zoom(double factor);
+
+Q_SIGNALS:
+  /// @brief The camera moved (orbit, pan, zoom, reset).
+  void cameraChanged();
+
+protected:
+  void initializeGL() override;
+  void resizeGL(int width, int height) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+  /// @brief The VTK side, for subclasses implemented inside pare_widgets.
+  [[nodiscard]] detail::VtkScene& scene() noexcept { return *scene_; }
+  /// @brief Call after changing props: updates clipping planes and schedules a repaint.
+  void sceneChanged();
+
+private:
+  enum class Drag { None, Orbit, Pan, Zoom };
+
+  void releaseGraphics();
+  void cameraMoved();
+
+  std::unique_ptr<detail::VtkScene> scene_;
+  Drag drag_ = Drag::None;
+  QPoint lastMousePos_;
+};
+
+}  // namespace pare::ui

@@ -1,0 +1,21 @@
+#pragma once
+// Private: camera moves for VtkView, written against vtkCamera directly (no VTK interactor).
+
+class vtkRenderer;
+
+namespace pare::ui::detail {
+
+/// Degrees of orbit per pixel of drag, for a viewport @p heightPixels high.
+[[nodiscard]] double orbitDegreesPerPixel(int heightPixels) noexcept;
+
+/// Rotates the active camera of @p renderer about its focal point.
+void orbitCamera(vtkRenderer& renderer, double azimuthDeg, double elevationDeg);
+/// Translates camera and focal point so the scene follows a drag of (dx, dy) pixels (Qt
+/// convention: y grows downwards) in a viewport @p heightPixels high.
+void panCamera(vtkRenderer& renderer, double dxPixels, double dyPixels, int heightPixels);
+/// Dollies the camera (factor > 1 moves closer); parallel projection scales instead.
+void zoomCamera(vtkRenderer& renderer, double factor);
+/// Looks along +z with -y up at the bounds of every visible prop.
+void resetCamera(vtkRenderer& renderer);
+
+}  // namespace pare::ui::detail

@@ -1,0 +1,56 @@
+#include "status_panel.hpp"
+
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QStatusBar>
+
+namespace pare::ui::detail {
+
+StatusPanel::StatusPanel(QStatusBar& bar)
+    : QObject(&bar),
+      counts_(new QLabel(&bar)),
+      result_(new QLabel(&bar)),
+      progress_(new QProgressBar(&bar)),
+      cancel_(new QPushButton(QStringLiteral("Cancel"), &bar)) {
+  counts_->setObjectName(QStringLiteral("pointCounts"));
+  result_->setObjectName(QStringLiteral("registrationResult"));
+  progress_->setObjectName(QStringLiteral("registrationProgress"));
+  cancel_->setObjectName(QStringLiteral("cancelRegistration"));
+  progress_->setRange(0, 100);
+  progress_->setMaximumWidth(260);
+  progress_->setTextVisible(true);
+  bar.addWidget(counts_);
+  bar.addWidget(result_, 1);
+  bar.addPermanentWidget(progress_);
+  bar.addPermanentWidget(cancel_);
+  hideProgress();
+  connect(cancel_, &QPushButton::clicked, this, &StatusPanel::cancelClicked);
+}
+
+void StatusPanel::setCounts(const QString& text) { counts_->setText(text); }
+
+void StatusPanel::setResult(const QString& text) { result_->setText(text); }
+
+QString StatusPanel::resultText() const { return result_->text(); }
+
+void StatusPanel::showProgress(const QString& engineName) {
+  engineName_ = engineName;
+  progress_->setValue(0);
+  progress_->setFormat(QStringLiteral("%1: starting").arg(engineName_));
+  progress_->show();
+  cancel_->setEnabled(true);
+  cancel_->show();
+}
+
+void StatusPanel::setProgress(int percent, const QString& stage) {
+  progress_->setValue(percent);
+  progress_->setFormat(QStringLiteral("%1: %2 %p%").arg(engineName_, stage));
+}
+
+void StatusPanel::hideProgress() {
+  progress_->hide();
+  cancel_->hide();
+}
+
+}  // namespace pare::ui::detail
