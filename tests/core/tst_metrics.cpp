@@ -3,13 +3,10 @@
 #include <pare/error.hpp>
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/threedmatch.hpp>
-
-#include "test_support.hpp"
-
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <limits>
+#include "test_support.hpp"
 
 using pare::eval::InfoMatrix;
 using pare::eval::MetricsConfig;
@@ -202,7 +199,7 @@ void TstMetrics::infoErrorOnRealGtInfoIsSquaredTranslation() {
   // In the 3DMatch gt.info the translation block is Σ00·I (5000 correspondences), so a pure
   // translation error d in the source frame gives eᵀΣe/Σ00 = |d|² exactly: here 0.1² + 0.05² +
   // 0.02² = 0.0129 (rmse 0.1136 m).
-  const char* const scene = "data/3dmatch-benchmark-meta/3DMatch/7-scenes-redkitchen";
+  const char* const scene = "3dmatch-benchmark-meta/3DMatch/7-scenes-redkitchen";
   PARE_REQUIRE_SHARED(scene);
   const auto sceneData = pare::eval::readBenchmarkScene(pare::test::sharedDir() / scene);
   const auto& gt = sceneData.gtLog[0];
@@ -268,8 +265,8 @@ void TstMetrics::inlierRatioOfHandMadeSet() {
   // T_gt = [R_z(90°) | (1, 0, 0)]; target_i = T_gt·source_i + offset_i with |offset| =
   // 0, 0.05, 0.0992, 0.3, 0.11, 0.173: within 0.1 m → 3 of 6 = 0.5; within 0.2 m → 5 of 6.
   const Eigen::Isometry3d T = pose(90.0, {0, 0, 1}, {1, 0, 0});
-  const std::vector<Eigen::Vector3f> src{{0, 0, 0}, {1, 0, 0}, {0, 1, 0},
-                                         {1, 1, 1}, {2, 0, 0}, {0, 0, 3}};
+  std::vector<Eigen::Vector3f> src{{0, 0, 0}, {1, 0, 0}, {0, 1, 0},
+                                   {1, 1, 1}, {2, 0, 0}, {0, 0, 3}};
   const std::vector<Eigen::Vector3d> offsets{{0, 0, 0},   {0.05, 0, 0}, {0, 0.06, 0.079},
                                              {0.3, 0, 0}, {0, 0, 0.11}, {0.1, 0.1, 0.1}};
   std::vector<Eigen::Vector3f> tgt;

@@ -98,8 +98,8 @@ private Q_SLOTS:
 };
 
 void TstPairsFile::readsRedkitchenPairs() {
-  PARE_REQUIRE_SHARED("data/3dmatch-redkitchen-raw/pairs.txt");
-  const fs::path file = pare::test::sharedDir() / "data/3dmatch-redkitchen-raw/pairs.txt";
+  PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
+  const fs::path file = pare::test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt";
   const auto pairs = pare::io::readPairsFile(file);
   QCOMPARE(pairs.size(), std::size_t(6));
 
@@ -142,8 +142,8 @@ void TstPairsFile::readsRedkitchenPairs() {
 }
 
 void TstPairsFile::readsBunnyPair() {
-  PARE_REQUIRE_SHARED("data/pcl-bunny/pair.txt");
-  const fs::path file = pare::test::sharedDir() / "data/pcl-bunny/pair.txt";
+  PARE_REQUIRE_SHARED("pcl-bunny/pair.txt");
+  const fs::path file = pare::test::sharedDir() / "pcl-bunny/pair.txt";
   const auto pairs = pare::io::readPairsFile(file);
   QCOMPARE(pairs.size(), std::size_t(1));  // lines 1 and 3 are comments
   const PairEntry& p = pairs[0];
@@ -321,9 +321,9 @@ void TstPairsFile::roundTripsThroughWrite() {
 }
 
 void TstPairsFile::roundTripsTheRedkitchenFile() {
-  PARE_REQUIRE_SHARED("data/3dmatch-redkitchen-raw/pairs.txt");
+  PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
   const auto pairs =
-      pare::io::readPairsFile(pare::test::sharedDir() / "data/3dmatch-redkitchen-raw/pairs.txt");
+      pare::io::readPairsFile(pare::test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt");
   QTemporaryDir tmp;
   const fs::path file = fs::path(tmp.path().toStdString()) / "copy.txt";
   pare::io::writePairsFile(file, pairs);

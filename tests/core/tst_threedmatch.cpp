@@ -28,8 +28,8 @@ inline char* toString(const std::string& s) {
 
 namespace {
 
-const char* const kMeta = "data/3dmatch-benchmark-meta";
-const char* const kRedkitchen = "data/3dmatch-benchmark-meta/3DMatch/7-scenes-redkitchen";
+const char* const kMeta = "3dmatch-benchmark-meta";
+const char* const kRedkitchen = "3dmatch-benchmark-meta/3DMatch/7-scenes-redkitchen";
 
 // gt.log holds %.8e values whose rotations are orthonormal to ~1e-8 only: the reader projects them
 // onto SO(3) (transformFromRowMajor), so rotation entries may move by ~1e-8; translations are kept.
@@ -402,8 +402,8 @@ void TstThreeDMatch::redkitchenPairsMatchTheSharedPairsFile() {
   // The 4 redkitchen fragments of ../shared (0, 1, 4, 7) as a fragments root: the 3DMatch gt.log
   // has 4 of their 6 pairs (1->0, 4->0, 4->1, 7->4), the other 502 records are missing.
   PARE_REQUIRE_SHARED(kRedkitchen);
-  PARE_REQUIRE_SHARED("data/3dmatch-redkitchen-raw/pairs.txt");
-  const fs::path raw = pare::test::sharedDir() / "data/3dmatch-redkitchen-raw";
+  PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
+  const fs::path raw = pare::test::sharedDir() / "3dmatch-redkitchen-raw";
   QTemporaryDir tmp;
   const fs::path root = tmpPath(tmp);
   fs::create_directories(root / "7-scenes-redkitchen");

@@ -6,7 +6,8 @@
 
 namespace pare::test {
 
-std::filesystem::path sharedDir() { return std::filesystem::path(PARE_SHARED_DIR); }
+std::filesystem::path sharedRoot() { return std::filesystem::path(PARE_SHARED_DIR); }
+std::filesystem::path sharedDir() { return sharedRoot() / "data"; }
 std::filesystem::path testDataDir() { return std::filesystem::path(PARE_TEST_DATA_DIR); }
 std::filesystem::path resourcesDir() { return std::filesystem::path(PARE_RESOURCES_DIR); }
 

@@ -10,8 +10,10 @@
 
 namespace pare::test {
 
-/// ../shared beside the checkout (CI has it; a user's clone may not).
+/// ../shared/data beside the checkout (CI has it; a user's clone may not).
 std::filesystem::path sharedDir();
+/// ../shared itself (design docs, fixtures/).
+std::filesystem::path sharedRoot();
 /// tests/data in the source tree.
 std::filesystem::path testDataDir();
 /// resources/ in the source tree.
@@ -26,7 +28,7 @@ std::string poseErrorText(const Eigen::Isometry3d& expected, const Eigen::Isomet
 
 }  // namespace pare::test
 
-/// Skips the current test when a file or folder under ../shared is missing.
+/// Skips the current test when a file or folder under ../shared/data is missing.
 #define PARE_REQUIRE_SHARED(relpath)                                                          \
   do {                                                                                        \
     const auto pare_shared_path_ = ::pare::test::sharedDir() / (relpath);                     \

@@ -65,6 +65,7 @@ VtkView::VtkView(QWidget* parent)
   scene.window->SetMultiSamples(0);  // points stay exactly their colour; no resolve pass
   scene.renderer = vtkSmartPointer<vtkRenderer>::New();
   scene.renderer->SetBackground(kBackground[0], kBackground[1], kBackground[2]);
+  scene.renderer->SetBackgroundAlpha(1.0);  // VTK clears to alpha 0 by default
   scene.window->AddRenderer(scene.renderer);
   auto* observer = &scene.observers->observer;
   scene.window->AddObserver(vtkCommand::WindowMakeCurrentEvent, observer, &ContextObserver::onEvent);

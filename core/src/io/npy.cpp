@@ -98,9 +98,12 @@ double npyValue(const char* p, const NpyHeader& h) {
   if (h.kind == 'f') return h.itemSize == 4 ? loadValue<float>(p, s) : loadValue<double>(p, s);
   const bool u = h.kind == 'u';
   switch (h.itemSize) {
-    case 1: return u ? loadValue<std::uint8_t>(p, false) : loadValue<std::int8_t>(p, false);
-    case 2: return u ? loadValue<std::uint16_t>(p, s) : loadValue<std::int16_t>(p, s);
-    case 4: return u ? loadValue<std::uint32_t>(p, s) : loadValue<std::int32_t>(p, s);
+    case 1: return u ? static_cast<double>(loadValue<std::uint8_t>(p, false))
+                       : static_cast<double>(loadValue<std::int8_t>(p, false));
+    case 2: return u ? static_cast<double>(loadValue<std::uint16_t>(p, s))
+                       : static_cast<double>(loadValue<std::int16_t>(p, s));
+    case 4: return u ? static_cast<double>(loadValue<std::uint32_t>(p, s))
+                       : static_cast<double>(loadValue<std::int32_t>(p, s));
     default:
       return u ? static_cast<double>(loadValue<std::uint64_t>(p, s))
                : static_cast<double>(loadValue<std::int64_t>(p, s));

@@ -162,9 +162,12 @@ double loadPcdValue(const char* p, const PcdField& f, bool swap) {
   if (f.type == 'F') return f.size == 4 ? loadValue<float>(p, swap) : loadValue<double>(p, swap);
   const bool u = f.type == 'U';
   switch (f.size) {
-    case 1: return u ? loadValue<std::uint8_t>(p, false) : loadValue<std::int8_t>(p, false);
-    case 2: return u ? loadValue<std::uint16_t>(p, swap) : loadValue<std::int16_t>(p, swap);
-    case 4: return u ? loadValue<std::uint32_t>(p, swap) : loadValue<std::int32_t>(p, swap);
+    case 1: return u ? static_cast<double>(loadValue<std::uint8_t>(p, false))
+                       : static_cast<double>(loadValue<std::int8_t>(p, false));
+    case 2: return u ? static_cast<double>(loadValue<std::uint16_t>(p, swap))
+                       : static_cast<double>(loadValue<std::int16_t>(p, swap));
+    case 4: return u ? static_cast<double>(loadValue<std::uint32_t>(p, swap))
+                       : static_cast<double>(loadValue<std::int32_t>(p, swap));
     default:
       return u ? static_cast<double>(loadValue<std::uint64_t>(p, swap))
                : static_cast<double>(loadValue<std::int64_t>(p, swap));

@@ -1,0 +1,182 @@
+// The pare CLI run as a process: exit codes, parsed output, written files, malformed inputs.
+#include "test_support.hpp"
+
+#include <pare/io/cloud_io.hpp>
+#include <pare/io/transform_io.hpp>
+
+#include <QProcess>
+#include <QRegularExpression>
+#include <QTemporaryDir>
+
+#include <fstream>
+
+using namespace pare;
+
+namespace {
+
+struct Run {
+  int exitCode = -1;
+  QString out;
+  QString err;
+};
+
+Run runPare(const QStringList& args) {
+  QProcess p;
+  p.start(PARE_CLI, args);
+  if (!p.waitForFinished(600000)) return {};
+  return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
+}
+
+double field(const QString& text, const QString& name) {
+  const QRegularExpression re("^" + name + ": ([-0-9.eE+]+)", QRegularExpression::MultilineOption);
+  const auto m = re.match(text);
+  return m.hasMatch() ? m.captured(1).toDouble() : std::nan("");
+}
+
+QString demo(const char* file) {
+  return QString::fromStdString((test::sharedDir() / "3dmatch-demo-geotr" / file).string());
+}
+
+void writeBytes(const QString& path, const std::string& bytes) {
+  std::ofstream(path.toStdString(), std::ios::binary) << bytes;
+}
+
+}  // namespace
+
+class TestCli : public QObject {
+  Q_OBJECT
+private Q_SLOTS:
+  void helpForEveryVerb_data();
+  void helpForEveryVerb();
+  void registerDemoPairWritesOutputs();
+  void malformedInputGivesExit2_data();
+  void malformedInputGivesExit2();
+  void badOptionsGiveExit2();
+  void evalPairsFile();
+  void evalReportsUnreadablePairAsFailure();
+};
+
+void TestCli::helpForEveryVerb_data() {
+  QTest::addColumn<QStringList>("args");
+  QTest::newRow("top") << QStringList{"--help"};
+  QTest::newRow("register") << QStringList{"register", "--help"};
+  QTest::newRow("eval") << QStringList{"eval", "--help"};
+}
+
+void TestCli::helpForEveryVerb() {
+  QFETCH(QStringList, args);
+  const Run r = runPare(args);
+  QCOMPARE(r.exitCode, 0);
+  QVERIFY(r.out.contains("usage: pare"));
+}
+
+void TestCli::registerDemoPairWritesOutputs() {
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
+  QTemporaryDir dir;
+  const QString ply = dir.filePath("aligned.ply"), txt = dir.filePath("T.txt"), json = dir.filePath("r.json");
+  const Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--gt", demo("gt.npy"), "--out", ply,
+                         "--out-transform", txt, "--json", json, "--quiet"});
+  QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  QVERIFY(r.out.contains("status: ok"));
+  const double re = field(r.out, "RE"), te = field(r.out, "TE");
+  QVERIFY2(re < 3.0 && te < 0.1, qPrintable(r.out));
+  // --out-transform: full precision, and it is what the aligned PLY was made with.
+  const Eigen::Isometry3d T = io::readTransform(txt.toStdString());
+  const Eigen::Isometry3d gt = io::readTransform(demo("gt.npy").toStdString());
+  PARE_EXPECT_POSE_NEAR(gt, T, 3.0, 0.1);
+  const PointCloud src = io::readCloud(demo("src.npy").toStdString());
+  const PointCloud aligned = io::readCloud(ply.toStdString());
+  QCOMPARE(aligned.size(), src.size());  // full resolution, not the voxelised cloud
+  for (std::size_t i : {std::size_t(0), src.size() / 2, src.size() - 1}) {  // input order kept
+    const Eigen::Vector3d expected = T * src.points[i].cast<double>();
+    QVERIFY((aligned.points[i].cast<double>() - expected).norm() < 1e-5);
+  }
+  QVERIFY(QFile(json).size() > 100);
+}
+
+void TestCli::malformedInputGivesExit2_data() {
+  QTest::addColumn<QString>("name");
+  QTest::addColumn<QByteArray>("bytes");
+  QTest::addColumn<QString>("problemWord");
+  const std::string plyHeader = "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+                                "property float y\nproperty float z\nend_header\n";
+  QTest::newRow("missing") << "missing.ply" << QByteArray() << "";
+  QTest::newRow("empty ply") << "empty.ply" << QByteArray("") << "empty";
+  QTest::newRow("truncated ply") << "trunc.ply" << QByteArray::fromStdString(plyHeader + std::string(50, '\0')) << "truncated";
+  QTest::newRow("bad header ply") << "bad.ply" << QByteArray("plyx\nformat ascii 1.0\n") << "";
+  QTest::newRow("nan xyz") << "nan.xyz" << QByteArray("0 0 0\n1 nan 0\n0 1 0\n") << "";
+  QTest::newRow("ragged csv") << "ragged.csv" << QByteArray("1,2,3\n4,5\n") << "";
+  QTest::newRow("bad npy") << "bad.npy" << QByteArray("NOTNUMPY") << "";
+  QTest::newRow("kitti size") << "scan.bin" << QByteArray(30, '\0') << "";
+  QTest::newRow("pcd count") << "lies.pcd"
+                             << QByteArray("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                           "WIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA ascii\n0 0 0\n1 1 1\n")
+                             << "";
+}
+
+void TestCli::malformedInputGivesExit2() {
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/ref.npy");
+  QFETCH(QString, name);
+  QFETCH(QByteArray, bytes);
+  QFETCH(QString, problemWord);
+  QTemporaryDir dir;
+  const QString bad = dir.filePath(name);
+  if (name != "missing.ply") writeBytes(bad, bytes.toStdString());
+  const QString out = dir.filePath("out.ply"), txt = dir.filePath("T.txt");
+  const Run r = runPare({"register", bad, demo("ref.npy"), "--out", out, "--out-transform", txt, "--quiet"});
+  QCOMPARE(r.exitCode, 2);
+  const QStringList lines = r.err.trimmed().split('\n');
+  QVERIFY2(lines.size() == 1, qPrintable(r.err));
+  QVERIFY2(lines[0].contains(name), qPrintable(lines[0]));  // names the file
+  if (!problemWord.isEmpty()) QVERIFY2(lines[0].contains(problemWord, Qt::CaseInsensitive), qPrintable(lines[0]));
+  QVERIFY(!QFile::exists(out));  // nothing written when registration cannot run
+  QVERIFY(!QFile::exists(txt));
+  QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot).size(), name == "missing.ply" ? 0 : 1);
+}
+
+void TestCli::badOptionsGiveExit2() {
+  for (const QStringList& args : {QStringList{"register", "a.ply"}, QStringList{"register", "a", "b", "--bogus"},
+                                  QStringList{"register", "a", "b", "--engine", "nope"},
+                                  QStringList{"register", "a", "b", "--voxel", "abc"}, QStringList{"frobnicate"},
+                                  QStringList{"eval", "/nonexistent/pairs.txt"}}) {
+    const Run r = runPare(args);
+    QCOMPARE(r.exitCode, 2);
+    QCOMPARE(r.err.trimmed().split('\n').size(), 1);
+    QVERIFY(r.err.startsWith("pare: error: "));
+  }
+}
+
+void TestCli::evalPairsFile() {
+  PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
+  QTemporaryDir dir;
+  const QString csv = dir.filePath("rows.csv");
+  const QString pairs = QString::fromStdString((test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt").string());
+  const Run r = runPare({"eval", pairs, "--engine", "fpfh", "--limit", "2", "--csv", csv, "--quiet"});
+  QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  const auto m = QRegularExpression(R"(TR \(RE < 15 deg, TE < 0.3 m\): (\d+)/(\d+))").match(r.out);
+  QVERIFY2(m.hasMatch(), qPrintable(r.out));
+  QCOMPARE(m.captured(2).toInt(), 2);
+  QCOMPARE(m.captured(1).toInt(), 2);  // both 3DMatch pairs (79 %, 48 % overlap) register
+  QVERIFY(r.out.contains("median RE"));
+  QFile f(csv);
+  QVERIFY(f.open(QIODevice::ReadOnly));
+  const QStringList rows = QString::fromUtf8(f.readAll()).trimmed().split('\n');
+  QCOMPARE(rows.size(), 3);  // header + 2 pairs
+  QVERIFY(rows[1].startsWith("cloud_bin_1->cloud_bin_0,"));
+}
+
+void TestCli::evalReportsUnreadablePairAsFailure() {
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
+  QTemporaryDir dir;
+  const QString pairs = dir.filePath("pairs.txt");
+  writeBytes(pairs, (demo("src.npy") + " " + demo("ref.npy") + " 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n" +
+                     dir.filePath("gone.ply") + " " + demo("ref.npy") + " 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n")
+                        .toStdString());
+  const Run r = runPare({"eval", pairs, "--engine", "icp", "--quiet"});
+  QCOMPARE(r.exitCode, 0);
+  QVERIFY2(r.out.contains("ERROR") && r.out.contains("gone.ply"), qPrintable(r.out));
+  QVERIFY(r.out.contains("summary: engine icp, 2 pairs"));
+}
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "tst_cli.moc"

@@ -1,0 +1,284 @@
+// The Qt 6 <-> VTK bridge and the cloud view: real OpenGL rendering (run under xvfb-run).
+
+#include <pare/widgets/cloud_view.hpp>
+#include <pare/widgets/vtk_view.hpp>
+
+#include "test_support.hpp"
+
+#include <QApplication>
+#include <QImage>
+#include <QRect>
+#include <QKeyEvent>
+#include <QMouseEvent>
+
+#include <cstdlib>
+#include <memory>
+
+namespace {
+
+using pare::Rgb;
+using pare::ui::CloudView;
+
+constexpr int kViewWidth = 400;
+constexpr int kViewHeight = 300;
+
+/// A regular grid of n x n points on the plane z = @p z, x in [x0, x1], y in [-0.5, 0.5].
+pare::PointCloud planeCloud(float x0, float x1, float z, int n = 80) {
+  pare::PointCloud cloud;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const float u = static_cast<float>(i) / static_cast<float>(n - 1);
+      const float v = static_cast<float>(j) / static_cast<float>(n - 1);
+      cloud.points.emplace_back(x0 + u * (x1 - x0), v - 0.5f, z);
+    }
+  }
+  return cloud;
+}
+
+bool near(QRgb pixel, const Rgb& color, int tolerance = 12) {
+  return std::abs(qRed(pixel) - color[0]) <= tolerance &&
+         std::abs(qGreen(pixel) - color[1]) <= tolerance &&
+         std::abs(qBlue(pixel) - color[2]) <= tolerance;
+}
+
+struct PixelCounts {
+  int source = 0;
+  int target = 0;
+  int background = 0;
+  int other = 0;
+  int total = 0;
+};
+
+PixelCounts countPixels(const QImage& image) {
+  PixelCounts counts;
+  const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+  for (int y = 0; y < rgb.height(); ++y) {
+    for (int x = 0; x < rgb.width(); ++x) {
+      const QRgb pixel = rgb.pixel(x, y);
+      if (near(pixel, CloudView::kSourceColor)) {
+        ++counts.source;
+      } else if (near(pixel, CloudView::kTargetColor)) {
+        ++counts.target;
+      } else if (near(pixel, CloudView::kBackgroundColor)) {
+        ++counts.background;
+      } else {
+        ++counts.other;
+      }
+      ++counts.total;
+    }
+  }
+  return counts;
+}
+
+/// Fraction of pixels that differ by more than a small tolerance.
+double differingFraction(const QImage& a, const QImage& b) {
+  if (a.size() != b.size()) {
+    return 1.0;
+  }
+  const QImage ra = a.convertToFormat(QImage::Format_RGB32);
+  const QImage rb = b.convertToFormat(QImage::Format_RGB32);
+  long differing = 0;
+  for (int y = 0; y < ra.height(); ++y) {
+    for (int x = 0; x < ra.width(); ++x) {
+      const QRgb pa = ra.pixel(x, y);
+      const Rgb cb{static_cast<std::uint8_t>(qRed(rb.pixel(x, y))),
+                   static_cast<std::uint8_t>(qGreen(rb.pixel(x, y))),
+                   static_cast<std::uint8_t>(qBlue(rb.pixel(x, y)))};
+      differing += near(pa, cb, 8) ? 0 : 1;
+    }
+  }
+  return static_cast<double>(differing) / (static_cast<double>(ra.width()) * ra.height());
+}
+
+/// Bounding box of the pixels close to @p color.
+QRect boxOf(const QImage& image, const Rgb& color) {
+  const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+  QRect box;
+  for (int y = 0; y < rgb.height(); ++y) {
+    for (int x = 0; x < rgb.width(); ++x) {
+      if (near(rgb.pixel(x, y), color)) {
+        box |= QRect(x, y, 1, 1);
+      }
+    }
+  }
+  return box;
+}
+
+QString describe(const PixelCounts& c) {
+  return QStringLiteral("source %1, target %2, background %3, other %4 of %5")
+      .arg(c.source)
+      .arg(c.target)
+      .arg(c.background)
+      .arg(c.other)
+      .arg(c.total);
+}
+
+}  // namespace
+
+class TestVtkView : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void init();
+  void cleanup();
+  void emptyViewIsBackground();
+  void drawsBothCloudsInTheirColours();
+  void backgroundAroundTheClouds();
+  void sourcePoseMovesOnlyTheSource();
+  void orbitChangesTheImage();
+  void resetViewRestoresTheImage();
+  void panAndZoomChangeTheImage();
+  void mouseDragOrbitsAndKeyResets();
+  void emptyCloudHidesLayer();
+
+private:
+  QImage render() { return view_->grabFramebuffer(); }
+  void showClouds();
+
+  std::unique_ptr<CloudView> view_;
+};
+
+void TestVtkView::init() {
+  view_ = std::make_unique<CloudView>();
+  view_->resize(kViewWidth, kViewHeight);
+  view_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(view_.get()));
+}
+
+void TestVtkView::cleanup() { view_.reset(); }
+
+void TestVtkView::showClouds() {
+  view_->setSourceCloud(planeCloud(-1.0f, -0.05f, 0.0f));
+  view_->setTargetCloud(planeCloud(0.05f, 1.0f, 0.2f));
+  view_->resetView();
+}
+
+void TestVtkView::emptyViewIsBackground() {
+  const QImage image = render();
+  QVERIFY(!image.isNull());
+  const PixelCounts counts = countPixels(image);
+  QVERIFY2(counts.background == counts.total, qPrintable(describe(counts)));
+  QCOMPARE(qAlpha(image.pixel(0, 0)), 255);  // opaque: Qt composes the widget as it is
+}
+
+void TestVtkView::drawsBothCloudsInTheirColours() {
+  showClouds();
+  QCOMPARE(view_->sourcePointCount(), std::size_t{6400});
+  QCOMPARE(view_->targetPointCount(), std::size_t{6400});
+  const PixelCounts counts = countPixels(render());
+  QVERIFY2(counts.source > 2000, qPrintable(describe(counts)));
+  QVERIFY2(counts.target > 2000, qPrintable(describe(counts)));
+  QVERIFY2(counts.other < counts.total / 50, qPrintable(describe(counts)));
+}
+
+void TestVtkView::backgroundAroundTheClouds() {
+  showClouds();
+  const QImage image = render().convertToFormat(QImage::Format_RGB32);
+  // The clouds sit side by side in the middle: the top and bottom bands are empty.
+  const int band = image.height() / 10;
+  for (int y : {0, band / 2, image.height() - 1 - band / 2, image.height() - 1}) {
+    for (int x = 0; x < image.width(); x += 7) {
+      QVERIFY2(near(image.pixel(x, y), CloudView::kBackgroundColor),
+               qPrintable(QStringLiteral("pixel (%1, %2) is not background").arg(x).arg(y)));
+    }
+  }
+  const PixelCounts counts = countPixels(image);
+  QVERIFY2(counts.background > counts.total / 4, qPrintable(describe(counts)));
+}
+
+void TestVtkView::sourcePoseMovesOnlyTheSource() {
+  showClouds();
+  const PixelCounts before = countPixels(render());
+  // Move the source far out of view: its pixels vanish, the target's stay.
+  view_->setSourcePose(Eigen::Isometry3d(Eigen::Translation3d(0.0, 100.0, 0.0)));
+  const PixelCounts after = countPixels(render());
+  QVERIFY2(after.source < before.source / 50, qPrintable(describe(after)));
+  QVERIFY2(std::abs(after.target - before.target) < before.target / 10,
+           qPrintable(describe(after)));
+  QVERIFY(view_->sourcePose().translation().isApprox(Eigen::Vector3d(0.0, 100.0, 0.0)));
+}
+
+void TestVtkView::orbitChangesTheImage() {
+  showClouds();
+  const QImage before = render();
+  view_->orbit(40.0, 25.0);
+  const QImage after = render();
+  QVERIFY2(differingFraction(before, after) > 0.05,
+           qPrintable(QString::number(differingFraction(before, after))));
+  const PixelCounts counts = countPixels(after);
+  QVERIFY2(counts.source > 200 && counts.target > 200, qPrintable(describe(counts)));
+}
+
+void TestVtkView::resetViewRestoresTheImage() {
+  showClouds();
+  const QImage home = render();
+  view_->orbit(70.0, -30.0);
+  view_->zoom(2.0);
+  QVERIFY(differingFraction(home, render()) > 0.05);
+  view_->resetView();
+  QVERIFY2(differingFraction(home, render()) < 0.01,
+           qPrintable(QString::number(differingFraction(home, render()))));
+}
+
+void TestVtkView::panAndZoomChangeTheImage() {
+  showClouds();
+  const QImage home = render();
+  const QRect homeSource = boxOf(home, CloudView::kSourceColor);
+  QVERIFY(homeSource.isValid());
+  // Drag right: the scene follows the cursor by about the same number of pixels.
+  view_->pan(60.0, 0.0);
+  const QRect panned = boxOf(render(), CloudView::kSourceColor);
+  const double ratio = view_->devicePixelRatioF();
+  QVERIFY2(std::abs(panned.left() - homeSource.left() - 60.0 * ratio) < 6.0 * ratio,
+           qPrintable(QStringLiteral("source moved from x=%1 to x=%2")
+                          .arg(homeSource.left())
+                          .arg(panned.left())));
+  QVERIFY(std::abs(panned.width() - homeSource.width()) <= 2);
+  view_->resetView();
+  // Closer: the source's extent on screen grows by about the zoom factor.
+  view_->zoom(1.5);
+  const QRect zoomed = boxOf(render(), CloudView::kSourceColor);
+  QVERIFY2(zoomed.height() > homeSource.height() * 1.3,
+           qPrintable(QStringLiteral("height %1 -> %2").arg(homeSource.height()).arg(zoomed.height())));
+}
+
+void TestVtkView::mouseDragOrbitsAndKeyResets() {
+  showClouds();
+  const QImage home = render();
+  const QPointF start(200.0, 150.0);
+  const QPointF end(260.0, 170.0);
+  QMouseEvent press(QEvent::MouseButtonPress, start, view_->mapToGlobal(start), Qt::LeftButton,
+                    Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent move(QEvent::MouseMove, end, view_->mapToGlobal(end), Qt::NoButton,
+                   Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent release(QEvent::MouseButtonRelease, end, view_->mapToGlobal(end), Qt::LeftButton,
+                      Qt::NoButton, Qt::NoModifier);
+  QSignalSpy moved(view_.get(), &pare::ui::VtkView::cameraChanged);
+  QApplication::sendEvent(view_.get(), &press);
+  QApplication::sendEvent(view_.get(), &move);
+  QApplication::sendEvent(view_.get(), &release);
+  QCOMPARE(moved.count(), 1);
+  QVERIFY(differingFraction(home, render()) > 0.05);
+
+  QKeyEvent key(QEvent::KeyPress, Qt::Key_R, Qt::NoModifier, QStringLiteral("r"));
+  QApplication::sendEvent(view_.get(), &key);
+  QCOMPARE(moved.count(), 2);
+  QVERIFY(differingFraction(home, render()) < 0.01);
+}
+
+void TestVtkView::emptyCloudHidesLayer() {
+  showClouds();
+  view_->setTargetCloud(pare::PointCloud{});
+  QCOMPARE(view_->targetPointCount(), std::size_t{0});
+  const PixelCounts counts = countPixels(render());
+  QVERIFY2(counts.target == 0 && counts.source > 2000, qPrintable(describe(counts)));
+}
+
+int main(int argc, char** argv) {
+  pare::ui::VtkView::setDefaultSurfaceFormat();  // before QApplication, as the app does
+  QApplication app(argc, argv);
+  TestVtkView test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_vtk_view.moc"
