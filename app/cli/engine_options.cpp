@@ -11,7 +11,7 @@ void addEngineOptions(ArgSpec& spec) {
                         "--icp-method", "--max-distance"}) {
     spec.valueOptions.insert(o);
   }
-  spec.flags.insert("--mutual");
+  spec.flags.insert("--no-mutual");
   spec.flags.insert("--no-icp");
 }
 
@@ -26,7 +26,7 @@ std::string engineOptionsHelp() {
          "  --iterations N       RANSAC iterations (default " + std::to_string(f.maxIterations) +
          ") / ICP iterations (default " + std::to_string(i.maxIterations) + ")\n"
          "  --threads N          worker threads (default: all cores)\n"
-         "  --mutual             fpfh: keep only mutual feature matches\n"
+         "  --no-mutual          fpfh: keep all nearest feature matches, not only mutual ones\n"
          "  --no-icp             fpfh: skip the final ICP polish\n"
          "  --icp-method M       point-to-point | point-to-plane | gicp (default " +
          toString(i.method) + ")\n"
@@ -42,7 +42,7 @@ FpfhRansacConfig fpfhConfig(const Args& args) {
   if (auto v = args.integer("--seed")) c.seed = static_cast<std::uint64_t>(*v);
   if (auto v = args.integer("--iterations")) c.maxIterations = static_cast<int>(*v);
   if (auto v = args.integer("--threads")) c.numThreads = static_cast<int>(*v);
-  c.mutualFilter = args.flag("--mutual");
+  if (args.flag("--no-mutual")) c.mutualFilter = false;
   if (args.flag("--no-icp")) c.refineWithIcp = false;
   return c;
 }

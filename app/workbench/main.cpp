@@ -21,11 +21,12 @@ int runInteractive(QApplication& app, pare::ui::MainWindow& window,
                    const pare::app::WorkbenchOptions& options) {
   window.show();
   // Each open* reports its own error in a message box and keeps what was loaded before.
-  const bool loaded = window.openSource(options.source) && window.openTarget(options.target);
+  const bool sourceLoaded = window.openSource(options.source);
+  const bool targetLoaded = window.openTarget(options.target);
   if (!options.groundTruth.isEmpty()) {
     window.openGroundTruth(options.groundTruth);
   }
-  if (loaded && options.run) {
+  if (sourceLoaded && targetLoaded && options.run) {
     window.runRegistration(QStringLiteral("fpfh"));
   }
   return app.exec();
@@ -42,7 +43,9 @@ int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
       window.loadGroundTruth(options.groundTruth);
     }
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "pare-workbench: %s\n", error.what());
+    QString line = QString::fromUtf8(error.what());
+    line.replace(QLatin1Char('\n'), QLatin1Char(' '));
+    std::fprintf(stderr, "pare-workbench: %s\n", line.toLocal8Bit().constData());
     return 2;
   }
   window.show();

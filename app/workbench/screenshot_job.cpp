@@ -1,5 +1,6 @@
 #include "screenshot_job.hpp"
 
+#include <pare/io/transform_io.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
 
@@ -40,6 +41,10 @@ void ScreenshotJob::onRegistrationEnded(bool succeeded, const QString& message) 
     return;
   }
   std::fprintf(stdout, "%s\n", window_.resultStatusText().toLocal8Bit().constData());
+  if (window_.lastResult()) {
+    std::fprintf(stdout, "T_target_source:\n%s",
+                 io::formatTransform(window_.lastResult()->T_target_source).c_str());
+  }
   std::fflush(stdout);
   captureWhenDrawn();
 }

@@ -55,9 +55,11 @@ std::optional<WorkbenchOptions> parseWorkbenchOptions(const QStringList& argumen
   parser.setApplicationDescription(
       QStringLiteral("PARE Workbench: register two 3D scans. Without SRC TGT it opens the "
                      "bundled 3DMatch sample pair."));
+  // Both or neither: the usage line reads "[SRC TGT]".
   parser.addPositionalArgument(QStringLiteral("SRC"), QStringLiteral("source cloud file"),
-                               QStringLiteral("[SRC TGT]"));
-  parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"));
+                               QStringLiteral("[SRC"));
+  parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"),
+                               QStringLiteral("TGT]"));
   const QCommandLineOption gt(QStringLiteral("gt"),
                               QStringLiteral("ground-truth T_target_source file"),
                               QStringLiteral("T.txt"));

@@ -4,11 +4,7 @@
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
-
 #include <QtTest/QtTest>
-
-#include "test_support.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -17,6 +13,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using pare::PointCloud;
@@ -97,12 +94,18 @@ std::string makeTestPly(const std::string& encoding, bool aliases) {
        " vertex_indices\n";
   h += "element vertex " + std::to_string(kPlyVertices) + "\n";
   const std::vector<std::pair<std::string, std::string>> props = {
-      {t("double", "float64"), "x"},      {t("float", "float32"), "y"},
-      {t("int", "int32"), "z"},           {t("short", "int16"), "extra"},
-      {t("float", "float32"), "nx"},      {t("float", "float32"), "ny"},
-      {t("float", "float32"), "nz"},      {t("uchar", "uint8"), "red"},
-      {t("uchar", "uint8"), "green"},     {t("uchar", "uint8"), "blue"},
-      {t("uchar", "uint8"), "alpha"},     {t("ushort", "uint16"), "skipme"},
+      {t("double", "float64"), "x"},
+      {t("float", "float32"), "y"},
+      {t("int", "int32"), "z"},
+      {t("short", "int16"), "extra"},
+      {t("float", "float32"), "nx"},
+      {t("float", "float32"), "ny"},
+      {t("float", "float32"), "nz"},
+      {t("uchar", "uint8"), "red"},
+      {t("uchar", "uint8"), "green"},
+      {t("uchar", "uint8"), "blue"},
+      {t("uchar", "uint8"), "alpha"},
+      {t("ushort", "uint16"), "skipme"},
       {t("float", "float32"), "intensity"}};
   for (const auto& [type, name] : props) h += "property " + type + " " + name + "\n";
   h += "element edge 1\nproperty " + t("uint", "uint32") + " vertex1\nproperty " +
@@ -117,8 +120,9 @@ std::string makeTestPly(const std::string& encoding, bool aliases) {
     endItem(d, encoding);
   }
   for (int i = 0; i < kPlyVertices; ++i) {
-    const double values[] = {0.5 * i, -0.25 * i, i - 2.0, -7, double(i % 2), double(1 - i % 2), 0,
-                             10.0 * i, 20.0 * i, 30.0 * i + 5, 255, 65535, 1.5 * i};
+    const double values[] = {
+        0.5 * i,  -0.25 * i,    i - 2.0, -7,    double(i % 2), double(1 - i % 2), 0, 10.0 * i,
+        20.0 * i, 30.0 * i + 5, 255,     65535, 1.5 * i};
     for (std::size_t k = 0; k < props.size(); ++k) putPly(d, encoding, props[k].first, values[k]);
     endItem(d, encoding);
   }
@@ -130,8 +134,8 @@ std::string makeTestPly(const std::string& encoding, bool aliases) {
 
 std::string makeNpy(const std::string& descr, const std::string& shape, const std::string& data,
                     int version = 1, const char* order = "False") {
-  std::string dict = "{'descr': '" + descr + "', 'fortran_order': " + order + ", 'shape': " +
-                     shape + ", }";
+  std::string dict =
+      "{'descr': '" + descr + "', 'fortran_order': " + order + ", 'shape': " + shape + ", }";
   const std::size_t prefix = version == 1 ? 10 : 12;
   while ((prefix + dict.size() + 1) % 64 != 0) dict += ' ';
   dict += '\n';
@@ -164,11 +168,11 @@ std::string plyBinaryXyz(const std::string& count, int storedPoints) {
 }
 
 std::string pcdHeader(const std::string& fields, const std::string& size, const std::string& type,
-                      const std::string& count, const std::string& width,
-                      const std::string& height, const std::string& data) {
-  return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields +
-         "\nSIZE " + size + "\nTYPE " + type + "\nCOUNT " + count + "\nWIDTH " + width +
-         "\nHEIGHT " + height + "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+                      const std::string& count, const std::string& width, const std::string& height,
+                      const std::string& data) {
+  return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " +
+         size + "\nTYPE " + type + "\nCOUNT " + count + "\nWIDTH " + width + "\nHEIGHT " + height +
+         "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
          std::to_string(std::stoull(width) * std::stoull(height)) + "\nDATA " + data + "\n";
 }
 
@@ -183,7 +187,9 @@ class TestCloudIo : public QObject {
 
 private:
   QTemporaryDir dir_;
-  fs::path tempPath(const QString& name) const { return fs::path(dir_.filePath(name).toStdString()); }
+  fs::path tempPath(const QString& name) const {
+    return fs::path(dir_.filePath(name).toStdString());
+  }
 
 private Q_SLOTS:
   void initTestCase() { QVERIFY(dir_.isValid()); }
@@ -233,13 +239,16 @@ private Q_SLOTS:
     // Reference values read with python3 struct.unpack from the raw bytes.
     if (file == "cloud_bin_1.ply") {
       EXPECT_POINT(cloud.points[0], 0.4620000123977661, 0.2760000228881836, 0.9259999990463257);
-      EXPECT_POINT(cloud.points[1000], 0.19800007343292236, 0.17400002479553223, 1.0220000743865967);
-      EXPECT_POINT(cloud.points[268976], -0.11399996280670166, -1.3199999332427979, 3.319999933242798);
+      EXPECT_POINT(cloud.points[1000], 0.19800007343292236, 0.17400002479553223,
+                   1.0220000743865967);
+      EXPECT_POINT(cloud.points[268976], -0.11399996280670166, -1.3199999332427979,
+                   3.319999933242798);
     }
     if (file == "cloud_bin_7.pcd") {
       EXPECT_POINT(cloud.points[0], 0.8280000686645508, 0.3359999656677246, 0.6800000071525574);
       EXPECT_POINT(cloud.points[12345], 0.630000114440918, 0.6180000305175781, 0.9559999704360962);
-      EXPECT_POINT(cloud.points[246310], 0.1499999761581421, -0.156000018119812, 3.1100001335144043);
+      EXPECT_POINT(cloud.points[246310], 0.1499999761581421, -0.156000018119812,
+                   3.1100001335144043);
     }
   }
 
@@ -247,8 +256,8 @@ private Q_SLOTS:
     QTest::addColumn<QString>("file");
     QTest::addColumn<int>("count");
     const std::pair<const char*, int> scans[] = {
-        {"bun000", 40256}, {"bun045", 40097}, {"bun090", 30379},  {"bun180", 40251},
-        {"bun270", 31701}, {"bun315", 35336}, {"chin", 37738},    {"ear_back", 32193},
+        {"bun000", 40256}, {"bun045", 40097}, {"bun090", 30379}, {"bun180", 40251},
+        {"bun270", 31701}, {"bun315", 35336}, {"chin", 37738},   {"ear_back", 32193},
         {"top2", 38298},   {"top3", 36023}};
     for (const auto& [name, count] : scans) QTest::newRow(name) << QString(name) << count;
   }
@@ -271,16 +280,20 @@ private Q_SLOTS:
     QTest::addColumn<QString>("ply");
     QTest::addColumn<QString>("pcd");
     QTest::addColumn<int>("count");
-    QTest::newRow("source") << "small_gicp/source.ply" << "fast_gicp/251371071.pcd" << 69792;
-    QTest::newRow("target") << "small_gicp/target.ply" << "fast_gicp/251370668.pcd" << 69088;
+    QTest::newRow("source") << "small_gicp/source.ply"
+                            << "fast_gicp/251371071.pcd" << 69792;
+    QTest::newRow("target") << "small_gicp/target.ply"
+                            << "fast_gicp/251370668.pcd" << 69088;
   }
   void readsLidarPlyAndPcdAlike() {
     QFETCH(QString, ply);
     QFETCH(QString, pcd);
     QFETCH(int, count);
     PARE_REQUIRE_SHARED("lidar-koide3/" + ply.toStdString());
-    const PointCloud a = pare::io::readCloud(pare::test::sharedDir() / "lidar-koide3" / ply.toStdString());
-    const PointCloud b = pare::io::readCloud(pare::test::sharedDir() / "lidar-koide3" / pcd.toStdString());
+    const PointCloud a =
+        pare::io::readCloud(pare::test::sharedDir() / "lidar-koide3" / ply.toStdString());
+    const PointCloud b =
+        pare::io::readCloud(pare::test::sharedDir() / "lidar-koide3" / pcd.toStdString());
     QCOMPARE(int(a.size()), count);
     QCOMPARE(int(b.size()), count);
     QVERIFY(a.hasIntensity() && b.hasIntensity());  // scalar_intensity (PLY), intensity (PCD)
@@ -342,7 +355,8 @@ private Q_SLOTS:
     QVERIFY(a.hasNormals() && a.hasColors() && !a.hasIntensity());
     for (int i = 0; i < 48; ++i) {
       EXPECT_POINT(a.points[i], i * 0.25, -i * 0.5, 1.0 + i);
-      QVERIFY(a.colors[i] == (pare::Rgb{std::uint8_t(i * 5 % 256), std::uint8_t(255 - i), std::uint8_t(i * 3 % 256)}));
+      QVERIFY(a.colors[i] == (pare::Rgb{std::uint8_t(i * 5 % 256), std::uint8_t(255 - i),
+                                        std::uint8_t(i * 3 % 256)}));
       QVERIFY(a.normals[i] == Eigen::Vector3f(i % 2 ? 1.f : 0.f, 0.f, i % 2 ? 0.f : 1.f));
     }
     const PointCloud b = pare::io::readPcd(folder / "compressed_xyzi.pcd");
@@ -365,7 +379,8 @@ private Q_SLOTS:
   void dropsNanOnlyInOrganizedPcd() {
     QFETCH(QString, file);
     // A 4x3 organized cloud where points 1, 6 and 7 are NaN ("no return").
-    const PointCloud cloud = pare::io::readPcd(pare::test::testDataDir() / "io" / file.toStdString());
+    const PointCloud cloud =
+        pare::io::readPcd(pare::test::testDataDir() / "io" / file.toStdString());
     const std::vector<int> kept = {0, 2, 3, 4, 5, 8, 9, 10, 11};
     QCOMPARE(int(cloud.size()), int(kept.size()));
     for (std::size_t k = 0; k < kept.size(); ++k) {
@@ -379,13 +394,15 @@ private Q_SLOTS:
     const std::uint32_t rgb = (12u << 16) | (34u << 8) | 56u;
     float rgbFloat;
     std::memcpy(&rgbFloat, &rgb, 4);
-    std::string ascii = "VERSION .6\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\n"
-                        "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 " +
-                        QString::number(rgbFloat, 'g', 9).toStdString() + "\n";
+    std::string ascii =
+        "VERSION .6\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 1\n"
+        "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 " +
+        QString::number(rgbFloat, 'g', 9).toStdString() + "\n";
     writeBytes(tempPath("float_rgb.pcd"), ascii);
     const PointCloud a = pare::io::readCloud(tempPath("float_rgb.pcd"));
     QVERIFY(a.colors.at(0) == (pare::Rgb{12, 34, 56}));
-    std::string bin = pcdHeader("x y z descriptor intensity", "4 2 2 4 4", "I I U F F", "1 1 1 4 1", "2", "1", "binary");
+    std::string bin = pcdHeader("x y z descriptor intensity", "4 2 2 4 4", "I I U F F", "1 1 1 4 1",
+                                "2", "1", "binary");
     for (int i = 0; i < 2; ++i) {
       bin += packed<std::int32_t>({-1.0 - i}) + packed<std::int16_t>({2, 3}) +
              packed<float>({9, 9, 9, 9, 0.5 + i});
@@ -416,7 +433,8 @@ private Q_SLOTS:
     for (int i = 0; i < kPlyVertices; ++i) {
       EXPECT_POINT(cloud.points[i], 0.5 * i, -0.25 * i, i - 2.0);
       QVERIFY(cloud.normals[i] == Eigen::Vector3f(float(i % 2), float(1 - i % 2), 0.f));
-      QVERIFY(cloud.colors[i] == (pare::Rgb{std::uint8_t(10 * i), std::uint8_t(20 * i), std::uint8_t(30 * i + 5)}));
+      QVERIFY(cloud.colors[i] ==
+              (pare::Rgb{std::uint8_t(10 * i), std::uint8_t(20 * i), std::uint8_t(30 * i + 5)}));
       QCOMPARE(cloud.intensity[i], 1.5f * i);
     }
   }
@@ -439,7 +457,8 @@ private Q_SLOTS:
     for (int i = 0; i < 1000; ++i) {
       cloud.points.emplace_back(u(rng), u(rng), u(rng));
       if (normals) cloud.normals.push_back(Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized());
-      if (colors) cloud.colors.push_back({std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng())});
+      if (colors)
+        cloud.colors.push_back({std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng())});
       if (intensity) cloud.intensity.push_back(u(rng));
     }
     const fs::path file = tempPath("roundtrip.ply");
@@ -465,7 +484,8 @@ private Q_SLOTS:
     QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, pare::io::writePly(file, PointCloud{}));
     QVERIFY(!fs::exists(file));
     cloud.intensity.clear();
-    const std::string error = ioErrorOf([&] { pare::io::writePly(tempPath("missing/dir/x.ply"), cloud); });
+    const std::string error =
+        ioErrorOf([&] { pare::io::writePly(tempPath("missing/dir/x.ply"), cloud); });
     QVERIFY2(error.find("x.ply") != std::string::npos, error.c_str());
   }
 
@@ -473,24 +493,36 @@ private Q_SLOTS:
     QTest::addColumn<QString>("name");
     QTest::addColumn<QByteArray>("content");
     QTest::addColumn<int>("count");
-    QTest::addColumn<QString>("attributes");  // n c i present
+    QTest::addColumn<QString>("attributes");   // n c i present
     QTest::addColumn<QVector<float>>("last");  // x y z [+ r g b] [+ intensity]
-    QTest::newRow("spaces") << "a.xyz" << QByteArray("1 2 3\n4 5 6\n") << 2 << "" << QVector<float>{4, 5, 6};
-    QTest::newRow("tabs, no final newline") << "a.txt" << QByteArray("1\t2\t3\n4\t 5\t6") << 2 << "" << QVector<float>{4, 5, 6};
-    QTest::newRow("commas with spaces") << "a.csv" << QByteArray("1 , 2 ,3\n-4e0, +5, 6.5\n") << 2 << "" << QVector<float>{-4, 5, 6.5f};
-    QTest::newRow("semicolons") << "a.csv" << QByteArray("1;2;3;9\n4;5;6;9\n") << 2 << "" << QVector<float>{4, 5, 6};
-    QTest::newRow("header reorders") << "a.csv" << QByteArray("z,y,x\n3,2,1\n6,5,4\n") << 2 << "" << QVector<float>{4, 5, 6};
-    QTest::newRow("header all attributes") << "a.txt"
-        << QByteArray("X Y Z Nx Ny Nz Red Green Blue Intensity\n1 2 3 0 0 1 10 20 30 0.5\n") << 1 << "nci"
-        << QVector<float>{1, 2, 3, 10, 20, 30, 0.5f};
-    QTest::newRow("quoted header, r g b, i") << "a.csv" << QByteArray("\"x\",\"y\",\"z\",\"r\",\"g\",\"b\",\"i\"\n1,2,3,4,5,6,7\n") << 1 << "ci"
-        << QVector<float>{1, 2, 3, 4, 5, 6, 7};
-    QTest::newRow("header without xyz names") << "a.csv" << QByteArray("a,b,c,d\n1,2,3,4\n") << 1 << "" << QVector<float>{1, 2, 3};
-    QTest::newRow("pts count line") << "a.pts" << QByteArray("2\n1 2 3\n4 5 6\n") << 2 << "" << QVector<float>{4, 5, 6};
-    QTest::newRow("pts x y z i r g b") << "a.pts" << QByteArray("1\n1 2 3 -500 10 20 30\n") << 1 << "ci"
-        << QVector<float>{1, 2, 3, 10, 20, 30, -500};
-    QTest::newRow("comments and blanks") << "a.xyz" << QByteArray("# scan\n\n1 2 3\n   \n# end?\n4 5 6\n\n") << 2 << "" << QVector<float>{4, 5, 6};
-    QTest::newRow("crlf") << "a.xyz" << QByteArray("1 2 3\r\n4 5 6\r\n") << 2 << "" << QVector<float>{4, 5, 6};
+    QTest::newRow("spaces") << "a.xyz" << QByteArray("1 2 3\n4 5 6\n") << 2 << ""
+                            << QVector<float>{4, 5, 6};
+    QTest::newRow("tabs, no final newline")
+        << "a.txt" << QByteArray("1\t2\t3\n4\t 5\t6") << 2 << "" << QVector<float>{4, 5, 6};
+    QTest::newRow("commas with spaces") << "a.csv" << QByteArray("1 , 2 ,3\n-4e0, +5, 6.5\n") << 2
+                                        << "" << QVector<float>{-4, 5, 6.5f};
+    QTest::newRow("semicolons") << "a.csv" << QByteArray("1;2;3;9\n4;5;6;9\n") << 2 << ""
+                                << QVector<float>{4, 5, 6};
+    QTest::newRow("header reorders")
+        << "a.csv" << QByteArray("z,y,x\n3,2,1\n6,5,4\n") << 2 << "" << QVector<float>{4, 5, 6};
+    QTest::newRow("header all attributes")
+        << "a.txt"
+        << QByteArray("X Y Z Nx Ny Nz Red Green Blue Intensity\n1 2 3 0 0 1 10 20 30 0.5\n") << 1
+        << "nci" << QVector<float>{1, 2, 3, 10, 20, 30, 0.5f};
+    QTest::newRow("quoted header, r g b, i")
+        << "a.csv" << QByteArray("\"x\",\"y\",\"z\",\"r\",\"g\",\"b\",\"i\"\n1,2,3,4,5,6,7\n") << 1
+        << "ci" << QVector<float>{1, 2, 3, 4, 5, 6, 7};
+    QTest::newRow("header without xyz names")
+        << "a.csv" << QByteArray("a,b,c,d\n1,2,3,4\n") << 1 << "" << QVector<float>{1, 2, 3};
+    QTest::newRow("pts count line")
+        << "a.pts" << QByteArray("2\n1 2 3\n4 5 6\n") << 2 << "" << QVector<float>{4, 5, 6};
+    QTest::newRow("pts x y z i r g b") << "a.pts" << QByteArray("1\n1 2 3 -500 10 20 30\n") << 1
+                                       << "ci" << QVector<float>{1, 2, 3, 10, 20, 30, -500};
+    QTest::newRow("comments and blanks")
+        << "a.xyz" << QByteArray("# scan\n\n1 2 3\n   \n# end?\n4 5 6\n\n") << 2 << ""
+        << QVector<float>{4, 5, 6};
+    QTest::newRow("crlf") << "a.xyz" << QByteArray("1 2 3\r\n4 5 6\r\n") << 2 << ""
+                          << QVector<float>{4, 5, 6};
   }
   void readsXyzVariants() {
     QFETCH(QString, name);
@@ -508,7 +540,8 @@ private Q_SLOTS:
     EXPECT_POINT(cloud.points.back(), last[0], last[1], last[2]);
     int k = 3;
     if (cloud.hasColors()) {
-      QVERIFY(cloud.colors.back() == (pare::Rgb{std::uint8_t(last[3]), std::uint8_t(last[4]), std::uint8_t(last[5])}));
+      QVERIFY(cloud.colors.back() ==
+              (pare::Rgb{std::uint8_t(last[3]), std::uint8_t(last[4]), std::uint8_t(last[5])}));
       k = 6;
     }
     if (cloud.hasIntensity()) QCOMPARE(cloud.intensity.back(), last[k]);
@@ -553,20 +586,33 @@ void TestCloudIo::rejectsMalformedFiles_data() {
   QTest::addColumn<QString>("name");
   QTest::addColumn<QByteArray>("content");  // null: do not create the file
   QTest::addColumn<QString>("keyword");
-  const auto row = [](const char* tag, const char* name, const std::string& bytes, const char* keyword) {
+  const auto row = [](const char* tag, const char* name, const std::string& bytes,
+                      const char* keyword) {
     QTest::newRow(tag) << QString(name) << QByteArray::fromStdString(bytes) << QString(keyword);
   };
   QTest::newRow("missing file") << "nothere.ply" << QByteArray() << "not found";
-  QTest::newRow("unknown extension") << "cloud.obj" << QByteArray("v 1 2 3\n") << "unknown cloud format";
-  const std::string asciiHead = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  QTest::newRow("unknown extension")
+      << "cloud.obj" << QByteArray("v 1 2 3\n") << "unknown cloud format";
+  const std::string asciiHead =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+      "z\nend_header\n";
   row("ply empty", "e.ply", "", "empty");
   row("ply wrong magic", "m.ply", "plx\nformat ascii 1.0\n", "not a PLY");
-  row("ply no end_header", "h.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "end_header");
-  row("ply unknown format", "f.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown format");
-  row("ply unknown type", "t.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "unknown property type");
-  row("ply unknown keyword", "k.ply", "ply\nformat ascii 1.0\nbanana 3\nend_header\n", "unknown keyword");
-  row("ply no vertex element", "v.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n", "no vertex element");
-  row("ply no z", "z.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n", "no x, y and z");
+  row("ply no end_header", "h.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n",
+      "end_header");
+  row("ply unknown format", "f.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n",
+      "unknown format");
+  row("ply unknown type", "t.ply",
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n",
+      "unknown property type");
+  row("ply unknown keyword", "k.ply", "ply\nformat ascii 1.0\nbanana 3\nend_header\n",
+      "unknown keyword");
+  row("ply no vertex element", "v.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n",
+      "no vertex element");
+  row("ply no z", "z.ply",
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 "
+      "2\n",
+      "no x, y and z");
   row("ply zero vertices", "0.ply", plyBinaryXyz("0", 0), "no points");
   row("ply ascii fewer rows", "r.ply", asciiHead + "1 2 3\n4 5 6\n", "truncated");
   row("ply ascii bad number", "n.ply", asciiHead + "1 2 3\n4 5 six\n7 8 9\n", "line 9");
@@ -576,25 +622,45 @@ void TestCloudIo::rejectsMalformedFiles_data() {
   row("ply ascii Inf", "inf.ply", asciiHead + "1 2 3\n4 5 6\n7 8 -inf\n", "non-finite");
   row("ply binary truncated", "bt.ply", plyBinaryXyz("10", 5), "truncated");
   row("ply binary huge count", "bh.ply", plyBinaryXyz("4000000000000", 1), "truncated");
-  std::string lie = "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uchar int idx\n" +
-                    QString::fromStdString(kPlyXyzBinaryHeader).arg(1).toStdString().substr(36);
-  row("ply list count overruns", "bl.ply", lie + "\xC8" + packed<std::int32_t>({0, 1}), "truncated");
-  row("ply binary NaN", "bn.ply", plyBinaryXyz("2", 1) + packed<float>({0, std::nan(""), 0}), "point 1");
+  std::string lie =
+      "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uchar int idx\n" +
+      QString::fromStdString(kPlyXyzBinaryHeader).arg(1).toStdString().substr(36);
+  row("ply list count overruns", "bl.ply", lie + "\xC8" + packed<std::int32_t>({0, 1}),
+      "truncated");
+  row("ply binary NaN", "bn.ply", plyBinaryXyz("2", 1) + packed<float>({0, std::nan(""), 0}),
+      "point 1");
   row("pcd empty", "e.pcd", "", "empty");
   row("pcd garbage", "g.pcd", "\x89PNG\r\n\x1a\n\x01\x02", "not a PCD");
-  row("pcd no DATA", "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n", "DATA");
-  row("pcd SIZE/TYPE mismatch", "s.pcd", pcdHeader("x y z", "4 4", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n", "different lengths");
-  row("pcd bad type", "bt.pcd", pcdHeader("x y z", "4 4 3", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n", "unsupported");
-  row("pcd no x", "nx.pcd", pcdHeader("a y z", "4 4 4", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n", "no x, y and z");
-  row("pcd POINTS lies", "p.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n", "differs");
+  row("pcd no DATA", "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n",
+      "DATA");
+  row("pcd SIZE/TYPE mismatch", "s.pcd",
+      pcdHeader("x y z", "4 4", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n",
+      "different lengths");
+  row("pcd bad type", "bt.pcd",
+      pcdHeader("x y z", "4 4 3", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n", "unsupported");
+  row("pcd no x", "nx.pcd",
+      pcdHeader("a y z", "4 4 4", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n",
+      "no x, y and z");
+  row("pcd POINTS lies", "p.pcd",
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n",
+      "differs");
   row("pcd unknown DATA", "u.pcd", pcdXyz("1", "binary_zstd"), "unsupported");
-  row("pcd binary truncated", "b.pcd", pcdXyz("10", "binary") + packed<float>({1, 2, 3}), "truncated");
-  row("pcd huge POINTS", "h.pcd", pcdXyz("900000000000", "binary") + packed<float>({1, 2, 3}), "truncated");
+  row("pcd binary truncated", "b.pcd", pcdXyz("10", "binary") + packed<float>({1, 2, 3}),
+      "truncated");
+  row("pcd huge POINTS", "h.pcd", pcdXyz("900000000000", "binary") + packed<float>({1, 2, 3}),
+      "truncated");
   row("pcd ascii fewer rows", "a.pcd", pcdXyz("3", "ascii") + "1 2 3\n4 5 6\n", "truncated");
-  row("pcd ascii NaN unorganized", "an.pcd", pcdXyz("2", "ascii") + "1 2 3\nnan nan nan\n", "point 1");
-  row("pcd compressed corrupt", "c.pcd", pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({5, 24}) + "\xFF\xFF\xFF\xFF\xFF", "corrupt");
-  row("pcd compressed size lies", "cs.pcd", pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({2, 999}) + std::string(2, '\x01'), "corrupt");
-  row("pcd compressed truncated", "ct.pcd", pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({100, 24}) + std::string(2, '\x01'), "truncated");
+  row("pcd ascii NaN unorganized", "an.pcd", pcdXyz("2", "ascii") + "1 2 3\nnan nan nan\n",
+      "point 1");
+  row("pcd compressed corrupt", "c.pcd",
+      pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({5, 24}) + "\xFF\xFF\xFF\xFF\xFF",
+      "corrupt");
+  row("pcd compressed size lies", "cs.pcd",
+      pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({2, 999}) + std::string(2, '\x01'),
+      "corrupt");
+  row("pcd compressed truncated", "ct.pcd",
+      pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({100, 24}) + std::string(2, '\x01'),
+      "truncated");
   row("xyz empty", "e.xyz", "", "empty");
   row("xyz only comments", "c.xyz", "# nothing\n\n", "no points");
   row("xyz column count changes", "cc.xyz", "1 2 3\n4 5 6\n7 8\n", "line 3");
@@ -603,13 +669,16 @@ void TestCloudIo::rejectsMalformedFiles_data() {
   row("xyz NaN", "nan.xyz", "1 2 3\n4 nan 6\n", "point 1");
   row("xyz binary garbage", "g.xyz", std::string("1 2 3\n\x01\x02\xff 5 6\n"), "not a number");
   row("npy bad magic", "m.npy", "\x93NUMPZ\x01\x00\x10\x00{}", "bad magic");
-  row("npy fortran order", "f.npy", makeNpy("<f8", "(1, 3)", packed<double>({1, 2, 3}), 1, "True"), "Fortran");
+  row("npy fortran order", "f.npy", makeNpy("<f8", "(1, 3)", packed<double>({1, 2, 3}), 1, "True"),
+      "Fortran");
   row("npy truncated", "t.npy", makeNpy("<f8", "(2, 3)", packed<double>({1, 2, 3})), "truncated");
-  row("npy huge shape", "h.npy", makeNpy("<f8", "(100000000000, 3)", packed<double>({1, 2, 3})), "truncated");
+  row("npy huge shape", "h.npy", makeNpy("<f8", "(100000000000, 3)", packed<double>({1, 2, 3})),
+      "truncated");
   row("npy dtype", "d.npy", makeNpy("<c16", "(1, 3)", std::string(48, '\0')), "dtype");
   row("npy 3-D", "3.npy", makeNpy("<f4", "(1, 1, 3)", packed<float>({1, 2, 3})), "dimensions");
   row("npy N x 2", "n2.npy", makeNpy("<f4", "(2, 2)", packed<float>({1, 2, 3, 4})), "N x 3");
-  row("npy NaN", "nan.npy", makeNpy("<f4", "(2, 3)", packed<float>({1, 2, 3, 4, 5, INFINITY})), "point 1");
+  row("npy NaN", "nan.npy", makeNpy("<f4", "(2, 3)", packed<float>({1, 2, 3, 4, 5, INFINITY})),
+      "point 1");
   row("kitti size", "k.bin", packed<float>({1, 2, 3, 4}) + "x", "multiple of 16");
   row("kitti empty", "e.bin", "", "empty");
   row("kitti NaN", "n.bin", packed<float>({1, 2, NAN, 4}), "point 0");
@@ -625,26 +694,38 @@ void TestCloudIo::survivesTruncationAndCorruption() {
     std::ifstream in(pare::test::testDataDir() / "io" / f, std::ios::binary);
     inputs.emplace_back("f.pcd", std::string(std::istreambuf_iterator<char>(in), {}));
   }
-  inputs.emplace_back("f.npy", makeNpy("<f4", "(3, 3)", packed<float>({1, 2, 3, 4, 5, 6, 7, 8, 9})));
+  inputs.emplace_back("f.npy",
+                      makeNpy("<f4", "(3, 3)", packed<float>({1, 2, 3, 4, 5, 6, 7, 8, 9})));
   inputs.emplace_back("f.csv", "x,y,z,r,g,b\n1,2,3,4,5,6\n7,8,9,1,2,3\n");
   std::mt19937 rng(1234);
   int reads = 0;
   for (const auto& [name, bytes] : inputs) {
-    const fs::path file = tempPath("fuzz_" + QString::fromStdString(name));
     const auto check = [&](const std::string& content) {
+      // A fresh name each time: truncating an existing file is slow on some file systems.
+      const fs::path file =
+          tempPath(QString("fuzz_%1_%2").arg(reads).arg(QString::fromStdString(name)));
       writeBytes(file, content);
+      const struct Remove {
+        fs::path path;
+        ~Remove() { fs::remove(path); }
+      } cleanup{file};
       const std::string error = ioErrorOf([&] {
         const PointCloud c = pare::io::readCloud(file);
-        if (!c.consistencyProblem().empty() || c.firstNonFinitePoint() >= 0) throw std::logic_error("bad cloud");
+        if (!c.consistencyProblem().empty() || c.firstNonFinitePoint() >= 0)
+          throw std::logic_error("bad cloud");
       });
       ++reads;
       return error.rfind("WRONG", 0) != 0;
     };
-    for (std::size_t n = 0; n < bytes.size(); ++n) QVERIFY2(check(bytes.substr(0, n)), qPrintable(QString::number(n)));
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+      QVERIFY2(check(bytes.substr(0, n)), qPrintable(QString::number(n)));
+    }
     for (int trial = 0; trial < 300; ++trial) {
       std::string mutated = bytes;
-      for (int k = 0; k < 1 + trial % 4; ++k) mutated[rng() % mutated.size()] = static_cast<char>(rng());
-      QVERIFY2(check(mutated), qPrintable(QString::fromStdString(name + " trial " + std::to_string(trial))));
+      for (int k = 0; k < 1 + trial % 4; ++k)
+        mutated[rng() % mutated.size()] = static_cast<char>(rng());
+      QVERIFY2(check(mutated),
+               qPrintable(QString::fromStdString(name + " trial " + std::to_string(trial))));
     }
   }
   qInfo("%d reads of truncated or corrupted files", reads);
@@ -659,19 +740,22 @@ void TestCloudIo::isFast() {
   pare::io::writePly(ply, cloud);
   auto t0 = std::chrono::steady_clock::now();
   const PointCloud back = pare::io::readPly(ply);
-  const double plySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double plySeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   QCOMPARE(back.size(), cloud.size());
   std::string text;
   text.reserve(40'000'000);
   char line[96];
   for (int i = 0; i < 1000000; ++i) {
     const auto& p = cloud.points[static_cast<std::size_t>(i % 300000)];
-    text.append(line, static_cast<std::size_t>(std::snprintf(line, sizeof line, "%.6f %.6f %.6f\n", p.x(), p.y(), p.z())));
+    text.append(line, static_cast<std::size_t>(std::snprintf(line, sizeof line, "%.6f %.6f %.6f\n",
+                                                             p.x(), p.y(), p.z())));
   }
   writeBytes(tempPath("big.xyz"), text);
   t0 = std::chrono::steady_clock::now();
   const PointCloud xyz = pare::io::readXyz(tempPath("big.xyz"));
-  const double xyzSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double xyzSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   QCOMPARE(int(xyz.size()), 1000000);
   qInfo("binary PLY 300k points: %.4f s; ascii XYZ 1M lines: %.3f s", plySeconds, xyzSeconds);
   // Generous bounds: the build machine is shared; typical times are ~0.01 s and ~0.3 s.

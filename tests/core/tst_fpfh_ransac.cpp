@@ -1,11 +1,10 @@
 // FPFH + RANSAC on real 3DMatch scans against their ground truth (style.md rule 14).
-#include "test_support.hpp"
-
 #include <pare/engines/fpfh_ransac.hpp>
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
+#include "test_support.hpp"
 
 using namespace pare;
 
@@ -51,7 +50,8 @@ void TestFpfhRansac::demoPairMatchesGroundTruth() {
   }
   for (const auto& h : r.hypotheses) {
     QCOMPARE(h.fromMatches.size(), std::size_t(3));
-    for (int m : h.fromMatches) QVERIFY(m >= 0 && static_cast<std::size_t>(m) < r.pointMatches.size());
+    for (int m : h.fromMatches)
+      QVERIFY(m >= 0 && static_cast<std::size_t>(m) < r.pointMatches.size());
   }
   QVERIFY(r.timings.size() >= 5);
 }
@@ -95,7 +95,8 @@ void TestFpfhRansac::redkitchenPairs() {
   QFETCH(double, mTol);
   const auto pairs = io::readPairsFile(test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt");
   const auto& p = pairs.at(static_cast<std::size_t>(row));
-  const RegistrationResult r = FpfhRansacEngine().run({load(p.source), load(p.target), Eigen::Isometry3d::Identity()});
+  const RegistrationResult r =
+      FpfhRansacEngine().run({load(p.source), load(p.target), Eigen::Isometry3d::Identity()});
   QCOMPARE(r.status, RegistrationStatus::Ok);
   PARE_EXPECT_POSE_NEAR(p.T_target_source, r.T_target_source, degTol, mTol);
 }
@@ -103,10 +104,11 @@ void TestFpfhRansac::redkitchenPairs() {
 void TestFpfhRansac::cancelAtFirstCallback() {
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
   int calls = 0;
-  const RegistrationResult r = FpfhRansacEngine().run(demoPair(), [&calls](float, const std::string&) {
-    ++calls;
-    return false;
-  });
+  const RegistrationResult r =
+      FpfhRansacEngine().run(demoPair(), [&calls](float, const std::string&) {
+        ++calls;
+        return false;
+      });
   QCOMPARE(r.status, RegistrationStatus::Cancelled);
   QCOMPARE(calls, 1);
 }

@@ -1,17 +1,15 @@
 // Geometry routines against brute force and exact constructions.
-#include "test_support.hpp"
-
 #include <pare/error.hpp>
 #include <pare/geometry/kdtree.hpp>
 #include <pare/geometry/overlap.hpp>
 #include <pare/geometry/procrustes.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
-
 #include <cmath>
 #include <map>
 #include <random>
 #include <tuple>
+#include "test_support.hpp"
 
 using namespace pare;
 
@@ -56,14 +54,18 @@ void TestGeometry::voxelGridMatchesBruteForce() {
   const auto out = gridSubsample(pts, v);
   // Brute force: the spec's key, a std::map in ascending key order, double means.
   Eigen::Vector3f mn = pts[0], mx = pts[0];
-  for (const auto& p : pts) { mn = mn.cwiseMin(p); mx = mx.cwiseMax(p); }
+  for (const auto& p : pts) {
+    mn = mn.cwiseMin(p);
+    mx = mx.cwiseMax(p);
+  }
   const auto nx = static_cast<long>(std::floor((mx.x() - mn.x()) / v)) + 1;
   const auto ny = static_cast<long>(std::floor((mx.y() - mn.y()) / v)) + 1;
   std::map<long, std::pair<Eigen::Vector3d, int>> cells;
   for (const auto& p : pts) {
     const Eigen::Vector3f rel = (p - mn) / v;
-    const long key = static_cast<long>(std::floor(rel.x())) +
-                     nx * (static_cast<long>(std::floor(rel.y())) + ny * static_cast<long>(std::floor(rel.z())));
+    const long key =
+        static_cast<long>(std::floor(rel.x())) +
+        nx * (static_cast<long>(std::floor(rel.y())) + ny * static_cast<long>(std::floor(rel.z())));
     auto& c = cells.try_emplace(key, Eigen::Vector3d::Zero(), 0).first->second;
     c.first += p.cast<double>();
     c.second += 1;
@@ -73,7 +75,9 @@ void TestGeometry::voxelGridMatchesBruteForce() {
   for (const auto& [key, c] : cells) {
     const Eigen::Vector3d mean = c.first / c.second;
     QVERIFY2((out[i].cast<double>() - mean).norm() < 1e-6,
-             qPrintable(QString("voxel %1: %2 points, error %3").arg(i).arg(c.second)
+             qPrintable(QString("voxel %1: %2 points, error %3")
+                            .arg(i)
+                            .arg(c.second)
                             .arg((out[i].cast<double>() - mean).norm())));
     ++i;
   }
@@ -182,8 +186,10 @@ void TestGeometry::procrustesWeightsAndNoReflection() {
 }
 
 void TestGeometry::procrustesRejectsBadInput() {
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)weightedProcrustes(randomPoints(3, 1), randomPoints(4, 1)));
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)weightedProcrustes(randomPoints(3, 1), randomPoints(3, 2), {0, 0, 0}));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput,
+                           (void)weightedProcrustes(randomPoints(3, 1), randomPoints(4, 1)));
+  QVERIFY_THROWS_EXCEPTION(
+      InvalidInput, (void)weightedProcrustes(randomPoints(3, 1), randomPoints(3, 2), {0, 0, 0}));
 }
 
 void TestGeometry::rigidChecksAndPerturbation() {

@@ -1,16 +1,14 @@
 // ICP refinement from perturbed starts, both directions, every method; compared with PCL's own
 // pcl::IterativeClosestPoint run directly on the same inputs.
-#include "test_support.hpp"
-
 #include <pare/engines/icp.hpp>
 #include <pare/error.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
-
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
+#include "test_support.hpp"
 
 using namespace pare;
 
@@ -88,9 +86,12 @@ void TestIcp::agreesWithPclReference() {
   const RegistrationResult ours = IcpEngine(c).run({p.source, p.target, start});
 
   // Reference: PCL's ICP, same voxelised clouds, same distance, 30 iterations in one call.
-  pcl::PointCloud<pcl::PointXYZ>::Ptr s(new pcl::PointCloud<pcl::PointXYZ>), t(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& q : gridSubsample(p.source->points, static_cast<float>(c.voxelSize))) s->push_back({q.x(), q.y(), q.z()});
-  for (const auto& q : gridSubsample(p.target->points, static_cast<float>(c.voxelSize))) t->push_back({q.x(), q.y(), q.z()});
+  pcl::PointCloud<pcl::PointXYZ>::Ptr s(new pcl::PointCloud<pcl::PointXYZ>),
+      t(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& q : gridSubsample(p.source->points, static_cast<float>(c.voxelSize)))
+    s->push_back({q.x(), q.y(), q.z()});
+  for (const auto& q : gridSubsample(p.target->points, static_cast<float>(c.voxelSize)))
+    t->push_back({q.x(), q.y(), q.z()});
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
   icp.setInputSource(s);
   icp.setInputTarget(t);
@@ -121,8 +122,9 @@ void TestIcp::cancelStopsPromptly() {
   IcpConfig c;
   c.translationEpsilon = 0.0;
   c.rotationEpsilonDeg = 0.0;
-  const RegistrationResult r = IcpEngine(c).run({p.source, p.target, perturbed(p.gt, 3, 0.05, 1)},
-                                                [&calls](float, const std::string&) { return ++calls < 3; });
+  const RegistrationResult r =
+      IcpEngine(c).run({p.source, p.target, perturbed(p.gt, 3, 0.05, 1)},
+                       [&calls](float, const std::string&) { return ++calls < 3; });
   QCOMPARE(r.status, RegistrationStatus::Cancelled);
   QCOMPARE(calls, 3);
 }

@@ -21,10 +21,10 @@ Eigen::Matrix3d rotation(double deg, const Eigen::Vector3d& axis) {
 }
 
 Eigen::Isometry3d pose(double deg, const Eigen::Vector3d& axis, const Eigen::Vector3d& t) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = rotation(deg, axis);
-  T.translation() = t;
-  return T;
+  Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+  result.linear() = rotation(deg, axis);
+  result.translation() = t;
+  return result;
 }
 
 bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
@@ -39,33 +39,51 @@ bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
 /// A non-trivial ground truth, so that T_gt⁻¹·T_est and T_est·T_gt⁻¹ differ.
 const Eigen::Isometry3d kTgt = pose(33.0, {0.3, -1.0, 0.5}, {0.7, -0.2, 1.4});
 
-PairMetrics pair(const char* name, const char* scene, bool ran, double re, double te, bool trOk,
-                 double rmse, bool rmseOk, bool recall, double ir, double seconds) {
+/// One row of the hand-made table below.
+struct Row {
+  const char* name;
+  const char* scene;
+  bool ran;
+  double re;
+  double te;
+  bool transformOk;
+  double rmse;
+  bool rmseOk;
+  bool countsForRecall;
+  double ir;
+  double seconds;
+};
+
+PairMetrics toMetrics(const Row& r) {
   PairMetrics p;
-  p.name = name;
-  p.scene = scene;
-  p.ran = ran;
-  p.re = re;
-  p.te = te;
-  p.transformOk = trOk;
-  if (ran) p.rmse = rmse;
-  p.rmseOk = rmseOk;
-  p.countsForRecall = recall;
-  if (ran) p.ir = ir;
-  p.seconds = seconds;
+  p.name = r.name;
+  p.scene = r.scene;
+  p.ran = r.ran;
+  p.re = r.re;
+  p.te = r.te;
+  p.transformOk = r.transformOk;
+  if (r.ran) p.rmse = r.rmse;
+  p.rmseOk = r.rmseOk;
+  p.countsForRecall = r.countsForRecall;
+  if (r.ran) p.ir = r.ir;
+  p.seconds = r.seconds;
   return p;
 }
 
 /// Two scenes of different sizes (A: 2 pairs, B: 5 pairs), see summarizeAveragesPairsAndScenes.
 std::vector<PairMetrics> twoScenes() {
-  //            name scene ran   RE    TE  TR-ok  rmse  ok   recall  IR   seconds
-  return {pair("A1", "A", true, 2.0, 0.05, true, 0.10, true, true, 0.50, 1.0),
-          pair("A2", "A", true, 10.0, 0.25, true, 0.50, false, false, 0.06, 3.0),
-          pair("B1", "B", true, 4.0, 0.10, true, 0.15, true, true, 0.05, 2.0),
-          pair("B2", "B", true, 30.0, 1.00, false, 0.90, false, true, 0.01, 5.0),
-          pair("B3", "B", false, 0.0, 0.0, false, 0.0, false, true, 0.0, 0.0),  // did not run
-          pair("B4", "B", true, 6.0, 0.20, true, 0.25, false, true, 0.20, 4.0),
-          pair("B5", "B", true, 8.0, 0.35, false, 0.19, true, false, 0.30, 6.0)};
+  const Row rows[] = {
+      // name scene ran   RE    TE  TR-ok  rmse  ok   recall  IR   seconds
+      {"A1", "A", true, 2.0, 0.05, true, 0.10, true, true, 0.50, 1.0},
+      {"A2", "A", true, 10.0, 0.25, true, 0.50, false, false, 0.06, 3.0},
+      {"B1", "B", true, 4.0, 0.10, true, 0.15, true, true, 0.05, 2.0},
+      {"B2", "B", true, 30.0, 1.00, false, 0.90, false, true, 0.01, 5.0},
+      {"B3", "B", false, 0.0, 0.0, false, 0.0, false, true, 0.0, 0.0},  // did not run
+      {"B4", "B", true, 6.0, 0.20, true, 0.25, false, true, 0.20, 4.0},
+      {"B5", "B", true, 8.0, 0.35, false, 0.19, true, false, 0.30, 6.0}};
+  std::vector<PairMetrics> pairs;
+  for (const Row& r : rows) pairs.push_back(toMetrics(r));
+  return pairs;
 }
 
 }  // namespace
@@ -91,16 +109,16 @@ private Q_SLOTS:
 };
 
 void TstMetrics::rotationErrorOfKnownRotations() {
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  EXPECT_NEAR(pare::eval::rotationErrorDeg(I, rotation(10.0, {1, 2, 3})), 10.0, 1e-9);
-  EXPECT_NEAR(pare::eval::rotationErrorDeg(rotation(10.0, {1, 2, 3}), I), 10.0, 1e-9);
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  EXPECT_NEAR(pare::eval::rotationErrorDeg(identity, rotation(10.0, {1, 2, 3})), 10.0, 1e-9);
+  EXPECT_NEAR(pare::eval::rotationErrorDeg(rotation(10.0, {1, 2, 3}), identity), 10.0, 1e-9);
   // Relative to an arbitrary rotation Q: RE(Q, Q·R10) = 10.
-  const Eigen::Matrix3d Q = rotation(71.0, {-0.4, 0.1, 0.9});
-  EXPECT_NEAR(pare::eval::rotationErrorDeg(Q, Q * rotation(10.0, {0, 1, 0})), 10.0, 1e-9);
-  EXPECT_NEAR(pare::eval::rotationErrorDeg(Q, Q), 0.0, 1e-5);
+  const Eigen::Matrix3d base = rotation(71.0, {-0.4, 0.1, 0.9});
+  EXPECT_NEAR(pare::eval::rotationErrorDeg(base, base * rotation(10.0, {0, 1, 0})), 10.0, 1e-9);
+  EXPECT_NEAR(pare::eval::rotationErrorDeg(base, base), 0.0, 1e-5);
   // (tr - 1)/2 reaches -1: the clamp keeps acos defined.
-  EXPECT_NEAR(pare::eval::rotationErrorDeg(I, rotation(180.0, {0, 0, 1})), 180.0, 1e-5);
-  EXPECT_NEAR(pare::eval::rotationErrorDeg(I, rotation(135.0, {1, 1, 0})), 135.0, 1e-9);
+  EXPECT_NEAR(pare::eval::rotationErrorDeg(identity, rotation(180.0, {0, 0, 1})), 180.0, 1e-5);
+  EXPECT_NEAR(pare::eval::rotationErrorDeg(identity, rotation(135.0, {1, 1, 0})), 135.0, 1e-9);
 }
 
 void TstMetrics::translationErrorIsTheDistance() {
@@ -129,18 +147,22 @@ void TstMetrics::evaluatePairThresholds() {
   EXPECT_NEAR(m.te, 0.2, 1e-12);
   QVERIFY(m.transformOk);
 
-  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-  m = pare::eval::evaluatePair(I, pose(0.0, {0, 0, 1}, {0.3, 0, 0}), config, nullptr, nullptr);
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  m = pare::eval::evaluatePair(identity, pose(0.0, {0, 0, 1}, {0.3, 0, 0}), config, nullptr,
+                               nullptr);
   QCOMPARE(m.te, 0.3);
   QVERIFY(!m.transformOk);  // TE < 0.3 is strict
-  m = pare::eval::evaluatePair(I, pose(14.9, {1, 0, 0}, {0, 0, 0}), config, nullptr, nullptr);
+  m = pare::eval::evaluatePair(identity, pose(14.9, {1, 0, 0}, {0, 0, 0}), config, nullptr,
+                               nullptr);
   QVERIFY(m.transformOk);
-  m = pare::eval::evaluatePair(I, pose(15.1, {1, 0, 0}, {0, 0, 0}), config, nullptr, nullptr);
+  m = pare::eval::evaluatePair(identity, pose(15.1, {1, 0, 0}, {0, 0, 0}), config, nullptr,
+                               nullptr);
   QVERIFY(!m.transformOk);
   MetricsConfig kitti;
   kitti.reThresholdDeg = 5.0;
   kitti.teThreshold = 2.0;
-  m = pare::eval::evaluatePair(I, pose(4.0, {1, 0, 0}, {1.5, 0, 0}), kitti, nullptr, nullptr);
+  m = pare::eval::evaluatePair(identity, pose(4.0, {1, 0, 0}, {1.5, 0, 0}), kitti, nullptr,
+                               nullptr);
   QVERIFY(m.transformOk);
 }
 
@@ -153,14 +175,14 @@ void TstMetrics::infoErrorDiagonal() {
   info.diagonal() << 100, 100, 100, 400, 400, 400;
   const double theta = 2.0 * std::asin(0.05) * 180.0 / kPi;
   const Eigen::Isometry3d delta = pose(theta, {1, 0, 0}, {0.03, 0.04, 0.0});
-  const Eigen::Isometry3d T_est = kTgt * delta;
-  EXPECT_NEAR(pare::eval::infoMatrixError(kTgt, T_est, info), 0.0125, 1e-12);
+  const Eigen::Isometry3d estimate = kTgt * delta;
+  EXPECT_NEAR(pare::eval::infoMatrixError(kTgt, estimate, info), 0.0125, 1e-12);
   // The other order (T_est·T_gt⁻¹) would give another value: ΔT must be T_gt⁻¹·T_est.
-  const Eigen::Isometry3d wrong = T_est * kTgt.inverse();
+  const Eigen::Isometry3d wrong = estimate * kTgt.inverse();
   QVERIFY(
       !near(pare::eval::infoMatrixError(Eigen::Isometry3d::Identity(), wrong, info), 0.0125, 1e-4));
 
-  const auto m = pare::eval::evaluatePair(kTgt, T_est, MetricsConfig{}, &info, nullptr);
+  const auto m = pare::eval::evaluatePair(kTgt, estimate, MetricsConfig{}, &info, nullptr);
   QVERIFY(m.rmse.has_value());
   EXPECT_NEAR(*m.rmse, std::sqrt(0.0125), 1e-12);
   QVERIFY(m.rmseOk);  // 0.0125 < 0.2² = 0.04
@@ -222,25 +244,28 @@ void TstMetrics::infoErrorOnRealGtInfoIsSquaredTranslation() {
 }
 
 void TstMetrics::infoErrorRejectsBadMatrix() {
-  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           (void)pare::eval::infoMatrixError(I, I, InfoMatrix::Zero()));
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, (void)pare::eval::infoMatrixError(
+                                                   identity, identity, InfoMatrix::Zero()));
   InfoMatrix nan = InfoMatrix::Identity();
   nan(2, 3) = std::numeric_limits<double>::quiet_NaN();
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, (void)pare::eval::infoMatrixError(I, I, nan));
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
+                           (void)pare::eval::infoMatrixError(identity, identity, nan));
 }
 
 void TstMetrics::explicitRmse() {
   // T_gt = I, T_est = R_z(90°): (1,0,0)→(0,1,0): |Δ|² = 2; (0,1,0)→(−1,0,0): 2; (0,0,1) and the
   // origin stay: 0, 0. Mean 1 → RMSE 1.
   const std::vector<Eigen::Vector3f> pts{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 0}};
-  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-  EXPECT_NEAR(pare::eval::transformRmse(pts, I, pose(90.0, {0, 0, 1}, {0, 0, 0})), 1.0, 1e-12);
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  EXPECT_NEAR(pare::eval::transformRmse(pts, identity, pose(90.0, {0, 0, 1}, {0, 0, 0})), 1.0,
+              1e-12);
   // A source-frame shift of 0.1 m moves every point by 0.1 m, whatever T_gt is.
   Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
   shift.translation() << 0, 0.1, 0;
   EXPECT_NEAR(pare::eval::transformRmse(pts, kTgt, kTgt * shift), 0.1, 1e-12);
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, (void)pare::eval::transformRmse({}, I, I));
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
+                           (void)pare::eval::transformRmse({}, identity, identity));
 
   // evaluatePair: points give the explicit RMSE; gt.info, when given, wins.
   const MetricsConfig config;
@@ -264,23 +289,23 @@ void TstMetrics::explicitRmse() {
 void TstMetrics::inlierRatioOfHandMadeSet() {
   // T_gt = [R_z(90°) | (1, 0, 0)]; target_i = T_gt·source_i + offset_i with |offset| =
   // 0, 0.05, 0.0992, 0.3, 0.11, 0.173: within 0.1 m → 3 of 6 = 0.5; within 0.2 m → 5 of 6.
-  const Eigen::Isometry3d T = pose(90.0, {0, 0, 1}, {1, 0, 0});
+  const Eigen::Isometry3d gt = pose(90.0, {0, 0, 1}, {1, 0, 0});
   std::vector<Eigen::Vector3f> src{{0, 0, 0}, {1, 0, 0}, {0, 1, 0},
                                    {1, 1, 1}, {2, 0, 0}, {0, 0, 3}};
   const std::vector<Eigen::Vector3d> offsets{{0, 0, 0},   {0.05, 0, 0}, {0, 0.06, 0.079},
                                              {0.3, 0, 0}, {0, 0, 0.11}, {0.1, 0.1, 0.1}};
   std::vector<Eigen::Vector3f> tgt;
   for (std::size_t i = 0; i < src.size(); ++i) {
-    tgt.push_back((T * src[i].cast<double>() + offsets[i]).cast<float>());
+    tgt.push_back((gt * src[i].cast<double>() + offsets[i]).cast<float>());
   }
   // (0,1,0) → (0,0,0), plus its offset.
   QVERIFY((tgt[2] - Eigen::Vector3f(0.0f, 0.06f, 0.079f)).norm() < 1e-6f);
-  QCOMPARE(pare::eval::inlierRatio(src, tgt, T, 0.1), 0.5);
-  QCOMPARE(pare::eval::inlierRatio(src, tgt, T, 0.2), 5.0 / 6.0);
+  QCOMPARE(pare::eval::inlierRatio(src, tgt, gt, 0.1), 0.5);
+  QCOMPARE(pare::eval::inlierRatio(src, tgt, gt, 0.2), 5.0 / 6.0);
   QCOMPARE(pare::eval::inlierRatio(src, tgt, Eigen::Isometry3d::Identity(), 0.1), 0.0);
-  QCOMPARE(pare::eval::inlierRatio({}, {}, T, 0.1), 0.0);
+  QCOMPARE(pare::eval::inlierRatio({}, {}, gt, 0.1), 0.0);
   src.pop_back();
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, (void)pare::eval::inlierRatio(src, tgt, T, 0.1));
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, (void)pare::eval::inlierRatio(src, tgt, gt, 0.1));
 }
 
 void TstMetrics::fmrCountsTheBoundary() {

@@ -2,16 +2,12 @@
 
 #include <pare/error.hpp>
 #include <pare/io/pairs_file.hpp>
-
-#include "test_support.hpp"
-
 #include <QTemporaryDir>
-
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using pare::io::PairEntry;
@@ -36,10 +32,11 @@ inline char* toString(const std::vector<std::string>& v) {
 
 namespace {
 
-// The shared files hold 8-9 significant digits, so their rotations are orthonormal to ~1e-8 only
-// and the reader projects them onto SO(3) (transformFromRowMajor): rotation entries may move by
-// ~1e-8, translations are kept exactly.
-constexpr double kRotationTol = 1e-7;
+// The 3DMatch ground truth is not exactly rigid (redkitchen gt.log: max |RᵀR − I| = 5e-4), and the
+// reader projects rotations onto SO(3) (transformFromRowMajor), which moves rotation entries by up
+// to 2e-4 there. Rotation entries are therefore compared within 1e-3 (plus an orthonormality
+// check); translations are kept exactly.
+constexpr double kRotationTol = 1e-3;
 
 bool near(double a, double b, double tol = kRotationTol) { return std::abs(a - b) <= tol; }
 
@@ -58,10 +55,11 @@ std::string readText(const fs::path& file) {
 
 Eigen::Isometry3d samplePose(double angleDeg, const Eigen::Vector3d& axis,
                              const Eigen::Vector3d& t) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(angleDeg * M_PI / 180.0, axis.normalized()).toRotationMatrix();
-  T.translation() = t;
-  return T;
+  Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+  result.linear() =
+      Eigen::AngleAxisd(angleDeg * M_PI / 180.0, axis.normalized()).toRotationMatrix();
+  result.translation() = t;
+  return result;
 }
 
 void compareEntries(const PairEntry& a, const PairEntry& b) {
@@ -123,6 +121,8 @@ void TstPairsFile::readsRedkitchenPairs() {
   QCOMPARE(m(2, 3), 0.11487489);
   QCOMPARE(m(3, 0), 0.0);
   QCOMPARE(m(3, 3), 1.0);
+  const Eigen::Matrix3d rot = first.T_target_source.linear();
+  QVERIFY((rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-12);
 
   // 7 -> 0 is the 3DLoMatch pair, stored as .pcd.
   const PairEntry& lo = pairs[2];

@@ -4,13 +4,10 @@
 #include <pare/error.hpp>
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/pairs_file.hpp>
-
-#include "test_support.hpp"
-
 #include <QTemporaryDir>
-
 #include <cmath>
 #include <fstream>
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using pare::eval::BenchmarkScene;
@@ -31,9 +28,16 @@ namespace {
 const char* const kMeta = "3dmatch-benchmark-meta";
 const char* const kRedkitchen = "3dmatch-benchmark-meta/3DMatch/7-scenes-redkitchen";
 
-// gt.log holds %.8e values whose rotations are orthonormal to ~1e-8 only: the reader projects them
-// onto SO(3) (transformFromRowMajor), so rotation entries may move by ~1e-8; translations are kept.
-bool near(double a, double b, double tol = 1e-7) { return std::abs(a - b) <= tol; }
+// The 3DMatch gt.log rotations are not exactly orthonormal (redkitchen: max |RᵀR − I| = 5e-4); the
+// reader projects them onto SO(3) (transformFromRowMajor), moving entries by up to 2e-4. Rotation
+// entries are compared within 1e-3 (plus an orthonormality check), translations exactly.
+bool near(double a, double b, double tol = 1e-3) { return std::abs(a - b) <= tol; }
+
+bool orthonormal(const Eigen::Isometry3d& transform) {
+  const Eigen::Matrix3d rot = transform.linear();
+  return (rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-12 &&
+         rot.determinant() > 0.0;
+}
 
 fs::path writeText(const fs::path& file, const std::string& text) {
   fs::create_directories(file.parent_path());
@@ -85,6 +89,7 @@ void TstThreeDMatch::readsRedkitchenGtLog() {
   QVERIFY(near(first(1, 0), -6.61289946e-02));
   QCOMPARE(first(2, 3), 1.14874890e-01);
   QCOMPARE(first(3, 3), 1.0);
+  for (const auto& e : log) QVERIFY(orthonormal(e.T_target_source));
   // Record 100: "5 16 60", second matrix row 2.23830760e-01 9.24398860e-01 3.08594716e-01
   // -2.44720609e-01.
   QCOMPARE(log[100].id0, 5);

@@ -130,6 +130,7 @@ private Q_SLOTS:
   void panAndZoomChangeTheImage();
   void mouseDragOrbitsAndKeyResets();
   void emptyCloudHidesLayer();
+  void survivesReparenting();
 
 private:
   QImage render() { return view_->grabFramebuffer(); }
@@ -272,6 +273,22 @@ void TestVtkView::emptyCloudHidesLayer() {
   QCOMPARE(view_->targetPointCount(), std::size_t{0});
   const PixelCounts counts = countPixels(render());
   QVERIFY2(counts.target == 0 && counts.source > 2000, qPrintable(describe(counts)));
+}
+
+void TestVtkView::survivesReparenting() {
+  showClouds();
+  QVERIFY(countPixels(render()).source > 2000);
+  // Moving the widget into another window destroys its GL context and creates a new one: VTK
+  // releases its resources in the old context and initialises again in the new one.
+  QWidget container;
+  container.resize(kViewWidth, kViewHeight);
+  view_->setParent(&container);
+  view_->setGeometry(0, 0, kViewWidth, kViewHeight);
+  container.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&container));
+  const PixelCounts counts = countPixels(render());
+  QVERIFY2(counts.source > 2000 && counts.target > 2000, qPrintable(describe(counts)));
+  view_->setParent(nullptr);  // back to a top-level before the container dies
 }
 
 int main(int argc, char** argv) {

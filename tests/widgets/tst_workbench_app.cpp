@@ -4,6 +4,7 @@
 #include "test_support.hpp"
 
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QImage>
 #include <QProcess>
@@ -29,6 +30,13 @@ struct Run {
 
 Run runWorkbench(const QStringList& arguments, int timeoutMs) {
   QProcess process;
+  // A private runtime dir keeps Qt's "XDG_RUNTIME_DIR not set" warning out of stderr.
+  static QTemporaryDir runtimeDir;
+  QFile::setPermissions(runtimeDir.path(),
+                        QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+  QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
+  environment.insert(QStringLiteral("XDG_RUNTIME_DIR"), runtimeDir.path());
+  process.setProcessEnvironment(environment);
   process.start(QStringLiteral(PARE_WORKBENCH), arguments);
   Run run;
   if (!process.waitForStarted(10000)) {
@@ -121,8 +129,9 @@ void TestWorkbenchApp::screenshotAfterRegistration() {
                                600000);
   QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
   verifyScreenshot(png);
-  // stdout carries the status line: "fpfh: Ok · N inliers · T s · RE x° TE y m".
-  QVERIFY2(run.out.contains(QStringLiteral("fpfh: Ok")), qPrintable(describe(run)));
+  // stdout carries the status line: "fpfh: ok · N inliers · T s · RE x° TE y m".
+  QVERIFY2(run.out.contains(QStringLiteral("fpfh: ok"), Qt::CaseInsensitive),
+           qPrintable(describe(run)));
   const QRegularExpression errors(QStringLiteral("RE ([0-9.]+)\u00b0 TE ([0-9.]+) m"));
   const auto match = errors.match(run.out);
   QVERIFY2(match.hasMatch(), qPrintable(describe(run)));

@@ -12,6 +12,7 @@ namespace pare::ui::detail {
 namespace {
 
 constexpr double kOrbitDegreesPerViewport = 200.0;  // a full-height drag turns 200 degrees
+constexpr double kResetDolly = 1.3;  // the bounding sphere leaves wide margins: come closer
 
 /// World-space length of one pixel at the focal point.
 double worldPerPixel(vtkCamera& camera, int heightPixels) {
@@ -81,7 +82,8 @@ void resetCamera(vtkRenderer& renderer) {
   camera->SetFocalPoint(0.0, 0.0, 0.0);
   camera->SetPosition(0.0, 0.0, -1.0);
   camera->SetViewUp(0.0, -1.0, 0.0);
-  renderer.ResetCamera();  // keeps the direction, fits the visible props
+  renderer.ResetCamera();  // keeps the direction, fits the bounding sphere of the visible props
+  camera->Dolly(kResetDolly);
   renderer.ResetCameraClippingRange();
 }
 

@@ -1,5 +1,6 @@
 #include "status_panel.hpp"
 
+#include <QFrame>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
@@ -20,7 +21,11 @@ StatusPanel::StatusPanel(QStatusBar& bar)
   progress_->setRange(0, 100);
   progress_->setMaximumWidth(260);
   progress_->setTextVisible(true);
+  auto* separator = new QFrame(&bar);
+  separator->setFrameShape(QFrame::VLine);
+  separator->setFrameShadow(QFrame::Sunken);
   bar.addWidget(counts_);
+  bar.addWidget(separator);
   bar.addWidget(result_, 1);
   bar.addPermanentWidget(progress_);
   bar.addPermanentWidget(cancel_);

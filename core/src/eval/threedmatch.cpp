@@ -1,13 +1,11 @@
 #include <pare/error.hpp>
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/transform_io.hpp>
-
-#include "io/io_detail.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string_view>
+#include "io/io_detail.hpp"
 
 namespace pare::eval {
 
@@ -124,7 +122,7 @@ std::string folderName(const fs::path& folder) {
 std::string benchmarkLabel(const BenchmarkScene& scene) {
   fs::path p = fs::absolute(scene.folder).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
-  const std::string parent = p.parent_path().filename().string();
+  std::string parent = p.parent_path().filename().string();
   if (detail::toLower(parent).find("match") != std::string::npos) return parent;
   return scene.name;
 }
@@ -164,8 +162,8 @@ std::map<PairKey, InfoMatrix> readGtInfo(const fs::path& file) {
     std::array<double, 36> values{};
     readMatrixRows(reader, 6, 6, h, values.data());
     InfoMatrix info;
-    for (int r = 0; r < 6; ++r) {
-      for (int c = 0; c < 6; ++c) info(r, c) = values[static_cast<std::size_t>(r * 6 + c)];
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      info(static_cast<Eigen::Index>(i / 6), static_cast<Eigen::Index>(i % 6)) = values[i];
     }
     if (!info.allFinite()) reader.fail("non-finite value in the information matrix");
     if (!infos.emplace(PairKey{h.id0, h.id1}, info).second) {
@@ -236,7 +234,7 @@ fs::path findFragment(const BenchmarkScene& scene, int id, const fs::path& fragm
   const std::string stem = "cloud_bin_" + std::to_string(id);
   for (const fs::path& folder : folders) {
     for (const char* ext : kExtensions) {
-      const fs::path candidate = folder / (stem + ext);
+      fs::path candidate = folder / (stem + ext);
       std::error_code ec;
       if (fs::is_regular_file(candidate, ec)) return candidate;
     }

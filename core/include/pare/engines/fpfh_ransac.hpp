@@ -20,7 +20,8 @@ struct FpfhRansacConfig {
   int normalMaxNeighbors = 30;      ///<     Open3D KDTreeSearchParamHybrid max_nn for normals
   double featureRadiusFactor = 5.0; ///<     FPFH radius = factor * voxelSize
   int featureMaxNeighbors = 100;    ///<     Open3D max_nn for FPFH
-  bool mutualFilter = false;        ///<     keep only mutual nearest feature matches
+  bool mutualFilter = true;         ///<     keep only mutual nearest feature matches (measured:
+                                    ///<     6/6 redkitchen pairs for 6 seeds vs 5/6 without)
   double distanceFactor = 1.5;      ///<     inlier distance = factor * voxelSize
   double edgeLengthRatio = 0.9;     ///<     sample edge-length similarity check
   int maxIterations = 100000;       ///<     RANSAC iterations upper bound

@@ -1,0 +1,177 @@
+// The workbench main window: loading, menus, background runs, safe shutdown (run under xvfb-run).
+
+#include <pare/error.hpp>
+#include <pare/io/transform_io.hpp>
+#include <pare/widgets/cloud_view.hpp>
+#include <pare/widgets/main_window.hpp>
+#include <pare/widgets/vtk_view.hpp>
+
+#include "test_support.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QLabel>
+#include <QProgressBar>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+
+#include <memory>
+
+namespace {
+
+QString samplePath(const char* name) {
+  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
+}
+
+}  // namespace
+
+class TestMainWindow : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void init();
+  void cleanup();
+  void loadsTheSamplePair();
+  void loadErrorNamesTheFileAndKeepsThePair();
+  void runNeedsBothClouds();
+  void menusHaveTheActions();
+  void fpfhThenIcpAlignTheSample();
+  void closingDuringARunIsSafe();
+  void destroyingDuringARunIsSafe();
+
+private:
+  void loadSample();
+  QAction* action(const char* name) { return window_->findChild<QAction*>(QLatin1String(name)); }
+  QString countsText() {
+    return window_->findChild<QLabel*>(QStringLiteral("pointCounts"))->text();
+  }
+
+  std::unique_ptr<pare::ui::MainWindow> window_;
+};
+
+void TestMainWindow::init() {
+  window_ = std::make_unique<pare::ui::MainWindow>();
+  window_->setErrorDialogsEnabled(false);
+  window_->resize(800, 600);
+  window_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+}
+
+void TestMainWindow::cleanup() { window_.reset(); }
+
+void TestMainWindow::loadSample() {
+  window_->loadSource(samplePath("src.npy"));
+  window_->loadTarget(samplePath("ref.npy"));
+  window_->loadGroundTruth(samplePath("gt.npy"));
+}
+
+void TestMainWindow::loadsTheSamplePair() {
+  QVERIFY(countsText().contains(QStringLiteral("source: none")));
+  loadSample();
+  QCOMPARE(window_->cloudView().sourcePointCount(), std::size_t{15953});
+  QCOMPARE(window_->cloudView().targetPointCount(), std::size_t{18977});
+  QVERIFY2(countsText().contains(QStringLiteral("15953")) &&
+               countsText().contains(QStringLiteral("18977")) &&
+               countsText().contains(QStringLiteral("ground truth")),
+           qPrintable(countsText()));
+  QVERIFY(window_->cloudView().sourcePose().isApprox(Eigen::Isometry3d::Identity()));
+}
+
+void TestMainWindow::loadErrorNamesTheFileAndKeepsThePair() {
+  loadSample();
+  QTemporaryDir dir;
+  const QString missing = dir.filePath(QStringLiteral("missing.ply"));
+  try {
+    window_->loadSource(missing);
+    QFAIL("loadSource accepted a missing file");
+  } catch (const pare::IoError& error) {
+    QVERIFY2(QString::fromUtf8(error.what()).contains(missing), error.what());
+  }
+  QVERIFY(!window_->openTarget(missing));
+  QVERIFY(window_->resultStatusText().contains(missing));
+  // What was loaded before stays.
+  QCOMPARE(window_->cloudView().sourcePointCount(), std::size_t{15953});
+  QCOMPARE(window_->cloudView().targetPointCount(), std::size_t{18977});
+}
+
+void TestMainWindow::runNeedsBothClouds() {
+  window_->loadSource(samplePath("src.npy"));
+  QVERIFY(!window_->runRegistration(QStringLiteral("fpfh")));
+  QVERIFY(!window_->isRegistrationRunning());
+  QVERIFY(window_->resultStatusText().contains(QStringLiteral("Load")));
+}
+
+void TestMainWindow::menusHaveTheActions() {
+  for (const char* name : {"actionOpenSource", "actionOpenTarget", "actionQuit", "actionRunFpfh",
+                           "actionRunIcp", "actionCancel", "actionResetView"}) {
+    QVERIFY2(action(name) != nullptr, name);
+  }
+  QVERIFY(!action("actionCancel")->isEnabled());
+  QVERIFY(action("actionRunFpfh")->isEnabled());
+}
+
+void TestMainWindow::fpfhThenIcpAlignTheSample() {
+  loadSample();
+  QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
+  action("actionRunFpfh")->trigger();
+  QVERIFY(window_->isRegistrationRunning());
+  QVERIFY(action("actionCancel")->isEnabled());
+  QVERIFY(!action("actionRunIcp")->isEnabled());
+  QVERIFY(window_->findChild<QProgressBar*>(QStringLiteral("registrationProgress"))->isVisible());
+  QVERIFY(ended.wait(300000));
+  QCOMPARE(ended.takeFirst().at(0).toBool(), true);
+  QVERIFY(!action("actionCancel")->isEnabled());
+  QVERIFY(window_->lastResult().has_value());
+  const pare::RegistrationResult fpfh = *window_->lastResult();
+  QCOMPARE(fpfh.engine, std::string("fpfh"));
+  QCOMPARE(fpfh.status, pare::RegistrationStatus::Ok);
+  // The source is drawn under the result, and the status bar reports it against ground truth.
+  QVERIFY(window_->cloudView().sourcePose().isApprox(fpfh.T_target_source));
+  QVERIFY2(window_->resultStatusText().contains(QStringLiteral("RE ")),
+           qPrintable(window_->resultStatusText()));
+  const Eigen::Isometry3d T_gt = pare::io::readTransform(pare::test::resourcesDir() / "sample" /
+                                                         "gt.npy");
+  PARE_EXPECT_POSE_NEAR(T_gt, fpfh.T_target_source, 15.0, 0.3);  // 3DMatch success thresholds
+
+  action("actionRunIcp")->trigger();  // refines from what is on screen
+  QVERIFY(ended.wait(300000));
+  QCOMPARE(ended.takeFirst().at(0).toBool(), true);
+  const pare::RegistrationResult icp = *window_->lastResult();
+  QCOMPARE(icp.engine, std::string("icp"));
+  QVERIFY2(icp.status == pare::RegistrationStatus::Ok ||
+               icp.status == pare::RegistrationStatus::NotConverged,
+           pare::toString(icp.status));
+  QVERIFY(window_->cloudView().sourcePose().isApprox(icp.T_target_source));
+  PARE_EXPECT_POSE_NEAR(T_gt, icp.T_target_source, 15.0, 0.3);
+  qInfo("%s", qPrintable(window_->resultStatusText()));
+}
+
+void TestMainWindow::closingDuringARunIsSafe() {
+  loadSample();
+  QVERIFY(window_->runRegistration(QStringLiteral("fpfh")));
+  QTest::qWait(150);  // let the engine get going
+  QElapsedTimer clock;
+  clock.start();
+  window_->close();
+  QVERIFY(!window_->isRegistrationRunning());
+  QVERIFY2(clock.elapsed() < 10000, qPrintable(QString::number(clock.elapsed())));
+  qInfo("close during FPFH returned after %lld ms", static_cast<long long>(clock.elapsed()));
+}
+
+void TestMainWindow::destroyingDuringARunIsSafe() {
+  loadSample();
+  QVERIFY(window_->runRegistration(QStringLiteral("fpfh")));
+  QTest::qWait(150);
+  window_.reset();  // the destructor cancels and joins the worker thread
+  QTest::qWait(50);
+}
+
+int main(int argc, char** argv) {
+  pare::ui::VtkView::setDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  TestMainWindow test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_main_window.moc"
