@@ -2,12 +2,16 @@
 
 #include <pare/error.hpp>
 #include <pare/io/pairs_file.hpp>
+
+#include "test_support.hpp"
+
 #include <QTemporaryDir>
+
 #include <Eigen/Geometry>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using pare::io::PairEntry;
@@ -271,7 +275,7 @@ void TstPairsFile::roundTripsThroughWrite() {
   QTemporaryDir tmp;
   QVERIFY(tmp.isValid());
   const fs::path dir = fs::path(tmp.path().toStdString()).lexically_normal();
-  std::vector<PairEntry> pairs(5);
+  std::vector<PairEntry> pairs(6);
   pairs[0].source = dir / "cloud_bin_1.ply";
   pairs[0].target = dir / "cloud_bin_0.ply";
   pairs[0].labels = {"3DMatch"};
@@ -285,7 +289,7 @@ void TstPairsFile::roundTripsThroughWrite() {
   pairs[2].source = dir / "s.xyz";  // no ground truth, but labels
   pairs[2].target = dir / "t.xyz";
   pairs[2].hasGroundTruth = false;
-  pairs[2].labels = {"KITTI"};
+  pairs[2].labels = {"KITTI", "3"};      // a numeric label is written "3" (else: a matrix value)
   pairs[3].source = "/elsewhere/p.ply";  // absolute, far away
   pairs[3].target = dir / "q.ply";
   pairs[3].overlap = 0.5;  // no benchmark label: written overlap=0.5
@@ -294,6 +298,10 @@ void TstPairsFile::roundTripsThroughWrite() {
   pairs[4].target = dir / "d.ply";
   pairs[4].labels = {"3DLoMatch"};
   pairs[4].overlap = 2.5;  // out of [0,1]: written overlap=2.5
+  pairs[5].source = dir / "e.ply";
+  pairs[5].target = dir / "f.ply";
+  pairs[5].labels = {"7", "0.5", "scene=fake"};  // text that looks like a number or a key
+  pairs[5].overlap = 0.25;
   for (auto& p : pairs) {
     p.sourceId = p.source.stem() == "cloud_bin_1" ? 1 : -1;
     p.targetId = p.target.stem() == "cloud_bin_0" ? 0 : -1;
@@ -308,7 +316,10 @@ void TstPairsFile::roundTripsThroughWrite() {
       text.c_str());
   QVERIFY2(text.find("\"sub dir/a#1.pcd\" sub/b.ply \"label with space\" x ") != std::string::npos,
            text.c_str());
-  QVERIFY2(text.find("\ns.xyz t.xyz KITTI\n") != std::string::npos, text.c_str());
+  QVERIFY2(text.find("\ns.xyz t.xyz KITTI \"3\"\n") != std::string::npos, text.c_str());
+  QVERIFY2(
+      text.find("\ne.ply f.ply \"7\" 0.25 \"0.5\" \"scene=fake\" 1 0 0 0 ") != std::string::npos,
+      text.c_str());
   QVERIFY2(text.find("\n/elsewhere/p.ply q.ply overlap=0.5 ") != std::string::npos, text.c_str());
   QVERIFY2(text.find("c.ply d.ply 3DLoMatch overlap=2.5 ") != std::string::npos, text.c_str());
 

@@ -4,10 +4,13 @@
 #include <pare/error.hpp>
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/pairs_file.hpp>
+
+#include "test_support.hpp"
+
 #include <QTemporaryDir>
+
 #include <cmath>
 #include <fstream>
-#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using pare::eval::BenchmarkScene;

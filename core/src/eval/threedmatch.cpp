@@ -1,11 +1,13 @@
 #include <pare/error.hpp>
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/transform_io.hpp>
+
+#include "io/io_detail.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string_view>
-#include "io/io_detail.hpp"
 
 namespace pare::eval {
 

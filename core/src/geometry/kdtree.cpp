@@ -79,8 +79,7 @@ KnnTable KdTree::knnBatch(const std::vector<Eigen::Vector3f>& queries, int k) co
           table.sqDistances[row + j] = d[j];
         } else {  // fewer support points than k: repeat local index 0 (reference behaviour)
           table.indices[row + j] = 0;
-          table.sqDistances[row + j] =
-              (impl_->points[0] - queries[static_cast<std::size_t>(q)]).squaredNorm();
+          table.sqDistances[row + j] = std::numeric_limits<float>::infinity();
         }
       }
     }

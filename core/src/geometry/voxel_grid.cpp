@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <string>
+#include <unordered_map>
 
 namespace pare {
 namespace {
@@ -58,19 +59,31 @@ std::size_t assignSlots(const std::vector<std::uint64_t>& keys, std::vector<int>
 }  // namespace
 
 std::vector<Eigen::Vector3f> gridSubsample(const std::vector<Eigen::Vector3f>& points,
-                                           float voxelSize) {
+                                           float voxelSize, VoxelOrder order) {
   if (points.empty()) return {};
+  const std::vector<std::uint64_t> keys = voxelKeys(points, voxelSize);
   std::vector<int> slotOfPoint;
-  const std::size_t numSlots = assignSlots(voxelKeys(points, voxelSize), slotOfPoint);
+  std::size_t numSlots = 0;
+  if (order == VoxelOrder::AscendingKey) {
+    numSlots = assignSlots(keys, slotOfPoint);
+  } else {
+    // Same container and insertion sequence as the reference: its iteration order is the order.
+    std::unordered_map<std::size_t, int> firstSeen;
+    for (const std::uint64_t k : keys) firstSeen.emplace(static_cast<std::size_t>(k), 0);
+    int slot = 0;
+    for (auto& entry : firstSeen) entry.second = slot++;
+    slotOfPoint.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) slotOfPoint[i] = firstSeen.at(static_cast<std::size_t>(keys[i]));
+    numSlots = firstSeen.size();
+  }
   std::vector<Eigen::Vector3f> sums(numSlots, Eigen::Vector3f::Zero());
-  std::vector<float> counts(numSlots, 0.0f);
-  // float32 accumulation in input order, like the reference extension.
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  std::vector<int> counts(numSlots, 0);
+  for (std::size_t i = 0; i < points.size(); ++i) {  // float32, input order
     const auto s = static_cast<std::size_t>(slotOfPoint[i]);
     sums[s] += points[i];
-    counts[s] += 1.0f;
+    counts[s] += 1;
   }
-  for (std::size_t s = 0; s < numSlots; ++s) sums[s] /= counts[s];
+  for (std::size_t s = 0; s < numSlots; ++s) sums[s] *= static_cast<float>(1.0 / counts[s]);
   return sums;
 }
 

@@ -90,27 +90,29 @@ fs::path resolve(const fs::path& folder, const std::string& text) {
   return (folder / p).lexically_normal();
 }
 
-/// Moves `scene=`, `overlap=` and the benchmark-overlap number out of the labels.
-void applyLabels(PairEntry& entry, const std::vector<std::string>& labels) {
-  for (const std::string& label : labels) {
-    if (startsWith(label, kScenePrefix)) {
-      entry.scene = label.substr(kScenePrefix.size());
-    } else if (startsWith(label, kOverlapPrefix)) {
-      if (!detail::parseDouble(std::string_view(label).substr(kOverlapPrefix.size()),
-                               entry.overlap)) {
-        throw LineError("bad number in label " + detail::quoted(label));
+/// Moves `scene=`, `overlap=` and the benchmark-overlap number out of the labels. Quoted fields
+/// are text: never an overlap, and a quoted first label counts as a benchmark name.
+void applyLabels(PairEntry& entry, const std::vector<Field>& labels) {
+  std::vector<Field> kept;
+  for (const Field& label : labels) {
+    if (!label.quoted && startsWith(label.text, kScenePrefix)) {
+      entry.scene = label.text.substr(kScenePrefix.size());
+    } else if (!label.quoted && startsWith(label.text, kOverlapPrefix)) {
+      const std::string_view number = std::string_view(label.text).substr(kOverlapPrefix.size());
+      if (!detail::parseDouble(number, entry.overlap)) {
+        throw LineError("bad number in label " + detail::quoted(label.text));
       }
     } else {
-      entry.labels.push_back(label);
+      kept.push_back(label);
     }
   }
-  auto& kept = entry.labels;
   double value = 0.0;
-  if (entry.overlap < 0.0 && kept.size() >= 2 && !isNumber(kept[0]) &&
-      detail::parseDouble(kept[1], value) && value >= 0.0 && value <= 1.0) {
+  if (entry.overlap < 0.0 && kept.size() >= 2 && !isNumber(kept[0], value) &&
+      isNumber(kept[1], value) && value >= 0.0 && value <= 1.0) {
     entry.overlap = value;
     kept.erase(kept.begin() + 1);
   }
+  for (const Field& label : kept) entry.labels.push_back(label.text);
 }
 
 /// Fields after the two paths: labels, then (optionally) the 16 matrix values.
@@ -140,9 +142,7 @@ void parseRest(PairEntry& entry, const std::vector<Field>& rest) {
   } else {
     throw LineError("expected 16 matrix values, found " + std::to_string(numericCount));
   }
-  std::vector<std::string> labels;
-  for (std::size_t i = 0; i < numLabels; ++i) labels.push_back(rest[i].text);
-  applyLabels(entry, labels);
+  applyLabels(entry, std::vector<Field>(rest.begin(), rest.begin() + static_cast<long>(numLabels)));
 }
 
 PairEntry parseLine(const std::vector<Field>& fields, const fs::path& folder, int line) {
@@ -174,12 +174,17 @@ std::string formatShortest(double v) {
   return std::string(buf.data(), r.ptr);
 }
 
-/// A field as the reader will split it back: quoted when empty or holding spaces or a `#`.
-std::string fieldText(const std::string& text) {
+/// A field as the reader will split it back: quoted when empty or holding spaces or a `#`, and
+/// (with @p asText) when it would otherwise read as a number or a `scene=`/`overlap=` label.
+std::string fieldText(const std::string& text, bool asText = false) {
   if (text.find('"') != std::string::npos) {
     throw InvalidInput("pairs file fields cannot contain '\"': " + text);
   }
-  const bool plain = !text.empty() && text.find_first_of(" \t\r\n#") == std::string::npos;
+  bool plain = !text.empty() && text.find_first_of(" \t\r\n#") == std::string::npos;
+  if (asText &&
+      (isNumber(text) || startsWith(text, kScenePrefix) || startsWith(text, kOverlapPrefix))) {
+    plain = false;
+  }
   return plain ? text : "\"" + text + "\"";
 }
 
@@ -194,10 +199,9 @@ std::string pathText(const fs::path& p, const fs::path& folder) {
 std::vector<std::string> labelFields(const PairEntry& e) {
   std::vector<std::string> out;
   const bool overlapKnown = e.overlap >= 0.0;
-  const bool inline01 =
-      overlapKnown && e.overlap <= 1.0 && !e.labels.empty() && !isNumber(e.labels[0]);
+  const bool inline01 = overlapKnown && e.overlap <= 1.0 && !e.labels.empty();
   for (std::size_t i = 0; i < e.labels.size(); ++i) {
-    out.push_back(fieldText(e.labels[i]));
+    out.push_back(fieldText(e.labels[i], true));
     if (i == 0 && inline01) out.push_back(formatShortest(e.overlap));
   }
   if (overlapKnown && !inline01)

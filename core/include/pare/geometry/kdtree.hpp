@@ -44,7 +44,7 @@ public:
               std::vector<float>& sqDistances, int maxNeighbors = 0) const;
 
   /// @brief Batch k-NN in parallel. If the tree has fewer than k points the tail slots repeat
-  ///        index 0 (the reference kernel's behaviour, spec §2.4) with distance to point 0.
+  ///        index 0 (the reference kernel's behaviour, spec §2.4) with distance +inf.
   [[nodiscard]] KnnTable knnBatch(const std::vector<Eigen::Vector3f>& queries, int k) const;
 
 private:

@@ -8,13 +8,22 @@
 
 namespace pare {
 
-/// @brief One output point per occupied voxel: the float32 mean of its points, accumulated in
-///        input order. Grid origin = per-axis minimum of the cloud; voxel index
-///        i_a = floor((p_a - min_a) / v); key = i_x + n_x (i_y + n_y i_z) with
-///        n_a = floor((max_a - min_a) / v) + 1. Output in ascending key order (deterministic).
+/// @brief Order of the output voxels of gridSubsample().
+enum class VoxelOrder {
+  AscendingKey,   ///< ascending voxel key: deterministic everywhere
+  ReferenceHash,  ///< the iteration order of the reference implementation's hash map (GCC
+                  ///< libstdc++ std::unordered_map, keys inserted in first-seen order): makes
+                  ///< PARE-Net preprocessing reproduce the official point order exactly
+};
+
+/// @brief One output point per occupied voxel: the float32 sum of its points, accumulated in
+///        input order, times (float)(1.0 / count) (spec §2.2, fixtures README §5.1). Grid origin =
+///        per-axis minimum of the cloud; voxel index i_a = floor((p_a - min_a) / v) in float32;
+///        key = i_x + n_x (i_y + n_y i_z) with n_a = floor((max_a - min_a) / v) + 1.
 /// @throws pare::InvalidInput for voxelSize <= 0 / non-finite, or a grid too fine for 64-bit keys.
 [[nodiscard]] std::vector<Eigen::Vector3f> gridSubsample(const std::vector<Eigen::Vector3f>& points,
-                                                         float voxelSize);
+                                                         float voxelSize,
+                                                         VoxelOrder order = VoxelOrder::AscendingKey);
 
 /// @brief Same for a whole cloud: normals (renormalised), colours and intensity are averaged too.
 ///        When @p voxelOfPoint is given it receives, per input point, its output index.

@@ -9,7 +9,9 @@
 ///   (`3DMatch 0.786` → labels {"3DMatch"}, overlap 0.786);
 /// - `overlap=<v>` sets the overlap (written when it cannot go after a benchmark label);
 /// - `scene=<name>` sets the scene.
-/// These are taken out of `labels`, so read → write → read gives back the same entries.
+/// These are taken out of `labels`. A quoted field is always text (never a number, an overlap or a
+/// `key=` label); the writer quotes labels that would read otherwise, so read → write → read gives
+/// back the same entries.
 /// Fragment ids come from `cloud_bin_<n>` file stems.
 
 #include <Eigen/Geometry>
