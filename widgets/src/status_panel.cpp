@@ -19,7 +19,8 @@ StatusPanel::StatusPanel(QStatusBar& bar)
   progress_->setObjectName(QStringLiteral("registrationProgress"));
   cancel_->setObjectName(QStringLiteral("cancelRegistration"));
   progress_->setRange(0, 100);
-  progress_->setMaximumWidth(260);
+  progress_->setMinimumWidth(220);
+  progress_->setMaximumWidth(320);
   progress_->setTextVisible(true);
   auto* separator = new QFrame(&bar);
   separator->setFrameShape(QFrame::VLine);
@@ -42,7 +43,7 @@ QString StatusPanel::resultText() const { return result_->text(); }
 void StatusPanel::showProgress(const QString& engineName) {
   engineName_ = engineName;
   progress_->setValue(0);
-  progress_->setFormat(QStringLiteral("%1: starting").arg(engineName_));
+  progress_->setFormat(QStringLiteral("starting %1").arg(engineName_));
   progress_->show();
   cancel_->setEnabled(true);
   cancel_->show();
@@ -50,7 +51,8 @@ void StatusPanel::showProgress(const QString& engineName) {
 
 void StatusPanel::setProgress(int percent, const QString& stage) {
   progress_->setValue(percent);
-  progress_->setFormat(QStringLiteral("%1: %2 %p%").arg(engineName_, stage));
+  // The engine name is already in the result label ("running fpfh..."): stage and percent only.
+  progress_->setFormat(QStringLiteral("%1 %p%").arg(stage));
 }
 
 void StatusPanel::hideProgress() {
