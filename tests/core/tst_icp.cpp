@@ -20,12 +20,14 @@ struct Pair {
 };
 
 Pair redkitchen(bool reversed) {
-  const auto pairs = io::readPairsFile(test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt");
-  const auto& p = pairs.at(0);  // cloud_bin_1 -> cloud_bin_0, 79 % overlap
-  auto a = std::make_shared<PointCloud>(io::readCloud(p.source));
-  auto b = std::make_shared<PointCloud>(io::readCloud(p.target));
-  if (reversed) return {b, a, p.T_target_source.inverse()};
-  return {a, b, p.T_target_source};
+  static const Pair forward = [] {  // read once for all test rows
+    const auto pairs = io::readPairsFile(test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt");
+    const auto& p = pairs.at(0);  // cloud_bin_1 -> cloud_bin_0, 79 % overlap
+    return Pair{std::make_shared<PointCloud>(io::readCloud(p.source)),
+                std::make_shared<PointCloud>(io::readCloud(p.target)), p.T_target_source};
+  }();
+  if (reversed) return {forward.target, forward.source, forward.gt.inverse()};
+  return forward;
 }
 
 }  // namespace
