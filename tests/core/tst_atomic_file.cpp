@@ -2,14 +2,11 @@
 
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
-
 #include <QtTest/QtTest>
-
-#include "test_support.hpp"
-
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 
@@ -123,8 +120,8 @@ private Q_SLOTS:
     QTemporaryDir dir;
     const fs::path target = fs::path(dir.path().toStdString()) / "sub";
     fs::create_directory(target);
-    QVERIFY_THROWS_EXCEPTION(pare::IoError,
-                             pare::io::writeFileAtomically(target, [](std::ostream& out) { out << "x"; }));
+    QVERIFY_THROWS_EXCEPTION(pare::IoError, pare::io::writeFileAtomically(
+                                                target, [](std::ostream& out) { out << "x"; }));
     QVERIFY(fs::is_directory(target));
     QCOMPARE(entries(dir), QStringList{});
   }

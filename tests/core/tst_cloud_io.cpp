@@ -439,6 +439,33 @@ private Q_SLOTS:
     }
   }
 
+  void readsListsInsideTheVertexElement_data() {
+    QTest::addColumn<QString>("encoding");
+    for (const char* e : {"ascii", "binary_little_endian", "binary_big_endian"}) {
+      QTest::newRow(e) << QString(e);
+    }
+  }
+  void readsListsInsideTheVertexElement() {
+    QFETCH(QString, encoding);
+    const std::string enc = encoding.toStdString();
+    std::string ply = "ply\nformat " + enc +
+                      " 1.0\nelement vertex 3\nproperty float x\nproperty list uchar float extra\n"
+                      "property float y\nproperty float z\nend_header\n";
+    for (int i = 0; i < 3; ++i) {
+      putPly(ply, enc, "float", i);
+      putPly(ply, enc, "uchar", i);  // lists of 0, 1 and 2 floats
+      for (int k = 0; k < i; ++k) putPly(ply, enc, "float", 99);
+      putPly(ply, enc, "float", -i);
+      putPly(ply, enc, "float", 0.5);
+      endItem(ply, enc);
+    }
+    const fs::path file = tempPath("vertex_lists_" + encoding + ".ply");
+    writeBytes(file, ply);
+    const PointCloud cloud = pare::io::readPly(file);
+    QCOMPARE(int(cloud.size()), 3);
+    for (int i = 0; i < 3; ++i) EXPECT_POINT(cloud.points[i], i, -i, 0.5);
+  }
+
   void writePlyRoundTrip_data() {
     QTest::addColumn<bool>("normals");
     QTest::addColumn<bool>("colors");

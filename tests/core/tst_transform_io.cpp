@@ -2,17 +2,14 @@
 
 #include <pare/error.hpp>
 #include <pare/io/transform_io.hpp>
-
 #include <QtTest/QtTest>
-
-#include "test_support.hpp"
-
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <functional>
 #include <random>
 #include <string>
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 
@@ -86,7 +83,9 @@ class TestTransformIo : public QObject {
 
 private:
   QTemporaryDir dir_;
-  fs::path tempPath(const QString& name) const { return fs::path(dir_.filePath(name).toStdString()); }
+  fs::path tempPath(const QString& name) const {
+    return fs::path(dir_.filePath(name).toStdString());
+  }
 
 private Q_SLOTS:
   void initTestCase() { QVERIFY(dir_.isValid()); }
@@ -99,13 +98,24 @@ private Q_SLOTS:
       QTest::newRow(tag) << QString(name) << QByteArray::fromStdString(s);
     };
     row("text 4x4", "t.txt", rowsText(M, " ", "\n"));
-    row("text one line, commas", "t.txt", rowsText(M, ", ", ", ").substr(0, rowsText(M, ", ", ", ").size() - 2));
-    row("text comments, tabs, CRLF", "t.log", "# T_target_source\r\n" + rowsText(M, "\t", "  # row\r\n"));
-    row("text numpy print", "t.txt", "[[" + rowsText(M, " ", "]\n [").substr(0, rowsText(M, " ", "]\n [").size() - 3) + "]");
-    row("json T_target_source", "t.json", "{\"T_target_source\": [[" + rowsText(M, ", ", "], [").substr(0, rowsText(M, ", ", "], [").size() - 4) + "]]}");
-    row("json transform 16 numbers", "t.json", "{\"name\": \"a \\\"b\\\" \\u00e9\", \"meta\": {\"x\": [1, 2, {}]}, \"ok\": true, \"n\": null,\n \"transform\": [" + rowsText(M, ", ", ", ").substr(0, rowsText(M, ", ", ", ").size() - 2) + "]}");
-    row("json matrix", "t.JSON", "{\"matrix\": [" + rowsText(M, ",", ",").substr(0, rowsText(M, ",", ",").size() - 1) + "]}");
-    row("json bare 4x4", "t.json", "[[" + rowsText(M, ",", "],[").substr(0, rowsText(M, ",", "],[").size() - 3) + "]]");
+    row("text one line, commas", "t.txt",
+        rowsText(M, ", ", ", ").substr(0, rowsText(M, ", ", ", ").size() - 2));
+    row("text comments, tabs, CRLF", "t.log",
+        "# T_target_source\r\n" + rowsText(M, "\t", "  # row\r\n"));
+    row("text numpy print", "t.txt",
+        "[[" + rowsText(M, " ", "]\n [").substr(0, rowsText(M, " ", "]\n [").size() - 3) + "]");
+    row("json T_target_source", "t.json",
+        "{\"T_target_source\": [[" +
+            rowsText(M, ", ", "], [").substr(0, rowsText(M, ", ", "], [").size() - 4) + "]]}");
+    row("json transform 16 numbers", "t.json",
+        "{\"name\": \"a \\\"b\\\" \\u00e9\", \"meta\": {\"x\": [1, 2, {}]}, \"ok\": true, \"n\": "
+        "null,\n \"transform\": [" +
+            rowsText(M, ", ", ", ").substr(0, rowsText(M, ", ", ", ").size() - 2) + "]}");
+    row("json matrix", "t.JSON",
+        "{\"matrix\": [" + rowsText(M, ",", ",").substr(0, rowsText(M, ",", ",").size() - 1) +
+            "]}");
+    row("json bare 4x4", "t.json",
+        "[[" + rowsText(M, ",", "],[").substr(0, rowsText(M, ",", "],[").size() - 3) + "]]");
     row("npy 4x4", "t.npy", npy4x4(M));
     row("npy 16", "t16.npy", npy4x4(M, "(16,)"));
   }
@@ -122,7 +132,8 @@ private Q_SLOTS:
 
   void readsGroundTruthNpy() {
     PARE_REQUIRE_SHARED("3dmatch-demo-geotr/gt.npy");
-    const Eigen::Isometry3d T = pare::io::readTransform(pare::test::sharedDir() / "3dmatch-demo-geotr/gt.npy");
+    const Eigen::Isometry3d T =
+        pare::io::readTransform(pare::test::sharedDir() / "3dmatch-demo-geotr/gt.npy");
     // Values from 3dmatch-demo-geotr/MANIFEST.md (9 digits).
     Eigen::Matrix4d expected;
     expected << 0.955870957, -0.153546928, 0.250321789, 0.431465304,  //
@@ -177,7 +188,8 @@ private Q_SLOTS:
     QTest::addColumn<QString>("keyword");
     const Eigen::Matrix4d M = sampleTransform().matrix();
     const std::string good = rowsText(M, " ", "\n");
-    const auto row = [](const char* tag, const char* name, const std::string& s, const char* keyword) {
+    const auto row = [](const char* tag, const char* name, const std::string& s,
+                        const char* keyword) {
       QTest::newRow(tag) << QString(name) << QByteArray::fromStdString(s) << QString(keyword);
     };
     QTest::newRow("missing") << "nothere.txt" << QByteArray() << "not found";
@@ -191,11 +203,16 @@ private Q_SLOTS:
     row("last row", "l.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0.1 0 1\n", "last row");
     row("projective", "p.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 2\n", "last row");
     row("NaN", "n.txt", "1 0 0 nan\n0 1 0 0\n0 0 1 0\n0 0 0 1\n", "NaN");
-    row("json syntax", "j.json", "{\"T_target_source\": [[1, 0, 0, 0], [0, 1, 0, 0]", "invalid JSON");
-    row("json trailing", "jt.json", "[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1] x", "invalid JSON");
-    row("json no key", "k.json", "{\"pose\": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}", "T_target_source");
-    row("json 3x4", "34.json", "{\"transform\": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]}", "wrong count");
-    row("json strings", "s.json", "[\"1\", 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]", "wrong count");
+    row("json syntax", "j.json", "{\"T_target_source\": [[1, 0, 0, 0], [0, 1, 0, 0]",
+        "invalid JSON");
+    row("json trailing", "jt.json", "[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1] x",
+        "invalid JSON");
+    row("json no key", "k.json", "{\"pose\": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}",
+        "T_target_source");
+    row("json 3x4", "34.json", "{\"transform\": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]}",
+        "wrong count");
+    row("json strings", "s.json", "[\"1\", 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]",
+        "wrong count");
     row("json deep", "d.json", std::string(5000, '[') + std::string(5000, ']'), "nesting");
     row("npy 3x3", "3.npy", npy4x4(M, "(3, 3)"), "4x4");
     row("npy truncated", "t.npy", npy4x4(M).substr(0, 150), "truncated");
@@ -230,14 +247,18 @@ private Q_SLOTS:
     std::uniform_real_distribution<double> scale(-30.0, 30.0);
     for (int trial = 0; trial < 50; ++trial) {
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-      T.translation() = Eigen::Vector3d(g(rng), std::pow(10.0, scale(rng)), -std::pow(10.0, scale(rng)));
+      T.linear() =
+          Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+      T.translation() =
+          Eigen::Vector3d(g(rng), std::pow(10.0, scale(rng)), -std::pow(10.0, scale(rng)));
       const fs::path text = tempPath(QString("rt%1.txt").arg(trial));
       const fs::path json = tempPath(QString("rt%1.json").arg(trial));
       pare::io::writeTransformText(text, T);
       pare::io::writeTransformJson(json, T);
-      QVERIFY2(bitIdentical(pare::io::readTransform(text).matrix(), T.matrix()), qPrintable(QString::number(trial)));
-      QVERIFY2(bitIdentical(pare::io::readTransform(json).matrix(), T.matrix()), qPrintable(QString::number(trial)));
+      QVERIFY2(bitIdentical(pare::io::readTransform(text).matrix(), T.matrix()),
+               qPrintable(QString::number(trial)));
+      QVERIFY2(bitIdentical(pare::io::readTransform(json).matrix(), T.matrix()),
+               qPrintable(QString::number(trial)));
       QCOMPARE(readAll(text), pare::io::formatTransform(T));
     }
   }
@@ -253,7 +274,8 @@ private Q_SLOTS:
     pare::io::writeTransformJson(json, T);
     QVERIFY(readAll(json).find("\"T_target_source\": [") != std::string::npos);
     QVERIFY(readAll(json).find("[1, 0, 0, 0.10000000000000001]") != std::string::npos);
-    QVERIFY_THROWS_EXCEPTION(pare::IoError, pare::io::writeTransformText(tempPath("no/dir/t.txt"), T));
+    QVERIFY_THROWS_EXCEPTION(pare::IoError,
+                             pare::io::writeTransformText(tempPath("no/dir/t.txt"), T));
   }
 };
 

@@ -1,9 +1,7 @@
 // All-or-nothing file writing: write a temporary beside the target, then rename it over it.
 
-#include <pare/io/atomic_file.hpp>
-
 #include <pare/error.hpp>
-
+#include <pare/io/atomic_file.hpp>
 #include <atomic>
 #include <cerrno>
 #include <cstring>

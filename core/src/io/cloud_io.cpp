@@ -1,7 +1,6 @@
 // Format dispatch for point-cloud files.
 
 #include <pare/io/cloud_io.hpp>
-
 #include "io_detail.hpp"
 
 namespace pare::io {
@@ -20,11 +19,16 @@ CloudFormat formatFromExtension(const std::filesystem::path& file) {
 
 PointCloud readCloud(const std::filesystem::path& file) {
   switch (formatFromExtension(file)) {
-    case CloudFormat::Ply: return readPly(file);
-    case CloudFormat::Pcd: return readPcd(file);
-    case CloudFormat::Xyz: return readXyz(file);
-    case CloudFormat::Npy: return readNpyCloud(file);
-    case CloudFormat::KittiBin: return readKittiBin(file);
+    case CloudFormat::Ply:
+      return readPly(file);
+    case CloudFormat::Pcd:
+      return readPcd(file);
+    case CloudFormat::Xyz:
+      return readXyz(file);
+    case CloudFormat::Npy:
+      return readNpyCloud(file);
+    case CloudFormat::KittiBin:
+      return readKittiBin(file);
   }
   throw IoError(file, "unknown cloud format");
 }

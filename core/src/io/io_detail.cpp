@@ -1,12 +1,11 @@
 #include "io_detail.hpp"
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <limits>
-#include <memory>
 #include <system_error>
 
 namespace pare::io::detail {
@@ -18,15 +17,18 @@ std::string readFileBytes(const fs::path& file) {
   const auto status = fs::status(file, ec);
   if (ec || !fs::exists(status)) throw IoError(file, "file not found");
   if (fs::is_directory(status)) throw IoError(file, "is a directory, not a file");
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(file.c_str(), "rb"), &std::fclose);
-  if (!f) throw IoError(file, "cannot open file for reading");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw IoError(file, "cannot open file for reading");
   std::string bytes;
   const auto size = fs::file_size(file, ec);
-  if (!ec && size > 0) bytes.reserve(static_cast<std::size_t>(size));
-  char chunk[1 << 16];
-  std::size_t got = 0;
-  while ((got = std::fread(chunk, 1, sizeof chunk, f.get())) > 0) bytes.append(chunk, got);
-  if (std::ferror(f.get())) throw IoError(file, "read error");
+  if (!ec && size > 0) {
+    bytes.resize(static_cast<std::size_t>(size));
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  if (in.bad()) throw IoError(file, "read error");
   if (bytes.empty()) throw IoError(file, "file is empty (0 bytes)");
   return bytes;
 }
@@ -117,25 +119,37 @@ int roleFromName(std::string_view name) {
     const char* name;
     int role;
   };
-  static const Entry kTable[] = {
-      {"x", kX},          {"y", kY},          {"z", kZ},
-      {"nx", kNx},        {"ny", kNy},        {"nz", kNz},
-      {"normal_x", kNx},  {"normal_y", kNy},  {"normal_z", kNz},
-      {"red", kRed},      {"green", kGreen},  {"blue", kBlue},
-      {"r", kRed},        {"g", kGreen},      {"b", kBlue},
-      {"intensity", kIntensity}, {"scalar_intensity", kIntensity},
-      {"reflectance", kIntensity}, {"scalar_reflectance", kIntensity}, {"i", kIntensity}};
+  static const Entry kTable[] = {{"x", RoleX},
+                                 {"y", RoleY},
+                                 {"z", RoleZ},
+                                 {"nx", RoleNx},
+                                 {"ny", RoleNy},
+                                 {"nz", RoleNz},
+                                 {"normal_x", RoleNx},
+                                 {"normal_y", RoleNy},
+                                 {"normal_z", RoleNz},
+                                 {"red", RoleRed},
+                                 {"green", RoleGreen},
+                                 {"blue", RoleBlue},
+                                 {"r", RoleRed},
+                                 {"g", RoleGreen},
+                                 {"b", RoleBlue},
+                                 {"intensity", RoleIntensity},
+                                 {"scalar_intensity", RoleIntensity},
+                                 {"reflectance", RoleIntensity},
+                                 {"scalar_reflectance", RoleIntensity},
+                                 {"i", RoleIntensity}};
   for (const auto& e : kTable) {
     if (n == e.name) return e.role;
   }
   return -1;
 }
 
-AttributeSet attributesFrom(const std::array<bool, kRoleCount>& present) {
+AttributeSet attributesFrom(const std::array<bool, RoleCount>& present) {
   AttributeSet a;
-  a.normals = present[kNx] && present[kNy] && present[kNz];
-  a.colors = present[kRed] && present[kGreen] && present[kBlue];
-  a.intensity = present[kIntensity];
+  a.normals = present[RoleNx] && present[RoleNy] && present[RoleNz];
+  a.colors = present[RoleRed] && present[RoleGreen] && present[RoleBlue];
+  a.intensity = present[RoleIntensity];
   return a;
 }
 
@@ -148,21 +162,21 @@ CloudBuilder::CloudBuilder(AttributeSet attributes, std::size_t expectedPoints, 
 }
 
 void CloudBuilder::add(const RoleValues& v) {
-  const Eigen::Vector3f p(static_cast<float>(v[kX]), static_cast<float>(v[kY]),
-                          static_cast<float>(v[kZ]));
+  const Eigen::Vector3f p(static_cast<float>(v[RoleX]), static_cast<float>(v[RoleY]),
+                          static_cast<float>(v[RoleZ]));
   if (dropNonFinite_ && !p.allFinite()) return;
   cloud_.points.push_back(p);
   if (attributes_.normals) {
-    cloud_.normals.emplace_back(static_cast<float>(v[kNx]), static_cast<float>(v[kNy]),
-                                static_cast<float>(v[kNz]));
+    cloud_.normals.emplace_back(static_cast<float>(v[RoleNx]), static_cast<float>(v[RoleNy]),
+                                static_cast<float>(v[RoleNz]));
   }
   if (attributes_.colors) {
     const auto channel = [](double c) {
       return static_cast<std::uint8_t>(std::isfinite(c) ? std::clamp(std::lround(c), 0L, 255L) : 0);
     };
-    cloud_.colors.push_back({channel(v[kRed]), channel(v[kGreen]), channel(v[kBlue])});
+    cloud_.colors.push_back({channel(v[RoleRed]), channel(v[RoleGreen]), channel(v[RoleBlue])});
   }
-  if (attributes_.intensity) cloud_.intensity.push_back(static_cast<float>(v[kIntensity]));
+  if (attributes_.intensity) cloud_.intensity.push_back(static_cast<float>(v[RoleIntensity]));
 }
 
 double colorChannel(double value, bool isFloat, std::size_t byteSize) noexcept {

@@ -3,7 +3,6 @@
 
 #include <pare/error.hpp>
 #include <pare/point_cloud.hpp>
-
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -52,8 +51,20 @@ private:
 [[nodiscard]] bool parseUnsigned(std::string_view token, std::uint64_t& value) noexcept;
 
 /// Per-point attributes a reader can fill, in the order of CloudBuilder::add()'s values.
-enum Role : int { kX, kY, kZ, kNx, kNy, kNz, kRed, kGreen, kBlue, kIntensity, kRoleCount };
-using RoleValues = std::array<double, kRoleCount>;
+enum Role : int {
+  RoleX,
+  RoleY,
+  RoleZ,
+  RoleNx,
+  RoleNy,
+  RoleNz,
+  RoleRed,
+  RoleGreen,
+  RoleBlue,
+  RoleIntensity,
+  RoleCount
+};
+using RoleValues = std::array<double, RoleCount>;
 
 /// Role named by a column or property name (case-blind): x y z, nx ny nz / normal_x..., red
 /// green blue / r g b, intensity / scalar_intensity / reflectance / i. -1 when none.
@@ -66,7 +77,7 @@ struct AttributeSet {
   bool intensity = false;
 };
 /// From a per-role "present" table.
-[[nodiscard]] AttributeSet attributesFrom(const std::array<bool, kRoleCount>& present);
+[[nodiscard]] AttributeSet attributesFrom(const std::array<bool, RoleCount>& present);
 
 /// Assembles a PointCloud from per-point RoleValues (colours already 0..255).
 class CloudBuilder {

@@ -1,7 +1,6 @@
 // KITTI velodyne scans (.bin): float32 x y z reflectance per point, little-endian, no header.
 
 #include <pare/io/cloud_io.hpp>
-
 #include "io_detail.hpp"
 
 namespace pare::io {

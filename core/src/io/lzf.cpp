@@ -1,5 +1,4 @@
 #include "lzf.hpp"
-
 #include <cstring>
 
 namespace pare::io::detail {

@@ -1,9 +1,7 @@
 #include "mini_json.hpp"
-
-#include "io_detail.hpp"
-
 #include <algorithm>
 #include <cctype>
+#include "io_detail.hpp"
 
 namespace pare::io::detail {
 
@@ -29,7 +27,8 @@ private:
   }
 
   void skipSpace() {
-    while (pos_ < text_.size() && std::string_view(" \t\r\n").find(text_[pos_]) != std::string_view::npos) {
+    while (pos_ < text_.size() &&
+           std::string_view(" \t\r\n").find(text_[pos_]) != std::string_view::npos) {
       ++pos_;
     }
   }
@@ -67,7 +66,8 @@ private:
 
   double number() {
     const std::size_t start = pos_;
-    while (pos_ < text_.size() && std::string_view("+-.eE0123456789").find(text_[pos_]) != std::string_view::npos) {
+    while (pos_ < text_.size() &&
+           std::string_view("+-.eE0123456789").find(text_[pos_]) != std::string_view::npos) {
       ++pos_;
     }
     double v = 0.0;
@@ -106,7 +106,8 @@ private:
     unsigned long cp = 0;
     for (int i = 0; i < 4; ++i) {
       const char h = text_[pos_++];
-      const auto digit = std::string_view("0123456789abcdef").find(static_cast<char>(std::tolower(h)));
+      const auto digit =
+          std::string_view("0123456789abcdef").find(static_cast<char>(std::tolower(h)));
       if (digit == std::string_view::npos) fail("bad \\u escape in string");
       cp = cp * 16 + digit;
     }

@@ -16,7 +16,7 @@ struct JsonValue {
   bool boolean = false;
   double number = 0.0;
   std::string text;
-  std::vector<JsonValue> items;                             ///< arrays
+  std::vector<JsonValue> items;                            ///< arrays
   std::vector<std::pair<std::string, JsonValue>> members;  ///< objects, in file order
 
   /// Member @p key of an object, or nullptr.

@@ -2,10 +2,8 @@
 
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
-
-#include "io_detail.hpp"
-
 #include <limits>
+#include "io_detail.hpp"
 
 namespace pare::io {
 
@@ -42,12 +40,15 @@ void parseDescr(const fs::path& file, std::string_view value, NpyHeader& h) {
   const std::size_t close = value.find(value.front(), 1);
   const std::string_view descr = value.substr(1, close == std::string_view::npos ? 0 : close - 1);
   std::uint64_t size = 0;
-  const bool ok = descr.size() >= 3 && std::string_view("<>|=").find(descr[0]) != std::string_view::npos &&
+  const bool ok = descr.size() >= 3 &&
+                  std::string_view("<>|=").find(descr[0]) != std::string_view::npos &&
                   std::string_view("fiu").find(descr[1]) != std::string_view::npos &&
                   parseUnsigned(descr.substr(2), size);
-  const bool okSize = descr.size() >= 3 && (descr[1] == 'f' ? (size == 4 || size == 8)
-                                                           : (size == 1 || size == 2 || size == 4 || size == 8));
-  if (!ok || !okSize) throw IoError(file, "unsupported .npy dtype " + detail::quoted(descr) + " (need <f4 or <f8)");
+  const bool okSize =
+      descr.size() >= 3 && (descr[1] == 'f' ? (size == 4 || size == 8)
+                                            : (size == 1 || size == 2 || size == 4 || size == 8));
+  if (!ok || !okSize)
+    throw IoError(file, "unsupported .npy dtype " + detail::quoted(descr) + " (need <f4 or <f8)");
   h.kind = descr[1];
   h.itemSize = static_cast<std::size_t>(size);
   // '|' (not applicable) and '=' (native) need no swap.
@@ -98,12 +99,15 @@ double npyValue(const char* p, const NpyHeader& h) {
   if (h.kind == 'f') return h.itemSize == 4 ? loadValue<float>(p, s) : loadValue<double>(p, s);
   const bool u = h.kind == 'u';
   switch (h.itemSize) {
-    case 1: return u ? static_cast<double>(loadValue<std::uint8_t>(p, false))
-                       : static_cast<double>(loadValue<std::int8_t>(p, false));
-    case 2: return u ? static_cast<double>(loadValue<std::uint16_t>(p, s))
-                       : static_cast<double>(loadValue<std::int16_t>(p, s));
-    case 4: return u ? static_cast<double>(loadValue<std::uint32_t>(p, s))
-                       : static_cast<double>(loadValue<std::int32_t>(p, s));
+    case 1:
+      return u ? static_cast<double>(loadValue<std::uint8_t>(p, false))
+               : static_cast<double>(loadValue<std::int8_t>(p, false));
+    case 2:
+      return u ? static_cast<double>(loadValue<std::uint16_t>(p, s))
+               : static_cast<double>(loadValue<std::int16_t>(p, s));
+    case 4:
+      return u ? static_cast<double>(loadValue<std::uint32_t>(p, s))
+               : static_cast<double>(loadValue<std::int32_t>(p, s));
     default:
       return u ? static_cast<double>(loadValue<std::uint64_t>(p, s))
                : static_cast<double>(loadValue<std::int64_t>(p, s));
@@ -124,14 +128,18 @@ NpyArray readNpy(const fs::path& file) {
     throw IoError(file, "not a .npy file (bad magic)");
   }
   const int major = static_cast<unsigned char>(bytes[6]);
-  if (major < 1 || major > 3) throw IoError(file, "unsupported .npy version " + std::to_string(major));
+  if (major < 1 || major > 3)
+    throw IoError(file, "unsupported .npy version " + std::to_string(major));
   const std::size_t lengthBytes = major == 1 ? 2 : 4;
   if (bytes.size() < 8 + lengthBytes) throw IoError(file, "truncated .npy header");
-  const std::size_t headerLength = major == 1 ? loadValue<std::uint16_t>(bytes.data() + 8, !hostIsLittleEndian())
-                                              : loadValue<std::uint32_t>(bytes.data() + 8, !hostIsLittleEndian());
+  const std::size_t headerLength =
+      major == 1 ? loadValue<std::uint16_t>(bytes.data() + 8, !hostIsLittleEndian())
+                 : loadValue<std::uint32_t>(bytes.data() + 8, !hostIsLittleEndian());
   const std::size_t dataOffset = 8 + lengthBytes + headerLength;
-  if (headerLength > bytes.size() || dataOffset > bytes.size()) throw IoError(file, "truncated .npy header");
-  const NpyHeader h = parseNpyHeader(file, std::string_view(bytes).substr(8 + lengthBytes, headerLength));
+  if (headerLength > bytes.size() || dataOffset > bytes.size())
+    throw IoError(file, "truncated .npy header");
+  const NpyHeader h =
+      parseNpyHeader(file, std::string_view(bytes).substr(8 + lengthBytes, headerLength));
   std::size_t count = 1;
   for (const std::size_t n : h.shape) {
     const bool overflows = n != 0 && count > std::numeric_limits<std::size_t>::max() / n;
@@ -153,7 +161,8 @@ NpyArray readNpy(const fs::path& file) {
 PointCloud readNpyCloud(const fs::path& file) {
   const NpyArray array = readNpy(file);
   if (array.shape.size() != 2 || array.shape[1] < 3) {
-    throw IoError(file, "expected an N x 3 (or N x >=3) array, got shape " + shapeText(array.shape));
+    throw IoError(file,
+                  "expected an N x 3 (or N x >=3) array, got shape " + shapeText(array.shape));
   }
   const std::size_t n = array.shape[0];
   const std::size_t cols = array.shape[1];

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <charconv>
+#include <cstddef>
 #include <cstdint>
 #include <ostream>
 #include <stdexcept>
@@ -142,7 +143,8 @@ void parseRest(PairEntry& entry, const std::vector<Field>& rest) {
   } else {
     throw LineError("expected 16 matrix values, found " + std::to_string(numericCount));
   }
-  applyLabels(entry, std::vector<Field>(rest.begin(), rest.begin() + static_cast<long>(numLabels)));
+  applyLabels(entry, std::vector<Field>(rest.begin(),
+                                        rest.begin() + static_cast<std::ptrdiff_t>(numLabels)));
 }
 
 PairEntry parseLine(const std::vector<Field>& fields, const fs::path& folder, int line) {

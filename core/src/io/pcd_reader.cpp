@@ -1,11 +1,10 @@
 // PCD (v0.5 to v0.7) reading: DATA ascii, binary and binary_compressed (LZF, column-major).
 
 #include <pare/io/cloud_io.hpp>
-
+#include <cctype>
+#include <limits>
 #include "io_detail.hpp"
 #include "lzf.hpp"
-
-#include <limits>
 
 namespace pare::io {
 
@@ -40,7 +39,7 @@ struct PcdHeader {
 
 /// Where each attribute comes from: a field index per role, and an optional packed rgb field.
 struct PcdLayout {
-  std::array<int, kRoleCount> field;
+  std::array<int, RoleCount> field;
   int packedColor = -1;
   AttributeSet attributes;
 };
@@ -96,9 +95,11 @@ void setFieldTypes(const fs::path& file, PcdHeader& h) {
     std::uint64_t count = 1;
     const bool okSize = parseUnsigned(h.sizes[k], size);
     const bool okCount = h.counts.empty() || parseUnsigned(h.counts[k], count);
-    f.type = h.types[k].size() == 1 ? static_cast<char>(std::toupper(h.types[k][0])) : '?';
-    const bool intType = (f.type == 'I' || f.type == 'U') &&
-                         (size == 1 || size == 2 || size == 4 || size == 8);
+    f.type = h.types[k].size() == 1
+                 ? static_cast<char>(std::toupper(static_cast<unsigned char>(h.types[k][0])))
+                 : '?';
+    const bool intType =
+        (f.type == 'I' || f.type == 'U') && (size == 1 || size == 2 || size == 4 || size == 8);
     const bool floatType = f.type == 'F' && (size == 4 || size == 8);
     if (!okSize || !okCount || count == 0 || count > 1u << 20 || !(intType || floatType)) {
       throw IoError(file, "PCD field '" + f.name + "' has an unsupported SIZE/TYPE/COUNT");
@@ -126,7 +127,8 @@ PcdHeader parsePcdHeader(const fs::path& file, std::string_view bytes) {
   if (!h.sawPoints) h.points = h.width * h.height;
   if (h.height == 0 || h.width > std::numeric_limits<std::uint64_t>::max() / h.height ||
       h.points != h.width * h.height) {
-    throw IoError(file, "PCD header: POINTS " + std::to_string(h.points) + " differs from WIDTH*HEIGHT");
+    throw IoError(file,
+                  "PCD header: POINTS " + std::to_string(h.points) + " differs from WIDTH*HEIGHT");
   }
   if (h.points == 0) throw IoError(file, "no points (POINTS 0)");
   return h;
@@ -135,23 +137,23 @@ PcdHeader parsePcdHeader(const fs::path& file, std::string_view bytes) {
 PcdLayout pcdLayout(const fs::path& file, const PcdHeader& h) {
   PcdLayout layout;
   layout.field.fill(-1);
-  std::array<bool, kRoleCount> present{};
+  std::array<bool, RoleCount> present{};
   for (std::size_t k = 0; k < h.fields.size(); ++k) {
     const PcdField& f = h.fields[k];
     if (f.count != 1) continue;
     const std::string name = toLower(f.name);
     if ((name == "rgb" || name == "rgba") && f.size == 4 && layout.packedColor < 0) {
       layout.packedColor = static_cast<int>(k);
-      present[kRed] = present[kGreen] = present[kBlue] = true;
+      present[RoleRed] = present[RoleGreen] = present[RoleBlue] = true;
       continue;
     }
     const int role = roleFromName(name);
-    if (role < 0 || role == kRed || role == kGreen || role == kBlue) continue;
+    if (role < 0 || role == RoleRed || role == RoleGreen || role == RoleBlue) continue;
     if (present[static_cast<std::size_t>(role)]) continue;
     present[static_cast<std::size_t>(role)] = true;
     layout.field[static_cast<std::size_t>(role)] = static_cast<int>(k);
   }
-  if (!present[kX] || !present[kY] || !present[kZ]) {
+  if (!present[RoleX] || !present[RoleY] || !present[RoleZ]) {
     throw IoError(file, "PCD file has no x, y and z fields");
   }
   layout.attributes = attributesFrom(present);
@@ -162,12 +164,15 @@ double loadPcdValue(const char* p, const PcdField& f, bool swap) {
   if (f.type == 'F') return f.size == 4 ? loadValue<float>(p, swap) : loadValue<double>(p, swap);
   const bool u = f.type == 'U';
   switch (f.size) {
-    case 1: return u ? static_cast<double>(loadValue<std::uint8_t>(p, false))
-                       : static_cast<double>(loadValue<std::int8_t>(p, false));
-    case 2: return u ? static_cast<double>(loadValue<std::uint16_t>(p, swap))
-                       : static_cast<double>(loadValue<std::int16_t>(p, swap));
-    case 4: return u ? static_cast<double>(loadValue<std::uint32_t>(p, swap))
-                       : static_cast<double>(loadValue<std::int32_t>(p, swap));
+    case 1:
+      return u ? static_cast<double>(loadValue<std::uint8_t>(p, false))
+               : static_cast<double>(loadValue<std::int8_t>(p, false));
+    case 2:
+      return u ? static_cast<double>(loadValue<std::uint16_t>(p, swap))
+               : static_cast<double>(loadValue<std::int16_t>(p, swap));
+    case 4:
+      return u ? static_cast<double>(loadValue<std::uint32_t>(p, swap))
+               : static_cast<double>(loadValue<std::int32_t>(p, swap));
     default:
       return u ? static_cast<double>(loadValue<std::uint64_t>(p, swap))
                : static_cast<double>(loadValue<std::int64_t>(p, swap));
@@ -175,9 +180,9 @@ double loadPcdValue(const char* p, const PcdField& f, bool swap) {
 }
 
 void unpackColor(std::uint32_t packed, RoleValues& v) {
-  v[kRed] = (packed >> 16) & 0xffu;
-  v[kGreen] = (packed >> 8) & 0xffu;
-  v[kBlue] = packed & 0xffu;
+  v[RoleRed] = (packed >> 16) & 0xffu;
+  v[RoleGreen] = (packed >> 8) & 0xffu;
+  v[RoleBlue] = packed & 0xffu;
 }
 
 /// Binary points: field k of point i is at base + fieldStart[k] + i * fieldStep[k].
@@ -188,7 +193,7 @@ PointCloud readBinaryPoints(const PcdHeader& h, const PcdLayout& layout, const c
   CloudBuilder builder(layout.attributes, static_cast<std::size_t>(h.points), h.height > 1);
   RoleValues v{};
   for (std::size_t i = 0; i < h.points; ++i) {
-    for (std::size_t r = 0; r < kRoleCount; ++r) {
+    for (std::size_t r = 0; r < RoleCount; ++r) {
       const int k = layout.field[r];
       if (k < 0) continue;
       const auto fk = static_cast<std::size_t>(k);
@@ -236,7 +241,8 @@ PointCloud readCompressed(const fs::path& file, const PcdHeader& h, const PcdLay
   // LZF expands at most 264 bytes per 3 input bytes: a larger claim is corrupt, not a bomb.
   if (rawSize / 89 > packedSize) throw IoError(file, "corrupt binary_compressed data (sizes)");
   std::vector<unsigned char> raw(rawSize);
-  if (!lzfDecompress(reinterpret_cast<const unsigned char*>(p + 8), packedSize, raw.data(), rawSize)) {
+  if (!lzfDecompress(reinterpret_cast<const unsigned char*>(p + 8), packedSize, raw.data(),
+                     rawSize)) {
     throw IoError(file, "corrupt binary_compressed data (LZF decompression failed)");
   }
   std::vector<std::size_t> start(h.fields.size());
@@ -265,13 +271,15 @@ void parseAsciiRow(const fs::path& file, std::size_t lineNo, std::string_view li
   for (const std::string_view word : splitWords(line)) {
     double v = 0.0;
     if (!parseDouble(word, v)) {
-      throw IoError(file, "line " + std::to_string(lineNo) + ": " + detail::quoted(word) + " is not a number");
+      throw IoError(file, "line " + std::to_string(lineNo) + ": " + detail::quoted(word) +
+                              " is not a number");
     }
     row.push_back(v);
   }
   if (row.size() != expected) {
-    throw IoError(file, "line " + std::to_string(lineNo) + ": expected " + std::to_string(expected) +
-                            " values, found " + std::to_string(row.size()));
+    throw IoError(file, "line " + std::to_string(lineNo) + ": expected " +
+                            std::to_string(expected) + " values, found " +
+                            std::to_string(row.size()));
   }
 }
 
@@ -293,8 +301,9 @@ PointCloud readAscii(const fs::path& file, const PcdHeader& h, const PcdLayout& 
                               " points but the file ends after " + std::to_string(i));
     }
     parseAsciiRow(file, lines.lineNumber(), line, h.rowValues, row);
-    for (std::size_t r = 0; r < kRoleCount; ++r) {
-      if (layout.field[r] >= 0) v[r] = row[h.fields[static_cast<std::size_t>(layout.field[r])].token];
+    for (std::size_t r = 0; r < RoleCount; ++r) {
+      if (layout.field[r] >= 0)
+        v[r] = row[h.fields[static_cast<std::size_t>(layout.field[r])].token];
     }
     if (layout.packedColor >= 0) {
       const PcdField& f = h.fields[static_cast<std::size_t>(layout.packedColor)];

@@ -15,9 +15,9 @@ enum class PlyEncoding { Ascii, BinaryLittleEndian, BinaryBigEndian };
 
 struct PlyProperty {
   std::string name;
-  PlyType type = PlyType::Float32;       ///< value type (item type for lists)
+  PlyType type = PlyType::Float32;  ///< value type (item type for lists)
   bool isList = false;
-  PlyType countType = PlyType::UInt8;    ///< lists only
+  PlyType countType = PlyType::UInt8;  ///< lists only
 };
 
 struct PlyElement {

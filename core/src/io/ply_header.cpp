@@ -11,11 +11,11 @@ bool plyTypeFromName(std::string_view name, PlyType& type) {
     PlyType type;
   };
   static const Entry kTypes[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
       {"float64", PlyType::Float64}};
   for (const auto& e : kTypes) {
     if (name == e.name) {
@@ -120,13 +120,17 @@ std::size_t PlyElement::minBinaryBytes() const {
 std::size_t plyTypeSize(PlyType type) noexcept {
   switch (type) {
     case PlyType::Int8:
-    case PlyType::UInt8: return 1;
+    case PlyType::UInt8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::UInt16: return 2;
+    case PlyType::UInt16:
+      return 2;
     case PlyType::Int32:
     case PlyType::UInt32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
   }
   return 1;
 }
@@ -137,14 +141,22 @@ bool plyTypeIsFloat(PlyType type) noexcept {
 
 double loadPlyScalar(const char* p, PlyType type, bool swap) noexcept {
   switch (type) {
-    case PlyType::Int8: return loadValue<std::int8_t>(p, false);
-    case PlyType::UInt8: return loadValue<std::uint8_t>(p, false);
-    case PlyType::Int16: return loadValue<std::int16_t>(p, swap);
-    case PlyType::UInt16: return loadValue<std::uint16_t>(p, swap);
-    case PlyType::Int32: return loadValue<std::int32_t>(p, swap);
-    case PlyType::UInt32: return loadValue<std::uint32_t>(p, swap);
-    case PlyType::Float32: return loadValue<float>(p, swap);
-    case PlyType::Float64: return loadValue<double>(p, swap);
+    case PlyType::Int8:
+      return loadValue<std::int8_t>(p, false);
+    case PlyType::UInt8:
+      return loadValue<std::uint8_t>(p, false);
+    case PlyType::Int16:
+      return loadValue<std::int16_t>(p, swap);
+    case PlyType::UInt16:
+      return loadValue<std::uint16_t>(p, swap);
+    case PlyType::Int32:
+      return loadValue<std::int32_t>(p, swap);
+    case PlyType::UInt32:
+      return loadValue<std::uint32_t>(p, swap);
+    case PlyType::Float32:
+      return loadValue<float>(p, swap);
+    case PlyType::Float64:
+      return loadValue<double>(p, swap);
   }
   return 0.0;
 }

@@ -2,11 +2,9 @@
 // cloud, every other element is skipped (elements after the vertex element are never parsed).
 
 #include <pare/io/cloud_io.hpp>
-
+#include <limits>
 #include "io_detail.hpp"
 #include "ply_format.hpp"
-
-#include <limits>
 
 namespace pare::io {
 
@@ -25,22 +23,22 @@ struct RoleSlot {
 };
 
 struct VertexLayout {
-  std::array<RoleSlot, kRoleCount> slots;
+  std::array<RoleSlot, RoleCount> slots;
   AttributeSet attributes;
 };
 
 VertexLayout vertexLayout(const fs::path& file, const PlyElement& vertex) {
   VertexLayout layout;
-  std::array<bool, kRoleCount> present{};
+  std::array<bool, RoleCount> present{};
   for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
     const PlyProperty& p = vertex.properties[k];
     const int role = roleFromName(p.name);
     if (role < 0 || p.isList || present[static_cast<std::size_t>(role)]) continue;
     present[static_cast<std::size_t>(role)] = true;
-    layout.slots[static_cast<std::size_t>(role)] = {static_cast<int>(k), p.type,
-                                                   role == kRed || role == kGreen || role == kBlue};
+    layout.slots[static_cast<std::size_t>(role)] = {
+        static_cast<int>(k), p.type, role == RoleRed || role == RoleGreen || role == RoleBlue};
   }
-  if (!present[kX] || !present[kY] || !present[kZ]) {
+  if (!present[RoleX] || !present[RoleY] || !present[RoleZ]) {
     throw IoError(file, "PLY vertex element has no x, y and z properties");
   }
   layout.attributes = attributesFrom(present);
@@ -70,9 +68,11 @@ std::size_t layoutItem(const PlyElement& e, const char* p, const char* end, bool
     const double count = loadPlyScalar(p + off, prop.countType, swap);
     off += countBytes;
     if (count < 0.0) return kBadItem;
+    // Count types are integers of at most 32 bits, so the conversion is exact.
+    const auto items = static_cast<std::size_t>(count);
     const std::size_t itemBytes = plyTypeSize(prop.type);
-    if (count > static_cast<double>((avail - off) / itemBytes)) return kBadItem;
-    off += static_cast<std::size_t>(count) * itemBytes;
+    if (items > (avail - off) / itemBytes) return kBadItem;
+    off += items * itemBytes;
   }
   return off > avail ? kBadItem : off;
 }
@@ -111,7 +111,8 @@ PointCloud readBinaryVertices(const fs::path& file, const PlyHeader& h, std::siz
   const bool swap = (h.encoding == PlyEncoding::BinaryBigEndian) == hostIsLittleEndian();
   const char* p = bytes.data() + h.dataOffset;
   const char* end = bytes.data() + bytes.size();
-  for (std::size_t k = 0; k < vertexIndex; ++k) p = skipBinaryElement(file, h.elements[k], p, end, swap);
+  for (std::size_t k = 0; k < vertexIndex; ++k)
+    p = skipBinaryElement(file, h.elements[k], p, end, swap);
   const PlyElement& vertex = h.elements[vertexIndex];
   const VertexLayout layout = vertexLayout(file, vertex);
   checkBinaryCount(file, vertex, p, end);
@@ -123,10 +124,11 @@ PointCloud readBinaryVertices(const fs::path& file, const PlyHeader& h, std::siz
   for (std::uint64_t i = 0; i < vertex.count; ++i) {
     const std::size_t n = fixed ? stride : layoutItem(vertex, p, end, swap, offsets.data());
     if (n == kBadItem) failTruncated(file, vertex, i);
-    for (std::size_t r = 0; r < kRoleCount; ++r) {
+    for (std::size_t r = 0; r < RoleCount; ++r) {
       const RoleSlot& s = layout.slots[r];
       if (s.property < 0) continue;
-      const double raw = loadPlyScalar(p + offsets[static_cast<std::size_t>(s.property)], s.type, swap);
+      const double raw =
+          loadPlyScalar(p + offsets[static_cast<std::size_t>(s.property)], s.type, swap);
       values[r] = slotValue(s, raw);
     }
     builder.add(values);
@@ -147,9 +149,15 @@ std::string_view nextAsciiItem(const fs::path& file, LineReader& lines, const Pl
                           std::to_string(index));
 }
 
-/// Parses one ascii item into @p row and the row position of each property into @p at.
+/// The numbers of one ascii item and where each property starts among them.
+struct AsciiItem {
+  std::vector<double> values;
+  std::vector<std::size_t> at;
+};
+
 void parseAsciiItem(const fs::path& file, std::size_t lineNo, std::string_view line,
-                    const PlyElement& e, std::vector<double>& row, std::vector<std::size_t>& at) {
+                    const PlyElement& e, AsciiItem& item) {
+  std::vector<double>& row = item.values;
   const auto fail = [&](const std::string& problem) {
     throw IoError(file, "line " + std::to_string(lineNo) + ": " + problem);
   };
@@ -161,7 +169,7 @@ void parseAsciiItem(const fs::path& file, std::size_t lineNo, std::string_view l
   }
   std::size_t j = 0;
   for (std::size_t k = 0; k < e.properties.size(); ++k) {
-    at[k] = j;
+    item.at[k] = j;
     if (j >= row.size()) fail("too few values for element '" + e.name + "'");
     if (!e.properties[k].isList) {
       ++j;
@@ -195,15 +203,16 @@ PointCloud readAsciiVertices(const fs::path& file, const PlyHeader& h, std::size
                             " vertices but only " + std::to_string(avail) + " bytes follow");
   }
   CloudBuilder builder(layout.attributes, static_cast<std::size_t>(vertex.count));
-  std::vector<double> row;
-  std::vector<std::size_t> at(vertex.properties.size());
+  AsciiItem item;
+  item.at.resize(vertex.properties.size());
   RoleValues values{};
   for (std::uint64_t i = 0; i < vertex.count; ++i) {
     const std::string_view line = nextAsciiItem(file, lines, vertex, i);
-    parseAsciiItem(file, lines.lineNumber(), line, vertex, row, at);
-    for (std::size_t r = 0; r < kRoleCount; ++r) {
+    parseAsciiItem(file, lines.lineNumber(), line, vertex, item);
+    for (std::size_t r = 0; r < RoleCount; ++r) {
       const RoleSlot& s = layout.slots[r];
-      if (s.property >= 0) values[r] = slotValue(s, row[at[static_cast<std::size_t>(s.property)]]);
+      if (s.property < 0) continue;
+      values[r] = slotValue(s, item.values[item.at[static_cast<std::size_t>(s.property)]]);
     }
     builder.add(values);
   }

@@ -2,12 +2,10 @@
 
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
-
-#include "io_detail.hpp"
-
 #include <algorithm>
 #include <ostream>
 #include <utility>
+#include "io_detail.hpp"
 
 namespace pare::io {
 

@@ -1,18 +1,14 @@
 // Rigid transform files: 4x4 text, JSON and NPY, validated and re-orthonormalised on reading.
 
-#include <pare/io/transform_io.hpp>
-
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/npy.hpp>
-
-#include "io_detail.hpp"
-#include "mini_json.hpp"
-
+#include <pare/io/transform_io.hpp>
 #include <Eigen/SVD>
-
 #include <charconv>
 #include <cmath>
 #include <ostream>
+#include "io_detail.hpp"
+#include "mini_json.hpp"
 
 namespace pare::io {
 
@@ -33,45 +29,49 @@ std::string number(double v) {
 }
 
 Eigen::Matrix4d fromRowMajor(const double* v) {
-  Eigen::Matrix4d M;
+  Eigen::Matrix4d matrix;
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) M(r, c) = v[4 * r + c];
+    for (int c = 0; c < 4; ++c) matrix(r, c) = v[4 * r + c];
   }
-  return M;
+  return matrix;
 }
 
-/// Empty when @p M is a rigid transform within the tolerances, else what is wrong.
-std::string rigidProblem(const Eigen::Matrix4d& M) {
-  if (!M.allFinite()) return "matrix contains NaN or Inf";
-  const Eigen::RowVector4d last = M.row(3);
+/// Empty when @p matrix is a rigid transform within the tolerances, else what is wrong.
+std::string rigidProblem(const Eigen::Matrix4d& matrix) {
+  if (!matrix.allFinite()) return "matrix contains NaN or Inf";
+  const Eigen::RowVector4d last = matrix.row(3);
   if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > kLastRowTolerance) {
     return "last row is not 0 0 0 1 (got " + number(last[0]) + " " + number(last[1]) + " " +
            number(last[2]) + " " + number(last[3]) + ")";
   }
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  const double deviation = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const Eigen::Matrix3d rotation = matrix.topLeftCorner<3, 3>();
+  const double deviation =
+      (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (deviation > kOrthonormalTolerance) {
     return "rotation part is not orthonormal (max |R^T R - I| = " + number(deviation) +
            ", tolerance 1e-3): not a rigid transform";
   }
-  if (R.determinant() <= 0.0) return "rotation part has a negative determinant (a reflection)";
+  if (rotation.determinant() <= 0.0)
+    return "rotation part has a negative determinant (a reflection)";
   return {};
 }
 
-/// @p M must pass rigidProblem(). Projects the rotation onto SO(3) unless it already is exact.
-Eigen::Isometry3d makeRigid(const Eigen::Matrix4d& M) {
-  Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  const double deviation = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+/// @p matrix must pass rigidProblem(). Projects the rotation onto SO(3) unless it already is exact.
+Eigen::Isometry3d makeRigid(const Eigen::Matrix4d& matrix) {
+  Eigen::Matrix3d rotation = matrix.topLeftCorner<3, 3>();
+  const double deviation =
+      (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (deviation > kExactTolerance) {
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d U = svd.matrixU();
-    if ((U * svd.matrixV().transpose()).determinant() < 0.0) U.col(2) = -U.col(2);
-    R = U * svd.matrixV().transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(rotation,
+                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d u = svd.matrixU();
+    if ((u * svd.matrixV().transpose()).determinant() < 0.0) u.col(2) = -u.col(2);
+    rotation = u * svd.matrixV().transpose();
   }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = M.topRightCorner<3, 1>();
-  return T;
+  Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
+  transform.linear() = rotation;
+  transform.translation() = matrix.topRightCorner<3, 1>();
+  return transform;
 }
 
 /// The 16 numbers of a JSON matrix: 4 rows of 4, or 16 numbers. Empty vector when malformed.
@@ -81,7 +81,8 @@ std::vector<double> jsonMatrix(const JsonValue& v) {
   for (const JsonValue& item : v.items) {
     if (item.kind == JsonValue::Kind::Number) {
       out.push_back(item.number);
-    } else if (item.kind == JsonValue::Kind::Array && v.items.size() == 4 && item.items.size() == 4) {
+    } else if (item.kind == JsonValue::Kind::Array && v.items.size() == 4 &&
+               item.items.size() == 4) {
       for (const JsonValue& x : item.items) {
         if (x.kind != JsonValue::Kind::Number) return {};
         out.push_back(x.number);
@@ -106,7 +107,8 @@ std::vector<double> readJsonNumbers(const fs::path& file) {
     for (const char* key : {"T_target_source", "transform", "matrix"}) {
       if (!matrix) matrix = doc.find(key);
     }
-    if (!matrix) throw IoError(file, "JSON has no \"T_target_source\", \"transform\" or \"matrix\" key");
+    if (!matrix)
+      throw IoError(file, "JSON has no \"T_target_source\", \"transform\" or \"matrix\" key");
   }
   std::vector<double> values = jsonMatrix(*matrix);
   if (values.empty()) {
@@ -129,8 +131,8 @@ std::vector<double> readTextNumbers(const fs::path& file) {
     for (const std::string_view word : splitWords(cleaned)) {
       double v = 0.0;
       if (!parseDouble(word, v)) {
-        throw IoError(file, "line " + std::to_string(lines.lineNumber()) + ": " + detail::quoted(word) +
-                                " is not a number");
+        throw IoError(file, "line " + std::to_string(lines.lineNumber()) + ": " +
+                                detail::quoted(word) + " is not a number");
       }
       values.push_back(v);
     }
@@ -157,39 +159,39 @@ Eigen::Isometry3d readTransform(const fs::path& file) {
   const std::vector<double> values = ext == ".npy"    ? readNpyNumbers(file)
                                      : ext == ".json" ? readJsonNumbers(file)
                                                       : readTextNumbers(file);
-  const Eigen::Matrix4d M = fromRowMajor(values.data());
-  const std::string problem = rigidProblem(M);
+  const Eigen::Matrix4d matrix = fromRowMajor(values.data());
+  const std::string problem = rigidProblem(matrix);
   if (!problem.empty()) throw IoError(file, problem);
-  return makeRigid(M);
+  return makeRigid(matrix);
 }
 
 Eigen::Isometry3d transformFromRowMajor(const double* values16, const std::string& what) {
-  const Eigen::Matrix4d M = fromRowMajor(values16);
-  const std::string problem = rigidProblem(M);
+  const Eigen::Matrix4d matrix = fromRowMajor(values16);
+  const std::string problem = rigidProblem(matrix);
   if (!problem.empty()) throw InvalidInput(what + ": " + problem);
-  return makeRigid(M);
+  return makeRigid(matrix);
 }
 
-std::string formatTransform(const Eigen::Isometry3d& T) {
-  const Eigen::Matrix4d M = T.matrix();
+std::string formatTransform(const Eigen::Isometry3d& transform) {
+  const Eigen::Matrix4d& matrix = transform.matrix();
   std::string out;
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) out += number(M(r, c)) + (c < 3 ? " " : "\n");
+    for (int c = 0; c < 4; ++c) out += number(matrix(r, c)) + (c < 3 ? " " : "\n");
   }
   return out;
 }
 
-void writeTransformText(const fs::path& file, const Eigen::Isometry3d& T) {
-  const std::string text = formatTransform(T);
+void writeTransformText(const fs::path& file, const Eigen::Isometry3d& transform) {
+  const std::string text = formatTransform(transform);
   writeFileAtomically(file, [&text](std::ostream& out) { out << text; });
 }
 
-void writeTransformJson(const fs::path& file, const Eigen::Isometry3d& T) {
-  const Eigen::Matrix4d M = T.matrix();
+void writeTransformJson(const fs::path& file, const Eigen::Isometry3d& transform) {
+  const Eigen::Matrix4d& matrix = transform.matrix();
   std::string text = "{\n  \"T_target_source\": [\n";
   for (int r = 0; r < 4; ++r) {
     text += "    [";
-    for (int c = 0; c < 4; ++c) text += number(M(r, c)) + (c < 3 ? ", " : "");
+    for (int c = 0; c < 4; ++c) text += number(matrix(r, c)) + (c < 3 ? ", " : "");
     text += r < 3 ? "],\n" : "]\n";
   }
   text += "  ]\n}\n";

@@ -1,7 +1,6 @@
 // Delimited text clouds (.xyz .txt .csv .pts): one point a line, delimiter auto-detected.
 
 #include <pare/io/cloud_io.hpp>
-
 #include "io_detail.hpp"
 
 namespace pare::io {
@@ -28,7 +27,8 @@ std::vector<std::string_view> splitFields(std::string_view line, char delimiter)
   std::size_t start = 0;
   while (true) {
     const std::size_t stop = line.find(delimiter, start);
-    fields.push_back(trim(line.substr(start, stop == std::string_view::npos ? stop : stop - start)));
+    fields.push_back(
+        trim(line.substr(start, stop == std::string_view::npos ? stop : stop - start)));
     if (stop == std::string_view::npos) break;
     start = stop + 1;
   }
@@ -46,18 +46,17 @@ bool isSingleInteger(std::string_view line) {
 struct TextLayout {
   char delimiter = ' ';
   std::size_t columns = 0;
-  std::array<int, kRoleCount> column;
+  std::array<int, RoleCount> column;
   AttributeSet attributes;
 };
 
 /// Roles from a header line; false when it does not name x, y and z.
 bool layoutFromHeader(std::string_view header, TextLayout& layout) {
-  std::array<bool, kRoleCount> present{};
-  std::array<int, kRoleCount> column;
+  std::array<bool, RoleCount> present{};
+  std::array<int, RoleCount> column;
   column.fill(-1);
-  const auto names = splitFields(header, header.find(layout.delimiter) != std::string_view::npos
-                                             ? layout.delimiter
-                                             : ' ');
+  const auto names = splitFields(
+      header, header.find(layout.delimiter) != std::string_view::npos ? layout.delimiter : ' ');
   for (std::size_t c = 0; c < names.size() && c < layout.columns; ++c) {
     std::string_view name = names[c];
     if (name.size() >= 2 && (name.front() == '"' || name.front() == '\'')) {
@@ -68,7 +67,7 @@ bool layoutFromHeader(std::string_view header, TextLayout& layout) {
     present[static_cast<std::size_t>(role)] = true;
     column[static_cast<std::size_t>(role)] = static_cast<int>(c);
   }
-  if (!present[kX] || !present[kY] || !present[kZ]) return false;
+  if (!present[RoleX] || !present[RoleY] || !present[RoleZ]) return false;
   layout.column = column;
   layout.attributes = attributesFrom(present);
   return true;
@@ -77,8 +76,8 @@ bool layoutFromHeader(std::string_view header, TextLayout& layout) {
 /// Without a header: xyz first; .pts files also carry intensity and/or colour by column count
 /// (x y z i, x y z r g b, x y z i r g b).
 void defaultLayout(const fs::path& file, TextLayout& layout) {
-  std::array<bool, kRoleCount> present{};
-  for (int r = kX; r <= kZ; ++r) {
+  std::array<bool, RoleCount> present{};
+  for (int r = RoleX; r <= RoleZ; ++r) {
     layout.column[static_cast<std::size_t>(r)] = r;
     present[static_cast<std::size_t>(r)] = true;
   }
@@ -86,12 +85,13 @@ void defaultLayout(const fs::path& file, TextLayout& layout) {
     const std::size_t n = layout.columns;
     const int firstColor = n == 6 ? 3 : n == 7 ? 4 : -1;
     if (n == 4 || n == 7) {
-      layout.column[kIntensity] = 3;
-      present[kIntensity] = true;
+      layout.column[RoleIntensity] = 3;
+      present[RoleIntensity] = true;
     }
     if (firstColor > 0) {
-      for (int c = 0; c < 3; ++c) layout.column[static_cast<std::size_t>(kRed + c)] = firstColor + c;
-      present[kRed] = present[kGreen] = present[kBlue] = true;
+      for (int c = 0; c < 3; ++c)
+        layout.column[RoleRed + static_cast<std::size_t>(c)] = firstColor + c;
+      present[RoleRed] = present[RoleGreen] = present[RoleBlue] = true;
     }
   }
   layout.attributes = attributesFrom(present);
@@ -145,7 +145,7 @@ PointCloud readXyz(const fs::path& file) {
   RoleValues v{};
   do {
     parseRow(file, lines.lineNumber(), line, layout, row);
-    for (std::size_t r = 0; r < kRoleCount; ++r) {
+    for (std::size_t r = 0; r < RoleCount; ++r) {
       if (layout.column[r] >= 0) v[r] = row[static_cast<std::size_t>(layout.column[r])];
     }
     builder.add(v);
