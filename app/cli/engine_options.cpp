@@ -3,12 +3,18 @@
 #include <pare/engines/fpfh_ransac.hpp>
 #include <pare/engines/icp.hpp>
 #include <pare/error.hpp>
+#include <pare/resources.hpp>
+#ifdef PARE_WITH_TORCH
+#include <pare/learned/parenet.hpp>
+#endif
+
+#include <cstdio>
 
 namespace pare::cli {
 
 void addEngineOptions(ArgSpec& spec) {
   for (const char* o : {"--engine", "--voxel", "--seed", "--iterations", "--threads",
-                        "--icp-method", "--max-distance"}) {
+                        "--icp-method", "--max-distance", "--weights", "--config"}) {
     spec.valueOptions.insert(o);
   }
   spec.flags.insert("--no-mutual");
@@ -19,7 +25,11 @@ std::string engineOptionsHelp() {
   const FpfhRansacConfig f;
   const IcpConfig i;
   return "engine options:\n"
-         "  --engine NAME        fpfh (FPFH + RANSAC, global) or icp (local, from --init)\n"
+         "  --engine NAME        parenet (learned, global), fpfh (FPFH + RANSAC, global) or\n"
+         "                       icp (local, from --init)\n"
+         "  --weights FILE       parenet: model file (default resources/models/parenet-<config>.pt);\n"
+         "                       'random' = untrained seeded weights (for speed tests only)\n"
+         "  --config NAME        parenet: 3dmatch (default) or kitti, when --weights is random\n"
          "  --voxel M            voxel size in metres (fpfh default " + std::to_string(f.voxelSize) +
          ", icp default " + std::to_string(i.voxelSize) + ")\n"
          "  --seed N             RANSAC seed (default " + std::to_string(f.seed) + ")\n"
@@ -57,17 +67,43 @@ IcpConfig icpConfig(const Args& args) {
   return c;
 }
 
+#ifdef PARE_WITH_TORCH
+std::shared_ptr<const ParenetModel> parenetModel(const Args& args) {
+  const std::string configName = args.value("--config", "3dmatch");
+  const ParenetConfig config = parenetConfigByName(configName);
+  const auto weights = args.value("--weights");
+  if (weights && *weights == "random") {
+    std::fprintf(stderr, "pare: warning: PARE-Net with untrained random weights (speed tests only)\n");
+    return makeParenetModel(config);
+  }
+  const std::filesystem::path file =
+      weights ? std::filesystem::path(*weights) : defaultModelFile(configName, PARE_SOURCE_RESOURCES_DIR);
+  if (file.empty()) {
+    throw UsageError{"no PARE-Net weights for config " + configName +
+                     ": resources/models/parenet-" + configName + ".pt is absent; pass --weights FILE"};
+  }
+  auto model = loadParenetModel(file);
+  if (args.value("--config") && modelConfig(*model).name != configName) {
+    throw UsageError{file.string() + ": model is for config " + modelConfig(*model).name + ", not " + configName};
+  }
+  return model;
+}
+#endif
+
 }  // namespace
 
 std::unique_ptr<Engine> makeEngine(const Args& args) {
   const std::string name = args.value("--engine", "fpfh");
   try {
+#ifdef PARE_WITH_TORCH
+    if (name == "parenet") return std::make_unique<ParenetEngine>(parenetModel(args));
+#endif
     if (name == "fpfh") return std::make_unique<FpfhRansacEngine>(fpfhConfig(args));
     if (name == "icp") return std::make_unique<IcpEngine>(icpConfig(args));
   } catch (const InvalidInput& e) {
     throw UsageError{e.what()};
   }
-  throw UsageError{"unknown engine '" + name + "' (known: fpfh, icp)"};
+  throw UsageError{"unknown engine '" + name + "' (known: parenet, fpfh, icp)"};
 }
 
 }  // namespace pare::cli

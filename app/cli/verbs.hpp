@@ -9,5 +9,8 @@ namespace pare::cli {
 
 int runRegister(const std::vector<std::string>& args);
 int runEval(const std::vector<std::string>& args);
+int runBench(const std::vector<std::string>& args);
+int runModelInfo(const std::vector<std::string>& args);
+int runConvertWeights(const std::vector<std::string>& args);
 
 }  // namespace pare::cli

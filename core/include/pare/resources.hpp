@@ -1,0 +1,19 @@
+#pragma once
+/// @file resources.hpp
+/// @brief Locating the run-time resources (sample pair, model weights).
+
+#include <filesystem>
+#include <string>
+
+namespace pare {
+
+/// @brief The resources folder: `$PARE_RESOURCES` when set, else
+///        `<dir of the running executable>/../share/pare-workbench/resources` when it exists
+///        (installed), else @p sourceFallback when it exists (a build tree). Empty path if none.
+[[nodiscard]] std::filesystem::path findResourcesDir(const std::filesystem::path& sourceFallback = {});
+
+/// @brief `<resources>/models/parenet-<configName>.pt`, or an empty path when absent.
+[[nodiscard]] std::filesystem::path defaultModelFile(const std::string& configName,
+                                                     const std::filesystem::path& sourceFallback = {});
+
+}  // namespace pare
