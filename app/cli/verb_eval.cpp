@@ -127,8 +127,8 @@ void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc, 
   std::printf("  TR (RE < %g deg, TE < %g m): %d/%d = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
               mc.reThresholdDeg, mc.teThreshold, s.numTransformOk, s.numPairs, 100.0 * s.trPair, 100.0 * s.trScene);
   if (s.hasRmse) {
-    std::printf("  RR (RMSE < %g m, %d recall pairs): %d = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
-                mc.rmseThreshold, s.numRecallPairs, s.numRmseOk, 100.0 * s.rrPair, 100.0 * s.rrScene);
+    std::printf("  RR (RMSE < %g m): %d/%d recall pairs = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
+                mc.rmseThreshold, s.numRmseOk, s.numRecallPairs, 100.0 * s.rrPair, 100.0 * s.rrScene);
   }
   if (s.hasIr) {
     std::printf("  IR (%g m): %.1f%%, FMR (IR >= %g): %.1f%% (pair-averaged)\n", mc.inlierRadius,

@@ -1,6 +1,8 @@
-// pare-workbench [SRC TGT] [--gt T.txt] [--run] [--screenshot FILE]: wiring only.
+// pare-workbench [SRC TGT] [--gt T.txt] [--engine fpfh|icp] [--run] [--view overlay|side-by-side]
+// [--screenshot FILE]: wiring only.
 
 #include <pare/widgets/main_window.hpp>
+#include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
 #include "screenshot_job.hpp"
@@ -13,6 +15,17 @@
 #include <exception>
 
 namespace {
+
+/// --view and --engine become the session's view mode and default engine.
+void applyOptions(pare::ui::MainWindow& window, const pare::app::WorkbenchOptions& options) {
+  pare::ui::Session& session = window.session();
+  pare::ui::ViewConfig view = session.viewConfig();
+  pare::ui::viewModeFromString(options.view.toLatin1().constData(), view.mode);
+  session.setViewConfig(view);
+  pare::ui::EngineSettings engine = session.engineSettings();
+  engine.engine = options.engine.toStdString();
+  session.setEngineSettings(engine);
+}
 
 constexpr int kScreenshotWidth = 1280;
 constexpr int kScreenshotHeight = 800;
@@ -27,7 +40,7 @@ int runInteractive(QApplication& app, pare::ui::MainWindow& window,
     window.openGroundTruth(options.groundTruth);
   }
   if (sourceLoaded && targetLoaded && options.run) {
-    window.runRegistration(QStringLiteral("fpfh"));
+    window.runRegistration(options.engine);
   }
   return app.exec();
 }
@@ -49,7 +62,8 @@ int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
     return 2;
   }
   window.show();
-  auto* job = new pare::app::ScreenshotJob(window, options.screenshot, options.run);
+  auto* job = new pare::app::ScreenshotJob(window, options.screenshot,
+                                           options.run ? options.engine : QString());
   QTimer::singleShot(0, job, &pare::app::ScreenshotJob::start);
   return app.exec();
 }
@@ -67,6 +81,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   pare::ui::MainWindow window;
+  applyOptions(window, *options);
   if (!options->screenshot.isEmpty()) {
     return runScreenshot(app, window, *options);
   }

@@ -20,17 +20,17 @@ constexpr int kFirstFrameTimeoutMs = 5000;  // grab anyway if no frame was prese
 
 }  // namespace
 
-ScreenshotJob::ScreenshotJob(ui::MainWindow& window, QString file, bool run)
-    : QObject(&window), window_(window), file_(std::move(file)), run_(run) {}
+ScreenshotJob::ScreenshotJob(ui::MainWindow& window, QString file, QString engine)
+    : QObject(&window), window_(window), file_(std::move(file)), engine_(std::move(engine)) {}
 
 void ScreenshotJob::start() {
-  if (!run_) {
+  if (engine_.isEmpty()) {
     captureWhenDrawn();
     return;
   }
   connect(&window_, &ui::MainWindow::registrationEnded, this,
           &ScreenshotJob::onRegistrationEnded);
-  if (!window_.runRegistration(QStringLiteral("fpfh"))) {
+  if (!window_.runRegistration(engine_)) {
     fail(QStringLiteral("cannot start the registration: %1").arg(window_.resultStatusText()));
   }
 }

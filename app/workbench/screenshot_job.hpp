@@ -1,5 +1,5 @@
 #pragma once
-// --screenshot FILE: optionally run FPFH + RANSAC, then save the window as PNG and exit.
+// --screenshot FILE: optionally run an engine, then save the window as PNG and exit.
 
 #include <QObject>
 #include <QString>
@@ -16,7 +16,8 @@ class ScreenshotJob final : public QObject {
   Q_OBJECT
 
 public:
-  ScreenshotJob(ui::MainWindow& window, QString file, bool run);
+  /// @p engine: the engine to run first ("fpfh", "icp"), or empty to capture right away.
+  ScreenshotJob(ui::MainWindow& window, QString file, QString engine);
 
   /// Call from the running event loop, after the window was shown.
   void start();
@@ -29,7 +30,7 @@ private:
 
   ui::MainWindow& window_;
   QString file_;
-  bool run_;
+  QString engine_;
   bool done_ = false;
 };
 

@@ -50,8 +50,26 @@ QString findResourcesDir() {
   return {};
 }
 
-std::optional<WorkbenchOptions> parseWorkbenchOptions(const QStringList& arguments) {
-  QCommandLineParser parser;
+namespace {
+
+/// The options of the parser, declared once.
+struct OptionSet {
+  QCommandLineOption gt{QStringLiteral("gt"), QStringLiteral("ground-truth T_target_source file"),
+                        QStringLiteral("T.txt")};
+  QCommandLineOption engine{QStringLiteral("engine"),
+                            QStringLiteral("engine of --run: fpfh (default) or icp"),
+                            QStringLiteral("fpfh|icp"), QStringLiteral("fpfh")};
+  QCommandLineOption run{QStringLiteral("run"),
+                         QStringLiteral("run the engine (--engine) after loading")};
+  QCommandLineOption view{QStringLiteral("view"),
+                          QStringLiteral("3D view mode: overlay (default) or side-by-side"),
+                          QStringLiteral("overlay|side-by-side"), QStringLiteral("overlay")};
+  QCommandLineOption screenshot{QStringLiteral("screenshot"),
+                                QStringLiteral("save the window as PNG FILE and exit"),
+                                QStringLiteral("FILE")};
+};
+
+void describe(QCommandLineParser& parser, const OptionSet& set) {
   parser.setApplicationDescription(
       QStringLiteral("PARE Workbench: register two 3D scans. Without SRC TGT it opens the "
                      "bundled 3DMatch sample pair."));
@@ -60,15 +78,34 @@ std::optional<WorkbenchOptions> parseWorkbenchOptions(const QStringList& argumen
                                QStringLiteral("[SRC"));
   parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"),
                                QStringLiteral("TGT]"));
-  const QCommandLineOption gt(QStringLiteral("gt"),
-                              QStringLiteral("ground-truth T_target_source file"),
-                              QStringLiteral("T.txt"));
-  const QCommandLineOption run(QStringLiteral("run"),
-                               QStringLiteral("run FPFH + RANSAC after loading"));
-  const QCommandLineOption screenshot(
-      QStringLiteral("screenshot"), QStringLiteral("save the window as PNG FILE and exit"),
-      QStringLiteral("FILE"));
-  parser.addOptions({gt, run, screenshot});
+  parser.addOptions({set.gt, set.engine, set.run, set.view, set.screenshot});
+}
+
+/// The option values; false after printing an error for an invalid one.
+bool readValues(const QCommandLineParser& parser, const OptionSet& set,
+                WorkbenchOptions& options) {
+  options.groundTruth = parser.value(set.gt);
+  options.run = parser.isSet(set.run);
+  options.engine = parser.value(set.engine);
+  options.view = parser.value(set.view);
+  options.screenshot = parser.value(set.screenshot);
+  if (options.engine != QLatin1String("fpfh") && options.engine != QLatin1String("icp")) {
+    printError(QStringLiteral("--engine: expected fpfh or icp, got %1").arg(options.engine));
+    return false;
+  }
+  if (options.view != QLatin1String("overlay") && options.view != QLatin1String("side-by-side")) {
+    printError(QStringLiteral("--view: expected overlay or side-by-side, got %1").arg(options.view));
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<WorkbenchOptions> parseWorkbenchOptions(const QStringList& arguments) {
+  QCommandLineParser parser;
+  const OptionSet set;
+  describe(parser, set);
   const QCommandLineOption help = parser.addHelpOption();
   const QCommandLineOption version = parser.addVersionOption();
   if (!parser.parse(arguments)) {
@@ -81,11 +118,10 @@ std::optional<WorkbenchOptions> parseWorkbenchOptions(const QStringList& argumen
   if (parser.isSet(version)) {
     parser.showVersion();  // exits
   }
-
   WorkbenchOptions options;
-  options.groundTruth = parser.value(gt);
-  options.run = parser.isSet(run);
-  options.screenshot = parser.value(screenshot);
+  if (!readValues(parser, set, options)) {
+    return std::nullopt;
+  }
   const QStringList positional = parser.positionalArguments();
   if (positional.size() == 2) {
     options.source = positional.at(0);

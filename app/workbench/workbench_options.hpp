@@ -1,5 +1,6 @@
 #pragma once
-// pare-workbench command line: [SRC TGT] [--gt T.txt] [--run] [--screenshot FILE].
+// pare-workbench command line: [SRC TGT] [--gt T.txt] [--engine fpfh|icp] [--run]
+// [--view overlay|side-by-side] [--screenshot FILE].
 
 #include <QString>
 #include <QStringList>
@@ -12,7 +13,9 @@ struct WorkbenchOptions {
   QString source;      ///< cloud file; the bundled sample when no positional arguments
   QString target;      ///< cloud file
   QString groundTruth; ///< optional T_target_source file
-  bool run = false;    ///< start FPFH + RANSAC right after loading
+  QString engine = QStringLiteral("fpfh");     ///< engine of --run
+  bool run = false;                            ///< start the engine right after loading
+  QString view = QStringLiteral("overlay");    ///< "overlay" or "side-by-side"
   QString screenshot;  ///< non-empty: render, save this PNG, exit
 };
 

@@ -1,0 +1,71 @@
+#pragma once
+/// @file parenet.hpp
+/// @brief PARE-Net models (load, save, import reference weights, inspect) and the learned
+///        registration engine. No torch type appears here: the model is an opaque handle.
+
+#include <pare/learned/parenet_config.hpp>
+#include <pare/registration/engine.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pare {
+
+class ParenetModel;  ///< opaque: owns the LibTorch modules (defined in core/learned/src)
+
+/// @brief A model with the reference default initialisation, seeded (no training).
+[[nodiscard]] std::shared_ptr<ParenetModel> makeParenetModel(const ParenetConfig& config,
+                                                             std::uint64_t seed = 7351);
+
+/// @brief Loads weights saved by saveParenetModel(). The config is read from the file.
+/// @throws pare::ModelLoadError naming the file: missing, not a PARE Workbench model, wrong
+///         format version, corrupt data, tensors that do not match the stored config.
+[[nodiscard]] std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file);
+
+/// @brief Saves config and weights (our format, versioned), atomically.
+void saveParenetModel(const ParenetModel& model, const std::filesystem::path& file);
+
+/// @brief Imports weights in the reference implementation's state-dict key naming: either a
+///        folder with `weights/index.json` + one .npy per key (the parity fixtures' layout) or a
+///        folder of `<key>.npy` files, or a PyTorch checkpoint (`.pth`/`.pth.tar`/`.pt`, a state
+///        dict or a dict holding one under "model"/"state_dict").
+/// @throws pare::ModelLoadError on a missing key, an unexpected key, or a shape mismatch.
+[[nodiscard]] std::shared_ptr<ParenetModel> importReferenceWeights(const std::filesystem::path& source,
+                                                                   const ParenetConfig& config);
+
+[[nodiscard]] const ParenetConfig& modelConfig(const ParenetModel& model);
+
+struct ModuleParameterCount {
+  std::string module;  ///< e.g. "backbone.encoder2_1"
+  std::int64_t count = 0;
+};
+/// @brief Trainable parameters per module (BN statistics are buffers and not counted).
+[[nodiscard]] std::vector<ModuleParameterCount> parameterCounts(const ParenetModel& model);
+[[nodiscard]] std::int64_t totalParameterCount(const ParenetModel& model);
+
+/// @brief Settings of the learned engine around the network.
+struct ParenetEngineConfig {
+  bool voxelizeInput = true;  ///< voxelise each cloud at v0 unless it already is (>= 95 % kept)
+  int numThreads = 0;         ///< 0 = all cores
+};
+
+/// @brief PARE-Net registration on the Engine interface. Fills superpoints, superpoint matches,
+///        point matches (the output set H), every hypothesis with its inlier count, the winner,
+///        the refined transform and per-stage timings.
+/// @note Runs under NoGradGuard in eval mode. Ground truth is never an input.
+class ParenetEngine final : public Engine {
+public:
+  explicit ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetEngineConfig config = {});
+  [[nodiscard]] std::string name() const override { return "parenet"; }
+  [[nodiscard]] RegistrationResult run(const RegistrationInput& input,
+                                       const ProgressFn& progress = {}) const override;
+
+private:
+  std::shared_ptr<const ParenetModel> model_;
+  ParenetEngineConfig config_;
+};
+
+}  // namespace pare

@@ -1,0 +1,48 @@
+#include <pare/error.hpp>
+#include <pare/learned/parenet_config.hpp>
+
+#include <cmath>
+
+namespace pare {
+
+double ParenetConfig::levelVoxel(int level) const {
+  return initVoxelSize * std::pow(voxelRatio, level);
+}
+
+ParenetConfig parenetConfigByName(const std::string& name) {
+  ParenetConfig c;
+  if (name == "3dmatch") return c;
+  if (name != "kitti") throw InvalidInput("unknown PARE-Net config '" + name + "' (known: 3dmatch, kitti)");
+  c.name = "kitti";
+  c.initVoxelSize = 0.3;
+  c.voxelRatio = 2.5;
+  c.outputDim = 64;
+  c.transformerHiddenDim = 96;
+  c.transformerOutputDim = 128;
+  c.sigmaD = 4.8;
+  c.numPointsInPatch = 128;
+  c.fineTopK = 2;
+  c.numHypotheses = 1000;
+  c.acceptanceRadius = 0.6;
+  c.gtMatchingRadius = 0.6;
+  c.circleLogScale = 40.0;
+  c.finePositiveRadius = 0.6;
+  c.fineNegativeRadius = 1.2;
+  c.evalInlierRadius = 1.0;
+  return c;
+}
+
+std::vector<std::string> validate(const ParenetConfig& c) {
+  std::vector<std::string> p;
+  if (!(c.initVoxelSize > 0.0)) p.push_back("initVoxelSize must be > 0");
+  if (!(c.voxelRatio > 1.0)) p.push_back("voxelRatio must be > 1");
+  if (c.numNeighbors < 1) p.push_back("numNeighbors must be >= 1");
+  if (c.outputDim < 6) p.push_back("outputDim must be >= 6");
+  if (c.transformerHiddenDim % c.numHeads != 0) p.push_back("transformerHiddenDim must be a multiple of numHeads");
+  if (c.numPointsInPatch < 1 || c.numCorrespondences < 1 || c.numHypotheses < 1) p.push_back("counts must be >= 1");
+  if (!(c.acceptanceRadius > 0.0)) p.push_back("acceptanceRadius must be > 0");
+  if (c.queryChunk < 1) p.push_back("queryChunk must be >= 1");
+  return p;
+}
+
+}  // namespace pare

@@ -1,0 +1,131 @@
+// ParenetEngine: preprocessing, network inference and the RegistrationResult contract.
+#include "parenet_model.hpp"
+#include "preprocessing.hpp"
+
+#include <pare/error.hpp>
+#include <pare/geometry/voxel_grid.hpp>
+
+#include <chrono>
+
+namespace pare {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The cloud at the network's input voxel, unless it is already that sparse (>= 95 % kept).
+std::vector<Eigen::Vector3f> networkInput(const PointCloud& cloud, const ParenetConfig& c, bool voxelize) {
+  if (!voxelize) return cloud.points;
+  auto v = gridSubsample(cloud.points, static_cast<float>(c.initVoxelSize));
+  if (static_cast<double>(v.size()) >= 0.95 * static_cast<double>(cloud.size())) return cloud.points;
+  return v;
+}
+
+std::vector<Eigen::Vector3f> toPoints(const torch::Tensor& t) {
+  const torch::Tensor c = t.to(torch::kFloat32).contiguous();
+  std::vector<Eigen::Vector3f> out(static_cast<std::size_t>(c.size(0)));
+  const float* d = c.data_ptr<float>();
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+  return out;
+}
+
+Eigen::Isometry3d toIsometry(const torch::Tensor& T) {
+  const torch::Tensor c = T.to(torch::kFloat64).contiguous();
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 4; ++k) m(r, k) = c[r][k].item<double>();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = m.topLeftCorner<3, 3>();
+  out.translation() = m.topRightCorner<3, 1>();
+  return out;
+}
+
+void fillMatches(const learned::InferenceOutput& o, const learned::PyramidTensors& p, RegistrationResult& r) {
+  const int64_t n3r = p.lengths[3][0], n3s = p.lengths[3][1];
+  r.targetSuperpoints = toPoints(p.points[3].narrow(0, 0, n3r));
+  r.sourceSuperpoints = toPoints(p.points[3].narrow(0, n3r, n3s));
+  const auto& nc = o.nodeCorrespondences;
+  for (int64_t i = 0; i < nc.refIndices.size(0); ++i) {
+    r.superpointMatches.push_back({static_cast<int>(nc.srcIndices[i].item<int64_t>()),
+                                   static_cast<int>(nc.refIndices[i].item<int64_t>()), nc.scores[i].item<float>()});
+  }
+  const auto src = toPoints(o.fine.srcCorrPoints), tgt = toPoints(o.fine.refCorrPoints);
+  const torch::Tensor scores = o.fine.corrScores.to(torch::kFloat32).contiguous();
+  const torch::Tensor patch = o.fine.corrTriplets.select(1, 0).contiguous();
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    r.pointMatches.push_back({src[i], tgt[i], scores.data_ptr<float>()[i], static_cast<int>(patch.data_ptr<int64_t>()[i])});
+  }
+  const int64_t numVoters = o.fine.voterTriplets.size(0);
+  const torch::Tensor ratio = o.fine.inlierRatio.to(torch::kFloat64).contiguous();
+  for (int64_t i = 0; i < o.fine.hypotheses.size(0); ++i) {
+    r.hypotheses.push_back({toIsometry(o.fine.hypotheses[i]),
+                            static_cast<int>(std::lround(ratio.data_ptr<double>()[i] * static_cast<double>(numVoters))),
+                            {static_cast<int>(i)}});
+  }
+  r.numHypothesesScored = r.hypotheses.size();
+  r.winningHypothesis = static_cast<int>(o.fine.best);
+}
+
+void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
+  const double tau2 = c.acceptanceRadius * c.acceptanceRadius;
+  double sum = 0.0;
+  std::size_t inliers = 0;
+  for (const auto& m : r.pointMatches) {
+    const double d2 = (r.T_target_source * m.source.cast<double>() - m.target.cast<double>()).squaredNorm();
+    if (d2 < tau2) {
+      ++inliers;
+      sum += d2;
+    }
+  }
+  r.numInliers = inliers;
+  r.inlierRmse = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : 0.0;
+}
+
+}  // namespace
+
+ParenetEngine::ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetEngineConfig config)
+    : model_(std::move(model)), config_(config) {
+  if (!model_) throw InvalidInput("PARE-Net engine needs a model");
+}
+
+RegistrationResult ParenetEngine::run(const RegistrationInput& input, const ProgressFn& progressFn) const {
+  validateInput(input);
+  const ParenetConfig& c = model_->net->config;
+  RegistrationResult r;
+  r.engine = name();
+  ProgressScope progress(progressFn);
+  auto t0 = Clock::now();
+  const auto src = networkInput(*input.source, c, config_.voxelizeInput);
+  const auto ref = networkInput(*input.target, c, config_.voxelizeInput);
+  if (!progress.report(0.02f, "preprocessing")) return r.status = RegistrationStatus::Cancelled, r;
+  const learned::PyramidTensors pyramid = learned::buildPyramid(ref, src, c);
+  r.timings.push_back({"preprocessing", std::chrono::duration<double>(Clock::now() - t0).count()});
+  for (std::size_t l = 0; l < 4; ++l) {
+    r.sizes.push_back({"L" + std::to_string(l) + " source points", static_cast<std::size_t>(pyramid.lengths[l][1])});
+    r.sizes.push_back({"L" + std::to_string(l) + " target points", static_cast<std::size_t>(pyramid.lengths[l][0])});
+  }
+  ProgressScope netProgress = progress.sub(0.1f, 1.0f);
+  learned::InferenceOutput out;
+  {
+    const std::lock_guard<std::mutex> lock(model_->mutex);
+    torch::NoGradGuard noGrad;
+    model_->net->eval();
+    out = model_->net->infer(pyramid, netProgress);
+  }
+  for (const auto& [stage, seconds] : out.timings) r.timings.push_back({stage, seconds});
+  if (out.cancelled) {
+    r.status = RegistrationStatus::Cancelled;
+    return r;
+  }
+  fillMatches(out, pyramid, r);
+  if (r.hypotheses.empty()) {
+    r.status = RegistrationStatus::TooFewMatches;
+    r.message = "no dense correspondence survived matching";
+    return r;
+  }
+  r.T_target_source = toIsometry(out.fine.estimatedTransform);
+  summarizeFit(c, r);
+  r.status = RegistrationStatus::Ok;
+  return r;
+}
+
+}  // namespace pare

@@ -1,0 +1,77 @@
+#include "parity_support.hpp"
+
+#include "npy_tensor.hpp"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace pare::test {
+
+std::filesystem::path parityDir() { return sharedRoot() / "fixtures" / "parity"; }
+
+torch::Tensor fixture(const std::string& rel) {
+  torch::Tensor t = learned::loadNpyTensor(parityDir() / rel);
+  if (t.scalar_type() == torch::kInt32) return t.to(torch::kLong);
+  if (t.scalar_type() == torch::kUInt8) return t.to(torch::kBool);
+  return t;
+}
+
+namespace {
+
+/// key -> file from a weights/index.json ({"key": {"shape": [...], "dtype": "...", "file": "..."}}).
+std::map<std::string, std::string> readWeightsIndex(const std::filesystem::path& indexFile) {
+  std::ifstream in(indexFile);
+  if (!in) throw std::runtime_error("cannot open " + indexFile.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::map<std::string, std::string> out;
+  const std::regex entry(R"re("([^"]+)"\s*:\s*\{[^{}]*?"file"\s*:\s*"([^"]+)")re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it) {
+    out[(*it)[1].str()] = (*it)[2].str();
+  }
+  return out;
+}
+
+}  // namespace
+
+void loadFixtureWeights(torch::nn::Module& module, const std::filesystem::path& folder,
+                        const std::string& prefix) {
+  const auto index = readWeightsIndex(folder / "weights" / "index.json");
+  torch::NoGradGuard noGrad;
+  const auto assign = [&](const std::string& name, torch::Tensor& target) {
+    const auto it = index.find(prefix + name);
+    if (it == index.end()) throw std::runtime_error("fixture weights lack key " + prefix + name);
+    torch::Tensor value = learned::loadNpyTensor(folder / it->second);
+    if (value.sizes() != target.sizes()) {
+      std::ostringstream msg;
+      msg << "shape mismatch for " << prefix << name << ": module " << target.sizes() << ", fixture " << value.sizes();
+      throw std::runtime_error(msg.str());
+    }
+    target.copy_(value.to(target.scalar_type()));
+  };
+  for (auto& p : module.named_parameters(true)) assign(p.key(), p.value());
+  for (auto& b : module.named_buffers(true)) assign(b.key(), b.value());
+}
+
+double maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
+  if (a.sizes() != b.sizes()) return std::numeric_limits<double>::infinity();
+  if (a.numel() == 0) return 0.0;
+  return (a.to(torch::kDouble) - b.to(torch::kDouble)).abs().max().item<double>();
+}
+
+std::string describeDiff(const torch::Tensor& actual, const torch::Tensor& expected) {
+  std::ostringstream s;
+  s << "shape " << actual.sizes() << " vs " << expected.sizes();
+  if (actual.sizes() == expected.sizes() && actual.numel() > 0) {
+    const torch::Tensor d = (actual.to(torch::kDouble) - expected.to(torch::kDouble)).abs().flatten();
+    const auto idx = d.argmax().item<int64_t>();
+    s << ", max |diff| " << d[idx].item<double>() << " at flat index " << idx << " (actual "
+      << actual.flatten()[idx].item<double>() << ", expected " << expected.flatten()[idx].item<double>() << ")";
+  }
+  return s.str();
+}
+
+}  // namespace pare::test

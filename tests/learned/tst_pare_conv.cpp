@@ -1,0 +1,196 @@
+// PARE-Conv blocks (parenet-spec.md §3.5-§3.8): unit parity of both implementations (fused
+// inference kernel and differentiable reference ops) against the official code
+// (fixtures/parity/units), their agreement, rotation equivariance and parameter counts.
+
+#include "pare_conv.hpp"
+#include "parity_support.hpp"
+
+#include <pare/error.hpp>
+
+#include <QtTest/QtTest>
+
+#include <filesystem>
+#include <string>
+#include <tuple>
+#include <vector>
+
+using namespace pare::learned;
+namespace pt = pare::test;
+
+namespace {
+
+/// Unit tolerance 1e-5, except for the geometric block: its unit fixture is ill-conditioned
+/// (small vectors fed to VN-LeakyReLU and the VN block, README §7), so a change in the last bit of
+/// the pooled vectors (3e-7, e.g. another GEMM summation order) moves the output by ~1e-4.
+constexpr double kUnitTol = 1e-5;
+constexpr double kGeometricUnitTol = 5e-4;
+
+
+/// pt::loadFixtureWeights, except that the fixtures store 0-d tensors (BatchNorm's
+/// num_batches_tracked) as shape (1,): such buffers are viewed as [1] while loading.
+void loadWeights(torch::nn::Module& module, const std::filesystem::path& folder, const std::string& prefix = "") {
+  std::vector<torch::Tensor> scalars;
+  for (auto& b : module.named_buffers()) {
+    if (b.value().dim() == 0) scalars.push_back(b.value().resize_({1}));
+  }
+  pt::loadFixtureWeights(module, folder, prefix);
+  for (auto& t : scalars) t.resize_({});
+}
+
+struct UnitInputs {
+  torch::Tensor q, s, sFeats, nbr, expected;
+};
+
+UnitInputs unitInputs(const std::string& unit) {
+  const std::string d = "units/" + unit + "/";
+  return {pt::fixture(d + "in_q_pts.npy"), pt::fixture(d + "in_s_pts.npy"), pt::fixture(d + "in_s_feats.npy"),
+          pt::fixture(d + "in_neighbor_indices.npy"), pt::fixture(d + "out_y.npy")};
+}
+
+const ConvImplementation kImplementations[] = {ConvImplementation::Fused, ConvImplementation::Reference};
+
+const char* implName(ConvImplementation impl) {
+  return impl == ConvImplementation::Fused ? "fused" : "reference";
+}
+
+torch::Tensor randomRotation(uint64_t seed) {
+  torch::manual_seed(seed);
+  torch::Tensor q = std::get<0>(torch::linalg::qr(torch::randn({3, 3}, torch::kDouble)));
+  if (torch::det(q).item<double>() < 0) q = -q;  // a proper rotation
+  return q.to(torch::kFloat);
+}
+
+void checkResBlockUnit(const std::string& unit, int64_t in, int64_t out, bool linear) {
+  PARE_REQUIRE_FIXTURES("units/" + unit);
+  PareConvResBlock block(in, out, linear);
+  loadWeights(*block, pt::parityDir() / "units" / unit);
+  block->eval();
+  const UnitInputs u = unitInputs(unit);
+  torch::NoGradGuard noGrad;
+  for (const ConvImplementation impl : kImplementations) {
+    block->setImplementation(impl);
+    block->setQueryChunk(7);  // several chunks in the reference path
+    const torch::Tensor y = block->forward(u.q, u.s, u.sFeats, u.nbr);
+    qInfo("%s %s: max |diff| %.3g", unit.c_str(), implName(impl), pt::maxAbsDiff(y, u.expected));
+    QVERIFY2(pt::maxAbsDiff(y, u.expected) <= kUnitTol,
+             qPrintable(QString("%1: %2").arg(implName(impl), QString::fromStdString(pt::describeDiff(y, u.expected)))));
+  }
+}
+
+}  // namespace
+
+class TstPareConv : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void pareConvBlockUnit() {
+    PARE_REQUIRE_FIXTURES("units/pare_conv_block");
+    PareConvBlock block(32);
+    loadWeights(*block, pt::parityDir() / "units/pare_conv_block");
+    block->eval();
+    const UnitInputs u = unitInputs("pare_conv_block");
+    torch::NoGradGuard noGrad;
+    for (const ConvImplementation impl : kImplementations) {
+      block->setImplementation(impl);
+      const torch::Tensor y = block->forward(u.q, u.s, u.sFeats, u.nbr);
+      qInfo("pare_conv_block %s: max |diff| %.3g", implName(impl), pt::maxAbsDiff(y, u.expected));
+      QVERIFY2(pt::maxAbsDiff(y, u.expected) <= kGeometricUnitTol,
+               qPrintable(QString("%1: %2").arg(implName(impl), QString::fromStdString(pt::describeDiff(y, u.expected)))));
+    }
+  }
+
+  void resBlockLinearShortcutUnit() { checkResBlockUnit("pare_conv_resblock_linear_shortcut", 32, 64, true); }
+
+  void resBlockIdentityShortcutUnit() { checkResBlockUnit("pare_conv_resblock_identity_shortcut", 64, 64, false); }
+
+  void autoPicksImplementation() {
+    PareConvResBlock block(8, 16, true);
+    block->eval();
+    {
+      torch::NoGradGuard noGrad;
+      QVERIFY(block->usesFused());
+    }
+    QVERIFY(!block->usesFused());  // grad mode on: differentiable path
+    block->train();
+    torch::NoGradGuard noGrad;
+    QVERIFY(!block->usesFused());
+  }
+
+  void referencePathIsDifferentiable() {
+    torch::manual_seed(5);
+    PareConvResBlock block(8, 16, true);
+    const torch::Tensor pts = torch::rand({50, 3});
+    const torch::Tensor nbr = torch::randint(0, 50, {50, 6}, torch::kLong);
+    block->forward(pts, pts, torch::randn({50, 8, 3}), nbr).sum().backward();
+    QVERIFY(block->weightbank.grad().defined());
+    QVERIFY(block->weightbank.grad().abs().sum().item<double>() > 0.0);
+  }
+
+  void fusedMatchesReferenceOnRandomInputs() {
+    torch::manual_seed(21);
+    PareConvResBlock block(24, 48, true);
+    block->eval();
+    const torch::Tensor support = torch::rand({400, 3});
+    const torch::Tensor queries = torch::rand({90, 3});
+    const torch::Tensor nbr = torch::randint(0, 400, {90, 35}, torch::kLong);
+    const torch::Tensor feats = torch::randn({400, 24, 3});
+    torch::NoGradGuard noGrad;
+    block->setImplementation(ConvImplementation::Fused);
+    const torch::Tensor a = block->forward(queries, support, feats, nbr);
+    block->setImplementation(ConvImplementation::Reference);
+    const torch::Tensor b = block->forward(queries, support, feats, nbr);
+    PARE_EXPECT_TENSOR_NEAR(a, b, 1e-4);
+  }
+
+  void blocksAreEquivariant() {
+    torch::manual_seed(22);
+    PareConvBlock geo(32);
+    PareConvResBlock res(32, 64, true);
+    geo->eval();
+    res->eval();
+    const torch::Tensor support = torch::rand({300, 3});
+    const torch::Tensor queries = support.slice(0, 0, 80);
+    const torch::Tensor nbr = torch::randint(0, 300, {80, 20}, torch::kLong);
+    const torch::Tensor r = randomRotation(7351);
+    const auto rot = [&r](const torch::Tensor& t) { return torch::matmul(t, r.t()); };
+    torch::NoGradGuard noGrad;
+    const torch::Tensor f = geo->forward(support, support, {}, torch::randint(0, 300, {300, 20}, torch::kLong));
+    for (const ConvImplementation impl : kImplementations) {
+      geo->setImplementation(impl);
+      res->setImplementation(impl);
+      const torch::Tensor g0 = geo->forward(queries, support, {}, nbr);
+      const torch::Tensor g1 = geo->forward(rot(queries), rot(support), {}, nbr);
+      QVERIFY2(pt::maxAbsDiff(g1, rot(g0)) <= 1e-4 * g0.abs().max().item<double>(), implName(impl));
+      const torch::Tensor y0 = res->forward(queries, support, f, nbr);
+      const torch::Tensor y1 = res->forward(rot(queries), rot(support), rot(f), nbr);
+      QVERIFY2(pt::maxAbsDiff(y1, rot(y0)) <= 1e-4 * y0.abs().max().item<double>(), implName(impl));
+    }
+  }
+
+  void rejectsBadInputs() {
+    PareConvResBlock block(8, 8, false);
+    block->eval();
+    torch::NoGradGuard noGrad;
+    const torch::Tensor pts = torch::rand({10, 3});
+    const torch::Tensor feats = torch::randn({10, 8, 3});
+    QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
+                             block->forward(pts, pts, feats, torch::full({10, 4}, 10, torch::kLong)));
+    QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, block->forward(pts, pts, torch::randn({10, 7, 3}),
+                                                                torch::zeros({10, 4}, torch::kLong)));
+    QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, PareConvResBlock(8, 16, false));
+  }
+
+  void parameterCounts() {
+    // Spec §9: geometric block 108 + 3·4h + h² + 2hC'; ResBlock 108 + (2D+1)·4h + h² + 2hC' (+ D·C').
+    QCOMPARE(countParameters(*PareConvBlock(32)), int64_t{1580});
+    QCOMPARE(countParameters(*PareConvResBlock(32, 64, true)), int64_t{15596});
+    QCOMPARE(countParameters(*PareConvResBlock(64, 64, false)), int64_t{21740});
+    QCOMPARE(countParameters(*PareConvResBlock(64, 128, true)), int64_t{61804});
+    QCOMPARE(countParameters(*PareConvResBlock(128, 128, false)), int64_t{86380});
+    QCOMPARE(countParameters(*PareConvResBlock(128, 256, true)), int64_t{246380});
+    QCOMPARE(countParameters(*PareConvResBlock(256, 256, false)), int64_t{344684});
+  }
+};
+
+QTEST_APPLESS_MAIN(TstPareConv)
+#include "tst_pare_conv.moc"

@@ -1,0 +1,124 @@
+// PARE-Net preprocessing (spec §2) against the parity fixtures: the pyramid must reproduce the
+// reference points exactly (same voxel order); k-NN tables must hold the same neighbours except
+// where distances tie (the reference heap orders ties its own way, fixtures README §5.2).
+#include "parity_support.hpp"
+#include "preprocessing.hpp"
+
+#include <pare/learned/parenet_config.hpp>
+
+using namespace pare;
+
+namespace {
+
+std::vector<Eigen::Vector3f> toVec(const torch::Tensor& t) {
+  std::vector<Eigen::Vector3f> v(static_cast<std::size_t>(t.size(0)));
+  const auto a = t.accessor<float, 2>();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto r = static_cast<int64_t>(i);
+    v[i] = {a[r][0], a[r][1], a[r][2]};
+  }
+  return v;
+}
+
+/// Rows of @p ours and @p theirs (same shape) that differ as sets, not explained by ties: a
+/// neighbour in one list but not the other must lie at the same distance as the k-th neighbour.
+int unexplainedDifferences(const torch::Tensor& ours, const torch::Tensor& theirs, const torch::Tensor& queries,
+                           const torch::Tensor& support, int* orderDiffs) {
+  int bad = 0;
+  *orderDiffs = 0;
+  const auto q = queries.accessor<float, 2>();
+  const auto s = support.accessor<float, 2>();
+  const auto d2 = [&](int64_t qi, int64_t si) {
+    float dx = q[qi][0] - s[si][0], dy = q[qi][1] - s[si][1], dz = q[qi][2] - s[si][2];
+    return dx * dx + dy * dy + dz * dz;
+  };
+  for (int64_t r = 0; r < ours.size(0); ++r) {
+    const auto a = ours[r], b = theirs[r];
+    if (torch::equal(a, b)) continue;
+    ++*orderDiffs;
+    const float kth = d2(r, b[b.size(0) - 1].item<int64_t>());
+    const auto sa = std::get<0>(a.sort()), sb = std::get<0>(b.sort());
+    if (torch::equal(sa, sb)) continue;  // same set, tie order only
+    for (int64_t j = 0; j < a.size(0); ++j) {
+      const int64_t idx = a[j].item<int64_t>();
+      if (!(b == idx).any().item<bool>() && std::abs(d2(r, idx) - kth) > 1e-6f * std::max(1.0f, kth)) ++bad;
+    }
+  }
+  return bad;
+}
+
+}  // namespace
+
+class TestPreprocessing : public QObject {
+  Q_OBJECT
+private Q_SLOTS:
+  void pyramidMatchesReference_data();
+  void pyramidMatchesReference();
+  void tablesMatchReferenceUpToTies_data();
+  void tablesMatchReferenceUpToTies();
+};
+
+void TestPreprocessing::pyramidMatchesReference_data() {
+  QTest::addColumn<QString>("config");
+  QTest::newRow("3dmatch") << "3dmatch";
+  QTest::newRow("kitti") << "kitti";
+}
+
+void TestPreprocessing::pyramidMatchesReference() {
+  QFETCH(QString, config);
+  const std::string dir = config.toStdString() + "/inputs/";
+  PARE_REQUIRE_FIXTURES(dir);
+  const ParenetConfig c = parenetConfigByName(config.toStdString());
+  const torch::Tensor l0 = test::fixture(dir + "points_l0.npy");
+  const torch::Tensor len0 = test::fixture(dir + "lengths_l0.npy");
+  const int64_t nRef = len0[0].item<int64_t>();
+  const auto ref = learned::buildLevels(toVec(l0.narrow(0, 0, nRef)), c);
+  const auto src = learned::buildLevels(toVec(l0.narrow(0, nRef, l0.size(0) - nRef)), c);
+  for (int l = 1; l < 4; ++l) {
+    const torch::Tensor expected = test::fixture(dir + "points_l" + std::to_string(l) + ".npy");
+    const torch::Tensor lengths = test::fixture(dir + "lengths_l" + std::to_string(l) + ".npy");
+    QCOMPARE(static_cast<int64_t>(ref[static_cast<std::size_t>(l)].size()), lengths[0].item<int64_t>());
+    QCOMPARE(static_cast<int64_t>(src[static_cast<std::size_t>(l)].size()), lengths[1].item<int64_t>());
+    std::vector<Eigen::Vector3f> both = ref[static_cast<std::size_t>(l)];
+    both.insert(both.end(), src[static_cast<std::size_t>(l)].begin(), src[static_cast<std::size_t>(l)].end());
+    const torch::Tensor ours = torch::from_blob(both.data(), {static_cast<int64_t>(both.size()), 3}, torch::kFloat32).clone();
+    // Bit-exact: same voxel order, same float32 sums, same reciprocal scaling.
+    PARE_EXPECT_TENSOR_NEAR(ours, expected, 0.0);
+  }
+}
+
+void TestPreprocessing::tablesMatchReferenceUpToTies_data() {
+  QTest::addColumn<QString>("config");
+  QTest::newRow("3dmatch") << "3dmatch";
+  QTest::newRow("kitti") << "kitti";
+}
+
+void TestPreprocessing::tablesMatchReferenceUpToTies() {
+  QFETCH(QString, config);
+  const std::string dir = config.toStdString() + "/inputs/";
+  PARE_REQUIRE_FIXTURES(dir);
+  const ParenetConfig c = parenetConfigByName(config.toStdString());
+  const torch::Tensor l0 = test::fixture(dir + "points_l0.npy");
+  const int64_t nRef = test::fixture(dir + "lengths_l0.npy")[0].item<int64_t>();
+  const learned::PyramidTensors p = learned::buildPyramid(toVec(l0.narrow(0, 0, nRef)),
+                                                          toVec(l0.narrow(0, nRef, l0.size(0) - nRef)), c);
+  struct Table { const char* file; torch::Tensor ours; int queryLevel, supportLevel; };
+  const std::vector<Table> tables = {
+      {"neighbors_l1", p.neighbors[0], 1, 1},   {"neighbors_l2", p.neighbors[1], 2, 2},
+      {"neighbors_l3", p.neighbors[2], 3, 3},   {"subsampling_l0", p.subsampling[0], 1, 0},
+      {"subsampling_l1", p.subsampling[1], 2, 1}, {"subsampling_l2", p.subsampling[2], 3, 2},
+      {"upsampling_l0", p.upsampling[0], 1, 2}, {"upsampling_l1", p.upsampling[1], 2, 3}};
+  for (const auto& t : tables) {
+    const torch::Tensor expected = test::fixture(dir + t.file + ".npy");
+    QCOMPARE(t.ours.sizes(), expected.sizes());
+    int orderDiffs = 0;
+    const int bad = unexplainedDifferences(t.ours, expected, p.points[static_cast<std::size_t>(t.queryLevel)],
+                                           p.points[static_cast<std::size_t>(t.supportLevel)], &orderDiffs);
+    qInfo("%s %s: %d of %lld rows ordered differently (ties), %d unexplained entries", qPrintable(config), t.file,
+          orderDiffs, static_cast<long long>(expected.size(0)), bad);
+    QVERIFY2(bad == 0, t.file);
+  }
+}
+
+QTEST_APPLESS_MAIN(TestPreprocessing)
+#include "tst_preprocessing.moc"
