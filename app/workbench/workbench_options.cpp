@@ -94,7 +94,8 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set,
     return false;
   }
   if (options.view != QLatin1String("overlay") && options.view != QLatin1String("side-by-side")) {
-    printError(QStringLiteral("--view: expected overlay or side-by-side, got %1").arg(options.view));
+    printError(
+        QStringLiteral("--view: expected overlay or side-by-side, got %1").arg(options.view));
     return false;
   }
   return true;

@@ -120,7 +120,12 @@ void TestParenet::networkFromStoredInputsMatchesReference() {
   const auto model = fixtureModel(cfg);
   torch::NoGradGuard g;
   ProgressScope progress({});
-  const learned::InferenceOutput out = model->net->infer(storedInputs(cfg), progress);
+  learned::InferenceOutput out;
+  try {
+    out = model->net->infer(storedInputs(cfg), progress);
+  } catch (const std::exception& e) {
+    QFAIL(e.what());
+  }
   // Chained end to end from the stored inputs: the fixtures README §7 reports a few flipped
   // discrete choices with other BLAS/threads but the final transform within ~4e-5.
   PARE_EXPECT_TENSOR_NEAR(out.backbone.featsL1, test::fixture(cfg + "/backbone/feats_l1.npy"), 5e-3);

@@ -101,6 +101,7 @@ class TstTransformer : public QObject {
   void rigidMotionInvariance_data();
   void rigidMotionInvariance();
   void rejectsTooFewNodes();
+  void gradientsReachEveryParameter();
   void timing3dmatch();
 };
 
@@ -300,6 +301,19 @@ void TstTransformer::rejectsTooFewNodes() {
                            model->forward(few, many, torch::randn({3, 768}), torch::randn({10, 768})));
   QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
                            model->forward(many, many, torch::randn({10, 700}), torch::randn({10, 768})));
+}
+
+void TstTransformer::gradientsReachEveryParameter() {
+  // Training path: with autograd on, the GSE uses the exact (differentiable) projection.
+  torch::manual_seed(5);
+  GeometricTransformer model(pare::parenetConfigByName("kitti"));
+  model->train();
+  const auto out = model->forward(torch::rand({12, 3}) * 10.0, torch::rand({9, 3}) * 10.0, torch::randn({12, 768}),
+                                  torch::randn({9, 768}));
+  (out.refFeats.mm(out.srcFeats.t()).exp().sum()).backward();
+  for (const auto& p : model->named_parameters()) {
+    QVERIFY2(p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0.0, p.key().c_str());
+  }
 }
 
 void TstTransformer::timing3dmatch() {

@@ -12,7 +12,7 @@ namespace pare::ui::detail {
 namespace {
 
 constexpr double kOrbitDegreesPerViewport = 200.0;  // a full-height drag turns 200 degrees
-constexpr double kResetDolly = 1.3;  // the bounding sphere leaves wide margins: come closer
+constexpr double kFitMargin = 0.92;  // the fitted box fills 92 % of the tighter dimension
 
 /// World-space length of one pixel at the focal point.
 double worldPerPixel(vtkCamera& camera, int heightPixels) {
@@ -22,6 +22,24 @@ double worldPerPixel(vtkCamera& camera, int heightPixels) {
   }
   const double halfAngle = vtkMath::RadiansFromDegrees(camera.GetViewAngle()) / 2.0;
   return 2.0 * camera.GetDistance() * std::tan(halfAngle) / height;
+}
+
+/// Camera distance from the box centre at which every corner of @p bounds is inside the view
+/// frustum looking along +z with -y up (perspective, vertical view angle @p angleDeg).
+double fitDistance(const double bounds[6], double angleDeg, double aspect) {
+  const double tanV = std::tan(vtkMath::RadiansFromDegrees(angleDeg) / 2.0) * kFitMargin;
+  const double tanH = tanV * std::max(aspect, 1e-3);
+  const double cx = (bounds[0] + bounds[1]) / 2.0;
+  const double cy = (bounds[2] + bounds[3]) / 2.0;
+  const double cz = (bounds[4] + bounds[5]) / 2.0;
+  double distance = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double x = bounds[(corner & 1) != 0 ? 1 : 0] - cx;
+    const double y = bounds[(corner & 2) != 0 ? 3 : 2] - cy;
+    const double z = bounds[(corner & 4) != 0 ? 5 : 4] - cz;  // depth: +z looks away
+    distance = std::max({distance, std::abs(x) / tanH - z, std::abs(y) / tanV - z});
+  }
+  return distance;
 }
 
 }  // namespace
@@ -77,13 +95,23 @@ void zoomCamera(vtkRenderer& renderer, double factor) {
   renderer.ResetCameraClippingRange();
 }
 
-void resetCamera(vtkRenderer& renderer) {
+void resetCamera(vtkRenderer& renderer, double aspect) {
   vtkCamera* camera = renderer.GetActiveCamera();
   camera->SetFocalPoint(0.0, 0.0, 0.0);
   camera->SetPosition(0.0, 0.0, -1.0);
   camera->SetViewUp(0.0, -1.0, 0.0);
   renderer.ResetCamera();  // keeps the direction, fits the bounding sphere of the visible props
-  camera->Dolly(kResetDolly);
+  double bounds[6];
+  renderer.ComputeVisiblePropBounds(bounds);
+  if (vtkMath::AreBoundsInitialized(bounds) && camera->GetParallelProjection() == 0) {
+    // The sphere leaves wide margins (and cuts wide scenes in narrow views): fit the box.
+    const double distance = fitDistance(bounds, camera->GetViewAngle(), aspect);
+    const double cx = (bounds[0] + bounds[1]) / 2.0;
+    const double cy = (bounds[2] + bounds[3]) / 2.0;
+    const double cz = (bounds[4] + bounds[5]) / 2.0;
+    camera->SetFocalPoint(cx, cy, cz);
+    camera->SetPosition(cx, cy, cz - std::max(distance, 1e-6));
+  }
   renderer.ResetCameraClippingRange();
 }
 

@@ -15,7 +15,8 @@ void orbitCamera(vtkRenderer& renderer, double azimuthDeg, double elevationDeg);
 void panCamera(vtkRenderer& renderer, double dxPixels, double dyPixels, int heightPixels);
 /// Dollies the camera (factor > 1 moves closer); parallel projection scales instead.
 void zoomCamera(vtkRenderer& renderer, double factor);
-/// Looks along +z with -y up at the bounds of every visible prop.
-void resetCamera(vtkRenderer& renderer);
+/// Looks along +z with -y up at the bounds of every visible prop, for a viewport of
+/// @p aspect = width / height (the widget's, which is current even before VTK sees a resize).
+void resetCamera(vtkRenderer& renderer, double aspect);
 
 }  // namespace pare::ui::detail

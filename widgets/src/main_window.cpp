@@ -1,12 +1,15 @@
 #include <pare/widgets/main_window.hpp>
 
-#include <pare/engines/engine_factory.hpp>
 #include <pare/error.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/registration_controller.hpp>
+#include <pare/widgets/scene_binder.hpp>
+#include <pare/widgets/session.hpp>
+#include <pare/widgets/workspace.hpp>
 
 #include "actions/workbench_menus.hpp"
 #include "file_loading.hpp"
+#include "panels/workbench_docks.hpp"
 #include "status_panel.hpp"
 #include "status_text.hpp"
 
@@ -22,11 +25,6 @@
 namespace pare::ui {
 
 struct MainWindow::State {
-  std::shared_ptr<const PointCloud> source;
-  std::shared_ptr<const PointCloud> target;
-  QString sourceName;
-  QString targetName;
-  std::optional<Eigen::Isometry3d> T_gt;
   std::optional<RegistrationResult> lastResult;
   RegistrationController* controller = nullptr;
   detail::StatusPanel* status = nullptr;
@@ -35,12 +33,17 @@ struct MainWindow::State {
 };
 
 MainWindow::MainWindow(QWidget* parent)
-    : QMainWindow(parent), state_(std::make_unique<State>()), view_(new CloudView(this)) {
+    : QMainWindow(parent),
+      state_(std::make_unique<State>()),
+      session_(new Session(this)),
+      view_(new CloudView(this)) {
   setWindowTitle(QStringLiteral("PARE Workbench"));
   setCentralWidget(view_);
+  new SceneBinder(*session_, *view_);
   state_->controller = new RegistrationController(this);
   state_->status = new detail::StatusPanel(*statusBar());
-  detail::buildWorkbenchMenus(*this);
+  const detail::WorkbenchDocks docks = detail::buildWorkbenchDocks(*this, *session_);
+  detail::buildWorkbenchMenus(*this, docks);
 
   auto* controller = state_->controller;
   connect(controller, &RegistrationController::started, this, &MainWindow::onStarted);
@@ -50,6 +53,8 @@ MainWindow::MainWindow(QWidget* parent)
   connect(controller, &RegistrationController::failed, this, &MainWindow::onFailed);
   connect(state_->status, &detail::StatusPanel::cancelClicked, this,
           &MainWindow::cancelRegistration);
+  connect(session_, &Session::cloudsChanged, this, &MainWindow::refreshCounts);
+  connect(session_, &Session::groundTruthChanged, this, &MainWindow::refreshCounts);
   refreshCounts();
   resize(1280, 800);
 }
@@ -59,72 +64,80 @@ MainWindow::~MainWindow() { state_->controller->shutdown(); }
 void MainWindow::loadSource(const QString& path) {
   auto cloud = detail::loadCloudFile(path);  // throws before anything changes
   abandonJob();                              // a running job would be about the old pair
-  state_->source = std::move(cloud);
-  state_->sourceName = QFileInfo(path).fileName();
   state_->lastResult.reset();
-  view_->setSourceCloud(*state_->source);
-  view_->setSourcePose(Eigen::Isometry3d::Identity());
-  view_->resetView();
-  refreshCounts();
+  session_->setSource(std::move(cloud), path);
 }
 
 void MainWindow::loadTarget(const QString& path) {
   auto cloud = detail::loadCloudFile(path);
   abandonJob();
-  state_->target = std::move(cloud);
-  state_->targetName = QFileInfo(path).fileName();
   state_->lastResult.reset();
-  view_->setTargetCloud(*state_->target);
-  view_->setSourcePose(Eigen::Isometry3d::Identity());
-  view_->resetView();
-  refreshCounts();
+  session_->setTarget(std::move(cloud), path);
 }
 
 void MainWindow::loadGroundTruth(const QString& path) {
-  state_->T_gt = detail::loadTransformFile(path);
-  refreshCounts();
+  session_->setGroundTruth(detail::loadTransformFile(path), path);
+}
+
+void MainWindow::loadWorkspace(const QString& path) {
+  const Workspace workspace = loadWorkspaceFile(path);
+  abandonJob();
+  applyWorkspace(*session_, workspace);  // reads every file before changing the session
+  state_->lastResult.reset();
+  state_->status->setResult(
+      QStringLiteral("workspace %1 restored").arg(QFileInfo(path).fileName()));
+}
+
+template <typename Load>
+bool MainWindow::reportingErrors(const QString& path, Load&& load) {
+  try {
+    std::forward<Load>(load)();
+    return true;
+  } catch (const std::exception& error) {
+    const bool named = dynamic_cast<const IoError*>(&error) != nullptr;
+    reportError(QStringLiteral("Cannot open file"),
+                named ? QString::fromUtf8(error.what())
+                      : QStringLiteral("%1: %2").arg(path, QString::fromUtf8(error.what())));
+    return false;
+  }
 }
 
 bool MainWindow::openSource(const QString& path) {
-  try {
-    loadSource(path);
-    return true;
-  } catch (const std::exception& error) {
-    return reportLoadError(path, error);
-  }
+  return reportingErrors(path, [&] { loadSource(path); });
 }
 
 bool MainWindow::openTarget(const QString& path) {
-  try {
-    loadTarget(path);
-    return true;
-  } catch (const std::exception& error) {
-    return reportLoadError(path, error);
-  }
+  return reportingErrors(path, [&] { loadTarget(path); });
 }
 
 bool MainWindow::openGroundTruth(const QString& path) {
+  return reportingErrors(path, [&] { loadGroundTruth(path); });
+}
+
+bool MainWindow::openWorkspace(const QString& path) {
+  return reportingErrors(path, [&] { loadWorkspace(path); });
+}
+
+bool MainWindow::saveWorkspace(const QString& path) {
   try {
-    loadGroundTruth(path);
+    saveWorkspaceFile(path, captureWorkspace(*session_));
+    state_->status->setResult(QStringLiteral("workspace saved to %1").arg(path));
     return true;
   } catch (const std::exception& error) {
-    return reportLoadError(path, error);
+    reportError(QStringLiteral("Cannot save workspace"), QString::fromUtf8(error.what()));
+    return false;
   }
 }
 
-bool MainWindow::reportLoadError(const QString& path, const std::exception& error) {
-  const bool named = dynamic_cast<const IoError*>(&error) != nullptr;
-  const QString text = named ? QString::fromUtf8(error.what())
-                             : QStringLiteral("%1: %2").arg(path, QString::fromUtf8(error.what()));
+void MainWindow::reportError(const QString& title, const QString& text) {
   state_->status->setResult(text);
   if (state_->errorDialogs) {
-    QMessageBox::critical(this, QStringLiteral("Cannot open file"), text);
+    QMessageBox::critical(this, title, text);
   }
-  return false;
 }
 
 bool MainWindow::runRegistration(const QString& engineName) {
-  if (!state_->source || !state_->target) {
+  if (!session_->hasPair()) {
     state_->status->setResult(QStringLiteral("Load a source and a target cloud first."));
     return false;
   }
@@ -132,17 +145,19 @@ bool MainWindow::runRegistration(const QString& engineName) {
     state_->status->setResult(QStringLiteral("A registration is already running."));
     return false;
   }
+  const std::string name = engineName.isEmpty() ? session_->engineSettings().engine
+                                                : engineName.toStdString();
   std::shared_ptr<const Engine> engine;
   try {
-    engine = makeClassicalEngine(engineName.toStdString());
+    engine = makeEngine(name, session_->engineSettings());
   } catch (const std::exception& error) {
     state_->status->setResult(QString::fromUtf8(error.what()));
     return false;
   }
   RegistrationInput input;
-  input.source = state_->source;
-  input.target = state_->target;
-  input.T_initial = view_->sourcePose();  // refiners start from what is on screen
+  input.source = session_->source();
+  input.target = session_->target();
+  input.T_initial = session_->displayedPose();  // refiners start from what is on screen
   state_->clock.start();
   return state_->controller->start(std::move(engine), std::move(input));
 }
@@ -168,13 +183,14 @@ void MainWindow::onStarted(const QString& engineName) {
 void MainWindow::onFinished(const pare::RegistrationResult& result) {
   const double seconds = static_cast<double>(state_->clock.elapsed()) / 1000.0;
   state_->status->hideProgress();
-  const bool hasTransform = result.status == RegistrationStatus::Ok ||
-                            result.status == RegistrationStatus::NotConverged;
-  if (hasTransform) {
-    view_->setSourcePose(result.T_target_source);
-  }
-  state_->status->setResult(detail::resultText(result, seconds, state_->T_gt));
   state_->lastResult = result;
+  if (result.status != RegistrationStatus::Cancelled) {
+    session_->applyEngineResult(result);  // one undoable step; the view follows the session
+  }
+  state_->status->setResult(
+      detail::resultText(result, seconds, session_->groundTruth()) +
+      QStringLiteral("  \u00b7  confidence %1")
+          .arg(QString::fromStdString(session_->confidence().summary)));
   Q_EMIT busyChanged(false);
   Q_EMIT registrationEnded(true, QString::fromLatin1(toString(result.status)));
 }
@@ -190,10 +206,12 @@ void MainWindow::onFailed(const QString& message) {
 }
 
 void MainWindow::refreshCounts() {
-  const std::size_t sourceCount = state_->source ? state_->source->size() : 0;
-  const std::size_t targetCount = state_->target ? state_->target->size() : 0;
-  state_->status->setCounts(detail::pointCountText(sourceCount, state_->sourceName, targetCount,
-                                                   state_->targetName, state_->T_gt.has_value()));
+  const auto& source = session_->source();
+  const auto& target = session_->target();
+  state_->status->setCounts(detail::pointCountText(
+      source ? source->size() : 0, QFileInfo(session_->sourcePath()).fileName(),
+      target ? target->size() : 0, QFileInfo(session_->targetPath()).fileName(),
+      session_->groundTruth().has_value()));
 }
 
 void MainWindow::abandonJob() {

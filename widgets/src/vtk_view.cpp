@@ -12,6 +12,7 @@
 #include <vtkCommand.h>
 #include <vtkOpenGLState.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pare::ui {
@@ -70,7 +71,7 @@ VtkView::VtkView(QWidget* parent)
   auto* observer = &scene.observers->observer;
   scene.window->AddObserver(vtkCommand::WindowMakeCurrentEvent, observer, &ContextObserver::onEvent);
   scene.window->AddObserver(vtkCommand::WindowIsCurrentEvent, observer, &ContextObserver::onEvent);
-  detail::resetCamera(*scene.renderer);
+  detail::resetCamera(*scene.renderer, aspectRatio());
 }
 
 VtkView::~VtkView() {
@@ -113,6 +114,11 @@ void VtkView::resizeGL(int width, int height) {
   const double ratio = devicePixelRatioF();
   scene_->window->SetSize(static_cast<int>(std::lround(width * ratio)),
                           static_cast<int>(std::lround(height * ratio)));
+  if (fitOnResize_) {
+    // The fit depends on the aspect ratio.
+    detail::resetCamera(*scene_->renderer, static_cast<double>(std::max(width, 1)) /
+                                               static_cast<double>(std::max(height, 1)));
+  }
 }
 
 void VtkView::paintGL() {
@@ -140,23 +146,31 @@ void VtkView::releaseGraphics() {
   scene_->glReady = false;
 }
 
+double VtkView::aspectRatio() const {
+  return static_cast<double>(std::max(width(), 1)) / static_cast<double>(std::max(height(), 1));
+}
+
 void VtkView::resetView() {
-  detail::resetCamera(*scene_->renderer);
+  detail::resetCamera(*scene_->renderer, aspectRatio());
+  fitOnResize_ = true;
   cameraMoved();
 }
 
 void VtkView::orbit(double azimuthDeg, double elevationDeg) {
   detail::orbitCamera(*scene_->renderer, azimuthDeg, elevationDeg);
+  fitOnResize_ = false;
   cameraMoved();
 }
 
 void VtkView::pan(double dxPixels, double dyPixels) {
   detail::panCamera(*scene_->renderer, dxPixels, dyPixels, height());
+  fitOnResize_ = false;
   cameraMoved();
 }
 
 void VtkView::zoom(double factor) {
   detail::zoomCamera(*scene_->renderer, factor);
+  fitOnResize_ = false;
   cameraMoved();
 }
 

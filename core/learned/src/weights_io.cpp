@@ -60,8 +60,10 @@ void forEachTensor(learned::ParenetNetImpl& net, Fn&& fn) {
   for (auto& b : net.named_buffers(true)) fn(b.key(), b.value(), true);
 }
 
-void assignChecked(const std::string& key, torch::Tensor& target, const torch::Tensor& value,
+void assignChecked(const std::string& key, torch::Tensor& target, torch::Tensor value,
                    const std::filesystem::path& file) {
+  // Scalars (BatchNorm's num_batches_tracked) are stored as shape (1,) by some exporters.
+  if (target.dim() == 0 && value.numel() == 1) value = value.reshape({});
   if (value.sizes() != target.sizes()) {
     std::ostringstream m;
     m << "tensor '" << key << "' has shape " << value.sizes() << ", the model expects " << target.sizes();

@@ -1,5 +1,5 @@
 #pragma once
-// Private: File > Open source... / Open target...
+// Private: File > Open source... / Open target... / Open ground truth... / Open workspace...
 
 #include <QObject>
 #include <QString>
@@ -12,12 +12,12 @@ class MainWindow;
 
 namespace pare::ui::detail {
 
-/// Asks for a cloud file and opens it as the source or the target of the window.
+/// Asks for a file and opens it as the source, target, ground truth or workspace.
 class OpenCloudAction final : public QObject {
   Q_OBJECT
 
 public:
-  enum class Role { Source, Target };
+  enum class Role { Source, Target, GroundTruth, Workspace };
   /// Attaches to @p action (which owns this object).
   OpenCloudAction(QAction& action, MainWindow& window, Role role);
 
@@ -26,6 +26,17 @@ private:
 
   MainWindow& window_;
   Role role_;
+};
+
+/// File > Save workspace...: asks for a .json file and saves the session there.
+class SaveWorkspaceAction final : public QObject {
+  Q_OBJECT
+
+public:
+  SaveWorkspaceAction(QAction& action, MainWindow& window);
+
+private:
+  MainWindow& window_;
 };
 
 }  // namespace pare::ui::detail

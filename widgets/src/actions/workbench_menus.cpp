@@ -3,10 +3,16 @@
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
 
+#include "../panels/workbench_docks.hpp"
+#include "alignment_actions.hpp"
+#include "export_action.hpp"
 #include "open_cloud_action.hpp"
 #include "run_registration_action.hpp"
+#include "view_actions.hpp"
 
 #include <QAction>
+#include <QActionGroup>
+#include <QDockWidget>
 #include <QKeySequence>
 #include <QMenu>
 #include <QMenuBar>
@@ -23,15 +29,56 @@ QAction* addAction(QMenu& menu, const QString& text, const QString& objectName,
   return action;
 }
 
+void buildExportMenu(QMenu& file, MainWindow& window) {
+  QMenu& menu = *file.addMenu(QStringLiteral("&Export"));
+  const struct {
+    const char* text;
+    const char* name;
+    ExportKind kind;
+  } items[] = {
+      {"Aligned source (PLY)...", "actionExportAlignedSource", ExportKind::AlignedSourcePly},
+      {"Merged pair, display colours (PLY)...", "actionExportMergedDisplay",
+       ExportKind::MergedPlyDisplayColors},
+      {"Merged pair, own colours (PLY)...", "actionExportMergedOwn",
+       ExportKind::MergedPlyOwnColors},
+      {"Transform (4\u00d74 text)...", "actionExportTransformText", ExportKind::TransformText},
+      {"Transform (JSON)...", "actionExportTransformJson", ExportKind::TransformJson},
+      {"Result (JSON)...", "actionExportResultJson", ExportKind::ResultJson},
+      {"3DMatch .log entry...", "actionExportLogEntry", ExportKind::LogEntry},
+  };
+  for (const auto& item : items) {
+    new ExportAction(*addAction(menu, QString::fromUtf8(item.text), QLatin1String(item.name)),
+                     window, item.kind);
+  }
+  menu.addSeparator();
+  new CopyMatrixAction(*addAction(menu, QStringLiteral("&Copy matrix to clipboard"),
+                                  QStringLiteral("actionCopyMatrix"),
+                                  QKeySequence(QStringLiteral("Ctrl+Shift+C"))),
+                       window);
+}
+
 void buildFileMenu(MainWindow& window) {
+  using Role = OpenCloudAction::Role;
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&File"));
   new OpenCloudAction(*addAction(menu, QStringLiteral("Open &source..."),
                                  QStringLiteral("actionOpenSource"), QKeySequence::Open),
-                      window, OpenCloudAction::Role::Source);
+                      window, Role::Source);
   new OpenCloudAction(*addAction(menu, QStringLiteral("Open &target..."),
                                  QStringLiteral("actionOpenTarget"),
                                  QKeySequence(QStringLiteral("Ctrl+Shift+O"))),
-                      window, OpenCloudAction::Role::Target);
+                      window, Role::Target);
+  new OpenCloudAction(*addAction(menu, QStringLiteral("Open &ground truth..."),
+                                 QStringLiteral("actionOpenGroundTruth")),
+                      window, Role::GroundTruth);
+  menu.addSeparator();
+  new OpenCloudAction(*addAction(menu, QStringLiteral("Open &workspace..."),
+                                 QStringLiteral("actionOpenWorkspace")),
+                      window, Role::Workspace);
+  new SaveWorkspaceAction(*addAction(menu, QStringLiteral("Save w&orkspace..."),
+                                     QStringLiteral("actionSaveWorkspace"), QKeySequence::Save),
+                          window);
+  menu.addSeparator();
+  buildExportMenu(menu, window);
   menu.addSeparator();
   QAction* quit = addAction(menu, QStringLiteral("&Quit"), QStringLiteral("actionQuit"),
                             QKeySequence::Quit);
@@ -48,6 +95,9 @@ void buildRegistrationMenu(MainWindow& window) {
                                        QStringLiteral("actionRunIcp"),
                                        QKeySequence(QStringLiteral("Ctrl+I"))),
                             window, QStringLiteral("icp"));
+  new EngineSettingsAction(*addAction(menu, QStringLiteral("Engine &settings..."),
+                                      QStringLiteral("actionEngineSettings")),
+                           window);
   menu.addSeparator();
   new CancelRegistrationAction(*addAction(menu, QStringLiteral("&Cancel"),
                                           QStringLiteral("actionCancel"),
@@ -55,20 +105,60 @@ void buildRegistrationMenu(MainWindow& window) {
                                window);
 }
 
-void buildViewMenu(MainWindow& window) {
+void buildAlignmentMenu(MainWindow& window, const WorkbenchDocks& docks) {
+  using Kind = ManualAlignmentAction::Kind;
+  QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&Alignment"));
+  new AcceptHypothesisAction(*addAction(menu, QStringLiteral("&Accept selected hypothesis"),
+                                        QStringLiteral("actionAcceptHypothesis"),
+                                        QKeySequence(QStringLiteral("Ctrl+Return"))),
+                             window, *docks.hypotheses);
+  new ShowRunnerUpAction(*addAction(menu, QStringLiteral("Show &runner-up pose"),
+                                    QStringLiteral("actionShowRunnerUp")),
+                         window, *docks.hypotheses);
+  menu.addSeparator();
+  new ManualAlignmentAction(*addAction(menu, QStringLiteral("&Set transform..."),
+                                       QStringLiteral("actionSetTransform")),
+                            window, Kind::Edit);
+  new ManualAlignmentAction(*addAction(menu, QStringLiteral("&Load transform file..."),
+                                       QStringLiteral("actionLoadTransform")),
+                            window, Kind::LoadFile);
+  new ManualAlignmentAction(*addAction(menu, QStringLiteral("Reset to &identity"),
+                                       QStringLiteral("actionResetAlignment")),
+                            window, Kind::Reset);
+}
+
+void buildViewMenu(MainWindow& window, const WorkbenchDocks& docks) {
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&View"));
+  auto* modes = new QActionGroup(&menu);
+  QAction* overlay = addAction(menu, QStringLiteral("&Overlay"), QStringLiteral("actionOverlay"),
+                               QKeySequence(QStringLiteral("Ctrl+1")));
+  QAction* sideBySide = addAction(menu, QStringLiteral("&Side by side"),
+                                  QStringLiteral("actionSideBySide"),
+                                  QKeySequence(QStringLiteral("Ctrl+2")));
+  modes->addAction(overlay);
+  modes->addAction(sideBySide);
+  new ViewModeAction(*overlay, window.session(), ViewMode::Overlay);
+  new ViewModeAction(*sideBySide, window.session(), ViewMode::SideBySide);
+  menu.addSeparator();
   QAction* reset = addAction(menu, QStringLiteral("&Reset view"),
                              QStringLiteral("actionResetView"));
   CloudView* view = &window.cloudView();
   QObject::connect(reset, &QAction::triggered, view, &CloudView::resetView);
+  menu.addSeparator();
+  for (QDockWidget* dock :
+       {docks.layersDock, docks.hypothesesDock, docks.metricsDock, docks.historyDock}) {
+    menu.addAction(dock->toggleViewAction());
+  }
 }
 
 }  // namespace
 
-void buildWorkbenchMenus(MainWindow& window) {
+void buildWorkbenchMenus(MainWindow& window, const WorkbenchDocks& docks) {
   buildFileMenu(window);
+  addHistoryActions(*window.menuBar()->addMenu(QStringLiteral("&Edit")), window);
   buildRegistrationMenu(window);
-  buildViewMenu(window);
+  buildAlignmentMenu(window, docks);
+  buildViewMenu(window, docks);
 }
 
 }  // namespace pare::ui::detail

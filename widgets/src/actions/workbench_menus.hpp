@@ -1,5 +1,5 @@
 #pragma once
-// Private: builds the workbench menus (File, Registration, View) and attaches their actions.
+// Private: builds the workbench menus and attaches their actions.
 
 namespace pare::ui {
 class MainWindow;
@@ -7,8 +7,12 @@ class MainWindow;
 
 namespace pare::ui::detail {
 
-/// Adds File > Open source..., Open target..., Quit; Registration > Run FPFH + RANSAC,
-/// Refine with ICP, Cancel; View > Reset view to @p window's menu bar.
-void buildWorkbenchMenus(MainWindow& window);
+struct WorkbenchDocks;
+
+/// File (open source / target / ground truth / workspace, save workspace, Export, Quit), Edit
+/// (Undo, Redo), Registration (Run FPFH + RANSAC, Refine with ICP, Engine settings, Cancel),
+/// Alignment (Accept, Show runner-up, Set / Load transform, Reset), View (Overlay, Side by
+/// side, Reset view, the docks).
+void buildWorkbenchMenus(MainWindow& window, const WorkbenchDocks& docks);
 
 }  // namespace pare::ui::detail

@@ -1,27 +1,39 @@
 #pragma once
 /// @file cloud_view.hpp
 /// @brief The 3D view of a registration pair: source and target clouds as coloured points, the
-///        source drawn under the current alignment T_target_source.
+///        source drawn under the current alignment T_target_source, plus superpoints and match
+///        lines, in overlay or side-by-side mode.
 
 #include <pare/point_cloud.hpp>
+#include <pare/widgets/palette.hpp>
+#include <pare/widgets/view_config.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <vector>
 
 namespace pare::ui {
 
+/// @brief A line from a source-frame point to a target-frame point.
+struct MatchLine {
+  Eigen::Vector3f source = Eigen::Vector3f::Zero();  ///< source frame (drawn under the pose)
+  Eigen::Vector3f target = Eigen::Vector3f::Zero();  ///< target frame
+  Rgb color{255, 255, 255};
+};
+
 /// @brief Shows a source cloud (orange) and a target cloud (blue) in the target frame.
-/// @note GUI thread only. The clouds are copied into VTK buffers; the caller keeps no link.
+/// @note GUI thread only. Data is copied into VTK buffers; the caller keeps no link. The view
+///       draws what it is given: SceneBinder decides what that is from a Session.
 class CloudView : public VtkView {
   Q_OBJECT
 
 public:
-  static constexpr Rgb kSourceColor{255, 160, 0};     ///< source points
-  static constexpr Rgb kTargetColor{0, 110, 255};     ///< target points
-  static constexpr Rgb kBackgroundColor{30, 30, 36};  ///< clear colour
-  static constexpr float kDefaultPointSize = 2.0f;    ///< [px]
+  static constexpr Rgb kSourceColor = palette::kSource;          ///< source points
+  static constexpr Rgb kTargetColor = palette::kTarget;          ///< target points
+  static constexpr Rgb kBackgroundColor = palette::kBackground;  ///< clear colour
+  static constexpr float kDefaultPointSize = 2.0f;               ///< [px]
 
   explicit CloudView(QWidget* parent = nullptr);
   ~CloudView() override;
@@ -30,19 +42,48 @@ public:
   void setSourceCloud(const PointCloud& cloud);
   /// @brief Replaces the target points (an empty cloud hides the layer). Keeps the view.
   void setTargetCloud(const PointCloud& cloud);
+  /// @brief Per-point colours (one per point), or empty for the cloud colour.
+  void setSourceColors(const std::vector<Rgb>& colors);
+  void setTargetColors(const std::vector<Rgb>& colors);
   /// @brief Draws the source under @p T_target_source (maps source points into the target frame).
   void setSourcePose(const Eigen::Isometry3d& T_target_source);
   [[nodiscard]] const Eigen::Isometry3d& sourcePose() const noexcept { return T_target_source_; }
-  /// @brief Point size of both layers [px].
+  /// @brief Point size of the cloud layers [px] (superpoints are drawn 3 times larger).
   void setPointSize(float pixels);
+
+  /// @brief Superpoints of both clouds (source ones follow the source pose).
+  void setSuperpoints(const std::vector<Eigen::Vector3f>& source,
+                      const std::vector<Eigen::Vector3f>& target);
+  /// @brief The lines of LayerId::SuperpointMatches, PointMatches or HypothesisInliers (other
+  ///        ids are ignored).
+  void setMatchLines(LayerId layer, const std::vector<MatchLine>& lines);
+  /// @brief Wanted visibility of a layer; a layer with nothing to draw stays hidden.
+  void setLayerVisible(LayerId layer, bool visible);
+  /// @brief True when the layer is drawn (wanted and not empty).
+  [[nodiscard]] bool isLayerShown(LayerId layer) const;
+  /// @brief Number of points (clouds, superpoints) or lines in a layer.
+  [[nodiscard]] std::size_t layerSize(LayerId layer) const;
+
+  /// @brief Overlay, or side by side: the source shifted along @p axis (0 x, 1 y, 2 z) of the
+  ///        target frame by 1.15 × the larger extent of the two clouds along it.
+  void setViewMode(ViewMode mode, int axis = 0);
+  [[nodiscard]] ViewMode viewMode() const noexcept { return mode_; }
+  /// @brief The translation added to the source in side-by-side mode (zero in overlay).
+  [[nodiscard]] Eigen::Vector3d sourceOffset() const;
+
   /// @brief Number of points currently shown in each layer.
   [[nodiscard]] std::size_t sourcePointCount() const noexcept;
   [[nodiscard]] std::size_t targetPointCount() const noexcept;
 
 private:
   struct Layers;
+
+  void applySourceTransform();
+
   std::unique_ptr<Layers> layers_;
   Eigen::Isometry3d T_target_source_ = Eigen::Isometry3d::Identity();
+  ViewMode mode_ = ViewMode::Overlay;
+  int axis_ = 0;
 };
 
 }  // namespace pare::ui

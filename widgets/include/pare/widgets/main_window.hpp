@@ -1,6 +1,7 @@
 #pragma once
 /// @file main_window.hpp
-/// @brief The workbench main window: a cloud view, menus, status bar and one registration job.
+/// @brief The workbench main window: the 3D view, the Layers / Hypotheses / Metrics / History
+///        docks, menus, status bar and one registration job at a time.
 
 #include <pare/point_cloud.hpp>
 #include <pare/registration/result.hpp>
@@ -16,9 +17,11 @@
 namespace pare::ui {
 
 class CloudView;
+class Session;
 
-/// @brief Wires the cloud view, the menus (File, Registration, View), the status bar and a
-///        RegistrationController. Actions live in widgets/src/actions/.
+/// @brief Wires a Session, the cloud view (through a SceneBinder), the docks, the menus and a
+///        RegistrationController. Actions live in widgets/src/actions/, panels in
+///        widgets/src/panels/.
 class MainWindow final : public QMainWindow {
   Q_OBJECT
 
@@ -26,22 +29,30 @@ public:
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// @brief Reads a cloud and shows it as the source (the alignment resets to identity).
+  /// @brief Reads a cloud and shows it as the source (the alignment resets to identity and the
+  ///        history is cleared).
   /// @throws pare::IoError naming the file and the problem; nothing changes then.
   void loadSource(const QString& path);
   /// @brief Same for the target.
   void loadTarget(const QString& path);
-  /// @brief Reads T_target_source ground truth (text, JSON or NPY) for RE/TE in the status bar.
+  /// @brief Reads T_target_source ground truth (text, JSON or NPY) for the metrics.
   /// @throws pare::IoError naming the file and the problem; nothing changes then.
   void loadGroundTruth(const QString& path);
+  /// @brief Restores a workspace file (clouds, ground truth, settings, history).
+  /// @throws pare::IoError naming the file and the problem; nothing changes then.
+  void loadWorkspace(const QString& path);
 
   /// @brief Like the load functions, but report an error in a message box; false on error.
   bool openSource(const QString& path);
   bool openTarget(const QString& path);
   bool openGroundTruth(const QString& path);
+  bool openWorkspace(const QString& path);
+  /// @brief Saves the workspace; reports an error and returns false when it cannot.
+  bool saveWorkspace(const QString& path);
 
-  /// @brief Starts @p engineName ("fpfh", "icp") on the loaded pair in the background. Returns
-  ///        false, with the reason in the status bar, without both clouds or while busy.
+  /// @brief Starts @p engineName ("fpfh", "icp"; empty: the engine of the settings) on the
+  ///        loaded pair in the background. Returns false, with the reason in the status bar,
+  ///        without both clouds or while busy.
   bool runRegistration(const QString& engineName);
   /// @brief Asks the running job to stop; registrationEnded() follows with status Cancelled.
   void cancelRegistration();
@@ -49,8 +60,11 @@ public:
 
   /// @brief With false, errors go to the status bar only (batch / screenshot mode, tests).
   void setErrorDialogsEnabled(bool enabled);
+  /// @brief Shows @p text in the status bar and, when dialogs are enabled, in a message box.
+  void reportError(const QString& title, const QString& text);
 
   [[nodiscard]] CloudView& cloudView() noexcept { return *view_; }
+  [[nodiscard]] Session& session() noexcept { return *session_; }
   /// @brief The last result delivered (empty before the first run and after loading a cloud).
   [[nodiscard]] const std::optional<RegistrationResult>& lastResult() const noexcept;
   /// @brief The text the status bar shows for the last run (or why a run could not start).
@@ -69,14 +83,16 @@ protected:
 private:
   struct State;
 
+  template <typename Load>
+  bool reportingErrors(const QString& path, Load&& load);
   void onStarted(const QString& engineName);
   void onFinished(const pare::RegistrationResult& result);
   void onFailed(const QString& message);
-  bool reportLoadError(const QString& path, const std::exception& error);
   void refreshCounts();
   void abandonJob();
 
   std::unique_ptr<State> state_;
+  Session* session_;
   CloudView* view_;
 };
 

@@ -38,8 +38,11 @@ public:
   static void setDefaultSurfaceFormat();
 
   /// @brief Looks along +z with -y up (the sensor view of RGB-D / 3DMatch fragments) and fits
-  ///        every visible prop.
+  ///        every visible prop. Until the camera is moved, a resize fits again.
   void resetView();
+  /// @brief True while resetView() was the last camera change (no orbit, pan or zoom since):
+  ///        then resizes fit again, and so may owners when the scene moves.
+  [[nodiscard]] bool fitsAutomatically() const noexcept { return fitOnResize_; }
   /// @brief Rotates the camera about the focal point [deg].
   void orbit(double azimuthDeg, double elevationDeg);
   /// @brief Moves camera and focal point in the view plane by a drag of (dx, dy) widget pixels.
@@ -71,9 +74,11 @@ private:
 
   void releaseGraphics();
   void cameraMoved();
+  [[nodiscard]] double aspectRatio() const;  ///< widget width / height
 
   std::unique_ptr<detail::VtkScene> scene_;
   Drag drag_ = Drag::None;
+  bool fitOnResize_ = true;  ///< resetView() was the last camera change
   QPoint lastMousePos_;
 };
 

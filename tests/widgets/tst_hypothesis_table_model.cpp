@@ -1,0 +1,201 @@
+// The hypothesis browser's model: rows, columns, sorting through a QSortFilterProxyModel,
+// RE/TE against ground truth, accepting a hypothesis.
+
+#include <pare/eval/metrics.hpp>
+#include <pare/widgets/hypothesis_table_model.hpp>
+#include <pare/widgets/session.hpp>
+
+#include "test_support.hpp"
+
+#include <QApplication>
+#include <QSignalSpy>
+#include <QSortFilterProxyModel>
+#include <QUndoStack>
+
+namespace {
+
+using Model = pare::ui::HypothesisTableModel;
+
+Eigen::Isometry3d pose(double angleDeg, double tx) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.rotate(Eigen::AngleAxisd(angleDeg * M_PI / 180.0, Eigen::Vector3d::UnitY()));
+  T.pretranslate(Eigen::Vector3d(tx, 0.2, -0.1));
+  return T;
+}
+
+/// Four hypotheses (inliers 50, 200, 120, 10); the winner is #1.
+pare::RegistrationResult fourHypotheses() {
+  pare::RegistrationResult result;
+  result.engine = "fpfh";
+  const double angles[] = {10.0, 0.0, 0.5, 90.0};
+  const int inliers[] = {50, 200, 120, 10};
+  for (int i = 0; i < 4; ++i) {
+    pare::Hypothesis h;
+    h.T_target_source = pose(angles[i], 0.05 * i);
+    h.numInliers = inliers[i];
+    h.fromMatches = {3 * i, 3 * i + 1, 3 * i + 2};
+    result.hypotheses.push_back(h);
+  }
+  result.pointMatches.resize(12);
+  result.winningHypothesis = 1;
+  result.T_target_source = result.hypotheses[1].T_target_source;
+  result.numInliers = 200;
+  return result;
+}
+
+QVariant cell(const QAbstractItemModel& model, int row, int column, int role = Qt::DisplayRole) {
+  return model.index(row, column).data(role);
+}
+
+}  // namespace
+
+class TestHypothesisTableModel : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void init();
+  void cleanup();
+  void emptyWithoutResult();
+  void oneRowPerHypothesis();
+  void sortsByInliersThroughProxy();
+  void errorColumnsNeedGroundTruth();
+  void errorColumnsSortNumerically();
+  void acceptMakesHypothesisTheAlignment();
+  void invalidAcceptIsRejected();
+  void previewDoesNotChangeAlignment();
+
+private:
+  std::unique_ptr<pare::ui::Session> session_;
+  std::unique_ptr<Model> model_;
+};
+
+void TestHypothesisTableModel::init() {
+  session_ = std::make_unique<pare::ui::Session>();
+  model_ = std::make_unique<Model>(*session_);
+}
+
+void TestHypothesisTableModel::cleanup() {
+  model_.reset();
+  session_.reset();
+}
+
+void TestHypothesisTableModel::emptyWithoutResult() {
+  QCOMPARE(model_->rowCount(), 0);
+  QCOMPARE(model_->columnCount(), int(Model::ColumnCount));
+  QCOMPARE(model_->headerData(Model::Inliers, Qt::Horizontal, Qt::DisplayRole).toString(),
+           QStringLiteral("Inliers"));
+}
+
+void TestHypothesisTableModel::oneRowPerHypothesis() {
+  QSignalSpy reset(model_.get(), &QAbstractItemModel::modelReset);
+  session_->applyEngineResult(fourHypotheses());
+  QCOMPARE(reset.count(), 1);
+  QCOMPARE(model_->rowCount(), 4);
+  QCOMPARE(cell(*model_, 2, Model::Inliers).toInt(), 120);
+  QCOMPARE(cell(*model_, 2, Model::FromMatches).toString(), QStringLiteral("6, 7, 8"));
+  QVERIFY(cell(*model_, 1, Model::Id).toString().startsWith(QStringLiteral("1")));
+  QVERIFY(cell(*model_, 1, Model::Id, Qt::FontRole).value<QFont>().bold());   // the winner
+  QVERIFY(!cell(*model_, 0, Model::Id, Qt::FontRole).value<QFont>().bold());
+  // Hypotheses 1 and 2 (0 and 0.5 deg, 5 cm apart) are one candidate pose, the most supported.
+  QCOMPARE(cell(*model_, 1, Model::Pose).toString(), QStringLiteral("P1"));
+  QCOMPARE(cell(*model_, 2, Model::Pose).toString(), QStringLiteral("P1"));
+  QVERIFY(cell(*model_, 3, Model::Pose).toString() != QStringLiteral("P1"));
+  QCOMPARE(cell(*model_, 3, Model::Id, Model::kHypothesisRole).toInt(), 3);
+}
+
+void TestHypothesisTableModel::sortsByInliersThroughProxy() {
+  session_->applyEngineResult(fourHypotheses());
+  QSortFilterProxyModel proxy;
+  proxy.setSourceModel(model_.get());
+  proxy.setSortRole(Model::kSortRole);
+  proxy.sort(Model::Inliers, Qt::DescendingOrder);
+  QList<int> order;
+  for (int row = 0; row < proxy.rowCount(); ++row) {
+    order << cell(proxy, row, Model::Id, Model::kHypothesisRole).toInt();
+  }
+  QCOMPARE(order, (QList<int>{1, 2, 0, 3}));
+  proxy.sort(Model::Id, Qt::AscendingOrder);
+  QCOMPARE(cell(proxy, 3, Model::Id, Model::kHypothesisRole).toInt(), 3);
+}
+
+void TestHypothesisTableModel::errorColumnsNeedGroundTruth() {
+  session_->applyEngineResult(fourHypotheses());
+  QVERIFY(!model_->hasErrors());
+  QVERIFY(cell(*model_, 0, Model::RotationError).toString().isEmpty());
+  QVERIFY(cell(*model_, 0, Model::TranslationError).toString().isEmpty());
+  const Eigen::Isometry3d T_gt = pose(0.0, 0.05);  // hypothesis 1 exactly
+  session_->setGroundTruth(T_gt);
+  QVERIFY(model_->hasErrors());
+  QCOMPARE(cell(*model_, 1, Model::RotationError).toString(), QStringLiteral("0.00"));
+  QCOMPARE(cell(*model_, 1, Model::TranslationError).toString(), QStringLiteral("0.000"));
+  const auto& h0 = session_->result()->hypotheses[0].T_target_source;
+  const double re0 = pare::eval::rotationErrorDeg(T_gt.rotation(), h0.rotation());
+  const double te0 = pare::eval::translationError(T_gt.translation(), h0.translation());
+  QCOMPARE(cell(*model_, 0, Model::RotationError, Model::kSortRole).toDouble(), re0);
+  QCOMPARE(cell(*model_, 0, Model::TranslationError, Model::kSortRole).toDouble(), te0);
+  QCOMPARE(cell(*model_, 0, Model::RotationError).toString(), QString::number(re0, 'f', 2));
+  session_->setGroundTruth(std::nullopt);
+  QVERIFY(!model_->hasErrors());
+}
+
+void TestHypothesisTableModel::errorColumnsSortNumerically() {
+  session_->applyEngineResult(fourHypotheses());
+  session_->setGroundTruth(pose(0.0, 0.05));
+  QSortFilterProxyModel proxy;
+  proxy.setSourceModel(model_.get());
+  proxy.setSortRole(Model::kSortRole);
+  proxy.sort(Model::RotationError, Qt::AscendingOrder);  // 0, 0.5, 10, 90 deg
+  QList<int> order;
+  for (int row = 0; row < proxy.rowCount(); ++row) {
+    order << cell(proxy, row, Model::Id, Model::kHypothesisRole).toInt();
+  }
+  QCOMPARE(order, (QList<int>{1, 2, 0, 3}));
+}
+
+void TestHypothesisTableModel::acceptMakesHypothesisTheAlignment() {
+  session_->applyEngineResult(fourHypotheses());
+  QSignalSpy changed(model_.get(), &QAbstractItemModel::dataChanged);
+  QVERIFY(session_->acceptHypothesis(2));
+  QCOMPARE(session_->alignment().matrix(),
+           session_->result()->hypotheses[2].T_target_source.matrix());
+  QCOMPARE(session_->state().acceptedHypothesis, 2);
+  QCOMPARE(cell(*model_, 2, Model::Id, Qt::CheckStateRole).toInt(), int(Qt::Checked));
+  QCOMPARE(cell(*model_, 1, Model::Id, Qt::CheckStateRole).toInt(), int(Qt::Unchecked));
+  QVERIFY(changed.count() >= 1);
+  QCOMPARE(session_->undoStack().count(), 2);  // engine result, accept
+  QCOMPARE(session_->undoStack().undoText(), QStringLiteral("accept hypothesis #2"));
+}
+
+void TestHypothesisTableModel::invalidAcceptIsRejected() {
+  QVERIFY(!session_->acceptHypothesis(0));  // no result
+  session_->applyEngineResult(fourHypotheses());
+  QVERIFY(!session_->acceptHypothesis(-1));
+  QVERIFY(!session_->acceptHypothesis(4));
+  QCOMPARE(session_->undoStack().count(), 1);
+}
+
+void TestHypothesisTableModel::previewDoesNotChangeAlignment() {
+  session_->applyEngineResult(fourHypotheses());
+  const Eigen::Matrix4d before = session_->alignment().matrix();
+  session_->setPreviewHypothesis(3);
+  QCOMPARE(session_->previewHypothesis(), 3);
+  QCOMPARE(session_->displayedPose().matrix(),
+           session_->result()->hypotheses[3].T_target_source.matrix());
+  QCOMPARE(session_->alignment().matrix(), before);
+  QCOMPARE(session_->focusHypothesis(), 3);
+  QCOMPARE(session_->undoStack().count(), 1);
+  session_->setPreviewHypothesis(-1);
+  QCOMPARE(session_->displayedPose().matrix(), before);
+  QCOMPARE(session_->focusHypothesis(), 1);  // the winner
+}
+
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) {
+    qputenv("QT_QPA_PLATFORM", "offscreen");  // no drawing here: any platform will do
+  }
+  QApplication app(argc, argv);
+  TestHypothesisTableModel test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_hypothesis_table_model.moc"

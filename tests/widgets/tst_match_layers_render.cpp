@@ -1,0 +1,313 @@
+// The match layers on screen (real OpenGL, run under xvfb-run): green inlier / red outlier
+// lines under ground truth or the estimate, toggling, side-by-side layout, hypothesis inliers.
+
+#include <pare/widgets/cloud_view.hpp>
+#include <pare/widgets/model/match_analysis.hpp>
+#include <pare/widgets/palette.hpp>
+#include <pare/widgets/scene_binder.hpp>
+#include <pare/widgets/session.hpp>
+#include <pare/widgets/vtk_view.hpp>
+
+#include "test_support.hpp"
+
+#include <QApplication>
+#include <QDir>
+#include <QImage>
+#include <QUndoStack>
+
+#include <cstdlib>
+#include <memory>
+#include <random>
+
+namespace {
+
+using pare::Rgb;
+using pare::ui::LayerId;
+namespace palette = pare::ui::palette;
+
+constexpr int kInliers = 40;
+constexpr int kOutliers = 25;
+
+/// A grid of n x n points on z = 0, x and y in [-0.5, 0.5].
+std::shared_ptr<pare::PointCloud> grid(int n = 40) {
+  auto cloud = std::make_shared<pare::PointCloud>();
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      cloud->points.emplace_back(static_cast<float>(i) / (n - 1) - 0.5f,
+                                 static_cast<float>(j) / (n - 1) - 0.5f, 0.0f);
+    }
+  }
+  return cloud;
+}
+
+/// Exact matches (inliers under identity) then far-off ones (outliers); one hypothesis
+/// (identity) built from matches 0, 1, 2.
+pare::RegistrationResult matchesResult(const pare::PointCloud& cloud) {
+  std::mt19937 rng(7);  // fixed seed
+  std::uniform_int_distribution<std::size_t> pick(0, cloud.size() - 1);
+  pare::RegistrationResult r;
+  r.engine = "synthetic";
+  for (int k = 0; k < kInliers; ++k) {
+    const auto& p = cloud.points[pick(rng)];
+    r.pointMatches.push_back({p, p, 1.0f, -1});
+  }
+  for (int k = 0; k < kOutliers; ++k) {
+    Eigen::Vector3f a = cloud.points[pick(rng)];
+    Eigen::Vector3f b = -a;  // mirrored: far unless near the centre
+    if ((a - b).norm() < 0.3f) {
+      b.x() += 0.5f;
+    }
+    r.pointMatches.push_back({a, b, 0.5f, -1});
+  }
+  pare::Hypothesis h;
+  h.numInliers = kInliers;
+  h.fromMatches = {0, 1, 2};
+  r.hypotheses = {h};
+  r.winningHypothesis = 0;
+  r.numInliers = kInliers;
+  return r;
+}
+
+bool near(QRgb pixel, const Rgb& color, int tolerance = 10) {
+  return std::abs(qRed(pixel) - color[0]) <= tolerance &&
+         std::abs(qGreen(pixel) - color[1]) <= tolerance &&
+         std::abs(qBlue(pixel) - color[2]) <= tolerance;
+}
+
+int countNear(const QImage& image, const Rgb& color) {
+  const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+  int count = 0;
+  for (int y = 0; y < rgb.height(); ++y) {
+    for (int x = 0; x < rgb.width(); ++x) {
+      count += near(rgb.pixel(x, y), color) ? 1 : 0;
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+class TestMatchLayersRender : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void init();
+  void cleanup();
+  void sideBySideShowsGreenAndRedLines();
+  void overlayClassifiesUnderGroundTruth();
+  void withoutGroundTruthUsesTheEstimate();
+  void togglingHidesTheLines();
+  void sideBySideShiftsTheSource();
+  void hypothesisLayerShowsInliersAndSeeds();
+  void emptyLayersStayHidden();
+  void superpointLayersDrawWithScoreColours();
+  void colourModesRecolourThePoints();
+  void pointSizeChangesTheCoverage();
+
+private:
+  QImage render() { return view_->grabFramebuffer(); }
+  QString counts(const QImage& image) {
+    return QStringLiteral("green %1, red %2, source %3, target %4")
+        .arg(countNear(image, palette::kInlier))
+        .arg(countNear(image, palette::kOutlier))
+        .arg(countNear(image, palette::kSource))
+        .arg(countNear(image, palette::kTarget));
+  }
+  void setMode(pare::ui::ViewMode mode) {
+    pare::ui::ViewConfig config = session_->viewConfig();
+    config.mode = mode;
+    session_->setViewConfig(config);
+  }
+
+  std::unique_ptr<pare::ui::Session> session_;
+  std::unique_ptr<pare::ui::CloudView> view_;
+  pare::ui::SceneBinder* binder_ = nullptr;  // owned by view_
+};
+
+void TestMatchLayersRender::init() {
+  session_ = std::make_unique<pare::ui::Session>();
+  view_ = std::make_unique<pare::ui::CloudView>();
+  binder_ = new pare::ui::SceneBinder(*session_, *view_);
+  view_->resize(480, 320);
+  view_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(view_.get()));
+  auto cloud = grid();
+  session_->setSource(cloud, QStringLiteral("src"));
+  session_->setTarget(cloud, QStringLiteral("tgt"));
+  session_->applyEngineResult(matchesResult(*cloud));
+}
+
+void TestMatchLayersRender::cleanup() {
+  view_.reset();
+  session_.reset();
+}
+
+void TestMatchLayersRender::sideBySideShowsGreenAndRedLines() {
+  session_->setGroundTruth(Eigen::Isometry3d::Identity());
+  setMode(pare::ui::ViewMode::SideBySide);
+  QVERIFY(view_->isLayerShown(LayerId::PointMatches));
+  QCOMPARE(view_->layerSize(LayerId::PointMatches), std::size_t{kInliers + kOutliers});
+  const QImage image = render();
+  const int green = countNear(image, palette::kInlier);
+  const int red = countNear(image, palette::kOutlier);
+  QVERIFY2(green > 300 && red > 300, qPrintable(counts(image)));
+  const QString keep = qEnvironmentVariable("PARE_TEST_SCREENSHOT_DIR");
+  if (!keep.isEmpty()) {
+    image.save(QDir(keep).filePath(QStringLiteral("tst_match_layers_side_by_side.png")));
+  }
+}
+
+void TestMatchLayersRender::overlayClassifiesUnderGroundTruth() {
+  // The estimate is identity but the truth is a shift: under the truth the exact matches are
+  // outliers and nothing is green; under a truth of identity they are short inliers.
+  Eigen::Isometry3d T_gt = Eigen::Isometry3d::Identity();
+  T_gt.translation() = Eigen::Vector3d(0.3, 0.0, 0.0);
+  session_->setGroundTruth(T_gt);
+  const std::vector<pare::ui::MatchLine> lines = binder_->pointMatchLines();
+  QCOMPARE(lines.size(), std::size_t{kInliers + kOutliers});
+  for (int k = 0; k < kInliers; ++k) {
+    QVERIFY(lines[static_cast<std::size_t>(k)].color == palette::kOutlier);
+  }
+  const QImage image = render();
+  QVERIFY2(countNear(image, palette::kOutlier) > 300 &&
+               countNear(image, palette::kOutlier) > 5 * countNear(image, palette::kInlier),
+           qPrintable(counts(image)));
+  session_->setGroundTruth(Eigen::Isometry3d::Identity());
+  for (int k = 0; k < kInliers; ++k) {
+    QVERIFY(binder_->pointMatchLines()[static_cast<std::size_t>(k)].color == palette::kInlier);
+  }
+}
+
+void TestMatchLayersRender::withoutGroundTruthUsesTheEstimate() {
+  setMode(pare::ui::ViewMode::SideBySide);
+  const QImage identity = render();
+  QVERIFY2(countNear(identity, palette::kInlier) > 300, qPrintable(counts(identity)));
+  // A far-off estimate makes every match an outlier.
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(0.0, 0.0, 0.4);
+  session_->setManualAlignment(far, QStringLiteral("manual"));
+  const QImage moved = render();
+  QCOMPARE(countNear(moved, palette::kInlier), 0);
+  QVERIFY2(countNear(moved, palette::kOutlier) > 300, qPrintable(counts(moved)));
+}
+
+void TestMatchLayersRender::togglingHidesTheLines() {
+  session_->setGroundTruth(Eigen::Isometry3d::Identity());
+  setMode(pare::ui::ViewMode::SideBySide);
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.layerVisible[pare::ui::layerIndex(LayerId::PointMatches)] = false;
+  session_->setViewConfig(config);
+  QVERIFY(!view_->isLayerShown(LayerId::PointMatches));
+  const QImage image = render();
+  QCOMPARE(countNear(image, palette::kInlier), 0);
+  QCOMPARE(countNear(image, palette::kOutlier), 0);
+  QVERIFY2(countNear(image, palette::kSource) > 500, qPrintable(counts(image)));
+}
+
+void TestMatchLayersRender::sideBySideShiftsTheSource() {
+  QCOMPARE(view_->sourceOffset().norm(), 0.0);
+  setMode(pare::ui::ViewMode::SideBySide);
+  QCOMPARE(view_->viewMode(), pare::ui::ViewMode::SideBySide);
+  QCOMPARE(view_->sourceOffset().x(), 1.15 * 1.0);  // 1.15 x the 1 m extent along x
+  // Overlay: source on top of the identical target, so the target is mostly hidden.
+  setMode(pare::ui::ViewMode::Overlay);
+  const int hiddenTarget = countNear(render(), palette::kTarget);
+  setMode(pare::ui::ViewMode::SideBySide);
+  const int shownTarget = countNear(render(), palette::kTarget);
+  QVERIFY2(shownTarget > 2 * hiddenTarget + 200,
+           qPrintable(QStringLiteral("target pixels %1 vs %2").arg(shownTarget).arg(hiddenTarget)));
+}
+
+void TestMatchLayersRender::hypothesisLayerShowsInliersAndSeeds() {
+  setMode(pare::ui::ViewMode::SideBySide);
+  QVERIFY(!view_->isLayerShown(LayerId::HypothesisInliers));  // off by default
+  QCOMPARE(countNear(render(), palette::kHypothesisInlier), 0);
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.layerVisible[pare::ui::layerIndex(LayerId::PointMatches)] = false;
+  config.layerVisible[pare::ui::layerIndex(LayerId::HypothesisInliers)] = true;
+  session_->setViewConfig(config);
+  session_->setPreviewHypothesis(0);
+  // The 40 exact matches are its inliers; 3 of them are its seeds, drawn once, in magenta.
+  QCOMPARE(view_->layerSize(LayerId::HypothesisInliers), std::size_t{kInliers});
+  const QImage image = render();
+  QVERIFY2(countNear(image, palette::kHypothesisInlier) > 300, qPrintable(counts(image)));
+  QVERIFY(countNear(image, palette::kHypothesisSeed) > 20);
+}
+
+void TestMatchLayersRender::emptyLayersStayHidden() {
+  // No superpoints from this engine: the layer is wanted but not shown.
+  QVERIFY(session_->viewConfig().visible(LayerId::Superpoints));
+  QCOMPARE(view_->layerSize(LayerId::Superpoints), std::size_t{0});
+  QVERIFY(!view_->isLayerShown(LayerId::Superpoints));
+  QVERIFY(!view_->isLayerShown(LayerId::SuperpointMatches));
+  // Undoing the result empties the match layers: they are hidden although still wanted.
+  session_->undoStack().undo();
+  QVERIFY(session_->viewConfig().visible(LayerId::PointMatches));
+  QCOMPARE(view_->layerSize(LayerId::PointMatches), std::size_t{0});
+  QVERIFY(!view_->isLayerShown(LayerId::PointMatches));
+  QCOMPARE(countNear(render(), palette::kOutlier), 0);
+}
+
+void TestMatchLayersRender::superpointLayersDrawWithScoreColours() {
+  // A learned-engine-like result: superpoints on both clouds, two scored superpoint matches.
+  pare::RegistrationResult r;
+  r.engine = "parenet";
+  r.sourceSuperpoints = {{-0.4f, -0.3f, 0.0f}, {0.4f, 0.3f, 0.0f}};
+  r.targetSuperpoints = {{-0.4f, 0.3f, 0.0f}, {0.4f, -0.3f, 0.0f}};
+  r.superpointMatches = {{0, 1, 0.9f}, {1, 0, 0.1f}};
+  session_->applyEngineResult(r);
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.mode = pare::ui::ViewMode::SideBySide;
+  config.layerVisible[pare::ui::layerIndex(LayerId::SuperpointMatches)] = true;
+  config.layerVisible[pare::ui::layerIndex(LayerId::SourcePoints)] = false;
+  config.layerVisible[pare::ui::layerIndex(LayerId::TargetPoints)] = false;
+  session_->setViewConfig(config);
+  QCOMPARE(view_->layerSize(LayerId::Superpoints), std::size_t{4});
+  QVERIFY(view_->isLayerShown(LayerId::Superpoints));
+  QVERIFY(view_->isLayerShown(LayerId::SuperpointMatches));
+  const QImage image = render();
+  const int high = countNear(image, pare::ui::rampColor(1.0));  // score 0.9 = top of the ramp
+  const int low = countNear(image, pare::ui::rampColor(0.0));
+  QVERIFY2(high > 50 && low > 50, qPrintable(QStringLiteral("high %1 low %2").arg(high).arg(low)));
+}
+
+void TestMatchLayersRender::colourModesRecolourThePoints() {
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.layerVisible[pare::ui::layerIndex(LayerId::PointMatches)] = false;
+  config.mode = pare::ui::ViewMode::SideBySide;
+  session_->setViewConfig(config);
+  QVERIFY(countNear(render(), palette::kSource) > 500);
+  config.colorMode = pare::ui::ColorMode::Height;
+  config.heightAxis = 1;  // the grid varies along y
+  session_->setViewConfig(config);
+  const QImage height = render();
+  QCOMPARE(countNear(height, palette::kSource), 0);
+  QCOMPARE(countNear(height, palette::kTarget), 0);
+  QVERIFY(countNear(height, pare::ui::rampColor(0.0)) > 20);
+  QVERIFY(countNear(height, pare::ui::rampColor(1.0)) > 20);
+  // Intensity and own RGB fall back to the cloud colours when the clouds have neither.
+  config.colorMode = pare::ui::ColorMode::Own;
+  session_->setViewConfig(config);
+  QVERIFY(countNear(render(), palette::kSource) > 500);
+}
+
+void TestMatchLayersRender::pointSizeChangesTheCoverage() {
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.layerVisible[pare::ui::layerIndex(LayerId::PointMatches)] = false;
+  config.mode = pare::ui::ViewMode::SideBySide;
+  session_->setViewConfig(config);
+  const int small = countNear(render(), palette::kSource);
+  config.pointSize = 4.0f;
+  session_->setViewConfig(config);
+  const int large = countNear(render(), palette::kSource);
+  QVERIFY2(large > small * 2, qPrintable(QStringLiteral("%1 -> %2 px").arg(small).arg(large)));
+}
+
+int main(int argc, char** argv) {
+  pare::ui::VtkView::setDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  TestMatchLayersRender test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_match_layers_render.moc"

@@ -1,0 +1,178 @@
+// Grouping hypotheses into candidate poses, the ambiguity warning and the confidence indicator
+// (pure functions, no display needed).
+
+#include <pare/widgets/model/pose_clusters.hpp>
+
+#include "test_support.hpp"
+
+#include <QCoreApplication>
+
+#include <Eigen/Geometry>
+
+namespace {
+
+using pare::Hypothesis;
+
+Eigen::Isometry3d pose(double angleDeg, double tx) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.rotate(Eigen::AngleAxisd(angleDeg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  T.pretranslate(Eigen::Vector3d(tx, 0.0, 0.0));
+  return T;
+}
+
+Hypothesis hypothesis(double angleDeg, double tx, int inliers) {
+  Hypothesis h;
+  h.T_target_source = pose(angleDeg, tx);
+  h.numInliers = inliers;
+  h.fromMatches = {0, 1, 2};
+  return h;
+}
+
+/// Pose A (0 deg, 0 m) with 3 hypotheses of 100 + 90 + 80 inliers; pose B (180 deg, 0 m) with
+/// 2 hypotheses of 95 + 60; pose C (30 deg, 1 m) with one of 10.
+std::vector<Hypothesis> threePoses() {
+  return {hypothesis(0.0, 0.0, 100),  hypothesis(180.0, 0.0, 95), hypothesis(1.0, 0.02, 90),
+          hypothesis(30.0, 1.0, 10),  hypothesis(-2.0, 0.05, 80), hypothesis(181.0, 0.03, 60)};
+}
+
+}  // namespace
+
+class TestPoseClusters : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void emptyInputGivesNoCluster();
+  void groupsNearbyHypotheses();
+  void supportByCount();
+  void thresholdsAreStrict();
+  void ambiguousRunnerUpIsReported();
+  void clearWinnerIsNotAmbiguous();
+  void confidenceLevels();
+  void confidenceWithoutHypothesesUsesFitness();
+  void confidenceUnknownWithoutTransform();
+};
+
+void TestPoseClusters::emptyInputGivesNoCluster() {
+  QVERIFY(pare::ui::clusterHypotheses({}).empty());
+  const auto ambiguity = pare::ui::findAmbiguity({}, -1);
+  QCOMPARE(ambiguity.winnerCluster, -1);
+  QVERIFY(!ambiguity.ambiguous);
+  QVERIFY(pare::ui::ambiguityWarning(ambiguity).empty());
+}
+
+void TestPoseClusters::groupsNearbyHypotheses() {
+  const auto clusters = pare::ui::clusterHypotheses(threePoses());
+  QCOMPARE(clusters.size(), std::size_t{3});
+  QCOMPARE(clusters[0].representative, 0);
+  QCOMPARE(clusters[0].members, (std::vector<int>{0, 2, 4}));
+  QCOMPARE(clusters[0].inlierSum, 270L);
+  QCOMPARE(clusters[0].support, 270.0);
+  QCOMPARE(clusters[1].representative, 1);
+  QCOMPARE(clusters[1].members, (std::vector<int>{1, 5}));
+  QCOMPARE(clusters[1].support, 155.0);
+  QCOMPARE(clusters[2].members, (std::vector<int>{3}));
+  QCOMPARE(pare::ui::clusterOf(clusters, 5), 1);
+  QCOMPARE(pare::ui::clusterOf(clusters, 42), -1);
+}
+
+void TestPoseClusters::supportByCount() {
+  pare::ui::PoseClusterConfig config;
+  config.support = pare::ui::SupportMeasure::Count;
+  const auto clusters = pare::ui::clusterHypotheses(threePoses(), config);
+  QCOMPARE(clusters[0].support, 3.0);
+  QCOMPARE(clusters[1].support, 2.0);
+}
+
+void TestPoseClusters::thresholdsAreStrict() {
+  // Just above 5 deg, or exactly 0.1 m (strict <), is another pose; just below is the same.
+  const std::vector<Hypothesis> atLimit{hypothesis(0.0, 0.0, 10), hypothesis(5.001, 0.0, 9),
+                                        hypothesis(0.0, 0.1, 8), hypothesis(4.99, 0.099, 7)};
+  const auto clusters = pare::ui::clusterHypotheses(atLimit);
+  QCOMPARE(clusters.size(), std::size_t{3});
+  QCOMPARE(clusters[0].members, (std::vector<int>{0, 3}));
+}
+
+void TestPoseClusters::ambiguousRunnerUpIsReported() {
+  std::vector<Hypothesis> symmetric{hypothesis(0.0, 0.0, 100), hypothesis(180.0, 0.0, 90)};
+  const auto clusters = pare::ui::clusterHypotheses(symmetric);
+  const auto ambiguity = pare::ui::findAmbiguity(clusters, 0);
+  QCOMPARE(ambiguity.winnerCluster, 0);
+  QCOMPARE(ambiguity.runnerUpCluster, 1);
+  QCOMPARE(ambiguity.ratio, 0.9);
+  QVERIFY(ambiguity.ambiguous);
+  const std::string warning = pare::ui::ambiguityWarning(ambiguity);
+  QVERIFY2(warning.find("90%") != std::string::npos, warning.c_str());
+  QVERIFY2(warning.find("symmetric scene?") != std::string::npos, warning.c_str());
+  // The engine's winner need not be the best-supported pose: the ratio is then above 1.
+  const auto flipped = pare::ui::findAmbiguity(clusters, 1);
+  QCOMPARE(flipped.winnerCluster, 1);
+  QCOMPARE(flipped.runnerUpCluster, 0);
+  QVERIFY(flipped.ratio > 1.0 && flipped.ambiguous);
+}
+
+void TestPoseClusters::clearWinnerIsNotAmbiguous() {
+  const auto clusters = pare::ui::clusterHypotheses(threePoses());
+  const auto ambiguity = pare::ui::findAmbiguity(clusters, 0);
+  QCOMPARE(ambiguity.ratio, 155.0 / 270.0);
+  QVERIFY(!ambiguity.ambiguous);  // 57 % < 80 %
+  QVERIFY(pare::ui::ambiguityWarning(ambiguity).empty());
+}
+
+void TestPoseClusters::confidenceLevels() {
+  pare::RegistrationResult result;
+  result.hypotheses = {hypothesis(0.0, 0.0, 100)};
+  result.winningHypothesis = 0;
+  result.pointMatches.resize(400);
+  result.numInliers = 100;
+  const auto clusters = pare::ui::clusterHypotheses(result.hypotheses);
+  auto confidence =
+      pare::ui::estimateConfidence(result, pare::ui::findAmbiguity(clusters, 0));
+  QCOMPARE(confidence.level, pare::ui::ConfidenceLevel::High);
+  QCOMPARE(*confidence.inlierRatio, 0.25);
+  QCOMPARE(*confidence.runnerUpRatio, 0.0);
+  QVERIFY2(confidence.summary.rfind("high", 0) == 0, confidence.summary.c_str());
+
+  pare::ui::PoseAmbiguity ambiguous;
+  ambiguous.winnerCluster = 0;
+  ambiguous.runnerUpCluster = 1;
+  ambiguous.ratio = 0.95;
+  ambiguous.ambiguous = true;
+  QCOMPARE(pare::ui::estimateConfidence(result, ambiguous).level, pare::ui::ConfidenceLevel::Low);
+  ambiguous.ratio = 0.6;
+  ambiguous.ambiguous = false;
+  QCOMPARE(pare::ui::estimateConfidence(result, ambiguous).level,
+           pare::ui::ConfidenceLevel::Medium);
+  result.status = pare::RegistrationStatus::NotConverged;
+  QCOMPARE(pare::ui::estimateConfidence(result, pare::ui::findAmbiguity(clusters, 0)).level,
+           pare::ui::ConfidenceLevel::Medium);
+  result.status = pare::RegistrationStatus::Ok;
+  result.numInliers = 5;  // too few inliers
+  QCOMPARE(pare::ui::estimateConfidence(result, std::nullopt).level,
+           pare::ui::ConfidenceLevel::Low);
+}
+
+void TestPoseClusters::confidenceWithoutHypothesesUsesFitness() {
+  pare::RegistrationResult icp;
+  icp.engine = "icp";
+  icp.numInliers = 3000;
+  icp.fitness = 0.6;
+  icp.pointMatches.resize(3000);
+  const auto confidence = pare::ui::estimateConfidence(icp, std::nullopt);
+  QCOMPARE(*confidence.inlierRatio, 0.6);
+  QVERIFY(!confidence.runnerUpRatio.has_value());
+  // No hypotheses, so no runner-up to rule out a wrong local minimum: at most Medium.
+  QCOMPARE(confidence.level, pare::ui::ConfidenceLevel::Medium);
+  icp.fitness = 0.01;
+  QCOMPARE(pare::ui::estimateConfidence(icp, std::nullopt).level, pare::ui::ConfidenceLevel::Low);
+}
+
+void TestPoseClusters::confidenceUnknownWithoutTransform() {
+  pare::RegistrationResult failed;
+  failed.status = pare::RegistrationStatus::TooFewMatches;
+  QCOMPARE(pare::ui::estimateConfidence(failed, std::nullopt).level,
+           pare::ui::ConfidenceLevel::Unknown);
+}
+
+QTEST_GUILESS_MAIN(TestPoseClusters)
+
+#include "tst_pose_clusters.moc"

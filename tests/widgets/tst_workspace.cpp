@@ -1,0 +1,224 @@
+// Workspace files: JSON round trip (transforms bit-identical), settings, relative paths,
+// errors that name the file, and restoring a session from the bundled sample.
+
+#include <pare/error.hpp>
+#include <pare/widgets/session.hpp>
+#include <pare/widgets/workspace.hpp>
+
+#include "test_support.hpp"
+
+#include <QApplication>
+#include <QDir>
+#include <QFile>
+#include <QTemporaryDir>
+#include <QUndoStack>
+
+#include <cstring>
+
+namespace {
+
+using pare::ui::Workspace;
+
+bool identical(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return std::memcmp(a.matrix().data(), b.matrix().data(), sizeof(double) * 16) == 0;
+}
+
+/// Awkward doubles: no short decimal form, tiny and large magnitudes.
+Eigen::Isometry3d awkwardPose(int seed) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.rotate(Eigen::AngleAxisd(0.1 + seed / 3.0, Eigen::Vector3d(1.0 / 3.0, std::sqrt(2.0), M_PI)
+                                                   .normalized()));
+  T.pretranslate(Eigen::Vector3d(1e-17 * seed, 12345.678901234567 / (seed + 1), -1.0 / 7.0));
+  return T;
+}
+
+Workspace sampleWorkspace() {
+  Workspace w;
+  w.sourcePath = QStringLiteral("/data/scene/cloud_bin_6.ply");
+  w.targetPath = QStringLiteral("/data/scene/cloud_bin_0.ply");
+  w.groundTruthPath = QStringLiteral("/data/scene/gt.txt");
+  for (int i = 0; i < 4; ++i) {
+    w.history.push_back({QStringLiteral("step %1 \u00b0").arg(i), awkwardPose(i)});
+  }
+  w.historyIndex = 2;
+  w.engineSettings.engine = "icp";
+  w.engineSettings.fpfh.voxelSize = 0.0375;
+  w.engineSettings.fpfh.seed = 18446744073709551557ULL;  // beyond 2^53
+  w.engineSettings.fpfh.mutualFilter = false;
+  w.engineSettings.icp.method = pare::IcpMethod::Gicp;
+  w.engineSettings.icp.maxCorrespondenceDistance = 0.123456789;
+  w.viewConfig.mode = pare::ui::ViewMode::SideBySide;
+  w.viewConfig.colorMode = pare::ui::ColorMode::Height;
+  w.viewConfig.pointSize = 3.5f;
+  w.viewConfig.inlierRadius = 0.075;
+  w.viewConfig.layerVisible = {true, false, true, true, false, true};
+  return w;
+}
+
+QString samplePath(const char* name) {
+  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
+}
+
+}  // namespace
+
+class TestWorkspace : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void jsonRoundTripIsExact();
+  void missingSettingsKeepDefaults();
+  void invalidJsonIsRejected();
+  void nonRigidTransformIsRejected();
+  void fileRoundTripAndRelativePaths();
+  void missingFileNamesIt();
+  void sessionSaveAndRestore();
+  void restoreFailureLeavesSessionUnchanged();
+};
+
+void TestWorkspace::jsonRoundTripIsExact() {
+  const Workspace original = sampleWorkspace();
+  const Workspace back = pare::ui::workspaceFromJson(pare::ui::workspaceToJson(original),
+                                                     QStringLiteral("test"));
+  QCOMPARE(back.sourcePath, original.sourcePath);
+  QCOMPARE(back.targetPath, original.targetPath);
+  QCOMPARE(back.groundTruthPath, original.groundTruthPath);
+  QCOMPARE(back.historyIndex, 2);
+  QCOMPARE(back.history.size(), original.history.size());
+  for (std::size_t i = 0; i < back.history.size(); ++i) {
+    QCOMPARE(back.history[i].label, original.history[i].label);
+    QVERIFY2(identical(back.history[i].T_target_source, original.history[i].T_target_source),
+             qPrintable(QStringLiteral("history entry %1 changed").arg(i)));
+  }
+  QCOMPARE(back.engineSettings.engine, std::string("icp"));
+  QCOMPARE(back.engineSettings.fpfh.voxelSize, 0.0375);
+  QCOMPARE(back.engineSettings.fpfh.seed, original.engineSettings.fpfh.seed);
+  QCOMPARE(back.engineSettings.fpfh.mutualFilter, false);
+  QCOMPARE(back.engineSettings.fpfh.maxIterations, pare::FpfhRansacConfig{}.maxIterations);
+  QCOMPARE(back.engineSettings.icp.method, pare::IcpMethod::Gicp);
+  QCOMPARE(back.engineSettings.icp.maxCorrespondenceDistance, 0.123456789);
+  QVERIFY(back.viewConfig == original.viewConfig);
+}
+
+void TestWorkspace::missingSettingsKeepDefaults() {
+  const QByteArray json = R"({"format": "pare-workbench-workspace", "version": 1,
+                              "source": "a.ply", "target": "b.ply"})";
+  const Workspace w = pare::ui::workspaceFromJson(json, QStringLiteral("minimal"));
+  QCOMPARE(w.sourcePath, QStringLiteral("a.ply"));
+  QVERIFY(w.history.empty());
+  QVERIFY(w.viewConfig == pare::ui::ViewConfig{});
+  QCOMPARE(w.engineSettings.fpfh.voxelSize, pare::FpfhRansacConfig{}.voxelSize);
+  QCOMPARE(w.engineSettings.engine, std::string("fpfh"));
+}
+
+void TestWorkspace::invalidJsonIsRejected() {
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
+                           pare::ui::workspaceFromJson("{not json", QStringLiteral("x")));
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
+                           pare::ui::workspaceFromJson(R"({"format": "other", "version": 1})",
+                                                       QStringLiteral("x")));
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
+                           pare::ui::workspaceFromJson(
+                               R"({"format": "pare-workbench-workspace", "version": 99})",
+                               QStringLiteral("x")));
+}
+
+void TestWorkspace::nonRigidTransformIsRejected() {
+  const QByteArray json = R"({"format": "pare-workbench-workspace", "version": 1,
+      "history": {"index": 0, "entries": [{"label": "bad",
+      "T_target_source": [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]}})";
+  try {
+    (void)pare::ui::workspaceFromJson(json, QStringLiteral("ws.json"));
+    QFAIL("a scaled matrix was accepted");
+  } catch (const pare::InvalidInput& error) {
+    QVERIFY2(QString::fromUtf8(error.what()).contains(QStringLiteral("ws.json")), error.what());
+  }
+}
+
+void TestWorkspace::fileRoundTripAndRelativePaths() {
+  QTemporaryDir dir;
+  const QString file = dir.filePath(QStringLiteral("sub/ws.json"));
+  QVERIFY(QDir().mkpath(dir.filePath(QStringLiteral("sub"))));
+  Workspace w = sampleWorkspace();
+  w.sourcePath = QStringLiteral("clouds/src.ply");  // relative: resolved against sub/
+  pare::ui::saveWorkspaceFile(file, w);
+  QCOMPARE(QDir(dir.filePath(QStringLiteral("sub"))).entryList(QDir::Files),
+           QStringList{QStringLiteral("ws.json")});  // no temporary left behind
+  const Workspace back = pare::ui::loadWorkspaceFile(file);
+  QCOMPARE(back.sourcePath, QDir::cleanPath(dir.filePath(QStringLiteral("sub/clouds/src.ply"))));
+  QCOMPARE(back.targetPath, w.targetPath);
+  QVERIFY(identical(back.history[3].T_target_source, w.history[3].T_target_source));
+}
+
+void TestWorkspace::missingFileNamesIt() {
+  QTemporaryDir dir;
+  const QString missing = dir.filePath(QStringLiteral("none.json"));
+  try {
+    (void)pare::ui::loadWorkspaceFile(missing);
+    QFAIL("a missing workspace was read");
+  } catch (const pare::IoError& error) {
+    QVERIFY2(QString::fromUtf8(error.what()).contains(missing), error.what());
+  }
+  QFile broken(dir.filePath(QStringLiteral("broken.json")));
+  QVERIFY(broken.open(QIODevice::WriteOnly));
+  broken.write("[1, 2");
+  broken.close();
+  QVERIFY_THROWS_EXCEPTION(pare::IoError, (void)pare::ui::loadWorkspaceFile(broken.fileName()));
+}
+
+void TestWorkspace::sessionSaveAndRestore() {
+  pare::ui::Session original;
+  Workspace input;
+  input.sourcePath = samplePath("src.npy");
+  input.targetPath = samplePath("ref.npy");
+  input.groundTruthPath = samplePath("gt.npy");
+  input.history = {{QStringLiteral("initial"), Eigen::Isometry3d::Identity()},
+                   {QStringLiteral("manual"), awkwardPose(1)},
+                   {QStringLiteral("accept hypothesis #4"), awkwardPose(2)}};
+  input.historyIndex = 1;
+  input.viewConfig.mode = pare::ui::ViewMode::SideBySide;
+  pare::ui::applyWorkspace(original, input);
+  QCOMPARE(original.source()->size(), std::size_t{15953});
+  QCOMPARE(original.target()->size(), std::size_t{18977});
+  QVERIFY(original.groundTruth().has_value());
+  QVERIFY(identical(original.alignment(), awkwardPose(1)));
+  QCOMPARE(original.viewConfig().mode, pare::ui::ViewMode::SideBySide);
+
+  QTemporaryDir dir;
+  const QString file = dir.filePath(QStringLiteral("ws.json"));
+  pare::ui::saveWorkspaceFile(file, pare::ui::captureWorkspace(original));
+  pare::ui::Session restored;
+  pare::ui::applyWorkspace(restored, pare::ui::loadWorkspaceFile(file));
+  QCOMPARE(restored.sourcePath(), QFileInfo(input.sourcePath).absoluteFilePath());
+  QCOMPARE(restored.historyIndex(), 1);
+  QCOMPARE(restored.undoStack().count(), 2);
+  QVERIFY(identical(restored.alignment(), awkwardPose(1)));
+  restored.undoStack().redo();
+  QVERIFY(identical(restored.alignment(), awkwardPose(2)));
+  QVERIFY(identical(*restored.groundTruth(), *original.groundTruth()));
+}
+
+void TestWorkspace::restoreFailureLeavesSessionUnchanged() {
+  pare::ui::Session session;
+  Workspace bad;
+  bad.sourcePath = samplePath("src.npy");
+  bad.targetPath = QStringLiteral("/nonexistent/cloud.ply");
+  try {
+    pare::ui::applyWorkspace(session, bad);
+    QFAIL("a missing target was accepted");
+  } catch (const pare::IoError& error) {
+    QVERIFY2(QString::fromUtf8(error.what()).contains(bad.targetPath), error.what());
+  }
+  QVERIFY(!session.source());
+  QVERIFY(session.sourcePath().isEmpty());
+}
+
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) {
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+  }
+  QApplication app(argc, argv);
+  TestWorkspace test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_workspace.moc"

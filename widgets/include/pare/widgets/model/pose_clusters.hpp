@@ -1,0 +1,94 @@
+#pragma once
+/// @file pose_clusters.hpp
+/// @brief Grouping an engine's hypotheses into distinct candidate poses, and a confidence
+///        estimate that needs no ground truth.
+/// @note Plain C++ (no Qt): pure functions, deterministic. Candidates to move into pare_core
+///       (geometry / eval) later.
+
+#include <pare/registration/result.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pare::ui {
+
+/// @brief How the support of a candidate pose is measured.
+enum class SupportMeasure {
+  InlierSum,  ///< sum of its hypotheses' inlier counts (RANSAC: many samples agree)
+  Count,      ///< number of its hypotheses (PARE-Net: one hypothesis per correspondence)
+};
+
+/// @brief Thresholds of the greedy clustering.
+struct PoseClusterConfig {
+  double maxRotationDeg = 5.0;  ///< [deg] RE to the cluster's representative
+  double maxTranslation = 0.1;  ///< [m]   TE to the cluster's representative
+  SupportMeasure support = SupportMeasure::InlierSum;
+  double ambiguityRatio = 0.8;  ///< runner-up support / winner support that counts as ambiguous
+};
+
+/// @brief One candidate pose: a representative hypothesis and the hypotheses near it.
+struct PoseCluster {
+  int representative = -1;   ///< index into RegistrationResult::hypotheses (most inliers)
+  std::vector<int> members;  ///< hypothesis indices, representative first, then by index
+  double support = 0.0;      ///< per PoseClusterConfig::support
+  long inlierSum = 0;        ///< sum of the members' inlier counts
+};
+
+/// @brief Greedy clustering: hypotheses in decreasing inlier order (ties: lower index first);
+///        each one not yet assigned starts a cluster and takes every unassigned hypothesis
+///        within maxRotationDeg and maxTranslation of it. Clusters are returned by decreasing
+///        support (ties: smaller representative index first).
+[[nodiscard]] std::vector<PoseCluster> clusterHypotheses(const std::vector<Hypothesis>& hypotheses,
+                                                         const PoseClusterConfig& config = {});
+
+/// @brief Index of the cluster that contains hypothesis @p hypothesis, or -1.
+[[nodiscard]] int clusterOf(const std::vector<PoseCluster>& clusters, int hypothesis);
+
+/// @brief Winner vs runner-up among candidate poses.
+struct PoseAmbiguity {
+  int winnerCluster = -1;    ///< the cluster of the winning hypothesis (else the first cluster)
+  int runnerUpCluster = -1;  ///< the best other cluster, or -1 when there is only one
+  double ratio = 0.0;        ///< runner-up support / winner support (0 without a runner-up)
+  bool ambiguous = false;    ///< ratio >= PoseClusterConfig::ambiguityRatio
+};
+
+[[nodiscard]] PoseAmbiguity findAmbiguity(const std::vector<PoseCluster>& clusters,
+                                          int winningHypothesis,
+                                          const PoseClusterConfig& config = {});
+
+/// @brief "ambiguous: a second pose has 85% of the winner's support — symmetric scene?", or
+///        empty when not ambiguous.
+[[nodiscard]] std::string ambiguityWarning(const PoseAmbiguity& ambiguity);
+
+enum class ConfidenceLevel { Unknown, Low, Medium, High };
+[[nodiscard]] const char* toString(ConfidenceLevel level) noexcept;
+
+/// @brief Thresholds of the ground-truth-free confidence.
+struct ConfidenceConfig {
+  int minInliers = 10;              ///< below: Low
+  int goodInliers = 30;             ///< High needs at least this many
+  double minInlierRatio = 0.02;     ///< below: Low
+  double goodInlierRatio = 0.05;    ///< High needs at least this
+  double separatedRatio = 0.5;      ///< High needs runner-up / winner below this
+};
+
+/// @brief A confidence indicator needing no ground truth.
+struct Confidence {
+  ConfidenceLevel level = ConfidenceLevel::Unknown;
+  std::optional<double> runnerUpRatio;  ///< from PoseAmbiguity, when there are hypotheses
+  std::optional<double> inlierRatio;    ///< numInliers / pointMatches (fitness without hypotheses)
+  std::size_t numInliers = 0;
+  std::string summary;                  ///< "high: runner-up 12% · inliers 23% (310)"
+};
+
+/// @brief Low when the inliers are few or a second pose is nearly as supported (ambiguity);
+///        High when inliers are plentiful and the winner is well separated from the runner-up;
+///        else Medium. Without hypotheses (a refiner such as ICP: no runner-up to compare
+///        with) or with status NotConverged it is at most Medium. Unknown for a result without
+///        a transform (TooFewMatches, Cancelled).
+[[nodiscard]] Confidence estimateConfidence(const RegistrationResult& result,
+                                            const std::optional<PoseAmbiguity>& ambiguity,
+                                            const ConfidenceConfig& config = {});
+
+}  // namespace pare::ui

@@ -1,0 +1,77 @@
+#include "export_action.hpp"
+
+#include <pare/widgets/main_window.hpp>
+#include <pare/widgets/session.hpp>
+
+#include "../dialogs/log_entry_dialog.hpp"
+
+#include <QAction>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QStatusBar>
+
+#include <exception>
+
+namespace pare::ui::detail {
+
+namespace {
+
+QString filterOf(ExportKind kind) {
+  switch (kind) {
+    case ExportKind::TransformText:
+      return QStringLiteral("4x4 text (*.txt);;All files (*)");
+    case ExportKind::TransformJson:
+    case ExportKind::ResultJson:
+      return QStringLiteral("JSON (*.json);;All files (*)");
+    case ExportKind::LogEntry:
+      return QStringLiteral("3DMatch log (*.log);;All files (*)");
+    default:
+      return QStringLiteral("PLY (*.ply);;All files (*)");
+  }
+}
+
+}  // namespace
+
+ExportAction::ExportAction(QAction& action, MainWindow& window, ExportKind kind)
+    : QObject(&action), window_(window), kind_(kind) {
+  connect(&action, &QAction::triggered, this, &ExportAction::onTriggered);
+}
+
+bool ExportAction::exportTo(const QString& path, const LogEntryConfig& logEntry) {
+  try {
+    exportSession(window_.session(), kind_, path.toStdString(), logEntry);
+    window_.statusBar()->showMessage(QStringLiteral("exported %1").arg(path), 5000);
+    return true;
+  } catch (const std::exception& error) {
+    window_.reportError(QStringLiteral("Export failed"), QString::fromUtf8(error.what()));
+    return false;
+  }
+}
+
+void ExportAction::onTriggered() {
+  LogEntryConfig logEntry;
+  if (kind_ == ExportKind::LogEntry) {
+    LogEntryDialog dialog(&window_);
+    dialog.setConfig(guessLogEntry(window_.session().sourcePath(), window_.session().targetPath()));
+    if (dialog.exec() != QDialog::Accepted) {
+      return;
+    }
+    logEntry = dialog.config();
+  }
+  const QString folder = QFileInfo(window_.session().sourcePath()).absolutePath();
+  const QString path = QFileDialog::getSaveFileName(&window_, QStringLiteral("Export"), folder,
+                                                    filterOf(kind_));
+  if (!path.isEmpty()) {
+    exportTo(path, logEntry);
+  }
+}
+
+CopyMatrixAction::CopyMatrixAction(QAction& action, MainWindow& window) : QObject(&action) {
+  connect(&action, &QAction::triggered, this, [&window] {
+    copyMatrixToClipboard(window.session().alignment());
+    window.statusBar()->showMessage(QStringLiteral("T_target_source copied to the clipboard"),
+                                    5000);
+  });
+}
+
+}  // namespace pare::ui::detail

@@ -1,0 +1,137 @@
+#include "engine_settings_dialog.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStringList>
+#include <QVBoxLayout>
+
+namespace pare::ui::detail {
+
+namespace {
+
+QDoubleSpinBox* metres(double hi, QWidget* parent) {
+  auto* spin = new QDoubleSpinBox(parent);
+  spin->setRange(0.0, hi);
+  spin->setDecimals(4);
+  spin->setSingleStep(0.005);
+  spin->setSuffix(QStringLiteral(" m"));
+  return spin;
+}
+
+QSpinBox* count(int lo, int hi, QWidget* parent) {
+  auto* spin = new QSpinBox(parent);
+  spin->setRange(lo, hi);
+  return spin;
+}
+
+}  // namespace
+
+EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
+    : QDialog(parent),
+      engine_(new QComboBox(this)),
+      fpfhVoxel_(metres(10.0, this)),
+      fpfhDistance_(new QDoubleSpinBox(this)),
+      fpfhIterations_(count(1, 100000000, this)),
+      fpfhSeed_(count(0, 2147483647, this)),
+      fpfhRecorded_(count(0, 100000, this)),
+      fpfhMutual_(new QCheckBox(QStringLiteral("mutual nearest features only"), this)),
+      fpfhIcp_(new QCheckBox(QStringLiteral("refine with ICP"), this)),
+      icpMethod_(new QComboBox(this)),
+      icpVoxel_(metres(10.0, this)),
+      icpDistance_(metres(100.0, this)),
+      icpIterations_(count(1, 100000, this)),
+      problems_(new QLabel(this)) {
+  setWindowTitle(QStringLiteral("Engine settings"));
+  engine_->addItems({QStringLiteral("fpfh"), QStringLiteral("icp")});
+  icpMethod_->addItems({QStringLiteral("point-to-point"), QStringLiteral("point-to-plane"),
+                        QStringLiteral("gicp")});
+  fpfhDistance_->setRange(0.1, 100.0);
+  auto* fpfh = new QGroupBox(QStringLiteral("FPFH + RANSAC"), this);
+  auto* fpfhForm = new QFormLayout(fpfh);
+  fpfhForm->addRow(QStringLiteral("Voxel size"), fpfhVoxel_);
+  fpfhForm->addRow(QStringLiteral("Inlier distance \u00d7 voxel"), fpfhDistance_);
+  fpfhForm->addRow(QStringLiteral("Max iterations"), fpfhIterations_);
+  fpfhForm->addRow(QStringLiteral("Seed"), fpfhSeed_);
+  fpfhForm->addRow(QStringLiteral("Hypotheses kept"), fpfhRecorded_);
+  fpfhForm->addRow(fpfhMutual_);
+  fpfhForm->addRow(fpfhIcp_);
+  auto* icp = new QGroupBox(QStringLiteral("ICP"), this);
+  auto* icpForm = new QFormLayout(icp);
+  icpForm->addRow(QStringLiteral("Method"), icpMethod_);
+  icpForm->addRow(QStringLiteral("Voxel size"), icpVoxel_);
+  icpForm->addRow(QStringLiteral("Max correspondence distance"), icpDistance_);
+  icpForm->addRow(QStringLiteral("Max iterations"), icpIterations_);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
+  auto* layout = new QVBoxLayout(this);
+  auto* top = new QFormLayout;
+  top->addRow(QStringLiteral("Run engine"), engine_);
+  layout->addLayout(top);
+  layout->addWidget(fpfh);
+  layout->addWidget(icp);
+  layout->addWidget(problems_);
+  layout->addWidget(buttons);
+  connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  for (auto* spin : {fpfhVoxel_, fpfhDistance_, icpVoxel_, icpDistance_}) {
+    connect(spin, &QDoubleSpinBox::valueChanged, this, &EngineSettingsDialog::validateFields);
+  }
+  setConfig(EngineSettings{});
+}
+
+EngineSettings EngineSettingsDialog::config() const {
+  EngineSettings s = base_;
+  s.engine = engine_->currentText().toStdString();
+  s.fpfh.voxelSize = fpfhVoxel_->value();
+  s.fpfh.distanceFactor = fpfhDistance_->value();
+  s.fpfh.maxIterations = fpfhIterations_->value();
+  s.fpfh.seed = static_cast<std::uint64_t>(fpfhSeed_->value());
+  s.fpfh.maxRecordedHypotheses = fpfhRecorded_->value();
+  s.fpfh.mutualFilter = fpfhMutual_->isChecked();
+  s.fpfh.refineWithIcp = fpfhIcp_->isChecked();
+  s.icp.method = icpMethodFromString(icpMethod_->currentText().toStdString());
+  s.icp.voxelSize = icpVoxel_->value();
+  s.icp.maxCorrespondenceDistance = icpDistance_->value();
+  s.icp.maxIterations = icpIterations_->value();
+  return s;
+}
+
+void EngineSettingsDialog::setConfig(const EngineSettings& settings) {
+  base_ = settings;
+  engine_->setCurrentText(QString::fromStdString(settings.engine));
+  fpfhVoxel_->setValue(settings.fpfh.voxelSize);
+  fpfhDistance_->setValue(settings.fpfh.distanceFactor);
+  fpfhIterations_->setValue(settings.fpfh.maxIterations);
+  fpfhSeed_->setValue(static_cast<int>(settings.fpfh.seed & 0x7fffffffU));
+  fpfhRecorded_->setValue(settings.fpfh.maxRecordedHypotheses);
+  fpfhMutual_->setChecked(settings.fpfh.mutualFilter);
+  fpfhIcp_->setChecked(settings.fpfh.refineWithIcp);
+  icpMethod_->setCurrentText(QLatin1String(toString(settings.icp.method)));
+  icpVoxel_->setValue(settings.icp.voxelSize);
+  icpDistance_->setValue(settings.icp.maxCorrespondenceDistance);
+  icpIterations_->setValue(settings.icp.maxIterations);
+  validateFields();
+}
+
+void EngineSettingsDialog::validateFields() {
+  const EngineSettings s = config();
+  QStringList problems;
+  for (const std::string& p : validate(s.fpfh)) {
+    problems << QStringLiteral("FPFH: %1").arg(QString::fromStdString(p));
+  }
+  for (const std::string& p : validate(s.icp)) {
+    problems << QStringLiteral("ICP: %1").arg(QString::fromStdString(p));
+  }
+  problems_->setText(problems.join(QLatin1Char('\n')));
+  if (auto* buttons = findChild<QDialogButtonBox*>()) {
+    buttons->button(QDialogButtonBox::Ok)->setEnabled(problems.isEmpty());
+  }
+}
+
+}  // namespace pare::ui::detail

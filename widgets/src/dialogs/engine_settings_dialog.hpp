@@ -1,0 +1,45 @@
+#pragma once
+// Private: Registration > Engine settings...: the main fields of both classical engines.
+
+#include <pare/widgets/engine_settings.hpp>
+
+#include <QDialog>
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QSpinBox;
+
+namespace pare::ui::detail {
+
+/// Edits one EngineSettings; fields it does not show keep the value given to setConfig().
+class EngineSettingsDialog final : public QDialog {
+  Q_OBJECT
+
+public:
+  explicit EngineSettingsDialog(QWidget* parent = nullptr);
+
+  [[nodiscard]] EngineSettings config() const;
+  void setConfig(const EngineSettings& settings);
+
+private:
+  void validateFields();
+
+  EngineSettings base_;
+  QComboBox* engine_;
+  QDoubleSpinBox* fpfhVoxel_;
+  QDoubleSpinBox* fpfhDistance_;
+  QSpinBox* fpfhIterations_;
+  QSpinBox* fpfhSeed_;
+  QSpinBox* fpfhRecorded_;
+  QCheckBox* fpfhMutual_;
+  QCheckBox* fpfhIcp_;
+  QComboBox* icpMethod_;
+  QDoubleSpinBox* icpVoxel_;
+  QDoubleSpinBox* icpDistance_;
+  QSpinBox* icpIterations_;
+  QLabel* problems_;
+};
+
+}  // namespace pare::ui::detail

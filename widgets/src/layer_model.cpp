@@ -1,0 +1,192 @@
+#include <pare/widgets/layer_model.hpp>
+
+#include <pare/widgets/model/match_analysis.hpp>
+#include <pare/widgets/palette.hpp>
+#include <pare/widgets/session.hpp>
+
+#include <QColor>
+
+namespace pare::ui {
+
+namespace {
+
+constexpr std::array<LayerId, kLayerCount> kAllLayers{
+    LayerId::SourcePoints,      LayerId::TargetPoints, LayerId::Superpoints,
+    LayerId::SuperpointMatches, LayerId::PointMatches, LayerId::HypothesisInliers};
+
+QColor toQColor(const Rgb& c) { return QColor(c[0], c[1], c[2]); }
+
+QColor swatch(LayerId id) {
+  switch (id) {
+    case LayerId::SourcePoints:
+      return toQColor(palette::kSource);
+    case LayerId::TargetPoints:
+      return toQColor(palette::kTarget);
+    case LayerId::Superpoints:
+      return toQColor(palette::kSource).lighter(130);
+    case LayerId::SuperpointMatches:
+      return toQColor(rampColor(1.0));
+    case LayerId::PointMatches:
+      return toQColor(palette::kInlier);
+    case LayerId::HypothesisInliers:
+      return toQColor(palette::kHypothesisInlier);
+  }
+  return {};
+}
+
+}  // namespace
+
+LayerModel::LayerModel(Session& session, QObject* parent)
+    : QAbstractListModel(parent), session_(session) {
+  for (auto signal : {&Session::cloudsChanged, &Session::resultChanged, &Session::alignmentChanged,
+                      &Session::previewChanged, &Session::groundTruthChanged,
+                      &Session::viewConfigChanged}) {
+    connect(&session, signal, this, &LayerModel::refresh);
+  }
+  refresh();
+}
+
+void LayerModel::refresh() {
+  std::array<std::size_t, kLayerCount> counts{};
+  counts[layerIndex(LayerId::SourcePoints)] = session_.source() ? session_.source()->size() : 0;
+  counts[layerIndex(LayerId::TargetPoints)] = session_.target() ? session_.target()->size() : 0;
+  if (const RegistrationResult* r = session_.result()) {
+    counts[layerIndex(LayerId::Superpoints)] =
+        r->sourceSuperpoints.size() + r->targetSuperpoints.size();
+    counts[layerIndex(LayerId::SuperpointMatches)] = r->superpointMatches.size();
+    counts[layerIndex(LayerId::PointMatches)] = r->pointMatches.size();
+    const int focus = session_.focusHypothesis();
+    if (focus >= 0 && static_cast<std::size_t>(focus) < r->hypotheses.size()) {
+      const Hypothesis& h = r->hypotheses[static_cast<std::size_t>(focus)];
+      std::vector<bool> drawn =
+          classifyMatches(r->pointMatches, h.T_target_source, session_.viewConfig().inlierRadius);
+      for (const int m : h.fromMatches) {  // seeds are drawn even when they are not inliers
+        if (m >= 0 && static_cast<std::size_t>(m) < drawn.size()) {
+          drawn[static_cast<std::size_t>(m)] = true;
+        }
+      }
+      counts[layerIndex(LayerId::HypothesisInliers)] = countTrue(drawn);
+    }
+  }
+  std::vector<LayerId> rows;
+  for (const LayerId id : kAllLayers) {
+    if (counts[layerIndex(id)] > 0) {
+      rows.push_back(id);
+    }
+  }
+  if (rows != rows_) {
+    beginResetModel();
+    counts_ = counts;
+    rows_ = std::move(rows);
+    endResetModel();
+  } else {
+    counts_ = counts;
+    if (!rows_.empty()) {
+      Q_EMIT dataChanged(index(0), index(static_cast<int>(rows_.size()) - 1));
+    }
+  }
+}
+
+int LayerModel::rowCount(const QModelIndex& parent) const {
+  return parent.isValid() ? 0 : static_cast<int>(rows_.size());
+}
+
+QVariant LayerModel::data(const QModelIndex& index, int role) const {
+  if (!index.isValid() || index.row() >= rowCount()) {
+    return {};
+  }
+  const LayerId id = rows_[static_cast<std::size_t>(index.row())];
+  switch (role) {
+    case Qt::DisplayRole:
+      return QStringLiteral("%1 (%2)").arg(name(id)).arg(
+          static_cast<qulonglong>(counts_[layerIndex(id)]));
+    case Qt::CheckStateRole:
+      return session_.viewConfig().visible(id) ? Qt::Checked : Qt::Unchecked;
+    case Qt::DecorationRole:
+      return swatch(id);
+    case Qt::ToolTipRole:
+    case kLegendRole:
+      return legend(id);
+    case kLayerRole:
+      return static_cast<int>(id);
+    case kCountRole:
+      return static_cast<qulonglong>(counts_[layerIndex(id)]);
+    default:
+      return {};
+  }
+}
+
+bool LayerModel::setData(const QModelIndex& index, const QVariant& value, int role) {
+  if (!index.isValid() || index.row() >= rowCount() || role != Qt::CheckStateRole) {
+    return false;
+  }
+  const bool visible = value.toInt() == Qt::Checked;
+  setLayerVisible(rows_[static_cast<std::size_t>(index.row())], visible);
+  return true;
+}
+
+Qt::ItemFlags LayerModel::flags(const QModelIndex& index) const {
+  return QAbstractListModel::flags(index) | Qt::ItemIsUserCheckable;
+}
+
+std::size_t LayerModel::itemCount(LayerId id) const noexcept { return counts_[layerIndex(id)]; }
+
+int LayerModel::rowOf(LayerId id) const noexcept {
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    if (rows_[r] == id) {
+      return static_cast<int>(r);
+    }
+  }
+  return -1;
+}
+
+void LayerModel::setLayerVisible(LayerId id, bool visible) {
+  ViewConfig config = session_.viewConfig();
+  config.layerVisible[layerIndex(id)] = visible;
+  session_.setViewConfig(config);  // emits viewConfigChanged -> refresh -> dataChanged
+}
+
+QString LayerModel::name(LayerId id) {
+  switch (id) {
+    case LayerId::SourcePoints:
+      return QStringLiteral("Source points");
+    case LayerId::TargetPoints:
+      return QStringLiteral("Target points");
+    case LayerId::Superpoints:
+      return QStringLiteral("Superpoints");
+    case LayerId::SuperpointMatches:
+      return QStringLiteral("Superpoint matches");
+    case LayerId::PointMatches:
+      return QStringLiteral("Point matches");
+    case LayerId::HypothesisInliers:
+      return QStringLiteral("Hypothesis inliers");
+  }
+  return {};
+}
+
+QString LayerModel::legend(LayerId id) const {
+  const double radius = session_.viewConfig().inlierRadius;
+  switch (id) {
+    case LayerId::SourcePoints:
+      return QStringLiteral("orange: source, drawn under the current alignment");
+    case LayerId::TargetPoints:
+      return QStringLiteral("blue: target");
+    case LayerId::Superpoints:
+      return QStringLiteral("large dots: superpoints (source light orange, target light blue)");
+    case LayerId::SuperpointMatches:
+      return QStringLiteral("lines coloured by score: blue low \u2192 yellow high");
+    case LayerId::PointMatches:
+      return QStringLiteral("green: inlier, red: outlier under %1 (r = %2 m)")
+          .arg(session_.groundTruth() ? QStringLiteral("the ground truth")
+                                      : QStringLiteral("the current estimate"))
+          .arg(radius, 0, 'f', 3);
+    case LayerId::HypothesisInliers:
+      return QStringLiteral("cyan: inliers of hypothesis #%1 (r = %2 m), magenta: the matches "
+                            "it came from")
+          .arg(session_.focusHypothesis())
+          .arg(radius, 0, 'f', 3);
+  }
+  return {};
+}
+
+}  // namespace pare::ui

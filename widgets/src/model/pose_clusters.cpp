@@ -1,0 +1,172 @@
+#include <pare/widgets/model/pose_clusters.hpp>
+
+#include <pare/eval/metrics.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+namespace pare::ui {
+
+namespace {
+
+bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+              const PoseClusterConfig& config) {
+  return eval::translationError(a.translation(), b.translation()) < config.maxTranslation &&
+         eval::rotationErrorDeg(a.rotation(), b.rotation()) < config.maxRotationDeg;
+}
+
+std::vector<int> byDecreasingInliers(const std::vector<Hypothesis>& hypotheses) {
+  std::vector<int> order(hypotheses.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&hypotheses](int a, int b) {
+    return hypotheses[static_cast<std::size_t>(a)].numInliers >
+           hypotheses[static_cast<std::size_t>(b)].numInliers;
+  });
+  return order;
+}
+
+std::string percent(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f%%", 100.0 * fraction);
+  return text;
+}
+
+}  // namespace
+
+std::vector<PoseCluster> clusterHypotheses(const std::vector<Hypothesis>& hypotheses,
+                                           const PoseClusterConfig& config) {
+  const std::vector<int> order = byDecreasingInliers(hypotheses);
+  std::vector<bool> assigned(hypotheses.size(), false);
+  std::vector<PoseCluster> clusters;
+  for (const int seed : order) {
+    if (assigned[static_cast<std::size_t>(seed)]) {
+      continue;
+    }
+    PoseCluster cluster;
+    cluster.representative = seed;
+    const Eigen::Isometry3d& T_seed = hypotheses[static_cast<std::size_t>(seed)].T_target_source;
+    for (std::size_t i = 0; i < hypotheses.size(); ++i) {
+      if (!assigned[i] && samePose(T_seed, hypotheses[i].T_target_source, config)) {
+        assigned[i] = true;
+        cluster.members.push_back(static_cast<int>(i));
+        cluster.inlierSum += hypotheses[i].numInliers;
+      }
+    }
+    // The seed is always its own member (RE and TE to itself are 0): move it to the front.
+    std::stable_partition(cluster.members.begin(), cluster.members.end(),
+                          [seed](int m) { return m == seed; });
+    cluster.support = config.support == SupportMeasure::Count
+                          ? static_cast<double>(cluster.members.size())
+                          : static_cast<double>(cluster.inlierSum);
+    clusters.push_back(std::move(cluster));
+  }
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const PoseCluster& a, const PoseCluster& b) {
+                     return a.support > b.support;  // stable: equal support keeps the seed order
+                   });
+  return clusters;
+}
+
+int clusterOf(const std::vector<PoseCluster>& clusters, int hypothesis) {
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    const auto& members = clusters[c].members;
+    if (std::find(members.begin(), members.end(), hypothesis) != members.end()) {
+      return static_cast<int>(c);
+    }
+  }
+  return -1;
+}
+
+PoseAmbiguity findAmbiguity(const std::vector<PoseCluster>& clusters, int winningHypothesis,
+                            const PoseClusterConfig& config) {
+  PoseAmbiguity out;
+  if (clusters.empty()) {
+    return out;
+  }
+  out.winnerCluster = std::max(0, clusterOf(clusters, winningHypothesis));
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    if (static_cast<int>(c) != out.winnerCluster) {
+      out.runnerUpCluster = static_cast<int>(c);  // clusters are sorted: the first other one
+      break;
+    }
+  }
+  if (out.runnerUpCluster < 0) {
+    return out;
+  }
+  const double winner = clusters[static_cast<std::size_t>(out.winnerCluster)].support;
+  const double runnerUp = clusters[static_cast<std::size_t>(out.runnerUpCluster)].support;
+  out.ratio = winner > 0.0 ? runnerUp / winner : (runnerUp > 0.0 ? 1.0 : 0.0);
+  out.ambiguous = out.ratio >= config.ambiguityRatio;
+  return out;
+}
+
+std::string ambiguityWarning(const PoseAmbiguity& ambiguity) {
+  if (!ambiguity.ambiguous) {
+    return {};
+  }
+  return "ambiguous: a second pose has " + percent(ambiguity.ratio) +
+         " of the winner's support \u2014 symmetric scene?";
+}
+
+const char* toString(ConfidenceLevel level) noexcept {
+  switch (level) {
+    case ConfidenceLevel::Low:
+      return "low";
+    case ConfidenceLevel::Medium:
+      return "medium";
+    case ConfidenceLevel::High:
+      return "high";
+    case ConfidenceLevel::Unknown:
+      break;
+  }
+  return "unknown";
+}
+
+Confidence estimateConfidence(const RegistrationResult& result,
+                              const std::optional<PoseAmbiguity>& ambiguity,
+                              const ConfidenceConfig& config) {
+  Confidence out;
+  out.numInliers = result.numInliers;
+  if (ambiguity && ambiguity->runnerUpCluster >= 0) {
+    out.runnerUpRatio = ambiguity->ratio;
+  } else if (ambiguity && ambiguity->winnerCluster >= 0) {
+    out.runnerUpRatio = 0.0;  // a single candidate pose
+  }
+  if (!result.hypotheses.empty() && !result.pointMatches.empty()) {
+    out.inlierRatio = static_cast<double>(result.numInliers) /
+                      static_cast<double>(result.pointMatches.size());
+  } else if (result.fitness > 0.0) {
+    out.inlierRatio = result.fitness;
+  }
+  const bool hasTransform = result.status == RegistrationStatus::Ok ||
+                            result.status == RegistrationStatus::NotConverged;
+  if (!hasTransform) {
+    out.summary = "unknown: no transform";
+    return out;
+  }
+  const auto inliers = static_cast<long>(result.numInliers);
+  const double ratio = out.inlierRatio.value_or(1.0);
+  const double runnerUp = out.runnerUpRatio.value_or(0.0);
+  if (inliers < config.minInliers || ratio < config.minInlierRatio ||
+      (ambiguity && ambiguity->ambiguous)) {
+    out.level = ConfidenceLevel::Low;
+  } else if (inliers >= config.goodInliers && ratio >= config.goodInlierRatio &&
+             out.runnerUpRatio && runnerUp < config.separatedRatio &&
+             result.status == RegistrationStatus::Ok) {
+    out.level = ConfidenceLevel::High;
+  } else {
+    out.level = ConfidenceLevel::Medium;
+  }
+  out.summary = toString(out.level);
+  if (out.runnerUpRatio) {
+    out.summary += ": runner-up " + percent(*out.runnerUpRatio);
+  }
+  out.summary += (out.runnerUpRatio ? " \u00b7 inliers " : ": inliers ") +
+                 (out.inlierRatio ? percent(*out.inlierRatio) + " " : std::string()) + "(" +
+                 std::to_string(result.numInliers) + ")";
+  return out;
+}
+
+}  // namespace pare::ui

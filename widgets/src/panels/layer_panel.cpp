@@ -1,0 +1,109 @@
+#include "layer_panel.hpp"
+
+#include <pare/widgets/layer_model.hpp>
+#include <pare/widgets/session.hpp>
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QListView>
+#include <QSignalBlocker>
+#include <QStringList>
+#include <QVBoxLayout>
+
+namespace pare::ui::detail {
+
+namespace {
+
+QComboBox* makeCombo(const QStringList& items, const char* name, QWidget* parent) {
+  auto* combo = new QComboBox(parent);
+  combo->addItems(items);
+  combo->setObjectName(QLatin1String(name));
+  return combo;
+}
+
+QDoubleSpinBox* makeSpin(double lo, double hi, double step, int decimals, const char* name) {
+  auto* spin = new QDoubleSpinBox;
+  spin->setRange(lo, hi);
+  spin->setSingleStep(step);
+  spin->setDecimals(decimals);
+  spin->setObjectName(QLatin1String(name));
+  return spin;
+}
+
+}  // namespace
+
+LayerPanel::LayerPanel(Session& session, QWidget* parent)
+    : QWidget(parent),
+      session_(session),
+      model_(new LayerModel(session, this)),
+      list_(new QListView(this)),
+      legend_(new QLabel(this)),
+      mode_(makeCombo({QStringLiteral("Overlay"), QStringLiteral("Side by side")}, "viewMode",
+                      this)),
+      colors_(makeCombo({QStringLiteral("Cloud"), QStringLiteral("Height"),
+                         QStringLiteral("Intensity"), QStringLiteral("Own RGB")},
+                        "colorMode", this)),
+      pointSize_(makeSpin(1.0, 20.0, 1.0, 1, "pointSize")),
+      radius_(makeSpin(0.001, 10.0, 0.01, 3, "inlierRadius")) {
+  list_->setObjectName(QStringLiteral("layerList"));
+  list_->setModel(model_);
+  legend_->setObjectName(QStringLiteral("layerLegend"));
+  legend_->setWordWrap(true);
+  radius_->setSuffix(QStringLiteral(" m"));
+  pointSize_->setSuffix(QStringLiteral(" px"));
+  auto* form = new QFormLayout;
+  form->addRow(QStringLiteral("View"), mode_);
+  form->addRow(QStringLiteral("Colour by"), colors_);
+  form->addRow(QStringLiteral("Point size"), pointSize_);
+  form->addRow(QStringLiteral("Inlier radius"), radius_);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(list_, 1);
+  layout->addWidget(legend_);
+  layout->addLayout(form);
+  setConfig(session.viewConfig());
+  connect(mode_, &QComboBox::currentIndexChanged, this, &LayerPanel::onEdited);
+  connect(colors_, &QComboBox::currentIndexChanged, this, &LayerPanel::onEdited);
+  connect(pointSize_, &QDoubleSpinBox::valueChanged, this, &LayerPanel::onEdited);
+  connect(radius_, &QDoubleSpinBox::valueChanged, this, &LayerPanel::onEdited);
+  connect(&session, &Session::viewConfigChanged, this,
+          [this] { setConfig(session_.viewConfig()); });
+  connect(model_, &QAbstractItemModel::modelReset, this, &LayerPanel::refreshLegend);
+  connect(model_, &QAbstractItemModel::dataChanged, this, &LayerPanel::refreshLegend);
+  refreshLegend();
+}
+
+ViewConfig LayerPanel::config() const {
+  ViewConfig config = session_.viewConfig();  // layer visibility lives in the list
+  config.mode = static_cast<ViewMode>(mode_->currentIndex());
+  config.colorMode = static_cast<ColorMode>(colors_->currentIndex());
+  config.pointSize = static_cast<float>(pointSize_->value());
+  config.inlierRadius = radius_->value();
+  return config;
+}
+
+void LayerPanel::setConfig(const ViewConfig& config) {
+  updating_ = true;
+  mode_->setCurrentIndex(static_cast<int>(config.mode));
+  colors_->setCurrentIndex(static_cast<int>(config.colorMode));
+  pointSize_->setValue(config.pointSize);
+  radius_->setValue(config.inlierRadius);
+  updating_ = false;
+}
+
+void LayerPanel::onEdited() {
+  if (!updating_) {
+    session_.setViewConfig(config());
+  }
+}
+
+void LayerPanel::refreshLegend() {
+  QStringList lines;
+  for (int row = 0; row < model_->rowCount(); ++row) {
+    lines << model_->index(row).data(LayerModel::kLegendRole).toString().toHtmlEscaped();
+  }
+  legend_->setText(lines.join(QStringLiteral("<br>")));
+}
+
+}  // namespace pare::ui::detail

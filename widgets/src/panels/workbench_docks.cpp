@@ -1,0 +1,50 @@
+#include "workbench_docks.hpp"
+
+#include <pare/widgets/main_window.hpp>
+#include <pare/widgets/session.hpp>
+
+#include "hypothesis_panel.hpp"
+#include "layer_panel.hpp"
+#include "metrics_panel.hpp"
+
+#include <QDockWidget>
+#include <QUndoView>
+
+namespace pare::ui::detail {
+
+namespace {
+
+QDockWidget* addDock(MainWindow& window, QWidget* panel, const QString& title, const char* name,
+                     Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, &window);
+  dock->setObjectName(QLatin1String(name));
+  dock->setWidget(panel);
+  window.addDockWidget(area, dock);
+  return dock;
+}
+
+}  // namespace
+
+WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
+  WorkbenchDocks docks;
+  docks.layers = new LayerPanel(session);
+  docks.hypotheses = new HypothesisPanel(session);
+  docks.metrics = new MetricsPanel(session);
+  auto* history = new QUndoView(&session.undoStack());
+  history->setObjectName(QStringLiteral("historyView"));
+  history->setEmptyLabel(QStringLiteral("initial"));
+  docks.layersDock = addDock(window, docks.layers, QStringLiteral("Layers"), "layersDock",
+                             Qt::LeftDockWidgetArea);
+  docks.hypothesesDock = addDock(window, docks.hypotheses, QStringLiteral("Hypotheses"),
+                                 "hypothesesDock", Qt::RightDockWidgetArea);
+  docks.metricsDock = addDock(window, docks.metrics, QStringLiteral("Metrics"), "metricsDock",
+                              Qt::RightDockWidgetArea);
+  docks.historyDock = addDock(window, history, QStringLiteral("History"), "historyDock",
+                              Qt::RightDockWidgetArea);
+  window.tabifyDockWidget(docks.metricsDock, docks.historyDock);
+  docks.metricsDock->raise();
+  window.resizeDocks({docks.layersDock, docks.hypothesesDock}, {250, 430}, Qt::Horizontal);
+  return docks;
+}
+
+}  // namespace pare::ui::detail

@@ -1,0 +1,178 @@
+#include <pare/widgets/scene_binder.hpp>
+
+#include <pare/widgets/cloud_view.hpp>
+#include <pare/widgets/model/match_analysis.hpp>
+#include <pare/widgets/palette.hpp>
+#include <pare/widgets/session.hpp>
+
+#include <algorithm>
+
+namespace pare::ui {
+
+namespace {
+
+constexpr std::array<LayerId, kLayerCount> kAllLayers{
+    LayerId::SourcePoints,      LayerId::TargetPoints, LayerId::Superpoints,
+    LayerId::SuperpointMatches, LayerId::PointMatches, LayerId::HypothesisInliers};
+
+std::vector<MatchLine> superpointLines(const RegistrationResult& r) {
+  std::vector<MatchLine> lines;
+  if (r.superpointMatches.empty()) {
+    return lines;
+  }
+  const auto [lo, hi] = std::minmax_element(
+      r.superpointMatches.begin(), r.superpointMatches.end(),
+      [](const SuperpointMatch& a, const SuperpointMatch& b) { return a.score < b.score; });
+  Range scores;
+  scores.include(lo->score);
+  scores.include(hi->score);
+  for (const SuperpointMatch& m : r.superpointMatches) {
+    const bool valid = m.sourceIndex >= 0 && m.targetIndex >= 0 &&
+                       static_cast<std::size_t>(m.sourceIndex) < r.sourceSuperpoints.size() &&
+                       static_cast<std::size_t>(m.targetIndex) < r.targetSuperpoints.size();
+    if (valid) {
+      lines.push_back({r.sourceSuperpoints[static_cast<std::size_t>(m.sourceIndex)],
+                       r.targetSuperpoints[static_cast<std::size_t>(m.targetIndex)],
+                       rampColor(scores.normalized(m.score))});
+    }
+  }
+  return lines;
+}
+
+std::vector<MatchLine> hypothesisLines(const RegistrationResult& r, int focus, double radius) {
+  std::vector<MatchLine> lines;
+  if (focus < 0 || static_cast<std::size_t>(focus) >= r.hypotheses.size()) {
+    return lines;
+  }
+  const Hypothesis& h = r.hypotheses[static_cast<std::size_t>(focus)];
+  std::vector<bool> inlier = classifyMatches(r.pointMatches, h.T_target_source, radius);
+  std::vector<bool> seed(r.pointMatches.size(), false);
+  for (const int m : h.fromMatches) {
+    if (m >= 0 && static_cast<std::size_t>(m) < seed.size()) {
+      seed[static_cast<std::size_t>(m)] = true;
+    }
+  }
+  for (std::size_t i = 0; i < inlier.size(); ++i) {
+    if (inlier[i] || seed[i]) {  // a seed is drawn once, in its own colour
+      lines.push_back({r.pointMatches[i].source, r.pointMatches[i].target,
+                       seed[i] ? palette::kHypothesisSeed : palette::kHypothesisInlier});
+    }
+  }
+  return lines;
+}
+
+}  // namespace
+
+SceneBinder::SceneBinder(Session& session, CloudView& view)
+    : QObject(&view), session_(session), view_(view) {
+  connect(&session, &Session::cloudsChanged, this, &SceneBinder::onCloudsChanged);
+  connect(&session, &Session::resultChanged, this, &SceneBinder::onResultChanged);
+  connect(&session, &Session::alignmentChanged, this, &SceneBinder::onPoseChanged);
+  connect(&session, &Session::previewChanged, this, &SceneBinder::onPoseChanged);
+  connect(&session, &Session::groundTruthChanged, this, &SceneBinder::refreshMatchLines);
+  connect(&session, &Session::viewConfigChanged, this, &SceneBinder::onViewConfigChanged);
+  onViewConfigChanged();
+  onCloudsChanged();
+}
+
+void SceneBinder::onCloudsChanged() {
+  view_.setSourceCloud(session_.source() ? *session_.source() : PointCloud{});
+  view_.setTargetCloud(session_.target() ? *session_.target() : PointCloud{});
+  onResultChanged();
+  view_.resetView();
+}
+
+void SceneBinder::onResultChanged() {
+  const RegistrationResult* r = session_.result();
+  view_.setSuperpoints(r ? r->sourceSuperpoints : std::vector<Eigen::Vector3f>{},
+                       r ? r->targetSuperpoints : std::vector<Eigen::Vector3f>{});
+  view_.setMatchLines(LayerId::SuperpointMatches, r ? superpointLines(*r)
+                                                    : std::vector<MatchLine>{});
+  onPoseChanged();
+}
+
+void SceneBinder::onPoseChanged() {
+  view_.setSourcePose(session_.displayedPose());
+  refreshMatchLines();
+  if (session_.viewConfig().colorMode == ColorMode::Height) {
+    refreshColors();  // the source's heights follow its pose
+  }
+  if (view_.fitsAutomatically()) {
+    view_.resetView();  // the camera was not moved by hand: keep both clouds in view
+  }
+}
+
+void SceneBinder::onViewConfigChanged() {
+  const ViewConfig& config = session_.viewConfig();
+  view_.setPointSize(config.pointSize);
+  const bool layoutChanged = static_cast<int>(config.mode) != lastMode_ ||
+                             config.sideBySideAxis != lastAxis_;
+  lastMode_ = static_cast<int>(config.mode);
+  lastAxis_ = config.sideBySideAxis;
+  view_.setViewMode(config.mode, config.sideBySideAxis);
+  refreshColors();
+  refreshMatchLines();
+  refreshVisibility();
+  if (layoutChanged) {
+    view_.resetView();
+  }
+}
+
+void SceneBinder::refreshColors() {
+  const ViewConfig& config = session_.viewConfig();
+  if (config.colorMode == ColorMode::Cloud) {
+    view_.setSourceColors({});
+    view_.setTargetColors({});
+    return;
+  }
+  const PointCloud empty;
+  const PointCloud& source = session_.source() ? *session_.source() : empty;
+  const PointCloud& target = session_.target() ? *session_.target() : empty;
+  const Eigen::Isometry3d T = session_.displayedPose();
+  Range heights = axisRange(target.points, Eigen::Isometry3d::Identity(), config.heightAxis);
+  const Range sourceHeights = axisRange(source.points, T, config.heightAxis);
+  if (!sourceHeights.empty()) {
+    heights.include(sourceHeights.min);
+    heights.include(sourceHeights.max);
+  }
+  view_.setSourceColors(pointColors(
+      source, {config.colorMode, palette::kSource, T, config.heightAxis, heights}));
+  view_.setTargetColors(pointColors(target, {config.colorMode, palette::kTarget,
+                                             Eigen::Isometry3d::Identity(), config.heightAxis,
+                                             heights}));
+}
+
+std::vector<MatchLine> SceneBinder::pointMatchLines() const {
+  std::vector<MatchLine> lines;
+  const RegistrationResult* r = session_.result();
+  if (r == nullptr) {
+    return lines;
+  }
+  const Eigen::Isometry3d T = session_.groundTruth().value_or(session_.displayedPose());
+  const std::vector<bool> inlier =
+      classifyMatches(r->pointMatches, T, session_.viewConfig().inlierRadius);
+  lines.reserve(inlier.size());
+  for (std::size_t i = 0; i < inlier.size(); ++i) {
+    lines.push_back({r->pointMatches[i].source, r->pointMatches[i].target,
+                     inlier[i] ? palette::kInlier : palette::kOutlier});
+  }
+  return lines;
+}
+
+void SceneBinder::refreshMatchLines() {
+  view_.setMatchLines(LayerId::PointMatches, pointMatchLines());
+  const RegistrationResult* r = session_.result();
+  view_.setMatchLines(LayerId::HypothesisInliers,
+                      r ? hypothesisLines(*r, session_.focusHypothesis(),
+                                          session_.viewConfig().inlierRadius)
+                        : std::vector<MatchLine>{});
+}
+
+void SceneBinder::refreshVisibility() {
+  const ViewConfig& config = session_.viewConfig();
+  for (const LayerId id : kAllLayers) {
+    view_.setLayerVisible(id, config.visible(id));
+  }
+}
+
+}  // namespace pare::ui

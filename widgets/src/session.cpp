@@ -1,0 +1,247 @@
+#include <pare/widgets/session.hpp>
+
+#include <QUndoCommand>
+#include <QUndoStack>
+
+#include <algorithm>
+#include <functional>
+#include <utility>
+
+namespace pare::ui {
+
+namespace {
+
+/// One alignment change: redo applies the state after it, undo the state before it.
+class AlignmentCommand final : public QUndoCommand {
+public:
+  using Apply = std::function<void(const AlignmentState&)>;
+  AlignmentCommand(AlignmentState before, AlignmentState after, Apply apply)
+      : QUndoCommand(after.label),
+        before_(std::move(before)),
+        after_(std::move(after)),
+        apply_(std::move(apply)) {}
+
+  void redo() override { apply_(after_); }
+  void undo() override { apply_(before_); }
+  [[nodiscard]] const AlignmentState& after() const noexcept { return after_; }
+
+private:
+  AlignmentState before_;
+  AlignmentState after_;
+  Apply apply_;
+};
+
+bool hasTransform(RegistrationStatus status) {
+  return status == RegistrationStatus::Ok || status == RegistrationStatus::NotConverged;
+}
+
+}  // namespace
+
+struct Session::Data {
+  std::shared_ptr<const PointCloud> source;
+  std::shared_ptr<const PointCloud> target;
+  QString sourcePath;
+  QString targetPath;
+  QString groundTruthPath;
+  std::optional<Eigen::Isometry3d> T_gt;
+  AlignmentState state;
+  AlignmentState base;  ///< the state before the first command
+  int preview = -1;
+  std::vector<PoseCluster> clusters;
+  std::optional<PoseAmbiguity> ambiguity;
+  PoseClusterConfig clusterConfig;
+  ViewConfig viewConfig;
+  EngineSettings engineSettings;
+  QUndoStack* undo = nullptr;
+};
+
+Session::Session(QObject* parent) : QObject(parent), d_(std::make_unique<Data>()) {
+  d_->undo = new QUndoStack(this);
+  d_->base.label = QStringLiteral("initial");
+  d_->state = d_->base;
+}
+
+Session::~Session() = default;
+
+void Session::setSource(std::shared_ptr<const PointCloud> cloud, const QString& path) {
+  d_->source = std::move(cloud);
+  d_->sourcePath = path;
+  resetHistory();
+  Q_EMIT cloudsChanged();
+}
+
+void Session::setTarget(std::shared_ptr<const PointCloud> cloud, const QString& path) {
+  d_->target = std::move(cloud);
+  d_->targetPath = path;
+  resetHistory();
+  Q_EMIT cloudsChanged();
+}
+
+void Session::setGroundTruth(const std::optional<Eigen::Isometry3d>& T_gt, const QString& path) {
+  d_->T_gt = T_gt;
+  d_->groundTruthPath = T_gt ? path : QString();
+  Q_EMIT groundTruthChanged();
+}
+
+const std::shared_ptr<const PointCloud>& Session::source() const noexcept { return d_->source; }
+const std::shared_ptr<const PointCloud>& Session::target() const noexcept { return d_->target; }
+const QString& Session::sourcePath() const noexcept { return d_->sourcePath; }
+const QString& Session::targetPath() const noexcept { return d_->targetPath; }
+const QString& Session::groundTruthPath() const noexcept { return d_->groundTruthPath; }
+const std::optional<Eigen::Isometry3d>& Session::groundTruth() const noexcept { return d_->T_gt; }
+bool Session::hasPair() const noexcept { return d_->source && d_->target; }
+
+void Session::applyEngineResult(RegistrationResult result) {
+  AlignmentState after;
+  after.label = QStringLiteral("%1: %2").arg(QString::fromStdString(result.engine),
+                                             QLatin1String(toString(result.status)));
+  after.T_target_source =
+      hasTransform(result.status) ? result.T_target_source : d_->state.T_target_source;
+  after.result = std::make_shared<const RegistrationResult>(std::move(result));
+  push(std::move(after));
+}
+
+bool Session::acceptHypothesis(int index) {
+  const RegistrationResult* current = result();
+  if (current == nullptr || index < 0 ||
+      static_cast<std::size_t>(index) >= current->hypotheses.size()) {
+    return false;
+  }
+  AlignmentState after = d_->state;
+  after.T_target_source = current->hypotheses[static_cast<std::size_t>(index)].T_target_source;
+  after.acceptedHypothesis = index;
+  after.label = QStringLiteral("accept hypothesis #%1").arg(index);
+  push(std::move(after));
+  return true;
+}
+
+void Session::setManualAlignment(const Eigen::Isometry3d& T_target_source, const QString& label) {
+  AlignmentState after = d_->state;
+  after.T_target_source = T_target_source;
+  after.acceptedHypothesis = -1;
+  after.label = label;
+  push(std::move(after));
+}
+
+void Session::push(AlignmentState after) {
+  d_->undo->push(new AlignmentCommand(d_->state, std::move(after),
+                                      [this](const AlignmentState& s) { applyState(s); }));
+}
+
+void Session::applyState(const AlignmentState& state) {
+  const bool newResult = state.result != d_->state.result;
+  const bool hadPreview = d_->preview >= 0;
+  d_->state = state;
+  d_->preview = -1;  // a change of the alignment ends any preview: the view shows the result
+  if (newResult) {
+    d_->clusters.clear();
+    d_->ambiguity.reset();
+    if (state.result && !state.result->hypotheses.empty()) {
+      d_->clusters = clusterHypotheses(state.result->hypotheses, d_->clusterConfig);
+      d_->ambiguity =
+          findAmbiguity(d_->clusters, state.result->winningHypothesis, d_->clusterConfig);
+    }
+    Q_EMIT resultChanged();
+  }
+  if (hadPreview) {
+    Q_EMIT previewChanged();
+  }
+  Q_EMIT alignmentChanged();
+}
+
+void Session::resetHistory() {
+  d_->undo->clear();
+  d_->base = AlignmentState{};
+  d_->base.label = QStringLiteral("initial");
+  applyState(d_->base);
+}
+
+const AlignmentState& Session::state() const noexcept { return d_->state; }
+const Eigen::Isometry3d& Session::alignment() const noexcept { return d_->state.T_target_source; }
+const RegistrationResult* Session::result() const noexcept { return d_->state.result.get(); }
+QUndoStack& Session::undoStack() noexcept { return *d_->undo; }
+const QUndoStack& Session::undoStack() const noexcept { return *d_->undo; }
+
+std::vector<HistoryEntry> Session::history() const {
+  std::vector<HistoryEntry> entries{{d_->base.label, d_->base.T_target_source}};
+  for (int i = 0; i < d_->undo->count(); ++i) {
+    const auto* command = dynamic_cast<const AlignmentCommand*>(d_->undo->command(i));
+    if (command != nullptr) {
+      entries.push_back({command->after().label, command->after().T_target_source});
+    }
+  }
+  return entries;
+}
+
+int Session::historyIndex() const { return d_->undo->index(); }
+
+void Session::restoreHistory(const std::vector<HistoryEntry>& entries, int index) {
+  d_->undo->clear();
+  d_->base = AlignmentState{};
+  d_->base.label = entries.empty() ? QStringLiteral("initial") : entries.front().label;
+  if (!entries.empty()) {
+    d_->base.T_target_source = entries.front().T_target_source;
+  }
+  applyState(d_->base);
+  for (std::size_t i = 1; i < entries.size(); ++i) {
+    setManualAlignment(entries[i].T_target_source, entries[i].label);
+  }
+  d_->undo->setIndex(std::clamp(index, 0, d_->undo->count()));
+}
+
+void Session::setPreviewHypothesis(int index) {
+  const RegistrationResult* current = result();
+  const bool valid = current != nullptr && index >= 0 &&
+                     static_cast<std::size_t>(index) < current->hypotheses.size();
+  const int preview = valid ? index : -1;
+  if (preview == d_->preview) {
+    return;
+  }
+  d_->preview = preview;
+  Q_EMIT previewChanged();
+}
+
+int Session::previewHypothesis() const noexcept { return d_->preview; }
+
+Eigen::Isometry3d Session::displayedPose() const {
+  if (d_->preview >= 0) {
+    return result()->hypotheses[static_cast<std::size_t>(d_->preview)].T_target_source;
+  }
+  return d_->state.T_target_source;
+}
+
+int Session::focusHypothesis() const noexcept {
+  if (d_->preview >= 0) {
+    return d_->preview;
+  }
+  if (d_->state.acceptedHypothesis >= 0) {
+    return d_->state.acceptedHypothesis;
+  }
+  const RegistrationResult* current = result();
+  return current != nullptr ? current->winningHypothesis : -1;
+}
+
+const std::vector<PoseCluster>& Session::poseClusters() const noexcept { return d_->clusters; }
+const std::optional<PoseAmbiguity>& Session::ambiguity() const noexcept { return d_->ambiguity; }
+const PoseClusterConfig& Session::clusterConfig() const noexcept { return d_->clusterConfig; }
+
+Confidence Session::confidence() const {
+  const RegistrationResult* current = result();
+  return current != nullptr ? estimateConfidence(*current, d_->ambiguity) : Confidence{};
+}
+
+const ViewConfig& Session::viewConfig() const noexcept { return d_->viewConfig; }
+
+void Session::setViewConfig(const ViewConfig& config) {
+  if (config == d_->viewConfig) {
+    return;
+  }
+  d_->viewConfig = config;
+  Q_EMIT viewConfigChanged();
+}
+
+const EngineSettings& Session::engineSettings() const noexcept { return d_->engineSettings; }
+
+void Session::setEngineSettings(const EngineSettings& settings) { d_->engineSettings = settings; }
+
+}  // namespace pare::ui

@@ -1,0 +1,292 @@
+#include <pare/widgets/workspace.hpp>
+
+#include <pare/error.hpp>
+#include <pare/io/atomic_file.hpp>
+#include <pare/io/transform_io.hpp>
+
+#include "file_loading.hpp"
+
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <ostream>
+#include <string>
+
+namespace pare::ui {
+
+namespace {
+
+const QString kFormatName = QStringLiteral("pare-workbench-workspace");
+
+/// Writes fields into a JSON object (one visitor for every Config, see bindFields).
+struct Writer {
+  QJsonObject object;
+  void operator()(const char* key, const double& v) { object[QLatin1String(key)] = v; }
+  void operator()(const char* key, const float& v) { object[QLatin1String(key)] = double(v); }
+  void operator()(const char* key, const int& v) { object[QLatin1String(key)] = v; }
+  void operator()(const char* key, const bool& v) { object[QLatin1String(key)] = v; }
+  void operator()(const char* key, const std::uint64_t& v) {
+    object[QLatin1String(key)] = QString::number(v);  // exact beyond 2^53
+  }
+};
+
+/// Reads fields that are present; absent or mistyped ones keep their value.
+struct Reader {
+  QJsonObject object;
+  void operator()(const char* key, double& v) { v = object[QLatin1String(key)].toDouble(v); }
+  void operator()(const char* key, float& v) {
+    v = static_cast<float>(object[QLatin1String(key)].toDouble(v));
+  }
+  void operator()(const char* key, int& v) { v = object[QLatin1String(key)].toInt(v); }
+  void operator()(const char* key, bool& v) { v = object[QLatin1String(key)].toBool(v); }
+  void operator()(const char* key, std::uint64_t& v) {
+    bool ok = false;
+    const auto parsed = object[QLatin1String(key)].toString().toULongLong(&ok);
+    v = ok ? parsed : v;
+  }
+};
+
+template <typename Visitor, typename Config>
+void bindFpfh(Visitor& v, Config& c) {
+  v("voxel_size", c.voxelSize);
+  v("normal_radius_factor", c.normalRadiusFactor);
+  v("normal_max_neighbors", c.normalMaxNeighbors);
+  v("feature_radius_factor", c.featureRadiusFactor);
+  v("feature_max_neighbors", c.featureMaxNeighbors);
+  v("mutual_filter", c.mutualFilter);
+  v("distance_factor", c.distanceFactor);
+  v("edge_length_ratio", c.edgeLengthRatio);
+  v("max_iterations", c.maxIterations);
+  v("confidence", c.confidence);
+  v("seed", c.seed);
+  v("num_threads", c.numThreads);
+  v("max_recorded_hypotheses", c.maxRecordedHypotheses);
+  v("refine_with_icp", c.refineWithIcp);
+  v("icp_distance_factor", c.icpDistanceFactor);
+}
+
+template <typename Visitor, typename Config>
+void bindIcp(Visitor& v, Config& c) {
+  v("voxel_size", c.voxelSize);
+  v("max_correspondence_distance", c.maxCorrespondenceDistance);
+  v("max_iterations", c.maxIterations);
+  v("translation_epsilon", c.translationEpsilon);
+  v("rotation_epsilon_deg", c.rotationEpsilonDeg);
+  v("normal_radius_factor", c.normalRadiusFactor);
+  v("num_threads", c.numThreads);
+}
+
+template <typename Visitor, typename Config>
+void bindView(Visitor& v, Config& c) {
+  v("point_size", c.pointSize);
+  v("inlier_radius", c.inlierRadius);
+  v("side_by_side_axis", c.sideBySideAxis);
+  v("height_axis", c.heightAxis);
+}
+
+QJsonArray matrixJson(const Eigen::Isometry3d& T) {
+  QJsonArray values;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      values.append(T.matrix()(r, c));
+    }
+  }
+  return values;
+}
+
+Eigen::Isometry3d matrixFromJson(const QJsonValue& value, const QString& what) {
+  const QJsonArray values = value.toArray();
+  if (values.size() != 16) {
+    throw InvalidInput(what.toStdString() + ": a transform needs 16 numbers");
+  }
+  double m[16];
+  for (int i = 0; i < 16; ++i) {
+    if (!values[i].isDouble()) {
+      throw InvalidInput(what.toStdString() + ": a transform entry is not a number");
+    }
+    m[i] = values[i].toDouble();
+  }
+  return io::transformFromRowMajor(m, what.toStdString());
+}
+
+QJsonObject engineJson(const EngineSettings& settings) {
+  Writer fpfh;
+  bindFpfh(fpfh, settings.fpfh);
+  Writer icp;
+  bindIcp(icp, settings.icp);
+  icp.object[QStringLiteral("method")] = QLatin1String(toString(settings.icp.method));
+  return {{QStringLiteral("name"), QString::fromStdString(settings.engine)},
+          {QStringLiteral("fpfh"), fpfh.object},
+          {QStringLiteral("icp"), icp.object}};
+}
+
+EngineSettings engineFromJson(const QJsonObject& object) {
+  EngineSettings settings;
+  settings.engine = object[QStringLiteral("name")].toString(QStringLiteral("fpfh")).toStdString();
+  Reader fpfh{object[QStringLiteral("fpfh")].toObject()};
+  bindFpfh(fpfh, settings.fpfh);
+  Reader icp{object[QStringLiteral("icp")].toObject()};
+  bindIcp(icp, settings.icp);
+  const QString method = icp.object[QStringLiteral("method")].toString();
+  if (!method.isEmpty()) {
+    settings.icp.method = icpMethodFromString(method.toStdString());
+  }
+  return settings;
+}
+
+QJsonObject viewJson(const ViewConfig& config) {
+  Writer writer;
+  bindView(writer, config);
+  writer.object[QStringLiteral("mode")] = QLatin1String(toString(config.mode));
+  writer.object[QStringLiteral("color_mode")] = QLatin1String(toString(config.colorMode));
+  QJsonArray layers;
+  for (const bool visible : config.layerVisible) {
+    layers.append(visible);
+  }
+  writer.object[QStringLiteral("layers_visible")] = layers;
+  return writer.object;
+}
+
+ViewConfig viewFromJson(const QJsonObject& object) {
+  ViewConfig config;
+  Reader reader{object};
+  bindView(reader, config);
+  viewModeFromString(object[QStringLiteral("mode")].toString().toLatin1().constData(),
+                     config.mode);
+  colorModeFromString(object[QStringLiteral("color_mode")].toString().toLatin1().constData(),
+                      config.colorMode);
+  const QJsonArray layers = object[QStringLiteral("layers_visible")].toArray();
+  for (qsizetype i = 0; i < layers.size() && i < qsizetype(kLayerCount); ++i) {
+    config.layerVisible[static_cast<std::size_t>(i)] = layers[i].toBool(true);
+  }
+  return config;
+}
+
+QJsonObject historyJson(const Workspace& workspace) {
+  QJsonArray entries;
+  for (const HistoryEntry& entry : workspace.history) {
+    entries.append(
+        QJsonObject{{QStringLiteral("label"), entry.label},
+                    {QStringLiteral("T_target_source"), matrixJson(entry.T_target_source)}});
+  }
+  return {{QStringLiteral("index"), workspace.historyIndex}, {QStringLiteral("entries"), entries}};
+}
+
+void historyFromJson(const QJsonObject& object, Workspace& workspace, const QString& what) {
+  workspace.historyIndex = object[QStringLiteral("index")].toInt(0);
+  const QJsonArray entries = object[QStringLiteral("entries")].toArray();
+  for (qsizetype i = 0; i < entries.size(); ++i) {
+    const QJsonObject entry = entries[i].toObject();
+    workspace.history.push_back(
+        {entry[QStringLiteral("label")].toString(),
+         matrixFromJson(entry[QStringLiteral("T_target_source")],
+                        QStringLiteral("%1: history entry %2").arg(what).arg(i))});
+  }
+}
+
+QString resolved(const QString& path, const QDir& base) {
+  return path.isEmpty() || QFileInfo(path).isAbsolute() ? path
+                                                        : QDir::cleanPath(base.filePath(path));
+}
+
+QString absolute(const QString& path) {
+  return path.isEmpty() ? path : QFileInfo(path).absoluteFilePath();
+}
+
+}  // namespace
+
+QByteArray workspaceToJson(const Workspace& workspace) {
+  const QJsonObject root{
+      {QStringLiteral("format"), kFormatName},
+      {QStringLiteral("version"), Workspace::kFormatVersion},
+      {QStringLiteral("source"), workspace.sourcePath},
+      {QStringLiteral("target"), workspace.targetPath},
+      {QStringLiteral("ground_truth"), workspace.groundTruthPath},
+      {QStringLiteral("history"), historyJson(workspace)},
+      {QStringLiteral("engine"), engineJson(workspace.engineSettings)},
+      {QStringLiteral("view"), viewJson(workspace.viewConfig)},
+  };
+  return QJsonDocument(root).toJson(QJsonDocument::Indented);
+}
+
+Workspace workspaceFromJson(const QByteArray& json, const QString& what) {
+  QJsonParseError error{};
+  const QJsonDocument document = QJsonDocument::fromJson(json, &error);
+  if (error.error != QJsonParseError::NoError || !document.isObject()) {
+    throw InvalidInput(QStringLiteral("%1: not a JSON object (%2 at offset %3)")
+                           .arg(what, error.errorString())
+                           .arg(error.offset)
+                           .toStdString());
+  }
+  const QJsonObject root = document.object();
+  if (root[QStringLiteral("format")].toString() != kFormatName ||
+      root[QStringLiteral("version")].toInt() != Workspace::kFormatVersion) {
+    throw InvalidInput(what.toStdString() + ": not a pare-workbench workspace (version 1)");
+  }
+  Workspace workspace;
+  workspace.sourcePath = root[QStringLiteral("source")].toString();
+  workspace.targetPath = root[QStringLiteral("target")].toString();
+  workspace.groundTruthPath = root[QStringLiteral("ground_truth")].toString();
+  historyFromJson(root[QStringLiteral("history")].toObject(), workspace, what);
+  workspace.engineSettings = engineFromJson(root[QStringLiteral("engine")].toObject());
+  workspace.viewConfig = viewFromJson(root[QStringLiteral("view")].toObject());
+  return workspace;
+}
+
+void saveWorkspaceFile(const QString& path, const Workspace& workspace) {
+  const QByteArray json = workspaceToJson(workspace);
+  io::writeFileAtomically(path.toStdString(), [&json](std::ostream& out) {
+    out.write(json.constData(), static_cast<std::streamsize>(json.size()));
+  });
+}
+
+Workspace loadWorkspaceFile(const QString& path) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) {
+    throw IoError(path.toStdString(), file.errorString().toStdString());
+  }
+  Workspace workspace;
+  try {
+    workspace = workspaceFromJson(file.readAll(), QStringLiteral("workspace"));
+  } catch (const InvalidInput& error) {
+    throw IoError(path.toStdString(), error.what());
+  }
+  const QDir base = QFileInfo(path).absoluteDir();
+  workspace.sourcePath = resolved(workspace.sourcePath, base);
+  workspace.targetPath = resolved(workspace.targetPath, base);
+  workspace.groundTruthPath = resolved(workspace.groundTruthPath, base);
+  return workspace;
+}
+
+Workspace captureWorkspace(const Session& session) {
+  Workspace workspace;
+  workspace.sourcePath = absolute(session.sourcePath());
+  workspace.targetPath = absolute(session.targetPath());
+  workspace.groundTruthPath = absolute(session.groundTruthPath());
+  workspace.history = session.history();
+  workspace.historyIndex = session.historyIndex();
+  workspace.engineSettings = session.engineSettings();
+  workspace.viewConfig = session.viewConfig();
+  return workspace;
+}
+
+void applyWorkspace(Session& session, const Workspace& workspace) {
+  const auto source = detail::loadCloudFile(workspace.sourcePath);
+  const auto target = detail::loadCloudFile(workspace.targetPath);
+  std::optional<Eigen::Isometry3d> T_gt;
+  if (!workspace.groundTruthPath.isEmpty()) {
+    T_gt = detail::loadTransformFile(workspace.groundTruthPath);
+  }
+  session.setSource(source, workspace.sourcePath);
+  session.setTarget(target, workspace.targetPath);
+  session.setGroundTruth(T_gt, workspace.groundTruthPath);
+  session.setEngineSettings(workspace.engineSettings);
+  session.setViewConfig(workspace.viewConfig);
+  session.restoreHistory(workspace.history, workspace.historyIndex);
+}
+
+}  // namespace pare::ui
