@@ -51,3 +51,15 @@ if(TARGET tst_icp)
   target_link_libraries(tst_icp PRIVATE ${PCL_LIBRARIES})
   target_include_directories(tst_icp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 endif()
+
+# Learned-engine tests see pare_learned's private headers and LibTorch: they test modules directly.
+if(PARE_WITH_TORCH)
+  file(GLOB learned_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/learned/tst_*.cpp)
+  foreach(t ${learned_tests})
+    get_filename_component(name ${t} NAME_WE)
+    pare_add_qt_test(${t} pare_learned ${TORCH_LIBRARIES})
+    target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/learned/parity_support.cpp)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/learned/src
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/learned)
+  endforeach()
+endif()

@@ -18,7 +18,9 @@ const char* kUsage =
     "  eval PAIRS|DIR     evaluate an engine over a pairs file or a 3DMatch benchmark folder\n"
     "  bench PAIRS...     per-stage time and peak memory of engines on pairs\n"
     "  model-info         PARE-Net parameter counts per module\n"
-    "  convert-weights    reference (official) PARE-Net weights -> our model file\n\n"
+    "  convert-weights    reference (official) PARE-Net weights -> our model file\n"
+    "  sim                synthetic training pairs with exact ground truth (ScanSim)\n"
+    "  train              train PARE-Net (resumable; validation on real pairs)\n\n"
     "Clouds: .ply .pcd .xyz/.txt/.csv .npy .bin (KITTI), in metres. Transforms: 4x4 text,\n"
     ".json, .npy; T_target_source maps source points into the target frame.\n";
 
@@ -26,9 +28,11 @@ int dispatch(const std::string& verb, const std::vector<std::string>& rest) {
   if (verb == "register") return pare::cli::runRegister(rest);
   if (verb == "eval") return pare::cli::runEval(rest);
   if (verb == "bench") return pare::cli::runBench(rest);
+  if (verb == "sim") return pare::cli::runSim(rest);
 #ifdef PARE_WITH_TORCH
   if (verb == "model-info") return pare::cli::runModelInfo(rest);
   if (verb == "convert-weights") return pare::cli::runConvertWeights(rest);
+  if (verb == "train") return pare::cli::runTrain(rest);
 #endif
   throw pare::cli::UsageError{"unknown verb '" + verb + "' (see pare --help)"};
 }

@@ -78,23 +78,8 @@ eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const
     const auto tgt = cachedCloud(cache, pair.target);
     const RegistrationResult r = engine.run({src, tgt, Eigen::Isometry3d::Identity()}, progress);
     const auto info = job.info.find({pair.scene, {pair.targetId, pair.sourceId}});
-    m = eval::evaluatePair(pair.T_target_source, r.T_target_source, mc,
-                           info == job.info.end() ? nullptr : &info->second, &src->points);
-    m.ran = true;
-    m.status = toString(r.status);
-    m.seconds = r.totalSeconds();
-    m.numInliers = static_cast<int>(r.numInliers);
-    if (!r.pointMatches.empty()) {
-      std::vector<Eigen::Vector3f> a, b;
-      for (const auto& pm : r.pointMatches) {
-        a.push_back(pm.source);
-        b.push_back(pm.target);
-      }
-      m.ir = eval::inlierRatio(a, b, pair.T_target_source, mc.inlierRadius);
-    }
-    if (r.status == RegistrationStatus::TooFewMatches || r.status == RegistrationStatus::Cancelled) {
-      m.transformOk = m.rmseOk = false;
-    }
+    m = eval::evaluateResult(r, pair.T_target_source, mc, info == job.info.end() ? nullptr : &info->second,
+                             &src->points);
   } catch (const Error& e) {
     m.ran = false;
     m.status = e.what();

@@ -6,12 +6,12 @@ namespace pare {
 
 bool ProgressScope::report(float local, const std::string& stage) {
   if (*cancelled_) return false;
-  if (!fn_) return true;
+  if (!*fn_) return true;
   const float overall = begin_ + (end_ - begin_) * std::clamp(local, 0.0f, 1.0f);
   // Throttle: at most ~100 calls over [0, 1], but always pass stage starts and ends.
   if (overall - *last_ < 0.01f && local > 0.0f && local < 1.0f) return true;
   *last_ = overall;
-  if (!fn_(overall, stage)) *cancelled_ = true;
+  if (!(*fn_)(overall, stage)) *cancelled_ = true;
   return !*cancelled_;
 }
 

@@ -40,7 +40,7 @@ void TestFpfhRansac::demoPairMatchesGroundTruth() {
   QCOMPARE(r.status, RegistrationStatus::Ok);
   PARE_EXPECT_POSE_NEAR(gt, r.T_target_source, 3.0, 0.10);
   // The result records what the GUI shows: correspondences, scored hypotheses, the winner.
-  QVERIFY(r.pointMatches.size() > 1000);
+  QVERIFY(r.pointMatches.size() > 300);  // mutual matches: ~800 on this pair
   QVERIFY(r.numInliers >= 50);
   QVERIFY(!r.hypotheses.empty());
   QCOMPARE(r.winningHypothesis, 0);

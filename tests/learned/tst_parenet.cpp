@@ -3,7 +3,6 @@
 #include "parenet_model.hpp"
 #include "parity_support.hpp"
 #include "npy_tensor.hpp"
-#include "preprocessing.hpp"
 
 #include <pare/error.hpp>
 #include <pare/learned/parenet.hpp>
@@ -37,6 +36,14 @@ learned::PyramidTensors storedInputs(const std::string& cfg) {
   }
   for (int l = 0; l < 2; ++l) p.upsampling[static_cast<std::size_t>(l)] = test::fixture(d + "upsampling_l" + std::to_string(l) + ".npy");
   return p;
+}
+
+Eigen::Isometry3d toPose(const torch::Tensor& t) {
+  const torch::Tensor T = t.to(torch::kDouble).contiguous();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) pose.matrix()(i, j) = T[i][j].item<double>();
+  return pose;
 }
 
 std::shared_ptr<ParenetModel> fixtureModel(const std::string& cfg) {
@@ -126,16 +133,56 @@ void TestParenet::networkFromStoredInputsMatchesReference() {
   } catch (const std::exception& e) {
     QFAIL(e.what());
   }
-  // Chained end to end from the stored inputs: the fixtures README §7 reports a few flipped
-  // discrete choices with other BLAS/threads but the final transform within ~4e-5.
-  PARE_EXPECT_TENSOR_NEAR(out.backbone.featsL1, test::fixture(cfg + "/backbone/feats_l1.npy"), 5e-3);
-  PARE_EXPECT_TENSOR_NEAR(out.coarse.refFeats, test::fixture(cfg + "/transformer/ref_feats_c.npy"), 1e-4);
-  const torch::Tensor refCorr = test::fixture(cfg + "/coarse/ref_node_corr_indices.npy");
-  const auto agree = (out.nodeCorrespondences.refIndices == refCorr).sum().item<int64_t>();
-  qInfo("%s: %lld of %lld coarse correspondences identical", cfg.c_str(), static_cast<long long>(agree),
-        static_cast<long long>(refCorr.size(0)));
-  QVERIFY(agree >= refCorr.size(0) * 9 / 10);
-  PARE_EXPECT_TENSOR_NEAR(out.fine.estimatedTransform.to(torch::kFloat32), test::fixture(cfg + "/fine/estimated_transform.npy"), 1e-3);
+  // Chained end to end from the stored inputs: each stage gets our previous stage's output, so
+  // the errors of the per-stage tests (tst_backbone, tst_transformer...) add up. The fixtures
+  // README §7 reports that chaining amplifies noise (a few flipped coarse choices even between
+  // BLAS builds) while the final transform stays within ~4e-5.
+  const auto every = [](const torch::Tensor& t, const torch::Tensor& like) {
+    const int64_t step = (t.size(0) + like.size(0) - 1) / like.size(0);  // "every s-th row"
+    return t.slice(0, 0, step * like.size(0), step);
+  };
+  // Each feature tensor is bounded in relative RMS (chained errors are broad but small) and in
+  // max |diff| relative to the tensor's largest entry (the isolated VN-LeakyReLU mask flips).
+  // Measured (3dmatch / kitti): relative RMS feats_l1 1.4e-5 / 5.7e-6, feats_l3 1.5e-4 / 7.9e-5,
+  // ri_feats_c 1.0e-3 / 4.2e-4, *_feats_c <= 1.3e-3 / 4.3e-4.
+  const auto check = [&](const char* name, const torch::Tensor& actual, const std::string& file, double relRmsTol) {
+    const torch::Tensor expected = test::fixture(cfg + "/" + file).to(torch::kDouble);
+    const torch::Tensor a = (actual.size(0) == expected.size(0) ? actual : every(actual, expected)).to(torch::kDouble);
+    QCOMPARE(a.sizes(), expected.sizes());
+    const torch::Tensor diff = (a - expected).abs();
+    const double relRms = (diff.pow(2).mean().sqrt() / expected.pow(2).mean().sqrt()).item<double>();
+    const double relMax = (diff.max() / expected.abs().max()).item<double>();
+    qInfo("%s %s: relative rms %.3g, max |diff| / max |x| %.3g", cfg.c_str(), name, relRms, relMax);
+    QVERIFY2(relRms <= relRmsTol && relMax <= 0.02,
+             qPrintable(QString::fromStdString(cfg + " " + name + ": " + test::describeDiff(a, expected))));
+  };
+  check("feats_l1", out.backbone.featsL1, "backbone/feats_l1.npy", 1e-4);
+  if (QTest::currentTestFailed()) return;
+  check("feats_l3", out.backbone.featsL3, "backbone/feats_l3.npy", 1e-3);
+  if (QTest::currentTestFailed()) return;
+  check("ri_feats_c", out.backbone.riFeatsC, "backbone/ri_feats_c.npy", 5e-3);
+  if (QTest::currentTestFailed()) return;
+  check("m_scores", out.backbone.mScores, "backbone/m_scores.npy", 1e-3);
+  if (QTest::currentTestFailed()) return;
+  check("ref_feats_c", out.coarse.refFeats, "transformer/ref_feats_c.npy", 5e-3);
+  if (QTest::currentTestFailed()) return;
+  check("src_feats_c", out.coarse.srcFeats, "transformer/src_feats_c.npy", 5e-3);
+  if (QTest::currentTestFailed()) return;
+  const torch::Tensor refCorr = test::fixture(cfg + "/coarse/ref_node_corr_indices.npy").to(torch::kLong);
+  const torch::Tensor srcCorr = test::fixture(cfg + "/coarse/src_node_corr_indices.npy").to(torch::kLong);
+  const int64_t n = refCorr.size(0);
+  const auto key = [](const torch::Tensor& r, const torch::Tensor& c) { return r * 100000 + c; };
+  const torch::Tensor ours = key(out.nodeCorrespondences.refIndices.to(torch::kLong),
+                                 out.nodeCorrespondences.srcIndices.to(torch::kLong));
+  const int64_t common = torch::isin(ours, key(refCorr, srcCorr)).sum().item<int64_t>();
+  qInfo("%s: %lld of %lld coarse correspondences in common", cfg.c_str(), static_cast<long long>(common),
+        static_cast<long long>(n));
+  QVERIFY(common >= n * 9 / 10);
+  QCOMPARE(out.fine.best, test::fixture(cfg + "/fine/best_hypothesis_index.npy").item<int64_t>());
+  // Translation tolerance scales with the scene: 1 mm at 3DMatch's 2.5 cm voxel, 12 mm for the
+  // 12x-scaled KITTI pair (measured 0.09 mm / 1.2 mm).
+  PARE_EXPECT_POSE_NEAR(toPose(test::fixture(cfg + "/fine/estimated_transform.npy")), toPose(out.fine.estimatedTransform),
+                        0.01, 0.04 * model->net->config.initVoxelSize);
 }
 
 void TestParenet::engineFromRawPointsMatchesReference() {
@@ -147,15 +194,16 @@ void TestParenet::engineFromRawPointsMatchesReference() {
   ref->points = toVec(l0.narrow(0, 0, nRef));
   src->points = toVec(l0.narrow(0, nRef, l0.size(0) - nRef));
   ParenetEngineConfig ec;
-  ec.voxelizeInput = false;  // the fixture fed the points as they are
+  ec.voxelizeInput = false;     // the fixture fed the points as they are
+  ec.referenceKnnOrder = true;  // bit-identical k-NN tables (tst_preprocessing)
   const ParenetEngine engine(fixtureModel("3dmatch"), ec);
   const RegistrationResult r = engine.run({src, ref, Eigen::Isometry3d::Identity()});
   QCOMPARE(r.status, RegistrationStatus::Ok);
-  const torch::Tensor T = test::fixture("3dmatch/fine/estimated_transform.npy").to(torch::kDouble);
-  Eigen::Isometry3d expected = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 4; ++j) expected.matrix()(i, j) = T[i][j].item<double>();
-  PARE_EXPECT_POSE_NEAR(expected, r.T_target_source, 0.05, 1e-3);
+  // Random weights register nothing (the fixture's RE is 111 deg against the ground truth), so
+  // this is a chaotic function of every upstream number: the same winner and transform as the
+  // reference means the whole chain agrees.
+  QCOMPARE(r.winningHypothesis, test::fixture("3dmatch/fine/best_hypothesis_index.npy").item<int>());
+  PARE_EXPECT_POSE_NEAR(toPose(test::fixture("3dmatch/fine/estimated_transform.npy")), r.T_target_source, 0.01, 1e-3);
   QCOMPARE(r.superpointMatches.size(), std::size_t(256));
   QCOMPARE(r.hypotheses.size(), std::size_t(2000));
   QCOMPARE(r.pointMatches.size(), std::size_t(2000));

@@ -1,6 +1,7 @@
 // PARE-Net preprocessing (spec §2) against the parity fixtures: the pyramid must reproduce the
 // reference points exactly (same voxel order); k-NN tables must hold the same neighbours except
-// where distances tie (the reference heap orders ties its own way, fixtures README §5.2).
+// where distances tie (the reference heap orders ties its own way, fixtures README §5.2); with
+// KnnOrder::ReferenceHeap they must be bit-identical.
 #include "parity_support.hpp"
 #include "preprocessing.hpp"
 
@@ -56,6 +57,9 @@ private Q_SLOTS:
   void pyramidMatchesReference();
   void tablesMatchReferenceUpToTies_data();
   void tablesMatchReferenceUpToTies();
+  void referenceHeapTablesAreIdentical_data();
+  void referenceHeapTablesAreIdentical();
+  void referenceHeapSmallSupport();
 };
 
 void TestPreprocessing::pyramidMatchesReference_data() {
@@ -118,6 +122,42 @@ void TestPreprocessing::tablesMatchReferenceUpToTies() {
           orderDiffs, static_cast<long long>(expected.size(0)), bad);
     QVERIFY2(bad == 0, t.file);
   }
+}
+
+void TestPreprocessing::referenceHeapTablesAreIdentical_data() { tablesMatchReferenceUpToTies_data(); }
+
+void TestPreprocessing::referenceHeapTablesAreIdentical() {
+  QFETCH(QString, config);
+  const std::string dir = config.toStdString() + "/inputs/";
+  PARE_REQUIRE_FIXTURES(dir);
+  const ParenetConfig c = parenetConfigByName(config.toStdString());
+  const torch::Tensor l0 = test::fixture(dir + "points_l0.npy");
+  const int64_t nRef = test::fixture(dir + "lengths_l0.npy")[0].item<int64_t>();
+  const learned::PyramidTensors p = learned::buildPyramid(
+      toVec(l0.narrow(0, 0, nRef)), toVec(l0.narrow(0, nRef, l0.size(0) - nRef)), c, learned::KnnOrder::ReferenceHeap);
+  const std::vector<std::pair<const char*, torch::Tensor>> tables = {
+      {"neighbors_l1", p.neighbors[0]},     {"neighbors_l2", p.neighbors[1]},     {"neighbors_l3", p.neighbors[2]},
+      {"subsampling_l0", p.subsampling[0]}, {"subsampling_l1", p.subsampling[1]}, {"subsampling_l2", p.subsampling[2]},
+      {"upsampling_l0", p.upsampling[0]},   {"upsampling_l1", p.upsampling[1]}};
+  for (const auto& [file, ours] : tables) {
+    const torch::Tensor expected = test::fixture(dir + file + ".npy").to(torch::kLong);
+    QCOMPARE(ours.sizes(), expected.sizes());
+    const int64_t rows = (ours != expected).any(1).sum().item<int64_t>();
+    QVERIFY2(rows == 0, qPrintable(QString("%1: %2 rows differ").arg(file).arg(rows)));
+  }
+}
+
+void TestPreprocessing::referenceHeapSmallSupport() {
+  // Fewer support points than k: the reference keeps its initial (1e10, index 0) slots at the
+  // tail. Two queries, three support points, k = 5; ties at distance 1 keep the heap's order.
+  const std::vector<Eigen::Vector3f> support = {{1, 0, 0}, {-1, 0, 0}, {0, 3, 0}};
+  const std::vector<Eigen::Vector3f> queries = {{0, 0, 0}, {0, 3, 0}};
+  const auto t = learned::referenceHeapKnn(queries, support, 5);
+  QCOMPARE(t.size(), std::size_t(10));
+  QCOMPARE(std::vector<int64_t>(t.begin() + 2, t.begin() + 5), (std::vector<int64_t>{2, 0, 0}));
+  QVERIFY((t[0] == 0 && t[1] == 1) || (t[0] == 1 && t[1] == 0));
+  QCOMPARE(t[5], int64_t(2));  // the query itself first
+  QCOMPARE(std::vector<int64_t>(t.begin() + 8, t.end()), (std::vector<int64_t>{0, 0}));
 }
 
 QTEST_APPLESS_MAIN(TestPreprocessing)

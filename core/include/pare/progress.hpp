@@ -17,8 +17,9 @@ using ProgressFn = std::function<bool(float fraction, const std::string& stage)>
 ///        overall range, throttles calls, and remembers a cancel request.
 class ProgressScope {
 public:
+  /// The callback is copied once and shared by all sub-scopes, so a temporary is fine here.
   ProgressScope(const ProgressFn& fn, float begin = 0.0f, float end = 1.0f)
-      : fn_(fn), begin_(begin), end_(end) {}
+      : fn_(std::make_shared<const ProgressFn>(fn)), begin_(begin), end_(end) {}
 
   /// @brief Reports @p local in [0,1] of this scope; returns false once cancel was requested.
   bool report(float local, const std::string& stage);
@@ -27,10 +28,10 @@ public:
   [[nodiscard]] bool cancelled() const noexcept { return *cancelled_; }
 
 private:
-  ProgressScope(const ProgressFn& fn, float begin, float end, std::shared_ptr<bool> cancelled,
-                std::shared_ptr<float> last)
-      : fn_(fn), begin_(begin), end_(end), cancelled_(std::move(cancelled)), last_(std::move(last)) {}
-  const ProgressFn& fn_;
+  ProgressScope(std::shared_ptr<const ProgressFn> fn, float begin, float end,
+                std::shared_ptr<bool> cancelled, std::shared_ptr<float> last)
+      : fn_(std::move(fn)), begin_(begin), end_(end), cancelled_(std::move(cancelled)), last_(std::move(last)) {}
+  std::shared_ptr<const ProgressFn> fn_;
   float begin_;
   float end_;
   std::shared_ptr<bool> cancelled_ = std::make_shared<bool>(false);

@@ -24,7 +24,8 @@ namespace pare::learned {
 enum class GseProjection {
   kAuto,       ///< tabulated when autograd is off and the table is cheaper, else exact
   kExact,      ///< sinusoid + one GEMM per row chunk (reference arithmetic, autograd-capable)
-  kTabulated,  ///< cubic Hermite table of s -> W S(s) (inference only, |error| < 1e-8 * scale)
+  kTabulated,  ///< cubic Hermite tables of s -> W S(s) (inference only; interpolation error
+               ///< bounded by 1e-9, below float32 rounding; R is evaluated on the fly)
 };
 
 /// Interleaved sinusoidal code S(s)[2i] = sin(s w_i), S(s)[2i+1] = cos(s w_i) (spec §4.1.4).
@@ -56,7 +57,8 @@ class GeometricStructureEmbeddingImpl : public torch::nn::Module {
   /// indices + project.
   torch::Tensor forward(const torch::Tensor& points);
   /// Embeddings of several clouds for the attention layers. Tabulated ones share one pair of
-  /// tables and are evaluated block by block on demand (no [M, M, d] tensor is kept); exact ones
+  /// tables (cached across calls while the weights are unchanged) and are evaluated on demand,
+  /// fused with the attention's positional product (no [M, M, d] tensor is kept); exact ones
   /// are materialised.
   std::vector<std::shared_ptr<const RelativeEmbedding>> embed(const std::vector<torch::Tensor>& pointSets);
   void setProjectionMode(GseProjection mode) { mode_ = mode; }
@@ -70,8 +72,8 @@ class GeometricStructureEmbeddingImpl : public torch::nn::Module {
   /// Exact: max over the last axis of proj(S(values)), values [M, N, k] -> [M, N, d] (+ bias).
   torch::Tensor projectMaxExact(const torch::Tensor& values, const torch::nn::Linear& proj);
   torch::Tensor projectExact(const GeometricIndices& idx);
-  /// Shared Hermite tables for these clouds, or null when the exact path
-  /// is required (autograd, kExact) or cheaper.
+  /// Shared Hermite tables for these clouds, or null when the exact path is required
+  /// (autograd, kExact) or cheaper.
   [[nodiscard]] std::shared_ptr<const GseTables> tablesFor(const std::vector<GeometricIndices>& clouds) const;
 
   int64_t dim_;

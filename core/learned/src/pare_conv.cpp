@@ -61,6 +61,10 @@ bool PareConvBase::usesFused() const {
     case ConvImplementation::Reference: return false;
     case ConvImplementation::Auto: break;
   }
+  // The fused kernels are float32 CPU inference code.
+  for (const auto& p : parameters()) {
+    if (p.scalar_type() != torch::kFloat || !p.device().is_cpu()) return false;
+  }
   return !is_training() && !torch::GradMode::is_enabled();
 }
 
@@ -135,15 +139,16 @@ torch::Tensor PareConvResBlockImpl::aggregateFused(const torch::Tensor& queries,
                                                    const torch::Tensor& feats, const torch::Tensor& neighbors,
                                                    const torch::Tensor& nearest) {
   torch::NoGradGuard noGrad;
-  // E B = F_j (B_a + B_b) - F_j1 B_a + p B_p: two GEMMs on points instead of one on edges, in
-  // double because the first two terms cancel where F_j ≈ F_j1 (see pare_conv_kernel.hpp).
-  const torch::Tensor bankA = weightbank.narrow(0, 0, in_).to(torch::kDouble);
-  const torch::Tensor bankB = weightbank.narrow(0, in_, in_).to(torch::kDouble);
+  // E B = F_j (B_a + B_b) - F_j1 B_a + p B_p: two GEMMs on points instead of one on edges.
+  // (Computing the projections in double changes nothing measurable at the fixtures' outliers,
+  // which are conditioning-limited, and doubles the cost; float it is.)
+  const torch::Tensor bankA = weightbank.narrow(0, 0, in_);
+  const torch::Tensor bankB = weightbank.narrow(0, in_, in_);
   const int64_t cols = kernels_ * half_;
   const torch::Tensor supportProj =
-      torch::matmul(feats.reshape({-1, in_}).to(torch::kDouble), bankA + bankB).view({feats.size(0), 3, cols});
+      torch::matmul(feats.reshape({-1, in_}), (bankA + bankB).contiguous()).view({feats.size(0), 3, cols});
   const torch::Tensor queryProj =
-      torch::matmul(nearest.reshape({-1, in_}).to(torch::kDouble), bankA).view({nearest.size(0), 3, cols});
+      torch::matmul(nearest.reshape({-1, in_}), bankA.contiguous()).view({nearest.size(0), 3, cols});
   return fusedPareConvAggregate({queries, support, neighbors, weightbank.narrow(0, 2 * in_, 1), supportProj, queryProj},
                                 score_net->foldedWeights());
 }

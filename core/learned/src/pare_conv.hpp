@@ -6,7 +6,8 @@
 //    [N, C, 3, K] tensor is ever built; no autograd;
 //  * reference (training / autograd): torch ops exactly as the official code orders them (edge
 //    tensor times weight bank), chunked over queries.
-// ConvImplementation::Auto picks fused when the module is in eval mode and grad mode is off.
+// ConvImplementation::Auto picks fused when the module is in eval mode, grad mode is off and the
+// parameters are float32 on the CPU.
 
 #include "correlation_net.hpp"
 #include "vn_layers.hpp"

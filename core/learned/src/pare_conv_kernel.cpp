@@ -19,17 +19,15 @@ namespace {
 /// Scratch for edgeScoresBatch(): 13·n floats.
 constexpr int64_t kScoreScratch = 13;
 
-/// Correlation net (spec §3.6) on n edges at once, vectorised across the edges (every loop below
-/// runs over j). Per edge the arithmetic is the reference's, in its order. gam[k·n + j] receives
-/// the softmax weights.
-PARE_ALWAYS_INLINE void edgeScoresBatch(const float* g, int64_t n, const CorrelationWeights& w, float* gam,
-                                        float* scratch) {
+/// First half of the correlation net on n edges, vectorised across the edges (every loop runs
+/// over j): VN block 3 -> 8 (p = W g + EPS, unit-normalised; d = U g; leaky rule), its rotation
+/// invariant norms, and the first 1x1 conv with folded BatchNorm and ReLU -> hid[k][j].
+PARE_ALWAYS_INLINE void correlationHidden(const float* g, int64_t n, const CorrelationWeights& w, float* const* hid,
+                                          float* scratch) {
   float* pf[3] = {scratch, scratch + n, scratch + 2 * n};
   float* pd[3] = {scratch + 3 * n, scratch + 4 * n, scratch + 5 * n};
   float* n2 = scratch + 6 * n;
   float* nrm = scratch + 7 * n;
-  float* hid[kCorrKernels] = {scratch + 8 * n, scratch + 9 * n, scratch + 10 * n, scratch + 11 * n};
-  float* mx = scratch + 12 * n;
   for (int k = 0; k < kCorrKernels; ++k) std::fill(hid[k], hid[k] + n, 0.0f);
   for (int o = 0; o < kCorrHidden; ++o) {
     // VN block 3 -> 8, channel o: p = W g + EPS, unit-normalised; d = U g; leaky rule; norm.
@@ -71,6 +69,11 @@ PARE_ALWAYS_INLINE void edgeScoresBatch(const float* g, int64_t n, const Correla
       hk[j] = v > 0.0f ? v : 0.0f;
     }
   }
+}
+
+/// Second half: logits of the second 1x1 conv and the softmax over the 4 kernels -> gam[k·n + j].
+PARE_ALWAYS_INLINE void correlationSoftmax(const float* const* hid, int64_t n, const CorrelationWeights& w, float* gam,
+                                           float* mx) {
   const float* __restrict h0 = hid[0];
   const float* __restrict h1 = hid[1];
   const float* __restrict h2 = hid[2];
@@ -104,6 +107,15 @@ PARE_ALWAYS_INLINE void edgeScoresBatch(const float* g, int64_t n, const Correla
   }
 }
 
+/// Correlation net (spec §3.6) on n edges at once; per edge the arithmetic is the reference's,
+/// in its order. gam[k·n + j] receives the softmax weights.
+PARE_ALWAYS_INLINE void edgeScoresBatch(const float* g, int64_t n, const CorrelationWeights& w, float* gam,
+                                        float* scratch) {
+  float* hid[kCorrKernels] = {scratch + 8 * n, scratch + 9 * n, scratch + 10 * n, scratch + 11 * n};
+  correlationHidden(g, n, w, hid, scratch);
+  correlationSoftmax(hid, n, w, gam, scratch + 12 * n);
+}
+
 struct KernelArgs {
   const float* queries;
   const float* support;
@@ -112,8 +124,8 @@ struct KernelArgs {
   const CorrelationWeights* corr;
   const float* geo;
   int64_t nGeo;
-  const double* supportProj;
-  const double* queryProj;
+  const float* supportProj;
+  const float* queryProj;
   int64_t h;
   float* out;
 };
@@ -121,7 +133,7 @@ struct KernelArgs {
 /// z[xyz][o] = Σ_c g_j[xyz][c] beff[c][o] + Σ_k γ_jk (sp[xyz][k][o] - qp[xyz][k][o]) for edge j of
 /// the SoA descriptors g (n edges) and scores gam.
 PARE_ALWAYS_INLINE void edgeResponse(const KernelArgs& a, const float* g, int64_t n, int64_t j, const float* gam,
-                                     const float* beff, const double* sp, const double* qp, float* z) {
+                                     const float* beff, const float* sp, const float* qp, float* z) {
   const int64_t h = a.h;
   const int64_t h4 = 4 * h;
   const float g0 = gam[j], g1 = gam[n + j], g2 = gam[2 * n + j], g3 = gam[3 * n + j];
@@ -134,14 +146,11 @@ PARE_ALWAYS_INLINE void edgeResponse(const KernelArgs& a, const float* g, int64_
       for (int64_t o = 0; o < h; ++o) zx[o] += gxc * beff[c * h + o];
     }
     if (sp == nullptr) continue;
-    // The projections are double: F_j (B_a + B_b) - F_j1 B_a cancels when F_j ≈ F_j1, and the
-    // reference (which subtracts the features first) is accurate there; double keeps us so.
-    const double* __restrict s = sp + x * h4;
-    const double* __restrict q = qp + x * h4;
+    const float* __restrict s = sp + x * h4;
+    const float* __restrict q = qp + x * h4;
     for (int64_t o = 0; o < h; ++o) {
-      zx[o] += g0 * static_cast<float>(s[o] - q[o]) + g1 * static_cast<float>(s[h + o] - q[h + o]) +
-               g2 * static_cast<float>(s[2 * h + o] - q[2 * h + o]) +
-               g3 * static_cast<float>(s[3 * h + o] - q[3 * h + o]);
+      zx[o] += g0 * (s[o] - q[o]) + g1 * (s[h + o] - q[h + o]) + g2 * (s[2 * h + o] - q[2 * h + o]) +
+               g3 * (s[3 * h + o] - q[3 * h + o]);
     }
   }
 }
@@ -212,7 +221,7 @@ PARE_ALWAYS_INLINE void aggregateQueries(const KernelArgs& a, int64_t begin, int
     const int64_t* nb = a.neighbors + kk * i;
     float* __restrict acc = a.out + 3 * h * i;
     std::fill(acc, acc + 3 * h, 0.0f);
-    const double* qp = a.queryProj != nullptr ? a.queryProj + 3 * h4 * i : nullptr;
+    const float* qp = a.queryProj != nullptr ? a.queryProj + 3 * h4 * i : nullptr;
     for (int64_t j = 0; j < kk; ++j) {
       if (a.nGeo == 3 && a.supportProj == nullptr) {
         geometricResponse(a, g, kk, j, gam, z);
@@ -223,13 +232,14 @@ PARE_ALWAYS_INLINE void aggregateQueries(const KernelArgs& a, int64_t begin, int
           float* __restrict be = beff + c * h;
           for (int64_t o = 0; o < h; ++o) be[o] = g0 * row[o] + g1 * row[h + o] + g2 * row[2 * h + o] + g3 * row[3 * h + o];
         }
-        const double* sp = a.supportProj != nullptr ? a.supportProj + 3 * h4 * nb[j] : nullptr;
+        const float* sp = a.supportProj != nullptr ? a.supportProj + 3 * h4 * nb[j] : nullptr;
         edgeResponse(a, g, kk, j, gam, beff, sp, qp, z);
       }
       for (int64_t o = 0; o < h; ++o) n2[o] = z[o] * z[o] + z[h + o] * z[h + o] + z[2 * h + o] * z[2 * h + o];
       sqrtClamp(n2, nrm, h, 1e-12f);
+      for (int64_t o = 0; o < h; ++o) nrm[o] = 1.0f / nrm[o];  // one division per vector, not three
       for (int x = 0; x < 3; ++x) {
-        for (int64_t o = 0; o < h; ++o) acc[x * h + o] += z[x * h + o] / nrm[o];
+        for (int64_t o = 0; o < h; ++o) acc[x * h + o] += z[x * h + o] * nrm[o];
       }
     }
     for (int64_t e = 0; e < 3 * h; ++e) acc[e] /= static_cast<float>(kk);
@@ -306,8 +316,8 @@ torch::Tensor fusedPareConvAggregate(const FusedConvInputs& in, const Correlatio
   torch::Tensor qp;
   if (in.supportProj.defined()) {
     require(in.queryProj.defined(), "queryProj is required with supportProj");
-    sp = in.supportProj.to(torch::kDouble).contiguous();
-    qp = in.queryProj.to(torch::kDouble).contiguous();
+    sp = floatContiguous(in.supportProj);
+    qp = floatContiguous(in.queryProj);
     require(sp.dim() == 3 && sp.size(0) == s.size(0) && sp.size(1) == 3 && sp.size(2) == 4 * h,
             "supportProj must be [Ns, 3, 4h]");
     require(qp.dim() == 3 && qp.size(0) == nq && qp.size(1) == 3 && qp.size(2) == 4 * h,
@@ -316,8 +326,8 @@ torch::Tensor fusedPareConvAggregate(const FusedConvInputs& in, const Correlatio
   torch::Tensor out = torch::empty({nq, 3, h}, torch::kFloat);
   const KernelArgs args{q.data_ptr<float>(), s.data_ptr<float>(), nbr.data_ptr<int64_t>(), nbr.size(1),
                         &weights, geo.data_ptr<float>(), geo.size(0),
-                        sp.defined() ? sp.data_ptr<double>() : nullptr,
-                        qp.defined() ? qp.data_ptr<double>() : nullptr, h, out.data_ptr<float>()};
+                        sp.defined() ? sp.data_ptr<float>() : nullptr,
+                        qp.defined() ? qp.data_ptr<float>() : nullptr, h, out.data_ptr<float>()};
   const int64_t grain = std::max<int64_t>(1, 4096 / nbr.size(1));
   at::parallel_for(0, nq, grain, [&](int64_t begin, int64_t end) { aggregate(args, begin, end); });
   return out;

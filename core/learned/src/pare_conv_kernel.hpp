@@ -24,9 +24,8 @@ struct FusedConvInputs {
   torch::Tensor geoBank;      ///< [G, 4h]: weight-bank rows acting on descriptor channels 0..G-1
                               ///<   (G = 3 for the geometric block: p, m, p x m; G = 1 for a
                               ///<   ResBlock: its relative-position row p)
-  torch::Tensor supportProj;  ///< optional [Ns, 3, 4h] float64: F_s (B_a + B_b), channel-last
-  torch::Tensor queryProj;    ///< optional [Nq, 3, 4h] float64: F_j1 B_a (required with supportProj)
-                              ///<   (double: their difference cancels when F_j ≈ F_j1)
+  torch::Tensor supportProj;  ///< optional [Ns, 3, 4h]: F_s (B_a + B_b), channel-last
+  torch::Tensor queryProj;    ///< optional [Nq, 3, 4h]: F_j1 B_a (required with supportProj)
 };
 
 /// Pooled, normalised kernel responses P [Nq, 3, h] (channel-last) of one conv block.

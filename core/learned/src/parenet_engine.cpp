@@ -85,6 +85,7 @@ void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
 ParenetEngine::ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetEngineConfig config)
     : model_(std::move(model)), config_(config) {
   if (!model_) throw InvalidInput("PARE-Net engine needs a model");
+  configureTorchThreads(config_.numThreads);
 }
 
 RegistrationResult ParenetEngine::run(const RegistrationInput& input, const ProgressFn& progressFn) const {
@@ -96,8 +97,12 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   auto t0 = Clock::now();
   const auto src = networkInput(*input.source, c, config_.voxelizeInput);
   const auto ref = networkInput(*input.target, c, config_.voxelizeInput);
-  if (!progress.report(0.02f, "preprocessing")) return r.status = RegistrationStatus::Cancelled, r;
-  const learned::PyramidTensors pyramid = learned::buildPyramid(ref, src, c);
+  if (!progress.report(0.02f, "preprocessing")) {
+    r.status = RegistrationStatus::Cancelled;
+    return r;
+  }
+  const learned::PyramidTensors pyramid = learned::buildPyramid(
+      ref, src, c, config_.referenceKnnOrder ? learned::KnnOrder::ReferenceHeap : learned::KnnOrder::Fast);
   r.timings.push_back({"preprocessing", std::chrono::duration<double>(Clock::now() - t0).count()});
   for (std::size_t l = 0; l < 4; ++l) {
     r.sizes.push_back({"L" + std::to_string(l) + " source points", static_cast<std::size_t>(pyramid.lengths[l][1])});

@@ -1,5 +1,7 @@
 #include "parenet_model.hpp"
 
+#include "losses.hpp"
+
 #include <chrono>
 
 namespace pare::learned {
@@ -106,6 +108,78 @@ InferenceOutput ParenetNetImpl::infer(const PyramidTensors& pyramid, ProgressSco
                               pr.equiv, ps.equiv, config);
   stage("hypotheses", t0, 1.0f);
   return out;
+}
+
+TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, const torch::Tensor& T_ref_src,
+                                              std::mt19937_64& rng) {
+  TrainingLosses L;
+  const BackboneOutput b = backbone->forward(pyramid);
+  // Training hands the RE-head features (F-tilde) to the rotation loss (spec §3.9, §6.4).
+  const CloudView ref = cloudView(pyramid, b, true, false);
+  const CloudView src = cloudView(pyramid, b, false, false);
+  Partition rp, sp;
+  {
+    torch::NoGradGuard noGrad;
+    rp = pointToNodePartition(ref.pointsL1, ref.nodes, config.numPointsInPatch);
+    sp = pointToNodePartition(src.pointsL1, src.nodes, config.numPointsInPatch);
+  }
+  const TransformerOutput coarse = transformer->forward(ref.nodes, src.nodes, ref.riFeatsC, src.riFeatsC);
+  const torch::Tensor T = T_ref_src.to(torch::kFloat32);
+  GtNodeCorrespondences gt;
+  {
+    torch::NoGradGuard noGrad;
+    const auto patchPoints = [](const CloudView& v, const Partition& p) {
+      return padded(v.pointsL1).index_select(0, p.nodeKnnIndices.reshape({-1})).reshape({p.nodeKnnIndices.size(0), p.nodeKnnIndices.size(1), 3});
+    };
+    gt = gtNodeCorrespondences(ref.nodes, src.nodes, patchPoints(ref, rp), patchPoints(src, sp), rp.nodeKnnMasks,
+                               sp.nodeKnnMasks, rp.nodeMasks, sp.nodeMasks, T, config.gtMatchingRadius);
+  }
+  L.numGtNodeCorrespondences = gt.indices.size(0);
+  L.coarse = coarseCircleLoss(coarse.refFeats, coarse.srcFeats, gt, ref.nodes.size(0), src.nodes.size(0), config);
+  {
+    // Logging only: how many of the inference-mode node matches are GT pairs.
+    torch::NoGradGuard noGrad;
+    const NodeCorrespondences pred = superpointMatching(coarse.refFeats.detach(), coarse.srcFeats.detach(), rp.nodeMasks,
+                                                        sp.nodeMasks, config.numCorrespondences);
+    if (pred.refIndices.numel() > 0 && gt.indices.size(0) > 0) {
+      const int64_t ns = src.nodes.size(0);
+      const torch::Tensor gtKey = gt.indices.select(1, 0) * ns + gt.indices.select(1, 1);
+      const torch::Tensor predKey = pred.refIndices * ns + pred.srcIndices;
+      L.coarsePrecision = torch::isin(predKey, gtKey).to(torch::kDouble).mean().item<double>();
+    }
+  }
+  // GT patch pairs for the fine losses: overlap > threshold, at most numTrainingPatchPairs.
+  std::vector<int64_t> chosen;
+  {
+    const torch::Tensor keep = torch::nonzero(gt.overlaps > config.gtOverlapThreshold).reshape({-1}).contiguous();
+    const int64_t* k = keep.data_ptr<int64_t>();
+    chosen.assign(k, k + keep.numel());
+    if (static_cast<int64_t>(chosen.size()) > config.numGtCorrespondences) {
+      std::shuffle(chosen.begin(), chosen.end(), rng);
+      chosen.resize(static_cast<std::size_t>(config.numGtCorrespondences));
+    }
+  }
+  L.numPatchPairs = static_cast<int64_t>(chosen.size());
+  const auto zero = torch::zeros({}, L.coarse.options());
+  if (chosen.empty()) {
+    L.fine = zero;
+    L.rotation = zero;
+  } else {
+    const torch::Tensor sel = torch::tensor(chosen, torch::kInt64);
+    const torch::Tensor pairs = gt.indices.index_select(0, sel);
+    const Patches pr = gatherPatches(ref, rp, pairs.select(1, 0).contiguous());
+    const Patches ps = gatherPatches(src, sp, pairs.select(1, 1).contiguous());
+    const torch::Tensor scores = point_matching->forward(pr.feats, ps.feats, pr.masks, ps.masks, pr.scores, ps.scores);
+    PatchPairMaps maps;
+    {
+      torch::NoGradGuard noGrad;
+      maps = patchPairMaps(pr.points, ps.points, pr.masks, ps.masks, T, config);
+    }
+    L.fine = pointMatchingLoss(scores, maps, pr.masks, ps.masks, pr.scores, ps.scores);
+    L.rotation = rotationLoss(pr.equiv, ps.equiv, maps, T.narrow(0, 0, 3).narrow(1, 0, 3), config);
+  }
+  L.total = L.coarse + L.fine + L.rotation;
+  return L;
 }
 
 }  // namespace pare::learned

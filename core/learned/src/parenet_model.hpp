@@ -14,6 +14,7 @@
 #include <torch/torch.h>
 
 #include <mutex>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,14 @@ struct InferenceOutput {
   bool cancelled = false;
 };
 
+/// The loss terms of one training step (spec §6.5) and what they were computed on.
+struct TrainingLosses {
+  torch::Tensor coarse, fine, rotation, total;  ///< scalars; total = coarse + fine + rotation
+  int64_t numGtNodeCorrespondences = 0;  ///< §6.1 pairs with overlap > 0
+  int64_t numPatchPairs = 0;             ///< GT pairs used for the fine losses (<= 128)
+  double coarsePrecision = 0.0;          ///< predicted (inference-mode) node matches that are GT pairs
+};
+
 /// The network; child names ("backbone", "transformer", "point_matching") and all parameter
 /// names equal the reference implementation's state-dict keys.
 class ParenetNetImpl : public torch::nn::Module {
@@ -38,6 +47,10 @@ public:
   explicit ParenetNetImpl(const ParenetConfig& config);
   /// Inference from a preprocessed pyramid (spec §0b steps 3-10). Call under NoGradGuard, eval().
   InferenceOutput infer(const PyramidTensors& pyramid, ProgressScope& progress);
+  /// One training forward (spec §6, train mode, grad enabled): the three losses of the pair
+  /// whose ground truth maps src to ref (@p T_ref_src [4,4] float). The GT patch pairs (overlap
+  /// > 0.1, at most 128) are drawn with @p rng (so a run is reproducible from its seed).
+  TrainingLosses trainingLosses(const PyramidTensors& pyramid, const torch::Tensor& T_ref_src, std::mt19937_64& rng);
 
   Backbone backbone{nullptr};
   GeometricTransformer transformer{nullptr};

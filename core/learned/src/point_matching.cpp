@@ -67,8 +67,16 @@ torch::Tensor PointDualMatchingImpl::matchProjected(const torch::Tensor& refProj
   checkInputs(refProj, srcProj, refMasks, srcMasks, refScores, srcScores);
   // Same contraction as the reference einsum('bnd,bmd->bnm') so the GEMM path (and bits) match.
   torch::Tensor scores = torch::einsum("bnd,bmd->bnm", {refProj, srcProj});
-  scores.div_(std::sqrt(static_cast<double>(refProj.size(-1))));
   const double negInf = -std::numeric_limits<double>::infinity();
+  if (torch::GradMode::is_enabled()) {
+    // Training: out-of-place, so autograd keeps the softmax outputs it needs.
+    scores = scores / std::sqrt(static_cast<double>(refProj.size(-1)));
+    const torch::Tensor rowMasked = scores.masked_fill(srcMasks.logical_not().unsqueeze(1), negInf);
+    const torch::Tensor colMasked = scores.masked_fill(refMasks.logical_not().unsqueeze(2), negInf);
+    return torch::softmax(rowMasked, -1) * torch::softmax(colMasked, 1) * refScores.unsqueeze(2) *
+           srcScores.unsqueeze(1);
+  }
+  scores.div_(std::sqrt(static_cast<double>(refProj.size(-1))));
   // x + 0 and x + (−inf) equal the reference's additive masks bit for bit. In-place steps below
   // are the same element-wise operations as the reference's out-of-place ones.
   const torch::Tensor rowMasked = scores.masked_fill(srcMasks.logical_not().unsqueeze(1), negInf);

@@ -25,23 +25,33 @@ struct LeakyArgs {
   int64_t channels;
   bool normalize;
   float slope;
-  float* out;  // [M, 3, C] contiguous
+  float* out;                  // [M, 3, C] contiguous
+  const float* addRows;        // optional (block tail only): rows added to `both` before the tail,
+  const int64_t* addIndex;     //   row r gets addRows[addIndex[r]] (same [3, 2C] row layout)
 };
 
 PARE_ALWAYS_INLINE void leakyRows(const LeakyArgs& a, int64_t begin, int64_t end) {
   const int64_t c = a.channels;
-  std::vector<float> buf(static_cast<size_t>(5 * c));
+  std::vector<float> buf(static_cast<size_t>(5 * c + (a.addRows != nullptr ? 6 * c : 0)));
   float* t0 = buf.data();
   float* t1 = t0 + c;
   float* t2 = t1 + c;
   float* n2 = t2 + c;
   float* nrm = n2 + c;
+  float* sumRow = nrm + c;  // [3, 2C] when addRows
   const float keep = 1.0f - a.slope;
   for (int64_t r = begin; r < end; ++r) {
     const float* p0 = a.p.base + r * a.p.row;
+    const float* d0 = a.d.base + r * a.d.row;
+    if (a.addRows != nullptr) {  // both[r] + addRows[index[r]]: the decoder's gathered coarse part
+      const float* __restrict x = a.p.base + r * 6 * c;
+      const float* __restrict y = a.addRows + a.addIndex[r] * 6 * c;
+      for (int64_t e = 0; e < 6 * c; ++e) sumRow[e] = x[e] + y[e];
+      p0 = sumRow;
+      d0 = sumRow + c;
+    }
     const float* p1 = p0 + a.p.xyz;
     const float* p2 = p1 + a.p.xyz;
-    const float* d0 = a.d.base + r * a.d.row;
     const float* d1 = d0 + a.d.xyz;
     const float* d2 = d1 + a.d.xyz;
     if (a.normalize) {  // F.normalize(p + EPS) over xyz
@@ -130,18 +140,32 @@ torch::Tensor vnLeakyFused(const torch::Tensor& x, const torch::Tensor& d, doubl
   const int64_t c = xr.size(2);
   torch::Tensor out = torch::empty(xr.sizes(), torch::kFloat);
   const LeakyArgs args{{xr.data_ptr<float>(), 3 * c, c}, {dr.data_ptr<float>(), 3 * c, c}, c, false,
-                       static_cast<float>(slope), out.data_ptr<float>()};
+                       static_cast<float>(slope), out.data_ptr<float>(), nullptr, nullptr};
   return runLeaky(args, xr.size(0), out).view(x.sizes());
 }
 
-torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope) {
+torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const torch::Tensor& addRows,
+                               const torch::Tensor& addIndex) {
   const torch::Tensor br = rowsOf(both);
   if (br.size(2) % 2 != 0) throw InvalidInput("VN block: stacked GEMM output needs 2C channels");
   const int64_t c = br.size(2) / 2;
+  torch::Tensor add;
+  torch::Tensor index;
+  if (addRows.defined()) {
+    add = rowsOf(addRows);
+    index = addIndex.to(torch::kLong).contiguous();
+    if (add.size(2) != 2 * c || index.dim() != 1 || index.size(0) != br.size(0)) {
+      throw InvalidInput("VN block: added rows / index do not match the stacked GEMM output");
+    }
+    if (index.numel() > 0 && (index.min().item<int64_t>() < 0 || index.max().item<int64_t>() >= add.size(0))) {
+      throw InvalidInput("VN block: added-row index out of range");
+    }
+  }
   torch::Tensor out = torch::empty({br.size(0), 3, c}, torch::kFloat);
   const float* base = br.data_ptr<float>();
   const LeakyArgs args{{base, 6 * c, 2 * c}, {base + c, 6 * c, 2 * c}, c, true, static_cast<float>(slope),
-                       out.data_ptr<float>()};
+                       out.data_ptr<float>(), add.defined() ? add.data_ptr<float>() : nullptr,
+                       index.defined() ? index.data_ptr<int64_t>() : nullptr};
   return runLeaky(args, br.size(0), out).view(withChannels(both, c));
 }
 

@@ -42,7 +42,10 @@ PARE_ALWAYS_INLINE void sqrtClamp(const float* in, float* out, int64_t n, float 
 torch::Tensor vnLeakyFused(const torch::Tensor& x, const torch::Tensor& d, double slope);
 
 /// VN-block tail (spec §3.3 steps 2-4) on the output of one GEMM with the stacked weights:
-/// both [M, 3, 2C] = [W x | U x] -> leaky(normalize(W x + eps), U x) [M, 3, C].
-torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope);
+/// both [M, 3, 2C] = [W x | U x] -> leaky(normalize(W x + eps), U x) [M, 3, C]. With @p addRows
+/// [R, 3, 2C] and @p addIndex int64 [M], row r of both is first increased by addRows[addIndex[r]]
+/// (the decoder's upsampled part, without materialising the gather).
+torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const torch::Tensor& addRows = {},
+                               const torch::Tensor& addIndex = {});
 
 }  // namespace pare::learned

@@ -18,6 +18,11 @@ torch::Tensor onChannelFirst(const torch::Tensor& x, Fn&& fn) {
   return swapChannelLayout(fn(swapChannelLayout(x)));
 }
 
+/// The fused element-wise kernels serve float32 CPU inference (no autograd graph needed).
+bool fusedVn(const torch::Tensor& t) {
+  return !torch::GradMode::is_enabled() && t.scalar_type() == torch::kFloat && t.device().is_cpu();
+}
+
 }  // namespace
 
 torch::Tensor swapChannelLayout(const torch::Tensor& x) {
@@ -27,11 +32,13 @@ torch::Tensor swapChannelLayout(const torch::Tensor& x) {
 }
 
 torch::Tensor vnLinearCl(const torch::Tensor& x, const torch::Tensor& weight) {
-  return torch::matmul(x, weight.t());
+  // A contiguous [Cin, Cout] operand: OpenBLAS was several times slower on the transposed view
+  // for the narrow (Cin = 32) maps of the first stage.
+  return torch::matmul(x, weight.t().contiguous());
 }
 
 torch::Tensor vnLeakyCl(const torch::Tensor& x, const torch::Tensor& d, double slope) {
-  if (!torch::GradMode::is_enabled()) return vnLeakyFused(x, d, slope);
+  if (fusedVn(x) && fusedVn(d)) return vnLeakyFused(x, d, slope);
   const torch::Tensor dot = (x * d).sum(-2, /*keepdim=*/true);
   const torch::Tensor dNormSq = (d * d).sum(-2, /*keepdim=*/true);
   const torch::Tensor projected = x - (dot / (dNormSq + kVnEps)) * d;
@@ -87,8 +94,10 @@ torch::Tensor VNLinearLeakyReLUImpl::forwardUpsampledCl(const torch::Tensor& coa
   const int64_t cb = skip.size(-1);
   const torch::Tensor w = stackedWeight();
   if (ca + cb != w.size(1)) throw InvalidInput("VN block: concatenated widths do not match the weights");
-  const torch::Tensor up = vnLinearCl(coarse, w.narrow(1, 0, ca)).index_select(0, index);
-  return tailCl(up + vnLinearCl(skip, w.narrow(1, ca, cb)));
+  const torch::Tensor coarseProj = vnLinearCl(coarse, w.narrow(1, 0, ca));  // [Nc, 3, 2C]
+  const torch::Tensor skipProj = vnLinearCl(skip, w.narrow(1, ca, cb));       // [N, 3, 2C]
+  if (fusedVn(skipProj)) return vnBlockTailFused(skipProj, kVnSlope, coarseProj, index);
+  return tailCl(coarseProj.index_select(0, index) + skipProj);
 }
 
 torch::Tensor VNLinearLeakyReLUImpl::stackedWeight() const {
@@ -96,7 +105,7 @@ torch::Tensor VNLinearLeakyReLUImpl::stackedWeight() const {
 }
 
 torch::Tensor VNLinearLeakyReLUImpl::tailCl(const torch::Tensor& both) {
-  if (!torch::GradMode::is_enabled()) return vnBlockTailFused(both, kVnSlope);
+  if (fusedVn(both)) return vnBlockTailFused(both, kVnSlope);
   const int64_t c = map_to_feat->weight.size(0);
   const torch::Tensor p = vnNormalizeCl(both.narrow(-1, 0, c), kVnEps);
   return vnLeakyCl(p, both.narrow(-1, c, c));

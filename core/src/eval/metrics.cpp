@@ -189,4 +189,27 @@ MetricsSummary summarize(const std::vector<PairMetrics>& pairs, const MetricsCon
   return s;
 }
 
+PairMetrics evaluateResult(const RegistrationResult& r, const Eigen::Isometry3d& T_gt, const MetricsConfig& config,
+                           const InfoMatrix* info, const std::vector<Eigen::Vector3f>* sourcePoints) {
+  PairMetrics m = evaluatePair(T_gt, r.T_target_source, config, info, sourcePoints);
+  m.ran = true;
+  m.status = toString(r.status);
+  m.seconds = r.totalSeconds();
+  m.numInliers = static_cast<int>(r.numInliers);
+  if (!r.pointMatches.empty()) {
+    std::vector<Eigen::Vector3f> a, b;
+    a.reserve(r.pointMatches.size());
+    b.reserve(r.pointMatches.size());
+    for (const auto& pm : r.pointMatches) {
+      a.push_back(pm.source);
+      b.push_back(pm.target);
+    }
+    m.ir = inlierRatio(a, b, T_gt, config.inlierRadius);
+  }
+  if (r.status == RegistrationStatus::TooFewMatches || r.status == RegistrationStatus::Cancelled) {
+    m.transformOk = m.rmseOk = false;
+  }
+  return m;
+}
+
 }  // namespace pare::eval

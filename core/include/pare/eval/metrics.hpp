@@ -4,6 +4,7 @@
 ///        (parenet-spec.md §8): IR, FMR, RR (via gt.info, or explicit RMSE), RE, TE, TR.
 
 #include <pare/eval/threedmatch.hpp>
+#include <pare/registration/result.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -76,6 +77,13 @@ struct PairMetrics {
                                        const Eigen::Isometry3d& T_est, const MetricsConfig& config,
                                        const InfoMatrix* info,
                                        const std::vector<Eigen::Vector3f>* sourcePoints);
+
+/// @brief evaluatePair() for an engine result, plus what the result itself tells: ran = true,
+///        status, seconds, numInliers, and IR of its point matches under @p T_gt (when it has
+///        any). A result that is TooFewMatches or Cancelled counts as a failure (TR and RR false).
+[[nodiscard]] PairMetrics evaluateResult(const RegistrationResult& result, const Eigen::Isometry3d& T_gt,
+                                         const MetricsConfig& config, const InfoMatrix* info,
+                                         const std::vector<Eigen::Vector3f>* sourcePoints);
 
 /// @brief Summary over pairs. "pair" values average over pairs; "scene" values average the
 ///        per-scene averages (the 3DMatch convention; scenes are PairMetrics::scene, "" is one

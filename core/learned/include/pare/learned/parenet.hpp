@@ -47,8 +47,16 @@ struct ModuleParameterCount {
 [[nodiscard]] std::int64_t totalParameterCount(const ParenetModel& model);
 
 /// @brief Settings of the learned engine around the network.
+/// @brief Sets the torch intra-op thread count (0 = all cores) and, once per process, the
+///        allocator tuning for large tensors; the engine and the trainer call it.
+void configureTorchThreads(int numThreads);
+
 struct ParenetEngineConfig {
   bool voxelizeInput = true;  ///< voxelise each cloud at v0 unless it already is (>= 95 % kept)
+  /// Build the k-NN tables by replaying the reference's brute-force heap search (bit-identical
+  /// to the official preprocessing, ties included; O(n²), parity checks and small clouds) instead
+  /// of the kd-tree (same neighbours up to the order of equally distant points).
+  bool referenceKnnOrder = false;
   int numThreads = 0;         ///< 0 = all cores
 };
 

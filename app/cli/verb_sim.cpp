@@ -1,0 +1,161 @@
+// pare sim: synthetic 3DMatch-like training data (ScanSim) or self-supervised pairs from a scan.
+#include "args.hpp"
+#include "progress_printer.hpp"
+#include "verbs.hpp"
+
+#include <pare/error.hpp>
+#include <pare/io/cloud_io.hpp>
+#include <pare/io/pairs_file.hpp>
+#include <pare/sim/scan_sim.hpp>
+#include <pare/sim/self_supervised.hpp>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace pare::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kHelp =
+    "usage: pare sim --scenes N --out DIR [options]\n"
+    "       pare sim --from-scan CLOUD --out DIR [--pairs N] [--seed S]\n"
+    "Generates registration training pairs with exact ground truth.\n\n"
+    "ScanSim (first form): N random rooms scanned by a simulated handheld Kinect-like camera;\n"
+    "each scene's trajectory is cut into fragments of K fused frames (like 3DMatch, in the frame\n"
+    "of the fragment's first camera, voxelised at 2.5 cm). Writes DIR/scene_XXXX/fragment_YYY.ply\n"
+    "and DIR/pairs.txt ('SRC TGT sim <overlap> T00..T33', T = T_tgt_src, overlap 0.1-0.9).\n"
+    "  --scenes N                number of scenes\n"
+    "  --first-scene I           index of the first scene (default 0): scene i uses seed\n"
+    "                            mix(S, i), so datasets can be generated in parts\n"
+    "  --fragments-per-scene F   fragments per scene (default 10)\n"
+    "  --frames-per-fragment K   depth frames fused per fragment (default 50, as 3DMatch)\n\n"
+    "Self-supervised (second form): pairs of partial views of one real scan (virtual viewpoints\n"
+    "near the scan origin, z-buffer visibility, random rigid motion of the source). Writes\n"
+    "DIR/pair_XXXX_source.ply, DIR/pair_XXXX_target.ply and DIR/pairs.txt (label 'selfsup').\n"
+    "  --from-scan CLOUD         the scan (metres; 3DMatch fragments: scanner at the origin)\n"
+    "  --pairs N                 number of pairs (default 10)\n\n"
+    "Common:\n"
+    "  --out DIR                 output folder (created)\n"
+    "  --seed S                  base seed (default 1); the same seed gives the same files\n"
+    "  --quiet                   no progress on stderr\n\n"
+    "Exit codes: 0 written; 2 could not run (bad options, unwritable folder).\n";
+
+long positiveInteger(const Args& args, const std::string& name, long fallback, long minimum) {
+  const long v = args.integer(name).value_or(fallback);
+  if (v < minimum) throw UsageError{"option " + name + " must be >= " + std::to_string(minimum)};
+  return v;
+}
+
+std::uint64_t seedOption(const Args& args) {
+  const auto text = args.value("--seed");
+  if (!text) return 1;
+  try {
+    std::size_t used = 0;
+    const unsigned long long v = std::stoull(*text, &used, 10);
+    if (used != text->size() || (*text)[0] == '-') throw std::invalid_argument("sign");
+    return v;
+  } catch (const std::exception&) {
+    throw UsageError{"option --seed expects a non-negative integer, got '" + *text + "'"};
+  }
+}
+
+void createFolder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw IoError(dir, "cannot create folder" + (ec ? ": " + ec.message() : ""));
+}
+
+/// Scene-local progress mapped onto the whole run.
+ProgressFn sceneProgress(const ProgressFn& overall, long index, long count) {
+  if (!overall) return {};
+  return [overall, index, count](float fraction, const std::string& stage) {
+    const std::string name = "scene " + std::to_string(index + 1) + "/" + std::to_string(count) + " " + stage;
+    return overall((static_cast<float>(index) + fraction) / static_cast<float>(count), name);
+  };
+}
+
+int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
+  const long scenes = positiveInteger(args, "--scenes", 0, 1);
+  const long first = positiveInteger(args, "--first-scene", 0, 0);
+  sim::ScanSimConfig config;
+  config.numFragments = static_cast<int>(positiveInteger(args, "--fragments-per-scene", config.numFragments, 1));
+  config.framesPerFragment = static_cast<int>(positiveInteger(args, "--frames-per-fragment", config.framesPerFragment, 1));
+  const std::uint64_t seed = seedOption(args);
+  createFolder(out);  // fail before any work
+  const ProgressFn progress = stderrProgress("sim", showProgress);
+  std::vector<io::PairEntry> entries;
+  std::array<int, 10> histogram{};
+  for (long i = 0; i < scenes; ++i) {
+    const int index = static_cast<int>(first + i);
+    const auto start = std::chrono::steady_clock::now();
+    const sim::SimScene scene = sim::simulateScene(config, sim::sceneSeed(seed, index), sceneProgress(progress, i, scenes));
+    const auto written = sim::writeSimSceneFiles(out, index, scene);
+    entries.insert(entries.end(), written.begin(), written.end());
+    for (const auto& p : scene.pairs) histogram[static_cast<std::size_t>(std::min(9, static_cast<int>(p.overlap * 10)))] += 1;
+    if ((i + 1) % 10 == 0) io::writePairsFile(out / "pairs.txt", entries);  // usable if interrupted
+    endProgressLine(showProgress);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("%s: %.1f x %.1f m room, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
+                scene.info.roomSize.x(), scene.info.roomSize.y(), scene.fragments.size(), scene.pairs.size(), seconds);
+    std::fflush(stdout);
+  }
+  io::writePairsFile(out / "pairs.txt", entries);
+  std::printf("%zu pairs in %s; overlap histogram:", entries.size(), (out / "pairs.txt").string().c_str());
+  for (std::size_t b = 1; b < histogram.size(); ++b) std::printf(" %.1f-%.1f:%d", b / 10.0, (b + 1) / 10.0, histogram[b]);
+  std::printf("\n");
+  return 0;
+}
+
+int runSelfSupervised(const Args& args, const fs::path& out) {
+  const PointCloud scan = io::readCloud(*args.value("--from-scan"));
+  const long count = positiveInteger(args, "--pairs", 10, 1);
+  const sim::SelfSupervisedConfig config;
+  const std::uint64_t seed = seedOption(args);
+  createFolder(out);
+  const auto pairs = sim::makeSelfSupervisedPairs(scan, static_cast<int>(count), config, seed);
+  std::vector<io::PairEntry> entries;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    char stem[32];
+    std::snprintf(stem, sizeof(stem), "pair_%04zu", i);
+    io::PairEntry e;
+    e.source = fs::absolute(out / (std::string(stem) + "_source.ply"));
+    e.target = fs::absolute(out / (std::string(stem) + "_target.ply"));
+    io::writePly(e.source, pairs[i].source);
+    io::writePly(e.target, pairs[i].target);
+    e.labels = {"selfsup"};
+    e.overlap = pairs[i].overlap;
+    e.T_target_source = pairs[i].T_target_source;
+    entries.push_back(e);
+  }
+  io::writePairsFile(out / "pairs.txt", entries);
+  std::printf("%zu of %ld pairs in %s\n", pairs.size(), count, (out / "pairs.txt").string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int runSim(const std::vector<std::string>& argv) {
+  const ArgSpec spec{{"--scenes", "--out", "--seed", "--fragments-per-scene", "--frames-per-fragment",
+                      "--first-scene", "--from-scan", "--pairs"},
+                     {"--quiet", "--help"}};
+  const Args args(argv, spec);
+  if (args.flag("--help")) {
+    std::cout << kHelp;
+    return 0;
+  }
+  if (!args.positional().empty()) throw UsageError{"sim takes no positional arguments (see pare sim --help)"};
+  const auto out = args.value("--out");
+  if (!out || out->empty()) throw UsageError{"sim needs --out DIR (see pare sim --help)"};
+  if (args.value("--from-scan")) {
+    if (args.value("--scenes")) throw UsageError{"--from-scan and --scenes do not go together"};
+    return runSelfSupervised(args, *out);
+  }
+  if (!args.value("--scenes")) throw UsageError{"sim needs --scenes N or --from-scan CLOUD (see pare sim --help)"};
+  return runScanSim(args, *out, !args.flag("--quiet"));
+}
+
+}  // namespace pare::cli

@@ -1,0 +1,113 @@
+// pare train: PARE-Net training on simulated / self-supervised pairs, validated on real ones.
+#ifdef PARE_WITH_TORCH
+#include "args.hpp"
+#include "verbs.hpp"
+
+#include <pare/error.hpp>
+#include <pare/learned/trainer.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+namespace pare::cli {
+namespace {
+
+const char* kHelp =
+    "usage: pare train --data DIR|PAIRS [DIR|PAIRS...] --out RUN_DIR [options]\n"
+    "Trains PARE-Net (parenet-spec.md §6-7: Adam lr 1e-4, weight decay 1e-6, x0.95 per epoch;\n"
+    "random rotation, noise, RandomCrop). Resumes when RUN_DIR holds a checkpoint.\n\n"
+    "  --data DIR|PAIRS       training pairs: a pairs file, or a folder with pairs.txt (pare sim)\n"
+    "  --out RUN_DIR          checkpoint-N.pt/.optim + checkpoint.state, log.csv (every loss term\n"
+    "                         per iteration), validation.csv, best.pt (best validation TR), last.pt\n"
+    "  --config NAME          3dmatch (default) or kitti\n"
+    "  --iterations N         total iterations of the run (default 1000; a resumed run continues)\n"
+    "  --validate PAIRS       held-out real pairs, evaluated every --validate-every iterations\n"
+    "  --validate-every K     default 500 (and at the end)\n"
+    "  --validate-limit N     only the first N validation pairs\n"
+    "  --checkpoint-every K   default 50\n"
+    "  --epoch N              iterations per epoch for the LR decay (default: number of pairs)\n"
+    "  --lr X                 initial learning rate (default 1e-4)\n"
+    "  --point-limit N        points per cloud after voxelisation (default 30000, spec §2.1)\n"
+    "  --no-crop              no RandomCrop\n"
+    "  --init MODEL           start from these weights\n"
+    "  --seed S               default 7351\n"
+    "  --threads N            default: all cores\n"
+    "  --quiet                no per-iteration lines\n\n"
+    "Stop any time (Ctrl-C): the next run with the same --out resumes from the last checkpoint.\n";
+
+std::string hms(double seconds) {
+  const long s = static_cast<long>(seconds + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+}  // namespace
+
+int runTrain(const std::vector<std::string>& argv) {
+  const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--validate-every", "--validate-limit",
+                      "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads"},
+                     {"--quiet", "--help", "--no-crop"}};
+  const Args args(argv, spec);
+  if (args.flag("--help")) {
+    std::cout << kHelp;
+    return 0;
+  }
+  TrainerConfig c;
+  if (const auto d = args.value("--data")) c.data.emplace_back(*d);
+  for (const auto& p : args.positional()) c.data.emplace_back(p);
+  if (c.data.empty()) throw UsageError{"train needs --data DIR|PAIRS (see pare train --help)"};
+  const auto out = args.value("--out");
+  if (!out) throw UsageError{"train needs --out RUN_DIR"};
+  c.outDir = *out;
+  c.configName = args.value("--config", "3dmatch");
+  const auto positive = [&args](const char* name, long fallback) {
+    const auto v = args.integer(name);
+    if (v && *v <= 0) throw UsageError{std::string(name) + " must be positive"};
+    return v ? *v : fallback;
+  };
+  c.iterations = positive("--iterations", c.iterations);
+  c.validateEvery = positive("--validate-every", c.validateEvery);
+  c.checkpointEvery = positive("--checkpoint-every", c.checkpointEvery);
+  c.iterationsPerEpoch = positive("--epoch", 0);
+  c.validationLimit = static_cast<std::size_t>(positive("--validate-limit", 0));
+  c.augment.pointLimit = static_cast<std::size_t>(positive("--point-limit", static_cast<long>(c.augment.pointLimit)));
+  c.seed = static_cast<std::uint64_t>(positive("--seed", static_cast<long>(c.seed)));
+  c.numThreads = static_cast<int>(positive("--threads", 0));
+  if (const auto lr = args.number("--lr")) {
+    if (!(*lr > 0.0)) throw UsageError{"--lr must be positive"};
+    c.learningRate = *lr;
+  }
+  if (args.flag("--no-crop")) c.augment.crop = false;
+  c.validation = args.value("--validate", "");
+  c.initWeights = args.value("--init", "");
+  const bool quiet = args.flag("--quiet");
+
+  TrainerCallbacks cb;
+  cb.onMessage = [](const std::string& m) { std::printf("pare train: %s\n", m.c_str()); std::fflush(stdout); };
+  cb.onIteration = [quiet](const TrainerIteration& r) {
+    if (!quiet) {
+      std::printf("[%ld/%ld] loss %.4f (coarse %.4f fine %.4f rotation %.4f) gt %ld pp %ld prec %.2f pts %ld/%ld "
+                  "lr %.3g %.1f s (data %.1f fwd %.1f bwd %.1f) ETA %s\n",
+                  r.iteration, r.total, r.loss, r.coarse, r.fine, r.rotation, r.gtNodeCorrespondences, r.patchPairs,
+                  r.coarsePrecision, r.refPoints, r.srcPoints, r.learningRate, r.seconds, r.dataSeconds,
+                  r.forwardSeconds, r.backwardSeconds, hms(r.etaSeconds).c_str());
+      std::fflush(stdout);
+    }
+    return true;
+  };
+  cb.onValidation = [](const TrainerValidation& v) {
+    std::printf("validation @%ld: TR %d/%d (%.1f%%), RR %.1f%%, IR %.1f%%, FMR %.1f%%, median RE %.2f deg TE %.3f m, "
+                "%.2f s/pair%s\n",
+                v.iteration, v.transformOk, v.pairs, 100 * v.tr, 100 * v.rr, 100 * v.ir, 100 * v.fmr, v.medianRe,
+                v.medianTe, v.medianSeconds, v.best ? "  [best]" : "");
+    std::fflush(stdout);
+  };
+  const TrainingSummary s = trainParenet(c, cb);
+  std::printf("trained iterations %ld..%ld; model %s\n", s.firstIteration, s.lastIteration,
+              (c.outDir / "last.pt").string().c_str());
+  return 0;
+}
+
+}  // namespace pare::cli
+#endif  // PARE_WITH_TORCH

@@ -1,0 +1,79 @@
+#pragma once
+/// @file trainer.hpp
+/// @brief PARE-Net training (parenet-spec.md §6, §7): Adam with the spec's step schedule, the
+///        §7.2 augmentation, resumable checkpoints, a CSV log of every loss term and validation
+///        on real pairs. No torch type in this header.
+
+#include <pare/train/augmentation.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pare {
+
+struct TrainerConfig {
+  std::string configName = "3dmatch";              ///< network configuration (3dmatch | kitti)
+  std::vector<std::filesystem::path> data;         ///< training pairs files (`pare sim` writes them)
+  std::filesystem::path validation;                ///< pairs file of held-out real pairs ("" = none)
+  std::filesystem::path outDir;                    ///< run folder: checkpoint, logs, best model
+  std::filesystem::path initWeights;               ///< start from this model ("" = seeded init)
+  long iterations = 1000;                          ///< total iterations of the run (resume continues)
+  long validateEvery = 500;                        ///< 0 = only at the end
+  long checkpointEvery = 50;
+  long iterationsPerEpoch = 0;                     ///< LR decay step; 0 = number of training pairs
+  double learningRate = 1e-4;                      ///< Adam, spec §7.1
+  double weightDecay = 1e-6;                       ///< coupled L2 (torch Adam), spec §7.1
+  double lrDecay = 0.95;                           ///< per epoch
+  std::uint64_t seed = 7351;
+  train::AugmentConfig augment;                    ///< §7.2 (point limit, rotation, noise, crop)
+  std::size_t validationLimit = 0;                 ///< first N validation pairs (0 = all)
+  int numThreads = 0;                              ///< 0 = all cores
+};
+
+/// What one iteration did (passed to the callback and written to log.csv).
+struct TrainerIteration {
+  long iteration = 0;  ///< 1-based, counted over resumes
+  long total = 0;
+  double learningRate = 0.0;
+  double coarse = 0.0, fine = 0.0, rotation = 0.0, loss = 0.0;
+  long gtNodeCorrespondences = 0, patchPairs = 0;
+  double coarsePrecision = 0.0;
+  long refPoints = 0, srcPoints = 0;
+  double seconds = 0.0;     ///< this iteration (data, forward, backward, step)
+  double dataSeconds = 0.0, forwardSeconds = 0.0, backwardSeconds = 0.0;  ///< parts of seconds
+  double etaSeconds = 0.0;  ///< for the rest of the run at the recent rate
+};
+
+/// One validation pass (also appended to validation.csv).
+struct TrainerValidation {
+  long iteration = 0;
+  int pairs = 0, transformOk = 0;
+  double tr = 0.0, rr = 0.0, ir = 0.0, fmr = 0.0, medianRe = 0.0, medianTe = 0.0, medianSeconds = 0.0;
+  bool best = false;  ///< best TR so far (ties: lower median RE); saved as best.pt
+};
+
+struct TrainerCallbacks {
+  /// After every iteration; return false to stop (a checkpoint is written first).
+  std::function<bool(const TrainerIteration&)> onIteration;
+  std::function<void(const TrainerValidation&)> onValidation;
+  std::function<void(const std::string&)> onMessage;  ///< resume, checkpoint and skip notices
+};
+
+struct TrainingSummary {
+  long firstIteration = 0;  ///< > 1 when resumed
+  long lastIteration = 0;
+  bool stopped = false;     ///< stopped by the callback before the end
+  std::vector<TrainerValidation> validations;
+};
+
+/// @brief Trains (or resumes, when outDir holds a checkpoint of the same configuration).
+///        Files in outDir: checkpoint.pt (+ .optim, .json), log.csv, validation.csv, best.pt,
+///        last.pt. Every write is atomic; a run interrupted at any point resumes from the last
+///        checkpoint and gives the same numbers as an uninterrupted one (same thread count).
+/// @throws pare::InvalidInput / pare::IoError naming the file on bad data or options.
+TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks& callbacks = {});
+
+}  // namespace pare

@@ -1,0 +1,387 @@
+// PARE-Net trainer: sample -> augmentation -> pyramid -> losses -> Adam step; checkpoints, logs,
+// validation on real pairs.
+#include "parenet_model.hpp"
+#include "preprocessing.hpp"
+
+#include <pare/error.hpp>
+#include <pare/eval/metrics.hpp>
+#include <pare/geometry/voxel_grid.hpp>
+#include <pare/io/atomic_file.hpp>
+#include <pare/io/cloud_io.hpp>
+#include <pare/io/pairs_file.hpp>
+#include <pare/learned/parenet.hpp>
+#include <pare/learned/trainer.hpp>
+
+#include <torch/serialize.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace pare {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Unbiased index in [0, n) from the run's generator (portable: no std distribution).
+std::size_t drawIndex(std::mt19937_64& rng, std::size_t n) {
+  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
+  std::uint64_t x;
+  do x = rng();
+  while (x >= limit);
+  return static_cast<std::size_t>(x % n);
+}
+
+/// Training pairs, loaded on first use and kept (voxelised at the network's input voxel).
+class PairSource {
+public:
+  PairSource(std::vector<io::PairEntry> entries, double voxel, double overlapRadius)
+      : entries_(std::move(entries)), voxel_(voxel), radius_(overlapRadius), cache_(entries_.size()) {}
+
+  [[nodiscard]] std::size_t size() const { return entries_.size(); }
+  [[nodiscard]] const io::PairEntry& entry(std::size_t i) const { return entries_[i]; }
+
+  struct Stored {
+    train::TrainingSample sample;
+    train::OverlapMasks masks;
+    double overlap = 0.0;
+  };
+
+  const Stored& get(std::size_t i) {
+    auto& slot = cache_[i];
+    if (!slot) {
+      const io::PairEntry& e = entries_[i];
+      Stored s;
+      s.sample.src = load(e.source);
+      s.sample.ref = load(e.target);
+      s.sample.T_ref_src = e.T_target_source;
+      s.masks = train::computeOverlapMasks(s.sample, radius_);
+      s.overlap = e.overlap >= 0.0 ? e.overlap : train::overlapRatio(s.sample, radius_);
+      slot = std::make_unique<Stored>(std::move(s));
+    }
+    return *slot;
+  }
+
+private:
+  std::vector<Eigen::Vector3f> load(const fs::path& file) const {
+    const PointCloud cloud = io::readCloud(file);
+    if (cloud.empty()) throw InvalidInput(file.string() + ": empty cloud");
+    auto v = gridSubsample(cloud.points, static_cast<float>(voxel_));
+    return v.size() >= cloud.size() * 95 / 100 ? cloud.points : v;
+  }
+
+  std::vector<io::PairEntry> entries_;
+  double voxel_, radius_;
+  std::vector<std::unique_ptr<Stored>> cache_;
+};
+
+std::vector<io::PairEntry> readTrainingPairs(const std::vector<fs::path>& data) {
+  std::vector<io::PairEntry> all;
+  for (const fs::path& d : data) {
+    const fs::path file = fs::is_directory(d) ? d / "pairs.txt" : d;
+    auto pairs = io::readPairsFile(file);
+    for (auto& p : pairs) {
+      if (!p.hasGroundTruth) throw InvalidInput(file.string() + ": line " + std::to_string(p.line) + ": training pair without ground truth");
+      all.push_back(std::move(p));
+    }
+  }
+  if (all.empty()) throw InvalidInput("no training pairs (give --data DIR|PAIRS)");
+  return all;
+}
+
+torch::Tensor toTensor(const Eigen::Isometry3d& T) {
+  torch::Tensor t = torch::empty({4, 4}, torch::kFloat32);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) t[r][c] = static_cast<float>(T.matrix()(r, c));
+  return t;
+}
+
+// ---- checkpoint files --------------------------------------------------------------------
+
+struct RunState {
+  long iteration = 0;
+  double bestTr = -1.0, bestRe = 0.0;
+  std::string rng;  ///< std::mt19937_64 text state
+  std::string config;
+};
+
+fs::path modelFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".pt"); }
+fs::path optimFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".optim"); }
+
+void writeState(const fs::path& dir, const RunState& s) {
+  io::writeFileAtomically(dir / "checkpoint.state", [&s](std::ostream& o) {
+    o << "pare-train-state 1\n"
+      << "config " << s.config << '\n'
+      << "iteration " << s.iteration << '\n';
+    o.precision(17);
+    o << "best_tr " << s.bestTr << '\n' << "best_re " << s.bestRe << '\n' << "rng " << s.rng << '\n';
+  });
+}
+
+bool readState(const fs::path& dir, RunState& s) {
+  const fs::path file = dir / "checkpoint.state";
+  std::ifstream in(file);
+  if (!in) return false;
+  std::string key, magic;
+  int version = 0;
+  if (!(in >> magic >> version) || magic != "pare-train-state" || version != 1) throw IoError(file, "not a training state file");
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const auto sp = line.find(' ');
+    if (sp == std::string::npos) continue;
+    key = line.substr(0, sp);
+    const std::string value = line.substr(sp + 1);
+    if (key == "config") s.config = value;
+    else if (key == "iteration") s.iteration = std::stol(value);
+    else if (key == "best_tr") s.bestTr = std::stod(value);
+    else if (key == "best_re") s.bestRe = std::stod(value);
+    else if (key == "rng") s.rng = value;
+  }
+  if (s.iteration <= 0 || s.rng.empty()) throw IoError(file, "incomplete training state");
+  return true;
+}
+
+/// Keeps the header and rows whose first field (iteration) is <= @p last.
+void truncateCsv(const fs::path& file, long last) {
+  std::ifstream in(file);
+  if (!in) return;
+  std::vector<std::string> keep;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header || (!line.empty() && std::stol(line.substr(0, line.find(','))) <= last)) keep.push_back(line);
+    header = false;
+  }
+  in.close();
+  io::writeFileAtomically(file, [&keep](std::ostream& o) {
+    for (const auto& l : keep) o << l << '\n';
+  });
+}
+
+void appendLine(const fs::path& file, const std::string& header, const std::string& line) {
+  const bool fresh = !fs::exists(file) || fs::file_size(file) == 0;
+  std::ofstream o(file, std::ios::app);
+  if (!o) throw IoError(file, "cannot append");
+  if (fresh) o << header << '\n';
+  o << line << '\n';
+  o.flush();
+  if (!o) throw IoError(file, "write failed");
+}
+
+std::string csvIteration(const TrainerIteration& r) {
+  std::ostringstream o;
+  o.precision(7);
+  o << r.iteration << ',' << r.learningRate << ',' << r.coarse << ',' << r.fine << ',' << r.rotation << ',' << r.loss
+    << ',' << r.gtNodeCorrespondences << ',' << r.patchPairs << ',' << r.coarsePrecision << ',' << r.refPoints << ','
+    << r.srcPoints << ',' << r.seconds << ',' << r.dataSeconds << ',' << r.forwardSeconds << ',' << r.backwardSeconds;
+  return o.str();
+}
+
+std::string csvValidation(const TrainerValidation& v) {
+  std::ostringstream o;
+  o.precision(7);
+  o << v.iteration << ',' << v.pairs << ',' << v.transformOk << ',' << v.tr << ',' << v.rr << ',' << v.ir << ','
+    << v.fmr << ',' << v.medianRe << ',' << v.medianTe << ',' << v.medianSeconds << ',' << (v.best ? 1 : 0);
+  return o.str();
+}
+
+const char* kIterationHeader =
+    "iteration,lr,coarse_loss,fine_loss,rotation_loss,loss,gt_node_corr,patch_pairs,coarse_precision,ref_points,"
+    "src_points,seconds,data_seconds,forward_seconds,backward_seconds";
+const char* kValidationHeader = "iteration,pairs,transform_ok,tr,rr,ir,fmr,median_re_deg,median_te_m,median_seconds,best";
+
+void copyParameters(ParenetModel& to, const ParenetModel& from) {
+  torch::NoGradGuard noGrad;
+  const auto a = to.net->named_parameters(true), b = from.net->named_parameters(true);
+  for (const auto& item : b) a[item.key()].copy_(item.value());
+  const auto c = to.net->named_buffers(true), d = from.net->named_buffers(true);
+  for (const auto& item : d) c[item.key()].copy_(item.value());
+}
+
+}  // namespace
+
+TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks& cb) {
+  const auto say = [&cb](const std::string& m) {
+    if (cb.onMessage) cb.onMessage(m);
+  };
+  if (config.outDir.empty()) throw InvalidInput("training needs an output folder (--out)");
+  if (config.iterations <= 0) throw InvalidInput("iterations must be positive");
+  if (const auto problems = train::validate(config.augment); !problems.empty()) throw InvalidInput(problems.front());
+  const ParenetConfig netConfig = parenetConfigByName(config.configName);
+  configureTorchThreads(config.numThreads);
+  fs::create_directories(config.outDir);
+
+  PairSource data(readTrainingPairs(config.data), netConfig.initVoxelSize, config.augment.overlapRadius);
+  std::vector<io::PairEntry> validation;
+  if (!config.validation.empty()) {
+    validation = io::readPairsFile(config.validation);
+    if (config.validationLimit > 0 && validation.size() > config.validationLimit) validation.resize(config.validationLimit);
+  }
+  const long perEpoch = config.iterationsPerEpoch > 0 ? config.iterationsPerEpoch : static_cast<long>(data.size());
+
+  std::shared_ptr<ParenetModel> model =
+      config.initWeights.empty() ? makeParenetModel(netConfig, config.seed) : loadParenetModel(config.initWeights);
+  if (model->net->config.outputDim != netConfig.outputDim || model->net->config.initVoxelSize != netConfig.initVoxelSize) {
+    throw InvalidInput(config.initWeights.string() + ": model configuration differs from '" + config.configName + "'");
+  }
+  torch::optim::Adam optimizer(model->net->parameters(),
+                               torch::optim::AdamOptions(config.learningRate).weight_decay(config.weightDecay));
+  std::mt19937_64 rng(config.seed);
+  RunState state;
+  state.config = config.configName;
+  TrainingSummary summary;
+  if (RunState saved; readState(config.outDir, saved)) {
+    if (saved.config != config.configName) {
+      throw InvalidInput((config.outDir / "checkpoint.state").string() + ": run was trained with config '" + saved.config + "'");
+    }
+    const auto loaded = loadParenetModel(modelFile(config.outDir, saved.iteration));
+    copyParameters(*model, *loaded);
+    torch::serialize::InputArchive archive;
+    try {
+      archive.load_from(optimFile(config.outDir, saved.iteration).string());
+      optimizer.load(archive);
+    } catch (const c10::Error& e) {
+      throw IoError(optimFile(config.outDir, saved.iteration), "corrupt optimizer state");
+    }
+    std::istringstream(saved.rng) >> rng;
+    state = saved;
+    truncateCsv(config.outDir / "log.csv", state.iteration);
+    truncateCsv(config.outDir / "validation.csv", state.iteration);
+    say("resumed from iteration " + std::to_string(state.iteration) + " in " + config.outDir.string());
+  }
+  summary.firstIteration = state.iteration + 1;
+
+  const auto checkpoint = [&](long it) {
+    const long previous = state.iteration;
+    saveParenetModel(*model, modelFile(config.outDir, it));
+    torch::serialize::OutputArchive archive;
+    optimizer.save(archive);
+    const fs::path optim = optimFile(config.outDir, it), tmp = optim.string() + ".tmp";
+    archive.save_to(tmp.string());
+    fs::rename(tmp, optim);
+    std::ostringstream r;
+    r << rng;
+    state.rng = r.str();
+    state.iteration = it;
+    writeState(config.outDir, state);
+    if (previous > 0 && previous != it) {
+      std::error_code ec;
+      fs::remove(modelFile(config.outDir, previous), ec);
+      fs::remove(optimFile(config.outDir, previous), ec);
+    }
+    say("checkpoint at iteration " + std::to_string(it));
+  };
+
+  std::map<fs::path, std::shared_ptr<const PointCloud>> valClouds;
+  const auto validate = [&](long it) {
+    const ParenetEngine engine(model);
+    const eval::MetricsConfig mc;
+    std::vector<eval::PairMetrics> rows;
+    for (const auto& pair : validation) {
+      for (const auto& f : {pair.source, pair.target}) {
+        if (!valClouds.count(f)) valClouds[f] = std::make_shared<PointCloud>(io::readCloud(f));
+      }
+      const auto& src = valClouds[pair.source];
+      const RegistrationResult r = engine.run({src, valClouds[pair.target], Eigen::Isometry3d::Identity()});
+      rows.push_back(eval::evaluateResult(r, pair.T_target_source, mc, nullptr, &src->points));
+      rows.back().name = pair.name();
+    }
+    model->net->train();
+    const eval::MetricsSummary s = eval::summarize(rows, mc);
+    TrainerValidation v;
+    v.iteration = it;
+    v.pairs = s.numPairs;
+    v.transformOk = s.numTransformOk;
+    v.tr = s.trPair;
+    v.rr = s.hasRmse ? s.rrPair : 0.0;
+    v.ir = s.hasIr ? s.irPair : 0.0;
+    v.fmr = s.hasIr ? s.fmrPair : 0.0;
+    v.medianRe = s.medianRe;
+    v.medianTe = s.medianTe;
+    v.medianSeconds = s.medianSeconds;
+    if (v.tr > state.bestTr || (v.tr == state.bestTr && v.medianRe < state.bestRe)) {
+      v.best = true;
+      state.bestTr = v.tr;
+      state.bestRe = v.medianRe;
+      saveParenetModel(*model, config.outDir / "best.pt");
+    }
+    appendLine(config.outDir / "validation.csv", kValidationHeader, csvValidation(v));
+    summary.validations.push_back(v);
+    if (cb.onValidation) cb.onValidation(v);
+  };
+
+  std::deque<double> recent;
+  model->net->train();
+  long it = state.iteration;
+  while (it < config.iterations) {
+    ++it;
+    const auto t0 = Clock::now();
+    const double lr = config.learningRate * std::pow(config.lrDecay, static_cast<double>((it - 1) / perEpoch));
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    std::optional<train::TrainingSample> sample;
+    for (int attempt = 0; attempt < 100 && !sample; ++attempt) {
+      const std::size_t i = drawIndex(rng, data.size());
+      const auto& stored = data.get(i);
+      sample = train::augmentSample(stored.sample, stored.masks, stored.overlap, config.augment, rng);
+    }
+    if (!sample) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
+    const learned::PyramidTensors pyramid = learned::buildPyramid(sample->ref, sample->src, netConfig);
+    TrainerIteration row;
+    row.dataSeconds = since(t0);
+    const auto tForward = Clock::now();
+    optimizer.zero_grad();
+    learned::TrainingLosses L = model->net->trainingLosses(pyramid, toTensor(sample->T_ref_src), rng);
+    row.forwardSeconds = since(tForward);
+    row.iteration = it;
+    row.total = config.iterations;
+    row.learningRate = lr;
+    row.coarse = L.coarse.item<double>();
+    row.fine = L.fine.item<double>();
+    row.rotation = L.rotation.item<double>();
+    row.loss = L.total.item<double>();
+    row.gtNodeCorrespondences = L.numGtNodeCorrespondences;
+    row.patchPairs = L.numPatchPairs;
+    row.coarsePrecision = L.coarsePrecision;
+    row.refPoints = static_cast<long>(sample->ref.size());
+    row.srcPoints = static_cast<long>(sample->src.size());
+    const auto tBackward = Clock::now();
+    if (std::isfinite(row.loss)) {
+      if (L.total.requires_grad()) {
+        L.total.backward();
+        optimizer.step();
+      }
+    } else {
+      say("iteration " + std::to_string(it) + ": non-finite loss, step skipped");
+    }
+    row.backwardSeconds = since(tBackward);
+    row.seconds = since(t0);
+    recent.push_back(row.seconds);
+    if (recent.size() > 20) recent.pop_front();
+    double mean = 0.0;
+    for (double s : recent) mean += s;
+    row.etaSeconds = mean / static_cast<double>(recent.size()) * static_cast<double>(config.iterations - it);
+    appendLine(config.outDir / "log.csv", kIterationHeader, csvIteration(row));
+    const bool keepGoing = !cb.onIteration || cb.onIteration(row);
+    const bool last = it == config.iterations || !keepGoing;
+    // Validation first: it may update the best TR, which the checkpoint state records.
+    if (!validation.empty() && ((config.validateEvery > 0 && it % config.validateEvery == 0) || last)) validate(it);
+    if (it % config.checkpointEvery == 0 || last) checkpoint(it);
+    if (!keepGoing) {
+      summary.stopped = true;
+      break;
+    }
+  }
+  saveParenetModel(*model, config.outDir / "last.pt");
+  summary.lastIteration = it;
+  return summary;
+}
+
+}  // namespace pare

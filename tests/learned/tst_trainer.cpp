@@ -1,0 +1,188 @@
+// The PARE-Net trainer on a tiny hand-made pair: it learns (every loss term falls when it
+// overfits one pair), and an interrupted-and-resumed run equals an uninterrupted one.
+#include <pare/error.hpp>
+#include <pare/io/cloud_io.hpp>
+#include <pare/io/pairs_file.hpp>
+#include <pare/learned/trainer.hpp>
+
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <fstream>
+#include <sstream>
+
+using namespace pare;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A room corner sampled every 5 cm: floor, two walls and a box, about 3 500 points.
+std::vector<Eigen::Vector3f> roomCorner() {
+  std::vector<Eigen::Vector3f> p;
+  const float s = 0.05f;
+  for (int i = 0; i < 32; ++i)
+    for (int j = 0; j < 32; ++j) {
+      const float a = static_cast<float>(i) * s, b = static_cast<float>(j) * s;
+      p.emplace_back(a, b, 0.0f);         // floor
+      p.emplace_back(a, 0.0f, b * 0.8f);  // wall y = 0
+      p.emplace_back(0.0f, a, b * 0.8f);  // wall x = 0
+    }
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) {
+      const float a = 0.8f + static_cast<float>(i) * s, b = 0.6f + static_cast<float>(j) * s;
+      p.emplace_back(a, b, 0.45f);  // box top
+      p.emplace_back(a, 0.6f, static_cast<float>(j) * s * 0.9f);  // box side
+    }
+  return p;
+}
+
+/// Writes a pair (src = the part with x < 1.2 moved by T⁻¹, ref = the part with x > 0.3) and
+/// its pairs file; returns the pairs file.
+fs::path writePair(const fs::path& dir) {
+  const auto all = roomCorner();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // T_ref_src
+  T.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.2, -0.1, 0.3);
+  PointCloud ref, src;
+  for (const auto& q : all) {
+    if (q.x() > 0.3f) ref.points.push_back(q);
+    if (q.x() < 1.2f) src.points.push_back((T.inverse() * q.cast<double>()).cast<float>());
+  }
+  io::writePly(dir / "ref.ply", ref);
+  io::writePly(dir / "src.ply", src);
+  io::PairEntry e;
+  e.source = dir / "src.ply";
+  e.target = dir / "ref.ply";
+  e.T_target_source = T;
+  e.labels = {"tiny"};
+  io::writePairsFile(dir / "pairs.txt", {e});
+  return dir / "pairs.txt";
+}
+
+std::vector<TrainerIteration> run(TrainerConfig c) {
+  std::vector<TrainerIteration> rows;
+  TrainerCallbacks cb;
+  cb.onIteration = [&rows](const TrainerIteration& r) {
+    rows.push_back(r);
+    return true;
+  };
+  (void)trainParenet(c, cb);
+  return rows;
+}
+
+std::string fileText(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// log.csv without the timing columns (the last four), which differ between runs.
+std::vector<std::string> lossRows(const fs::path& log) {
+  std::vector<std::string> rows;
+  std::istringstream in(fileText(log));
+  std::string line;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
+    rows.push_back(line);
+  }
+  return rows;
+}
+
+}  // namespace
+
+class TestTrainer : public QObject {
+  Q_OBJECT
+private Q_SLOTS:
+  void initTestCase();
+  void everyLossTermFallsWhenOverfittingOnePair();
+  void resumedRunEqualsUninterruptedRun();
+  void rejectsBadOptions();
+
+private:
+  QTemporaryDir tmp_;
+  fs::path pairs_;
+};
+
+void TestTrainer::initTestCase() {
+  QVERIFY(tmp_.isValid());
+  pairs_ = writePair(fs::path(tmp_.path().toStdString()));
+}
+
+void TestTrainer::everyLossTermFallsWhenOverfittingOnePair() {
+  TrainerConfig c;
+  c.data = {pairs_};
+  c.outDir = fs::path(tmp_.path().toStdString()) / "overfit";
+  c.iterations = 12;
+  c.checkpointEvery = 100;
+  c.learningRate = 1e-3;
+  c.numThreads = 1;
+  c.augment.rotate = false;
+  c.augment.noiseWidth = 0.0;
+  c.augment.crop = false;
+  c.augment.pointLimit = 0;
+  const auto rows = run(c);
+  QCOMPARE(rows.size(), std::size_t(12));
+  QVERIFY(rows.front().gtNodeCorrespondences > 10);
+  QVERIFY(rows.front().patchPairs > 10);
+  const auto mean = [&rows](std::size_t a, std::size_t b, double TrainerIteration::*field) {
+    double s = 0.0;
+    for (std::size_t i = a; i < b; ++i) s += rows[i].*field;
+    return s / static_cast<double>(b - a);
+  };
+  for (const auto& [name, field] : {std::pair{"coarse", &TrainerIteration::coarse}, std::pair{"fine", &TrainerIteration::fine},
+                                    std::pair{"rotation", &TrainerIteration::rotation}, std::pair{"total", &TrainerIteration::loss}}) {
+    const double first = mean(0, 3, field), last = mean(9, 12, field);
+    qInfo("%s loss: first 3 iterations %.4f, last 3 %.4f", name, first, last);
+    QVERIFY2(last < first, name);
+  }
+  QVERIFY(fs::exists(c.outDir / "last.pt"));
+  QCOMPARE(lossRows(c.outDir / "log.csv").size(), std::size_t(13));  // header + 12
+}
+
+void TestTrainer::resumedRunEqualsUninterruptedRun() {
+  TrainerConfig c;
+  c.data = {pairs_};
+  c.numThreads = 1;
+  c.iterations = 4;
+  c.checkpointEvery = 2;
+  c.augment.pointLimit = 2000;  // exercises the generator state across the resume
+  const fs::path base = tmp_.path().toStdString();
+  c.outDir = base / "straight";
+  (void)run(c);
+  // The same run cut after iteration 2; a crash after it left a log row of iteration 3 behind,
+  // which the resume must drop and redo.
+  c.outDir = base / "resumed";
+  c.iterations = 2;
+  (void)run(c);
+  { std::ofstream(c.outDir / "log.csv", std::ios::app) << "3,0,9,9,9,27,0,0,0,0,0,1,0,0,0\n"; }
+  c.iterations = 4;
+  const TrainingSummary resumed = trainParenet(c);
+  QCOMPARE(resumed.firstIteration, 3L);
+  QCOMPARE(resumed.lastIteration, 4L);
+  const fs::path resumedDir = c.outDir;
+  const auto a = lossRows(base / "straight" / "log.csv"), b = lossRows(resumedDir / "log.csv");
+  QCOMPARE(b.size(), a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) QCOMPARE(QString::fromStdString(b[i]), QString::fromStdString(a[i]));
+  // The same weights at the end, byte for byte.
+  QVERIFY(fileText(base / "straight" / "last.pt") == fileText(resumedDir / "last.pt"));
+}
+
+void TestTrainer::rejectsBadOptions() {
+  TrainerConfig c;
+  c.outDir = fs::path(tmp_.path().toStdString()) / "bad";
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));  // no data
+  c.data = {fs::path(tmp_.path().toStdString()) / "missing.txt"};
+  try {
+    (void)trainParenet(c);
+    QFAIL("missing pairs file accepted");
+  } catch (const Error& e) {
+    QVERIFY(QString(e.what()).contains("missing.txt"));
+  }
+  c.data = {pairs_};
+  c.configName = "nonsense";
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
+}
+
+QTEST_APPLESS_MAIN(TestTrainer)
+#include "tst_trainer.moc"
