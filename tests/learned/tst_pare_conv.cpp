@@ -126,6 +126,60 @@ private Q_SLOTS:
     QVERIFY(block->weightbank.grad().abs().sum().item<double>() > 0.0);
   }
 
+  void trainingGradientsMatchFiniteDifferences() {
+    // The training path (checkpointed kernel assembly, CorrelationNet with batch statistics, VN
+    // layers) in double precision: analytic gradients of a random linear functional of the
+    // output against central differences, for entries of every parameter and of the input
+    // features. A backward that dropped or mis-scaled a term would be off by O(1).
+    torch::manual_seed(31);
+    PareConvBlock geo(8);
+    PareConvResBlock res(6, 8, true);
+    geo->to(torch::kDouble);
+    res->to(torch::kDouble);
+    geo->train();
+    res->train();
+    geo->setQueryChunk(7);  // several chunks, so the per-chunk recomputation is exercised
+    res->setQueryChunk(7);
+    const auto opts = torch::TensorOptions().dtype(torch::kDouble);
+    const torch::Tensor support = torch::rand({40, 3}, opts);
+    const torch::Tensor queries = support.slice(0, 0, 18);
+    const torch::Tensor nbr = torch::randint(0, 40, {18, 9}, torch::kLong);
+    torch::Tensor feats = torch::randn({40, 6, 3}, opts).requires_grad_(true);
+    const torch::Tensor wGeo = torch::randn({18, 8, 3}, opts), wRes = torch::randn({18, 8, 3}, opts);
+    const auto objective = [&] {
+      return (geo->forward(queries, support, {}, nbr) * wGeo).sum() + (res->forward(queries, support, feats, nbr) * wRes).sum();
+    };
+    std::vector<torch::Tensor> params;
+    for (auto& p : geo->parameters()) params.push_back(p);
+    for (auto& p : res->parameters()) params.push_back(p);
+    params.push_back(feats);
+    for (auto& p : params) p.mutable_grad() = torch::Tensor();
+    objective().backward();
+    std::vector<torch::Tensor> analytic;
+    for (auto& p : params) {
+      QVERIFY(p.grad().defined());
+      analytic.push_back(p.grad().clone());
+    }
+    torch::NoGradGuard noGrad;
+    int checked = 0;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      torch::Tensor flat = params[i].view({-1});
+      for (int64_t j : {int64_t(0), flat.numel() / 2, flat.numel() - 1}) {
+        const double h = 1e-6, x0 = flat[j].item<double>();
+        flat[j] = x0 + h;
+        const double up = objective().item<double>();
+        flat[j] = x0 - h;
+        const double down = objective().item<double>();
+        flat[j] = x0;
+        const double numeric = (up - down) / (2 * h), exact = analytic[i].view({-1})[j].item<double>();
+        QVERIFY2(std::abs(numeric - exact) <= 1e-5 * std::max(1.0, std::abs(numeric)),
+                 qPrintable(QString("parameter %1 entry %2: analytic %3, numeric %4").arg(i).arg(j).arg(exact).arg(numeric)));
+        ++checked;
+      }
+    }
+    QVERIFY(checked >= 30);
+  }
+
   void fusedMatchesReferenceOnRandomInputs() {
     torch::manual_seed(21);
     PareConvResBlock block(24, 48, true);

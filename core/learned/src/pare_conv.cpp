@@ -34,24 +34,94 @@ void checkGeometry(const torch::Tensor& q, const torch::Tensor& s, const torch::
   }
 }
 
-/// Reference kernel assembly (spec §3.7/§3.8): for query rows [b, e) of the edge features
-/// edgeFeats(b, e) [c, K, 3, Cin] and scores [Nq, K, kernels]: Σ_k γ_k (E B)_k, unit-normalise
-/// every vector, mean over neighbours -> [Nq, 3, h]. Chunked over queries.
-torch::Tensor poolKernelResponses(const std::function<torch::Tensor(int64_t, int64_t)>& edgeFeats,
-                                  const torch::Tensor& scores, const torch::Tensor& bank,
-                                  int64_t kernels, int64_t half, int64_t chunk) {
-  const int64_t nq = scores.size(0);
-  const int64_t k = scores.size(1);
-  if (nq == 0) return torch::zeros({0, 3, half}, bank.options());
-  std::vector<torch::Tensor> parts;
-  for (int64_t b = 0; b < nq; b += chunk) {
-    const int64_t e = std::min(nq, b + chunk);
-    const torch::Tensor y = torch::matmul(edgeFeats(b, e), bank).view({e - b, k, 3, kernels, half});
-    const torch::Tensor z = (y * scores.slice(0, b, e).view({e - b, k, 1, kernels, 1})).sum(3);
-    parts.push_back(vnNormalizeCl(z, 0.0).mean(1));  // [c, 3, h]
+/// Kernel responses of query rows [b, e) (spec §3.7/§3.8): E·B = supportProj[idx] − queryProj
+/// + edge·edgeBank, [c, K, 3, kernels·h]. The first term is absent when supportProj is empty.
+torch::Tensor chunkResponses(const torch::Tensor& supportProj, const torch::Tensor& queryProj, const torch::Tensor& edge,
+                             const torch::Tensor& edgeBank, const torch::Tensor& idx) {
+  const int64_t c = edge.size(0), k = edge.size(1);
+  torch::Tensor y = torch::matmul(edge, edgeBank);  // [c, K, 3, cols]
+  if (supportProj.numel() > 0) {
+    y = y + supportProj.index_select(0, idx.reshape({-1})).view({c, k, 3, -1}) - queryProj.unsqueeze(1);
   }
-  return torch::cat(parts, 0);
+  return y;
 }
+
+/// Weighted by the CorrelationNet scores [c, K, kernels], summed over kernels, every vector
+/// unit-normalised, averaged over the K neighbours -> [c, 3, h].
+torch::Tensor poolChunk(const torch::Tensor& y, const torch::Tensor& scores, int64_t kernels, int64_t half) {
+  const int64_t c = y.size(0), k = y.size(1);
+  const torch::Tensor z = (y.view({c, k, 3, kernels, half}) * scores.view({c, k, 1, kernels, 1})).sum(3);
+  return vnNormalizeCl(z, 0.0).mean(1);
+}
+
+/// The reference kernel assembly as one autograd node that keeps only its inputs: the backward
+/// recomputes each query chunk's [c, K, 3, kernels·h] intermediates instead of storing them
+/// (activation checkpointing). Memory of a training step drops from all chunks of all blocks to
+/// one chunk; the cost is one more forward of the assembly.
+class CheckpointedPool : public torch::autograd::Function<CheckpointedPool> {
+public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& supportProj,
+                               const torch::Tensor& queryProj, const torch::Tensor& edge, const torch::Tensor& edgeBank,
+                               const torch::Tensor& scores, const torch::Tensor& idx, int64_t kernels, int64_t half,
+                               int64_t chunk) {
+    ctx->save_for_backward({supportProj, queryProj, edge, edgeBank, scores, idx});
+    ctx->saved_data["kernels"] = kernels;
+    ctx->saved_data["half"] = half;
+    ctx->saved_data["chunk"] = chunk;
+    return run(supportProj, queryProj, edge, edgeBank, scores, idx, kernels, half, chunk);
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list gradOutputs) {
+    const auto saved = ctx->get_saved_variables();
+    const torch::Tensor &supportProj = saved[0], &queryProj = saved[1], &edge = saved[2], &edgeBank = saved[3],
+                        &scores = saved[4], &idx = saved[5];
+    const int64_t kernels = ctx->saved_data["kernels"].toInt(), half = ctx->saved_data["half"].toInt(),
+                  chunk = ctx->saved_data["chunk"].toInt();
+    const torch::Tensor gradOut = gradOutputs[0];
+    const bool hasSupport = supportProj.numel() > 0;
+    torch::Tensor gSupport = hasSupport ? torch::zeros_like(supportProj) : torch::Tensor();
+    torch::Tensor gQuery = hasSupport ? torch::zeros_like(queryProj) : torch::Tensor();
+    torch::Tensor gBank = torch::zeros_like(edgeBank), gScores = torch::zeros_like(scores);
+    const int64_t nq = scores.size(0);
+    for (int64_t b = 0; b < nq; b += chunk) {
+      const int64_t e = std::min(nq, b + chunk);
+      torch::AutoGradMode enable(true);
+      const torch::Tensor sp = supportProj.detach().requires_grad_(hasSupport);
+      const torch::Tensor qp = queryProj.slice(0, b, e).detach().requires_grad_(hasSupport);
+      const torch::Tensor eb = edgeBank.detach().requires_grad_(true);
+      const torch::Tensor sc = scores.slice(0, b, e).detach().requires_grad_(true);
+      const torch::Tensor out =
+          poolChunk(chunkResponses(sp, qp, edge.slice(0, b, e), eb, idx.slice(0, b, e)), sc, kernels, half);
+      torch::autograd::variable_list inputs = {eb, sc};
+      if (hasSupport) inputs.insert(inputs.end(), {sp, qp});
+      const auto g = torch::autograd::grad({out}, inputs, {gradOut.slice(0, b, e)}, false, false, true);
+      if (g[0].defined()) gBank += g[0];
+      if (g[1].defined()) gScores.slice(0, b, e).copy_(g[1]);
+      if (hasSupport) {
+        if (g[2].defined()) gSupport += g[2];
+        if (g[3].defined()) gQuery.slice(0, b, e).copy_(g[3]);
+      }
+    }
+    return {gSupport, gQuery, torch::Tensor(), gBank, gScores, torch::Tensor(),
+            torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+
+  static torch::Tensor run(const torch::Tensor& supportProj, const torch::Tensor& queryProj, const torch::Tensor& edge,
+                           const torch::Tensor& edgeBank, const torch::Tensor& scores, const torch::Tensor& idx,
+                           int64_t kernels, int64_t half, int64_t chunk) {
+    const int64_t nq = scores.size(0);
+    if (nq == 0) return torch::zeros({0, 3, half}, scores.options());
+    std::vector<torch::Tensor> parts;
+    for (int64_t b = 0; b < nq; b += chunk) {
+      const int64_t e = std::min(nq, b + chunk);
+      const torch::Tensor y = chunkResponses(supportProj, queryProj.numel() ? queryProj.slice(0, b, e) : queryProj,
+                                             edge.slice(0, b, e), edgeBank, idx.slice(0, b, e));
+      parts.push_back(poolChunk(y, scores.slice(0, b, e), kernels, half));
+    }
+    return torch::cat(parts, 0);
+  }
+};
 
 }  // namespace
 
@@ -94,8 +164,7 @@ torch::Tensor PareConvBlockImpl::forwardCl(const torch::Tensor& queries, const t
   } else {
     const torch::Tensor g = localDescriptorsCl(queries, support, neighbors);  // [Nq, K, 3, 3]
     const torch::Tensor scores = score_net->scoresCl(g.view({-1, 3, 3})).view({g.size(0), g.size(1), kernels_});
-    const auto feats = [&g](int64_t b, int64_t e) { return g.slice(0, b, e); };
-    pooled = poolKernelResponses(feats, scores, weightbank, kernels_, half_, queryChunk_);
+    pooled = pooledResponses({}, {}, g, weightbank, scores, neighbors);
   }
   return unary->forwardCl(relu->forwardCl(pooled));
 }
@@ -159,13 +228,34 @@ torch::Tensor PareConvResBlockImpl::aggregateReference(const torch::Tensor& quer
   const int64_t k = neighbors.size(1);
   const torch::Tensor g = localDescriptorsCl(queries, support, neighbors);  // [Nq, K, 3, 3]
   const torch::Tensor scores = score_net->scoresCl(g.view({-1, 3, 3})).view({nq, k, kernels_});
-  const auto edgeFeats = [&](int64_t b, int64_t e) {
-    const torch::Tensor idx = neighbors.slice(0, b, e);
-    const torch::Tensor nb = feats.index_select(0, idx.reshape({-1})).view({e - b, k, 3, in_});
-    const torch::Tensor rel = g.slice(0, b, e).select(3, 0).unsqueeze(-1);  // p_ij [c, K, 3, 1]
-    return torch::cat({nb - nb.narrow(1, 0, 1), nb, rel}, 3);              // [c, K, 3, 2D+1]
-  };
-  return poolKernelResponses(edgeFeats, scores, weightbank, kernels_, half_, queryChunk_);
+  // The edge features [F_j - F_j1, F_j, p_ij] times the bank, without building them:
+  // E B = F_j (B_a + B_b) - F_j1 B_a + p_ij B_p. The two GEMMs run on points (K times fewer rows
+  // than edges) and stay differentiable; this is what makes training affordable on a CPU.
+  const torch::Tensor bankA = weightbank.narrow(0, 0, in_);
+  const torch::Tensor bankB = weightbank.narrow(0, in_, in_);
+  const int64_t cols = kernels_ * half_;
+  const torch::Tensor supportProj = torch::matmul(feats.reshape({-1, in_}), bankA + bankB).view({feats.size(0), 3, cols});
+  const torch::Tensor nearest = feats.index_select(0, neighbors.select(1, 0));
+  const torch::Tensor queryProj = torch::matmul(nearest.reshape({-1, in_}), bankA).view({nq, 3, cols});
+  const torch::Tensor rel = g.select(3, 0).unsqueeze(-1);  // p_ij [Nq, K, 3, 1]
+  return pooledResponses(supportProj, queryProj, rel, weightbank.narrow(0, 2 * in_, 1), scores, neighbors);
+}
+
+torch::Tensor PareConvBase::pooledResponses(const torch::Tensor& supportProj, const torch::Tensor& queryProj,
+                                            const torch::Tensor& edge, const torch::Tensor& edgeBank,
+                                            const torch::Tensor& scores, const torch::Tensor& neighbors) const {
+  const int64_t kernels = scores.size(2), half = edgeBank.size(1) / kernels;
+  const torch::Tensor sp = supportProj.defined() ? supportProj : torch::empty({0}, scores.options());
+  const torch::Tensor qp = queryProj.defined() ? queryProj : torch::empty({0}, scores.options());
+  if (torch::GradMode::is_enabled()) {
+    // Training: chunks of at most ~16 MB per [c, K, 3, kernels·h] temporary. Below glibc's mmap
+    // threshold they are recycled from the heap instead of being mapped and page-faulted in
+    // afresh for every operation (that alone cost about half of a training step).
+    const int64_t perQuery = edge.size(1) * 3 * edgeBank.size(1) * static_cast<int64_t>(sizeof(float));
+    const int64_t chunk = std::clamp<int64_t>((int64_t(16) << 20) / std::max<int64_t>(perQuery, 1), 8, queryChunk_);
+    return CheckpointedPool::apply(sp, qp, edge, edgeBank, scores, neighbors, kernels, half, chunk);
+  }
+  return CheckpointedPool::run(sp, qp, edge, edgeBank, scores, neighbors, kernels, half, queryChunk_);
 }
 
 }  // namespace pare::learned

@@ -28,6 +28,12 @@ public:
   [[nodiscard]] bool usesFused() const;
 
 protected:
+  /// The reference (differentiable) kernel assembly, checkpointed under grad mode: responses
+  /// supportProj[neighbors] − queryProj + edge·edgeBank (first term only when supportProj is
+  /// defined), weighted by @p scores [Nq, K, kernels], normalised, averaged -> [Nq, 3, h].
+  [[nodiscard]] torch::Tensor pooledResponses(const torch::Tensor& supportProj, const torch::Tensor& queryProj,
+                                              const torch::Tensor& edge, const torch::Tensor& edgeBank,
+                                              const torch::Tensor& scores, const torch::Tensor& neighbors) const;
   ConvImplementation impl_ = ConvImplementation::Auto;
   int64_t queryChunk_ = 4096;
 };

@@ -14,9 +14,10 @@ namespace pare {
 void configureTorchThreads(int numThreads) {
   static std::once_flag once;
   std::call_once(once, [] {
-    // Large tensors are freed and reallocated every layer; keep them in the heap instead of
-    // returning them to the kernel (mmap/munmap + page faults per layer cost ~10 % here).
-    mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+    // Tensors are freed and reallocated every layer; serve those up to glibc's largest mmap
+    // threshold (32 MiB) from the heap and keep freed memory there, instead of a fresh mmap (and
+    // its page faults) each time. Larger tensors still come from mmap.
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
     mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   });
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
