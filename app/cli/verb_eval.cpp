@@ -10,6 +10,7 @@
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
+#include <pare/train/augmentation.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -32,6 +33,9 @@ const char* kHelp =
     "  --fragments ROOT       where the 3DMatch fragments are\n"
     "  --csv per_pair.csv     per-pair rows\n"
     "  --limit N              only the first N pairs\n"
+    "  --rotate-source SEED   rotated benchmark: turn every source cloud by a random rotation\n"
+    "                         about its origin (parenet-spec.md §7.5, as the paper's Rotated\n"
+    "                         3DMatch/3DLoMatch; pair i uses seed SEED+i) and correct the GT\n"
     "  --quiet                no progress on stderr\n\n"
     "Exit code 0 when the evaluation ran (failed pairs are results, not errors), 2 when it\n"
     "could not run.\n\n";
@@ -69,14 +73,36 @@ std::shared_ptr<const PointCloud> cachedCloud(std::map<fs::path, std::shared_ptr
   return it->second;
 }
 
+/// A result on the rotated source (p' = R p) expressed for the original source: T·R, and the
+/// matches' source points turned back, so every metric (gt.info RMSE included) uses the pair's
+/// own ground truth and frame.
+void unrotateResult(RegistrationResult& r, const Eigen::Matrix3d& R) {
+  Eigen::Isometry3d rot = Eigen::Isometry3d::Identity();
+  rot.linear() = R;
+  r.T_target_source = r.T_target_source * rot;
+  const Eigen::Matrix3f Rt = R.transpose().cast<float>();
+  for (auto& m : r.pointMatches) m.source = Rt * m.source;
+}
+
+std::shared_ptr<const PointCloud> rotatedCloud(const PointCloud& cloud, const Eigen::Matrix3d& R) {
+  auto out = std::make_shared<PointCloud>(cloud);
+  const Eigen::Matrix3f Rf = R.cast<float>();
+  for (auto& p : out->points) p = Rf * p;
+  for (auto& n : out->normals) n = Rf * n;
+  return out;
+}
+
 eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const Job& job,
                           std::map<fs::path, std::shared_ptr<const PointCloud>>& cache,
-                          const eval::MetricsConfig& mc, const ProgressFn& progress) {
+                          const eval::MetricsConfig& mc, const ProgressFn& progress,
+                          const std::optional<Eigen::Matrix3d>& rotation) {
   eval::PairMetrics m;
   try {
     const auto src = cachedCloud(cache, pair.source);
     const auto tgt = cachedCloud(cache, pair.target);
-    const RegistrationResult r = engine.run({src, tgt, Eigen::Isometry3d::Identity()}, progress);
+    RegistrationResult r =
+        engine.run({rotation ? rotatedCloud(*src, *rotation) : src, tgt, Eigen::Isometry3d::Identity()}, progress);
+    if (rotation) unrotateResult(r, *rotation);
     const auto info = job.info.find({pair.scene, {pair.targetId, pair.sourceId}});
     m = eval::evaluateResult(r, pair.T_target_source, mc, info == job.info.end() ? nullptr : &info->second,
                              &src->points);
@@ -139,7 +165,7 @@ void writeCsv(const fs::path& file, const std::vector<eval::PairMetrics>& rows) 
 }  // namespace
 
 int runEval(const std::vector<std::string>& argv) {
-  ArgSpec spec{{"--csv", "--fragments", "--limit"}, {"--quiet", "--help"}};
+  ArgSpec spec{{"--csv", "--fragments", "--limit", "--rotate-source"}, {"--quiet", "--help"}};
   addEngineOptions(spec);
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -152,13 +178,20 @@ int runEval(const std::vector<std::string>& argv) {
   if (const auto limit = args.integer("--limit"); limit && *limit >= 0 && static_cast<std::size_t>(*limit) < job.pairs.size()) {
     job.pairs.resize(static_cast<std::size_t>(*limit));
   }
+  const auto rotateSeed = args.integer("--rotate-source");
+  if (rotateSeed && *rotateSeed < 0) throw UsageError{"--rotate-source needs a seed >= 0"};
   const eval::MetricsConfig mc;
   const bool showProgress = !args.flag("--quiet");
   std::map<fs::path, std::shared_ptr<const PointCloud>> cache;
   std::vector<eval::PairMetrics> rows;
   for (std::size_t i = 0; i < job.pairs.size(); ++i) {
     const std::string prefix = "[" + std::to_string(i + 1) + "/" + std::to_string(job.pairs.size()) + "] " + job.pairs[i].name();
-    rows.push_back(runPair(*engine, job.pairs[i], job, cache, mc, stderrProgress(prefix, showProgress)));
+    std::optional<Eigen::Matrix3d> rotation;
+    if (rotateSeed) {
+      std::mt19937_64 rng(static_cast<std::uint64_t>(*rotateSeed) + i);
+      rotation = train::rotatedBenchmarkRotation(rng);
+    }
+    rows.push_back(runPair(*engine, job.pairs[i], job, cache, mc, stderrProgress(prefix, showProgress), rotation));
     endProgressLine(showProgress);
     printRow(i + 1, job.pairs.size(), rows.back());
     std::fflush(stdout);

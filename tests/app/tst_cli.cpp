@@ -54,6 +54,7 @@ private Q_SLOTS:
   void badOptionsGiveExit2();
   void evalPairsFile();
   void evalReportsUnreadablePairAsFailure();
+  void evalRotatedSourceKeepsGroundTruthFrame();
 };
 
 void TestCli::helpForEveryVerb_data() {
@@ -61,6 +62,8 @@ void TestCli::helpForEveryVerb_data() {
   QTest::newRow("top") << QStringList{"--help"};
   QTest::newRow("register") << QStringList{"register", "--help"};
   QTest::newRow("eval") << QStringList{"eval", "--help"};
+  QTest::newRow("sim") << QStringList{"sim", "--help"};
+  QTest::newRow("train") << QStringList{"train", "--help"};
 }
 
 void TestCli::helpForEveryVerb() {
@@ -163,6 +166,20 @@ void TestCli::evalPairsFile() {
   const QStringList rows = QString::fromUtf8(f.readAll()).trimmed().split('\n');
   QCOMPARE(rows.size(), 3);  // header + 2 pairs
   QVERIFY(rows[1].startsWith("cloud_bin_1->cloud_bin_0,"));
+}
+
+void TestCli::evalRotatedSourceKeepsGroundTruthFrame() {
+  // The rotated benchmark turns the source by a large random rotation; FPFH is rotation
+  // invariant, so the pair still registers, and RE/TE are measured against the pair's own GT
+  // (a frame mix-up would show as an RE of tens of degrees).
+  PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
+  const QString pairs = QString::fromStdString((test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt").string());
+  const Run r = runPare({"eval", pairs, "--engine", "fpfh", "--limit", "1", "--rotate-source", "3", "--quiet"});
+  QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  const auto m = QRegularExpression(R"(RE +([0-9.]+) deg +TE +([0-9.]+) m)").match(r.out);
+  QVERIFY2(m.hasMatch(), qPrintable(r.out));
+  QVERIFY2(m.captured(1).toDouble() < 5.0 && m.captured(2).toDouble() < 0.15, qPrintable(r.out));
+  QVERIFY(runPare({"eval", pairs, "--rotate-source", "-1"}).exitCode == 2);
 }
 
 void TestCli::evalReportsUnreadablePairAsFailure() {

@@ -16,26 +16,11 @@ using namespace pare::train;
 
 namespace {
 
-std::vector<Eigen::Vector3f> randomCube(std::size_t n, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<Eigen::Vector3f> pts(n);
-  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
-  return pts;
-}
-
-Eigen::Isometry3d knownTransform() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(0.4, -1.2, 2.5);
-  return T;
-}
-
 /// ref random; src = T⁻¹ ref point by point, so src[i] ↔ ref[i] exactly (up to float rounding).
 TrainingSample exactPair(std::size_t n, std::uint32_t seed) {
   TrainingSample s;
-  s.ref = randomCube(n, seed);
-  s.T_ref_src = knownTransform();
+  s.ref = test::uniformPoints(n, seed, 0.0f, 1.0f);
+  s.T_ref_src = test::knownTransform();
   const Eigen::Isometry3d inv = s.T_ref_src.inverse();
   for (const auto& p : s.ref) s.src.push_back((inv * p.cast<double>()).cast<float>());
   return s;
@@ -380,7 +365,7 @@ void TestAugmentation::pointLimitKeepsMasksAligned() {
 void TestAugmentation::lowOverlapAfterCropIsRejected() {
   // src is ref moved 1.05 m along x: at most about 5 % of ref overlaps, < 10 % after any crop.
   TrainingSample stored;
-  stored.ref = randomCube(2000, 7);
+  stored.ref = test::uniformPoints(2000, 7, 0.0f, 1.0f);
   stored.src = stored.ref;
   stored.T_ref_src.translation() = Eigen::Vector3d(1.05, 0, 0);
   const OverlapMasks masks = computeOverlapMasks(stored, 0.1);

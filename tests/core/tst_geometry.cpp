@@ -15,21 +15,6 @@ using namespace pare;
 
 namespace {
 
-std::vector<Eigen::Vector3f> randomPoints(std::size_t n, std::uint32_t seed, float scale = 1.0f) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-scale, scale);
-  std::vector<Eigen::Vector3f> pts(n);
-  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
-  return pts;
-}
-
-Eigen::Isometry3d knownTransform() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(0.4, -1.2, 2.5);
-  return T;
-}
-
 }  // namespace
 
 class TestGeometry : public QObject {
@@ -49,7 +34,7 @@ private Q_SLOTS:
 };
 
 void TestGeometry::voxelGridMatchesBruteForce() {
-  const auto pts = randomPoints(5000, 1, 0.5f);
+  const auto pts = test::uniformPoints(5000, 1, -0.5f, 0.5f);
   const float v = 0.1f;
   const auto out = gridSubsample(pts, v);
   // Brute force: the spec's key, a std::map in ascending key order, double means.
@@ -86,7 +71,7 @@ void TestGeometry::voxelGridMatchesBruteForce() {
 }
 
 void TestGeometry::voxelGridRejectsBadVoxel() {
-  const auto pts = randomPoints(10, 2);
+  const auto pts = test::uniformPoints(10, 2, -1.0f, 1.0f);
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.0f));
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, -1.0f));
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, std::nanf("")));
@@ -112,8 +97,8 @@ void TestGeometry::voxelDownsampleKeepsAttributes() {
 }
 
 void TestGeometry::kdtreeKnnMatchesBruteForce() {
-  const auto support = randomPoints(2000, 3);
-  const auto queries = randomPoints(200, 4);
+  const auto support = test::uniformPoints(2000, 3, -1.0f, 1.0f);
+  const auto queries = test::uniformPoints(200, 4, -1.0f, 1.0f);
   const KdTree tree(support);
   const KnnTable table = tree.knnBatch(queries, 8);
   QCOMPARE(table.numQueries(), queries.size());
@@ -153,8 +138,8 @@ void TestGeometry::kdtreeRadius() {
 }
 
 void TestGeometry::kabschRecoversExactTransform() {
-  const auto src = randomPoints(50, 5);
-  const Eigen::Isometry3d T = knownTransform();
+  const auto src = test::uniformPoints(50, 5, -1.0f, 1.0f);
+  const Eigen::Isometry3d T = test::knownTransform();
   auto tgt = src;
   transformInPlace(tgt, T);
   const Eigen::Isometry3d est = weightedProcrustes(src, tgt);
@@ -168,8 +153,8 @@ void TestGeometry::kabschRecoversExactTransform() {
 }
 
 void TestGeometry::procrustesWeightsAndNoReflection() {
-  const auto src = randomPoints(40, 6);
-  const Eigen::Isometry3d T = knownTransform();
+  const auto src = test::uniformPoints(40, 6, -1.0f, 1.0f);
+  const Eigen::Isometry3d T = test::knownTransform();
   auto tgt = src;
   transformInPlace(tgt, T);
   std::vector<float> w(src.size(), 1.0f);
@@ -187,13 +172,13 @@ void TestGeometry::procrustesWeightsAndNoReflection() {
 
 void TestGeometry::procrustesRejectsBadInput() {
   QVERIFY_THROWS_EXCEPTION(InvalidInput,
-                           (void)weightedProcrustes(randomPoints(3, 1), randomPoints(4, 1)));
+                           (void)weightedProcrustes(test::uniformPoints(3, 1, -1.0f, 1.0f), test::uniformPoints(4, 1, -1.0f, 1.0f)));
   QVERIFY_THROWS_EXCEPTION(
-      InvalidInput, (void)weightedProcrustes(randomPoints(3, 1), randomPoints(3, 2), {0, 0, 0}));
+      InvalidInput, (void)weightedProcrustes(test::uniformPoints(3, 1, -1.0f, 1.0f), test::uniformPoints(3, 2, -1.0f, 1.0f), {0, 0, 0}));
 }
 
 void TestGeometry::rigidChecksAndPerturbation() {
-  const Eigen::Isometry3d T = knownTransform();
+  const Eigen::Isometry3d T = test::knownTransform();
   QVERIFY(isRigid(T.matrix()));
   Eigen::Matrix4d scaled = T.matrix();
   scaled.topLeftCorner<3, 3>() *= 1.01;

@@ -10,6 +10,7 @@
 #include <QTemporaryDir>
 
 #include <fstream>
+#include <tuple>
 
 using namespace pare;
 
@@ -156,18 +157,17 @@ void TestParenet::networkFromStoredInputsMatchesReference() {
     QVERIFY2(relRms <= relRmsTol && relMax <= 0.02,
              qPrintable(QString::fromStdString(cfg + " " + name + ": " + test::describeDiff(a, expected))));
   };
-  check("feats_l1", out.backbone.featsL1, "backbone/feats_l1.npy", 1e-4);
-  if (QTest::currentTestFailed()) return;
-  check("feats_l3", out.backbone.featsL3, "backbone/feats_l3.npy", 1e-3);
-  if (QTest::currentTestFailed()) return;
-  check("ri_feats_c", out.backbone.riFeatsC, "backbone/ri_feats_c.npy", 5e-3);
-  if (QTest::currentTestFailed()) return;
-  check("m_scores", out.backbone.mScores, "backbone/m_scores.npy", 1e-3);
-  if (QTest::currentTestFailed()) return;
-  check("ref_feats_c", out.coarse.refFeats, "transformer/ref_feats_c.npy", 5e-3);
-  if (QTest::currentTestFailed()) return;
-  check("src_feats_c", out.coarse.srcFeats, "transformer/src_feats_c.npy", 5e-3);
-  if (QTest::currentTestFailed()) return;
+  const std::vector<std::tuple<const char*, torch::Tensor, const char*, double>> stages = {
+      {"feats_l1", out.backbone.featsL1, "backbone/feats_l1.npy", 1e-4},
+      {"feats_l3", out.backbone.featsL3, "backbone/feats_l3.npy", 1e-3},
+      {"ri_feats_c", out.backbone.riFeatsC, "backbone/ri_feats_c.npy", 5e-3},
+      {"m_scores", out.backbone.mScores, "backbone/m_scores.npy", 1e-3},
+      {"ref_feats_c", out.coarse.refFeats, "transformer/ref_feats_c.npy", 5e-3},
+      {"src_feats_c", out.coarse.srcFeats, "transformer/src_feats_c.npy", 5e-3}};
+  for (const auto& [name, tensor, file, tol] : stages) {
+    check(name, tensor, file, tol);
+    if (QTest::currentTestFailed()) return;
+  }
   const torch::Tensor refCorr = test::fixture(cfg + "/coarse/ref_node_corr_indices.npy").to(torch::kLong);
   const torch::Tensor srcCorr = test::fixture(cfg + "/coarse/src_node_corr_indices.npy").to(torch::kLong);
   const int64_t n = refCorr.size(0);

@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include <random>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +28,21 @@ std::string poseErrorText(const Eigen::Isometry3d& expected, const Eigen::Isomet
   std::snprintf(buf, sizeof buf, "RE=%.4f deg TE=%.4f m", rotationErrorDeg(expected, actual),
                 translationError(expected, actual));
   return buf;
+}
+
+std::vector<Eigen::Vector3f> uniformPoints(std::size_t n, std::uint32_t seed, float lo, float hi) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(lo, hi);
+  std::vector<Eigen::Vector3f> pts(n);
+  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+  return pts;
+}
+
+Eigen::Isometry3d knownTransform() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.4, -1.2, 2.5);
+  return T;
 }
 
 }  // namespace pare::test

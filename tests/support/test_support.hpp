@@ -6,7 +6,9 @@
 #include <Eigen/Geometry>
 
 #include <filesystem>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace pare::test {
 
@@ -25,6 +27,11 @@ double translationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 
 /// "RE=..deg TE=..m" for failure messages.
 std::string poseErrorText(const Eigen::Isometry3d& expected, const Eigen::Isometry3d& actual);
+
+/// n points uniform in the cube [lo, hi)³ (std::mt19937 seeded with @p seed).
+std::vector<Eigen::Vector3f> uniformPoints(std::size_t n, std::uint32_t seed, float lo, float hi);
+/// A fixed, non-trivial rigid transform (0.7 rad about (1,2,3), translation (0.4, -1.2, 2.5)).
+Eigen::Isometry3d knownTransform();
 
 }  // namespace pare::test
 
