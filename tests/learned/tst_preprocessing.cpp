@@ -48,6 +48,15 @@ int unexplainedDifferences(const torch::Tensor& ours, const torch::Tensor& their
   return bad;
 }
 
+/// Our pyramid from the fixture's raw (level-0) points of @p config.
+learned::PyramidTensors pyramidFromFixturePoints(const std::string& config, learned::KnnOrder order) {
+  const std::string dir = config + "/inputs/";
+  const torch::Tensor l0 = test::fixture(dir + "points_l0.npy");
+  const int64_t nRef = test::fixture(dir + "lengths_l0.npy")[0].item<int64_t>();
+  return learned::buildPyramid(toVec(l0.narrow(0, 0, nRef)), toVec(l0.narrow(0, nRef, l0.size(0) - nRef)),
+                               parenetConfigByName(config), order);
+}
+
 }  // namespace
 
 class TestPreprocessing : public QObject {
@@ -101,11 +110,7 @@ void TestPreprocessing::tablesMatchReferenceUpToTies() {
   QFETCH(QString, config);
   const std::string dir = config.toStdString() + "/inputs/";
   PARE_REQUIRE_FIXTURES(dir);
-  const ParenetConfig c = parenetConfigByName(config.toStdString());
-  const torch::Tensor l0 = test::fixture(dir + "points_l0.npy");
-  const int64_t nRef = test::fixture(dir + "lengths_l0.npy")[0].item<int64_t>();
-  const learned::PyramidTensors p = learned::buildPyramid(toVec(l0.narrow(0, 0, nRef)),
-                                                          toVec(l0.narrow(0, nRef, l0.size(0) - nRef)), c);
+  const learned::PyramidTensors p = pyramidFromFixturePoints(config.toStdString(), learned::KnnOrder::Fast);
   struct Table { const char* file; torch::Tensor ours; int queryLevel, supportLevel; };
   const std::vector<Table> tables = {
       {"neighbors_l1", p.neighbors[0], 1, 1},   {"neighbors_l2", p.neighbors[1], 2, 2},
@@ -130,11 +135,7 @@ void TestPreprocessing::referenceHeapTablesAreIdentical() {
   QFETCH(QString, config);
   const std::string dir = config.toStdString() + "/inputs/";
   PARE_REQUIRE_FIXTURES(dir);
-  const ParenetConfig c = parenetConfigByName(config.toStdString());
-  const torch::Tensor l0 = test::fixture(dir + "points_l0.npy");
-  const int64_t nRef = test::fixture(dir + "lengths_l0.npy")[0].item<int64_t>();
-  const learned::PyramidTensors p = learned::buildPyramid(
-      toVec(l0.narrow(0, 0, nRef)), toVec(l0.narrow(0, nRef, l0.size(0) - nRef)), c, learned::KnnOrder::ReferenceHeap);
+  const learned::PyramidTensors p = pyramidFromFixturePoints(config.toStdString(), learned::KnnOrder::ReferenceHeap);
   const std::vector<std::pair<const char*, torch::Tensor>> tables = {
       {"neighbors_l1", p.neighbors[0]},     {"neighbors_l2", p.neighbors[1]},     {"neighbors_l3", p.neighbors[2]},
       {"subsampling_l0", p.subsampling[0]}, {"subsampling_l1", p.subsampling[1]}, {"subsampling_l2", p.subsampling[2]},
