@@ -29,7 +29,7 @@ std::string engineOptionsHelp() {
          "                       icp (local, from --init)\n"
          "  --weights FILE       parenet: model file (default resources/models/parenet-<config>.pt);\n"
          "                       'random' = untrained seeded weights (for speed tests only)\n"
-         "  --config NAME        parenet: 3dmatch (default) or kitti, when --weights is random\n"
+         "  --config NAME        parenet: 3dmatch (default), 3dmatch-5cm or kitti, when --weights is random\n"
          "  --voxel M            voxel size in metres (fpfh default " + std::to_string(f.voxelSize) +
          ", icp default " + std::to_string(i.voxelSize) + ")\n"
          "  --seed N             RANSAC seed (default " + std::to_string(f.seed) + ")\n"

@@ -19,7 +19,7 @@ const char* kHelp =
     "  --data DIR|PAIRS       training pairs: a pairs file, or a folder with pairs.txt (pare sim)\n"
     "  --out RUN_DIR          checkpoint-N.pt/.optim + checkpoint.state, log.csv (every loss term\n"
     "                         per iteration), validation.csv, best.pt (best validation TR), last.pt\n"
-    "  --config NAME          3dmatch (default) or kitti\n"
+    "  --config NAME          3dmatch (default), 3dmatch-5cm (5 cm input voxel, ~4x cheaper) or kitti\n"
     "  --iterations N         total iterations of the run (default 1000; a resumed run continues)\n"
     "  --validate PAIRS       held-out real pairs, evaluated every --validate-every iterations\n"
     "  --validate-every K     default 500 (and at the end)\n"

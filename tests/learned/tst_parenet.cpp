@@ -71,6 +71,7 @@ void TestParenet::parameterCounts_data() {
   QTest::addColumn<qlonglong>("total");
   QTest::newRow("3dmatch") << "3dmatch" << 3839984LL;
   QTest::newRow("kitti") << "kitti" << 2078128LL;
+  QTest::newRow("3dmatch-5cm") << "3dmatch-5cm" << 3839984LL;  // same network, coarser input
 }
 
 void TestParenet::parameterCounts() {
@@ -87,6 +88,13 @@ void TestParenet::saveLoadRoundTrip() {
   saveParenetModel(*a, file);
   const auto b = loadParenetModel(file);
   QCOMPARE(modelConfig(*b).name, std::string("kitti"));
+  // The input voxel travels with the model file (the workbench picks the configuration from it).
+  const auto c = makeParenetModel(parenetConfigByName("3dmatch-5cm"));
+  saveParenetModel(*c, dir.filePath("c.pt").toStdString());
+  const ParenetConfig cc = modelConfig(*loadParenetModel(dir.filePath("c.pt").toStdString()));
+  QCOMPARE(cc.initVoxelSize, 0.05);
+  QCOMPARE(cc.sigmaD, 0.2);
+  QCOMPARE(cc.acceptanceRadius, 0.2);
   const auto pa = a->net->named_parameters(true), pb = b->net->named_parameters(true);
   QCOMPARE(pa.size(), pb.size());
   for (const auto& p : pa) QVERIFY2(torch::equal(p.value(), pb[p.key()]), p.key().c_str());

@@ -12,7 +12,22 @@ double ParenetConfig::levelVoxel(int level) const {
 ParenetConfig parenetConfigByName(const std::string& name) {
   ParenetConfig c;
   if (name == "3dmatch") return c;
-  if (name != "kitti") throw InvalidInput("unknown PARE-Net config '" + name + "' (known: 3dmatch, kitti)");
+  if (name == "3dmatch-5cm") {
+    // Our extra indoor configuration: the same network on a 5 cm input voxel (about 4x fewer
+    // points, so about 4x cheaper to train on a CPU). Every geometric length of the 3DMatch
+    // configuration scales with the voxel; the benchmark's IR radius (0.1 m) does not.
+    c.name = "3dmatch-5cm";
+    c.initVoxelSize = 0.05;
+    c.sigmaD = 0.2;
+    c.acceptanceRadius = 0.2;
+    c.gtMatchingRadius = 0.1;
+    c.finePositiveRadius = 0.1;
+    c.fineNegativeRadius = 0.4;
+    return c;
+  }
+  if (name != "kitti") {
+    throw InvalidInput("unknown PARE-Net config '" + name + "' (known: 3dmatch, 3dmatch-5cm, kitti)");
+  }
   c.name = "kitti";
   c.initVoxelSize = 0.3;
   c.voxelRatio = 2.5;
