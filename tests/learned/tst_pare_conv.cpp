@@ -180,6 +180,41 @@ private Q_SLOTS:
     QVERIFY(checked >= 30);
   }
 
+  void trainingKernelMatchesReferenceOps() {
+    // The training kernels (default in grad mode) against the checkpointed torch ops
+    // (ConvImplementation::Reference): outputs and every gradient, float32, both block types.
+    torch::manual_seed(41);
+    PareConvBlock geo(32);
+    PareConvResBlock res(16, 32, true);
+    geo->train();
+    res->train();
+    const torch::Tensor support = torch::rand({300, 3});
+    const torch::Tensor queries = support.slice(0, 0, 120);
+    const torch::Tensor nbr = torch::randint(0, 300, {120, 35}, torch::kLong);
+    const torch::Tensor feats = torch::randn({300, 16, 3});
+    const torch::Tensor w = torch::randn({120, 32, 3});
+    std::vector<torch::Tensor> outs, grads;
+    for (const ConvImplementation impl : {ConvImplementation::Auto, ConvImplementation::Reference}) {
+      geo->setImplementation(impl);
+      res->setImplementation(impl);
+      for (auto& p : geo->parameters()) p.mutable_grad() = torch::Tensor();
+      for (auto& p : res->parameters()) p.mutable_grad() = torch::Tensor();
+      const torch::Tensor a = geo->forward(queries, support, {}, nbr);
+      const torch::Tensor b = res->forward(queries, support, feats, nbr);
+      ((a * w).sum() + (b * w).sum()).backward();
+      outs.push_back(torch::cat({a.flatten(), b.flatten()}));
+      std::vector<torch::Tensor> g;
+      for (auto& p : geo->parameters()) g.push_back(p.grad().flatten());
+      for (auto& p : res->parameters()) g.push_back(p.grad().flatten());
+      grads.push_back(torch::cat(g));
+    }
+    PARE_EXPECT_TENSOR_NEAR(outs[0], outs[1], 1e-4);  // float32, other summation order
+    const double scale = grads[1].abs().max().item<double>();
+    QVERIFY(scale > 0.0);
+    QVERIFY2(pt::maxAbsDiff(grads[0], grads[1]) <= 1e-4 * scale,
+             qPrintable(QString("max grad diff %1 of %2").arg(pt::maxAbsDiff(grads[0], grads[1])).arg(scale)));
+  }
+
   void fusedMatchesReferenceOnRandomInputs() {
     torch::manual_seed(21);
     PareConvResBlock block(24, 48, true);

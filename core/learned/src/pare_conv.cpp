@@ -1,6 +1,7 @@
 #include "pare_conv.hpp"
 
 #include "pare_conv_kernel.hpp"
+#include "pare_conv_train_kernel.hpp"
 
 #include <pare/error.hpp>
 
@@ -120,6 +121,27 @@ public:
       parts.push_back(poolChunk(y, scores.slice(0, b, e), kernels, half));
     }
     return torch::cat(parts, 0);
+  }
+};
+
+/// The same assembly through the training kernels (pare_conv_train_kernel.hpp): no per-edge
+/// tensors at all, forward or backward.
+class KernelPool : public torch::autograd::Function<KernelPool> {
+public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& supportProj,
+                               const torch::Tensor& queryProj, const torch::Tensor& edge, const torch::Tensor& edgeBank,
+                               const torch::Tensor& scores, const torch::Tensor& idx, int64_t kernels) {
+    ctx->save_for_backward({supportProj, queryProj, edge, edgeBank, scores, idx});
+    ctx->saved_data["kernels"] = kernels;
+    return trainKernelForward({supportProj, queryProj, edge, edgeBank, scores, idx, kernels});
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list gradOutputs) {
+    const auto s = ctx->get_saved_variables();
+    const TrainKernelGrads g =
+        trainKernelBackward({s[0], s[1], s[2], s[3], s[4], s[5], ctx->saved_data["kernels"].toInt()}, gradOutputs[0]);
+    return {g.supportProj, g.queryProj, torch::Tensor(), g.edgeBank, g.scores, torch::Tensor(), torch::Tensor()};
   }
 };
 
@@ -247,8 +269,12 @@ torch::Tensor PareConvBase::pooledResponses(const torch::Tensor& supportProj, co
   const int64_t kernels = scores.size(2), half = edgeBank.size(1) / kernels;
   const torch::Tensor sp = supportProj.defined() ? supportProj : torch::empty({0}, scores.options());
   const torch::Tensor qp = queryProj.defined() ? queryProj : torch::empty({0}, scores.options());
+  if (torch::GradMode::is_enabled() && impl_ != ConvImplementation::Reference && edge.device().is_cpu()) {
+    return KernelPool::apply(sp, qp, edge, edgeBank, scores, neighbors, kernels);
+  }
   if (torch::GradMode::is_enabled()) {
-    // Training: chunks of at most ~16 MB per [c, K, 3, kernels·h] temporary. Below glibc's mmap
+    // Reference torch ops (ConvImplementation::Reference), checkpointed: chunks of at most
+    // ~16 MB per [c, K, 3, kernels·h] temporary. Below glibc's mmap
     // threshold they are recycled from the heap instead of being mapped and page-faulted in
     // afresh for every operation (that alone cost about half of a training step).
     const int64_t perQuery = edge.size(1) * 3 * edgeBank.size(1) * static_cast<int64_t>(sizeof(float));
