@@ -44,21 +44,19 @@ struct Patches {
   torch::Tensor indices, masks, points, feats, scores, equiv;
 };
 
+/// Rows of @p src (plus the zero padding row) gathered by patch indices [P, K] -> [P, K, ...].
+torch::Tensor gatherPadded(const torch::Tensor& src, const torch::Tensor& indices) {
+  std::vector<int64_t> shape = {indices.size(0), indices.size(1)};
+  for (int64_t d = 1; d < src.dim(); ++d) shape.push_back(src.size(d));
+  return padded(src).index_select(0, indices.reshape({-1})).reshape(shape);
+}
+
 /// Gathers the patches of the matched nodes with the zero padding row (spec §5.1).
 Patches gatherPatches(const CloudView& v, const Partition& part, const torch::Tensor& nodeIdx) {
   Patches g;
   g.indices = part.nodeKnnIndices.index_select(0, nodeIdx);  // [P, K], sentinel = N1
   g.masks = part.nodeKnnMasks.index_select(0, nodeIdx);
-  const auto flat = g.indices.reshape({-1});
-  const auto shape = [&](const torch::Tensor& src) {
-    std::vector<int64_t> s = {g.indices.size(0), g.indices.size(1)};
-    for (int64_t d = 1; d < src.dim(); ++d) s.push_back(src.size(d));
-    return s;
-  };
-  const auto take = [&](const torch::Tensor& src) {
-    const torch::Tensor p = padded(src);
-    return p.index_select(0, flat).reshape(shape(p));
-  };
+  const auto take = [&g](const torch::Tensor& src) { return gatherPadded(src, g.indices); };
   g.points = take(v.pointsL1);
   g.feats = take(v.riFeatsF);
   g.scores = take(v.mScores);
@@ -128,9 +126,7 @@ TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, con
   GtNodeCorrespondences gt;
   {
     torch::NoGradGuard noGrad;
-    const auto patchPoints = [](const CloudView& v, const Partition& p) {
-      return padded(v.pointsL1).index_select(0, p.nodeKnnIndices.reshape({-1})).reshape({p.nodeKnnIndices.size(0), p.nodeKnnIndices.size(1), 3});
-    };
+    const auto patchPoints = [](const CloudView& v, const Partition& p) { return gatherPadded(v.pointsL1, p.nodeKnnIndices); };
     gt = gtNodeCorrespondences(ref.nodes, src.nodes, patchPoints(ref, rp), patchPoints(src, sp), rp.nodeKnnMasks,
                                sp.nodeKnnMasks, rp.nodeMasks, sp.nodeMasks, T, config.gtMatchingRadius);
   }
