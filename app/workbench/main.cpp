@@ -1,5 +1,5 @@
-// pare-workbench [SRC TGT] [--gt T.txt] [--engine fpfh|icp] [--run] [--view overlay|side-by-side]
-// [--screenshot FILE]: wiring only.
+// pare-workbench [SRC TGT] [--gt T.txt] [--engine parenet|fpfh|icp] [--weights FILE] [--run]
+// [--view overlay|side-by-side] [--screenshot FILE]: wiring only.
 
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
@@ -16,13 +16,20 @@
 
 namespace {
 
-/// --view and --engine become the session's view mode and default engine.
-void applyOptions(pare::ui::MainWindow& window, const pare::app::WorkbenchOptions& options) {
+/// --view, --weights and --engine become the session's view mode, model and default engine.
+/// Without --engine the default is PARE-Net when a model is bundled or given, else FPFH.
+void applyOptions(pare::ui::MainWindow& window, pare::app::WorkbenchOptions& options) {
   pare::ui::Session& session = window.session();
   pare::ui::ViewConfig view = session.viewConfig();
   pare::ui::viewModeFromString(options.view.toLatin1().constData(), view.mode);
   session.setViewConfig(view);
   pare::ui::EngineSettings engine = session.engineSettings();
+  engine.parenet.weights = options.weights.toStdString();
+  if (options.engine.isEmpty()) {
+    const bool haveModel = options.weights == QLatin1String("random") ||
+                           !pare::ui::parenetModelFile(engine.parenet).empty();
+    options.engine = haveModel ? QStringLiteral("parenet") : QStringLiteral("fpfh");
+  }
   engine.engine = options.engine.toStdString();
   session.setEngineSettings(engine);
 }
@@ -76,7 +83,7 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName(QStringLiteral("pare-workbench"));
   QApplication::setApplicationVersion(QStringLiteral("0.1.0"));
 
-  const auto options = pare::app::parseWorkbenchOptions(QApplication::arguments());
+  auto options = pare::app::parseWorkbenchOptions(QApplication::arguments());
   if (!options) {
     return 2;
   }

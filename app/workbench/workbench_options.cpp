@@ -56,9 +56,16 @@ namespace {
 struct OptionSet {
   QCommandLineOption gt{QStringLiteral("gt"), QStringLiteral("ground-truth T_target_source file"),
                         QStringLiteral("T.txt")};
-  QCommandLineOption engine{QStringLiteral("engine"),
-                            QStringLiteral("engine of --run: fpfh (default) or icp"),
-                            QStringLiteral("fpfh|icp"), QStringLiteral("fpfh")};
+  QCommandLineOption engine{
+      QStringLiteral("engine"),
+      QStringLiteral("engine of --run: parenet, fpfh or icp (default: parenet when a model is "
+                     "bundled or given, else fpfh)"),
+      QStringLiteral("parenet|fpfh|icp")};
+  QCommandLineOption weights{
+      QStringLiteral("weights"),
+      QStringLiteral("PARE-Net model file (default: the bundled resources/models/"
+                     "parenet-3dmatch.pt); 'random' = untrained weights, for speed tests"),
+      QStringLiteral("FILE")};
   QCommandLineOption run{QStringLiteral("run"),
                          QStringLiteral("run the engine (--engine) after loading")};
   QCommandLineOption view{QStringLiteral("view"),
@@ -78,7 +85,7 @@ void describe(QCommandLineParser& parser, const OptionSet& set) {
                                QStringLiteral("[SRC"));
   parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"),
                                QStringLiteral("TGT]"));
-  parser.addOptions({set.gt, set.engine, set.run, set.view, set.screenshot});
+  parser.addOptions({set.gt, set.engine, set.weights, set.run, set.view, set.screenshot});
 }
 
 /// The option values; false after printing an error for an invalid one.
@@ -87,10 +94,12 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set,
   options.groundTruth = parser.value(set.gt);
   options.run = parser.isSet(set.run);
   options.engine = parser.value(set.engine);
+  options.weights = parser.value(set.weights);
   options.view = parser.value(set.view);
   options.screenshot = parser.value(set.screenshot);
-  if (options.engine != QLatin1String("fpfh") && options.engine != QLatin1String("icp")) {
-    printError(QStringLiteral("--engine: expected fpfh or icp, got %1").arg(options.engine));
+  if (!options.engine.isEmpty() && options.engine != QLatin1String("parenet") &&
+      options.engine != QLatin1String("fpfh") && options.engine != QLatin1String("icp")) {
+    printError(QStringLiteral("--engine: expected parenet, fpfh or icp, got %1").arg(options.engine));
     return false;
   }
   if (options.view != QLatin1String("overlay") && options.view != QLatin1String("side-by-side")) {

@@ -1,6 +1,6 @@
 #pragma once
-// pare-workbench command line: [SRC TGT] [--gt T.txt] [--engine fpfh|icp] [--run]
-// [--view overlay|side-by-side] [--screenshot FILE].
+// pare-workbench command line: [SRC TGT] [--gt T.txt] [--engine parenet|fpfh|icp]
+// [--weights FILE] [--run] [--view overlay|side-by-side] [--screenshot FILE].
 
 #include <QString>
 #include <QStringList>
@@ -13,7 +13,10 @@ struct WorkbenchOptions {
   QString source;      ///< cloud file; the bundled sample when no positional arguments
   QString target;      ///< cloud file
   QString groundTruth; ///< optional T_target_source file
-  QString engine = QStringLiteral("fpfh");     ///< engine of --run
+  /// Engine of --run and of Registration > Run: parenet when a model is bundled (or given with
+  /// --weights), else fpfh; --engine overrides.
+  QString engine;
+  QString weights;     ///< PARE-Net model file (or "random"); empty = the bundled one
   bool run = false;                            ///< start the engine right after loading
   QString view = QStringLiteral("overlay");    ///< "overlay" or "side-by-side"
   QString screenshot;  ///< non-empty: render, save this PNG, exit

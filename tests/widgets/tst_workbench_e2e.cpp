@@ -1,11 +1,13 @@
 // Scripted end to end in one process (run under xvfb-run): load the bundled sample, run FPFH,
 // browse and accept a hypothesis, undo / redo, export every format, save and restore the
-// workspace.
+// workspace, refine with ICP, run PARE-Net (the bundled model when there is one, else untrained
+// weights) and check its superpoint layers.
 
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/cloud_view.hpp>
+#include <pare/widgets/engine_settings.hpp>
 #include <pare/widgets/exports.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
@@ -26,6 +28,7 @@
 #include <QTemporaryDir>
 #include <QUndoStack>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 
@@ -54,6 +57,8 @@ private Q_SLOTS:
   void exportsEveryFormat();
   void workspaceRestoresTheSession();
   void runnerUpButtonPreviewsTheSecondPose();
+  void icpRefinesTheCurrentAlignment();
+  void parenetFillsItsLayers();
 
 private:
   template <typename T>
@@ -248,6 +253,60 @@ void TestWorkbenchE2e::runnerUpButtonPreviewsTheSecondPose() {
           .representative;
   QCOMPARE(session.previewHypothesis(), expected);
   qInfo("runner-up pose has %.0f%% of the winner's support", 100.0 * session.ambiguity()->ratio);
+}
+
+void TestWorkbenchE2e::icpRefinesTheCurrentAlignment() {
+  auto& session = window_->session();
+  session.setPreviewHypothesis(-1);
+  const int before = session.undoStack().index();
+  const Eigen::Isometry3d T_gt = pare::io::readTransform(samplePath("gt.npy").toStdString());
+  const double reBefore = pare::test::rotationErrorDeg(T_gt, session.alignment());
+  QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
+  child<QAction>("actionRunIcp")->trigger();
+  QVERIFY(ended.wait(300000));
+  QCOMPARE(ended.takeFirst().at(0).toBool(), true);
+  QCOMPARE(window_->lastResult()->engine, std::string("icp"));
+  QCOMPARE(session.undoStack().index(), before + 1);
+  // ICP starts from the FPFH alignment on screen and stays at (or moves closer to) the truth.
+  PARE_EXPECT_POSE_NEAR(T_gt, session.alignment(), std::max(reBefore, 5.0), 0.2);
+}
+
+void TestWorkbenchE2e::parenetFillsItsLayers() {
+  auto& session = window_->session();
+  pare::ui::EngineSettings settings = session.engineSettings();
+  const bool bundled = !pare::ui::parenetModelFile(settings.parenet).empty();
+  if (!bundled) {
+    settings.parenet.weights = "random";  // the layers do not need a trained model
+    qInfo("no bundled PARE-Net model: untrained weights, no pose check");
+  }
+  session.setEngineSettings(settings);
+  QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
+  child<QAction>("actionRunParenet")->trigger();
+  QVERIFY(ended.wait(300000));
+  QVERIFY2(ended.first().at(0).toBool(), qPrintable(ended.first().at(1).toString()));
+  const pare::RegistrationResult& r = *window_->lastResult();
+  QCOMPARE(r.engine, std::string("parenet"));
+  QVERIFY(!r.sourceSuperpoints.empty() && !r.targetSuperpoints.empty());
+  QCOMPARE(r.superpointMatches.size(), std::size_t{256});  // 3dmatch: 256 coarse matches
+  if (bundled) {
+    const Eigen::Isometry3d T_gt = pare::io::readTransform(samplePath("gt.npy").toStdString());
+    PARE_EXPECT_POSE_NEAR(T_gt, session.alignment(), 15.0, 0.3);
+  }
+  // The legend counts what the engine produced, and the PARE-Net layers are listed.
+  auto* layers = child<QListView>("layerList");
+  QStringList names;
+  for (int row = 0; row < layers->model()->rowCount(); ++row) {
+    names << layers->model()->index(row, 0).data().toString();
+  }
+  const QString all = names.join(QLatin1Char('|'));
+  QVERIFY2(all.contains(QStringLiteral("Superpoints (%1)")
+                            .arg(r.sourceSuperpoints.size() + r.targetSuperpoints.size())),
+           qPrintable(all));
+  QVERIFY2(all.contains(QStringLiteral("Superpoint matches (256)")), qPrintable(all));
+  auto* table = child<QTableView>("hypothesisTable");
+  QCOMPARE(table->model()->rowCount(), static_cast<int>(r.hypotheses.size()));
+  QVERIFY(child<QLabel>("metric_timings")->text().contains(QStringLiteral("backbone")));
+  saveScreenshot(QStringLiteral("e2e_parenet.png"));
 }
 
 int main(int argc, char** argv) {

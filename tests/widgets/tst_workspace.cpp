@@ -47,6 +47,10 @@ Workspace sampleWorkspace() {
   w.engineSettings.fpfh.mutualFilter = false;
   w.engineSettings.icp.method = pare::IcpMethod::Gicp;
   w.engineSettings.icp.maxCorrespondenceDistance = 0.123456789;
+  w.engineSettings.parenet.weights = "/models/run 7/best.pt";
+  w.engineSettings.parenet.config = "3dmatch-5cm";
+  w.engineSettings.parenet.engine.referenceKnnOrder = true;
+  w.engineSettings.parenet.engine.numThreads = 3;
   w.viewConfig.mode = pare::ui::ViewMode::SideBySide;
   w.viewConfig.colorMode = pare::ui::ColorMode::Height;
   w.viewConfig.pointSize = 3.5f;
@@ -96,6 +100,12 @@ void TestWorkspace::jsonRoundTripIsExact() {
   QCOMPARE(back.engineSettings.fpfh.maxIterations, pare::FpfhRansacConfig{}.maxIterations);
   QCOMPARE(back.engineSettings.icp.method, pare::IcpMethod::Gicp);
   QCOMPARE(back.engineSettings.icp.maxCorrespondenceDistance, 0.123456789);
+  QCOMPARE(back.engineSettings.parenet.weights, std::string("/models/run 7/best.pt"));
+  QCOMPARE(back.engineSettings.parenet.config, std::string("3dmatch-5cm"));
+  QCOMPARE(back.engineSettings.parenet.engine.referenceKnnOrder, true);
+  QCOMPARE(back.engineSettings.parenet.engine.numThreads, 3);
+  QCOMPARE(back.engineSettings.parenet.engine.voxelizeInput,
+           pare::ParenetEngineConfig{}.voxelizeInput);
   QVERIFY(back.viewConfig == original.viewConfig);
 }
 

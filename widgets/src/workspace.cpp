@@ -32,6 +32,9 @@ struct Writer {
   void operator()(const char* key, const std::uint64_t& v) {
     object[QLatin1String(key)] = QString::number(v);  // exact beyond 2^53
   }
+  void operator()(const char* key, const std::string& v) {
+    object[QLatin1String(key)] = QString::fromStdString(v);
+  }
 };
 
 /// Reads fields that are present; absent or mistyped ones keep their value.
@@ -47,6 +50,10 @@ struct Reader {
     bool ok = false;
     const auto parsed = object[QLatin1String(key)].toString().toULongLong(&ok);
     v = ok ? parsed : v;
+  }
+  void operator()(const char* key, std::string& v) {
+    const QJsonValue value = object[QLatin1String(key)];
+    v = value.isString() ? value.toString().toStdString() : v;
   }
 };
 
@@ -78,6 +85,15 @@ void bindIcp(Visitor& v, Config& c) {
   v("rotation_epsilon_deg", c.rotationEpsilonDeg);
   v("normal_radius_factor", c.normalRadiusFactor);
   v("num_threads", c.numThreads);
+}
+
+template <typename Visitor, typename Config>
+void bindParenet(Visitor& v, Config& c) {
+  v("weights", c.weights);
+  v("config", c.config);
+  v("voxelize_input", c.engine.voxelizeInput);
+  v("reference_knn_order", c.engine.referenceKnnOrder);
+  v("num_threads", c.engine.numThreads);
 }
 
 template <typename Visitor, typename Config>
@@ -119,9 +135,12 @@ QJsonObject engineJson(const EngineSettings& settings) {
   Writer icp;
   bindIcp(icp, settings.icp);
   icp.object[QStringLiteral("method")] = QLatin1String(toString(settings.icp.method));
+  Writer parenet;
+  bindParenet(parenet, settings.parenet);
   return {{QStringLiteral("name"), QString::fromStdString(settings.engine)},
           {QStringLiteral("fpfh"), fpfh.object},
-          {QStringLiteral("icp"), icp.object}};
+          {QStringLiteral("icp"), icp.object},
+          {QStringLiteral("parenet"), parenet.object}};
 }
 
 EngineSettings engineFromJson(const QJsonObject& object) {
@@ -131,6 +150,8 @@ EngineSettings engineFromJson(const QJsonObject& object) {
   bindFpfh(fpfh, settings.fpfh);
   Reader icp{object[QStringLiteral("icp")].toObject()};
   bindIcp(icp, settings.icp);
+  Reader parenet{object[QStringLiteral("parenet")].toObject()};
+  bindParenet(parenet, settings.parenet);
   const QString method = icp.object[QStringLiteral("method")].toString();
   if (!method.isEmpty()) {
     settings.icp.method = icpMethodFromString(method.toStdString());

@@ -26,7 +26,9 @@ ParenetConfig parenetConfigByName(const std::string& name) {
     return c;
   }
   if (name != "kitti") {
-    throw InvalidInput("unknown PARE-Net config '" + name + "' (known: 3dmatch, 3dmatch-5cm, kitti)");
+    std::string known;
+    for (const std::string& n : parenetConfigNames()) known += (known.empty() ? "" : ", ") + n;
+    throw InvalidInput("unknown PARE-Net config '" + name + "' (known: " + known + ")");
   }
   c.name = "kitti";
   c.initVoxelSize = 0.3;
@@ -46,6 +48,8 @@ ParenetConfig parenetConfigByName(const std::string& name) {
   c.evalInlierRadius = 1.0;
   return c;
 }
+
+std::vector<std::string> parenetConfigNames() { return {"3dmatch", "3dmatch-5cm", "kitti"}; }
 
 std::vector<std::string> validate(const ParenetConfig& c) {
   std::vector<std::string> p;

@@ -87,6 +87,10 @@ void buildFileMenu(MainWindow& window) {
 
 void buildRegistrationMenu(MainWindow& window) {
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&Registration"));
+  new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &PARE-Net"),
+                                       QStringLiteral("actionRunParenet"),
+                                       QKeySequence(QStringLiteral("Ctrl+Shift+R"))),
+                            window, QStringLiteral("parenet"));
   new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &FPFH + RANSAC"),
                                        QStringLiteral("actionRunFpfh"),
                                        QKeySequence(QStringLiteral("Ctrl+R"))),

@@ -4,6 +4,10 @@
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QLineEdit>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QLabel>
@@ -47,9 +51,44 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
       icpVoxel_(metres(10.0, this)),
       icpDistance_(metres(100.0, this)),
       icpIterations_(count(1, 100000, this)),
+      parenetWeights_(new QLineEdit(this)),
+      parenetConfig_(new QComboBox(this)),
+      parenetThreads_(count(0, 256, this)),
+      parenetVoxelize_(new QCheckBox(QStringLiteral("voxelise input at the model's voxel"), this)),
+      parenetExactKnn_(new QCheckBox(QStringLiteral("exact reference k-NN order (slower)"), this)),
+      parenetModel_(new QLabel(this)),
       problems_(new QLabel(this)) {
   setWindowTitle(QStringLiteral("Engine settings"));
-  engine_->addItems({QStringLiteral("fpfh"), QStringLiteral("icp")});
+  for (const std::string& name : engineNames()) {
+    engine_->addItem(QString::fromStdString(name));
+  }
+  for (const std::string& name : parenetConfigNames()) {
+    parenetConfig_->addItem(QString::fromStdString(name));
+  }
+  parenetWeights_->setObjectName(QStringLiteral("parenetWeights"));
+  parenetWeights_->setPlaceholderText(QStringLiteral("bundled model of the config"));
+  parenetWeights_->setToolTip(QStringLiteral(
+      "A model file (.pt) saved by pare train; empty = the bundled model of the config; "
+      "'random' = untrained weights (speed tests only)"));
+  parenetThreads_->setSpecialValueText(QStringLiteral("all cores"));
+  parenetModel_->setWordWrap(true);
+  auto* parenet = new QGroupBox(QStringLiteral("PARE-Net"), this);
+  auto* parenetForm = new QFormLayout(parenet);
+  auto* weightsRow = new QHBoxLayout;
+  auto* browse = new QPushButton(QStringLiteral("Browse..."), this);
+  weightsRow->addWidget(parenetWeights_);
+  weightsRow->addWidget(browse);
+  parenetForm->addRow(QStringLiteral("Model file"), weightsRow);
+  parenetForm->addRow(QStringLiteral("Config"), parenetConfig_);
+  parenetForm->addRow(QStringLiteral("Threads"), parenetThreads_);
+  parenetForm->addRow(parenetVoxelize_);
+  parenetForm->addRow(parenetExactKnn_);
+  parenetForm->addRow(parenetModel_);
+  connect(browse, &QPushButton::clicked, this, &EngineSettingsDialog::browseWeights);
+  connect(parenetWeights_, &QLineEdit::textChanged, this, &EngineSettingsDialog::validateFields);
+  connect(parenetConfig_, &QComboBox::currentTextChanged, this,
+          &EngineSettingsDialog::validateFields);
+  connect(engine_, &QComboBox::currentTextChanged, this, &EngineSettingsDialog::validateFields);
   icpMethod_->addItems({QStringLiteral("point-to-point"), QStringLiteral("point-to-plane"),
                         QStringLiteral("gicp")});
   fpfhDistance_->setRange(0.1, 100.0);
@@ -73,6 +112,7 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
   auto* top = new QFormLayout;
   top->addRow(QStringLiteral("Run engine"), engine_);
   layout->addLayout(top);
+  layout->addWidget(parenet);
   layout->addWidget(fpfh);
   layout->addWidget(icp);
   layout->addWidget(problems_);
@@ -99,6 +139,11 @@ EngineSettings EngineSettingsDialog::config() const {
   s.icp.voxelSize = icpVoxel_->value();
   s.icp.maxCorrespondenceDistance = icpDistance_->value();
   s.icp.maxIterations = icpIterations_->value();
+  s.parenet.weights = parenetWeights_->text().trimmed().toStdString();
+  s.parenet.config = parenetConfig_->currentText().toStdString();
+  s.parenet.engine.numThreads = parenetThreads_->value();
+  s.parenet.engine.voxelizeInput = parenetVoxelize_->isChecked();
+  s.parenet.engine.referenceKnnOrder = parenetExactKnn_->isChecked();
   return s;
 }
 
@@ -116,6 +161,11 @@ void EngineSettingsDialog::setConfig(const EngineSettings& settings) {
   icpVoxel_->setValue(settings.icp.voxelSize);
   icpDistance_->setValue(settings.icp.maxCorrespondenceDistance);
   icpIterations_->setValue(settings.icp.maxIterations);
+  parenetWeights_->setText(QString::fromStdString(settings.parenet.weights));
+  parenetConfig_->setCurrentText(QString::fromStdString(settings.parenet.config));
+  parenetThreads_->setValue(settings.parenet.engine.numThreads);
+  parenetVoxelize_->setChecked(settings.parenet.engine.voxelizeInput);
+  parenetExactKnn_->setChecked(settings.parenet.engine.referenceKnnOrder);
   validateFields();
 }
 
@@ -128,9 +178,40 @@ void EngineSettingsDialog::validateFields() {
   for (const std::string& p : validate(s.icp)) {
     problems << QStringLiteral("ICP: %1").arg(QString::fromStdString(p));
   }
+  // PARE-Net: say which model would load; a missing one blocks only when it is the run engine.
+  const std::filesystem::path model = parenetModelFile(s.parenet);
+  QString modelProblem;
+  if (s.parenet.weights == "random") {
+    parenetModel_->setText(QStringLiteral("untrained weights of %1: for speed tests only")
+                               .arg(QString::fromStdString(s.parenet.config)));
+  } else if (model.empty()) {
+    modelProblem = QStringLiteral("no bundled model for config %1; choose a model file")
+                       .arg(QString::fromStdString(s.parenet.config));
+  } else if (!QFileInfo(QString::fromStdString(model.string())).isFile()) {
+    modelProblem = QStringLiteral("model file %1 does not exist")
+                       .arg(QString::fromStdString(model.string()));
+  } else {
+    parenetModel_->setText(
+        QStringLiteral("loads %1").arg(QString::fromStdString(model.string())));
+  }
+  if (!modelProblem.isEmpty()) {
+    parenetModel_->setText(modelProblem);
+    if (s.engine == "parenet") {
+      problems << QStringLiteral("PARE-Net: %1").arg(modelProblem);
+    }
+  }
   problems_->setText(problems.join(QLatin1Char('\n')));
   if (auto* buttons = findChild<QDialogButtonBox*>()) {
     buttons->button(QDialogButtonBox::Ok)->setEnabled(problems.isEmpty());
+  }
+}
+
+void EngineSettingsDialog::browseWeights() {
+  const QString file = QFileDialog::getOpenFileName(
+      this, QStringLiteral("PARE-Net model"), parenetWeights_->text(),
+      QStringLiteral("PARE Workbench models (*.pt);;All files (*)"));
+  if (!file.isEmpty()) {
+    parenetWeights_->setText(file);
   }
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Private: Registration > Engine settings...: the main fields of both classical engines.
+// Private: Registration > Engine settings...: the main fields of every engine.
 
 #include <pare/widgets/engine_settings.hpp>
 
@@ -9,6 +9,7 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QLineEdit;
 class QSpinBox;
 
 namespace pare::ui::detail {
@@ -25,6 +26,7 @@ public:
 
 private:
   void validateFields();
+  void browseWeights();
 
   EngineSettings base_;
   QComboBox* engine_;
@@ -39,6 +41,12 @@ private:
   QDoubleSpinBox* icpVoxel_;
   QDoubleSpinBox* icpDistance_;
   QSpinBox* icpIterations_;
+  QLineEdit* parenetWeights_;
+  QComboBox* parenetConfig_;
+  QSpinBox* parenetThreads_;
+  QCheckBox* parenetVoxelize_;
+  QCheckBox* parenetExactKnn_;
+  QLabel* parenetModel_;
   QLabel* problems_;
 };
 

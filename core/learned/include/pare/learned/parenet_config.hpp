@@ -60,9 +60,12 @@ struct ParenetConfig {
   [[nodiscard]] double levelVoxel(int level) const;
 };
 
-/// @brief The two reference configurations: "3dmatch" and "kitti".
+/// @brief The named configurations: the reference "3dmatch" and "kitti", and our "3dmatch-5cm".
 /// @throws pare::InvalidInput for another name.
 [[nodiscard]] ParenetConfig parenetConfigByName(const std::string& name);
+
+/// @brief Every name parenetConfigByName() accepts, the default ("3dmatch") first.
+[[nodiscard]] std::vector<std::string> parenetConfigNames();
 
 /// @brief Problems with @p config, empty when valid.
 [[nodiscard]] std::vector<std::string> validate(const ParenetConfig& config);
