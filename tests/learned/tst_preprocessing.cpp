@@ -5,6 +5,9 @@
 #include "parity_support.hpp"
 #include "preprocessing.hpp"
 
+#include <pare/geometry/voxel_grid.hpp>
+#include <pare/io/cloud_io.hpp>
+#include <pare/learned/parenet.hpp>
 #include <pare/learned/parenet_config.hpp>
 
 using namespace pare;
@@ -69,6 +72,7 @@ private Q_SLOTS:
   void referenceHeapTablesAreIdentical_data();
   void referenceHeapTablesAreIdentical();
   void referenceHeapSmallSupport();
+  void runEstimateMatchesThePyramid();
 };
 
 void TestPreprocessing::pyramidMatchesReference_data() {
@@ -159,6 +163,35 @@ void TestPreprocessing::referenceHeapSmallSupport() {
   QVERIFY((t[0] == 0 && t[1] == 1) || (t[0] == 1 && t[1] == 0));
   QCOMPARE(t[5], int64_t(2));  // the query itself first
   QCOMPARE(std::vector<int64_t>(t.begin() + 8, t.end()), (std::vector<int64_t>{0, 0}));
+}
+
+void TestPreprocessing::runEstimateMatchesThePyramid() {
+  // The bundled demo pair: the estimate's superpoint counts (one voxel grid at v0 r^3) against
+  // the engine's pyramid (grid of grid of grid), and the memory fit at its calibration point
+  // (pare bench measured 373 MB peak on this pair).
+  const auto dir = test::resourcesDir() / "sample";
+  const PointCloud src = io::readCloud((dir / "src.npy").string());
+  const PointCloud ref = io::readCloud((dir / "ref.npy").string());
+  const ParenetConfig c = parenetConfigByName("3dmatch");
+  const ParenetRunEstimate e = estimateParenetRun(c, src, ref);
+  const auto levelsOf = [&](const PointCloud& cloud) {
+    return learned::buildLevels(voxelDownsample(cloud, static_cast<float>(c.initVoxelSize)).points, c);
+  };
+  const auto s = levelsOf(src);
+  const auto r = levelsOf(ref);
+  QCOMPARE(e.source.inputPoints, s[0].size());
+  QCOMPARE(e.target.inputPoints, r[0].size());
+  const auto near = [](std::size_t estimate, std::size_t actual) {
+    return std::abs(static_cast<double>(estimate) - static_cast<double>(actual)) <=
+           0.05 * static_cast<double>(actual);
+  };
+  QVERIFY2(near(e.source.superpoints, s[3].size()) && near(e.target.superpoints, r[3].size()),
+           qPrintable(QStringLiteral("estimate %1/%2, pyramid %3/%4").arg(e.source.superpoints)
+                          .arg(e.target.superpoints).arg(s[3].size()).arg(r[3].size())));
+  const double mib = e.peakMemoryBytes / (1024.0 * 1024.0);
+  QVERIFY2(mib > 340.0 && mib < 420.0, qPrintable(QString::number(mib)));
+  const double fixed = estimateParenetRun(c, PointCloud{}, PointCloud{}).peakMemoryBytes;
+  QVERIFY(e.peakMemoryBytes > fixed);
 }
 
 QTEST_APPLESS_MAIN(TestPreprocessing)

@@ -1,9 +1,11 @@
 // The workbench main window: loading, menus, background runs, safe shutdown (run under xvfb-run).
 
 #include <pare/error.hpp>
+#include <pare/io/cloud_io.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
+#include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
 #include "test_support.hpp"
@@ -37,6 +39,10 @@ private Q_SLOTS:
   void runNeedsBothClouds();
   void menusHaveTheActions();
   void fpfhThenIcpAlignTheSample();
+  void dataPanelDescribesThePair();
+  void millimetreDataIsFlaggedOnLoad();
+  void parenetRefusesWhatWouldExhaustMemory();
+  void parenetWithoutAModelSaysWhereItLooked();
   void closingDuringARunIsSafe();
   void destroyingDuringARunIsSafe();
 
@@ -145,6 +151,65 @@ void TestMainWindow::fpfhThenIcpAlignTheSample() {
   QVERIFY(window_->cloudView().sourcePose().isApprox(icp.T_target_source));
   PARE_EXPECT_POSE_NEAR(T_gt, icp.T_target_source, 15.0, 0.3);
   qInfo("%s", qPrintable(window_->resultStatusText()));
+}
+
+void TestMainWindow::dataPanelDescribesThePair() {
+  loadSample();
+  const QString summary = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
+  // Counts, the PARE-Net view of the data and the memory prediction (no warnings: real metres).
+  QVERIFY2(summary.contains(QStringLiteral("15,953 points")) &&
+               summary.contains(QStringLiteral("18,977 points")) &&
+               summary.contains(QStringLiteral("superpoints at 20.0 cm")) &&
+               summary.contains(QStringLiteral("predicted peak memory")),
+           qPrintable(summary));
+  QVERIFY2(window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text().isEmpty(),
+           qPrintable(window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text()));
+}
+
+void TestMainWindow::millimetreDataIsFlaggedOnLoad() {
+  // The sample source written in millimetres.
+  pare::PointCloud mm = pare::io::readCloud(samplePath("src.npy").toStdString());
+  for (auto& p : mm.points) p *= 1000.0f;
+  QTemporaryDir dir;
+  const QString file = dir.filePath(QStringLiteral("scan_mm.ply"));
+  pare::io::writePly(file.toStdString(), mm);
+  window_->loadSource(file);
+  QVERIFY2(window_->resultStatusText().contains(QStringLiteral("millimetres")),
+           qPrintable(window_->resultStatusText()));
+  const QString warnings = window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text();
+  QVERIFY2(warnings.contains(QStringLiteral("source: extent")) &&
+               warnings.contains(QStringLiteral("0.001")),
+           qPrintable(warnings));
+}
+
+void TestMainWindow::parenetRefusesWhatWouldExhaustMemory() {
+  // 30k points 10 m apart: every point is its own superpoint, so the coarse attention alone
+  // would need ~130 GiB (the prediction), far more than any test machine has.
+  auto spread = std::make_shared<pare::PointCloud>();
+  for (int i = 0; i < 30000; ++i) {
+    spread->points.emplace_back(10.0f * static_cast<float>(i % 200),
+                                10.0f * static_cast<float>(i / 200), 0.0f);
+  }
+  window_->session().setSource(spread, QStringLiteral("spread.ply"));
+  window_->session().setTarget(spread, QStringLiteral("spread.ply"));
+  pare::ui::EngineSettings settings = window_->session().engineSettings();
+  settings.parenet.weights = "random";
+  window_->session().setEngineSettings(settings);
+  QVERIFY(!window_->runRegistration(QStringLiteral("parenet")));
+  QVERIFY(!window_->isRegistrationRunning());
+  QVERIFY2(window_->resultStatusText().contains(QStringLiteral("predicted peak memory")),
+           qPrintable(window_->resultStatusText()));
+}
+
+void TestMainWindow::parenetWithoutAModelSaysWhereItLooked() {
+  loadSample();
+  pare::ui::EngineSettings settings = window_->session().engineSettings();
+  QTemporaryDir dir;
+  settings.parenet.weights = dir.filePath(QStringLiteral("absent.pt")).toStdString();
+  window_->session().setEngineSettings(settings);
+  QVERIFY(!window_->runRegistration(QStringLiteral("parenet")));
+  QVERIFY2(window_->resultStatusText().contains(QStringLiteral("absent.pt")),
+           qPrintable(window_->resultStatusText()));
 }
 
 void TestMainWindow::closingDuringARunIsSafe() {

@@ -63,10 +63,14 @@ std::shared_ptr<const ParenetModel> parenetModel(const ParenetSettings& s) {
                                                 s.config + ".pt") +
                        "; choose a model file in Registration > Engine settings");
   }
-  return modelCache().load(file);
+  return loadCachedParenetModel(file);
 }
 
 }  // namespace
+
+std::shared_ptr<const ParenetModel> loadCachedParenetModel(const std::filesystem::path& file) {
+  return modelCache().load(file);
+}
 
 const std::vector<std::string>& engineNames() {
   static const std::vector<std::string> names{"parenet", "fpfh", "icp"};

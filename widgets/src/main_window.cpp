@@ -9,11 +9,13 @@
 
 #include "actions/workbench_menus.hpp"
 #include "file_loading.hpp"
+#include "panels/data_panel.hpp"
 #include "panels/workbench_docks.hpp"
 #include "status_panel.hpp"
 #include "status_text.hpp"
 
 #include <QCloseEvent>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QMessageBox>
@@ -28,6 +30,7 @@ struct MainWindow::State {
   std::optional<RegistrationResult> lastResult;
   RegistrationController* controller = nullptr;
   detail::StatusPanel* status = nullptr;
+  detail::DataPanel* data = nullptr;
   QElapsedTimer clock;
   bool errorDialogs = true;
 };
@@ -44,6 +47,17 @@ MainWindow::MainWindow(QWidget* parent)
   state_->status = new detail::StatusPanel(*statusBar());
   const detail::WorkbenchDocks docks = detail::buildWorkbenchDocks(*this, *session_);
   detail::buildWorkbenchMenus(*this, docks);
+  state_->data = docks.data;
+  // Data warnings (units, voxel fit, memory) go to the status bar and bring the Data tab up.
+  QDockWidget* dataDock = docks.dataDock;
+  connect(docks.data, &detail::DataPanel::checked, this, [this, dataDock](const QStringList& w) {
+    if (!w.isEmpty()) {
+      state_->status->setResult(QStringLiteral("\u26a0 %1%2").arg(
+          w.first(), w.size() > 1 ? QStringLiteral(" (+%1 more in Data)").arg(w.size() - 1)
+                                  : QString()));
+      dataDock->raise();
+    }
+  });
 
   auto* controller = state_->controller;
   connect(controller, &RegistrationController::started, this, &MainWindow::onStarted);
@@ -147,6 +161,14 @@ bool MainWindow::runRegistration(const QString& engineName) {
   }
   const std::string name = engineName.isEmpty() ? session_->engineSettings().engine
                                                 : engineName.toStdString();
+  if (name == "parenet" && state_->data->check().parenetWouldExhaustMemory()) {
+    reportError(QStringLiteral("PARE-Net"),
+                QStringLiteral("PARE-Net not started: predicted peak memory %1 GiB exceeds this "
+                               "machine's %2 GiB; crop or subsample the scans")
+                    .arg(*state_->data->check().parenetPeakMemoryBytes / 1073741824.0, 0, 'f', 1)
+                    .arg(state_->data->check().physicalMemoryBytes / 1073741824.0, 0, 'f', 1));
+    return false;
+  }
   std::shared_ptr<const Engine> engine;
   try {
     engine = makeEngine(name, session_->engineSettings());

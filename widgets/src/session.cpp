@@ -242,6 +242,9 @@ void Session::setViewConfig(const ViewConfig& config) {
 
 const EngineSettings& Session::engineSettings() const noexcept { return d_->engineSettings; }
 
-void Session::setEngineSettings(const EngineSettings& settings) { d_->engineSettings = settings; }
+void Session::setEngineSettings(const EngineSettings& settings) {
+  d_->engineSettings = settings;
+  Q_EMIT engineSettingsChanged();
+}
 
 }  // namespace pare::ui

@@ -150,7 +150,8 @@ void buildViewMenu(MainWindow& window, const WorkbenchDocks& docks) {
   QObject::connect(reset, &QAction::triggered, view, &CloudView::resetView);
   menu.addSeparator();
   for (QDockWidget* dock :
-       {docks.layersDock, docks.hypothesesDock, docks.metricsDock, docks.historyDock}) {
+       {docks.layersDock, docks.hypothesesDock, docks.metricsDock, docks.historyDock,
+        docks.dataDock}) {
     menu.addAction(dock->toggleViewAction());
   }
 }

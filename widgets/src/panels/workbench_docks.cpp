@@ -3,6 +3,7 @@
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 
+#include "data_panel.hpp"
 #include "hypothesis_panel.hpp"
 #include "layer_panel.hpp"
 #include "metrics_panel.hpp"
@@ -30,6 +31,7 @@ WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
   docks.layers = new LayerPanel(session);
   docks.hypotheses = new HypothesisPanel(session);
   docks.metrics = new MetricsPanel(session);
+  docks.data = new DataPanel(session);
   auto* history = new QUndoView(&session.undoStack());
   history->setObjectName(QStringLiteral("historyView"));
   history->setEmptyLabel(QStringLiteral("initial"));
@@ -41,7 +43,10 @@ WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
                               Qt::RightDockWidgetArea);
   docks.historyDock = addDock(window, history, QStringLiteral("History"), "historyDock",
                               Qt::RightDockWidgetArea);
+  docks.dataDock = addDock(window, docks.data, QStringLiteral("Data"), "dataDock",
+                           Qt::RightDockWidgetArea);
   window.tabifyDockWidget(docks.metricsDock, docks.historyDock);
+  window.tabifyDockWidget(docks.historyDock, docks.dataDock);
   docks.metricsDock->raise();
   window.resizeDocks({docks.layersDock, docks.hypothesesDock}, {250, 430}, Qt::Horizontal);
   return docks;

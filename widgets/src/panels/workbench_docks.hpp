@@ -1,5 +1,5 @@
 #pragma once
-// Private: the docks of the main window (Layers, Hypotheses, Metrics, History).
+// Private: the docks of the main window (Layers, Hypotheses, Metrics, History, Data).
 
 class QDockWidget;
 
@@ -10,6 +10,7 @@ class Session;
 
 namespace pare::ui::detail {
 
+class DataPanel;
 class HypothesisPanel;
 class LayerPanel;
 class MetricsPanel;
@@ -18,14 +19,16 @@ struct WorkbenchDocks {
   LayerPanel* layers = nullptr;
   HypothesisPanel* hypotheses = nullptr;
   MetricsPanel* metrics = nullptr;
+  DataPanel* data = nullptr;
   QDockWidget* layersDock = nullptr;
   QDockWidget* hypothesesDock = nullptr;
   QDockWidget* metricsDock = nullptr;
   QDockWidget* historyDock = nullptr;
+  QDockWidget* dataDock = nullptr;
 };
 
-/// Adds the four docks to @p window: Layers on the left; Hypotheses, Metrics and History on the
-/// right.
+/// Adds the docks to @p window: Layers on the left; Hypotheses, then Metrics, History and Data
+/// (tabbed) on the right.
 WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session);
 
 }  // namespace pare::ui::detail

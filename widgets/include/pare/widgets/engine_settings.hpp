@@ -41,6 +41,11 @@ struct EngineSettings {
 [[nodiscard]] std::unique_ptr<Engine> makeEngine(const std::string& name,
                                                  const EngineSettings& settings);
 
+/// @brief Loads @p file, or returns the model loaded last when the file is unchanged since.
+/// @throws pare::ModelLoadError naming the file.
+[[nodiscard]] std::shared_ptr<const ParenetModel> loadCachedParenetModel(
+    const std::filesystem::path& file);
+
 /// @brief The model file PARE-Net would load under @p settings (empty for "random" and when
 ///        no bundled model exists).
 [[nodiscard]] std::filesystem::path parenetModelFile(const ParenetSettings& settings);

@@ -116,6 +116,7 @@ Q_SIGNALS:
   void alignmentChanged();
   void previewChanged();
   void viewConfigChanged();
+  void engineSettingsChanged();
 
 private:
   struct Data;

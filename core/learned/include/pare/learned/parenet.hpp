@@ -5,6 +5,7 @@
 
 #include <pare/learned/parenet_config.hpp>
 #include <pare/registration/engine.hpp>
+#include <pare/registration/input_check.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -46,11 +47,25 @@ struct ModuleParameterCount {
 [[nodiscard]] std::vector<ModuleParameterCount> parameterCounts(const ParenetModel& model);
 [[nodiscard]] std::int64_t totalParameterCount(const ParenetModel& model);
 
-/// @brief Settings of the learned engine around the network.
 /// @brief Sets the torch intra-op thread count (0 = all cores) and, once per process, the
 ///        allocator tuning for large tensors; the engine and the trainer call it.
 void configureTorchThreads(int numThreads);
 
+/// @brief What a PARE-Net run on a pair will cost, predicted before it runs.
+struct ParenetRunEstimate {
+  PyramidCounts source;
+  PyramidCounts target;
+  /// Predicted peak resident memory of the run [bytes]: a fixed part (libraries, model,
+  /// buffers) plus the coarse attention, which grows with the square of the superpoint counts.
+  /// Fitted to `pare bench` on the demo pair tiled 1-8x (28k-223k input points: 373-1240 MB,
+  /// within 2 %).
+  double peakMemoryBytes = 0.0;
+};
+[[nodiscard]] ParenetRunEstimate estimateParenetRun(const ParenetConfig& config,
+                                                    const PointCloud& source,
+                                                    const PointCloud& target);
+
+/// @brief Settings of the learned engine around the network.
 struct ParenetEngineConfig {
   bool voxelizeInput = true;  ///< voxelise each cloud at v0 unless it already is (>= 95 % kept)
   /// Build the k-NN tables by replaying the reference's brute-force heap search (bit-identical

@@ -1,0 +1,130 @@
+#include <pare/registration/input_check.hpp>
+
+#include <pare/geometry/kdtree.hpp>
+#include <pare/geometry/voxel_grid.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace pare {
+
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, fmt, a, b, c);
+  return buffer;
+}
+
+}  // namespace
+
+CloudStats cloudStats(const PointCloud& cloud, std::size_t spacingSamples, std::uint64_t seed) {
+  CloudStats s;
+  s.points = cloud.size();
+  if (cloud.points.empty()) {
+    return s;
+  }
+  Eigen::Vector3f lo = cloud.points.front();
+  Eigen::Vector3f hi = lo;
+  for (const Eigen::Vector3f& p : cloud.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  s.extent = (hi - lo).cast<double>();
+  if (cloud.size() < 2 || spacingSamples == 0) {
+    return s;
+  }
+  const KdTree tree(cloud.points);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, cloud.size() - 1);
+  const std::size_t n = std::min(spacingSamples, cloud.size());
+  std::vector<double> spacing;
+  spacing.reserve(n);
+  std::vector<int> indices;
+  std::vector<float> sq;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t q = n == cloud.size() ? i : pick(rng);
+    tree.knn(cloud.points[q], 2, indices, sq);
+    if (sq.size() == 2) {
+      spacing.push_back(std::sqrt(static_cast<double>(sq[1])));  // [0] is the point itself
+    }
+  }
+  if (!spacing.empty()) {
+    auto mid = spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2);
+    std::nth_element(spacing.begin(), mid, spacing.end());
+    s.medianSpacing = *mid;
+  }
+  return s;
+}
+
+std::size_t occupiedVoxels(const PointCloud& cloud, double voxelSize) {
+  if (cloud.points.empty()) {
+    return 0;
+  }
+  return gridSubsample(cloud.points, static_cast<float>(voxelSize)).size();
+}
+
+PyramidCounts pyramidCounts(const PointCloud& cloud, double inputVoxel, double voxelRatio,
+                            int levels) {
+  PyramidCounts c;
+  c.inputVoxel = inputVoxel;
+  c.superpointVoxel = inputVoxel * std::pow(voxelRatio, levels);
+  if (cloud.points.empty()) {
+    return c;
+  }
+  std::vector<Eigen::Vector3f> level = gridSubsample(cloud.points, static_cast<float>(inputVoxel));
+  c.inputPoints = level.size();
+  for (int l = 1; l <= levels; ++l) {
+    level = gridSubsample(level, static_cast<float>(inputVoxel * std::pow(voxelRatio, l)));
+  }
+  c.superpoints = level.size();
+  return c;
+}
+
+std::vector<std::string> inputWarnings(const std::string& name, const CloudStats& stats,
+                                       const PyramidCounts& pyramid) {
+  std::vector<std::string> w;
+  if (stats.points == 0) {
+    w.push_back(name + ": the cloud is empty");
+    return w;
+  }
+  const double size = stats.extent.maxCoeff();
+  // A room is 2-20 m, a street scan up to a few hundred metres, with mm-cm spacing. Extents of
+  // kilometres with a spacing of several "metres" are millimetre (or centimetre) numbers.
+  if (size > 1000.0 && stats.medianSpacing > 0.5) {
+    w.push_back(name + format(": extent %.0f m with %.2f m point spacing looks like millimetres "
+                              "(PARE Workbench reads metres); scale the file by 0.001",
+                              size, stats.medianSpacing));
+  } else if (size > 250.0 && stats.medianSpacing > 0.5) {
+    w.push_back(name + format(": extent %.0f m with %.2f m point spacing looks like centimetres "
+                              "(PARE Workbench reads metres); scale the file by 0.01",
+                              size, stats.medianSpacing));
+  } else if (size < 0.05) {
+    w.push_back(name + format(": extent %.4f m is tiny for a scan; are the numbers in "
+                              "kilometres, or is this a normalised object?", size));
+  }
+  if (pyramid.inputVoxel > 0.0 && stats.medianSpacing > 4.0 * pyramid.inputVoxel) {
+    w.push_back(name + format(": point spacing %.3f m is much coarser than the %.3f m input "
+                              "voxel; the network will see a sparse, unfamiliar cloud",
+                              stats.medianSpacing, pyramid.inputVoxel));
+  }
+  if (pyramid.superpointVoxel > 0.0) {
+    if (pyramid.superpoints < 24) {
+      w.push_back(name + format(": only %.0f superpoints at %.2f m; too few to match (wrong "
+                                "units, or a config for larger scenes?)",
+                                static_cast<double>(pyramid.superpoints),
+                                pyramid.superpointVoxel));
+    } else if (pyramid.superpoints > 4000) {
+      w.push_back(name + format(": %.0f superpoints at %.2f m; coarse attention grows with "
+                                "their square (slow, memory-hungry): crop the scan or use a "
+                                "coarser config",
+                                static_cast<double>(pyramid.superpoints),
+                                pyramid.superpointVoxel));
+    }
+  }
+  return w;
+}
+
+}  // namespace pare

@@ -1,0 +1,69 @@
+#include <pare/widgets/model/data_check.hpp>
+
+#include <pare/error.hpp>
+
+#include <unistd.h>
+
+namespace pare::ui {
+
+namespace {
+
+double physicalMemory() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long pageSize = sysconf(_SC_PAGESIZE);
+  return pages > 0 && pageSize > 0 ? static_cast<double>(pages) * static_cast<double>(pageSize)
+                                   : 0.0;
+}
+
+}  // namespace
+
+bool DataCheck::parenetWouldExhaustMemory() const noexcept {
+  return parenetPeakMemoryBytes && physicalMemoryBytes > 0.0 &&
+         *parenetPeakMemoryBytes > 0.9 * physicalMemoryBytes;
+}
+
+ParenetConfig effectiveParenetConfig(const ParenetSettings& settings) {
+  const std::filesystem::path file = parenetModelFile(settings);
+  if (!file.empty()) {
+    try {
+      return modelConfig(*loadCachedParenetModel(file));
+    } catch (const Error&) {
+      // Unreadable: the run will report it; predict with the named config meanwhile.
+    }
+  }
+  return parenetConfigByName(settings.config);
+}
+
+DataCheck checkData(const PointCloud* source, const PointCloud* target,
+                    const EngineSettings& settings) {
+  DataCheck check;
+  check.physicalMemoryBytes = physicalMemory();
+  const ParenetConfig config = effectiveParenetConfig(settings.parenet);
+  check.parenetConfig = config.name;
+  for (const auto& [role, cloud] : {std::pair{"source", source}, std::pair{"target", target}}) {
+    if (cloud == nullptr) {
+      continue;
+    }
+    CloudCheck c;
+    c.role = role;
+    c.stats = cloudStats(*cloud);
+    c.parenet = pyramidCounts(*cloud, config.initVoxelSize, config.voxelRatio, 3);
+    c.fpfhPoints = occupiedVoxels(*cloud, settings.fpfh.voxelSize);
+    for (std::string& w : inputWarnings(role, c.stats, c.parenet)) {
+      check.warnings.push_back(std::move(w));
+    }
+    check.clouds.push_back(std::move(c));
+  }
+  if (source != nullptr && target != nullptr) {
+    check.parenetPeakMemoryBytes = estimateParenetRun(config, *source, *target).peakMemoryBytes;
+    if (check.parenetWouldExhaustMemory()) {
+      check.warnings.push_back("PARE-Net would need about " +
+                               std::to_string(static_cast<long long>(
+                                   *check.parenetPeakMemoryBytes / (1024.0 * 1024.0 * 1024.0))) +
+                               " GiB, more than this machine has: crop or subsample the scans");
+    }
+  }
+  return check;
+}
+
+}  // namespace pare::ui
