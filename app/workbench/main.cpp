@@ -80,6 +80,7 @@ int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
 int main(int argc, char** argv) {
   pare::ui::VtkView::setDefaultSurfaceFormat();  // before QApplication
   QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("pare-workbench"));
   QApplication::setApplicationName(QStringLiteral("pare-workbench"));
   QApplication::setApplicationVersion(QStringLiteral("0.1.0"));
 

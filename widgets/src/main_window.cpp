@@ -15,12 +15,18 @@
 #include "status_text.hpp"
 
 #include <QCloseEvent>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMenu>
+#include <QMimeData>
+#include <QUrl>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QMessageBox>
 #include <QStatusBar>
 
+#include <algorithm>
 #include <exception>
 #include <utility>
 
@@ -70,6 +76,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(session_, &Session::cloudsChanged, this, &MainWindow::refreshCounts);
   connect(session_, &Session::groundTruthChanged, this, &MainWindow::refreshCounts);
   refreshCounts();
+  setAcceptDrops(true);
   resize(1280, 800);
 }
 
@@ -80,6 +87,7 @@ void MainWindow::loadSource(const QString& path) {
   abandonJob();                              // a running job would be about the old pair
   state_->lastResult.reset();
   session_->setSource(std::move(cloud), path);
+  RecentFiles::add(FileRole::Source, path);
 }
 
 void MainWindow::loadTarget(const QString& path) {
@@ -87,10 +95,12 @@ void MainWindow::loadTarget(const QString& path) {
   abandonJob();
   state_->lastResult.reset();
   session_->setTarget(std::move(cloud), path);
+  RecentFiles::add(FileRole::Target, path);
 }
 
 void MainWindow::loadGroundTruth(const QString& path) {
   session_->setGroundTruth(detail::loadTransformFile(path), path);
+  RecentFiles::add(FileRole::GroundTruth, path);
 }
 
 void MainWindow::loadWorkspace(const QString& path) {
@@ -100,6 +110,7 @@ void MainWindow::loadWorkspace(const QString& path) {
   state_->lastResult.reset();
   state_->status->setResult(
       QStringLiteral("workspace %1 restored").arg(QFileInfo(path).fileName()));
+  RecentFiles::add(FileRole::Workspace, path);
 }
 
 template <typename Load>
@@ -130,6 +141,83 @@ bool MainWindow::openGroundTruth(const QString& path) {
 
 bool MainWindow::openWorkspace(const QString& path) {
   return reportingErrors(path, [&] { loadWorkspace(path); });
+}
+
+bool MainWindow::openFile(const QString& path, FileRole role) {
+  switch (role) {
+    case FileRole::Source:
+      return openSource(path);
+    case FileRole::Target:
+      return openTarget(path);
+    case FileRole::GroundTruth:
+      return openGroundTruth(path);
+    case FileRole::Workspace:
+      break;
+  }
+  return openWorkspace(path);
+}
+
+bool MainWindow::openDroppedFiles(const QStringList& paths) {
+  if (paths.isEmpty() || paths.size() > 3) {
+    state_->status->setResult(QStringLiteral("Drop one to three files (source, target, ground truth)."));
+    return false;
+  }
+  if (paths.size() == 1 && paths.first().endsWith(QStringLiteral(".json"), Qt::CaseInsensitive)) {
+    return openWorkspace(paths.first());
+  }
+  if (paths.size() == 1) {
+    if (!session_->source()) {
+      return openSource(paths.first());
+    }
+    if (!session_->target()) {
+      return openTarget(paths.first());
+    }
+    state_->status->setResult(
+        QStringLiteral("Both clouds are loaded: open %1 as source or target?").arg(paths.first()));
+    return false;
+  }
+  const FileRole roles[] = {FileRole::Source, FileRole::Target, FileRole::GroundTruth};
+  for (qsizetype i = 0; i < paths.size(); ++i) {
+    if (!openFile(paths[i], roles[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  const QList<QUrl> urls = event->mimeData()->urls();
+  const bool local = !urls.isEmpty() && std::all_of(urls.begin(), urls.end(), [](const QUrl& u) {
+    return u.isLocalFile();
+  });
+  if (local) {
+    event->acceptProposedAction();
+  }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  QStringList paths;
+  for (const QUrl& url : event->mimeData()->urls()) {
+    paths << url.toLocalFile();
+  }
+  event->acceptProposedAction();
+  if (paths.size() == 1 && session_->source() && session_->target() &&
+      !paths.first().endsWith(QStringLiteral(".json"), Qt::CaseInsensitive)) {
+    // Both slots taken: ask where the cloud goes.
+    QMenu menu(this);
+    QAction* source = menu.addAction(QStringLiteral("Open as source"));
+    QAction* target = menu.addAction(QStringLiteral("Open as target"));
+    QAction* truth = menu.addAction(QStringLiteral("Open as ground truth"));
+    QAction* chosen = menu.exec(mapToGlobal(event->position().toPoint()));
+    if (chosen != nullptr) {
+      openFile(paths.first(), chosen == source   ? FileRole::Source
+                              : chosen == target ? FileRole::Target
+                                                 : FileRole::GroundTruth);
+    }
+    (void)truth;
+    return;
+  }
+  openDroppedFiles(paths);
 }
 
 bool MainWindow::saveWorkspace(const QString& path) {

@@ -2,6 +2,7 @@
 
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
+#include <pare/widgets/recent_files.hpp>
 
 #include "../panels/workbench_docks.hpp"
 #include "alignment_actions.hpp"
@@ -12,6 +13,7 @@
 
 #include <QAction>
 #include <QActionGroup>
+#include <QFileInfo>
 #include <QDockWidget>
 #include <QKeySequence>
 #include <QMenu>
@@ -57,6 +59,30 @@ void buildExportMenu(QMenu& file, MainWindow& window) {
                        window);
 }
 
+/// File > Open recent: one action per entry ("[source] name  folder"), then Clear.
+void fillRecentMenu(QMenu& menu, MainWindow& window) {
+  menu.clear();
+  const std::vector<RecentFile> entries = RecentFiles::list();
+  for (const RecentFile& entry : entries) {
+    const QFileInfo info(entry.path);
+    QAction* action = menu.addAction(QStringLiteral("[%1] %2   %3")
+                                         .arg(QLatin1String(toString(entry.role)), info.fileName(),
+                                              info.absolutePath()));
+    action->setData(entry.path);
+    const FileRole role = entry.role;
+    const QString path = entry.path;
+    QObject::connect(action, &QAction::triggered, &window,
+                     [&window, role, path] { window.openFile(path, role); });
+  }
+  if (entries.empty()) {
+    menu.addAction(QStringLiteral("(none)"))->setEnabled(false);
+    return;
+  }
+  menu.addSeparator();
+  QObject::connect(menu.addAction(QStringLiteral("Clear list")), &QAction::triggered, &menu,
+                   [] { RecentFiles::clear(); });
+}
+
 void buildFileMenu(MainWindow& window) {
   using Role = OpenCloudAction::Role;
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&File"));
@@ -70,6 +96,12 @@ void buildFileMenu(MainWindow& window) {
   new OpenCloudAction(*addAction(menu, QStringLiteral("Open &ground truth..."),
                                  QStringLiteral("actionOpenGroundTruth")),
                       window, Role::GroundTruth);
+  QMenu* recent = menu.addMenu(QStringLiteral("Open &recent"));
+  recent->setObjectName(QStringLiteral("menuRecent"));
+  QObject::connect(recent, &QMenu::aboutToShow, recent, [recent, &window] {
+    fillRecentMenu(*recent, window);
+  });
+  fillRecentMenu(*recent, window);
   menu.addSeparator();
   new OpenCloudAction(*addAction(menu, QStringLiteral("Open &workspace..."),
                                  QStringLiteral("actionOpenWorkspace")),

@@ -5,6 +5,7 @@
 
 #include <pare/point_cloud.hpp>
 #include <pare/registration/result.hpp>
+#include <pare/widgets/recent_files.hpp>
 
 #include <QMainWindow>
 #include <QString>
@@ -47,6 +48,13 @@ public:
   bool openTarget(const QString& path);
   bool openGroundTruth(const QString& path);
   bool openWorkspace(const QString& path);
+  /// @brief Opens @p path in @p role (one of the open* functions).
+  bool openFile(const QString& path, FileRole role);
+  /// @brief What dropping @p paths on the window does: one workspace (.json) is restored; two
+  ///        files become source and target, three source, target and ground truth; one cloud
+  ///        fills the empty slot (source first). False, with the reason in the status bar, when
+  ///        that is ambiguous (one cloud, both loaded: the drop asks) or a file fails.
+  bool openDroppedFiles(const QStringList& paths);
   /// @brief Saves the workspace; reports an error and returns false when it cannot.
   bool saveWorkspace(const QString& path);
 
@@ -79,6 +87,8 @@ Q_SIGNALS:
 
 protected:
   void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
 private:
   struct State;
