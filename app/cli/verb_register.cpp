@@ -32,8 +32,9 @@ void printResult(const RegistrationResult& r) {
   std::printf("engine: %s\nstatus: %s\n", r.engine.c_str(), toString(r.status));
   if (!r.message.empty()) std::printf("message: %s\n", r.message.c_str());
   std::printf("T_target_source:\n%s", io::formatTransform(r.T_target_source).c_str());
-  std::printf("inliers: %zu of %zu correspondences (rmse %.4f m)\n", r.numInliers,
-              r.pointMatches.size(), r.inlierRmse);
+  // pointMatches may be a sample of the engine's matches (ICP keeps at most 5000 for display).
+  std::printf("inliers: %zu (rmse %.4f m); %zu point matches recorded\n", r.numInliers,
+              r.inlierRmse, r.pointMatches.size());
   if (r.numHypothesesScored > 0) {
     std::printf("hypotheses: %zu scored, %zu recorded\n", r.numHypothesesScored, r.hypotheses.size());
   }

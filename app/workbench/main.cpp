@@ -5,6 +5,7 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
+#include "render_bench.hpp"
 #include "screenshot_job.hpp"
 #include "workbench_options.hpp"
 
@@ -52,8 +53,8 @@ int runInteractive(QApplication& app, pare::ui::MainWindow& window,
   return app.exec();
 }
 
-int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
-                  const pare::app::WorkbenchOptions& options) {
+/// Loads the pair for a batch mode (screenshot, bench); false after a one-line error.
+bool loadForBatch(pare::ui::MainWindow& window, const pare::app::WorkbenchOptions& options) {
   window.setErrorDialogsEnabled(false);
   window.setFixedSize(kScreenshotWidth, kScreenshotHeight);
   try {
@@ -66,6 +67,14 @@ int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
     QString line = QString::fromUtf8(error.what());
     line.replace(QLatin1Char('\n'), QLatin1Char(' '));
     std::fprintf(stderr, "pare-workbench: %s\n", line.toLocal8Bit().constData());
+    return false;
+  }
+  return true;
+}
+
+int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
+                  const pare::app::WorkbenchOptions& options) {
+  if (!loadForBatch(window, options)) {
     return 2;
   }
   window.show();
@@ -73,6 +82,21 @@ int runScreenshot(QApplication& app, pare::ui::MainWindow& window,
                                            options.run ? options.engine : QString());
   QTimer::singleShot(0, job, &pare::app::ScreenshotJob::start);
   return app.exec();
+}
+
+int runBench(QApplication& app, pare::ui::MainWindow& window,
+             const pare::app::WorkbenchOptions& options) {
+  if (!loadForBatch(window, options)) {
+    return 2;
+  }
+  window.show();
+  int code = 0;
+  QTimer::singleShot(300, &window, [&] {  // after the first frames: the GL context exists
+    code = pare::app::runRenderBench(window, options.benchFrames);
+    app.exit(code);
+  });
+  app.exec();
+  return code;
 }
 
 }  // namespace
@@ -90,6 +114,9 @@ int main(int argc, char** argv) {
   }
   pare::ui::MainWindow window;
   applyOptions(window, *options);
+  if (options->benchRender) {
+    return runBench(app, window, *options);
+  }
   if (!options->screenshot.isEmpty()) {
     return runScreenshot(app, window, *options);
   }

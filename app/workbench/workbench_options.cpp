@@ -74,6 +74,13 @@ struct OptionSet {
   QCommandLineOption screenshot{QStringLiteral("screenshot"),
                                 QStringLiteral("save the window as PNG FILE and exit"),
                                 QStringLiteral("FILE")};
+  QCommandLineOption benchRender{
+      QStringLiteral("bench-render"),
+      QStringLiteral("print the 3D view's frames per second (full detail, and the level of "
+                     "detail used while the camera moves) on the pair, then exit")};
+  QCommandLineOption benchFrames{QStringLiteral("bench-frames"),
+                                 QStringLiteral("frames per mode of --bench-render (default 60)"),
+                                 QStringLiteral("N"), QStringLiteral("60")};
 };
 
 void describe(QCommandLineParser& parser, const OptionSet& set) {
@@ -85,7 +92,8 @@ void describe(QCommandLineParser& parser, const OptionSet& set) {
                                QStringLiteral("[SRC"));
   parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"),
                                QStringLiteral("TGT]"));
-  parser.addOptions({set.gt, set.engine, set.weights, set.run, set.view, set.screenshot});
+  parser.addOptions({set.gt, set.engine, set.weights, set.run, set.view, set.screenshot,
+                     set.benchRender, set.benchFrames});
 }
 
 /// The option values; false after printing an error for an invalid one.
@@ -97,6 +105,14 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set,
   options.weights = parser.value(set.weights);
   options.view = parser.value(set.view);
   options.screenshot = parser.value(set.screenshot);
+  options.benchRender = parser.isSet(set.benchRender);
+  bool framesOk = false;
+  options.benchFrames = parser.value(set.benchFrames).toInt(&framesOk);
+  if (!framesOk || options.benchFrames < 1) {
+    printError(QStringLiteral("--bench-frames: expected a positive integer, got %1")
+                   .arg(parser.value(set.benchFrames)));
+    return false;
+  }
   if (!options.engine.isEmpty() && options.engine != QLatin1String("parenet") &&
       options.engine != QLatin1String("fpfh") && options.engine != QLatin1String("icp")) {
     printError(QStringLiteral("--engine: expected parenet, fpfh or icp, got %1").arg(options.engine));

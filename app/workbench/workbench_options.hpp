@@ -1,6 +1,6 @@
 #pragma once
 // pare-workbench command line: [SRC TGT] [--gt T.txt] [--engine parenet|fpfh|icp]
-// [--weights FILE] [--run] [--view overlay|side-by-side] [--screenshot FILE].
+// [--weights FILE] [--run] [--view overlay|side-by-side] [--screenshot FILE] [--bench-render].
 
 #include <QString>
 #include <QStringList>
@@ -20,6 +20,8 @@ struct WorkbenchOptions {
   bool run = false;                            ///< start the engine right after loading
   QString view = QStringLiteral("overlay");    ///< "overlay" or "side-by-side"
   QString screenshot;  ///< non-empty: render, save this PNG, exit
+  bool benchRender = false;  ///< print the view's frames per second and exit
+  int benchFrames = 60;      ///< frames per mode of --bench-render
 };
 
 /// Parses @p arguments (argv as a list); handles --help / --version itself (prints, exits 0).

@@ -19,7 +19,7 @@ namespace {
 std::vector<Eigen::Vector3f> toVec(const torch::Tensor& t) {
   const torch::Tensor c = t.contiguous();
   std::vector<Eigen::Vector3f> v(static_cast<std::size_t>(c.size(0)));
-  std::memcpy(v.data(), c.data_ptr<float>(), v.size() * sizeof(Eigen::Vector3f));
+  std::memcpy(static_cast<void*>(v.data()), c.data_ptr<float>(), v.size() * sizeof(Eigen::Vector3f));
   return v;
 }
 

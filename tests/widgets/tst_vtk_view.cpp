@@ -10,6 +10,8 @@
 #include <QRect>
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <QSignalSpy>
+#include <QWheelEvent>
 
 #include <cstdlib>
 #include <memory>
@@ -131,6 +133,8 @@ private Q_SLOTS:
   void mouseDragOrbitsAndKeyResets();
   void emptyCloudHidesLayer();
   void survivesReparenting();
+  void levelOfDetailWhileInteracting();
+  void dragAndWheelAreInteractions();
 
 private:
   QImage render() { return view_->grabFramebuffer(); }
@@ -265,6 +269,60 @@ void TestVtkView::mouseDragOrbitsAndKeyResets() {
   QApplication::sendEvent(view_.get(), &key);
   QCOMPARE(moved.count(), 2);
   QVERIFY(differingFraction(home, render()) < 0.01);
+}
+
+void TestVtkView::levelOfDetailWhileInteracting() {
+  showClouds();  // 6400 points per cloud
+  view_->setLevelOfDetailBudget(1000);
+  const PixelCounts full = countPixels(render());
+  QCOMPARE(view_->drawnPointCount(), std::size_t{12800});
+  view_->setInteracting(true);
+  // Every 7th point (ceil(6400 / 1000)): 915 per cloud, both still drawn in their colours.
+  QCOMPARE(view_->drawnPointCount(), std::size_t{2 * 915});
+  const PixelCounts lod = countPixels(render());
+  QVERIFY2(lod.source > 200 && lod.target > 200, qPrintable(describe(lod)));
+  QVERIFY2(lod.source < full.source && lod.target < full.target, qPrintable(describe(lod)));
+  // Per-point colours follow into the reduced cloud.
+  view_->setSourceColors(std::vector<pare::Rgb>(6400, pare::Rgb{40, 220, 60}));
+  const QImage green = render();
+  QCOMPARE(countPixels(green).source, 0);
+  int greenPixels = 0;
+  for (int y = 0; y < green.height(); ++y)
+    for (int x = 0; x < green.width(); ++x) greenPixels += near(green.pixel(x, y), {40, 220, 60});
+  QVERIFY(greenPixels > 200);
+  view_->setInteracting(false);
+  QCOMPARE(view_->drawnPointCount(), std::size_t{12800});
+  view_->setLevelOfDetailBudget(0);  // 0: never reduced
+  view_->setInteracting(true);
+  QCOMPARE(view_->drawnPointCount(), std::size_t{12800});
+}
+
+void TestVtkView::dragAndWheelAreInteractions() {
+  showClouds();
+  const QPointF start(200.0, 150.0);
+  const QPointF end(260.0, 170.0);
+  QMouseEvent press(QEvent::MouseButtonPress, start, view_->mapToGlobal(start), Qt::LeftButton,
+                    Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent move(QEvent::MouseMove, end, view_->mapToGlobal(end), Qt::NoButton,
+                   Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent release(QEvent::MouseButtonRelease, end, view_->mapToGlobal(end), Qt::LeftButton,
+                      Qt::NoButton, Qt::NoModifier);
+  QSignalSpy clicked(view_.get(), &pare::ui::VtkView::clicked);
+  QApplication::sendEvent(view_.get(), &press);
+  QVERIFY(!view_->isInteracting());  // a press alone is not a drag
+  QApplication::sendEvent(view_.get(), &move);
+  QVERIFY(view_->isInteracting());
+  QApplication::sendEvent(view_.get(), &release);
+  QVERIFY(!view_->isInteracting());
+  QCOMPARE(clicked.count(), 0);  // a drag is not a click
+  QTest::mouseClick(view_.get(), Qt::LeftButton, Qt::NoModifier, QPoint(100, 100));
+  QCOMPARE(clicked.count(), 1);
+  QCOMPARE(clicked.first().first().toPoint(), QPoint(100, 100));
+  QWheelEvent wheel(QPointF(100, 100), view_->mapToGlobal(QPointF(100, 100)), QPoint(),
+                    QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(view_.get(), &wheel);
+  QVERIFY(view_->isInteracting());
+  QTRY_VERIFY_WITH_TIMEOUT(!view_->isInteracting(), 2000);  // ends after the wheel stops
 }
 
 void TestVtkView::emptyCloudHidesLayer() {

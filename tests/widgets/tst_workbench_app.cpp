@@ -93,6 +93,7 @@ private Q_SLOTS:
   void screenshotAfterRegistration();
   void missingInputFileFails();
   void wrongArgumentCountFails();
+  void benchRenderPrintsFramesPerSecond();
 
 private:
   void verifyScreenshot(const QString& png);
@@ -160,6 +161,27 @@ void TestWorkbenchApp::wrongArgumentCountFails() {
   QVERIFY2(run.finished && run.exitCode == 2, qPrintable(describe(run)));
   QCOMPARE(lines(run.err).size(), 1);
   QVERIFY(!QFileInfo::exists(png));
+}
+
+void TestWorkbenchApp::benchRenderPrintsFramesPerSecond() {
+  // The figures are a benchmark (README); this only checks the mode runs and reports both.
+  const Run run = runWorkbench({QStringLiteral("--bench-render"), QStringLiteral("--bench-frames"),
+                                QStringLiteral("3")},
+                               120000);
+  QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
+  const QRegularExpression full(QStringLiteral("full detail: +([0-9.]+) fps +\\((\\d+) points"));
+  const QRegularExpression lod(QStringLiteral("interacting \\(LOD \\d+\\): +([0-9.]+) fps +\\((\\d+) points"));
+  const auto f = full.match(run.out);
+  const auto l = lod.match(run.out);
+  QVERIFY2(f.hasMatch() && l.hasMatch(), qPrintable(describe(run)));
+  QVERIFY(f.captured(1).toDouble() > 0.0 && l.captured(1).toDouble() > 0.0);
+  QCOMPARE(f.captured(2).toInt(), 15953 + 18977);  // the bundled pair, every point
+  QVERIFY(l.captured(2).toInt() <= f.captured(2).toInt());
+  const Run bad = runWorkbench({QStringLiteral("--bench-render"), QStringLiteral("--bench-frames"),
+                                QStringLiteral("zero")},
+                               60000);
+  QVERIFY2(bad.finished && bad.exitCode == 2 && bad.err.contains(QStringLiteral("--bench-frames")),
+           qPrintable(describe(bad)));
 }
 
 QTEST_GUILESS_MAIN(TestWorkbenchApp)

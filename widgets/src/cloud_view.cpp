@@ -4,16 +4,20 @@
 #include "scene/line_layer.hpp"
 #include "vtk_scene.hpp"
 
+#include <vtkCamera.h>
 #include <vtkMapper.h>
+#include <vtkMatrix4x4.h>
 #include <vtkProperty.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace pare::ui {
 
 namespace {
 
 constexpr float kSuperpointScale = 3.0f;
+constexpr float kPickMarkerSize = 11.0f;
 constexpr double kSideBySideGap = 1.15;
 
 Rgb lighter(const Rgb& c) {
@@ -28,6 +32,47 @@ struct PointLayer {
   std::size_t count = 0;
   bool wanted = true;
   Eigen::Vector3f extent = Eigen::Vector3f::Zero();
+  std::vector<Eigen::Vector3f> points;  ///< what the layer draws (for picking)
+  std::vector<Rgb> colors;              ///< per-point colours, or empty
+  vtkSmartPointer<vtkPolyData> lod;     ///< every k-th point, built on first use
+  bool showingLod = false;
+
+  void setColors(const std::vector<Rgb>& newColors) {
+    colors = newColors;
+    detail::setPointColors(*actor, *data, colors);
+    lod = nullptr;
+    if (showingLod) {
+      showingLod = false;
+      useLod(true, lodBudget);
+    }
+  }
+
+  /// Draws at most @p budget points (a regular subsample) while @p on, else every point.
+  void useLod(bool on, std::size_t budget) {
+    lodBudget = budget;
+    const bool want = on && count > budget && budget > 0;
+    if (want == showingLod) {
+      return;
+    }
+    showingLod = want;
+    if (!want) {
+      actor->GetMapper()->SetInputDataObject(data);
+      return;
+    }
+    if (!lod) {
+      const std::size_t stride = (count + budget - 1) / budget;
+      std::vector<Eigen::Vector3f> subset;
+      std::vector<Rgb> subsetColors;
+      for (std::size_t i = 0; i < count; i += stride) {
+        subset.push_back(points[i]);
+        if (colors.size() == count) subsetColors.push_back(colors[i]);
+      }
+      lod = detail::makePointPolyData(subset);
+      detail::setPointColors(*actor, *lod, subsetColors);
+    }
+    actor->GetMapper()->SetInputDataObject(lod);
+  }
+  std::size_t lodBudget = 0;
 
   PointLayer(vtkRenderer& renderer, const Rgb& color, float size) {
     data = detail::makePointPolyData({});
@@ -36,7 +81,11 @@ struct PointLayer {
     renderer.AddActor(actor);
   }
 
-  void setPoints(const std::vector<Eigen::Vector3f>& points) {
+  void setPoints(const std::vector<Eigen::Vector3f>& newPoints) {
+    points = newPoints;
+    colors.clear();
+    lod = nullptr;
+    showingLod = false;
     data = detail::makePointPolyData(points);
     actor->GetMapper()->SetInputDataObject(data);
     actor->GetMapper()->ScalarVisibilityOff();
@@ -61,7 +110,12 @@ struct CloudView::Layers {
         targetSuperpoints(renderer, lighter(kTargetColor), kDefaultPointSize * kSuperpointScale),
         superpointMatches(renderer, 2.0f),
         pointMatches(renderer, 1.0f),
-        hypothesisInliers(renderer, 2.0f) {}
+        hypothesisInliers(renderer, 2.0f),
+        pickedSource(renderer, palette::kPicked, kPickMarkerSize),
+        pickedTarget(renderer, palette::kPicked, kPickMarkerSize),
+        pickedPairs(renderer, 2.0f) {
+    pickedPairs.setVisible(true);
+  }
 
   detail::LineLayer* lines(LayerId id) {
     switch (id) {
@@ -83,6 +137,9 @@ struct CloudView::Layers {
   detail::LineLayer superpointMatches;
   detail::LineLayer pointMatches;
   detail::LineLayer hypothesisInliers;
+  PointLayer pickedSource;  ///< source frame, follows the source transform
+  PointLayer pickedTarget;
+  detail::LineLayer pickedPairs;
 };
 
 CloudView::CloudView(QWidget* parent)
@@ -104,12 +161,31 @@ void CloudView::setTargetCloud(const PointCloud& cloud) {
 }
 
 void CloudView::setSourceColors(const std::vector<Rgb>& colors) {
-  detail::setPointColors(*layers_->source.actor, *layers_->source.data, colors);
+  layers_->source.setColors(colors);
   update();
 }
 
 void CloudView::setTargetColors(const std::vector<Rgb>& colors) {
-  detail::setPointColors(*layers_->target.actor, *layers_->target.data, colors);
+  layers_->target.setColors(colors);
+  update();
+}
+
+void CloudView::setLevelOfDetailBudget(std::size_t pointsPerCloud) {
+  lodBudget_ = pointsPerCloud;
+  interactionChanged(isInteracting());
+}
+
+std::size_t CloudView::drawnPointCount() const {
+  const auto drawn = [](const PointLayer& l) {
+    if (l.actor->GetVisibility() == 0) return std::size_t{0};
+    return l.showingLod ? static_cast<std::size_t>(l.lod->GetNumberOfPoints()) : l.count;
+  };
+  return drawn(layers_->source) + drawn(layers_->target);
+}
+
+void CloudView::interactionChanged(bool interacting) {
+  layers_->source.useLod(interacting, lodBudget_);
+  layers_->target.useLod(interacting, lodBudget_);
   update();
 }
 
@@ -208,12 +284,104 @@ Eigen::Vector3d CloudView::sourceOffset() const {
   return offset;
 }
 
-void CloudView::applySourceTransform() {
+Eigen::Isometry3d CloudView::viewFromSource() const {
   Eigen::Isometry3d T_view_source = T_target_source_;
   T_view_source.pretranslate(sourceOffset());
+  return T_view_source;
+}
+
+std::optional<QPointF> CloudView::projectToWidget(const Eigen::Vector3d& viewPoint) {
+  const double aspect = height() > 0 ? static_cast<double>(width()) / height() : 1.0;
+  vtkMatrix4x4* m =
+      scene().renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = m->GetElement(r, c);
+  const Eigen::Vector4d h = M * viewPoint.homogeneous();
+  if (h.w() <= 0.0) {
+    return std::nullopt;
+  }
+  const Eigen::Vector3d ndc = h.head<3>() / h.w();
+  if (std::abs(ndc.z()) > 1.0) {
+    return std::nullopt;
+  }
+  return QPointF((ndc.x() + 1.0) * 0.5 * width(), (1.0 - ndc.y()) * 0.5 * height());
+}
+
+std::optional<PickedPoint> CloudView::pick(const QPoint& position, double radiusPixels) {
+  const double aspect = height() > 0 ? static_cast<double>(width()) / height() : 1.0;
+  vtkMatrix4x4* m =
+      scene().renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = m->GetElement(r, c);
+  // What the user sees under the cursor: of the points whose drawn square covers it, the one
+  // nearest the camera; when none covers it, the point drawn nearest to it within the radius.
+  const double pointSize = layers_->source.actor->GetProperty()->GetPointSize();
+  const double cover = 0.5 * pointSize + 1.0;
+  std::optional<PickedPoint> front;
+  double frontDepth = 2.0;
+  std::optional<PickedPoint> nearest;
+  double nearestD2 = radiusPixels * radiusPixels;
+  const auto scan = [&](const PointLayer& layer, const Eigen::Matrix4d& P, PickedCloud cloud) {
+    if (layer.actor->GetVisibility() == 0) {
+      return;
+    }
+    const Eigen::Matrix4f Pf = P.cast<float>();
+    for (std::size_t i = 0; i < layer.points.size(); ++i) {
+      const Eigen::Vector4f h = Pf * layer.points[i].homogeneous();
+      if (h.w() <= 0.0f) continue;
+      const float invW = 1.0f / h.w();
+      const double z = h.z() * invW;
+      if (z < -1.0 || z > 1.0) continue;
+      const double dx = (h.x() * invW + 1.0) * 0.5 * width() - position.x();
+      const double dy = (1.0 - h.y() * invW) * 0.5 * height() - position.y();
+      if (std::abs(dx) <= cover && std::abs(dy) <= cover && z < frontDepth) {
+        frontDepth = z;
+        front = PickedPoint{cloud, static_cast<int>(i), layer.points[i]};
+      }
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < nearestD2) {
+        nearestD2 = d2;
+        nearest = PickedPoint{cloud, static_cast<int>(i), layer.points[i]};
+      }
+    }
+  };
+  scan(layers_->target, M, PickedCloud::Target);
+  scan(layers_->source, M * viewFromSource().matrix(), PickedCloud::Source);
+  return front ? front : nearest;
+}
+
+void CloudView::setPickMarkers(const std::vector<PointPair>& pairs,
+                               const std::optional<PickedPoint>& pending) {
+  std::vector<Eigen::Vector3f> source;
+  std::vector<Eigen::Vector3f> target;
+  std::vector<detail::ColoredSegment> segments;
+  for (const PointPair& p : pairs) {
+    source.push_back(p.source.position);
+    target.push_back(p.target.position);
+    segments.push_back({p.source.position, p.target.position, palette::kPicked});
+  }
+  if (pending) {
+    (pending->cloud == PickedCloud::Source ? source : target).push_back(pending->position);
+  }
+  layers_->pickedSource.setPoints(source);
+  layers_->pickedTarget.setPoints(target);
+  layers_->pickedPairs.setSegments(std::move(segments));
+  applySourceTransform();
+}
+
+std::size_t CloudView::pickMarkerCount() const {
+  return layers_->pickedSource.count + layers_->pickedTarget.count;
+}
+
+void CloudView::applySourceTransform() {
+  const Eigen::Isometry3d T_view_source = viewFromSource();
   const auto matrix = detail::toVtkMatrix(T_view_source);
   layers_->source.actor->SetUserMatrix(matrix);
   layers_->sourceSuperpoints.actor->SetUserMatrix(matrix);
+  layers_->pickedSource.actor->SetUserMatrix(matrix);
+  layers_->pickedPairs.setSourceTransform(T_view_source);
   for (const LayerId id :
        {LayerId::SuperpointMatches, LayerId::PointMatches, LayerId::HypothesisInliers}) {
     layers_->lines(id)->setSourceTransform(T_view_source);

@@ -6,6 +6,8 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
+#include <QTimer>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
 
@@ -21,6 +23,7 @@ namespace {
 
 constexpr double kWheelZoomPerStep = 1.1;   // one wheel notch (120 units) dollies by 10 %
 constexpr double kDragZoomPerPixel = 1.01;  // right drag: 1 % per pixel
+constexpr int kClickSlopPixels = 4;            // a press and release closer than this is a click
 constexpr double kBackground[3] = {30.0 / 255.0, 30.0 / 255.0, 36.0 / 255.0};
 
 /// Answers VTK's "make current" and "is current" questions with the widget's context, so VTK
@@ -59,6 +62,12 @@ VtkView::VtkView(QWidget* parent)
     : QOpenGLWidget(parent), scene_(std::make_unique<detail::VtkScene>()) {
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(160, 120);
+  wheelIdle_ = new QTimer(this);
+  wheelIdle_->setSingleShot(true);
+  wheelIdle_->setInterval(250);
+  connect(wheelIdle_, &QTimer::timeout, this, [this] {
+    if (drag_ == Drag::None) setInteracting(false);
+  });
   auto& scene = *scene_;
   scene.observers = std::make_unique<detail::VtkSceneObservers>(*this);
   scene.window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
@@ -201,6 +210,8 @@ void VtkView::mousePressEvent(QMouseEvent* event) {
       return;
   }
   lastMousePos_ = event->position().toPoint();
+  pressPos_ = lastMousePos_;
+  clickCandidate_ = event->button() == Qt::LeftButton && event->modifiers() == Qt::NoModifier;
   event->accept();
 }
 
@@ -212,6 +223,10 @@ void VtkView::mouseMoveEvent(QMouseEvent* event) {
   const QPoint pos = event->position().toPoint();
   const QPoint delta = pos - lastMousePos_;
   lastMousePos_ = pos;
+  if ((pos - pressPos_).manhattanLength() >= kClickSlopPixels) {
+    clickCandidate_ = false;
+    setInteracting(true);
+  }
   if (drag_ == Drag::Orbit) {
     const double k = detail::orbitDegreesPerPixel(height());
     orbit(-k * delta.x(), k * delta.y());
@@ -225,15 +240,40 @@ void VtkView::mouseMoveEvent(QMouseEvent* event) {
 
 void VtkView::mouseReleaseEvent(QMouseEvent* event) {
   drag_ = Drag::None;
+  setInteracting(false);
+  const QPoint pos = event->position().toPoint();
+  if (clickCandidate_ && event->button() == Qt::LeftButton &&
+      (pos - pressPos_).manhattanLength() < kClickSlopPixels) {
+    clickCandidate_ = false;
+    Q_EMIT clicked(pos);
+  }
   event->accept();
 }
 
 void VtkView::wheelEvent(QWheelEvent* event) {
   const double steps = event->angleDelta().y() / 120.0;
   if (steps != 0.0) {
+    setInteracting(true);
+    wheelIdle_->start();
     zoom(std::pow(kWheelZoomPerStep, steps));
   }
   event->accept();
+}
+
+void VtkView::setInteracting(bool interacting) {
+  if (interacting == interacting_) {
+    return;
+  }
+  interacting_ = interacting;
+  interactionChanged(interacting);
+  update();
+}
+
+void VtkView::renderNow() {
+  makeCurrent();
+  paintGL();
+  context()->functions()->glFinish();
+  doneCurrent();
 }
 
 void VtkView::keyPressEvent(QKeyEvent* event) {

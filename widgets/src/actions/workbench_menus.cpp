@@ -4,6 +4,7 @@
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/recent_files.hpp>
 
+#include "../panels/point_pairs_panel.hpp"
 #include "../panels/workbench_docks.hpp"
 #include "alignment_actions.hpp"
 #include "export_action.hpp"
@@ -13,6 +14,7 @@
 
 #include <QAction>
 #include <QActionGroup>
+#include <QCheckBox>
 #include <QFileInfo>
 #include <QDockWidget>
 #include <QKeySequence>
@@ -152,6 +154,17 @@ void buildAlignmentMenu(MainWindow& window, const WorkbenchDocks& docks) {
                                     QStringLiteral("actionShowRunnerUp")),
                          window, *docks.hypotheses);
   menu.addSeparator();
+  QAction* pick = addAction(menu, QStringLiteral("&Pick point pairs"),
+                            QStringLiteral("actionPickPairs"), QKeySequence(QStringLiteral("Ctrl+K")));
+  pick->setCheckable(true);
+  PointPairsPanel* pairs = docks.pairs;
+  QDockWidget* pairsDock = docks.pairsDock;
+  QObject::connect(pick, &QAction::toggled, pairs, [pairs, pairsDock](bool on) {
+    pairs->setPicking(on);
+    if (on) pairsDock->raise();
+  });
+  QObject::connect(pairs->findChild<QCheckBox*>(QStringLiteral("pickPairs")), &QCheckBox::toggled,
+                   pick, &QAction::setChecked);
   new ManualAlignmentAction(*addAction(menu, QStringLiteral("&Set transform..."),
                                        QStringLiteral("actionSetTransform")),
                             window, Kind::Edit);
@@ -182,8 +195,8 @@ void buildViewMenu(MainWindow& window, const WorkbenchDocks& docks) {
   QObject::connect(reset, &QAction::triggered, view, &CloudView::resetView);
   menu.addSeparator();
   for (QDockWidget* dock :
-       {docks.layersDock, docks.hypothesesDock, docks.metricsDock, docks.historyDock,
-        docks.dataDock}) {
+       {docks.layersDock, docks.pairsDock, docks.hypothesesDock, docks.metricsDock,
+        docks.historyDock, docks.dataDock}) {
     menu.addAction(dock->toggleViewAction());
   }
 }

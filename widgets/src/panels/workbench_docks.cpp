@@ -7,6 +7,7 @@
 #include "hypothesis_panel.hpp"
 #include "layer_panel.hpp"
 #include "metrics_panel.hpp"
+#include "point_pairs_panel.hpp"
 
 #include <QDockWidget>
 #include <QUndoView>
@@ -32,11 +33,16 @@ WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
   docks.hypotheses = new HypothesisPanel(session);
   docks.metrics = new MetricsPanel(session);
   docks.data = new DataPanel(session);
+  docks.pairs = new PointPairsPanel(window);
   auto* history = new QUndoView(&session.undoStack());
   history->setObjectName(QStringLiteral("historyView"));
   history->setEmptyLabel(QStringLiteral("initial"));
   docks.layersDock = addDock(window, docks.layers, QStringLiteral("Layers"), "layersDock",
                              Qt::LeftDockWidgetArea);
+  docks.pairsDock = addDock(window, docks.pairs, QStringLiteral("Point pairs"), "pairsDock",
+                            Qt::LeftDockWidgetArea);
+  window.tabifyDockWidget(docks.layersDock, docks.pairsDock);
+  docks.layersDock->raise();
   docks.hypothesesDock = addDock(window, docks.hypotheses, QStringLiteral("Hypotheses"),
                                  "hypothesesDock", Qt::RightDockWidgetArea);
   docks.metricsDock = addDock(window, docks.metrics, QStringLiteral("Metrics"), "metricsDock",

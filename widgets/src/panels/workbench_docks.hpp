@@ -1,5 +1,5 @@
 #pragma once
-// Private: the docks of the main window (Layers, Hypotheses, Metrics, History, Data).
+// Private: the docks of the main window (Layers, Point pairs, Hypotheses, Metrics, History, Data).
 
 class QDockWidget;
 
@@ -14,20 +14,23 @@ class DataPanel;
 class HypothesisPanel;
 class LayerPanel;
 class MetricsPanel;
+class PointPairsPanel;
 
 struct WorkbenchDocks {
   LayerPanel* layers = nullptr;
   HypothesisPanel* hypotheses = nullptr;
   MetricsPanel* metrics = nullptr;
   DataPanel* data = nullptr;
+  PointPairsPanel* pairs = nullptr;
   QDockWidget* layersDock = nullptr;
   QDockWidget* hypothesesDock = nullptr;
   QDockWidget* metricsDock = nullptr;
   QDockWidget* historyDock = nullptr;
   QDockWidget* dataDock = nullptr;
+  QDockWidget* pairsDock = nullptr;
 };
 
-/// Adds the docks to @p window: Layers on the left; Hypotheses, then Metrics, History and Data
+/// Adds the docks to @p window: Layers and Point pairs (tabbed) on the left; Hypotheses, then Metrics, History and Data
 /// (tabbed) on the right.
 WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session);
 

@@ -5,13 +5,17 @@
 ///        lines, in overlay or side-by-side mode.
 
 #include <pare/point_cloud.hpp>
+#include <pare/widgets/model/point_pairs.hpp>
 #include <pare/widgets/palette.hpp>
 #include <pare/widgets/view_config.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
 #include <Eigen/Geometry>
 
+#include <QPointF>
+
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace pare::ui {
@@ -71,9 +75,34 @@ public:
   /// @brief The translation added to the source in side-by-side mode (zero in overlay).
   [[nodiscard]] Eigen::Vector3d sourceOffset() const;
 
+  /// @brief The shown cloud point under widget position @p position: of the points whose drawn
+  ///        square covers it, the one nearest the camera; else the point drawn nearest to it
+  ///        within @p radiusPixels. Positions are in the cloud's own frame. Empty when no shown
+  ///        point is that close.
+  [[nodiscard]] std::optional<PickedPoint> pick(const QPoint& position, double radiusPixels = 6.0);
+  /// @brief Where a point of the view frame (target frame, plus the side-by-side offset for
+  ///        source points) is drawn, in widget pixels; empty behind the camera or clipped.
+  [[nodiscard]] std::optional<QPointF> projectToWidget(const Eigen::Vector3d& viewPoint);
+  /// @brief The source-to-view transform: the pose and the side-by-side offset.
+  [[nodiscard]] Eigen::Isometry3d viewFromSource() const;
+  /// @brief Markers of manual picks: large dots on both clouds and a line per completed pair.
+  void setPickMarkers(const std::vector<PointPair>& pairs, const std::optional<PickedPoint>& pending);
+  [[nodiscard]] std::size_t pickMarkerCount() const;
+
+  /// @brief While the camera moves (see VtkView::isInteracting()), each cloud draws at most
+  ///        this many points, a regular subsample, so orbiting stays smooth on software OpenGL;
+  ///        full detail returns when the motion ends. 0 = always full detail.
+  void setLevelOfDetailBudget(std::size_t pointsPerCloud);
+  [[nodiscard]] std::size_t levelOfDetailBudget() const noexcept { return lodBudget_; }
+  /// @brief Cloud points drawn in the current frame (source + target, after level of detail).
+  [[nodiscard]] std::size_t drawnPointCount() const;
+
   /// @brief Number of points currently shown in each layer.
   [[nodiscard]] std::size_t sourcePointCount() const noexcept;
   [[nodiscard]] std::size_t targetPointCount() const noexcept;
+
+protected:
+  void interactionChanged(bool interacting) override;
 
 private:
   struct Layers;
@@ -84,6 +113,12 @@ private:
   Eigen::Isometry3d T_target_source_ = Eigen::Isometry3d::Identity();
   ViewMode mode_ = ViewMode::Overlay;
   int axis_ = 0;
+  std::size_t lodBudget_ = kDefaultLodBudget;
+
+public:
+  /// Per-cloud point budget while interacting (measured: see README, pare-workbench
+  /// --bench-render).
+  static constexpr std::size_t kDefaultLodBudget = 100000;
 };
 
 }  // namespace pare::ui

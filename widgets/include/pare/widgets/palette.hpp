@@ -13,5 +13,6 @@ inline constexpr Rgb kInlier{40, 220, 60};         ///< point match within the i
 inline constexpr Rgb kOutlier{235, 40, 40};        ///< point match outside it
 inline constexpr Rgb kHypothesisInlier{0, 230, 230};  ///< inliers of the focused hypothesis
 inline constexpr Rgb kHypothesisSeed{255, 0, 255};    ///< the matches a hypothesis came from
+inline constexpr Rgb kPicked{255, 255, 255};          ///< manually picked points and their pairs
 
 }  // namespace pare::ui::palette

@@ -9,6 +9,7 @@
 #include <memory>
 
 class QKeyEvent;
+class QTimer;
 class QMouseEvent;
 class QWheelEvent;
 
@@ -50,9 +51,18 @@ public:
   /// @brief Moves the camera towards the focal point; factor > 1 zooms in.
   void zoom(double factor);
 
+  /// @brief True while the camera is being moved (a drag, or until 250 ms after the last wheel
+  ///        step); subclasses draw less then (interactionChanged()).
+  [[nodiscard]] bool isInteracting() const noexcept { return interacting_; }
+  void setInteracting(bool interacting);
+  /// @brief Renders one frame now and waits until OpenGL has finished it (benchmarks).
+  void renderNow();
+
 Q_SIGNALS:
   /// @brief The camera moved (orbit, pan, zoom, reset).
   void cameraChanged();
+  /// @brief A left click without drag (press and release less than 4 px apart, no modifier).
+  void clicked(QPoint position);
 
 protected:
   void initializeGL() override;
@@ -68,6 +78,8 @@ protected:
   [[nodiscard]] detail::VtkScene& scene() noexcept { return *scene_; }
   /// @brief Call after changing props: updates clipping planes and schedules a repaint.
   void sceneChanged();
+  /// @brief isInteracting() changed.
+  virtual void interactionChanged(bool interacting) { (void)interacting; }
 
 private:
   enum class Drag { None, Orbit, Pan, Zoom };
@@ -80,6 +92,10 @@ private:
   Drag drag_ = Drag::None;
   bool fitOnResize_ = true;  ///< resetView() was the last camera change
   QPoint lastMousePos_;
+  QPoint pressPos_;
+  bool clickCandidate_ = false;  ///< a plain left press not yet dragged away
+  bool interacting_ = false;
+  QTimer* wheelIdle_ = nullptr;  ///< ends the interaction after the last wheel step
 };
 
 }  // namespace pare::ui
