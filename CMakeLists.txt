@@ -48,6 +48,7 @@ if(PARE_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
 add_subdirectory(app)
+add_subdirectory(packaging)
 
 if(PARE_BUILD_TESTS)
   enable_testing()

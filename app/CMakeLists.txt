@@ -22,3 +22,6 @@ if(PARE_BUILD_GUI)
 endif()
 
 install(TARGETS pare RUNTIME DESTINATION bin)
+if(PARE_BUILD_GUI)
+  install(TARGETS pare-workbench RUNTIME DESTINATION bin)
+endif()

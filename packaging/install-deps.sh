@@ -14,6 +14,8 @@ packages=(
   libtorch-dev libopenblas0-pthread
   # headless GUI tests and screenshots: X virtual framebuffer and Mesa software GL
   xvfb xauth libgl1-mesa-dri libglx-mesa0
+  # the .deb (CPack): dpkg-shlibdeps comes with build-essential's dpkg-dev; CPack needs `file`
+  file
 )
 
 SUDO=""
