@@ -5,7 +5,7 @@
 #include <pare/widgets/session.hpp>
 
 #include <QCheckBox>
-#include <QHBoxLayout>
+#include <QGridLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
@@ -33,7 +33,7 @@ PointPairsPanel::PointPairsPanel(MainWindow& window, QWidget* parent)
       window_(window),
       session_(window.session()),
       view_(window.cloudView()),
-      picking_(new QCheckBox(QStringLiteral("Pick point pairs (click a point on each cloud)"), this)),
+      picking_(new QCheckBox(QStringLiteral("Pick point pairs"), this)),
       table_(new QTableWidget(0, 4, this)),
       status_(new QLabel(this)),
       align_(button(QStringLiteral("Align"), "alignFromPairs", this)),
@@ -43,14 +43,20 @@ PointPairsPanel::PointPairsPanel(MainWindow& window, QWidget* parent)
   table_->setHorizontalHeaderLabels({QStringLiteral("#"), QStringLiteral("Source [m]"),
                                      QStringLiteral("Target [m]"), QStringLiteral("Residual")});
   table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setMinimumWidth(0);
+  table_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustIgnored);
   table_->verticalHeader()->hide();
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   status_->setObjectName(QStringLiteral("pairStatus"));
   status_->setWordWrap(true);
   auto* removeLast = button(QStringLiteral("Remove last"), "removeLastPick", this);
   auto* clear = button(QStringLiteral("Clear"), "clearPicks", this);
-  auto* buttons = new QHBoxLayout;
-  for (QPushButton* b : {removeLast, clear, align_, alignIcp_}) buttons->addWidget(b);
+  // Two rows of two buttons: the dock stays as narrow as the Layers dock it shares.
+  auto* buttons = new QGridLayout;
+  buttons->addWidget(removeLast, 0, 0);
+  buttons->addWidget(clear, 0, 1);
+  buttons->addWidget(align_, 1, 0);
+  buttons->addWidget(alignIcp_, 1, 1);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(picking_);
   layout->addWidget(table_, 1);
