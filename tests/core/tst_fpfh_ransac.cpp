@@ -36,9 +36,18 @@ void TestFpfhRansac::demoPairMatchesGroundTruth() {
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
   const auto gt = io::readTransform(test::sharedDir() / "3dmatch-demo-geotr/gt.npy");
   const FpfhRansacEngine engine;
-  const RegistrationResult r = engine.run(demoPair());
+  RegistrationInput input = demoPair();
+  std::vector<RegistrationResult> partials;
+  input.onPartialResult = [&](const RegistrationResult& p) { partials.push_back(p); };
+  const RegistrationResult r = engine.run(input);
   QCOMPARE(r.status, RegistrationStatus::Ok);
   PARE_EXPECT_POSE_NEAR(gt, r.T_target_source, 3.0, 0.10);
+  // One partial result, after matching: the putative matches, no transform, no hypotheses.
+  QCOMPARE(partials.size(), std::size_t{1});
+  QCOMPARE(partials[0].message, std::string("partial: matching"));
+  QCOMPARE(partials[0].status, RegistrationStatus::TooFewMatches);
+  QCOMPARE(partials[0].pointMatches.size(), r.pointMatches.size());
+  QVERIFY(partials[0].hypotheses.empty());
   // The result records what the GUI shows: correspondences, scored hypotheses, the winner.
   QVERIFY(r.pointMatches.size() > 300);  // mutual matches: ~800 on this pair
   QVERIFY(r.numInliers >= 50);

@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 namespace {
 
@@ -280,10 +281,33 @@ void TestWorkbenchE2e::parenetFillsItsLayers() {
     qInfo("no bundled PARE-Net model: untrained weights, no pose check");
   }
   session.setEngineSettings(settings);
+  // Stage by stage: partial results (superpoints, then superpoint matches) are shown while the
+  // job runs, without touching the history.
+  struct Shown {
+    bool partial;
+    std::size_t superpoints;
+    std::size_t superpointMatches;
+  };
+  std::vector<Shown> shown;
+  const int historyBefore = session.undoStack().count();
+  auto watch = connect(&session, &pare::ui::Session::resultChanged, this, [&] {
+    const pare::RegistrationResult* r = session.result();
+    shown.push_back({session.showsPartialResult(),
+                     r ? r->sourceSuperpoints.size() + r->targetSuperpoints.size() : 0,
+                     r ? r->superpointMatches.size() : 0});
+    if (session.showsPartialResult()) QCOMPARE(session.undoStack().count(), historyBefore);
+  });
   QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
   child<QAction>("actionRunParenet")->trigger();
   QVERIFY(ended.wait(300000));
+  disconnect(watch);
   QVERIFY2(ended.first().at(0).toBool(), qPrintable(ended.first().at(1).toString()));
+  QVERIFY2(shown.size() >= 3, qPrintable(QString::number(shown.size())));
+  QVERIFY(shown[0].partial && shown[0].superpoints > 0 && shown[0].superpointMatches == 0);
+  QVERIFY(shown[1].partial && shown[1].superpointMatches == 256);
+  QVERIFY(!shown.back().partial);
+  QVERIFY(!session.showsPartialResult());
+  QCOMPARE(session.undoStack().count(), historyBefore + 1);
   const pare::RegistrationResult& r = *window_->lastResult();
   QCOMPARE(r.engine, std::string("parenet"));
   QVERIFY(!r.sourceSuperpoints.empty() && !r.targetSuperpoints.empty());

@@ -69,6 +69,11 @@ MainWindow::MainWindow(QWidget* parent)
   connect(controller, &RegistrationController::started, this, &MainWindow::onStarted);
   connect(controller, &RegistrationController::progressed, state_->status,
           &detail::StatusPanel::setProgress);
+  connect(controller, &RegistrationController::partialResult, this,
+          [this](const pare::RegistrationResult& partial) {
+            // Stage by stage: what the engine has so far, over the current alignment.
+            session_->showPartialResult(std::make_shared<const RegistrationResult>(partial));
+          });
   connect(controller, &RegistrationController::finished, this, &MainWindow::onFinished);
   connect(controller, &RegistrationController::failed, this, &MainWindow::onFailed);
   connect(state_->status, &detail::StatusPanel::cancelClicked, this,
@@ -296,6 +301,8 @@ void MainWindow::onFinished(const pare::RegistrationResult& result) {
   state_->lastResult = result;
   if (result.status != RegistrationStatus::Cancelled) {
     session_->applyEngineResult(result);  // one undoable step; the view follows the session
+  } else {
+    session_->clearPartialResult();
   }
   state_->status->setResult(
       detail::resultText(result, seconds, session_->groundTruth()) +
@@ -306,6 +313,7 @@ void MainWindow::onFinished(const pare::RegistrationResult& result) {
 }
 
 void MainWindow::onFailed(const QString& message) {
+  session_->clearPartialResult();
   state_->status->hideProgress();
   state_->status->setResult(QStringLiteral("registration failed: %1").arg(message));
   Q_EMIT busyChanged(false);
@@ -329,6 +337,7 @@ void MainWindow::abandonJob() {
     return;
   }
   state_->controller->shutdown();  // cancel and wait; the result is dropped
+  session_->clearPartialResult();
   state_->status->hideProgress();
   state_->status->setResult(QStringLiteral("registration abandoned"));
   Q_EMIT busyChanged(false);

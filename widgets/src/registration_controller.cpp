@@ -30,6 +30,12 @@ bool RegistrationController::start(std::shared_ptr<const Engine> engine, Registr
       Q_EMIT progressed(percent, stage);
     }
   });
+  connect(worker_, &RegistrationWorker::partialResult, this,
+          [this, job](const pare::RegistrationResult& partial) {
+            if (job == currentJob_) {
+              Q_EMIT partialResult(partial);
+            }
+          });
   connect(worker_, &RegistrationWorker::finished, this,
           [this, job](const pare::RegistrationResult& result) {
             if (job == currentJob_) {

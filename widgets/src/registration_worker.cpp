@@ -21,7 +21,11 @@ void RegistrationWorker::run() {
     const ProgressFn progress = [this](float fraction, const std::string& stage) {
       return onProgress(fraction, stage);
     };
-    Q_EMIT finished(engine_->run(input_, progress));
+    RegistrationInput input = input_;
+    input.onPartialResult = [this](const RegistrationResult& partial) {
+      if (!cancelRequested_) Q_EMIT partialResult(partial);
+    };
+    Q_EMIT finished(engine_->run(input, progress));
   } catch (const std::exception& error) {
     Q_EMIT failed(QString::fromUtf8(error.what()));
   } catch (...) {

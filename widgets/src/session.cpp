@@ -46,6 +46,7 @@ struct Session::Data {
   std::optional<Eigen::Isometry3d> T_gt;
   AlignmentState state;
   AlignmentState base;  ///< the state before the first command
+  std::shared_ptr<const RegistrationResult> partial;  ///< of the running job, shown over state
   int preview = -1;
   std::vector<PoseCluster> clusters;
   std::optional<PoseAmbiguity> ambiguity;
@@ -128,19 +129,46 @@ void Session::push(AlignmentState after) {
                                       [this](const AlignmentState& s) { applyState(s); }));
 }
 
+void Session::recomputeClusters() {
+  d_->clusters.clear();
+  d_->ambiguity.reset();
+  const RegistrationResult* shown = result();
+  if (shown != nullptr && !shown->hypotheses.empty()) {
+    d_->clusters = clusterHypotheses(shown->hypotheses, d_->clusterConfig);
+    d_->ambiguity = findAmbiguity(d_->clusters, shown->winningHypothesis, d_->clusterConfig);
+  }
+}
+
+void Session::showPartialResult(std::shared_ptr<const RegistrationResult> partial) {
+  const bool hadPreview = d_->preview >= 0;
+  d_->partial = std::move(partial);
+  d_->preview = -1;
+  recomputeClusters();
+  Q_EMIT resultChanged();
+  if (hadPreview) {
+    Q_EMIT previewChanged();
+  }
+}
+
+void Session::clearPartialResult() {
+  if (!d_->partial) {
+    return;
+  }
+  d_->partial.reset();
+  recomputeClusters();
+  Q_EMIT resultChanged();
+}
+
+bool Session::showsPartialResult() const noexcept { return d_->partial != nullptr; }
+
 void Session::applyState(const AlignmentState& state) {
-  const bool newResult = state.result != d_->state.result;
+  const bool newResult = state.result != d_->state.result || d_->partial != nullptr;
   const bool hadPreview = d_->preview >= 0;
   d_->state = state;
+  d_->partial.reset();  // the job's partial result gives way to any real state
   d_->preview = -1;  // a change of the alignment ends any preview: the view shows the result
   if (newResult) {
-    d_->clusters.clear();
-    d_->ambiguity.reset();
-    if (state.result && !state.result->hypotheses.empty()) {
-      d_->clusters = clusterHypotheses(state.result->hypotheses, d_->clusterConfig);
-      d_->ambiguity =
-          findAmbiguity(d_->clusters, state.result->winningHypothesis, d_->clusterConfig);
-    }
+    recomputeClusters();
     Q_EMIT resultChanged();
   }
   if (hadPreview) {
@@ -158,7 +186,9 @@ void Session::resetHistory() {
 
 const AlignmentState& Session::state() const noexcept { return d_->state; }
 const Eigen::Isometry3d& Session::alignment() const noexcept { return d_->state.T_target_source; }
-const RegistrationResult* Session::result() const noexcept { return d_->state.result.get(); }
+const RegistrationResult* Session::result() const noexcept {
+  return d_->partial ? d_->partial.get() : d_->state.result.get();
+}
 QUndoStack& Session::undoStack() noexcept { return *d_->undo; }
 const QUndoStack& Session::undoStack() const noexcept { return *d_->undo; }
 

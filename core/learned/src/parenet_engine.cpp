@@ -39,15 +39,33 @@ Eigen::Isometry3d toIsometry(const torch::Tensor& T) {
   return out;
 }
 
-void fillMatches(const learned::InferenceOutput& o, const learned::PyramidTensors& p, RegistrationResult& r) {
+void fillSuperpoints(const learned::PyramidTensors& p, RegistrationResult& r) {
   const int64_t n3r = p.lengths[3][0], n3s = p.lengths[3][1];
   r.targetSuperpoints = toPoints(p.points[3].narrow(0, 0, n3r));
   r.sourceSuperpoints = toPoints(p.points[3].narrow(0, n3r, n3s));
+}
+
+void fillSuperpointMatches(const learned::InferenceOutput& o, RegistrationResult& r) {
+  r.superpointMatches.clear();
   const auto& nc = o.nodeCorrespondences;
   for (int64_t i = 0; i < nc.refIndices.size(0); ++i) {
     r.superpointMatches.push_back({static_cast<int>(nc.srcIndices[i].item<int64_t>()),
                                    static_cast<int>(nc.refIndices[i].item<int64_t>()), nc.scores[i].item<float>()});
   }
+}
+
+/// Hands the result so far to the input's partial-result callback.
+void reportPartial(const RegistrationInput& input, const RegistrationResult& r, const char* stage) {
+  if (!input.onPartialResult) return;
+  RegistrationResult partial = r;
+  partial.status = RegistrationStatus::TooFewMatches;
+  partial.message = std::string("partial: ") + stage;
+  input.onPartialResult(partial);
+}
+
+void fillMatches(const learned::InferenceOutput& o, const learned::PyramidTensors& p, RegistrationResult& r) {
+  fillSuperpoints(p, r);
+  fillSuperpointMatches(o, r);
   const auto src = toPoints(o.fine.srcCorrPoints), tgt = toPoints(o.fine.refCorrPoints);
   const torch::Tensor scores = o.fine.corrScores.to(torch::kFloat32).contiguous();
   const torch::Tensor patch = o.fine.corrTriplets.select(1, 0).contiguous();
@@ -108,13 +126,18 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     r.sizes.push_back({"L" + std::to_string(l) + " source points", static_cast<std::size_t>(pyramid.lengths[l][1])});
     r.sizes.push_back({"L" + std::to_string(l) + " target points", static_cast<std::size_t>(pyramid.lengths[l][0])});
   }
+  fillSuperpoints(pyramid, r);
+  reportPartial(input, r, "superpoints");
   ProgressScope netProgress = progress.sub(0.1f, 1.0f);
   learned::InferenceOutput out;
   {
     const std::lock_guard<std::mutex> lock(model_->mutex);
     torch::NoGradGuard noGrad;
     model_->net->eval();
-    out = model_->net->infer(pyramid, netProgress);
+    out = model_->net->infer(pyramid, netProgress, [&](const learned::InferenceOutput& coarse) {
+      fillSuperpointMatches(coarse, r);
+      reportPartial(input, r, "superpoint matching");
+    });
   }
   for (const auto& [stage, seconds] : out.timings) r.timings.push_back({stage, seconds});
   if (out.cancelled) {

@@ -72,7 +72,8 @@ ParenetNetImpl::ParenetNetImpl(const ParenetConfig& cfg) : config(cfg) {
   point_matching = register_module("point_matching", PointDualMatching(3 * cfg.fineChannels()));
 }
 
-InferenceOutput ParenetNetImpl::infer(const PyramidTensors& pyramid, ProgressScope& progress) {
+InferenceOutput ParenetNetImpl::infer(const PyramidTensors& pyramid, ProgressScope& progress,
+                                      const std::function<void(const InferenceOutput&)>& onCoarse) {
   InferenceOutput out;
   const auto stage = [&](const char* name, Clock::time_point t0, float done) {
     out.timings.emplace_back(name, secondsSince(t0));
@@ -96,6 +97,7 @@ InferenceOutput ParenetNetImpl::infer(const PyramidTensors& pyramid, ProgressSco
   out.nodeCorrespondences = superpointMatching(out.coarse.refFeats, out.coarse.srcFeats, out.refPartition.nodeMasks,
                                                out.srcPartition.nodeMasks, config.numCorrespondences);
   if (!stage("superpoint matching", t0, 0.82f)) return out;
+  if (onCoarse) onCoarse(out);
   t0 = Clock::now();
   const Patches pr = gatherPatches(ref, out.refPartition, out.nodeCorrespondences.refIndices);
   const Patches ps = gatherPatches(src, out.srcPartition, out.nodeCorrespondences.srcIndices);

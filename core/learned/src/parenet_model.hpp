@@ -1,4 +1,6 @@
 #pragma once
+
+#include <functional>
 // Private: the PARE-Net network (backbone, transformer, point matching) and its inference pass.
 
 #include <pare/learned/parenet.hpp>
@@ -46,7 +48,9 @@ class ParenetNetImpl : public torch::nn::Module {
 public:
   explicit ParenetNetImpl(const ParenetConfig& config);
   /// Inference from a preprocessed pyramid (spec §0b steps 3-10). Call under NoGradGuard, eval().
-  InferenceOutput infer(const PyramidTensors& pyramid, ProgressScope& progress);
+  /// @p onCoarse, when given, sees the output right after superpoint matching.
+  InferenceOutput infer(const PyramidTensors& pyramid, ProgressScope& progress,
+                        const std::function<void(const InferenceOutput&)>& onCoarse = {});
   /// One training forward (spec §6, train mode, grad enabled): the three losses of the pair
   /// whose ground truth maps src to ref (@p T_ref_src [4,4] float). The GT patch pairs (overlap
   /// > 0.1, at most 128) are drawn with @p rng (so a run is reproducible from its seed).

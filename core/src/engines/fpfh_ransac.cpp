@@ -97,6 +97,12 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
   fillMatches(putative, r);
   r.sizes.push_back({"correspondences", putative.source.size()});
   timer.stop("matching");
+  if (input.onPartialResult) {
+    RegistrationResult partial = r;
+    partial.status = RegistrationStatus::TooFewMatches;
+    partial.message = "partial: matching";
+    input.onPartialResult(partial);
+  }
   if (putative.source.size() < 3) {
     r.status = RegistrationStatus::TooFewMatches;
     r.message = "only " + std::to_string(putative.source.size()) + " feature correspondences";

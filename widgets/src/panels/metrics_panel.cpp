@@ -74,9 +74,15 @@ void MetricsPanel::refresh() {
   input.inlierRadius = session_.viewConfig().inlierRadius;
   const AlignmentMetrics m = computeAlignmentMetrics(input);
   const int preview = session_.previewHypothesis();
-  pose_->setText(preview >= 0 ? QStringLiteral("preview of hypothesis #%1").arg(preview)
-                              : QStringLiteral("current alignment (%1)")
-                                    .arg(session_.state().label));
+  if (session_.showsPartialResult()) {
+    pose_->setText(QStringLiteral("current alignment; running %1 (%2)")
+                       .arg(QString::fromStdString(input.result->engine),
+                            QString::fromStdString(input.result->message)));
+  } else {
+    pose_->setText(preview >= 0 ? QStringLiteral("preview of hypothesis #%1").arg(preview)
+                                : QStringLiteral("current alignment (%1)")
+                                      .arg(session_.state().label));
+  }
   re_->setText(orDash(m.re, 3, QStringLiteral("\u00b0")));
   te_->setText(orDash(m.te, 4, QStringLiteral(" m")));
   rmse_->setText(orDash(m.rmse, 4, QStringLiteral(" m")));

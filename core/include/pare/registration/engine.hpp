@@ -8,17 +8,30 @@
 
 #include <Eigen/Geometry>
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace pare {
 
 /// @brief What one registration job receives. Ground truth is never part of it.
 struct RegistrationInput {
+  RegistrationInput() = default;
+  RegistrationInput(std::shared_ptr<const PointCloud> source_,
+                    std::shared_ptr<const PointCloud> target_,
+                    const Eigen::Isometry3d& T_initial_ = Eigen::Isometry3d::Identity())
+      : source(std::move(source_)), target(std::move(target_)), T_initial(T_initial_) {}
+
   std::shared_ptr<const PointCloud> source;
   std::shared_ptr<const PointCloud> target;
   /// Current alignment; global engines ignore it, refiners (ICP) start from it.
   Eigen::Isometry3d T_initial = Eigen::Isometry3d::Identity();
+  /// Optional: called on the engine's thread with the result so far after each stage that has
+  ///        something to show (superpoints, superpoint matches, putative matches). Partial
+  ///        results carry no transform (status TooFewMatches, message "partial: <stage>"); the
+  ///        final result is what run() returns.
+  std::function<void(const RegistrationResult& partial)> onPartialResult;
 };
 
 /// @brief A registration method. Engines are configured at construction and are immutable:

@@ -44,6 +44,8 @@ public Q_SLOTS:
 Q_SIGNALS:
   void started(QString engineName);
   void progressed(int percent, QString stage);
+  /// @brief The running job's result so far (see RegistrationInput::onPartialResult).
+  void partialResult(pare::RegistrationResult partial);
   /// @brief The job ended with a result. The controller is idle again when this is emitted.
   void finished(pare::RegistrationResult result);
   /// @brief The engine threw. The controller is idle again when this is emitted.

@@ -36,6 +36,8 @@ Q_SIGNALS:
   ///        either changes.
   void progressed(int percent, QString stage);
   void finished(pare::RegistrationResult result);
+  /// @brief What the engine has so far (superpoints, matches), before finished().
+  void partialResult(pare::RegistrationResult partial);
   /// @brief The engine threw: the exception's message.
   void failed(QString message);
 

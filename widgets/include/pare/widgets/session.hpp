@@ -69,9 +69,16 @@ public:
   /// @brief Pushes a hand-made alignment (typed, loaded or reset), keeping the result.
   void setManualAlignment(const Eigen::Isometry3d& T_target_source, const QString& label);
 
+  /// @brief Shows what a running job has so far (superpoints, matches) without touching the
+  ///        alignment or the history: result() returns it until the state changes (the final
+  ///        result arrives, undo, ...) or clearPartialResult().
+  void showPartialResult(std::shared_ptr<const RegistrationResult> partial);
+  void clearPartialResult();
+  [[nodiscard]] bool showsPartialResult() const noexcept;
+
   [[nodiscard]] const AlignmentState& state() const noexcept;
   [[nodiscard]] const Eigen::Isometry3d& alignment() const noexcept;
-  /// @brief The displayed result, or null.
+  /// @brief The displayed result (a running job's partial result, else the state's), or null.
   [[nodiscard]] const RegistrationResult* result() const noexcept;
   [[nodiscard]] QUndoStack& undoStack() noexcept;
   [[nodiscard]] const QUndoStack& undoStack() const noexcept;
@@ -124,6 +131,7 @@ private:
   void push(AlignmentState after);
   void applyState(const AlignmentState& state);
   void resetHistory();
+  void recomputeClusters();
 
   std::unique_ptr<Data> d_;
 };
