@@ -2,6 +2,7 @@
 
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
+#include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
@@ -43,6 +44,7 @@ private Q_SLOTS:
   void millimetreDataIsFlaggedOnLoad();
   void parenetRefusesWhatWouldExhaustMemory();
   void parenetWithoutAModelSaysWhereItLooked();
+  void opensAPairFromAPairsFile();
   void closingDuringARunIsSafe();
   void destroyingDuringARunIsSafe();
 
@@ -210,6 +212,39 @@ void TestMainWindow::parenetWithoutAModelSaysWhereItLooked() {
   QVERIFY(!window_->runRegistration(QStringLiteral("parenet")));
   QVERIFY2(window_->resultStatusText().contains(QStringLiteral("absent.pt")),
            qPrintable(window_->resultStatusText()));
+}
+
+void TestMainWindow::opensAPairFromAPairsFile() {
+  QTemporaryDir dir;
+  const Eigen::Isometry3d T_gt = pare::io::readTransform(samplePath("gt.npy").toStdString());
+  pare::io::PairEntry good;
+  good.source = samplePath("src.npy").toStdString();
+  good.target = samplePath("ref.npy").toStdString();
+  good.T_target_source = T_gt;
+  good.labels = {"3DMatch"};
+  pare::io::PairEntry broken = good;
+  broken.target = dir.filePath(QStringLiteral("gone.ply")).toStdString();
+  const QString file = dir.filePath(QStringLiteral("pairs.txt"));
+  pare::io::writePairsFile(file.toStdString(), {good, broken});
+  const auto pairs = pare::ui::MainWindow::readPairList(file);
+  QCOMPARE(pairs.size(), std::size_t{2});
+  QVERIFY(window_->openPair(pairs[0]));
+  QCOMPARE(window_->session().source()->size(), std::size_t{15953});
+  QCOMPARE(window_->session().target()->size(), std::size_t{18977});
+  QVERIFY(window_->session().groundTruth().has_value());
+  QVERIFY(window_->session().groundTruth()->isApprox(T_gt, 1e-12));
+  // A pair whose target is gone: reported with its name, the loaded pair stays.
+  QVERIFY(!window_->openPair(pairs[1]));
+  QVERIFY2(window_->resultStatusText().contains(QStringLiteral("gone.ply")),
+           qPrintable(window_->resultStatusText()));
+  QCOMPARE(window_->session().target()->size(), std::size_t{18977});
+  // Not a pair list: the error names the file.
+  try {
+    (void)pare::ui::MainWindow::readPairList(samplePath("src.npy"));
+    QFAIL("a cloud was read as a pair list");
+  } catch (const pare::IoError& error) {
+    QVERIFY2(QString::fromUtf8(error.what()).contains(QStringLiteral("src.npy")), error.what());
+  }
 }
 
 void TestMainWindow::closingDuringARunIsSafe() {

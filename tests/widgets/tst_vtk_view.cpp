@@ -106,6 +106,20 @@ QRect boxOf(const QImage& image, const Rgb& color) {
   return box;
 }
 
+/// A left-button drag from @p start to @p end: press, one move, release.
+struct Drag {
+  Drag(QWidget& w, const QPointF& start, const QPointF& end)
+      : press(QEvent::MouseButtonPress, start, w.mapToGlobal(start), Qt::LeftButton,
+              Qt::LeftButton, Qt::NoModifier),
+        move(QEvent::MouseMove, end, w.mapToGlobal(end), Qt::NoButton, Qt::LeftButton,
+             Qt::NoModifier),
+        release(QEvent::MouseButtonRelease, end, w.mapToGlobal(end), Qt::LeftButton,
+                Qt::NoButton, Qt::NoModifier) {}
+  QMouseEvent press;
+  QMouseEvent move;
+  QMouseEvent release;
+};
+
 QString describe(const PixelCounts& c) {
   return QStringLiteral("source %1, target %2, background %3, other %4 of %5")
       .arg(c.source)
@@ -250,18 +264,11 @@ void TestVtkView::panAndZoomChangeTheImage() {
 void TestVtkView::mouseDragOrbitsAndKeyResets() {
   showClouds();
   const QImage home = render();
-  const QPointF start(200.0, 150.0);
-  const QPointF end(260.0, 170.0);
-  QMouseEvent press(QEvent::MouseButtonPress, start, view_->mapToGlobal(start), Qt::LeftButton,
-                    Qt::LeftButton, Qt::NoModifier);
-  QMouseEvent move(QEvent::MouseMove, end, view_->mapToGlobal(end), Qt::NoButton,
-                   Qt::LeftButton, Qt::NoModifier);
-  QMouseEvent release(QEvent::MouseButtonRelease, end, view_->mapToGlobal(end), Qt::LeftButton,
-                      Qt::NoButton, Qt::NoModifier);
+  Drag drag(*view_, QPointF(200.0, 150.0), QPointF(260.0, 170.0));
   QSignalSpy moved(view_.get(), &pare::ui::VtkView::cameraChanged);
-  QApplication::sendEvent(view_.get(), &press);
-  QApplication::sendEvent(view_.get(), &move);
-  QApplication::sendEvent(view_.get(), &release);
+  QApplication::sendEvent(view_.get(), &drag.press);
+  QApplication::sendEvent(view_.get(), &drag.move);
+  QApplication::sendEvent(view_.get(), &drag.release);
   QCOMPARE(moved.count(), 1);
   QVERIFY(differingFraction(home, render()) > 0.05);
 
@@ -299,20 +306,13 @@ void TestVtkView::levelOfDetailWhileInteracting() {
 
 void TestVtkView::dragAndWheelAreInteractions() {
   showClouds();
-  const QPointF start(200.0, 150.0);
-  const QPointF end(260.0, 170.0);
-  QMouseEvent press(QEvent::MouseButtonPress, start, view_->mapToGlobal(start), Qt::LeftButton,
-                    Qt::LeftButton, Qt::NoModifier);
-  QMouseEvent move(QEvent::MouseMove, end, view_->mapToGlobal(end), Qt::NoButton,
-                   Qt::LeftButton, Qt::NoModifier);
-  QMouseEvent release(QEvent::MouseButtonRelease, end, view_->mapToGlobal(end), Qt::LeftButton,
-                      Qt::NoButton, Qt::NoModifier);
+  Drag drag(*view_, QPointF(200.0, 150.0), QPointF(260.0, 170.0));
   QSignalSpy clicked(view_.get(), &pare::ui::VtkView::clicked);
-  QApplication::sendEvent(view_.get(), &press);
+  QApplication::sendEvent(view_.get(), &drag.press);
   QVERIFY(!view_->isInteracting());  // a press alone is not a drag
-  QApplication::sendEvent(view_.get(), &move);
+  QApplication::sendEvent(view_.get(), &drag.move);
   QVERIFY(view_->isInteracting());
-  QApplication::sendEvent(view_.get(), &release);
+  QApplication::sendEvent(view_.get(), &drag.release);
   QVERIFY(!view_->isInteracting());
   QCOMPARE(clicked.count(), 0);  // a drag is not a click
   QTest::mouseClick(view_.get(), Qt::LeftButton, Qt::NoModifier, QPoint(100, 100));

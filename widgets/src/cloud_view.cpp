@@ -290,14 +290,18 @@ Eigen::Isometry3d CloudView::viewFromSource() const {
   return T_view_source;
 }
 
-std::optional<QPointF> CloudView::projectToWidget(const Eigen::Vector3d& viewPoint) {
+Eigen::Matrix4d CloudView::viewToClip() {
   const double aspect = height() > 0 ? static_cast<double>(width()) / height() : 1.0;
   vtkMatrix4x4* m =
       scene().renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
   Eigen::Matrix4d M;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) M(r, c) = m->GetElement(r, c);
-  const Eigen::Vector4d h = M * viewPoint.homogeneous();
+  return M;
+}
+
+std::optional<QPointF> CloudView::projectToWidget(const Eigen::Vector3d& viewPoint) {
+  const Eigen::Vector4d h = viewToClip() * viewPoint.homogeneous();
   if (h.w() <= 0.0) {
     return std::nullopt;
   }
@@ -309,12 +313,7 @@ std::optional<QPointF> CloudView::projectToWidget(const Eigen::Vector3d& viewPoi
 }
 
 std::optional<PickedPoint> CloudView::pick(const QPoint& position, double radiusPixels) {
-  const double aspect = height() > 0 ? static_cast<double>(width()) / height() : 1.0;
-  vtkMatrix4x4* m =
-      scene().renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = m->GetElement(r, c);
+  const Eigen::Matrix4d M = viewToClip();
   // What the user sees under the cursor: of the points whose drawn square covers it, the one
   // nearest the camera; when none covers it, the point drawn nearest to it within the radius.
   const double pointSize = layers_->source.actor->GetProperty()->GetPointSize();

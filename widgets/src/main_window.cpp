@@ -1,6 +1,7 @@
 #include <pare/widgets/main_window.hpp>
 
 #include <pare/error.hpp>
+#include <pare/eval/threedmatch.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/registration_controller.hpp>
 #include <pare/widgets/scene_binder.hpp>
@@ -28,6 +29,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <filesystem>
 #include <utility>
 
 namespace pare::ui {
@@ -146,6 +148,46 @@ bool MainWindow::openGroundTruth(const QString& path) {
 
 bool MainWindow::openWorkspace(const QString& path) {
   return reportingErrors(path, [&] { loadWorkspace(path); });
+}
+
+std::vector<io::PairEntry> MainWindow::readPairList(const QString& path) {
+  const std::filesystem::path file(path.toStdString());
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec) || file.filename() == "gt.log") {
+    const std::filesystem::path folder = std::filesystem::is_directory(file, ec) ? file : file.parent_path();
+    int missing = 0;
+    auto pairs = eval::benchmarkPairs(eval::readBenchmark(folder), {}, &missing);
+    if (pairs.empty()) {
+      throw IoError(folder, "no pair of this benchmark has its fragments beside gt.log (" +
+                                std::to_string(missing) + " missing)");
+    }
+    return pairs;
+  }
+  auto pairs = io::readPairsFile(file);
+  if (pairs.empty()) {
+    throw IoError(file, "the pairs file lists no pair");
+  }
+  return pairs;
+}
+
+bool MainWindow::openPair(const io::PairEntry& pair) {
+  const QString source = QString::fromStdString(pair.source.string());
+  const QString target = QString::fromStdString(pair.target.string());
+  return reportingErrors(source, [&] {
+    // Read both clouds first: a failure leaves the session as it was.
+    auto src = detail::loadCloudFile(source);
+    auto tgt = detail::loadCloudFile(target);
+    abandonJob();
+    state_->lastResult.reset();
+    session_->setSource(std::move(src), source);
+    session_->setTarget(std::move(tgt), target);
+    session_->setGroundTruth(pair.hasGroundTruth ? std::optional(pair.T_target_source) : std::nullopt,
+                             pair.hasGroundTruth ? QStringLiteral("%1 (pair %2)")
+                                                       .arg(source, QString::fromStdString(pair.name()))
+                                                 : QString());
+    RecentFiles::add(FileRole::Source, source);
+    RecentFiles::add(FileRole::Target, target);
+  });
 }
 
 bool MainWindow::openFile(const QString& path, FileRole role) {

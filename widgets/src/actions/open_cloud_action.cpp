@@ -7,6 +7,11 @@
 #include <QAction>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QInputDialog>
+#include <QStringList>
+
+#include <exception>
+#include <vector>
 
 namespace pare::ui::detail {
 
@@ -76,6 +81,47 @@ void OpenCloudAction::onTriggered() {
       window_.openWorkspace(path);
       break;
   }
+}
+
+OpenPairAction::OpenPairAction(QAction& action, MainWindow& window)
+    : QObject(&action), window_(window) {
+  connect(&action, &QAction::triggered, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(
+        &window_, QStringLiteral("Open a pair from a pairs file or a 3DMatch gt.log"),
+        lastFolder(), QStringLiteral("Pair lists (*.txt gt.log);;All files (*)"));
+    if (path.isEmpty()) {
+      return;
+    }
+    lastFolder() = QFileInfo(path).absolutePath();
+    std::vector<io::PairEntry> pairs;
+    try {
+      pairs = MainWindow::readPairList(path);
+    } catch (const std::exception& error) {
+      window_.reportError(QStringLiteral("Cannot read the pair list"), QString::fromUtf8(error.what()));
+      return;
+    }
+    QStringList items;
+    for (const io::PairEntry& p : pairs) {
+      QString item = QString::fromStdString(p.name());
+      if (!p.scene.empty()) item += QStringLiteral("  [%1]").arg(QString::fromStdString(p.scene));
+      for (const std::string& label : p.labels) item += QStringLiteral("  %1").arg(QString::fromStdString(label));
+      if (p.overlap >= 0.0) item += QStringLiteral("  overlap %1").arg(p.overlap, 0, 'f', 2);
+      if (!p.hasGroundTruth) item += QStringLiteral("  (no ground truth)");
+      items << item;
+    }
+    bool ok = false;
+    const QString chosen = QInputDialog::getItem(&window_, QStringLiteral("Open pair"),
+                                                 QStringLiteral("%1 pairs in %2")
+                                                     .arg(pairs.size())
+                                                     .arg(QFileInfo(path).fileName()),
+                                                 items, 0, false, &ok);
+    if (ok) {
+      window_.openPair(pairs[static_cast<std::size_t>(items.indexOf(chosen))]);
+    }
+  });
+  connect(&window, &MainWindow::busyChanged, &action, [&action](bool busy) {
+    action.setEnabled(!busy);
+  });
 }
 
 SaveWorkspaceAction::SaveWorkspaceAction(QAction& action, MainWindow& window)

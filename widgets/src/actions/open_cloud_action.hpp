@@ -28,6 +28,18 @@ private:
   Role role_;
 };
 
+/// File > Open pair from list...: a pairs file or a 3DMatch gt.log, then one of its pairs (with
+/// its ground truth).
+class OpenPairAction final : public QObject {
+  Q_OBJECT
+
+public:
+  OpenPairAction(QAction& action, MainWindow& window);
+
+private:
+  MainWindow& window_;
+};
+
 /// File > Save workspace...: asks for a .json file and saves the session there.
 class SaveWorkspaceAction final : public QObject {
   Q_OBJECT

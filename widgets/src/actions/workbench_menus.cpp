@@ -98,6 +98,9 @@ void buildFileMenu(MainWindow& window) {
   new OpenCloudAction(*addAction(menu, QStringLiteral("Open &ground truth..."),
                                  QStringLiteral("actionOpenGroundTruth")),
                       window, Role::GroundTruth);
+  new OpenPairAction(*addAction(menu, QStringLiteral("Open &pair from list..."),
+                                QStringLiteral("actionOpenPair")),
+                     window);
   QMenu* recent = menu.addMenu(QStringLiteral("Open &recent"));
   recent->setObjectName(QStringLiteral("menuRecent"));
   QObject::connect(recent, &QMenu::aboutToShow, recent, [recent, &window] {

@@ -8,6 +8,9 @@ namespace pare::ui {
 
 namespace {
 
+/// Below this, FPFH + RANSAC has too few points for stable features.
+constexpr std::size_t kMinFpfhPoints = 200;
+
 double physicalMemory() {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long pageSize = sysconf(_SC_PAGESIZE);
@@ -51,6 +54,12 @@ DataCheck checkData(const PointCloud* source, const PointCloud* target,
     c.fpfhPoints = occupiedVoxels(*cloud, settings.fpfh.voxelSize);
     for (std::string& w : inputWarnings(role, c.stats, c.parenet)) {
       check.warnings.push_back(std::move(w));
+    }
+    if (c.fpfhPoints < kMinFpfhPoints && cloud->size() >= kMinFpfhPoints) {
+      check.warnings.push_back(std::string(role) + ": FPFH keeps only " +
+                               std::to_string(c.fpfhPoints) + " points at its " +
+                               std::to_string(settings.fpfh.voxelSize).substr(0, 5) +
+                               " m voxel; lower the voxel in Registration > Engine settings");
     }
     check.clouds.push_back(std::move(c));
   }

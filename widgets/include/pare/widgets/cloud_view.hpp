@@ -108,6 +108,8 @@ private:
   struct Layers;
 
   void applySourceTransform();
+  /// The camera's view-frame to clip-space matrix for the widget's current aspect.
+  [[nodiscard]] Eigen::Matrix4d viewToClip();
 
   std::unique_ptr<Layers> layers_;
   Eigen::Isometry3d T_target_source_ = Eigen::Isometry3d::Identity();

@@ -3,6 +3,7 @@
 /// @brief The workbench main window: the 3D view, the Layers / Hypotheses / Metrics / History
 ///        docks, menus, status bar and one registration job at a time.
 
+#include <pare/io/pairs_file.hpp>
 #include <pare/point_cloud.hpp>
 #include <pare/registration/result.hpp>
 #include <pare/widgets/recent_files.hpp>
@@ -14,6 +15,7 @@
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace pare::ui {
 
@@ -48,6 +50,14 @@ public:
   bool openTarget(const QString& path);
   bool openGroundTruth(const QString& path);
   bool openWorkspace(const QString& path);
+  /// @brief The pairs of a pairs file (`SRC TGT [LABEL ...] T00 ... T33`) or of a 3DMatch
+  ///        benchmark folder (gt.log, fragments beside it).
+  /// @throws pare::IoError naming the file and the problem.
+  [[nodiscard]] static std::vector<io::PairEntry> readPairList(const QString& path);
+  /// @brief Loads source, target and (when the entry has one) ground truth of one pair; on any
+  ///        error nothing changes and the error is reported. False on error.
+  bool openPair(const io::PairEntry& pair);
+
   /// @brief Opens @p path in @p role (one of the open* functions).
   bool openFile(const QString& path, FileRole role);
   /// @brief What dropping @p paths on the window does: one workspace (.json) is restored; two
