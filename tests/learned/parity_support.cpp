@@ -45,6 +45,9 @@ void loadFixtureWeights(torch::nn::Module& module, const std::filesystem::path& 
     const auto it = index.find(prefix + name);
     if (it == index.end()) throw std::runtime_error("fixture weights lack key " + prefix + name);
     torch::Tensor value = learned::loadNpyTensor(folder / it->second);
+    // The fixtures store 0-d tensors (BatchNorm's num_batches_tracked) as shape (1,), like the
+    // library's importer reads them.
+    if (target.dim() == 0 && value.dim() == 1 && value.numel() == 1) value = value.reshape({});
     if (value.sizes() != target.sizes()) {
       std::ostringstream msg;
       msg << "shape mismatch for " << prefix << name << ": module " << target.sizes() << ", fixture " << value.sizes();
@@ -72,6 +75,23 @@ std::string describeDiff(const torch::Tensor& actual, const torch::Tensor& expec
       << actual.flatten()[idx].item<double>() << ", expected " << expected.flatten()[idx].item<double>() << ")";
   }
   return s.str();
+}
+
+torch::Tensor cloudRows(const torch::Tensor& stacked, const torch::Tensor& lengths, bool ref) {
+  const int64_t nRef = lengths[0].item<int64_t>();
+  return ref ? stacked.narrow(0, 0, nRef) : stacked.narrow(0, nRef, lengths[1].item<int64_t>());
+}
+
+torch::Tensor padded(const torch::Tensor& t) {
+  std::vector<int64_t> shape(t.sizes().begin(), t.sizes().end());
+  shape[0] = 1;
+  return torch::cat({t, torch::zeros(shape, t.options())}, 0);
+}
+
+torch::Tensor gatherPaddedRows(const torch::Tensor& paddedRows, const torch::Tensor& indices) {
+  std::vector<int64_t> shape = {indices.size(0), indices.size(1)};
+  for (int64_t d = 1; d < paddedRows.dim(); ++d) shape.push_back(paddedRows.size(d));
+  return paddedRows.index_select(0, indices.reshape({-1})).reshape(shape);
 }
 
 }  // namespace pare::test

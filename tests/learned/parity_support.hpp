@@ -29,6 +29,15 @@ double maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b);
 /// "shape [..] vs [..], max |diff| x at index i" for messages.
 std::string describeDiff(const torch::Tensor& actual, const torch::Tensor& expected);
 
+/// One cloud's rows of a stacked fixture tensor (ref rows first; @p lengths = [nRef, nSrc]).
+torch::Tensor cloudRows(const torch::Tensor& stacked, const torch::Tensor& lengths, bool ref);
+
+/// @p t with one zero row appended (the padding row patch indices point at).
+torch::Tensor padded(const torch::Tensor& t);
+
+/// [P, K, ...] gather of rows that already end with the padding row, by patch indices [P, K].
+torch::Tensor gatherPaddedRows(const torch::Tensor& paddedRows, const torch::Tensor& indices);
+
 }  // namespace pare::test
 
 #define PARE_REQUIRE_FIXTURES(rel)                                                            \

@@ -37,16 +37,7 @@ constexpr double kFineTol = 1e-4;     // ri_feats_f, m_scores
 constexpr double kFrameTol = 1e-3;    // frames (no README value): Gram-Schmidt of two learned
                                       // vectors, ill-conditioned where they are nearly parallel
 
-/// pt::loadFixtureWeights, except that the fixtures store 0-d tensors (BatchNorm's
-/// num_batches_tracked) as shape (1,): such buffers are viewed as [1] while loading.
-void loadWeights(torch::nn::Module& module, const std::filesystem::path& folder, const std::string& prefix) {
-  std::vector<torch::Tensor> scalars;
-  for (auto& b : module.named_buffers()) {
-    if (b.value().dim() == 0) scalars.push_back(b.value().resize_({1}));
-  }
-  pt::loadFixtureWeights(module, folder, prefix);
-  for (auto& t : scalars) t.resize_({});
-}
+using pt::loadFixtureWeights;
 
 QJsonObject readJson(const std::filesystem::path& file) {
   QFile f(QString::fromStdString(file.string()));
@@ -130,7 +121,7 @@ PyramidTensors loadPyramid(const std::string& cfg) {
 
 Backbone loadedBackbone(const std::string& cfg) {
   Backbone model(pare::parenetConfigByName(cfg));
-  loadWeights(*model, pt::parityDir() / cfg, "backbone.");
+  loadFixtureWeights(*model, pt::parityDir() / cfg, "backbone.");
   model->eval();
   return model;
 }

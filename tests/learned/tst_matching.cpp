@@ -17,23 +17,11 @@ using pare::test::fixture;
 
 namespace {
 
-/// One cloud's rows of a stacked fixture tensor (ref rows first).
-torch::Tensor cloudRows(const torch::Tensor& stacked, const torch::Tensor& lengths, bool ref) {
-  const int64_t nRef = lengths[0].item<int64_t>();
-  return ref ? stacked.narrow(0, 0, nRef) : stacked.narrow(0, nRef, lengths[1].item<int64_t>());
-}
+using pare::test::cloudRows;
 
-torch::Tensor padded(const torch::Tensor& t) {
-  std::vector<int64_t> shape(t.sizes().begin(), t.sizes().end());
-  shape[0] = 1;
-  return torch::cat({t, torch::zeros(shape, t.options())}, 0);
-}
-
-/// [P, K, ...] gather of per-cloud rows (with the zero padding row) by patch indices [P, K].
+/// [P, K, ...] gather of per-cloud rows (the zero padding row appended here) by patch indices.
 torch::Tensor gatherPatches(const torch::Tensor& rows, const torch::Tensor& indices) {
-  std::vector<int64_t> shape = {indices.size(0), indices.size(1)};
-  for (int64_t d = 1; d < rows.dim(); ++d) shape.push_back(rows.size(d));
-  return padded(rows).index_select(0, indices.reshape({-1})).reshape(shape);
+  return pare::test::gatherPaddedRows(pare::test::padded(rows), indices);
 }
 
 double msSince(const QElapsedTimer& t) { return static_cast<double>(t.nsecsElapsed()) / 1e6; }

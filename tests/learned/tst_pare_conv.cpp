@@ -26,16 +26,7 @@ constexpr double kUnitTol = 1e-5;
 constexpr double kGeometricUnitTol = 5e-4;
 
 
-/// pt::loadFixtureWeights, except that the fixtures store 0-d tensors (BatchNorm's
-/// num_batches_tracked) as shape (1,): such buffers are viewed as [1] while loading.
-void loadWeights(torch::nn::Module& module, const std::filesystem::path& folder, const std::string& prefix = "") {
-  std::vector<torch::Tensor> scalars;
-  for (auto& b : module.named_buffers()) {
-    if (b.value().dim() == 0) scalars.push_back(b.value().resize_({1}));
-  }
-  pt::loadFixtureWeights(module, folder, prefix);
-  for (auto& t : scalars) t.resize_({});
-}
+using pt::loadFixtureWeights;
 
 struct UnitInputs {
   torch::Tensor q, s, sFeats, nbr, expected;
@@ -63,7 +54,7 @@ torch::Tensor randomRotation(uint64_t seed) {
 void checkResBlockUnit(const std::string& unit, int64_t in, int64_t out, bool linear) {
   PARE_REQUIRE_FIXTURES("units/" + unit);
   PareConvResBlock block(in, out, linear);
-  loadWeights(*block, pt::parityDir() / "units" / unit);
+  loadFixtureWeights(*block, pt::parityDir() / "units" / unit);
   block->eval();
   const UnitInputs u = unitInputs(unit);
   torch::NoGradGuard noGrad;
@@ -86,7 +77,7 @@ private Q_SLOTS:
   void pareConvBlockUnit() {
     PARE_REQUIRE_FIXTURES("units/pare_conv_block");
     PareConvBlock block(32);
-    loadWeights(*block, pt::parityDir() / "units/pare_conv_block");
+    loadFixtureWeights(*block, pt::parityDir() / "units/pare_conv_block");
     block->eval();
     const UnitInputs u = unitInputs("pare_conv_block");
     torch::NoGradGuard noGrad;

@@ -16,22 +16,9 @@ using pare::test::fixture;
 
 namespace {
 
-torch::Tensor cloudRows(const torch::Tensor& stacked, const torch::Tensor& lengths, bool ref) {
-  const int64_t nRef = lengths[0].item<int64_t>();
-  return ref ? stacked.narrow(0, 0, nRef) : stacked.narrow(0, nRef, lengths[1].item<int64_t>());
-}
-
-torch::Tensor padded(const torch::Tensor& t) {
-  std::vector<int64_t> shape(t.sizes().begin(), t.sizes().end());
-  shape[0] = 1;
-  return torch::cat({t, torch::zeros(shape, t.options())}, 0);
-}
-
-torch::Tensor gatherPatches(const torch::Tensor& paddedRows, const torch::Tensor& indices) {
-  std::vector<int64_t> shape = {indices.size(0), indices.size(1)};
-  for (int64_t d = 1; d < paddedRows.dim(); ++d) shape.push_back(paddedRows.size(d));
-  return paddedRows.index_select(0, indices.reshape({-1})).reshape(shape);
-}
+using pare::test::cloudRows;
+using pare::test::padded;
+using pare::test::gatherPaddedRows;
 
 /// Proposer inputs of one fixture config, rebuilt as README §3 describes.
 struct ProposerInputs {
@@ -51,8 +38,8 @@ ProposerInputs loadInputs(const std::string& cfg) {
                   .index_select(0, fixture(cfg + "/coarse/ref_node_corr_indices.npy"));
   in.srcIdx = fixture(cfg + "/partition/src_node_knn_indices.npy")
                   .index_select(0, fixture(cfg + "/coarse/src_node_corr_indices.npy"));
-  in.refPoints = gatherPatches(padded(cloudRows(l1, n1, true)), in.refIdx);
-  in.srcPoints = gatherPatches(padded(cloudRows(l1, n1, false)), in.srcIdx);
+  in.refPoints = gatherPaddedRows(padded(cloudRows(l1, n1, true)), in.refIdx);
+  in.srcPoints = gatherPaddedRows(padded(cloudRows(l1, n1, false)), in.srcIdx);
   const auto feats = fixture(cfg + "/backbone/feats_l1.npy");
   if (feats.size(0) == l1.size(0)) {  // KITTI stores only every 16th row
     in.refEquivCloud = padded(cloudRows(feats, n1, true));
@@ -128,7 +115,7 @@ void TestProposer::fullChain3dmatch() {
   const ProposerInputs in = loadInputs("3dmatch");
   PARE_EXPECT_TENSOR_NEAR(in.refPoints, fixture("3dmatch/point_matching/ref_knn_points.npy"), 0.0);
   PARE_EXPECT_TENSOR_NEAR(in.srcPoints, fixture("3dmatch/point_matching/src_knn_points.npy"), 0.0);
-  const auto refEq = gatherPatches(in.refEquivCloud, in.refIdx), srcEq = gatherPatches(in.srcEquivCloud, in.srcIdx);
+  const auto refEq = gatherPaddedRows(in.refEquivCloud, in.refIdx), srcEq = gatherPaddedRows(in.srcEquivCloud, in.srcIdx);
   checkSets("3dmatch", in, config);
 
   QElapsedTimer t;

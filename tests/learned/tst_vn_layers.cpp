@@ -20,20 +20,11 @@ namespace {
 constexpr double kUnitTol = 1e-5;   // unit fixtures (no README-specific tolerance)
 constexpr double kEquivRel = 1e-4;  // relative tolerance of the equivariance checks (spec §12)
 
-/// pt::loadFixtureWeights, except that the fixtures store 0-d tensors (BatchNorm's
-/// num_batches_tracked) as shape (1,): such buffers are viewed as [1] while loading.
-void loadWeights(torch::nn::Module& module, const std::filesystem::path& folder, const std::string& prefix = "") {
-  std::vector<torch::Tensor> scalars;
-  for (auto& b : module.named_buffers()) {
-    if (b.value().dim() == 0) scalars.push_back(b.value().resize_({1}));
-  }
-  pt::loadFixtureWeights(module, folder, prefix);
-  for (auto& t : scalars) t.resize_({});
-}
+using pt::loadFixtureWeights;
 
 template <typename Module>
 Module loadedUnit(Module module, const std::string& unit) {
-  loadWeights(*module, pt::parityDir() / "units" / unit);
+  loadFixtureWeights(*module, pt::parityDir() / "units" / unit);
   module->eval();
   return module;
 }
