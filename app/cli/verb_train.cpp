@@ -29,6 +29,7 @@ const char* kHelp =
     "  --lr X                 initial learning rate (default 1e-4)\n"
     "  --point-limit N        points per cloud after voxelisation (default 30000, spec §2.1)\n"
     "  --no-crop              no RandomCrop\n"
+    "  --min-overlap X        only pairs whose recorded overlap is >= X (a curriculum; default 0)\n"
     "  --init MODEL           start from these weights\n"
     "  --seed S               default 7351\n"
     "  --threads N            default: all cores\n"
@@ -46,7 +47,8 @@ std::string hms(double seconds) {
 
 int runTrain(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--validate-every", "--validate-limit",
-                      "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads"},
+                      "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
+                      "--min-overlap"},
                      {"--quiet", "--help", "--no-crop"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -79,6 +81,10 @@ int runTrain(const std::vector<std::string>& argv) {
     c.learningRate = *lr;
   }
   if (args.flag("--no-crop")) c.augment.crop = false;
+  if (const auto m = args.number("--min-overlap")) {
+    if (!(*m >= 0.0 && *m < 1.0)) throw UsageError{"--min-overlap must be in [0, 1)"};
+    c.minOverlap = *m;
+  }
   c.validation = args.value("--validate", "");
   c.initWeights = args.value("--init", "");
   const bool quiet = args.flag("--quiet");

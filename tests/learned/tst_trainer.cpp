@@ -55,6 +55,7 @@ fs::path writePair(const fs::path& dir) {
   e.target = dir / "ref.ply";
   e.T_target_source = T;
   e.labels = {"tiny"};
+  e.overlap = 0.6;  // recorded, as pare sim does (the min-overlap filter reads it)
   io::writePairsFile(dir / "pairs.txt", {e});
   return dir / "pairs.txt";
 }
@@ -181,6 +182,17 @@ void TestTrainer::rejectsBadOptions() {
   }
   c.data = {pairs_};
   c.configName = "nonsense";
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
+  // The curriculum filter: the only pair has overlap 0.6.
+  c.configName = "3dmatch";
+  c.minOverlap = 0.7;
+  try {
+    (void)trainParenet(c);
+    QFAIL("a run without training pairs started");
+  } catch (const InvalidInput& e) {
+    QVERIFY2(QString(e.what()).contains("overlap >= 0.7") && QString(e.what()).contains("1 below"), e.what());
+  }
+  c.minOverlap = 1.5;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
 }
 

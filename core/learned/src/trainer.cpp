@@ -82,15 +82,24 @@ private:
   std::vector<std::unique_ptr<Stored>> cache_;
 };
 
-std::vector<io::PairEntry> readTrainingPairs(const std::vector<fs::path>& data) {
+std::vector<io::PairEntry> readTrainingPairs(const std::vector<fs::path>& data, double minOverlap) {
   std::vector<io::PairEntry> all;
+  std::size_t dropped = 0;
   for (const fs::path& d : data) {
     const fs::path file = fs::is_directory(d) ? d / "pairs.txt" : d;
     auto pairs = io::readPairsFile(file);
     for (auto& p : pairs) {
       if (!p.hasGroundTruth) throw InvalidInput(file.string() + ": line " + std::to_string(p.line) + ": training pair without ground truth");
+      if (p.overlap >= 0.0 && p.overlap < minOverlap) {
+        ++dropped;
+        continue;
+      }
       all.push_back(std::move(p));
     }
+  }
+  if (all.empty() && dropped > 0) {
+    throw InvalidInput("no training pair has overlap >= " + std::to_string(minOverlap) + " (" +
+                       std::to_string(dropped) + " below it)");
   }
   if (all.empty()) throw InvalidInput("no training pairs (give --data DIR|PAIRS)");
   return all;
@@ -219,7 +228,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
   configureTorchThreads(config.numThreads);
   fs::create_directories(config.outDir);
 
-  PairSource data(readTrainingPairs(config.data), netConfig.initVoxelSize, config.augment.overlapRadius);
+  if (!(config.minOverlap >= 0.0 && config.minOverlap < 1.0)) throw InvalidInput("min overlap must be in [0, 1)");
+  PairSource data(readTrainingPairs(config.data, config.minOverlap), netConfig.initVoxelSize, config.augment.overlapRadius);
   std::vector<io::PairEntry> validation;
   if (!config.validation.empty()) {
     validation = io::readPairsFile(config.validation);

@@ -30,6 +30,10 @@ struct TrainerConfig {
   std::uint64_t seed = 7351;
   train::AugmentConfig augment;                    ///< §7.2 (point limit, rotation, noise, crop)
   std::size_t validationLimit = 0;                 ///< first N validation pairs (0 = all)
+  /// Train only on pairs whose overlap (as the pairs file records it; `pare sim` writes it) is
+  /// at least this (a curriculum: more GT superpoint pairs per step). Pairs without a recorded
+  /// overlap are kept. 0 = all pairs.
+  double minOverlap = 0.0;
   int numThreads = 0;                              ///< 0 = all cores
 };
 
