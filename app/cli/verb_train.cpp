@@ -29,6 +29,8 @@ const char* kHelp =
     "  --lr X                 initial learning rate (default 1e-4)\n"
     "  --point-limit N        points per cloud after voxelisation (default 30000, spec §2.1)\n"
     "  --no-crop              no RandomCrop\n"
+    "  --no-rotate            no random rotation (with --no-noise and --no-crop: overfitting checks)\n"
+    "  --no-noise             no point noise\n"
     "  --min-overlap X        only pairs whose recorded overlap is >= X (a curriculum; default 0)\n"
     "  --init MODEL           start from these weights\n"
     "  --seed S               default 7351\n"
@@ -49,7 +51,7 @@ int runTrain(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--validate-every", "--validate-limit",
                       "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
                       "--min-overlap"},
-                     {"--quiet", "--help", "--no-crop"}};
+                     {"--quiet", "--help", "--no-crop", "--no-rotate", "--no-noise"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
     std::cout << kHelp;
@@ -81,6 +83,8 @@ int runTrain(const std::vector<std::string>& argv) {
     c.learningRate = *lr;
   }
   if (args.flag("--no-crop")) c.augment.crop = false;
+  if (args.flag("--no-rotate")) c.augment.rotate = false;
+  if (args.flag("--no-noise")) c.augment.noiseWidth = 0.0;
   if (const auto m = args.number("--min-overlap")) {
     if (!(*m >= 0.0 && *m < 1.0)) throw UsageError{"--min-overlap must be in [0, 1)"};
     c.minOverlap = *m;
