@@ -21,6 +21,14 @@ void addEngineOptions(ArgSpec& spec) {
   spec.flags.insert("--no-icp");
 }
 
+namespace {
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+}  // namespace
+
 std::string engineOptionsHelp() {
   const FpfhRansacConfig f;
   const IcpConfig i;
@@ -30,8 +38,10 @@ std::string engineOptionsHelp() {
          "  --weights FILE       parenet: model file (default resources/models/parenet-<config>.pt);\n"
          "                       'random' = untrained seeded weights (for speed tests only)\n"
          "  --config NAME        parenet: 3dmatch (default), 3dmatch-5cm or kitti, when --weights is random\n"
-         "  --voxel M            voxel size in metres (fpfh default " + std::to_string(f.voxelSize) +
-         ", icp default " + std::to_string(i.voxelSize) + ")\n"
+         "  --voxel M            voxel size in metres (fpfh default " + number(f.voxelSize) +
+         ", icp default " + number(i.voxelSize) + "; without --voxel\n"
+         "                       the default adapts to clouds far from room scale, e.g. a 15 cm object\n"
+         "                       or a 100 m LiDAR sweep: the chosen voxel is printed as a note)\n"
          "  --seed N             RANSAC seed (default " + std::to_string(f.seed) + ")\n"
          "  --iterations N       RANSAC iterations (default " + std::to_string(f.maxIterations) +
          ") / ICP iterations (default " + std::to_string(i.maxIterations) + ")\n"
@@ -41,7 +51,7 @@ std::string engineOptionsHelp() {
          "  --icp-method M       point-to-point | point-to-plane | gicp (default " +
          toString(i.method) + ")\n"
          "  --max-distance M     icp: max correspondence distance (default " +
-         std::to_string(i.maxCorrespondenceDistance) + ")\n";
+         number(i.maxCorrespondenceDistance) + ", scaled with an adapted voxel)\n";
 }
 
 namespace {
@@ -49,6 +59,7 @@ namespace {
 FpfhRansacConfig fpfhConfig(const Args& args) {
   FpfhRansacConfig c;
   if (auto v = args.number("--voxel")) c.voxelSize = *v;
+  c.adaptVoxel = !args.value("--voxel");  // the default is a 3DMatch-scale preference
   if (auto v = args.integer("--seed")) c.seed = static_cast<std::uint64_t>(*v);
   if (auto v = args.integer("--iterations")) c.maxIterations = static_cast<int>(*v);
   if (auto v = args.integer("--threads")) c.numThreads = static_cast<int>(*v);
@@ -64,6 +75,8 @@ IcpConfig icpConfig(const Args& args) {
   if (auto v = args.integer("--threads")) c.numThreads = static_cast<int>(*v);
   if (auto v = args.value("--icp-method")) c.method = icpMethodFromString(*v);
   if (auto v = args.number("--max-distance")) c.maxCorrespondenceDistance = *v;
+  c.adaptVoxel = !args.value("--voxel");
+  c.distanceFixed = args.value("--max-distance").has_value();
   return c;
 }
 
@@ -94,6 +107,9 @@ std::shared_ptr<const ParenetModel> parenetModel(const Args& args) {
 
 std::unique_ptr<Engine> makeEngine(const Args& args) {
   const std::string name = args.value("--engine", "fpfh");
+  if (const auto t = args.integer("--threads"); t && (*t < 1 || *t > 1024)) {
+    throw UsageError{"--threads must be between 1 and 1024"};
+  }
   try {
 #ifdef PARE_WITH_TORCH
     if (name == "parenet") return std::make_unique<ParenetEngine>(parenetModel(args));

@@ -49,6 +49,7 @@ Job loadJob(const fs::path& input, const Args& args) {
   Job job;
   if (!fs::is_directory(input)) {
     job.pairs = io::readPairsFile(input);
+    if (job.pairs.empty()) throw IoError(input, "no pairs in the file (only comments or blank lines)");
     return job;
   }
   const auto scenes = eval::readBenchmark(input);
@@ -126,6 +127,8 @@ std::string opt(const std::optional<double>& v, const char* fmt) {
 void printRow(std::size_t i, std::size_t n, const eval::PairMetrics& m) {
   if (!m.ran) {
     std::printf("[%zu/%zu] %-32s ERROR %s\n", i, n, m.name.c_str(), m.status.c_str());
+    // Also on stderr: a typo in a pairs file must not pass as a registration failure.
+    std::fprintf(stderr, "pare eval: pair %zu (%s) did not run: %s\n", i, m.name.c_str(), m.status.c_str());
     return;
   }
   std::printf("[%zu/%zu] %-32s %-8s RE %7.3f deg  TE %6.3f m  RMSE %s  IR %s  inliers %5d  %6.2f s  %s\n",
@@ -146,7 +149,11 @@ void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc, 
                 100.0 * s.irPair, mc.fmrThreshold, 100.0 * s.fmrPair);
   }
   std::printf("  median RE %.3f deg, median TE %.3f m, median time %.2f s\n", s.medianRe, s.medianTe, s.medianSeconds);
-  std::printf("  mean RE %.3f deg, mean TE %.3f m over the %d successful pairs\n", s.meanReOk, s.meanTeOk, s.numTransformOk);
+  if (s.numTransformOk > 0) {
+    std::printf("  mean RE %.3f deg, mean TE %.3f m over the %d successful pairs\n", s.meanReOk, s.meanTeOk, s.numTransformOk);
+  } else {
+    std::printf("  no successful pair (no mean RE / TE)\n");
+  }
 }
 
 void writeCsv(const fs::path& file, const std::vector<eval::PairMetrics>& rows) {

@@ -6,15 +6,22 @@
 
 #include <pare/eval/metrics.hpp>
 #include <pare/geometry/transform.hpp>
+#include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/result_json.hpp>
 #include <pare/io/transform_io.hpp>
 
+#include <cctype>
 #include <cstdio>
 #include <iostream>
 
 namespace pare::cli {
 namespace {
+
+std::string toLowerAscii(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
 
 const char* kHelp =
     "usage: pare register SRC TGT [options]\n"
@@ -22,15 +29,18 @@ const char* kHelp =
     "  --init T.txt           initial alignment (4x4 text/json/npy); refiners start here\n"
     "  --gt T.txt             ground truth: prints RE/TE/RMSE against it\n"
     "  --out aligned.ply      every source point, in input order, transformed (binary PLY)\n"
-    "  --out-transform T.txt  the estimated T_target_source, 16 numbers row-major\n"
+    "  --out-transform T.txt  the estimated T_target_source: T.txt 16 numbers row-major, T.json,\n"
+    "                         or T.npy (4x4 float64); --init and --gt read all three back\n"
     "  --json result.json     the full result (status, timings, hypotheses...)\n"
     "  --quiet                no progress on stderr\n\n"
     "Exit codes: 0 registered; 1 ran but found no trustworthy transform (nothing written but\n"
-    "--json); 2 could not run (bad input or options; nothing written).\n\n";
+    "--json); 2 could not run (bad input or options; nothing written). Output paths are\n"
+    "checked before the registration starts, and the outputs appear together or not at all.\n\n";
 
 void printResult(const RegistrationResult& r) {
   std::printf("engine: %s\nstatus: %s\n", r.engine.c_str(), toString(r.status));
   if (!r.message.empty()) std::printf("message: %s\n", r.message.c_str());
+  for (const std::string& note : r.notes) std::printf("note: %s\n", note.c_str());
   std::printf("T_target_source:\n%s", io::formatTransform(r.T_target_source).c_str());
   // pointMatches may be a sample of the engine's matches (ICP keeps at most 5000 for display).
   std::printf("inliers: %zu (rmse %.4f m); %zu point matches recorded\n", r.numInliers,
@@ -66,6 +76,14 @@ int runRegister(const std::vector<std::string>& argv) {
     throw UsageError{"register needs exactly two clouds, SRC and TGT (see pare register --help)"};
   }
   const auto engine = makeEngine(args);
+  // Refuse unusable output paths before any work.
+  const auto outCloud = args.value("--out"), outTransform = args.value("--out-transform"), outJson = args.value("--json");
+  if (outCloud && toLowerAscii(std::filesystem::path(*outCloud).extension().string()) != ".ply") {
+    throw UsageError{"--out " + *outCloud + ": the aligned cloud is written as binary PLY; name it .ply"};
+  }
+  for (const auto& o : {outCloud, outTransform, outJson}) {
+    if (o) io::checkWritable(*o);
+  }
   // Read everything first: a bad file must stop us before any work or output.
   auto source = std::make_shared<PointCloud>(io::readCloud(args.positional()[0]));
   auto target = std::make_shared<PointCloud>(io::readCloud(args.positional()[1]));
@@ -80,15 +98,26 @@ int runRegister(const std::vector<std::string>& argv) {
   printResult(r);
   if (gt) printErrors(r, *gt, *source);
 
-  if (const auto json = args.value("--json")) {
+  const bool usable = r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged;
+  io::AtomicWriteBatch outputs;
+  std::string json, transformBytes;
+  if (outJson) {
     io::ResultJsonOptions opt;
     opt.T_groundTruth = gt;
-    io::writeResultJson(*json, r, opt);
+    json = io::resultToJson(r, opt);
+    outputs.add(*outJson, [&json](std::ostream& o) { o << json; });
   }
-  const bool usable = r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged;
+  PointCloud aligned;
+  if (usable && outTransform) {
+    transformBytes = io::encodeTransform(*outTransform, r.T_target_source);
+    outputs.add(*outTransform, [&transformBytes](std::ostream& o) { o << transformBytes; });
+  }
+  if (usable && outCloud) {
+    aligned = transformed(*source, r.T_target_source);
+    io::addPlyToBatch(outputs, *outCloud, aligned);
+  }
+  outputs.commit();
   if (!usable) return 1;
-  if (const auto out = args.value("--out-transform")) io::writeTransformText(*out, r.T_target_source);
-  if (const auto out = args.value("--out")) io::writePly(*out, transformed(*source, r.T_target_source));
   return 0;
 }
 

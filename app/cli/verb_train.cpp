@@ -32,6 +32,9 @@ const char* kHelp =
     "  --no-rotate            no random rotation (with --no-noise and --no-crop: overfitting checks)\n"
     "  --no-noise             no point noise\n"
     "  --min-overlap X        only pairs whose recorded overlap is >= X (a curriculum; default 0)\n"
+    "  --backbone-coarse W    add W x the circle loss on the backbone's coarse features (before the\n"
+    "                         transformer; not in the spec, default 0): keeps the coarse head learning\n"
+    "                         while the transformer output is collapsed early in training\n"
     "  --init MODEL           start from these weights\n"
     "  --seed S               default 7351\n"
     "  --threads N            default: all cores\n"
@@ -50,7 +53,7 @@ std::string hms(double seconds) {
 int runTrain(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--validate-every", "--validate-limit",
                       "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
-                      "--min-overlap"},
+                      "--min-overlap", "--backbone-coarse"},
                      {"--quiet", "--help", "--no-crop", "--no-rotate", "--no-noise"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -89,6 +92,10 @@ int runTrain(const std::vector<std::string>& argv) {
     if (!(*m >= 0.0 && *m < 1.0)) throw UsageError{"--min-overlap must be in [0, 1)"};
     c.minOverlap = *m;
   }
+  if (const auto w = args.number("--backbone-coarse")) {
+    if (!(*w >= 0.0)) throw UsageError{"--backbone-coarse must be >= 0"};
+    c.backboneCoarseWeight = *w;
+  }
   c.validation = args.value("--validate", "");
   c.initWeights = args.value("--init", "");
   const bool quiet = args.flag("--quiet");
@@ -97,9 +104,11 @@ int runTrain(const std::vector<std::string>& argv) {
   cb.onMessage = [](const std::string& m) { std::printf("pare train: %s\n", m.c_str()); std::fflush(stdout); };
   cb.onIteration = [quiet](const TrainerIteration& r) {
     if (!quiet) {
-      std::printf("[%ld/%ld] loss %.4f (coarse %.4f fine %.4f rotation %.4f) gt %ld pp %ld prec %.2f pts %ld/%ld "
+      char aux[64] = "";
+      if (r.coarseBackbone > 0.0) std::snprintf(aux, sizeof aux, " backbone %.4f/%.2f", r.coarseBackbone, r.coarseBackbonePrecision);
+      std::printf("[%ld/%ld] loss %.4f (coarse %.4f fine %.4f rotation %.4f%s) gt %ld pp %ld prec %.2f pts %ld/%ld "
                   "lr %.3g %.1f s (data %.1f fwd %.1f bwd %.1f) ETA %s\n",
-                  r.iteration, r.total, r.loss, r.coarse, r.fine, r.rotation, r.gtNodeCorrespondences, r.patchPairs,
+                  r.iteration, r.total, r.loss, r.coarse, r.fine, r.rotation, aux, r.gtNodeCorrespondences, r.patchPairs,
                   r.coarsePrecision, r.refPoints, r.srcPoints, r.learningRate, r.seconds, r.dataSeconds,
                   r.forwardSeconds, r.backwardSeconds, hms(r.etaSeconds).c_str());
       std::fflush(stdout);

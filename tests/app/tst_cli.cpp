@@ -55,6 +55,9 @@ private Q_SLOTS:
   void evalPairsFile();
   void evalReportsUnreadablePairAsFailure();
   void evalRotatedSourceKeepsGroundTruthFrame();
+  void outputsAreCheckedFirstAndWrittenTogether();
+  void transformOutputFollowsItsExtension();
+  void evalWithoutPairsGivesExit2();
 };
 
 void TestCli::helpForEveryVerb_data() {
@@ -193,6 +196,49 @@ void TestCli::evalReportsUnreadablePairAsFailure() {
   QCOMPARE(r.exitCode, 0);
   QVERIFY2(r.out.contains("ERROR") && r.out.contains("gone.ply"), qPrintable(r.out));
   QVERIFY(r.out.contains("summary: engine icp, 2 pairs"));
+  QVERIFY2(r.err.contains("gone.ply"), qPrintable(r.err));  // a typo must be visible on stderr too
+}
+
+void TestCli::outputsAreCheckedFirstAndWrittenTogether() {
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
+  QTemporaryDir dir;
+  const QString txt = dir.filePath("T.txt"), json = dir.filePath("r.json");
+  // An unwritable --out: refused before the registration runs, and no other output appears.
+  Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--out", "/nonexistent-dir/a.ply",
+                   "--out-transform", txt, "--json", json, "--quiet"});
+  QCOMPARE(r.exitCode, 2);
+  QVERIFY2(r.err.contains("/nonexistent-dir") && r.err.trimmed().split('\n').size() == 1, qPrintable(r.err));
+  QVERIFY2(!r.out.contains("engine:"), qPrintable(r.out));  // nothing ran
+  QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot).size(), 0);
+  // A cloud output that is not .ply would be PLY bytes under another name: refused.
+  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--out", dir.filePath("a.pcd"), "--quiet"});
+  QCOMPARE(r.exitCode, 2);
+  QVERIFY2(r.err.contains("a.pcd") && r.err.contains(".ply"), qPrintable(r.err));
+  QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot).size(), 0);
+}
+
+void TestCli::transformOutputFollowsItsExtension() {
+  // --out-transform T.npy / T.json write those formats, so --init reads them back.
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
+  QTemporaryDir dir;
+  for (const char* name : {"T.npy", "T.json"}) {
+    const QString file = dir.filePath(name);
+    Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--out-transform", file, "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const Eigen::Isometry3d T = io::readTransform(file.toStdString());
+    PARE_EXPECT_POSE_NEAR(io::readTransform(demo("gt.npy").toStdString()), T, 3.0, 0.15);
+    r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "icp", "--init", file, "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  }
+}
+
+void TestCli::evalWithoutPairsGivesExit2() {
+  QTemporaryDir dir;
+  const QString pairs = dir.filePath("pairs.txt");
+  writeBytes(pairs, "# only a comment\n\n");
+  const Run r = runPare({"eval", pairs, "--quiet"});
+  QCOMPARE(r.exitCode, 2);
+  QVERIFY2(r.err.contains("no pairs"), qPrintable(r.err));
 }
 
 QTEST_GUILESS_MAIN(TestCli)

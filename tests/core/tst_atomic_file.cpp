@@ -134,6 +134,60 @@ private Q_SLOTS:
     fs::current_path(before);
     QCOMPARE(readAll(fs::path(dir.path().toStdString()) / "rel.txt"), std::string("r"));
   }
+
+  void batchIsAllOrNothing() {
+    // A failing second file: the first, already staged, must not appear either.
+    QTemporaryDir dir;
+    const fs::path root(dir.path().toStdString());
+    pare::io::writeFileAtomically(root / "a.txt", [](std::ostream& out) { out << "old"; });
+    bool threw = false;
+    {
+      pare::io::AtomicWriteBatch batch;
+      batch.add(root / "a.txt", [](std::ostream& out) { out << "new"; });
+      try {
+        batch.add(root / "missing" / "b.txt", [](std::ostream& out) { out << "b"; });
+      } catch (const pare::IoError& e) {
+        threw = std::string(e.what()).find("does not exist") != std::string::npos;
+      }
+    }
+    QVERIFY(threw);
+    QCOMPARE(readAll(root / "a.txt"), std::string("old"));
+    QCOMPARE(entries(dir), QStringList{"a.txt"});
+    // Committed: both appear.
+    pare::io::AtomicWriteBatch batch;
+    batch.add(root / "a.txt", [](std::ostream& out) { out << "new"; });
+    batch.add(root / "b.txt", [](std::ostream& out) { out << "b"; });
+    QCOMPARE(readAll(root / "a.txt"), std::string("old"));
+    batch.commit();
+    QCOMPARE(readAll(root / "a.txt"), std::string("new"));
+    QCOMPARE(readAll(root / "b.txt"), std::string("b"));
+    QCOMPARE(entries(dir), (QStringList{"a.txt", "b.txt"}));
+  }
+
+  void symbolicLinkIsFollowed() {
+    QTemporaryDir dir;
+    const fs::path root(dir.path().toStdString());
+    fs::create_symlink("real.txt", root / "link.txt");  // dangling until written
+    pare::io::writeFileAtomically(root / "link.txt", [](std::ostream& out) { out << "through"; });
+    QVERIFY(fs::is_symlink(fs::symlink_status(root / "link.txt")));
+    QCOMPARE(readAll(root / "real.txt"), std::string("through"));
+  }
+
+  void deviceIsWrittenInPlaceNotReplaced() {
+    // /dev/null must stay a character device (as root a rename would replace it); /dev/full
+    // reports the failed write.
+    if (!fs::exists("/dev/null") || !fs::exists("/dev/full")) QSKIP("no /dev/null or /dev/full here");
+    pare::io::writeFileAtomically("/dev/null", [](std::ostream& out) { out << std::string(100000, 'x'); });
+    QVERIFY(fs::is_character_file("/dev/null"));
+    bool threw = false;
+    try {
+      pare::io::writeFileAtomically("/dev/full", [](std::ostream& out) { out << std::string(100000, 'x'); });
+    } catch (const pare::IoError& e) {
+      threw = std::string(e.what()).find("/dev/full") != std::string::npos;
+    }
+    QVERIFY(threw);
+    QVERIFY(fs::is_character_file("/dev/full"));
+  }
 };
 
 QTEST_APPLESS_MAIN(TestAtomicFile)

@@ -605,6 +605,16 @@ private Q_SLOTS:
     QVERIFY2(QString::fromStdString(error).contains(keyword, Qt::CaseInsensitive), error.c_str());
   }
 
+  void directoryIsNamedAsSuch() {
+    // With or without an extension, a folder given as a cloud says so (not "no extension").
+    for (const char* name : {"adir", "bdir.ply"}) {
+      const fs::path folder = tempPath(name);
+      fs::create_directories(folder);
+      const std::string error = ioErrorOf([&] { (void)pare::io::readCloud(folder); });
+      QVERIFY2(error.find("is a directory") != std::string::npos, error.c_str());
+    }
+  }
+
   void survivesTruncationAndCorruption();
   void isFast();
 };
@@ -703,6 +713,8 @@ void TestCloudIo::rejectsMalformedFiles_data() {
       "truncated");
   row("npy dtype", "d.npy", makeNpy("<c16", "(1, 3)", std::string(48, '\0')), "dtype");
   row("npy 3-D", "3.npy", makeNpy("<f4", "(1, 1, 3)", packed<float>({1, 2, 3})), "dimensions");
+  row("npy int32 cloud", "i4c.npy", makeNpy("<i4", "(1, 3)", packed<std::int32_t>({-41, 342, 649})),
+      "integer coordinates");
   row("npy N x 2", "n2.npy", makeNpy("<f4", "(2, 2)", packed<float>({1, 2, 3, 4})), "N x 3");
   row("npy NaN", "nan.npy", makeNpy("<f4", "(2, 3)", packed<float>({1, 2, 3, 4, 5, INFINITY})),
       "point 1");

@@ -4,7 +4,11 @@
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
+#include <pare/registration/input_check.hpp>
 #include "test_support.hpp"
+
+#include <fstream>
+#include <sstream>
 
 using namespace pare;
 
@@ -12,6 +16,20 @@ namespace {
 
 std::shared_ptr<const PointCloud> load(const std::filesystem::path& p) {
   return std::make_shared<PointCloud>(io::readCloud(p));
+}
+
+/// T_world_scan of a Stanford bunny scan, from the data set's poses_world_from_scan.txt.
+Eigen::Isometry3d bunnyPose(const std::string& scan) {
+  std::ifstream in(test::sharedDir() / "stanford-bunny/poses_world_from_scan.txt");
+  std::string name;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream row(line);
+    double v[16];
+    if (!(row >> name) || name != scan) continue;
+    for (double& x : v) row >> x;
+    return io::transformFromRowMajor(v, scan);
+  }
+  throw InvalidInput("no pose for " + scan);
 }
 
 RegistrationInput demoPair() {
@@ -30,6 +48,7 @@ private Q_SLOTS:
   void redkitchenPairs();
   void cancelAtFirstCallback();
   void rejectsBadInput();
+  void adaptsVoxelToASmallObject();
 };
 
 void TestFpfhRansac::demoPairMatchesGroundTruth() {
@@ -139,3 +158,28 @@ void TestFpfhRansac::rejectsBadInput() {
 
 QTEST_APPLESS_MAIN(TestFpfhRansac)
 #include "tst_fpfh_ransac.moc"
+
+void TestFpfhRansac::adaptsVoxelToASmallObject() {
+  // A 15 cm object: at the 3DMatch default (5 cm) each scan keeps a few dozen points and RANSAC
+  // fails; with adaptVoxel (the CLI's default) the engine shrinks the voxel and says so. On a
+  // room-scale pair the voxel stays 5 cm (the redkitchen rows above run with adaptVoxel off).
+  PARE_REQUIRE_SHARED("stanford-bunny/poses_world_from_scan.txt");
+  const auto dir = test::sharedDir() / "stanford-bunny";
+  const RegistrationInput in{load(dir / "bun045.ply"), load(dir / "bun000.ply"), Eigen::Isometry3d::Identity()};
+  const Eigen::Isometry3d gt = bunnyPose("bun000.ply").inverse() * bunnyPose("bun045.ply");
+  FpfhRansacConfig c;
+  const RegistrationResult fixed = FpfhRansacEngine(c).run(in);
+  QVERIFY2(fixed.status != RegistrationStatus::Ok || test::rotationErrorDeg(gt, fixed.T_target_source) > 5.0,
+           "the fixed 5 cm voxel was expected to fail on a 15 cm object");
+  c.adaptVoxel = true;
+  const RegistrationResult r = FpfhRansacEngine(c).run(in);
+  QCOMPARE(r.status, RegistrationStatus::Ok);
+  PARE_EXPECT_POSE_NEAR(gt, r.T_target_source, 1.0, 0.003);
+  QCOMPARE(int(r.notes.size()), 1);
+  QVERIFY2(r.notes[0].find("instead of 0.05 m") != std::string::npos, r.notes[0].c_str());
+  const auto kitchenFile = test::sharedDir() / "3dmatch-redkitchen-raw/cloud_bin_0.ply";
+  if (std::filesystem::exists(kitchenFile)) {
+    const auto kitchen = load(kitchenFile);
+    QCOMPARE(adaptedVoxelSize(*kitchen, *kitchen, 0.05, c.adaptMinPoints, c.adaptMaxPoints), 0.05);
+  }
+}

@@ -6,6 +6,7 @@
 #include <pare/geometry/voxel_grid.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
+#include <pare/io/transform_io.hpp>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 #include "test_support.hpp"
@@ -41,7 +42,24 @@ private Q_SLOTS:
   void farStartGivesTooFewMatches();
   void cancelStopsPromptly();
   void methodNames();
+  void keepsACorrectStartOnSparseLidar();
 };
+
+void TestIcp::keepsACorrectStartOnSparseLidar() {
+  // An outdoor LiDAR pair started at its reference alignment. Far returns are sparser than the
+  // normal radius: with (0, 0, 1) normals there, point-to-plane slid 5 deg / 0.37 m away; with
+  // the k-NN fallback it stays, and the drift guard would return the start if it did not.
+  PARE_REQUIRE_SHARED("lidar-koide3/small_gicp/T_target_source.txt");
+  const auto dir = test::sharedDir() / "lidar-koide3/small_gicp";
+  const Eigen::Isometry3d ref = io::readTransform(dir / "T_target_source.txt");
+  const auto src = std::make_shared<PointCloud>(io::readCloud(dir / "source.ply"));
+  const auto tgt = std::make_shared<PointCloud>(io::readCloud(dir / "target.ply"));
+  IcpConfig c;
+  c.maxIterations = 30;
+  const RegistrationResult r = IcpEngine(c).run({src, tgt, ref});
+  QVERIFY2(r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged, toString(r.status));
+  PARE_EXPECT_POSE_NEAR(ref, r.T_target_source, 0.5, 0.03);
+}
 
 void TestIcp::recoversFromPerturbedStart_data() {
   QTest::addColumn<QString>("method");

@@ -126,6 +126,30 @@ private Q_SLOTS:
     const auto wp = inputWarnings("sparse", cloudStats(sparse), pyramidCounts(sparse, 0.025, 2.0, 3));
     QVERIFY2(anyContains(wp, "much coarser than the 0.025 m input voxel"), qPrintable(joined(wp)));
   }
+
+  void adaptedVoxelFollowsTheScale() {
+    const std::size_t lo = 2000, hi = 60000;
+    // Room scale: 5 cm keeps a few thousand points of the shell; unchanged.
+    const PointCloud r = room();
+    QCOMPARE(adaptedVoxelSize(r, r, 0.05, lo, hi), 0.05);
+    // The same shell at 1/40 scale (10 cm wide): 5 cm keeps a handful; the voxel shrinks by
+    // 1.25 steps until at least 2000 points remain, and not further.
+    const PointCloud tiny = room(1.0f / 40.0f);
+    const double v = adaptedVoxelSize(tiny, r, 0.05, lo, hi);
+    QVERIFY2(v < 0.05 / 10, qPrintable(QString::number(v)));  // ~2.7 mm
+    QVERIFY(occupiedVoxels(tiny, v) >= lo);
+    QVERIFY(occupiedVoxels(tiny, v * 1.25) < lo);
+    // 20x larger (an 80 m site at 40 cm spacing): 5 cm keeps every point (> 60000); coarser.
+    const PointCloud big = room(20.0f);
+    const double w = adaptedVoxelSize(big, big, 0.05, lo, 40000);
+    QVERIFY2(w > 0.05 && occupiedVoxels(big, w) <= 40000, qPrintable(QString::number(w)));
+    QVERIFY(occupiedVoxels(big, w / 1.25) > 40000);
+    // Shrinking stops at the cloud's own resolution: 50 points never reach 2000.
+    const PointCloud few = grid(5, 5, 2, 0.001f);
+    const double f = adaptedVoxelSize(few, few, 0.05, lo, hi);
+    QVERIFY(occupiedVoxels(few, f) >= 45);
+    QVERIFY(f > 1e-5);
+  }
 };
 
 QTEST_APPLESS_MAIN(TestInputCheck)

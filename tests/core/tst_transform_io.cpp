@@ -260,7 +260,26 @@ private Q_SLOTS:
       QVERIFY2(bitIdentical(pare::io::readTransform(json).matrix(), T.matrix()),
                qPrintable(QString::number(trial)));
       QCOMPARE(readAll(text), pare::io::formatTransform(T));
+      // writeTransform() picks the format from the extension; all three read back bit-exactly.
+      for (const char* ext : {".txt", ".json", ".npy", ".NPY"}) {
+        const fs::path file = tempPath(QString("any%1%2").arg(trial).arg(ext));
+        pare::io::writeTransform(file, T);
+        QVERIFY2(bitIdentical(pare::io::readTransform(file).matrix(), T.matrix()), ext);
+      }
     }
+  }
+
+  void npyTransformIsWhatNumpyWrites() {
+    // numpy.save(f, np.eye(4)): v1.0, header padded to 128 bytes (64-byte alignment), then
+    // 16 little-endian doubles.
+    const std::string bytes = pare::io::encodeTransform("T.npy", Eigen::Isometry3d::Identity());
+    QCOMPARE(int(bytes.size()), 128 + 16 * 8);
+    QCOMPARE(bytes.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+    QVERIFY(bytes.find("'descr': '<f8', 'fortran_order': False, 'shape': (4, 4), }") != std::string::npos);
+    QCOMPARE(bytes[127], '\n');
+    double first = 0.0;
+    std::memcpy(&first, bytes.data() + 128, sizeof first);
+    QCOMPARE(first, 1.0);
   }
 
   void formatsFourLinesOfSeventeenDigits() {

@@ -8,6 +8,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -78,14 +79,24 @@ std::string fileText(const fs::path& f) {
   return s.str();
 }
 
-/// log.csv without the timing columns (the last four), which differ between runs.
+/// log.csv without the timing columns (named *seconds), which differ between runs.
 std::vector<std::string> lossRows(const fs::path& log) {
   std::vector<std::string> rows;
   std::istringstream in(fileText(log));
   std::string line;
+  std::vector<bool> keep;
   while (std::getline(in, line)) {
-    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
-    rows.push_back(line);
+    std::vector<std::string> fields;
+    std::istringstream row(line);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    if (keep.empty()) {  // the header
+      for (const auto& name : fields) keep.push_back(name.find("seconds") == std::string::npos);
+    }
+    std::string kept;
+    for (std::size_t i = 0; i < fields.size() && i < keep.size(); ++i) {
+      if (keep[i]) kept += fields[i] + ',';
+    }
+    rows.push_back(kept);
   }
   return rows;
 }
@@ -99,6 +110,7 @@ private Q_SLOTS:
   void everyLossTermFallsWhenOverfittingOnePair();
   void resumedRunEqualsUninterruptedRun();
   void rejectsBadOptions();
+  void backboneCoarseTermIsAddedAndLearns();
 
 private:
   QTemporaryDir tmp_;
@@ -156,7 +168,7 @@ void TestTrainer::resumedRunEqualsUninterruptedRun() {
   c.outDir = base / "resumed";
   c.iterations = 2;
   (void)run(c);
-  { std::ofstream(c.outDir / "log.csv", std::ios::app) << "3,0,9,9,9,27,0,0,0,0,0,1,0,0,0\n"; }
+  { std::ofstream(c.outDir / "log.csv", std::ios::app) << "3,0,9,9,9,27,0,0,0,0,0,1,0,0,0,0,0\n"; }
   c.iterations = 4;
   const TrainingSummary resumed = trainParenet(c);
   QCOMPARE(resumed.firstIteration, 3L);
@@ -193,6 +205,35 @@ void TestTrainer::rejectsBadOptions() {
     QVERIFY2(QString(e.what()).contains("overlap >= 0.7") && QString(e.what()).contains("1 below"), e.what());
   }
   c.minOverlap = 1.5;
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
+}
+
+void TestTrainer::backboneCoarseTermIsAddedAndLearns() {
+  // The training aid (TrainerConfig::backboneCoarseWeight): off by default (logged as 0); on, it
+  // is part of the total and falls when overfitting the one pair.
+  TrainerConfig c;
+  c.data = {pairs_};
+  c.outDir = fs::path(tmp_.path().toStdString()) / "aux";
+  c.iterations = 10;
+  c.checkpointEvery = 100;
+  c.learningRate = 1e-3;
+  c.numThreads = 1;
+  c.augment.rotate = false;
+  c.augment.noiseWidth = 0.0;
+  c.augment.crop = false;
+  c.augment.pointLimit = 0;
+  c.backboneCoarseWeight = 2.0;
+  const auto rows = run(c);
+  QCOMPARE(rows.size(), std::size_t(10));
+  for (const auto& r : rows) {
+    QVERIFY(r.coarseBackbone > 0.0);
+    QVERIFY(std::abs(r.loss - (r.coarse + r.fine + r.rotation + 2.0 * r.coarseBackbone)) < 1e-4 * r.loss);
+  }
+  const double first = (rows[0].coarseBackbone + rows[1].coarseBackbone + rows[2].coarseBackbone) / 3;
+  const double last = (rows[7].coarseBackbone + rows[8].coarseBackbone + rows[9].coarseBackbone) / 3;
+  qInfo("backbone coarse loss: first 3 iterations %.4f, last 3 %.4f", first, last);
+  QVERIFY(last < first);
+  c.backboneCoarseWeight = -1.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
 }
 

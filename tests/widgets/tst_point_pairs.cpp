@@ -114,7 +114,6 @@ private Q_SLOTS:
     pare::ui::CloudView& view = window_->cloudView();
     view.resetView();
     QTest::qWait(50);
-    const pare::PointCloud& src = *window_->session().source();
     const pare::PointCloud& tgt = *window_->session().target();
     const pare::KdTree targetTree(tgt.points);
     int made = 0;

@@ -111,7 +111,7 @@ InferenceOutput ParenetNetImpl::infer(const PyramidTensors& pyramid, ProgressSco
 }
 
 TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, const torch::Tensor& T_ref_src,
-                                              std::mt19937_64& rng) {
+                                              std::mt19937_64& rng, double backboneCoarseWeight) {
   TrainingLosses L;
   const BackboneOutput b = backbone->forward(pyramid);
   // Training hands the RE-head features (F-tilde) to the rotation loss (spec §3.9, §6.4).
@@ -134,17 +134,26 @@ TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, con
   }
   L.numGtNodeCorrespondences = gt.indices.size(0);
   L.coarse = coarseCircleLoss(coarse.refFeats, coarse.srcFeats, gt, ref.nodes.size(0), src.nodes.size(0), config);
-  {
-    // Logging only: how many of the inference-mode node matches are GT pairs.
+  // Logging only: how many of the inference-mode node matches are GT pairs.
+  const auto precision = [&](const torch::Tensor& refFeats, const torch::Tensor& srcFeats) {
     torch::NoGradGuard noGrad;
-    const NodeCorrespondences pred = superpointMatching(coarse.refFeats.detach(), coarse.srcFeats.detach(), rp.nodeMasks,
+    const NodeCorrespondences pred = superpointMatching(refFeats.detach(), srcFeats.detach(), rp.nodeMasks,
                                                         sp.nodeMasks, config.numCorrespondences);
-    if (pred.refIndices.numel() > 0 && gt.indices.size(0) > 0) {
-      const int64_t ns = src.nodes.size(0);
-      const torch::Tensor gtKey = gt.indices.select(1, 0) * ns + gt.indices.select(1, 1);
-      const torch::Tensor predKey = pred.refIndices * ns + pred.srcIndices;
-      L.coarsePrecision = torch::isin(predKey, gtKey).to(torch::kDouble).mean().item<double>();
-    }
+    if (pred.refIndices.numel() == 0 || gt.indices.size(0) == 0) return 0.0;
+    const int64_t ns = src.nodes.size(0);
+    const torch::Tensor gtKey = gt.indices.select(1, 0) * ns + gt.indices.select(1, 1);
+    const torch::Tensor predKey = pred.refIndices * ns + pred.srcIndices;
+    return torch::isin(predKey, gtKey).to(torch::kDouble).mean().item<double>();
+  };
+  L.coarsePrecision = precision(coarse.refFeats, coarse.srcFeats);
+  if (backboneCoarseWeight > 0.0) {
+    namespace F = torch::nn::functional;
+    const auto unit = F::NormalizeFuncOptions().dim(1);
+    const torch::Tensor r = F::normalize(ref.riFeatsC, unit), s = F::normalize(src.riFeatsC, unit);
+    L.coarseBackbone = coarseCircleLoss(r, s, gt, ref.nodes.size(0), src.nodes.size(0), config);
+    L.coarseBackbonePrecision = precision(r, s);
+  } else {
+    L.coarseBackbone = torch::zeros({}, L.coarse.options());
   }
   // GT patch pairs for the fine losses: overlap > threshold, at most numTrainingPatchPairs.
   std::vector<int64_t> chosen;
@@ -177,6 +186,7 @@ TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, con
     L.rotation = rotationLoss(pr.equiv, ps.equiv, maps, T.narrow(0, 0, 3).narrow(1, 0, 3), config);
   }
   L.total = L.coarse + L.fine + L.rotation;
+  if (backboneCoarseWeight > 0.0) L.total = L.total + backboneCoarseWeight * L.coarseBackbone;
   return L;
 }
 

@@ -190,7 +190,8 @@ std::string csvIteration(const TrainerIteration& r) {
   o.precision(7);
   o << r.iteration << ',' << r.learningRate << ',' << r.coarse << ',' << r.fine << ',' << r.rotation << ',' << r.loss
     << ',' << r.gtNodeCorrespondences << ',' << r.patchPairs << ',' << r.coarsePrecision << ',' << r.refPoints << ','
-    << r.srcPoints << ',' << r.seconds << ',' << r.dataSeconds << ',' << r.forwardSeconds << ',' << r.backwardSeconds;
+    << r.srcPoints << ',' << r.seconds << ',' << r.dataSeconds << ',' << r.forwardSeconds << ',' << r.backwardSeconds
+    << ',' << r.coarseBackbone << ',' << r.coarseBackbonePrecision;
   return o.str();
 }
 
@@ -204,7 +205,8 @@ std::string csvValidation(const TrainerValidation& v) {
 
 const char* kIterationHeader =
     "iteration,lr,coarse_loss,fine_loss,rotation_loss,loss,gt_node_corr,patch_pairs,coarse_precision,ref_points,"
-    "src_points,seconds,data_seconds,forward_seconds,backward_seconds";
+    "src_points,seconds,data_seconds,forward_seconds,backward_seconds,coarse_backbone_loss,"
+    "coarse_backbone_precision";
 const char* kValidationHeader = "iteration,pairs,transform_ok,tr,rr,ir,fmr,median_re_deg,median_te_m,median_seconds,best";
 
 void copyParameters(ParenetModel& to, const ParenetModel& from) {
@@ -229,6 +231,9 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
   fs::create_directories(config.outDir);
 
   if (!(config.minOverlap >= 0.0 && config.minOverlap < 1.0)) throw InvalidInput("min overlap must be in [0, 1)");
+  if (!(config.backboneCoarseWeight >= 0.0 && std::isfinite(config.backboneCoarseWeight))) {
+    throw InvalidInput("backbone coarse loss weight must be >= 0");
+  }
   PairSource data(readTrainingPairs(config.data, config.minOverlap), netConfig.initVoxelSize, config.augment.overlapRadius);
   std::vector<io::PairEntry> validation;
   if (!config.validation.empty()) {
@@ -348,7 +353,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     row.dataSeconds = since(t0);
     const auto tForward = Clock::now();
     optimizer.zero_grad();
-    learned::TrainingLosses L = model->net->trainingLosses(pyramid, toTensor(sample->T_ref_src), rng);
+    learned::TrainingLosses L = model->net->trainingLosses(pyramid, toTensor(sample->T_ref_src), rng,
+                                                                   config.backboneCoarseWeight);
     row.forwardSeconds = since(tForward);
     row.iteration = it;
     row.total = config.iterations;
@@ -357,6 +363,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     row.fine = L.fine.item<double>();
     row.rotation = L.rotation.item<double>();
     row.loss = L.total.item<double>();
+    row.coarseBackbone = L.coarseBackbone.item<double>();
+    row.coarseBackbonePrecision = L.coarseBackbonePrecision;
     row.gtNodeCorrespondences = L.numGtNodeCorrespondences;
     row.patchPairs = L.numPatchPairs;
     row.coarsePrecision = L.coarsePrecision;

@@ -72,7 +72,8 @@ void normalizeSubHistograms(Fpfh& h) {
 }  // namespace
 
 std::vector<Eigen::Vector3f> estimateNormals(const std::vector<Eigen::Vector3f>& points,
-                                             float radius, int maxNeighbors, int numThreads) {
+                                             float radius, int maxNeighbors, int numThreads,
+                                             int fallbackNeighbors) {
   const KdTree tree(points);
   std::vector<Eigen::Vector3f> normals(points.size(), Eigen::Vector3f::UnitZ());
   const long n = static_cast<long>(points.size());
@@ -84,6 +85,7 @@ std::vector<Eigen::Vector3f> estimateNormals(const std::vector<Eigen::Vector3f>&
     for (long i = 0; i < n; ++i) {
       const Eigen::Vector3f& p = points[static_cast<std::size_t>(i)];
       hybridNeighbors(tree, p, radius, maxNeighbors, idx, d2);
+      if (idx.size() < 3 && fallbackNeighbors >= 3) tree.knn(p, fallbackNeighbors, idx, d2);
       if (idx.size() < 3) continue;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       for (int j : idx) mean += points[static_cast<std::size_t>(j)].cast<double>();

@@ -1,4 +1,5 @@
 #include <pare/engines/fpfh_ransac.hpp>
+#include <pare/registration/input_check.hpp>
 #include <pare/error.hpp>
 #include <pare/geometry/voxel_grid.hpp>
 
@@ -7,6 +8,7 @@
 #include "engines/stage_timer.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 
 namespace pare {
@@ -68,9 +70,19 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
                                          const ProgressFn& progressFn) const {
   validateInput(input);
   const auto& c = config_;
-  const auto v = static_cast<float>(c.voxelSize);
   RegistrationResult r;
   r.engine = name();
+  double voxel = c.voxelSize;
+  if (c.adaptVoxel) {
+    voxel = adaptedVoxelSize(*input.source, *input.target, c.voxelSize, c.adaptMinPoints, c.adaptMaxPoints);
+    if (voxel != c.voxelSize) {
+      char note[200];
+      std::snprintf(note, sizeof note, "voxel %.4g m instead of %.4g m (the clouds' scale); radii scale with it",
+                    voxel, c.voxelSize);
+      r.notes.emplace_back(note);
+    }
+  }
+  const auto v = static_cast<float>(voxel);
   detail::StageTimer timer(r);
   ProgressScope progress(progressFn);
   const auto cancelled = [&r] {
@@ -108,7 +120,7 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
     r.message = "only " + std::to_string(putative.source.size()) + " feature correspondences";
     return r;
   }
-  const double dist = c.voxelSize * c.distanceFactor;
+  const double dist = voxel * c.distanceFactor;
   detail::RansacSettings rs{dist, c.edgeLengthRatio, c.maxIterations, c.confidence, c.seed, c.numThreads, c.maxRecordedHypotheses};
   ProgressScope ransacProgress = progress.sub(0.3f, 0.9f);
   const detail::RansacOutcome ransac = detail::runCorrespondenceRansac(putative.source, putative.target, rs, ransacProgress);
@@ -127,16 +139,27 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
   timer.stop("refine");
   if (c.refineWithIcp) {
     IcpConfig icpConfig;
-    icpConfig.voxelSize = c.voxelSize;
-    icpConfig.maxCorrespondenceDistance = c.voxelSize * c.icpDistanceFactor;
+    icpConfig.voxelSize = voxel;
+    icpConfig.maxCorrespondenceDistance = voxel * c.icpDistanceFactor;
     icpConfig.numThreads = c.numThreads;
     const ProgressFn icpProgress = [&progress](float f, const std::string&) {
       return progress.sub(0.9f, 1.0f).report(f, "icp");
     };
     const RegistrationResult icp = IcpEngine(icpConfig).run({input.source, input.target, T}, icpProgress);
     if (icp.status == RegistrationStatus::Cancelled) return cancelled();
-    // ICP is a local polish: keep it only when it converged to a pose near the RANSAC one.
-    if (icp.status != RegistrationStatus::TooFewMatches) T = icp.T_target_source;
+    // ICP is a local polish: keep it only when it found pairs and does not lose the RANSAC
+    // pose's support (a polish that drops most feature inliers slid into another basin).
+    if (icp.status != RegistrationStatus::TooFewMatches) {
+      const std::size_t before = detail::correspondenceInliers(putative.source, putative.target, T, dist, nullptr).size();
+      const std::size_t after =
+          detail::correspondenceInliers(putative.source, putative.target, icp.T_target_source, dist, nullptr).size();
+      if (2 * after >= before) {
+        T = icp.T_target_source;
+      } else {
+        r.notes.push_back("ICP polish discarded: it kept " + std::to_string(after) + " of the " +
+                          std::to_string(before) + " feature inliers");
+      }
+    }
     timer.stop("icp");
   }
   r.T_target_source = T;

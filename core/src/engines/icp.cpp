@@ -3,6 +3,7 @@
 #include <pare/geometry/kdtree.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
+#include <pare/registration/input_check.hpp>
 
 #include "engines/fpfh_features.hpp"
 #include "engines/stage_timer.hpp"
@@ -15,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace pare {
 namespace {
@@ -72,6 +75,32 @@ void describeFit(const std::vector<Eigen::Vector3f>& src, const KdTree& tgt,
   for (std::size_t i = 0; i < matches.size(); i += step) r.pointMatches.push_back(matches[i]);
 }
 
+/// How well T fits, by ICP's own measure on an even sample of the source: points with a target
+/// point within maxDist, then their squared distances (lower is better).
+struct FitScore {
+  std::size_t inliers = 0;
+  double sumSquared = 0.0;
+  [[nodiscard]] bool betterThan(const FitScore& o) const {
+    if (inliers != o.inliers) return inliers > o.inliers;
+    return sumSquared < o.sumSquared;
+  }
+};
+
+FitScore scoreFit(const std::vector<Eigen::Vector3f>& src, const KdTree& tgt, const Eigen::Isometry3d& T,
+                  double maxDist) {
+  constexpr std::size_t kSample = 5000;
+  const std::size_t step = std::max<std::size_t>(1, src.size() / kSample);
+  const double d2max = maxDist * maxDist;
+  FitScore s;
+  for (std::size_t i = 0; i < src.size(); i += step) {
+    const auto [idx, d2] = tgt.nearest((T * src[i].cast<double>()).cast<float>());
+    if (idx < 0 || d2 >= d2max) continue;
+    ++s.inliers;
+    s.sumSquared += d2;
+  }
+  return s;
+}
+
 }  // namespace
 
 const char* toString(IcpMethod method) noexcept {
@@ -110,36 +139,58 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   r.engine = name();
   detail::StageTimer timer(r);
   ProgressScope progress(progressFn);
-  const auto v = static_cast<float>(config_.voxelSize);
+  double voxel = config_.voxelSize, maxDist = config_.maxCorrespondenceDistance;
+  if (config_.adaptVoxel && voxel > 0.0) {
+    const double adapted = adaptedVoxelSize(*input.source, *input.target, voxel, config_.adaptMinPoints,
+                                            config_.adaptMaxPoints);
+    if (adapted != voxel) {
+      if (!config_.distanceFixed) maxDist *= adapted / voxel;
+      char note[200];
+      std::snprintf(note, sizeof note, "voxel %.4g m instead of %.4g m (the clouds' scale), max distance %.4g m",
+                    adapted, voxel, maxDist);
+      r.notes.emplace_back(note);
+      voxel = adapted;
+    }
+  }
+  const auto v = static_cast<float>(voxel);
   const auto src = v > 0.0f ? gridSubsample(input.source->points, v) : input.source->points;
   const auto tgt = v > 0.0f ? gridSubsample(input.target->points, v) : input.target->points;
   r.sizes = {{"source points", input.source->size()}, {"target points", input.target->size()},
              {"source points (voxelised)", src.size()}, {"target points (voxelised)", tgt.size()}};
   timer.stop("voxelise");
   const bool needNormals = config_.method == IcpMethod::PointToPlane;
+  constexpr int kNormalFallback = 10;  // nearest points for a normal where the radius holds < 3
   const float normalRadius = static_cast<float>(config_.normalRadiusFactor * (v > 0.0f ? v : 0.025));
-  const auto srcN = needNormals ? detail::estimateNormals(src, normalRadius, 30, config_.numThreads) : std::vector<Eigen::Vector3f>{};
-  const auto tgtN = needNormals ? detail::estimateNormals(tgt, normalRadius, 30, config_.numThreads) : std::vector<Eigen::Vector3f>{};
+  const auto srcN = needNormals ? detail::estimateNormals(src, normalRadius, 30, config_.numThreads, kNormalFallback) : std::vector<Eigen::Vector3f>{};
+  const auto tgtN = needNormals ? detail::estimateNormals(tgt, normalRadius, 30, config_.numThreads, kNormalFallback) : std::vector<Eigen::Vector3f>{};
   timer.stop("normals");
   detail::silencePclConsole();
   auto icp = makeIcp(config_.method);
   icp->setInputSource(toPcl(src, srcN));
   icp->setInputTarget(toPcl(tgt, tgtN));
-  icp->setMaxCorrespondenceDistance(config_.maxCorrespondenceDistance);
+  icp->setMaxCorrespondenceDistance(maxDist);
   icp->setMaximumIterations(1);  // we drive the loop: progress, cancel, our convergence test
   PclNormalCloud aligned;
-  Eigen::Isometry3d T = input.T_initial;
+  const KdTree tgtTree(tgt);
+  Eigen::Isometry3d T = input.T_initial, best = T;
+  FitScore bestScore = scoreFit(src, tgtTree, T, maxDist);
+  int bestIteration = 0;
   r.status = RegistrationStatus::NotConverged;
   for (int it = 0; it < config_.maxIterations; ++it) {
     icp->align(aligned, T.matrix().cast<float>());
     if (!icp->hasConverged()) {  // one iteration always "converges" unless PCL found no pairs
       r.status = RegistrationStatus::TooFewMatches;
-      r.message = "no correspondences within " + std::to_string(config_.maxCorrespondenceDistance) + " m";
+      r.message = "no correspondences within " + std::to_string(maxDist) + " m";
       break;
     }
     const Eigen::Isometry3d next = orthonormalized(icp->getFinalTransformation().cast<double>());
     const Eigen::Isometry3d delta = next * T.inverse();
     T = next;
+    if (const FitScore score = scoreFit(src, tgtTree, T, maxDist); score.betterThan(bestScore)) {
+      bestScore = score;
+      best = T;
+      bestIteration = it + 1;
+    }
     if (delta.translation().norm() < config_.translationEpsilon &&
         rotationAngleDeg(delta) < config_.rotationEpsilonDeg) {
       r.status = RegistrationStatus::Ok;
@@ -150,10 +201,26 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
       break;
     }
   }
+  if (r.status != RegistrationStatus::Cancelled && !(best.matrix() == T.matrix())) {
+    const FitScore last = scoreFit(src, tgtTree, T, maxDist);
+    // Only a clear loss counts (> 2 % of the sampled inliers): iterates near an optimum trade
+    // a few boundary points back and forth.
+    if (static_cast<double>(bestScore.inliers) > 1.02 * static_cast<double>(last.inliers) + 2.0) {
+      char note[200];
+      const std::string where = bestIteration == 0 ? std::string("its starting pose")
+                                                   : "its pose after iteration " + std::to_string(bestIteration);
+      std::snprintf(note, sizeof note,
+                    "ICP moved away from %s (%zu vs %zu of the sampled source points within %.4g m); "
+                    "returning that pose",
+                    where.c_str(), bestScore.inliers, last.inliers, maxDist);
+      r.notes.emplace_back(note);
+      T = best;
+      if (r.status == RegistrationStatus::Ok) r.status = RegistrationStatus::NotConverged;
+    }
+  }
   timer.stop("icp");
   r.T_target_source = T;
-  const KdTree tgtTree(tgt);
-  describeFit(src, tgtTree, T, config_.maxCorrespondenceDistance, r);
+  describeFit(src, tgtTree, T, maxDist, r);
   if (r.status != RegistrationStatus::Cancelled && r.numInliers < 3) {
     r.status = RegistrationStatus::TooFewMatches;
     if (r.message.empty()) r.message = "fewer than 3 correspondences at the final pose";

@@ -18,6 +18,9 @@ CloudFormat formatFromExtension(const std::filesystem::path& file) {
 }
 
 PointCloud readCloud(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw IoError(file, "is a directory, not a file");
+  if (!std::filesystem::exists(file, ec)) throw IoError(file, "file not found");
   switch (formatFromExtension(file)) {
     case CloudFormat::Ply:
       return readPly(file);

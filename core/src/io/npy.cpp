@@ -1,5 +1,6 @@
 // NumPy .npy reading (format versions 1, 2 and 3) and N x 3 point clouds stored in it.
 
+#include <cstring>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
 #include <limits>
@@ -152,14 +153,38 @@ NpyArray readNpy(const fs::path& file) {
   }
   NpyArray array;
   array.shape = h.shape;
+  array.kind = h.kind;
   array.data.resize(count);
   const char* p = bytes.data() + dataOffset;
   for (std::size_t i = 0; i < count; ++i) array.data[i] = npyValue(p + i * h.itemSize, h);
   return array;
 }
 
+std::string encodeNpyFloat64(const double* values, std::size_t rows, std::size_t cols) {
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(rows) + ", " +
+                       std::to_string(cols) + "), }";
+  // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64 bytes.
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  out += header;
+  for (std::size_t i = 0; i < rows * cols; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &values[i], sizeof bits);
+    for (int b = 0; b < 8; ++b) out += static_cast<char>((bits >> (8 * b)) & 0xff);
+  }
+  return out;
+}
+
 PointCloud readNpyCloud(const fs::path& file) {
   const NpyArray array = readNpy(file);
+  if (array.kind != 'f') {
+    throw IoError(file, std::string("integer coordinates (dtype kind '") + array.kind +
+                            "'): a cloud must be float32 or float64 metres; convert it with numpy "
+                            "(e.g. points.astype('<f4') / 1000 for millimetres)");
+  }
   if (array.shape.size() != 2 || array.shape[1] < 3) {
     throw IoError(file,
                   "expected an N x 3 (or N x >=3) array, got shape " + shapeText(array.shape));

@@ -59,7 +59,7 @@ void writePlyBody(std::ostream& out, const PointCloud& cloud) {
 
 }  // namespace
 
-void writePly(const std::filesystem::path& file, const PointCloud& cloud) {
+void addPlyToBatch(AtomicWriteBatch& batch, const std::filesystem::path& file, const PointCloud& cloud) {
   const std::string problem = cloud.consistencyProblem();
   if (!problem.empty()) throw InvalidInput("writePly(" + file.string() + "): " + problem);
   if (cloud.empty()) throw InvalidInput("writePly(" + file.string() + "): the cloud is empty");
@@ -68,7 +68,13 @@ void writePly(const std::filesystem::path& file, const PointCloud& cloud) {
     throw InvalidInput("writePly(" + file.string() + "): non-finite coordinate at point " +
                        std::to_string(bad));
   }
-  writeFileAtomically(file, [&cloud](std::ostream& out) { writePlyBody(out, cloud); });
+  batch.add(file, [&cloud](std::ostream& out) { writePlyBody(out, cloud); });
+}
+
+void writePly(const std::filesystem::path& file, const PointCloud& cloud) {
+  AtomicWriteBatch batch;
+  addPlyToBatch(batch, file, cloud);
+  batch.commit();
 }
 
 }  // namespace pare::io

@@ -78,7 +78,9 @@ void writeLists(std::ostringstream& o, const RegistrationResult& r, const Result
 std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& opt) {
   std::ostringstream o;
   o << "{\n  \"engine\": " << quoted(r.engine) << ",\n  \"status\": " << quoted(toString(r.status))
-    << ",\n  \"message\": " << quoted(r.message) << ",\n  \"T_target_source\": "
+    << ",\n  \"message\": " << quoted(r.message) << ",\n  \"notes\": [";
+  for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << quoted(r.notes[i]);
+  o << "],\n  \"T_target_source\": "
     << matrix(r.T_target_source) << ",\n  \"num_inliers\": " << r.numInliers
     << ",\n  \"inlier_rmse\": " << num(r.inlierRmse) << ",\n  \"fitness\": " << num(r.fitness)
     << ",\n  \"num_point_matches\": " << r.pointMatches.size()

@@ -186,7 +186,8 @@ void writeTransformText(const fs::path& file, const Eigen::Isometry3d& transform
   writeFileAtomically(file, [&text](std::ostream& out) { out << text; });
 }
 
-void writeTransformJson(const fs::path& file, const Eigen::Isometry3d& transform) {
+namespace {
+std::string transformJsonText(const Eigen::Isometry3d& transform) {
   const Eigen::Matrix4d& matrix = transform.matrix();
   std::string text = "{\n  \"T_target_source\": [\n";
   for (int r = 0; r < 4; ++r) {
@@ -195,7 +196,30 @@ void writeTransformJson(const fs::path& file, const Eigen::Isometry3d& transform
     text += r < 3 ? "],\n" : "]\n";
   }
   text += "  ]\n}\n";
+  return text;
+}
+}  // namespace
+
+void writeTransformJson(const fs::path& file, const Eigen::Isometry3d& transform) {
+  const std::string text = transformJsonText(transform);
   writeFileAtomically(file, [&text](std::ostream& out) { out << text; });
+}
+
+std::string encodeTransform(const fs::path& file, const Eigen::Isometry3d& transform) {
+  const std::string ext = toLower(file.extension().string());
+  if (ext == ".json") return transformJsonText(transform);
+  if (ext == ".npy") {
+    double rowMajor[16];
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) rowMajor[4 * r + c] = transform.matrix()(r, c);
+    return encodeNpyFloat64(rowMajor, 4, 4);
+  }
+  return formatTransform(transform);
+}
+
+void writeTransform(const fs::path& file, const Eigen::Isometry3d& transform) {
+  const std::string bytes = encodeTransform(file, transform);
+  writeFileAtomically(file, [&bytes](std::ostream& out) { out << bytes; });
 }
 
 }  // namespace pare::io

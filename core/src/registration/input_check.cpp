@@ -66,6 +66,23 @@ std::size_t occupiedVoxels(const PointCloud& cloud, double voxelSize) {
   return gridSubsample(cloud.points, static_cast<float>(voxelSize)).size();
 }
 
+double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferred, std::size_t minPoints,
+                        std::size_t maxPoints) {
+  if (a.points.empty() || b.points.empty() || !(preferred > 0.0)) return preferred;
+  const auto kept = [&](double v) { return std::min(occupiedVoxels(a, v), occupiedVoxels(b, v)); };
+  constexpr double kStep = 1.25;
+  constexpr int kMaxSteps = 60;  // 1.25^60 ~ 6e5: from metres to micrometres
+  double v = preferred;
+  std::size_t n = kept(v);
+  if (n < minPoints) {
+    const std::size_t all = std::min(a.size(), b.size());
+    for (int i = 0; i < kMaxSteps && n < minPoints && n < all * 9 / 10; ++i) n = kept(v /= kStep);
+  } else if (n > maxPoints) {
+    for (int i = 0; i < kMaxSteps && n > maxPoints; ++i) n = kept(v *= kStep);
+  }
+  return v;
+}
+
 PyramidCounts pyramidCounts(const PointCloud& cloud, double inputVoxel, double voxelRatio,
                             int levels) {
   PyramidCounts c;

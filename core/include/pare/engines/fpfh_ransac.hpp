@@ -31,6 +31,12 @@ struct FpfhRansacConfig {
   int maxRecordedHypotheses = 500;  ///<     best hypotheses kept in the result for the GUI
   bool refineWithIcp = true;        ///<     point-to-plane ICP on the voxelised clouds at the end
   double icpDistanceFactor = 1.0;   ///<     ICP max correspondence distance = factor * voxelSize
+  /// When set, voxelSize is a preference: if the smaller voxelised cloud would keep fewer than
+  /// adaptMinPoints or more than adaptMaxPoints points, adaptedVoxelSize() picks the voxel (and
+  /// every radius scales with it); the result's notes say so. The CLI sets it unless --voxel.
+  bool adaptVoxel = false;
+  std::size_t adaptMinPoints = 2000;
+  std::size_t adaptMaxPoints = 60000;
 };
 
 /// @brief Problems with @p config, empty when valid.

@@ -25,12 +25,22 @@ struct IcpConfig {
   double rotationEpsilonDeg = 1e-4;         ///< [deg] ... and rotates less than this
   double normalRadiusFactor = 2.0;          ///<     normal radius = factor * voxelSize (or 0.05 m)
   int numThreads = 0;                       ///<     0 = all cores
+  /// As FpfhRansacConfig::adaptVoxel; the correspondence distance scales with the voxel too
+  /// (maxCorrespondenceDistance * adapted / voxelSize) unless distanceFixed.
+  bool adaptVoxel = false;
+  bool distanceFixed = false;
+  std::size_t adaptMinPoints = 2000;
+  std::size_t adaptMaxPoints = 60000;
 };
 
 [[nodiscard]] std::vector<std::string> validate(const IcpConfig& config);
 
 /// @brief Refines input.T_initial. Status NotConverged when maxIterations is reached first,
-///        TooFewMatches when fewer than 3 correspondences are found.
+///        TooFewMatches when fewer than 3 correspondences are found. Never returns a pose that
+///        its own measure rates clearly worse than one it passed through: each iterate is scored by the
+///        source points with a target point within maxCorrespondenceDistance (ties: lower RMSE),
+///        and if the last is not the best (ICP drifting away from a good start, e.g.
+///        point-to-plane on a degenerate LiDAR scene) the best is returned, with a note.
 /// @note Deterministic. The point matches of the result are the final correspondences (capped at
 ///       5000, evenly sampled), so the GUI can show them.
 class IcpEngine final : public Engine {

@@ -2,6 +2,7 @@
 /// @file cloud_io.hpp
 /// @brief Reading point clouds in every supported format, writing PLY.
 
+#include <pare/io/atomic_file.hpp>
 #include <pare/point_cloud.hpp>
 
 #include <filesystem>
@@ -39,5 +40,7 @@ enum class CloudFormat { Ply, Pcd, Xyz, Npy, KittiBin };
 /// @throws pare::IoError when the file cannot be written; pare::InvalidInput for an inconsistent
 ///         cloud.
 void writePly(const std::filesystem::path& file, const PointCloud& cloud);
+/// @brief writePly() as one file of a batch: the PLY is staged now, visible at batch.commit().
+void addPlyToBatch(AtomicWriteBatch& batch, const std::filesystem::path& file, const PointCloud& cloud);
 
 }  // namespace pare::io

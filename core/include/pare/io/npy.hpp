@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace pare::io {
@@ -12,7 +13,12 @@ namespace pare::io {
 struct NpyArray {
   std::vector<std::size_t> shape;  ///< 1 or 2 entries
   std::vector<double> data;        ///< product(shape) values, row-major
+  char kind = 'f';                 ///< the stored dtype's kind: 'f' float, 'i' signed, 'u' unsigned
 };
+
+/// @brief The bytes of an .npy v1.0 file holding @p rows x @p cols little-endian float64 values
+///        (row-major), as numpy.save writes them.
+[[nodiscard]] std::string encodeNpyFloat64(const double* values, std::size_t rows, std::size_t cols);
 
 /// @throws pare::IoError naming the file: bad magic, unsupported dtype, Fortran order, ndim > 2,
 ///         truncated data.

@@ -25,6 +25,12 @@ namespace pare::io {
 void writeTransformText(const std::filesystem::path& file, const Eigen::Isometry3d& T);
 /// @brief Writes {"T_target_source": [[...],[...],[...],[...]]} at full precision, atomically.
 void writeTransformJson(const std::filesystem::path& file, const Eigen::Isometry3d& T);
+/// @brief The file contents for @p T in the format @p file's extension names, the formats
+///        readTransform() reads: `.json` as writeTransformJson(), `.npy` a 4x4 float64 array
+///        (numpy.load gives the matrix), anything else the 4 text lines of writeTransformText().
+[[nodiscard]] std::string encodeTransform(const std::filesystem::path& file, const Eigen::Isometry3d& T);
+/// @brief Writes encodeTransform(file, T) atomically.
+void writeTransform(const std::filesystem::path& file, const Eigen::Isometry3d& T);
 /// @brief The 4 text lines writeTransformText() writes (for clipboards and logs).
 [[nodiscard]] std::string formatTransform(const Eigen::Isometry3d& T);
 

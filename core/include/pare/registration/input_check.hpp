@@ -31,6 +31,14 @@ struct CloudStats {
 /// @brief Occupied voxels of @p cloud at @p voxelSize (the points a voxel grid would keep).
 [[nodiscard]] std::size_t occupiedVoxels(const PointCloud& cloud, double voxelSize);
 
+/// @brief A voxel size that suits both clouds: @p preferred when the smaller of the two voxelised
+///        clouds keeps between @p minPoints and @p maxPoints points; otherwise the voxel (a
+///        factor 1.25 step from @p preferred) at which it first does. Shrinking stops once the
+///        voxel grid keeps ~all points of the sparser cloud (finer cannot help). For clouds far
+///        from the scale a default was tuned for: a 15 cm bunny at a 5 cm voxel keeps ~30 points.
+[[nodiscard]] double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferred,
+                                      std::size_t minPoints, std::size_t maxPoints);
+
 /// @brief How a learned engine's voxel pyramid would see one cloud.
 struct PyramidCounts {
   double inputVoxel = 0.0;       ///< [m]

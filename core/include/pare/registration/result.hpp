@@ -59,6 +59,7 @@ struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::Ok;
   std::string engine;   ///< engine name
   std::string message;  ///< human-readable detail (why TooFewMatches, ...)
+  std::vector<std::string> notes;  ///< what the engine decided that the user should know (one sentence each)
 
   std::size_t numInliers = 0;  ///< inliers of the final transform among pointMatches
   double inlierRmse = 0.0;     ///< [m] RMSE of those inliers (ICP: of the final correspondences)

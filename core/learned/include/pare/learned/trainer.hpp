@@ -35,6 +35,12 @@ struct TrainerConfig {
   /// overlap are kept. 0 = all pairs.
   double minOverlap = 0.0;
   int numThreads = 0;                              ///< 0 = all cores
+  /// Weight of an extra circle loss on the backbone's coarse features (before the transformer).
+  /// Not in the spec (0 = the reference's losses). Why it exists: from a random start the
+  /// transformer output collapses within ~15 iterations to one vector per cloud (all node
+  /// distances equal, the circle loss's ~0.92 plateau), and the backbone's coarse head then gets
+  /// almost no gradient; this term trains it directly.
+  double backboneCoarseWeight = 0.0;
 };
 
 /// What one iteration did (passed to the callback and written to log.csv).
@@ -43,6 +49,8 @@ struct TrainerIteration {
   long total = 0;
   double learningRate = 0.0;
   double coarse = 0.0, fine = 0.0, rotation = 0.0, loss = 0.0;
+  double coarseBackbone = 0.0;  ///< TrainerConfig::backboneCoarseWeight's term (unweighted; 0 when off)
+  double coarseBackbonePrecision = 0.0;  ///< like coarsePrecision, matching the backbone's coarse features
   long gtNodeCorrespondences = 0, patchPairs = 0;
   double coarsePrecision = 0.0;
   long refPoints = 0, srcPoints = 0;
