@@ -42,6 +42,7 @@ private Q_SLOTS:
   void fpfhThenIcpAlignTheSample();
   void dataPanelDescribesThePair();
   void millimetreDataIsFlaggedOnLoad();
+  void smallObjectRegistersWithAnAdaptedVoxel();
   void parenetRefusesWhatWouldExhaustMemory();
   void parenetWithoutAModelSaysWhereItLooked();
   void opensAPairFromAPairsFile();
@@ -182,6 +183,36 @@ void TestMainWindow::millimetreDataIsFlaggedOnLoad() {
   QVERIFY2(warnings.contains(QStringLiteral("source: extent")) &&
                warnings.contains(QStringLiteral("0.001")),
            qPrintable(warnings));
+}
+
+void TestMainWindow::smallObjectRegistersWithAnAdaptedVoxel() {
+  // A user opens two Stanford bunny scans (15 cm) and runs FPFH with the default settings: the
+  // Data tab shows the voxel FPFH will use, and the run aligns them (RE/TE against the data
+  // set's own scan poses), saying in the status bar that the voxel was adapted.
+  PARE_REQUIRE_SHARED("stanford-bunny/bun045.ply");
+  const auto dir = pare::test::sharedDir() / "stanford-bunny";
+  window_->loadSource(QString::fromStdString((dir / "bun045.ply").string()));
+  window_->loadTarget(QString::fromStdString((dir / "bun000.ply").string()));
+  const QString summary = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
+  QVERIFY2(summary.contains(QStringLiteral("FPFH:")) && !summary.contains(QStringLiteral("at 5.0 cm")),
+           qPrintable(summary));
+  // No FPFH warning (its voxel adapted); PARE-Net's 3DMatch pyramid rightly warns: one superpoint.
+  const QString warnings = window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text();
+  QVERIFY2(!warnings.contains(QStringLiteral("FPFH")) && warnings.contains(QStringLiteral("superpoints")),
+           qPrintable(warnings));
+  QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
+  action("actionRunFpfh")->trigger();
+  QVERIFY(ended.wait(300000));
+  QVERIFY(window_->lastResult().has_value());
+  const pare::RegistrationResult r = *window_->lastResult();
+  QCOMPARE(r.status, pare::RegistrationStatus::Ok);
+  // bun000's pose is the identity: T_bun000_bun045 = T_world_bun045 (poses_world_from_scan.txt).
+  const double T_world_bun045[16] = {0.826350704, -0.0106003691, 0.563055871, -0.0520211,
+                                     0.00413667822, 0.999910111, 0.0127537342, -0.000383981,
+                                     -0.563140453, -0.00820987324, 0.826320274, -0.0109223, 0, 0, 0, 1};
+  PARE_EXPECT_POSE_NEAR(pare::io::transformFromRowMajor(T_world_bun045, "bun045"), r.T_target_source, 1.0, 0.003);
+  QVERIFY2(window_->resultStatusText().contains(QStringLiteral("instead of 0.05 m")),
+           qPrintable(window_->resultStatusText()));
 }
 
 void TestMainWindow::parenetRefusesWhatWouldExhaustMemory() {

@@ -45,6 +45,8 @@ Workspace sampleWorkspace() {
   w.engineSettings.fpfh.voxelSize = 0.0375;
   w.engineSettings.fpfh.seed = 18446744073709551557ULL;  // beyond 2^53
   w.engineSettings.fpfh.mutualFilter = false;
+  w.engineSettings.fpfh.adaptVoxel = false;  // the workbench default is true
+  w.engineSettings.icp.distanceFixed = true;
   w.engineSettings.icp.method = pare::IcpMethod::Gicp;
   w.engineSettings.icp.maxCorrespondenceDistance = 0.123456789;
   w.engineSettings.parenet.weights = "/models/run 7/best.pt";
@@ -95,6 +97,9 @@ void TestWorkspace::jsonRoundTripIsExact() {
   }
   QCOMPARE(back.engineSettings.engine, std::string("icp"));
   QCOMPARE(back.engineSettings.fpfh.voxelSize, 0.0375);
+  QCOMPARE(back.engineSettings.fpfh.adaptVoxel, false);
+  QCOMPARE(back.engineSettings.icp.adaptVoxel, true);
+  QCOMPARE(back.engineSettings.icp.distanceFixed, true);
   QCOMPARE(back.engineSettings.fpfh.seed, original.engineSettings.fpfh.seed);
   QCOMPARE(back.engineSettings.fpfh.mutualFilter, false);
   QCOMPARE(back.engineSettings.fpfh.maxIterations, pare::FpfhRansacConfig{}.maxIterations);

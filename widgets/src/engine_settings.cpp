@@ -72,6 +72,18 @@ std::shared_ptr<const ParenetModel> loadCachedParenetModel(const std::filesystem
   return modelCache().load(file);
 }
 
+FpfhRansacConfig defaultWorkbenchFpfh() {
+  FpfhRansacConfig c;
+  c.adaptVoxel = true;
+  return c;
+}
+
+IcpConfig defaultWorkbenchIcp() {
+  IcpConfig c;
+  c.adaptVoxel = true;
+  return c;
+}
+
 const std::vector<std::string>& engineNames() {
   static const std::vector<std::string> names{"parenet", "fpfh", "icp"};
   return names;

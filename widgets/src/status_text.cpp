@@ -49,6 +49,9 @@ QString resultText(const RegistrationResult& result, double wallSeconds,
   if (!result.message.empty()) {
     parts << QString::fromStdString(result.message);
   }
+  for (const std::string& note : result.notes) {
+    parts << QString::fromStdString(note);
+  }
   return parts.join(kSeparator);
 }
 

@@ -74,6 +74,7 @@ void bindFpfh(Visitor& v, Config& c) {
   v("max_recorded_hypotheses", c.maxRecordedHypotheses);
   v("refine_with_icp", c.refineWithIcp);
   v("icp_distance_factor", c.icpDistanceFactor);
+  v("adapt_voxel", c.adaptVoxel);
 }
 
 template <typename Visitor, typename Config>
@@ -85,6 +86,8 @@ void bindIcp(Visitor& v, Config& c) {
   v("rotation_epsilon_deg", c.rotationEpsilonDeg);
   v("normal_radius_factor", c.normalRadiusFactor);
   v("num_threads", c.numThreads);
+  v("adapt_voxel", c.adaptVoxel);
+  v("distance_fixed", c.distanceFixed);
 }
 
 template <typename Visitor, typename Config>

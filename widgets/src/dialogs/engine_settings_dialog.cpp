@@ -47,6 +47,7 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
       fpfhRecorded_(count(0, 100000, this)),
       fpfhMutual_(new QCheckBox(QStringLiteral("mutual nearest features only"), this)),
       fpfhIcp_(new QCheckBox(QStringLiteral("refine with ICP"), this)),
+      adaptVoxel_(new QCheckBox(QStringLiteral("adapt voxel sizes to the clouds' scale"), this)),
       icpMethod_(new QComboBox(this)),
       icpVoxel_(metres(10.0, this)),
       icpDistance_(metres(100.0, this)),
@@ -111,6 +112,12 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
   auto* layout = new QVBoxLayout(this);
   auto* top = new QFormLayout;
   top->addRow(QStringLiteral("Run engine"), engine_);
+  adaptVoxel_->setObjectName(QStringLiteral("adaptVoxel"));
+  adaptVoxel_->setToolTip(QStringLiteral(
+      "FPFH and ICP: the voxel sizes below are for room-scale scans. When a cloud would keep fewer "
+      "than 2 000 or more than 60 000 points (a small object, a large LiDAR sweep), use the voxel "
+      "that keeps about that many instead; the result's status says which."));
+  top->addRow(adaptVoxel_);
   layout->addLayout(top);
   layout->addWidget(parenet);
   layout->addWidget(fpfh);
@@ -135,6 +142,8 @@ EngineSettings EngineSettingsDialog::config() const {
   s.fpfh.maxRecordedHypotheses = fpfhRecorded_->value();
   s.fpfh.mutualFilter = fpfhMutual_->isChecked();
   s.fpfh.refineWithIcp = fpfhIcp_->isChecked();
+  s.fpfh.adaptVoxel = adaptVoxel_->isChecked();
+  s.icp.adaptVoxel = adaptVoxel_->isChecked();
   s.icp.method = icpMethodFromString(icpMethod_->currentText().toStdString());
   s.icp.voxelSize = icpVoxel_->value();
   s.icp.maxCorrespondenceDistance = icpDistance_->value();
@@ -157,6 +166,7 @@ void EngineSettingsDialog::setConfig(const EngineSettings& settings) {
   fpfhRecorded_->setValue(settings.fpfh.maxRecordedHypotheses);
   fpfhMutual_->setChecked(settings.fpfh.mutualFilter);
   fpfhIcp_->setChecked(settings.fpfh.refineWithIcp);
+  adaptVoxel_->setChecked(settings.fpfh.adaptVoxel);
   icpMethod_->setCurrentText(QLatin1String(toString(settings.icp.method)));
   icpVoxel_->setValue(settings.icp.voxelSize);
   icpDistance_->setValue(settings.icp.maxCorrespondenceDistance);

@@ -37,6 +37,7 @@ private:
   QSpinBox* fpfhRecorded_;
   QCheckBox* fpfhMutual_;
   QCheckBox* fpfhIcp_;
+  QCheckBox* adaptVoxel_;
   QComboBox* icpMethod_;
   QDoubleSpinBox* icpVoxel_;
   QDoubleSpinBox* icpDistance_;

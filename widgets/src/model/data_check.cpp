@@ -43,6 +43,11 @@ DataCheck checkData(const PointCloud* source, const PointCloud* target,
   check.physicalMemoryBytes = physicalMemory();
   const ParenetConfig config = effectiveParenetConfig(settings.parenet);
   check.parenetConfig = config.name;
+  check.fpfhVoxel = settings.fpfh.voxelSize;
+  if (settings.fpfh.adaptVoxel && source != nullptr && target != nullptr) {
+    check.fpfhVoxel = adaptedVoxelSize(*source, *target, settings.fpfh.voxelSize, settings.fpfh.adaptMinPoints,
+                                       settings.fpfh.adaptMaxPoints);
+  }
   for (const auto& [role, cloud] : {std::pair{"source", source}, std::pair{"target", target}}) {
     if (cloud == nullptr) {
       continue;
@@ -51,14 +56,14 @@ DataCheck checkData(const PointCloud* source, const PointCloud* target,
     c.role = role;
     c.stats = cloudStats(*cloud);
     c.parenet = pyramidCounts(*cloud, config.initVoxelSize, config.voxelRatio, 3);
-    c.fpfhPoints = occupiedVoxels(*cloud, settings.fpfh.voxelSize);
+    c.fpfhPoints = occupiedVoxels(*cloud, check.fpfhVoxel);
     for (std::string& w : inputWarnings(role, c.stats, c.parenet)) {
       check.warnings.push_back(std::move(w));
     }
     if (c.fpfhPoints < kMinFpfhPoints && cloud->size() >= kMinFpfhPoints) {
       check.warnings.push_back(std::string(role) + ": FPFH keeps only " +
                                std::to_string(c.fpfhPoints) + " points at its " +
-                               std::to_string(settings.fpfh.voxelSize).substr(0, 5) +
+                               std::to_string(check.fpfhVoxel).substr(0, 5) +
                                " m voxel; lower the voxel in Registration > Engine settings");
     }
     check.clouds.push_back(std::move(c));

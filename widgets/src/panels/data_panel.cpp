@@ -67,8 +67,7 @@ void DataPanel::refresh() {
   }
   QStringList parts;
   for (const CloudCheck& c : check_.clouds) {
-    parts << cloudText(c, QString::fromStdString(check_.parenetConfig),
-                       session_.engineSettings().fpfh.voxelSize);
+    parts << cloudText(c, QString::fromStdString(check_.parenetConfig), check_.fpfhVoxel);
   }
   if (check_.parenetPeakMemoryBytes) {
     parts << QStringLiteral("PARE-Net predicted peak memory: <b>%1 GiB</b> of %2 GiB")

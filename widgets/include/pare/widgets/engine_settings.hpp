@@ -24,10 +24,15 @@ struct ParenetSettings {
 };
 
 /// @brief One Config for the settings dialog and the workspace file; defaults are the engines'.
+/// @brief The engines' defaults as the workbench uses them: voxel sizes adapt to the clouds'
+///        scale (FpfhRansacConfig::adaptVoxel), as in the CLI without --voxel.
+[[nodiscard]] FpfhRansacConfig defaultWorkbenchFpfh();
+[[nodiscard]] IcpConfig defaultWorkbenchIcp();
+
 struct EngineSettings {
   std::string engine = "fpfh";  ///< engine of Registration > Run ("parenet", "fpfh" or "icp")
-  FpfhRansacConfig fpfh;
-  IcpConfig icp;
+  FpfhRansacConfig fpfh = defaultWorkbenchFpfh();
+  IcpConfig icp = defaultWorkbenchIcp();
   ParenetSettings parenet;
 };
 
