@@ -113,6 +113,22 @@ private Q_SLOTS:
   void backboneCoarseTermIsAddedAndLearns();
 
 private:
+  /// Overfitting the one pair: same sample every iteration (no augmentation), lr 1e-3, 1 thread.
+  TrainerConfig overfitConfig(const char* runName, long iterations) const {
+    TrainerConfig c;
+    c.data = {pairs_};
+    c.outDir = fs::path(tmp_.path().toStdString()) / runName;
+    c.iterations = iterations;
+    c.checkpointEvery = 100;
+    c.learningRate = 1e-3;
+    c.numThreads = 1;
+    c.augment.rotate = false;
+    c.augment.noiseWidth = 0.0;
+    c.augment.crop = false;
+    c.augment.pointLimit = 0;
+    return c;
+  }
+
   QTemporaryDir tmp_;
   fs::path pairs_;
 };
@@ -123,17 +139,7 @@ void TestTrainer::initTestCase() {
 }
 
 void TestTrainer::everyLossTermFallsWhenOverfittingOnePair() {
-  TrainerConfig c;
-  c.data = {pairs_};
-  c.outDir = fs::path(tmp_.path().toStdString()) / "overfit";
-  c.iterations = 12;
-  c.checkpointEvery = 100;
-  c.learningRate = 1e-3;
-  c.numThreads = 1;
-  c.augment.rotate = false;
-  c.augment.noiseWidth = 0.0;
-  c.augment.crop = false;
-  c.augment.pointLimit = 0;
+  const TrainerConfig c = overfitConfig("overfit", 12);
   const auto rows = run(c);
   QCOMPARE(rows.size(), std::size_t(12));
   QVERIFY(rows.front().gtNodeCorrespondences > 10);
@@ -211,17 +217,7 @@ void TestTrainer::rejectsBadOptions() {
 void TestTrainer::backboneCoarseTermIsAddedAndLearns() {
   // The training aid (TrainerConfig::backboneCoarseWeight): off by default (logged as 0); on, it
   // is part of the total and falls when overfitting the one pair.
-  TrainerConfig c;
-  c.data = {pairs_};
-  c.outDir = fs::path(tmp_.path().toStdString()) / "aux";
-  c.iterations = 10;
-  c.checkpointEvery = 100;
-  c.learningRate = 1e-3;
-  c.numThreads = 1;
-  c.augment.rotate = false;
-  c.augment.noiseWidth = 0.0;
-  c.augment.crop = false;
-  c.augment.pointLimit = 0;
+  TrainerConfig c = overfitConfig("aux", 10);
   c.backboneCoarseWeight = 2.0;
   const auto rows = run(c);
   QCOMPARE(rows.size(), std::size_t(10));
