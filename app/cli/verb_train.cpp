@@ -35,6 +35,8 @@ const char* kHelp =
     "  --backbone-coarse W    add W x the circle loss on the backbone's coarse features (before the\n"
     "                         transformer; not in the spec, default 0): keeps the coarse head learning\n"
     "                         while the transformer output is collapsed early in training\n"
+    "  --accumulate N         pairs per optimizer step (gradients averaged; default 1 = the spec);\n"
+    "                         an iteration is one step, so it takes ~N times as long\n"
     "  --init MODEL           start from these weights\n"
     "  --seed S               default 7351\n"
     "  --threads N            default: all cores\n"
@@ -53,7 +55,7 @@ std::string hms(double seconds) {
 int runTrain(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--validate-every", "--validate-limit",
                       "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
-                      "--min-overlap", "--backbone-coarse"},
+                      "--min-overlap", "--backbone-coarse", "--accumulate"},
                      {"--quiet", "--help", "--no-crop", "--no-rotate", "--no-noise"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -81,6 +83,7 @@ int runTrain(const std::vector<std::string>& argv) {
   c.augment.pointLimit = static_cast<std::size_t>(positive("--point-limit", static_cast<long>(c.augment.pointLimit)));
   c.seed = static_cast<std::uint64_t>(positive("--seed", static_cast<long>(c.seed)));
   c.numThreads = static_cast<int>(positive("--threads", 0));
+  c.accumulate = static_cast<int>(positive("--accumulate", 1));
   if (const auto lr = args.number("--lr")) {
     if (!(*lr > 0.0)) throw UsageError{"--lr must be positive"};
     c.learningRate = *lr;

@@ -111,6 +111,7 @@ private Q_SLOTS:
   void resumedRunEqualsUninterruptedRun();
   void rejectsBadOptions();
   void backboneCoarseTermIsAddedAndLearns();
+  void accumulatedStepAveragesItsPairs();
 
 private:
   /// Overfitting the one pair: same sample every iteration (no augmentation), lr 1e-3, 1 thread.
@@ -231,6 +232,24 @@ void TestTrainer::backboneCoarseTermIsAddedAndLearns() {
   QVERIFY(last < first);
   c.backboneCoarseWeight = -1.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
+}
+
+void TestTrainer::accumulatedStepAveragesItsPairs() {
+  // Without augmentation both pairs of a step are the same sample: the step's row holds twice
+  // a one-pair step's counts and the same mean coarse loss.
+  TrainerConfig one = overfitConfig("acc1", 1), two = overfitConfig("acc2", 1);
+  two.accumulate = 2;
+  const auto a = run(one), b = run(two);
+  QCOMPARE(b.size(), std::size_t(1));
+  QCOMPARE(b[0].gtNodeCorrespondences, 2 * a[0].gtNodeCorrespondences);
+  QCOMPARE(b[0].refPoints, 2 * a[0].refPoints);
+  // The coarse loss sees the whole (identical) sample; the fine terms a random draw of 128 GT
+  // patch pairs, which differs between the two pairs of the step.
+  QVERIFY(std::abs(b[0].coarse - a[0].coarse) < 1e-5 * a[0].coarse);
+  QVERIFY(std::abs(b[0].loss - (b[0].coarse + b[0].fine + b[0].rotation)) < 1e-5 * b[0].loss);
+  two.accumulate = 0;
+  two.outDir = fs::path(tmp_.path().toStdString()) / "acc0";
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(two));
 }
 
 QTEST_APPLESS_MAIN(TestTrainer)

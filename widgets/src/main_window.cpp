@@ -89,20 +89,26 @@ MainWindow::MainWindow(QWidget* parent)
 
 MainWindow::~MainWindow() { state_->controller->shutdown(); }
 
-void MainWindow::loadSource(const QString& path) {
-  auto cloud = detail::loadCloudFile(path);  // throws before anything changes
-  abandonJob();                              // a running job would be about the old pair
+void MainWindow::replaceClouds(std::shared_ptr<const PointCloud> source, const QString& sourcePath,
+                               std::shared_ptr<const PointCloud> target, const QString& targetPath) {
+  abandonJob();  // a running job would be about the old pair
   state_->lastResult.reset();
-  session_->setSource(std::move(cloud), path);
-  RecentFiles::add(FileRole::Source, path);
+  if (source) {
+    session_->setSource(std::move(source), sourcePath);
+    RecentFiles::add(FileRole::Source, sourcePath);
+  }
+  if (target) {
+    session_->setTarget(std::move(target), targetPath);
+    RecentFiles::add(FileRole::Target, targetPath);
+  }
+}
+
+void MainWindow::loadSource(const QString& path) {
+  replaceClouds(detail::loadCloudFile(path), path, nullptr, {});  // reads before anything changes
 }
 
 void MainWindow::loadTarget(const QString& path) {
-  auto cloud = detail::loadCloudFile(path);
-  abandonJob();
-  state_->lastResult.reset();
-  session_->setTarget(std::move(cloud), path);
-  RecentFiles::add(FileRole::Target, path);
+  replaceClouds(nullptr, {}, detail::loadCloudFile(path), path);
 }
 
 void MainWindow::loadGroundTruth(const QString& path) {
@@ -177,16 +183,11 @@ bool MainWindow::openPair(const io::PairEntry& pair) {
     // Read both clouds first: a failure leaves the session as it was.
     auto src = detail::loadCloudFile(source);
     auto tgt = detail::loadCloudFile(target);
-    abandonJob();
-    state_->lastResult.reset();
-    session_->setSource(std::move(src), source);
-    session_->setTarget(std::move(tgt), target);
+    replaceClouds(std::move(src), source, std::move(tgt), target);
     session_->setGroundTruth(pair.hasGroundTruth ? std::optional(pair.T_target_source) : std::nullopt,
                              pair.hasGroundTruth ? QStringLiteral("%1 (pair %2)")
                                                        .arg(source, QString::fromStdString(pair.name()))
                                                  : QString());
-    RecentFiles::add(FileRole::Source, source);
-    RecentFiles::add(FileRole::Target, target);
   });
 }
 
@@ -252,16 +253,14 @@ void MainWindow::dropEvent(QDropEvent* event) {
       !paths.first().endsWith(QStringLiteral(".json"), Qt::CaseInsensitive)) {
     // Both slots taken: ask where the cloud goes.
     QMenu menu(this);
-    QAction* source = menu.addAction(QStringLiteral("Open as source"));
-    QAction* target = menu.addAction(QStringLiteral("Open as target"));
-    QAction* truth = menu.addAction(QStringLiteral("Open as ground truth"));
-    QAction* chosen = menu.exec(mapToGlobal(event->position().toPoint()));
-    if (chosen != nullptr) {
-      openFile(paths.first(), chosen == source   ? FileRole::Source
-                              : chosen == target ? FileRole::Target
-                                                 : FileRole::GroundTruth);
+    for (const auto& [label, role] : {std::pair{"Open as source", FileRole::Source},
+                                      std::pair{"Open as target", FileRole::Target},
+                                      std::pair{"Open as ground truth", FileRole::GroundTruth}}) {
+      menu.addAction(QString::fromLatin1(label))->setData(static_cast<int>(role));
     }
-    (void)truth;
+    if (const QAction* chosen = menu.exec(mapToGlobal(event->position().toPoint()))) {
+      openFile(paths.first(), static_cast<FileRole>(chosen->data().toInt()));
+    }
     return;
   }
   openDroppedFiles(paths);

@@ -231,6 +231,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
   fs::create_directories(config.outDir);
 
   if (!(config.minOverlap >= 0.0 && config.minOverlap < 1.0)) throw InvalidInput("min overlap must be in [0, 1)");
+  if (config.accumulate < 1) throw InvalidInput("pairs per step (accumulate) must be >= 1");
   if (!(config.backboneCoarseWeight >= 0.0 && std::isfinite(config.backboneCoarseWeight))) {
     throw InvalidInput("backbone coarse loss weight must be >= 0");
   }
@@ -341,45 +342,55 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     const auto t0 = Clock::now();
     const double lr = config.learningRate * std::pow(config.lrDecay, static_cast<double>((it - 1) / perEpoch));
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    std::optional<train::TrainingSample> sample;
-    for (int attempt = 0; attempt < 100 && !sample; ++attempt) {
-      const std::size_t i = drawIndex(rng, data.size());
-      const auto& stored = data.get(i);
-      sample = train::augmentSample(stored.sample, stored.masks, stored.overlap, config.augment, rng);
-    }
-    if (!sample) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
-    const learned::PyramidTensors pyramid = learned::buildPyramid(sample->ref, sample->src, netConfig);
     TrainerIteration row;
-    row.dataSeconds = since(t0);
-    const auto tForward = Clock::now();
-    optimizer.zero_grad();
-    learned::TrainingLosses L = model->net->trainingLosses(pyramid, toTensor(sample->T_ref_src), rng,
-                                                                   config.backboneCoarseWeight);
-    row.forwardSeconds = since(tForward);
     row.iteration = it;
     row.total = config.iterations;
     row.learningRate = lr;
-    row.coarse = L.coarse.item<double>();
-    row.fine = L.fine.item<double>();
-    row.rotation = L.rotation.item<double>();
-    row.loss = L.total.item<double>();
-    row.coarseBackbone = L.coarseBackbone.item<double>();
-    row.coarseBackbonePrecision = L.coarseBackbonePrecision;
-    row.gtNodeCorrespondences = L.numGtNodeCorrespondences;
-    row.patchPairs = L.numPatchPairs;
-    row.coarsePrecision = L.coarsePrecision;
-    row.refPoints = static_cast<long>(sample->ref.size());
-    row.srcPoints = static_cast<long>(sample->src.size());
-    const auto tBackward = Clock::now();
-    if (std::isfinite(row.loss)) {
-      if (L.total.requires_grad()) {
-        L.total.backward();
-        optimizer.step();
+    optimizer.zero_grad();
+    // One step = config.accumulate pairs (1 = the spec's batch of one): each pair's loss, divided
+    // by that count, is backpropagated into the same gradients; the row holds their means.
+    const int pairsPerStep = std::max(1, config.accumulate);
+    const double share = 1.0 / static_cast<double>(pairsPerStep);
+    bool anyGradient = false;
+    for (int k = 0; k < pairsPerStep; ++k) {
+      const auto tData = Clock::now();
+      std::optional<train::TrainingSample> sample;
+      for (int attempt = 0; attempt < 100 && !sample; ++attempt) {
+        const std::size_t i = drawIndex(rng, data.size());
+        const auto& stored = data.get(i);
+        sample = train::augmentSample(stored.sample, stored.masks, stored.overlap, config.augment, rng);
       }
-    } else {
-      say("iteration " + std::to_string(it) + ": non-finite loss, step skipped");
+      if (!sample) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
+      const learned::PyramidTensors pyramid = learned::buildPyramid(sample->ref, sample->src, netConfig);
+      row.dataSeconds += since(tData);
+      const auto tForward = Clock::now();
+      learned::TrainingLosses L = model->net->trainingLosses(pyramid, toTensor(sample->T_ref_src), rng,
+                                                             config.backboneCoarseWeight);
+      row.forwardSeconds += since(tForward);
+      const double total = L.total.item<double>();
+      row.coarse += share * L.coarse.item<double>();
+      row.fine += share * L.fine.item<double>();
+      row.rotation += share * L.rotation.item<double>();
+      row.loss += share * total;
+      row.coarseBackbone += share * L.coarseBackbone.item<double>();
+      row.coarseBackbonePrecision += share * L.coarseBackbonePrecision;
+      row.gtNodeCorrespondences += L.numGtNodeCorrespondences;
+      row.patchPairs += L.numPatchPairs;
+      row.coarsePrecision += share * L.coarsePrecision;
+      row.refPoints += static_cast<long>(sample->ref.size());
+      row.srcPoints += static_cast<long>(sample->src.size());
+      const auto tBackward = Clock::now();
+      if (!std::isfinite(total)) {
+        say("iteration " + std::to_string(it) + ": non-finite loss, pair skipped");
+      } else if (L.total.requires_grad()) {
+        (pairsPerStep == 1 ? L.total : L.total * share).backward();
+        anyGradient = true;
+      }
+      row.backwardSeconds += since(tBackward);
     }
-    row.backwardSeconds = since(tBackward);
+    const auto tStep = Clock::now();
+    if (anyGradient) optimizer.step();
+    row.backwardSeconds += since(tStep);
     row.seconds = since(t0);
     recent.push_back(row.seconds);
     if (recent.size() > 20) recent.pop_front();

@@ -110,6 +110,10 @@ private:
   void onFailed(const QString& message);
   void refreshCounts();
   void abandonJob();
+  /// Abandons any job, forgets the last result and installs the given clouds (null = keep that
+  /// slot), recording them as recent files. Callers read the files first.
+  void replaceClouds(std::shared_ptr<const PointCloud> source, const QString& sourcePath,
+                     std::shared_ptr<const PointCloud> target, const QString& targetPath);
 
   std::unique_ptr<State> state_;
   Session* session_;

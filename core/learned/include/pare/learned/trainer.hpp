@@ -41,6 +41,9 @@ struct TrainerConfig {
   /// distances equal, the circle loss's ~0.92 plateau), and the backbone's coarse head then gets
   /// almost no gradient; this term trains it directly.
   double backboneCoarseWeight = 0.0;
+  /// Pairs per optimizer step (gradients accumulated, each loss divided by this): less noisy
+  /// steps for the same learning rate. 1 = the spec's batch of one. An iteration is one step.
+  int accumulate = 1;
 };
 
 /// What one iteration did (passed to the callback and written to log.csv).
@@ -51,7 +54,7 @@ struct TrainerIteration {
   double coarse = 0.0, fine = 0.0, rotation = 0.0, loss = 0.0;
   double coarseBackbone = 0.0;  ///< TrainerConfig::backboneCoarseWeight's term (unweighted; 0 when off)
   double coarseBackbonePrecision = 0.0;  ///< like coarsePrecision, matching the backbone's coarse features
-  long gtNodeCorrespondences = 0, patchPairs = 0;
+  long gtNodeCorrespondences = 0, patchPairs = 0;  ///< summed over the step's pairs
   double coarsePrecision = 0.0;
   long refPoints = 0, srcPoints = 0;
   double seconds = 0.0;     ///< this iteration (data, forward, backward, step)
