@@ -167,6 +167,16 @@ void TestMainWindow::dataPanelDescribesThePair() {
            qPrintable(summary));
   QVERIFY2(window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text().isEmpty(),
            qPrintable(window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text()));
+  // An engine-settings change updates the FPFH line (the clouds' stats are reused, the text
+  // must not change otherwise).
+  pare::ui::EngineSettings settings = window_->session().engineSettings();
+  settings.fpfh.voxelSize = 0.1;
+  settings.fpfh.adaptVoxel = false;  // (on, 10 cm would keep < 2 000 points and adapt to 6.4 cm)
+  window_->session().setEngineSettings(settings);
+  const QString coarser = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
+  QVERIFY2(coarser.contains(QStringLiteral("points at 10.0 cm")) && !summary.contains(QStringLiteral("points at 10.0 cm")),
+           qPrintable(coarser));
+  QCOMPARE(coarser.left(coarser.indexOf(QStringLiteral("FPFH"))), summary.left(summary.indexOf(QStringLiteral("FPFH"))));
 }
 
 void TestMainWindow::millimetreDataIsFlaggedOnLoad() {

@@ -38,7 +38,7 @@ ParenetConfig effectiveParenetConfig(const ParenetSettings& settings) {
 }
 
 DataCheck checkData(const PointCloud* source, const PointCloud* target,
-                    const EngineSettings& settings) {
+                    const EngineSettings& settings, const KnownStats& known) {
   DataCheck check;
   check.physicalMemoryBytes = physicalMemory();
   const ParenetConfig config = effectiveParenetConfig(settings.parenet);
@@ -48,13 +48,18 @@ DataCheck checkData(const PointCloud* source, const PointCloud* target,
     check.fpfhVoxel = adaptedVoxelSize(*source, *target, settings.fpfh.voxelSize, settings.fpfh.adaptMinPoints,
                                        settings.fpfh.adaptMaxPoints);
   }
-  for (const auto& [role, cloud] : {std::pair{"source", source}, std::pair{"target", target}}) {
+  struct Slot {
+    const char* role;
+    const PointCloud* cloud;
+    const CloudStats* stats;
+  };
+  for (const auto& [role, cloud, stats] : {Slot{"source", source, known.source}, Slot{"target", target, known.target}}) {
     if (cloud == nullptr) {
       continue;
     }
     CloudCheck c;
     c.role = role;
-    c.stats = cloudStats(*cloud);
+    c.stats = stats != nullptr ? *stats : cloudStats(*cloud);
     c.parenet = pyramidCounts(*cloud, config.initVoxelSize, config.voxelRatio, 3);
     c.fpfhPoints = occupiedVoxels(*cloud, check.fpfhVoxel);
     for (std::string& w : inputWarnings(role, c.stats, c.parenet)) {

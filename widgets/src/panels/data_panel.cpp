@@ -56,8 +56,17 @@ DataPanel::DataPanel(Session& session, QWidget* parent)
 void DataPanel::refresh() {
   QStringList warnings;
   try {
-    check_ = checkData(session_.source().get(), session_.target().get(),
-                       session_.engineSettings());
+    const std::shared_ptr<const PointCloud> clouds[2] = {session_.source(), session_.target()};
+    for (int i = 0; i < 2; ++i) {
+      if (clouds[i] && clouds[i] != statsCloud_[i]) {
+        stats_[i] = cloudStats(*clouds[i]);
+        statsCloud_[i] = clouds[i];
+      }
+    }
+    KnownStats known;
+    known.source = clouds[0] ? &stats_[0] : nullptr;
+    known.target = clouds[1] ? &stats_[1] : nullptr;
+    check_ = checkData(clouds[0].get(), clouds[1].get(), session_.engineSettings(), known);
     for (const std::string& w : check_.warnings) {
       warnings << QString::fromStdString(w);
     }

@@ -6,6 +6,8 @@
 
 #include <QWidget>
 
+#include <memory>
+
 class QLabel;
 
 namespace pare::ui {
@@ -31,6 +33,10 @@ private:
 
   Session& session_;
   DataCheck check_;
+  /// CloudStats of the source (0) and target (1) clouds they were computed for: kept while the
+  /// session shows the same cloud, so an engine-settings change does not redo them.
+  std::shared_ptr<const PointCloud> statsCloud_[2];
+  CloudStats stats_[2];
   QLabel* summary_;
   QLabel* warnings_;
 };

@@ -35,8 +35,14 @@ struct DataCheck {
 
 /// @brief Checks the loaded clouds (either may be null) under @p settings.
 /// @throws pare::InvalidInput when a cloud cannot be voxelised (e.g. a grid too fine).
+/// Stats already computed for the clouds (the k-d tree spacing is the slow part of a check);
+/// null = compute them.
+struct KnownStats {
+  const CloudStats* source = nullptr;
+  const CloudStats* target = nullptr;
+};
 [[nodiscard]] DataCheck checkData(const PointCloud* source, const PointCloud* target,
-                                  const EngineSettings& settings);
+                                  const EngineSettings& settings, const KnownStats& known = {});
 
 /// @brief The config PARE-Net runs with under @p settings: the model file's own when one is
 ///        given and readable, else the named config.
