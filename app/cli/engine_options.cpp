@@ -33,8 +33,8 @@ std::string engineOptionsHelp() {
   const FpfhRansacConfig f;
   const IcpConfig i;
   return "engine options:\n"
-         "  --engine NAME        parenet (learned, global), fpfh (FPFH + RANSAC, global) or\n"
-         "                       icp (local, from --init)\n"
+         "  --engine NAME        fpfh (FPFH + RANSAC, global; the default), parenet (learned,\n"
+         "                       global) or icp (local, from --init)\n"
          "  --weights FILE       parenet: model file (default resources/models/parenet-<config>.pt);\n"
          "                       'random' = untrained seeded weights (for speed tests only)\n"
          "  --config NAME        parenet: 3dmatch (default), 3dmatch-5cm or kitti, when --weights is random\n"
