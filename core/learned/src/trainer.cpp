@@ -349,7 +349,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     optimizer.zero_grad();
     // One step = config.accumulate pairs (1 = the spec's batch of one): each pair's loss, divided
     // by that count, is backpropagated into the same gradients; the row holds their means.
-    const int pairsPerStep = std::max(1, config.accumulate);
+    const int pairsPerStep = config.accumulate;  // >= 1, checked above
     const double share = 1.0 / static_cast<double>(pairsPerStep);
     bool anyGradient = false;
     for (int k = 0; k < pairsPerStep; ++k) {
@@ -383,7 +383,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
       if (!std::isfinite(total)) {
         say("iteration " + std::to_string(it) + ": non-finite loss, pair skipped");
       } else if (L.total.requires_grad()) {
-        (pairsPerStep == 1 ? L.total : L.total * share).backward();
+        (L.total * share).backward();  // share 1 scales exactly: one pair is the plain loss
         anyGradient = true;
       }
       row.backwardSeconds += since(tBackward);

@@ -137,6 +137,9 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
   }
   Eigen::Isometry3d T = detail::refineOnInliers(putative.source, putative.target, ransac.T_target_source, dist);
   timer.stop("refine");
+  // Support of the pose: the putative matches it explains (recounted only if the pose changes).
+  double rmse = 0.0;
+  std::size_t inliers = detail::correspondenceInliers(putative.source, putative.target, T, dist, &rmse).size();
   if (c.refineWithIcp) {
     IcpConfig icpConfig;
     icpConfig.voxelSize = voxel;
@@ -150,21 +153,22 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
     // ICP is a local polish: keep it only when it found pairs and does not lose the RANSAC
     // pose's support (a polish that drops most feature inliers slid into another basin).
     if (icp.status != RegistrationStatus::TooFewMatches) {
-      const std::size_t before = detail::correspondenceInliers(putative.source, putative.target, T, dist, nullptr).size();
+      double rmseAfter = 0.0;
       const std::size_t after =
-          detail::correspondenceInliers(putative.source, putative.target, icp.T_target_source, dist, nullptr).size();
-      if (2 * after >= before) {
+          detail::correspondenceInliers(putative.source, putative.target, icp.T_target_source, dist, &rmseAfter).size();
+      if (2 * after >= inliers) {
         T = icp.T_target_source;
+        inliers = after;
+        rmse = rmseAfter;
       } else {
         r.notes.push_back("ICP polish discarded: it kept " + std::to_string(after) + " of the " +
-                          std::to_string(before) + " feature inliers");
+                          std::to_string(inliers) + " feature inliers");
       }
     }
     timer.stop("icp");
   }
   r.T_target_source = T;
-  double rmse = 0.0;
-  r.numInliers = detail::correspondenceInliers(putative.source, putative.target, T, dist, &rmse).size();
+  r.numInliers = inliers;
   r.inlierRmse = rmse;
   r.status = RegistrationStatus::Ok;
   return r;

@@ -173,7 +173,7 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   PclNormalCloud aligned;
   const KdTree tgtTree(tgt);
   Eigen::Isometry3d T = input.T_initial, best = T;
-  FitScore bestScore = scoreFit(src, tgtTree, T, maxDist);
+  FitScore bestScore = scoreFit(src, tgtTree, T, maxDist), lastScore = bestScore;  // lastScore: of T
   int bestIteration = 0;
   r.status = RegistrationStatus::NotConverged;
   for (int it = 0; it < config_.maxIterations; ++it) {
@@ -186,8 +186,9 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
     const Eigen::Isometry3d next = orthonormalized(icp->getFinalTransformation().cast<double>());
     const Eigen::Isometry3d delta = next * T.inverse();
     T = next;
-    if (const FitScore score = scoreFit(src, tgtTree, T, maxDist); score.betterThan(bestScore)) {
-      bestScore = score;
+    lastScore = scoreFit(src, tgtTree, T, maxDist);
+    if (lastScore.betterThan(bestScore)) {
+      bestScore = lastScore;
       best = T;
       bestIteration = it + 1;
     }
@@ -201,22 +202,20 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
       break;
     }
   }
-  if (r.status != RegistrationStatus::Cancelled && !(best.matrix() == T.matrix())) {
-    const FitScore last = scoreFit(src, tgtTree, T, maxDist);
-    // Only a clear loss counts (> 2 % of the sampled inliers): iterates near an optimum trade
-    // a few boundary points back and forth.
-    if (static_cast<double>(bestScore.inliers) > 1.02 * static_cast<double>(last.inliers) + 2.0) {
-      char note[200];
-      const std::string where = bestIteration == 0 ? std::string("its starting pose")
-                                                   : "its pose after iteration " + std::to_string(bestIteration);
-      std::snprintf(note, sizeof note,
-                    "ICP moved away from %s (%zu vs %zu of the sampled source points within %.4g m); "
-                    "returning that pose",
-                    where.c_str(), bestScore.inliers, last.inliers, maxDist);
-      r.notes.emplace_back(note);
-      T = best;
-      if (r.status == RegistrationStatus::Ok) r.status = RegistrationStatus::NotConverged;
-    }
+  // Only a clear loss counts (> 2 % of the sampled inliers): iterates near an optimum trade a
+  // few boundary points back and forth. (When T is the best pose the two scores are equal.)
+  if (r.status != RegistrationStatus::Cancelled &&
+      static_cast<double>(bestScore.inliers) > 1.02 * static_cast<double>(lastScore.inliers) + 2.0) {
+    char note[200];
+    const std::string where = bestIteration == 0 ? std::string("its starting pose")
+                                                 : "its pose after iteration " + std::to_string(bestIteration);
+    std::snprintf(note, sizeof note,
+                  "ICP moved away from %s (%zu vs %zu of the sampled source points within %.4g m); "
+                  "returning that pose",
+                  where.c_str(), bestScore.inliers, lastScore.inliers, maxDist);
+    r.notes.emplace_back(note);
+    T = best;
+    if (r.status == RegistrationStatus::Ok) r.status = RegistrationStatus::NotConverged;
   }
   timer.stop("icp");
   r.T_target_source = T;

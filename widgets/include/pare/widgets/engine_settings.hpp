@@ -23,12 +23,13 @@ struct ParenetSettings {
   ParenetEngineConfig engine;
 };
 
-/// @brief One Config for the settings dialog and the workspace file; defaults are the engines'.
 /// @brief The engines' defaults as the workbench uses them: voxel sizes adapt to the clouds'
 ///        scale (FpfhRansacConfig::adaptVoxel), as in the CLI without --voxel.
 [[nodiscard]] FpfhRansacConfig defaultWorkbenchFpfh();
 [[nodiscard]] IcpConfig defaultWorkbenchIcp();
 
+/// @brief One Config for the settings dialog and the workspace file; defaults are the engines'
+///        (with adaptive voxels, above).
 struct EngineSettings {
   std::string engine = "fpfh";  ///< engine of Registration > Run ("parenet", "fpfh" or "icp")
   FpfhRansacConfig fpfh = defaultWorkbenchFpfh();

@@ -33,14 +33,15 @@ struct DataCheck {
   [[nodiscard]] bool parenetWouldExhaustMemory() const noexcept;
 };
 
-/// @brief Checks the loaded clouds (either may be null) under @p settings.
-/// @throws pare::InvalidInput when a cloud cannot be voxelised (e.g. a grid too fine).
-/// Stats already computed for the clouds (the k-d tree spacing is the slow part of a check);
-/// null = compute them.
+/// @brief Stats already computed for the clouds (the k-d tree spacing is the slow part of a
+///        check); null = compute them.
 struct KnownStats {
   const CloudStats* source = nullptr;
   const CloudStats* target = nullptr;
 };
+
+/// @brief Checks the loaded clouds (either may be null) under @p settings.
+/// @throws pare::InvalidInput when a cloud cannot be voxelised (e.g. a grid too fine).
 [[nodiscard]] DataCheck checkData(const PointCloud* source, const PointCloud* target,
                                   const EngineSettings& settings, const KnownStats& known = {});
 
