@@ -16,6 +16,12 @@ using namespace pare;
 
 namespace {
 
+/// [deg] The refinement re-weights a thousand-odd voters by their scores, so the last float bits
+/// of any upstream op move the final pose a little while the winning hypothesis stays the same.
+/// Measured on the 3DMatch fixture: 0.030-0.040 deg (single-threaded BLAS, the VN frame product
+/// as broadcasts), below 0.01 deg with a threaded BLAS. A wrong chain is off by tens of degrees.
+constexpr double kRefinedPoseDeg = 0.05;
+
 std::vector<Eigen::Vector3f> toVec(const torch::Tensor& t) {
   const torch::Tensor c = t.contiguous();
   std::vector<Eigen::Vector3f> v(static_cast<std::size_t>(c.size(0)));
@@ -190,7 +196,7 @@ void TestParenet::networkFromStoredInputsMatchesReference() {
   // Translation tolerance scales with the scene: 1 mm at 3DMatch's 2.5 cm voxel, 12 mm for the
   // 12x-scaled KITTI pair (measured 0.09 mm / 1.2 mm).
   PARE_EXPECT_POSE_NEAR(toPose(test::fixture(cfg + "/fine/estimated_transform.npy")), toPose(out.fine.estimatedTransform),
-                        0.01, 0.04 * model->net->config.initVoxelSize);
+                        kRefinedPoseDeg, 0.04 * model->net->config.initVoxelSize);
 }
 
 void TestParenet::engineFromRawPointsMatchesReference() {
@@ -211,10 +217,7 @@ void TestParenet::engineFromRawPointsMatchesReference() {
   // this is a chaotic function of every upstream number: the same winner and transform as the
   // reference means the whole chain agrees.
   QCOMPARE(r.winningHypothesis, test::fixture("3dmatch/fine/best_hypothesis_index.npy").item<int>());
-  // The refinement re-weights thousands of voters by their scores, so the last float bits move
-  // the pose a little: measured RE 0.030 deg with a single-threaded BLAS (what the engine sets up),
-  // below 0.01 deg with OPENBLAS_NUM_THREADS=2. A wrong chain is off by tens of degrees.
-  PARE_EXPECT_POSE_NEAR(toPose(test::fixture("3dmatch/fine/estimated_transform.npy")), r.T_target_source, 0.05, 1e-3);
+  PARE_EXPECT_POSE_NEAR(toPose(test::fixture("3dmatch/fine/estimated_transform.npy")), r.T_target_source, kRefinedPoseDeg, 1e-3);
   QCOMPARE(r.superpointMatches.size(), std::size_t(256));
   QCOMPARE(r.hypotheses.size(), std::size_t(2000));
   QCOMPARE(r.pointMatches.size(), std::size_t(2000));

@@ -27,7 +27,7 @@ torch::Tensor CorrelationNetImpl::forward(const torch::Tensor& descriptors) {
 }
 
 torch::Tensor CorrelationNetImpl::scoresCl(const torch::Tensor& descriptors) {
-  const torch::Tensor a = vn_layer->forwardCl(descriptors).norm(2, {1});  // [M, 2k] invariant
+  const torch::Tensor a = vnNormCl(vn_layer->forwardCl(descriptors));  // [M, 2k] invariant
   const auto& conv0 = mlp_convs_hidden[0]->as<torch::nn::Conv1d>()->weight;
   const auto* conv1 = mlp_convs_hidden[1]->as<torch::nn::Conv1d>();
   torch::Tensor hidden = torch::matmul(a, conv0.squeeze(-1).t());

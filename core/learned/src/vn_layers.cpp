@@ -4,6 +4,8 @@
 
 #include <pare/error.hpp>
 
+#include <limits>
+
 namespace pare::learned {
 
 namespace {
@@ -43,6 +45,11 @@ torch::Tensor vnLeakyCl(const torch::Tensor& x, const torch::Tensor& d, double s
   const torch::Tensor dNormSq = (d * d).sum(-2, /*keepdim=*/true);
   const torch::Tensor projected = x - (dot / (dNormSq + kVnEps)) * d;
   return slope * x + (1.0 - slope) * torch::where(dot >= 0, x, projected);
+}
+
+torch::Tensor vnNormCl(const torch::Tensor& x) {
+  const torch::Tensor sq = x.select(-2, 0).square() + x.select(-2, 1).square() + x.select(-2, 2).square();
+  return sq.clamp_min(std::numeric_limits<float>::min()).sqrt();
 }
 
 torch::Tensor vnNormalizeCl(const torch::Tensor& x, double addEps) {
@@ -133,7 +140,11 @@ VnStdResult VNStdFeatureImpl::forwardCl(const torch::Tensor& x) {
   const torch::Tensor u3 = torch::cross(u1, u2, /*dim=*/1);
   VnStdResult r;
   r.frame = torch::stack({u1, u2, u3}, 2);             // [N, xyz, k]
-  r.xStd = torch::bmm(x.transpose(1, 2), r.frame);     // [N, C, 3]
+  // xStd[n, c, k] = sum_i x[n, i, c] frame[n, i, k], as three broadcast products: torch's bmm
+  // runs a loop over the N tiny 3x3 products (and twice more in its backward).
+  torch::Tensor xStd = x.select(1, 0).unsqueeze(2) * r.frame.select(1, 0).unsqueeze(1);
+  xStd = xStd + x.select(1, 1).unsqueeze(2) * r.frame.select(1, 1).unsqueeze(1);
+  r.xStd = xStd + x.select(1, 2).unsqueeze(2) * r.frame.select(1, 2).unsqueeze(1);  // [N, C, 3]
   return r;
 }
 

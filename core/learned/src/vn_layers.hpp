@@ -25,6 +25,11 @@ torch::Tensor vnLinearCl(const torch::Tensor& x, const torch::Tensor& weight);
 /// Channel-last VN leaky rule (spec §3.2) of @p x with directions @p d (both [..., 3, C]).
 torch::Tensor vnLeakyCl(const torch::Tensor& x, const torch::Tensor& d, double slope = kVnSlope);
 
+/// Length of every VN vector of a channel-last [..., 3, C] tensor -> [..., C], summed as three
+/// element-wise squares (torch's norm() over the short strided xyz axis is slow). A zero vector
+/// gives ~1e-19 and gradient 0, as norm()'s subgradient.
+torch::Tensor vnNormCl(const torch::Tensor& x);
+
 /// F.normalize(x + eps) over the xyz axis of a channel-last tensor [..., 3, C] (spec §3.3 step 2).
 torch::Tensor vnNormalizeCl(const torch::Tensor& x, double addEps);
 
