@@ -18,10 +18,14 @@ const char* kHelp =
     "random rotation, noise, RandomCrop). Resumes when RUN_DIR holds a checkpoint.\n\n"
     "  --data DIR|PAIRS       training pairs: a pairs file, or a folder with pairs.txt (pare sim)\n"
     "  --out RUN_DIR          checkpoint-N.pt/.optim + checkpoint.state, log.csv (every loss term\n"
-    "                         per iteration), validation.csv, best.pt (best validation TR), last.pt\n"
+    "                         per iteration), validation.csv, monitor.csv, best.pt (best validation\n"
+    "                         TR), last.pt\n"
     "  --config NAME          3dmatch (default), 3dmatch-5cm (5 cm input voxel, ~4x cheaper) or kitti\n"
     "  --iterations N         total iterations of the run (default 1000; a resumed run continues)\n"
     "  --validate PAIRS       held-out real pairs, evaluated every --validate-every iterations\n"
+    "  --monitor PAIRS        held-out pairs of the training domain (e.g. `pare sim` scenes not in\n"
+    "                         --data), evaluated with --validate into monitor.csv, never picks\n"
+    "                         best.pt: training pairs registered but these not = memorising scenes\n"
     "  --validate-every K     default 500 (and at the end)\n"
     "  --validate-limit N     only the first N validation pairs\n"
     "  --checkpoint-every K   default 50\n"
@@ -53,7 +57,7 @@ std::string hms(double seconds) {
 }  // namespace
 
 int runTrain(const std::vector<std::string>& argv) {
-  const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--validate-every", "--validate-limit",
+  const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--monitor", "--validate-every", "--validate-limit",
                       "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
                       "--min-overlap", "--backbone-coarse", "--accumulate"},
                      {"--quiet", "--help", "--no-crop", "--no-rotate", "--no-noise"}};
@@ -100,6 +104,7 @@ int runTrain(const std::vector<std::string>& argv) {
     c.backboneCoarseWeight = *w;
   }
   c.validation = args.value("--validate", "");
+  c.monitor = args.value("--monitor", "");
   c.initWeights = args.value("--init", "");
   const bool quiet = args.flag("--quiet");
 
@@ -119,9 +124,9 @@ int runTrain(const std::vector<std::string>& argv) {
     return true;
   };
   cb.onValidation = [](const TrainerValidation& v) {
-    std::printf("validation @%ld: TR %d/%d (%.1f%%), RR %.1f%%, IR %.1f%%, FMR %.1f%%, median RE %.2f deg TE %.3f m, "
+    std::printf("%s @%ld: TR %d/%d (%.1f%%), RR %.1f%%, IR %.1f%%, FMR %.1f%%, median RE %.2f deg TE %.3f m, "
                 "%.2f s/pair%s\n",
-                v.iteration, v.transformOk, v.pairs, 100 * v.tr, 100 * v.rr, 100 * v.ir, 100 * v.fmr, v.medianRe,
+                v.monitor ? "monitor" : "validation", v.iteration, v.transformOk, v.pairs, 100 * v.tr, 100 * v.rr, 100 * v.ir, 100 * v.fmr, v.medianRe,
                 v.medianTe, v.medianSeconds, v.best ? "  [best]" : "");
     std::fflush(stdout);
   };

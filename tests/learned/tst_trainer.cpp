@@ -112,6 +112,7 @@ private Q_SLOTS:
   void rejectsBadOptions();
   void backboneCoarseTermIsAddedAndLearns();
   void accumulatedStepAveragesItsPairs();
+  void monitorSetIsLoggedButNeverPicksTheBestModel();
 
 private:
   /// Overfitting the one pair: same sample every iteration (no augmentation), lr 1e-3, 1 thread.
@@ -250,6 +251,39 @@ void TestTrainer::accumulatedStepAveragesItsPairs() {
   two.accumulate = 0;
   two.outDir = fs::path(tmp_.path().toStdString()) / "acc0";
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(two));
+}
+
+void TestTrainer::monitorSetIsLoggedButNeverPicksTheBestModel() {
+  // A monitor set alone: evaluated at the end into monitor.csv (header + one row), no
+  // validation.csv and no best.pt. With both sets, best.pt comes from the validation set.
+  TrainerConfig c = overfitConfig("monitor", 2);
+  c.validateEvery = 0;  // only at the end
+  c.monitor = pairs_;
+  std::vector<TrainerValidation> seen;
+  TrainerCallbacks cb;
+  cb.onValidation = [&seen](const TrainerValidation& v) { seen.push_back(v); };
+  (void)trainParenet(c, cb);
+  QCOMPARE(seen.size(), std::size_t(1));
+  QVERIFY(seen[0].monitor);
+  QCOMPARE(seen[0].iteration, 2L);
+  QCOMPARE(seen[0].pairs, 1);
+  QVERIFY(!seen[0].best);
+  QCOMPARE(lossRows(c.outDir / "monitor.csv").size(), std::size_t(2));
+  QVERIFY(!fs::exists(c.outDir / "validation.csv"));
+  QVERIFY(!fs::exists(c.outDir / "best.pt"));
+
+  c = overfitConfig("monitor-and-validation", 2);
+  c.validateEvery = 0;
+  c.monitor = pairs_;
+  c.validation = pairs_;
+  seen.clear();
+  (void)trainParenet(c, cb);
+  QCOMPARE(seen.size(), std::size_t(2));
+  QVERIFY(!seen[0].monitor && seen[0].best);  // the first validation is the best so far
+  QVERIFY(seen[1].monitor && !seen[1].best);
+  QVERIFY(fs::exists(c.outDir / "best.pt"));
+  QCOMPARE(lossRows(c.outDir / "validation.csv").size(), std::size_t(2));
+  QCOMPARE(lossRows(c.outDir / "monitor.csv").size(), std::size_t(2));
 }
 
 QTEST_APPLESS_MAIN(TestTrainer)

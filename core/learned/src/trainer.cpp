@@ -236,11 +236,14 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     throw InvalidInput("backbone coarse loss weight must be >= 0");
   }
   PairSource data(readTrainingPairs(config.data, config.minOverlap), netConfig.initVoxelSize, config.augment.overlapRadius);
-  std::vector<io::PairEntry> validation;
-  if (!config.validation.empty()) {
-    validation = io::readPairsFile(config.validation);
-    if (config.validationLimit > 0 && validation.size() > config.validationLimit) validation.resize(config.validationLimit);
-  }
+  const auto readHeldOut = [&config](const fs::path& file) {
+    std::vector<io::PairEntry> pairs;
+    if (file.empty()) return pairs;
+    pairs = io::readPairsFile(file);
+    if (config.validationLimit > 0 && pairs.size() > config.validationLimit) pairs.resize(config.validationLimit);
+    return pairs;
+  };
+  const std::vector<io::PairEntry> validation = readHeldOut(config.validation), monitor = readHeldOut(config.monitor);
   const long perEpoch = config.iterationsPerEpoch > 0 ? config.iterationsPerEpoch : static_cast<long>(data.size());
 
   std::shared_ptr<ParenetModel> model =
@@ -271,6 +274,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     state = saved;
     truncateCsv(config.outDir / "log.csv", state.iteration);
     truncateCsv(config.outDir / "validation.csv", state.iteration);
+    truncateCsv(config.outDir / "monitor.csv", state.iteration);
     say("resumed from iteration " + std::to_string(state.iteration) + " in " + config.outDir.string());
   }
   summary.firstIteration = state.iteration + 1;
@@ -296,23 +300,24 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     say("checkpoint at iteration " + std::to_string(it));
   };
 
-  std::map<fs::path, std::shared_ptr<const PointCloud>> valClouds;
-  const auto validate = [&](long it) {
+  std::map<fs::path, std::shared_ptr<const PointCloud>> heldOutClouds;  // read once, kept for the run
+  const auto evaluate = [&](const std::vector<io::PairEntry>& pairs, long it, bool isMonitor) {
     const ParenetEngine engine(model);
     const eval::MetricsConfig mc;
     std::vector<eval::PairMetrics> rows;
-    for (const auto& pair : validation) {
+    for (const auto& pair : pairs) {
       for (const auto& f : {pair.source, pair.target}) {
-        if (!valClouds.count(f)) valClouds[f] = std::make_shared<PointCloud>(io::readCloud(f));
+        if (!heldOutClouds.count(f)) heldOutClouds[f] = std::make_shared<PointCloud>(io::readCloud(f));
       }
-      const auto& src = valClouds[pair.source];
-      const RegistrationResult r = engine.run({src, valClouds[pair.target], Eigen::Isometry3d::Identity()});
+      const auto& src = heldOutClouds[pair.source];
+      const RegistrationResult r = engine.run({src, heldOutClouds[pair.target], Eigen::Isometry3d::Identity()});
       rows.push_back(eval::evaluateResult(r, pair.T_target_source, mc, nullptr, &src->points));
       rows.back().name = pair.name();
     }
     model->net->train();
     const eval::MetricsSummary s = eval::summarize(rows, mc);
     TrainerValidation v;
+    v.monitor = isMonitor;
     v.iteration = it;
     v.pairs = s.numPairs;
     v.transformOk = s.numTransformOk;
@@ -323,15 +328,19 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     v.medianRe = s.medianRe;
     v.medianTe = s.medianTe;
     v.medianSeconds = s.medianSeconds;
-    if (v.tr > state.bestTr || (v.tr == state.bestTr && v.medianRe < state.bestRe)) {
+    if (!isMonitor && (v.tr > state.bestTr || (v.tr == state.bestTr && v.medianRe < state.bestRe))) {
       v.best = true;
       state.bestTr = v.tr;
       state.bestRe = v.medianRe;
       saveParenetModel(*model, config.outDir / "best.pt");
     }
-    appendLine(config.outDir / "validation.csv", kValidationHeader, csvValidation(v));
+    appendLine(config.outDir / (isMonitor ? "monitor.csv" : "validation.csv"), kValidationHeader, csvValidation(v));
     summary.validations.push_back(v);
     if (cb.onValidation) cb.onValidation(v);
+  };
+  const auto validate = [&](long it) {
+    if (!validation.empty()) evaluate(validation, it, false);
+    if (!monitor.empty()) evaluate(monitor, it, true);
   };
 
   std::deque<double> recent;
@@ -401,7 +410,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     const bool keepGoing = !cb.onIteration || cb.onIteration(row);
     const bool last = it == config.iterations || !keepGoing;
     // Validation first: it may update the best TR, which the checkpoint state records.
-    if (!validation.empty() && ((config.validateEvery > 0 && it % config.validateEvery == 0) || last)) validate(it);
+    const bool heldOut = !validation.empty() || !monitor.empty();
+    if (heldOut && ((config.validateEvery > 0 && it % config.validateEvery == 0) || last)) validate(it);
     if (it % config.checkpointEvery == 0 || last) checkpoint(it);
     if (!keepGoing) {
       summary.stopped = true;

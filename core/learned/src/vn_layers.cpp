@@ -54,8 +54,7 @@ torch::Tensor vnNormCl(const torch::Tensor& x) {
 
 torch::Tensor vnNormalizeCl(const torch::Tensor& x, double addEps) {
   const torch::Tensor p = addEps != 0.0 ? x + addEps : x;
-  // sqrt of the summed squares: torch's norm() over the short strided xyz axis is slow.
-  return p / (p * p).sum(-2, /*keepdim=*/true).sqrt().clamp_min(kNormalizeEps);
+  return p / vnNormCl(p).unsqueeze(-2).clamp_min(kNormalizeEps);
 }
 
 // ---------------------------------------------------------------------------------------------

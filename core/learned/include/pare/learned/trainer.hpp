@@ -18,6 +18,10 @@ struct TrainerConfig {
   std::string configName = "3dmatch";              ///< network configuration (3dmatch | kitti)
   std::vector<std::filesystem::path> data;         ///< training pairs files (`pare sim` writes them)
   std::filesystem::path validation;                ///< pairs file of held-out real pairs ("" = none)
+  /// Held-out pairs of the training domain (e.g. `pare sim` scenes not in `data`), evaluated
+  /// together with `validation` into monitor.csv and never used to pick best.pt. A model that
+  /// registers its training pairs but not these is memorising scenes, not learning features.
+  std::filesystem::path monitor;
   std::filesystem::path outDir;                    ///< run folder: checkpoint, logs, best model
   std::filesystem::path initWeights;               ///< start from this model ("" = seeded init)
   long iterations = 1000;                          ///< total iterations of the run (resume continues)
@@ -62,12 +66,13 @@ struct TrainerIteration {
   double etaSeconds = 0.0;  ///< for the rest of the run at the recent rate
 };
 
-/// One validation pass (also appended to validation.csv).
+/// One validation pass (also appended to validation.csv, or monitor.csv for the monitor set).
 struct TrainerValidation {
+  bool monitor = false;  ///< the TrainerConfig::monitor set (false: the validation set)
   long iteration = 0;
   int pairs = 0, transformOk = 0;
   double tr = 0.0, rr = 0.0, ir = 0.0, fmr = 0.0, medianRe = 0.0, medianTe = 0.0, medianSeconds = 0.0;
-  bool best = false;  ///< best TR so far (ties: lower median RE); saved as best.pt
+  bool best = false;  ///< best validation TR so far (ties: lower median RE); saved as best.pt
 };
 
 struct TrainerCallbacks {
@@ -85,8 +90,8 @@ struct TrainingSummary {
 };
 
 /// @brief Trains (or resumes, when outDir holds a checkpoint of the same configuration).
-///        Files in outDir: checkpoint.pt (+ .optim, .json), log.csv, validation.csv, best.pt,
-///        last.pt. Every write is atomic; a run interrupted at any point resumes from the last
+///        Files in outDir: checkpoint.pt (+ .optim, .json), log.csv, validation.csv,
+///        monitor.csv, best.pt, last.pt. Every write is atomic; a run interrupted at any point resumes from the last
 ///        checkpoint and gives the same numbers as an uninterrupted one (same thread count).
 /// @throws pare::InvalidInput / pare::IoError naming the file on bad data or options.
 TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks& callbacks = {});
