@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 using namespace pare;
 namespace fs = std::filesystem;
@@ -109,12 +110,15 @@ private Q_SLOTS:
   void initTestCase();
   void everyLossTermFallsWhenOverfittingOnePair();
   void resumedRunEqualsUninterruptedRun();
+  void resumedParallelRunEqualsUninterruptedRun();
+  void parallelPairsGiveTheSerialStep();
   void rejectsBadOptions();
   void backboneCoarseTermIsAddedAndLearns();
   void accumulatedStepAveragesItsPairs();
   void monitorSetIsLoggedButNeverPicksTheBestModel();
 
 private:
+  void checkResume(const char* name, int threads, int accumulate);
   /// Overfitting the one pair: same sample every iteration (no augmentation), lr 1e-3, 1 thread.
   TrainerConfig overfitConfig(const char* runName, long iterations) const {
     TrainerConfig c;
@@ -161,14 +165,22 @@ void TestTrainer::everyLossTermFallsWhenOverfittingOnePair() {
   QCOMPARE(lossRows(c.outDir / "log.csv").size(), std::size_t(13));  // header + 12
 }
 
-void TestTrainer::resumedRunEqualsUninterruptedRun() {
+void TestTrainer::resumedRunEqualsUninterruptedRun() { checkResume("resume-1", 1, 1); }
+
+void TestTrainer::resumedParallelRunEqualsUninterruptedRun() {
+  if (std::thread::hardware_concurrency() < 2) QSKIP("needs 2 cores for pairs trained in parallel");
+  checkResume("resume-2", 2, 2);  // two pairs per step on two worker threads
+}
+
+void TestTrainer::checkResume(const char* name, int threads, int accumulate) {
   TrainerConfig c;
   c.data = {pairs_};
-  c.numThreads = 1;
+  c.numThreads = threads;
+  c.accumulate = accumulate;
   c.iterations = 4;
   c.checkpointEvery = 2;
   c.augment.pointLimit = 2000;  // exercises the generator state across the resume
-  const fs::path base = tmp_.path().toStdString();
+  const fs::path base = fs::path(tmp_.path().toStdString()) / name;
   c.outDir = base / "straight";
   (void)run(c);
   // The same run cut after iteration 2; a crash after it left a log row of iteration 3 behind,
@@ -187,6 +199,36 @@ void TestTrainer::resumedRunEqualsUninterruptedRun() {
   for (std::size_t i = 0; i < a.size(); ++i) QCOMPARE(QString::fromStdString(b[i]), QString::fromStdString(a[i]));
   // The same weights at the end, byte for byte.
   QVERIFY(fileText(base / "straight" / "last.pt") == fileText(resumedDir / "last.pt"));
+}
+
+void TestTrainer::parallelPairsGiveTheSerialStep() {
+  // The pairs of a step on two worker threads (model + replica) or one after another on one
+  // thread: the same samples, the same losses, and after the summed gradients' update the same
+  // losses again (up to float summation order).
+  if (std::thread::hardware_concurrency() < 2) QSKIP("needs 2 cores for pairs trained in parallel");
+  TrainerConfig c;
+  c.data = {pairs_};
+  c.accumulate = 2;
+  c.iterations = 2;
+  c.checkpointEvery = 100;
+  c.augment.pointLimit = 2000;
+  c.numThreads = 1;
+  c.outDir = fs::path(tmp_.path().toStdString()) / "serial-pairs";
+  const auto serial = run(c);
+  c.numThreads = 2;
+  c.outDir = fs::path(tmp_.path().toStdString()) / "parallel-pairs";
+  const auto parallel = run(c);
+  QCOMPARE(parallel.size(), serial.size());
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    QCOMPARE(parallel[i].refPoints, serial[i].refPoints);
+    QCOMPARE(parallel[i].gtNodeCorrespondences, serial[i].gtNodeCorrespondences);
+    QCOMPARE(parallel[i].patchPairs, serial[i].patchPairs);
+    for (const auto field : {&TrainerIteration::coarse, &TrainerIteration::fine, &TrainerIteration::rotation}) {
+      const double a = serial[i].*field, b = parallel[i].*field;
+      qInfo("iteration %zu: serial %.7f parallel %.7f", i + 1, a, b);
+      QVERIFY(std::abs(a - b) <= 1e-3 * std::abs(a) + 1e-6);
+    }
+  }
 }
 
 void TestTrainer::rejectsBadOptions() {

@@ -18,9 +18,11 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 namespace pare {
 namespace {
@@ -217,6 +219,51 @@ void copyParameters(ParenetModel& to, const ParenetModel& from) {
   for (const auto& item : d) c[item.key()].copy_(item.value());
 }
 
+/// One pair's part of a training step: its losses and counts, and whether it backpropagated.
+struct PairOutcome {
+  double coarse = 0.0, fine = 0.0, rotation = 0.0, total = 0.0, coarseBackbone = 0.0;
+  double coarsePrecision = 0.0, coarseBackbonePrecision = 0.0;
+  long gtNodeCorrespondences = 0, patchPairs = 0, refPoints = 0, srcPoints = 0;
+  double dataSeconds = 0.0, forwardSeconds = 0.0, backwardSeconds = 0.0;
+  bool backpropagated = false;
+  std::string message;  ///< a skipped pair's reason
+};
+
+/// Forward and backward of one sample on @p model, its loss scaled by @p share into the model's
+/// gradients. Runs on a worker thread: touches nothing but the model and its arguments.
+PairOutcome trainOnePair(ParenetModel& model, const train::TrainingSample& sample, std::uint64_t seed,
+                         const ParenetConfig& netConfig, const TrainerConfig& config, double share) {
+  PairOutcome o;
+  const auto tData = Clock::now();
+  const learned::PyramidTensors pyramid = learned::buildPyramid(sample.ref, sample.src, netConfig);
+  o.dataSeconds = since(tData);
+  const auto tForward = Clock::now();
+  std::mt19937_64 rng(seed);
+  learned::TrainingLosses L =
+      model.net->trainingLosses(pyramid, toTensor(sample.T_ref_src), rng, config.backboneCoarseWeight);
+  o.forwardSeconds = since(tForward);
+  o.total = L.total.item<double>();
+  o.coarse = L.coarse.item<double>();
+  o.fine = L.fine.item<double>();
+  o.rotation = L.rotation.item<double>();
+  o.coarseBackbone = L.coarseBackbone.item<double>();
+  o.coarseBackbonePrecision = L.coarseBackbonePrecision;
+  o.gtNodeCorrespondences = L.numGtNodeCorrespondences;
+  o.patchPairs = L.numPatchPairs;
+  o.coarsePrecision = L.coarsePrecision;
+  o.refPoints = static_cast<long>(sample.ref.size());
+  o.srcPoints = static_cast<long>(sample.src.size());
+  const auto tBackward = Clock::now();
+  if (!std::isfinite(o.total)) {
+    o.message = "non-finite loss, pair skipped";
+  } else if (L.total.requires_grad()) {
+    (L.total * share).backward();  // share 1 scales exactly: one pair is the plain loss
+    o.backpropagated = true;
+  }
+  o.backwardSeconds = since(tBackward);
+  return o;
+}
+
 }  // namespace
 
 TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks& cb) {
@@ -343,6 +390,20 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     if (!monitor.empty()) evaluate(monitor, it, true);
   };
 
+  // Pairs of one step run in parallel, one torch thread each: two processes of one thread train
+  // ~1.4x more pairs per second on this 2-core machine than one process of two threads, whose
+  // intra-op parallelism is poor at these sizes. Worker 0 uses the model itself, the others
+  // replicas that get its parameters and buffers before every step.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = config.numThreads > 0 ? std::min(config.numThreads, cores) : cores;
+  const int workers = std::max(1, std::min(config.accumulate, threads));
+  std::vector<std::shared_ptr<ParenetModel>> replicas;
+  for (int w = 1; w < workers; ++w) {
+    replicas.push_back(makeParenetModel(netConfig, config.seed));
+    replicas.back()->net->train();
+  }
+  const auto modelOf = [&](int w) -> ParenetModel& { return w == 0 ? *model : *replicas[static_cast<std::size_t>(w - 1)]; };
+
   std::deque<double> recent;
   model->net->train();
   long it = state.iteration;
@@ -357,12 +418,15 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     row.learningRate = lr;
     optimizer.zero_grad();
     // One step = config.accumulate pairs (1 = the spec's batch of one): each pair's loss, divided
-    // by that count, is backpropagated into the same gradients; the row holds their means.
+    // by that count, is backpropagated; the gradients are summed and the row holds the means.
+    // The samples and each pair's seed are drawn here, in pair order, so a run depends on its
+    // seed and thread count only.
     const int pairsPerStep = config.accumulate;  // >= 1, checked above
     const double share = 1.0 / static_cast<double>(pairsPerStep);
-    bool anyGradient = false;
+    const auto tDraw = Clock::now();
+    std::vector<train::TrainingSample> samples;
+    std::vector<std::uint64_t> seeds;
     for (int k = 0; k < pairsPerStep; ++k) {
-      const auto tData = Clock::now();
       std::optional<train::TrainingSample> sample;
       for (int attempt = 0; attempt < 100 && !sample; ++attempt) {
         const std::size_t i = drawIndex(rng, data.size());
@@ -370,32 +434,82 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
         sample = train::augmentSample(stored.sample, stored.masks, stored.overlap, config.augment, rng);
       }
       if (!sample) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
-      const learned::PyramidTensors pyramid = learned::buildPyramid(sample->ref, sample->src, netConfig);
-      row.dataSeconds += since(tData);
-      const auto tForward = Clock::now();
-      learned::TrainingLosses L = model->net->trainingLosses(pyramid, toTensor(sample->T_ref_src), rng,
-                                                             config.backboneCoarseWeight);
-      row.forwardSeconds += since(tForward);
-      const double total = L.total.item<double>();
-      row.coarse += share * L.coarse.item<double>();
-      row.fine += share * L.fine.item<double>();
-      row.rotation += share * L.rotation.item<double>();
-      row.loss += share * total;
-      row.coarseBackbone += share * L.coarseBackbone.item<double>();
-      row.coarseBackbonePrecision += share * L.coarseBackbonePrecision;
-      row.gtNodeCorrespondences += L.numGtNodeCorrespondences;
-      row.patchPairs += L.numPatchPairs;
-      row.coarsePrecision += share * L.coarsePrecision;
-      row.refPoints += static_cast<long>(sample->ref.size());
-      row.srcPoints += static_cast<long>(sample->src.size());
-      const auto tBackward = Clock::now();
-      if (!std::isfinite(total)) {
-        say("iteration " + std::to_string(it) + ": non-finite loss, pair skipped");
-      } else if (L.total.requires_grad()) {
-        (L.total * share).backward();  // share 1 scales exactly: one pair is the plain loss
-        anyGradient = true;
+      samples.push_back(std::move(*sample));
+      seeds.push_back(rng());
+    }
+    const double drawSeconds = since(tDraw);
+    std::vector<PairOutcome> outcomes(static_cast<std::size_t>(pairsPerStep));
+    const auto work = [&](int w) {
+      ParenetModel& m = modelOf(w);
+      for (int k = w; k < pairsPerStep; k += workers) {
+        outcomes[static_cast<std::size_t>(k)] = trainOnePair(m, samples[static_cast<std::size_t>(k)],
+                                                             seeds[static_cast<std::size_t>(k)], netConfig, config, share);
       }
-      row.backwardSeconds += since(tBackward);
+    };
+    if (workers == 1) {
+      work(0);
+    } else {
+      for (auto& r : replicas) copyParameters(*r, *model);
+      for (auto& r : replicas) {
+        for (auto& p : r->net->parameters()) {
+          if (p.grad().defined()) p.mutable_grad().zero_();
+        }
+      }
+      torch::set_num_threads(1);
+      std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+      std::vector<std::thread> pool;
+      for (int w = 0; w < workers; ++w) {
+        pool.emplace_back([&, w] {
+          try {
+            torch::set_num_threads(1);  // OpenMP's thread count is per calling thread
+            work(w);
+          } catch (...) {
+            errors[static_cast<std::size_t>(w)] = std::current_exception();
+          }
+        });
+      }
+      for (auto& t : pool) t.join();
+      configureTorchThreads(threads);  // validation and inference use all threads
+      for (const auto& e : errors) {
+        if (e) std::rethrow_exception(e);
+      }
+      // Gradients summed in worker order onto worker 0's (the model's); the model keeps its own
+      // BatchNorm running statistics (those of worker 0's pairs).
+      torch::NoGradGuard noGrad;
+      auto mine = model->net->parameters();
+      for (auto& r : replicas) {
+        const auto theirs = r->net->parameters();
+        for (std::size_t i = 0; i < mine.size(); ++i) {
+          const torch::Tensor& g = theirs[i].grad();
+          if (!g.defined()) continue;
+          if (mine[i].grad().defined()) {
+            mine[i].mutable_grad().add_(g);
+          } else {
+            mine[i].mutable_grad() = g.clone();
+          }
+        }
+      }
+    }
+    bool anyGradient = false;
+    row.dataSeconds = drawSeconds;
+    for (const PairOutcome& o : outcomes) {  // in pair order
+      if (!o.message.empty()) say("iteration " + std::to_string(it) + ": " + o.message);
+      anyGradient = anyGradient || o.backpropagated;
+      row.coarse += share * o.coarse;
+      row.fine += share * o.fine;
+      row.rotation += share * o.rotation;
+      row.loss += share * o.total;
+      row.coarseBackbone += share * o.coarseBackbone;
+      row.coarseBackbonePrecision += share * o.coarseBackbonePrecision;
+      row.gtNodeCorrespondences += o.gtNodeCorrespondences;
+      row.patchPairs += o.patchPairs;
+      row.coarsePrecision += share * o.coarsePrecision;
+      row.refPoints += o.refPoints;
+      row.srcPoints += o.srcPoints;
+      // Per worker: with parallel pairs the parts add up to the step's wall time.
+      row.dataSeconds += o.dataSeconds / workers;
+      row.forwardSeconds += o.forwardSeconds / workers;
+      row.backwardSeconds += o.backwardSeconds / workers;
     }
     const auto tStep = Clock::now();
     if (anyGradient) optimizer.step();

@@ -47,6 +47,8 @@ struct TrainerConfig {
   double backboneCoarseWeight = 0.0;
   /// Pairs per optimizer step (gradients accumulated, each loss divided by this): less noisy
   /// steps for the same learning rate. 1 = the spec's batch of one. An iteration is one step.
+  /// With 2+ threads the step's pairs train in parallel, one torch thread each (min(accumulate,
+  /// threads) workers): ~1.3x the pairs per second of one pair on all threads.
   int accumulate = 1;
 };
 
@@ -62,7 +64,8 @@ struct TrainerIteration {
   double coarsePrecision = 0.0;
   long refPoints = 0, srcPoints = 0;
   double seconds = 0.0;     ///< this iteration (data, forward, backward, step)
-  double dataSeconds = 0.0, forwardSeconds = 0.0, backwardSeconds = 0.0;  ///< parts of seconds
+  /// Parts of seconds; with pairs in parallel, per worker (summed over pairs / workers).
+  double dataSeconds = 0.0, forwardSeconds = 0.0, backwardSeconds = 0.0;
   double etaSeconds = 0.0;  ///< for the rest of the run at the recent rate
 };
 
