@@ -21,6 +21,8 @@
 #include <exception>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -45,7 +47,8 @@ std::size_t drawIndex(std::mt19937_64& rng, std::size_t n) {
 class PairSource {
 public:
   PairSource(std::vector<io::PairEntry> entries, double voxel, double overlapRadius)
-      : entries_(std::move(entries)), voxel_(voxel), radius_(overlapRadius), cache_(entries_.size()) {}
+      : entries_(std::move(entries)), voxel_(voxel), radius_(overlapRadius), cache_(entries_.size()),
+        loaded_(std::make_unique<std::once_flag[]>(entries_.size())) {}
 
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
   [[nodiscard]] const io::PairEntry& entry(std::size_t i) const { return entries_[i]; }
@@ -56,9 +59,9 @@ public:
     double overlap = 0.0;
   };
 
+  /// Loads pair i on first use; safe to call from several threads (each pair loads once).
   const Stored& get(std::size_t i) {
-    auto& slot = cache_[i];
-    if (!slot) {
+    std::call_once(loaded_[i], [this, i] {
       const io::PairEntry& e = entries_[i];
       Stored s;
       s.sample.src = load(e.source);
@@ -66,9 +69,9 @@ public:
       s.sample.T_ref_src = e.T_target_source;
       s.masks = train::computeOverlapMasks(s.sample, radius_);
       s.overlap = e.overlap >= 0.0 ? e.overlap : train::overlapRatio(s.sample, radius_);
-      slot = std::make_unique<Stored>(std::move(s));
-    }
-    return *slot;
+      cache_[i] = std::make_unique<Stored>(std::move(s));
+    });
+    return *cache_[i];
   }
 
 private:
@@ -82,6 +85,7 @@ private:
   std::vector<io::PairEntry> entries_;
   double voxel_, radius_;
   std::vector<std::unique_ptr<Stored>> cache_;
+  std::unique_ptr<std::once_flag[]> loaded_;
 };
 
 std::vector<io::PairEntry> readTrainingPairs(const std::vector<fs::path>& data, double minOverlap) {
@@ -229,16 +233,25 @@ struct PairOutcome {
   std::string message;  ///< a skipped pair's reason
 };
 
-/// Forward and backward of one sample on @p model, its loss scaled by @p share into the model's
-/// gradients. Runs on a worker thread: touches nothing but the model and its arguments.
-PairOutcome trainOnePair(ParenetModel& model, const train::TrainingSample& sample, std::uint64_t seed,
-                         const ParenetConfig& netConfig, const TrainerConfig& config, double share) {
+/// One pair of a training step on @p model: draws a training pair and its augmentation with a
+/// generator seeded by @p seed, runs forward and backward, and adds the loss scaled by @p share
+/// to the model's gradients. Runs on a worker thread: touches nothing but the model, its
+/// arguments and the (thread-safe) pair source.
+PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t seed, const ParenetConfig& netConfig,
+                         const TrainerConfig& config, double share) {
   PairOutcome o;
   const auto tData = Clock::now();
+  std::mt19937_64 rng(seed);
+  std::optional<train::TrainingSample> drawn;
+  for (int attempt = 0; attempt < 100 && !drawn; ++attempt) {
+    const PairSource::Stored& stored = data.get(drawIndex(rng, data.size()));
+    drawn = train::augmentSample(stored.sample, stored.masks, stored.overlap, config.augment, rng);
+  }
+  if (!drawn) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
+  const train::TrainingSample& sample = *drawn;
   const learned::PyramidTensors pyramid = learned::buildPyramid(sample.ref, sample.src, netConfig);
   o.dataSeconds = since(tData);
   const auto tForward = Clock::now();
-  std::mt19937_64 rng(seed);
   learned::TrainingLosses L =
       model.net->trainingLosses(pyramid, toTensor(sample.T_ref_src), rng, config.backboneCoarseWeight);
   o.forwardSeconds = since(tForward);
@@ -419,31 +432,18 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     optimizer.zero_grad();
     // One step = config.accumulate pairs (1 = the spec's batch of one): each pair's loss, divided
     // by that count, is backpropagated; the gradients are summed and the row holds the means.
-    // The samples and each pair's seed are drawn here, in pair order, so a run depends on its
-    // seed and thread count only.
+    // Each pair draws its sample with its own seed, drawn here in pair order, so a run depends
+    // on its seed and thread count only.
     const int pairsPerStep = config.accumulate;  // >= 1, checked above
     const double share = 1.0 / static_cast<double>(pairsPerStep);
-    const auto tDraw = Clock::now();
-    std::vector<train::TrainingSample> samples;
     std::vector<std::uint64_t> seeds;
-    for (int k = 0; k < pairsPerStep; ++k) {
-      std::optional<train::TrainingSample> sample;
-      for (int attempt = 0; attempt < 100 && !sample; ++attempt) {
-        const std::size_t i = drawIndex(rng, data.size());
-        const auto& stored = data.get(i);
-        sample = train::augmentSample(stored.sample, stored.masks, stored.overlap, config.augment, rng);
-      }
-      if (!sample) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
-      samples.push_back(std::move(*sample));
-      seeds.push_back(rng());
-    }
-    const double drawSeconds = since(tDraw);
+    for (int k = 0; k < pairsPerStep; ++k) seeds.push_back(rng());
     std::vector<PairOutcome> outcomes(static_cast<std::size_t>(pairsPerStep));
     const auto work = [&](int w) {
       ParenetModel& m = modelOf(w);
       for (int k = w; k < pairsPerStep; k += workers) {
-        outcomes[static_cast<std::size_t>(k)] = trainOnePair(m, samples[static_cast<std::size_t>(k)],
-                                                             seeds[static_cast<std::size_t>(k)], netConfig, config, share);
+        outcomes[static_cast<std::size_t>(k)] =
+            trainOnePair(m, data, seeds[static_cast<std::size_t>(k)], netConfig, config, share);
       }
     };
     if (workers == 1) {
@@ -491,7 +491,6 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
       }
     }
     bool anyGradient = false;
-    row.dataSeconds = drawSeconds;
     for (const PairOutcome& o : outcomes) {  // in pair order
       if (!o.message.empty()) say("iteration " + std::to_string(it) + ": " + o.message);
       anyGradient = anyGradient || o.backpropagated;
