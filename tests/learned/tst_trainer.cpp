@@ -290,6 +290,14 @@ void TestTrainer::accumulatedStepAveragesItsPairs() {
   // patch pairs, which differs between the two pairs of the step.
   QVERIFY(std::abs(b[0].coarse - a[0].coarse) < 1e-5 * a[0].coarse);
   QVERIFY(std::abs(b[0].loss - (b[0].coarse + b[0].fine + b[0].rotation)) < 1e-5 * b[0].loss);
+  // An epoch is one pass over the pairs: two pairs at two per step decay the rate every step.
+  TrainerConfig pass = overfitConfig("acc-epoch", 2);
+  pass.data = {pairs_, pairs_};  // the one pair listed twice: two training pairs
+  pass.accumulate = 2;
+  const auto decayed = run(pass);
+  QCOMPARE(decayed.size(), std::size_t(2));
+  QCOMPARE(decayed[0].learningRate, pass.learningRate);
+  QVERIFY(std::abs(decayed[1].learningRate - pass.learningRate * pass.lrDecay) < 1e-12);
   two.accumulate = 0;
   two.outDir = fs::path(tmp_.path().toStdString()) / "acc0";
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(two));

@@ -304,7 +304,10 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     return pairs;
   };
   const std::vector<io::PairEntry> validation = readHeldOut(config.validation), monitor = readHeldOut(config.monitor);
-  const long perEpoch = config.iterationsPerEpoch > 0 ? config.iterationsPerEpoch : static_cast<long>(data.size());
+  // An epoch is one pass over the training pairs; an iteration takes config.accumulate of them.
+  const long perEpoch = config.iterationsPerEpoch > 0
+                            ? config.iterationsPerEpoch
+                            : std::max<long>(1, (static_cast<long>(data.size()) + config.accumulate - 1) / config.accumulate);
 
   std::shared_ptr<ParenetModel> model =
       config.initWeights.empty() ? makeParenetModel(netConfig, config.seed) : loadParenetModel(config.initWeights);

@@ -27,7 +27,7 @@ struct TrainerConfig {
   long iterations = 1000;                          ///< total iterations of the run (resume continues)
   long validateEvery = 500;                        ///< 0 = only at the end
   long checkpointEvery = 50;
-  long iterationsPerEpoch = 0;                     ///< LR decay step; 0 = number of training pairs
+  long iterationsPerEpoch = 0;                     ///< LR decay step; 0 = one pass (pairs / accumulate)
   double learningRate = 1e-4;                      ///< Adam, spec §7.1
   double weightDecay = 1e-6;                       ///< coupled L2 (torch Adam), spec §7.1
   double lrDecay = 0.95;                           ///< per epoch
