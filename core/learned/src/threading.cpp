@@ -29,7 +29,7 @@ void useSingleThreadedBlas() {
 
 }  // namespace
 
-void configureTorchThreads(int numThreads) {
+int configureTorchThreads(int numThreads) {
   static std::once_flag once;
   std::call_once(once, [] {
     // Tensors are freed and reallocated every layer; serve those up to glibc's largest mmap
@@ -42,6 +42,7 @@ void configureTorchThreads(int numThreads) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int n = numThreads > 0 ? std::min(numThreads, cores) : cores;
   if (torch::get_num_threads() != n) torch::set_num_threads(n);
+  return n;
 }
 
 }  // namespace pare

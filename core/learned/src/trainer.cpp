@@ -287,7 +287,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
   if (config.iterations <= 0) throw InvalidInput("iterations must be positive");
   if (const auto problems = train::validate(config.augment); !problems.empty()) throw InvalidInput(problems.front());
   const ParenetConfig netConfig = parenetConfigByName(config.configName);
-  configureTorchThreads(config.numThreads);
+  const int threads = configureTorchThreads(config.numThreads);
   fs::create_directories(config.outDir);
 
   if (!(config.minOverlap >= 0.0 && config.minOverlap < 1.0)) throw InvalidInput("min overlap must be in [0, 1)");
@@ -410,8 +410,6 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
   // ~1.4x more pairs per second on this 2-core machine than one process of two threads, whose
   // intra-op parallelism is poor at these sizes. Worker 0 uses the model itself, the others
   // replicas that get its parameters and buffers before every step.
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = config.numThreads > 0 ? std::min(config.numThreads, cores) : cores;
   const int workers = std::max(1, std::min(config.accumulate, threads));
   std::vector<std::shared_ptr<ParenetModel>> replicas;
   for (int w = 1; w < workers; ++w) {
@@ -452,8 +450,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     if (workers == 1) {
       work(0);
     } else {
-      for (auto& r : replicas) copyParameters(*r, *model);
       for (auto& r : replicas) {
+        copyParameters(*r, *model);
         for (auto& p : r->net->parameters()) {
           if (p.grad().defined()) p.mutable_grad().zero_();
         }
@@ -526,8 +524,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     const bool keepGoing = !cb.onIteration || cb.onIteration(row);
     const bool last = it == config.iterations || !keepGoing;
     // Validation first: it may update the best TR, which the checkpoint state records.
-    const bool heldOut = !validation.empty() || !monitor.empty();
-    if (heldOut && ((config.validateEvery > 0 && it % config.validateEvery == 0) || last)) validate(it);
+    if ((config.validateEvery > 0 && it % config.validateEvery == 0) || last) validate(it);  // no-op without held-out sets
     if (it % config.checkpointEvery == 0 || last) checkpoint(it);
     if (!keepGoing) {
       summary.stopped = true;

@@ -50,8 +50,8 @@ struct ModuleParameterCount {
 /// @brief Sets the torch intra-op thread count (0 = all cores) and, once per process, the
 ///        allocator tuning for large tensors and a single-threaded BLAS (torch's threads call
 ///        it; a second thread pool inside the BLAS only oversubscribes the cores). The engine
-///        and the trainer call it.
-void configureTorchThreads(int numThreads);
+///        and the trainer call it. Returns the thread count now in effect.
+int configureTorchThreads(int numThreads);
 
 /// @brief What a PARE-Net run on a pair will cost, predicted before it runs.
 struct ParenetRunEstimate {
