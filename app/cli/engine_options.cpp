@@ -33,11 +33,15 @@ std::string engineOptionsHelp() {
   const FpfhRansacConfig f;
   const IcpConfig i;
   return "engine options:\n"
-         "  --engine NAME        fpfh (FPFH + RANSAC, global; the default), parenet (learned,\n"
-         "                       global) or icp (local, from --init)\n"
-         "  --weights FILE       parenet: model file (default resources/models/parenet-<config>.pt);\n"
-         "                       'random' = untrained seeded weights (for speed tests only)\n"
-         "  --config NAME        parenet: 3dmatch (default), 3dmatch-5cm or kitti, when --weights is random\n"
+         "  --engine NAME        parenet (learned, global), fpfh (FPFH + RANSAC, global) or icp\n"
+         "                       (local, from --init); default parenet when a model is bundled or\n"
+         "                       --weights/--config is given, else fpfh\n"
+         "  --weights FILE       parenet: model file (default: the bundled resources/models/\n"
+         "                       parenet-3dmatch.pt, else parenet-3dmatch-5cm.pt; with --config,\n"
+         "                       parenet-<config>.pt); 'random' = untrained seeded weights (speed\n"
+         "                       tests only)\n"
+         "  --config NAME        parenet: 3dmatch, 3dmatch-5cm or kitti: the bundled model to use, the\n"
+         "                       config a --weights file must have, or that of random weights\n"
          "  --voxel M            voxel size in metres (fpfh default " + number(f.voxelSize) +
          ", icp default " + number(i.voxelSize) + "; without --voxel\n"
          "                       the default adapts to clouds far from room scale, e.g. a 15 cm object\n"
@@ -81,32 +85,56 @@ IcpConfig icpConfig(const Args& args) {
 }
 
 #ifdef PARE_WITH_TORCH
+/// The model file --weights and --config name: --weights; else the bundled model of --config;
+/// else (neither given) the bundled indoor model. Empty when that is not bundled.
+std::filesystem::path modelFile(const Args& args) {
+  if (auto weights = args.value("--weights")) return *weights;
+  if (auto config = args.value("--config")) return defaultModelFile(*config, PARE_SOURCE_RESOURCES_DIR);
+  return defaultIndoorModelFile(PARE_SOURCE_RESOURCES_DIR);
+}
+
 std::shared_ptr<const ParenetModel> parenetModel(const Args& args) {
-  const std::string configName = args.value("--config", "3dmatch");
+  const auto configOption = args.value("--config");
+  const std::string configName = configOption.value_or("3dmatch");
   const ParenetConfig config = parenetConfigByName(configName);
-  const auto weights = args.value("--weights");
-  if (weights && *weights == "random") {
+  if (args.value("--weights") == std::optional<std::string>("random")) {
     std::fprintf(stderr, "pare: warning: PARE-Net with untrained random weights (speed tests only)\n");
     return makeParenetModel(config);
   }
-  const std::filesystem::path file =
-      weights ? std::filesystem::path(*weights) : defaultModelFile(configName, PARE_SOURCE_RESOURCES_DIR);
+  const std::filesystem::path file = modelFile(args);
   if (file.empty()) {
-    throw UsageError{"no PARE-Net weights for config " + configName +
-                     ": resources/models/parenet-" + configName + ".pt is absent; pass --weights FILE"};
+    throw UsageError{configOption ? "no PARE-Net weights for config " + configName + ": resources/models/parenet-" +
+                                        configName + ".pt is absent; pass --weights FILE"
+                                  : std::string("no PARE-Net model is bundled (resources/models/parenet-3dmatch.pt or "
+                                                "parenet-3dmatch-5cm.pt); pass --weights FILE")};
   }
   auto model = loadParenetModel(file);
-  if (args.value("--config") && modelConfig(*model).name != configName) {
+  if (configOption && modelConfig(*model).name != configName) {
     throw UsageError{file.string() + ": model is for config " + modelConfig(*model).name + ", not " + configName};
+  }
+  if (!args.value("--weights")) {
+    std::fprintf(stderr, "pare: PARE-Net model %s (config %s)\n", file.string().c_str(),
+                 modelConfig(*model).name.c_str());
   }
   return model;
 }
 #endif
 
+/// Without --engine: PARE-Net when a model is bundled or a PARE-Net option (--weights, --config)
+/// is given, else FPFH.
+std::string defaultEngineName([[maybe_unused]] const Args& args) {
+#ifdef PARE_WITH_TORCH
+  if (args.value("--weights") || args.value("--config") || !defaultIndoorModelFile(PARE_SOURCE_RESOURCES_DIR).empty()) {
+    return "parenet";
+  }
+#endif
+  return "fpfh";
+}
+
 }  // namespace
 
 std::unique_ptr<Engine> makeEngine(const Args& args) {
-  const std::string name = args.value("--engine", "fpfh");
+  const std::string name = args.value("--engine").value_or(defaultEngineName(args));
   if (const auto t = args.integer("--threads"); t && (*t < 1 || *t > 1024)) {
     throw UsageError{"--threads must be between 1 and 1024"};
   }

@@ -14,7 +14,8 @@ namespace pare::cli {
 void addEngineOptions(ArgSpec& spec);
 /// Help text for those options.
 [[nodiscard]] std::string engineOptionsHelp();
-/// Builds the engine named by --engine (default fpfh) from its config defaults and the options
+/// Builds the engine named by --engine (default: parenet when a model is bundled or given with
+/// --weights, else fpfh) from its config defaults and the options
 /// given. @throws UsageError for unknown names or invalid settings.
 [[nodiscard]] std::unique_ptr<Engine> makeEngine(const Args& args);
 

@@ -26,4 +26,11 @@ std::filesystem::path defaultModelFile(const std::string& configName, const std:
   return std::filesystem::is_regular_file(file, ec) ? file : std::filesystem::path{};
 }
 
+std::filesystem::path defaultIndoorModelFile(const std::filesystem::path& sourceFallback) {
+  for (const char* config : {"3dmatch", "3dmatch-5cm"}) {
+    if (auto file = defaultModelFile(config, sourceFallback); !file.empty()) return file;
+  }
+  return {};
+}
+
 }  // namespace pare

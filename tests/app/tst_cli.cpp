@@ -3,6 +3,9 @@
 
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/transform_io.hpp>
+#ifdef PARE_WITH_TORCH
+#include <pare/learned/parenet.hpp>
+#endif
 
 #include <QProcess>
 #include <QRegularExpression>
@@ -20,8 +23,9 @@ struct Run {
   QString err;
 };
 
-Run runPare(const QStringList& args) {
+Run runPare(const QStringList& args, const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
   QProcess p;
+  p.setProcessEnvironment(env);
   p.start(PARE_CLI, args);
   if (!p.waitForFinished(600000)) return {};
   return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
@@ -58,6 +62,7 @@ private Q_SLOTS:
   void outputsAreCheckedFirstAndWrittenTogether();
   void transformOutputFollowsItsExtension();
   void evalWithoutPairsGivesExit2();
+  void defaultEngineFollowsTheBundledModel();
 };
 
 void TestCli::helpForEveryVerb_data() {
@@ -243,3 +248,32 @@ void TestCli::evalWithoutPairsGivesExit2() {
 
 QTEST_GUILESS_MAIN(TestCli)
 #include "tst_cli.moc"
+
+void TestCli::defaultEngineFollowsTheBundledModel() {
+#ifndef PARE_WITH_TORCH
+  QSKIP("built without LibTorch: pare has no PARE-Net engine");
+#else
+  // Without --engine, pare runs PARE-Net when a model is bundled (the 5 cm indoor model stands in
+  // for the 3dmatch one), else FPFH; an explicit --config needs its own model file.
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
+  QTemporaryDir resources;
+  QVERIFY(QDir(resources.path()).mkpath("models"));
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("PARE_RESOURCES", resources.path());
+  const QStringList pair{"register", demo("src.npy"), demo("ref.npy"), "--quiet"};
+  Run r = runPare(pair, env);
+  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: fpfh"), qPrintable(r.out + r.err));
+
+  const QString model = resources.filePath("models/parenet-3dmatch-5cm.pt");
+  saveParenetModel(*makeParenetModel(parenetConfigByName("3dmatch-5cm")), model.toStdString());
+  r = runPare(pair, env);  // random weights: a wrong pose (exit 1) is fine, the engine is the point
+  QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains("engine: parenet"), qPrintable(r.out + r.err));
+  QVERIFY2(r.err.contains(model) && r.err.contains("config 3dmatch-5cm"), qPrintable(r.err));
+
+  r = runPare(pair + QStringList{"--config", "3dmatch"}, env);
+  QCOMPARE(r.exitCode, 2);
+  QVERIFY2(r.err.contains("parenet-3dmatch.pt is absent"), qPrintable(r.err));
+  r = runPare(pair + QStringList{"--engine", "fpfh"}, env);
+  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: fpfh"), qPrintable(r.out + r.err));
+#endif
+}

@@ -96,7 +96,10 @@ std::filesystem::path parenetModelFile(const ParenetSettings& settings) {
   if (!settings.weights.empty()) {
     return settings.weights;
   }
-  return defaultModelFile(settings.config, sourceResources());
+  if (auto file = defaultModelFile(settings.config, sourceResources()); !file.empty()) return file;
+  // The two indoor configurations stand in for each other: the model file brings its config.
+  if (settings.config == "3dmatch" || settings.config == "3dmatch-5cm") return defaultIndoorModelFile(sourceResources());
+  return {};
 }
 
 std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineSettings& settings) {

@@ -16,4 +16,9 @@ namespace pare {
 [[nodiscard]] std::filesystem::path defaultModelFile(const std::string& configName,
                                                      const std::filesystem::path& sourceFallback = {});
 
+/// @brief The bundled indoor model used when no configuration is named: parenet-3dmatch.pt (the
+///        paper's configuration), else parenet-3dmatch-5cm.pt; empty when neither is bundled.
+///        The model file records its configuration, so the caller needs no config name.
+[[nodiscard]] std::filesystem::path defaultIndoorModelFile(const std::filesystem::path& sourceFallback = {});
+
 }  // namespace pare

@@ -15,8 +15,9 @@ namespace pare::ui {
 
 /// @brief Which PARE-Net model runs, and the engine settings around it.
 struct ParenetSettings {
-  /// Model file; empty = the bundled `resources/models/parenet-<config>.pt`; "random" =
-  /// untrained seeded weights of @ref config (speed tests only).
+  /// Model file; empty = the bundled `resources/models/parenet-<config>.pt` (for an indoor
+  /// config, the other indoor model when only that one is bundled); "random" = untrained
+  /// seeded weights of @ref config (speed tests only).
   std::string weights;
   /// Config of the bundled model and of random weights; a model file brings its own.
   std::string config = ParenetConfig{}.name;
