@@ -131,9 +131,10 @@ void printRow(std::size_t i, std::size_t n, const eval::PairMetrics& m) {
     std::fprintf(stderr, "pare eval: pair %zu (%s) did not run: %s\n", i, m.name.c_str(), m.status.c_str());
     return;
   }
-  std::printf("[%zu/%zu] %-32s %-8s RE %7.3f deg  TE %6.3f m  RMSE %s  IR %s  inliers %5d  %6.2f s  %s\n",
+  std::printf("[%zu/%zu] %-32s %-8s RE %7.3f deg  TE %6.3f m  RMSE %s  IR %s  inliers %5d  %-6s  %6.2f s  %s\n",
               i, n, m.name.c_str(), m.status.c_str(), m.re, m.te, opt(m.rmse, "%.3f").c_str(),
-              opt(m.ir, "%.3f").c_str(), m.numInliers, m.seconds, m.transformOk ? "OK" : "FAIL");
+              opt(m.ir, "%.3f").c_str(), m.numInliers, m.confidence.c_str(), m.seconds,
+              m.transformOk ? "OK" : "FAIL");
 }
 
 void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc, const std::string& engine) {
@@ -156,15 +157,33 @@ void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc, 
   }
 }
 
+/// "confidence: high 5 (5 OK), low 2 (0 OK)": whether the ground-truth-free confidence tells the
+/// failures apart.
+void printConfidenceSummary(const std::vector<eval::PairMetrics>& rows) {
+  std::string line;
+  for (const char* level : {"high", "medium", "low", "unknown"}) {
+    int n = 0, ok = 0;
+    for (const auto& m : rows) {
+      if (m.ran && m.confidence == level) {
+        ++n;
+        ok += m.transformOk ? 1 : 0;
+      }
+    }
+    if (n > 0) line += (line.empty() ? "" : ", ") + std::string(level) + " " + std::to_string(n) + " (" + std::to_string(ok) + " OK)";
+  }
+  if (!line.empty()) std::printf("  confidence: %s\n", line.c_str());
+}
+
 void writeCsv(const fs::path& file, const std::vector<eval::PairMetrics>& rows) {
   io::writeFileAtomically(file, [&rows](std::ostream& o) {
-    o << "pair,scene,ran,status,re_deg,te_m,rmse_m,ir,inliers,seconds,transform_ok,rmse_ok,counts_for_recall\n";
+    o << "pair,scene,ran,status,re_deg,te_m,rmse_m,ir,inliers,seconds,transform_ok,rmse_ok,counts_for_recall,"
+         "confidence\n";
     for (const auto& m : rows) {
       std::string status = m.status;
       for (char& c : status) if (c == ',' || c == '\n') c = ';';
       o << m.name << ',' << m.scene << ',' << m.ran << ',' << status << ',' << m.re << ',' << m.te << ','
         << opt(m.rmse, "%.6f") << ',' << opt(m.ir, "%.6f") << ',' << m.numInliers << ',' << m.seconds
-        << ',' << m.transformOk << ',' << m.rmseOk << ',' << m.countsForRecall << '\n';
+        << ',' << m.transformOk << ',' << m.rmseOk << ',' << m.countsForRecall << ',' << m.confidence << '\n';
     }
   });
 }
@@ -204,6 +223,7 @@ int runEval(const std::vector<std::string>& argv) {
     std::fflush(stdout);
   }
   printSummary(eval::summarize(rows, mc), mc, engine->name());
+  printConfidenceSummary(rows);
   if (const auto csv = args.value("--csv")) writeCsv(*csv, rows);
   return 0;
 }

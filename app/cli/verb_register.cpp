@@ -8,6 +8,7 @@
 #include <pare/geometry/transform.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
+#include <pare/eval/pose_clusters.hpp>
 #include <pare/io/result_json.hpp>
 #include <pare/io/transform_io.hpp>
 
@@ -39,6 +40,8 @@ const char* kHelp =
 
 void printResult(const RegistrationResult& r) {
   std::printf("engine: %s\nstatus: %s\n", r.engine.c_str(), toString(r.status));
+  // Needs no ground truth: few inliers or a second candidate pose nearly as supported is "low".
+  std::printf("confidence: %s\n", eval::estimateConfidence(r).summary.c_str());
   if (!r.message.empty()) std::printf("message: %s\n", r.message.c_str());
   for (const std::string& note : r.notes) std::printf("note: %s\n", note.c_str());
   std::printf("T_target_source:\n%s", io::formatTransform(r.T_target_source).c_str());

@@ -89,6 +89,7 @@ void TestCli::registerDemoPairWritesOutputs() {
                          "--out-transform", txt, "--json", json, "--quiet"});
   QVERIFY2(r.exitCode == 0, qPrintable(r.err));
   QVERIFY(r.out.contains("status: ok"));
+  QVERIFY2(QRegularExpression("\nconfidence: (high|medium|low)").match(r.out).hasMatch(), qPrintable(r.out));
   const double re = field(r.out, "RE"), te = field(r.out, "TE");
   QVERIFY2(re < 3.0 && te < 0.1, qPrintable(r.out));
   // --out-transform: full precision, and it is what the aligned PLY was made with.
@@ -174,6 +175,10 @@ void TestCli::evalPairsFile() {
   const QStringList rows = QString::fromUtf8(f.readAll()).trimmed().split('\n');
   QCOMPARE(rows.size(), 3);  // header + 2 pairs
   QVERIFY(rows[1].startsWith("cloud_bin_1->cloud_bin_0,"));
+  // The ground-truth-free confidence: both pairs register with many, well separated inliers.
+  QVERIFY(rows[0].endsWith(",confidence"));
+  QVERIFY2(rows[1].endsWith(",high") && rows[2].endsWith(",high"), qPrintable(rows.join('\n')));
+  QVERIFY2(r.out.contains("confidence: high 2 (2 OK)"), qPrintable(r.out));
 }
 
 void TestCli::evalRotatedSourceKeepsGroundTruthFrame() {

@@ -48,9 +48,9 @@ struct Session::Data {
   AlignmentState base;  ///< the state before the first command
   std::shared_ptr<const RegistrationResult> partial;  ///< of the running job, shown over state
   int preview = -1;
-  std::vector<PoseCluster> clusters;
-  std::optional<PoseAmbiguity> ambiguity;
-  PoseClusterConfig clusterConfig;
+  std::vector<eval::PoseCluster> clusters;
+  std::optional<eval::PoseAmbiguity> ambiguity;
+  eval::PoseClusterConfig clusterConfig;
   ViewConfig viewConfig;
   EngineSettings engineSettings;
   QUndoStack* undo = nullptr;
@@ -134,8 +134,8 @@ void Session::recomputeClusters() {
   d_->ambiguity.reset();
   const RegistrationResult* shown = result();
   if (shown != nullptr && !shown->hypotheses.empty()) {
-    d_->clusters = clusterHypotheses(shown->hypotheses, d_->clusterConfig);
-    d_->ambiguity = findAmbiguity(d_->clusters, shown->winningHypothesis, d_->clusterConfig);
+    d_->clusters = eval::clusterHypotheses(shown->hypotheses, d_->clusterConfig);
+    d_->ambiguity = eval::findAmbiguity(d_->clusters, shown->winningHypothesis, d_->clusterConfig);
   }
 }
 
@@ -251,13 +251,13 @@ int Session::focusHypothesis() const noexcept {
   return current != nullptr ? current->winningHypothesis : -1;
 }
 
-const std::vector<PoseCluster>& Session::poseClusters() const noexcept { return d_->clusters; }
-const std::optional<PoseAmbiguity>& Session::ambiguity() const noexcept { return d_->ambiguity; }
-const PoseClusterConfig& Session::clusterConfig() const noexcept { return d_->clusterConfig; }
+const std::vector<eval::PoseCluster>& Session::poseClusters() const noexcept { return d_->clusters; }
+const std::optional<eval::PoseAmbiguity>& Session::ambiguity() const noexcept { return d_->ambiguity; }
+const eval::PoseClusterConfig& Session::clusterConfig() const noexcept { return d_->clusterConfig; }
 
-Confidence Session::confidence() const {
+eval::Confidence Session::confidence() const {
   const RegistrationResult* current = result();
-  return current != nullptr ? estimateConfidence(*current, d_->ambiguity) : Confidence{};
+  return current != nullptr ? eval::estimateConfidence(*current, d_->ambiguity) : eval::Confidence{};
 }
 
 const ViewConfig& Session::viewConfig() const noexcept { return d_->viewConfig; }

@@ -1,5 +1,6 @@
 #include <pare/error.hpp>
 #include <pare/eval/metrics.hpp>
+#include <pare/eval/pose_clusters.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -196,6 +197,7 @@ PairMetrics evaluateResult(const RegistrationResult& r, const Eigen::Isometry3d&
   m.status = toString(r.status);
   m.seconds = r.totalSeconds();
   m.numInliers = static_cast<int>(r.numInliers);
+  m.confidence = toString(estimateConfidence(r).level);
   if (!r.pointMatches.empty()) {
     std::vector<Eigen::Vector3f> a, b;
     a.reserve(r.pointMatches.size());

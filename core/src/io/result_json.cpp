@@ -1,4 +1,5 @@
 #include <pare/eval/metrics.hpp>
+#include <pare/eval/pose_clusters.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/result_json.hpp>
 
@@ -78,7 +79,8 @@ void writeLists(std::ostringstream& o, const RegistrationResult& r, const Result
 std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& opt) {
   std::ostringstream o;
   o << "{\n  \"engine\": " << quoted(r.engine) << ",\n  \"status\": " << quoted(toString(r.status))
-    << ",\n  \"message\": " << quoted(r.message) << ",\n  \"notes\": [";
+    << ",\n  \"message\": " << quoted(r.message)
+    << ",\n  \"confidence\": " << quoted(eval::estimateConfidence(r).summary) << ",\n  \"notes\": [";
   for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << quoted(r.notes[i]);
   o << "],\n  \"T_target_source\": "
     << matrix(r.T_target_source) << ",\n  \"num_inliers\": " << r.numInliers

@@ -139,14 +139,14 @@ void HypothesisPanel::onResultChanged() {
 }
 
 void HypothesisPanel::refreshSummary() {
-  const Confidence confidence = session_.confidence();
+  const eval::Confidence confidence = session_.confidence();
   confidence_->setText(QStringLiteral("Confidence: %1")
                            .arg(QString::fromStdString(confidence.summary.empty()
                                                            ? std::string("no result")
                                                            : confidence.summary)));
   const auto& ambiguity = session_.ambiguity();
   const QString warning =
-      ambiguity ? QString::fromStdString(ambiguityWarning(*ambiguity)) : QString();
+      ambiguity ? QString::fromStdString(eval::ambiguityWarning(*ambiguity)) : QString();
   warning_->setText(warning);
   warning_->setVisible(!warning.isEmpty());
   runnerUp_->setVisible(ambiguity.has_value() && ambiguity->runnerUpCluster >= 0);

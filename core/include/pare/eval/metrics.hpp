@@ -65,6 +65,7 @@ struct PairMetrics {
   bool countsForRecall = true;  ///< 3DMatch rule: only pairs with id1 > id0 + 1
   double seconds = 0.0;         ///< engine wall time
   int numInliers = 0;
+  std::string confidence;       ///< the result's confidence level (estimateConfidence), "" if none
 };
 
 /// @brief Fills RE/TE/TR/RMSE for one pair and sets ran = true. RE = rotationErrorDeg(R_est,
@@ -79,7 +80,7 @@ struct PairMetrics {
                                        const std::vector<Eigen::Vector3f>* sourcePoints);
 
 /// @brief evaluatePair() for an engine result, plus what the result itself tells: ran = true,
-///        status, seconds, numInliers, and IR of its point matches under @p T_gt (when it has
+///        status, seconds, numInliers, confidence, and IR of its point matches under @p T_gt (when it has
 ///        any). A result that is TooFewMatches or Cancelled counts as a failure (TR and RR false).
 [[nodiscard]] PairMetrics evaluateResult(const RegistrationResult& result, const Eigen::Isometry3d& T_gt,
                                          const MetricsConfig& config, const InfoMatrix* info,

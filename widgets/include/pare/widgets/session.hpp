@@ -6,7 +6,7 @@
 #include <pare/point_cloud.hpp>
 #include <pare/registration/result.hpp>
 #include <pare/widgets/engine_settings.hpp>
-#include <pare/widgets/model/pose_clusters.hpp>
+#include <pare/eval/pose_clusters.hpp>
 #include <pare/widgets/view_config.hpp>
 
 #include <QObject>
@@ -102,12 +102,12 @@ public:
   [[nodiscard]] int focusHypothesis() const noexcept;
 
   /// @brief Candidate poses of the result's hypotheses (recomputed when the result changes).
-  [[nodiscard]] const std::vector<PoseCluster>& poseClusters() const noexcept;
+  [[nodiscard]] const std::vector<eval::PoseCluster>& poseClusters() const noexcept;
   /// @brief Winner vs runner-up; empty without hypotheses.
-  [[nodiscard]] const std::optional<PoseAmbiguity>& ambiguity() const noexcept;
+  [[nodiscard]] const std::optional<eval::PoseAmbiguity>& ambiguity() const noexcept;
   /// @brief Ground-truth-free confidence of the result; Unknown without one.
-  [[nodiscard]] Confidence confidence() const;
-  [[nodiscard]] const PoseClusterConfig& clusterConfig() const noexcept;
+  [[nodiscard]] eval::Confidence confidence() const;
+  [[nodiscard]] const eval::PoseClusterConfig& clusterConfig() const noexcept;
 
   [[nodiscard]] const ViewConfig& viewConfig() const noexcept;
   void setViewConfig(const ViewConfig& config);

@@ -5,7 +5,6 @@
 
 #include <pare/point_cloud.hpp>
 #include <pare/registration/result.hpp>
-#include <pare/widgets/model/pose_clusters.hpp>
 
 #include <Eigen/Geometry>
 

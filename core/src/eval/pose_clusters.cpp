@@ -1,4 +1,4 @@
-#include <pare/widgets/model/pose_clusters.hpp>
+#include <pare/eval/pose_clusters.hpp>
 
 #include <pare/eval/metrics.hpp>
 
@@ -7,14 +7,14 @@
 #include <cstdio>
 #include <numeric>
 
-namespace pare::ui {
+namespace pare::eval {
 
 namespace {
 
 bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
               const PoseClusterConfig& config) {
-  return eval::translationError(a.translation(), b.translation()) < config.maxTranslation &&
-         eval::rotationErrorDeg(a.rotation(), b.rotation()) < config.maxRotationDeg;
+  return translationError(a.translation(), b.translation()) < config.maxTranslation &&
+         rotationErrorDeg(a.rotation(), b.rotation()) < config.maxRotationDeg;
 }
 
 std::vector<int> byDecreasingInliers(const std::vector<Hypothesis>& hypotheses) {
@@ -169,4 +169,12 @@ Confidence estimateConfidence(const RegistrationResult& result,
   return out;
 }
 
-}  // namespace pare::ui
+Confidence estimateConfidence(const RegistrationResult& result) {
+  std::optional<PoseAmbiguity> ambiguity;
+  if (!result.hypotheses.empty()) {
+    ambiguity = findAmbiguity(clusterHypotheses(result.hypotheses), result.winningHypothesis);
+  }
+  return estimateConfidence(result, ambiguity);
+}
+
+}  // namespace pare::eval

@@ -2,8 +2,7 @@
 /// @file pose_clusters.hpp
 /// @brief Grouping an engine's hypotheses into distinct candidate poses, and a confidence
 ///        estimate that needs no ground truth.
-/// @note Plain C++ (no Qt): pure functions, deterministic. Candidates to move into pare_core
-///       (geometry / eval) later.
+/// @note Pure functions, deterministic. Used by `pare register`/`pare eval` and the workbench.
 
 #include <pare/registration/result.hpp>
 
@@ -11,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pare::ui {
+namespace pare::eval {
 
 /// @brief How the support of a candidate pose is measured.
 enum class SupportMeasure {
@@ -91,4 +90,8 @@ struct Confidence {
                                             const std::optional<PoseAmbiguity>& ambiguity,
                                             const ConfidenceConfig& config = {});
 
-}  // namespace pare::ui
+/// @brief The confidence `pare` prints and the workbench shows for a result: its hypotheses
+///        clustered and compared with the default configs, then estimateConfidence().
+[[nodiscard]] Confidence estimateConfidence(const RegistrationResult& result);
+
+}  // namespace pare::eval

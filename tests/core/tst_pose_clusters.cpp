@@ -1,7 +1,7 @@
 // Grouping hypotheses into candidate poses, the ambiguity warning and the confidence indicator
 // (pure functions, no display needed).
 
-#include <pare/widgets/model/pose_clusters.hpp>
+#include <pare/eval/pose_clusters.hpp>
 
 #include "test_support.hpp"
 
@@ -53,15 +53,15 @@ private Q_SLOTS:
 };
 
 void TestPoseClusters::emptyInputGivesNoCluster() {
-  QVERIFY(pare::ui::clusterHypotheses({}).empty());
-  const auto ambiguity = pare::ui::findAmbiguity({}, -1);
+  QVERIFY(pare::eval::clusterHypotheses({}).empty());
+  const auto ambiguity = pare::eval::findAmbiguity({}, -1);
   QCOMPARE(ambiguity.winnerCluster, -1);
   QVERIFY(!ambiguity.ambiguous);
-  QVERIFY(pare::ui::ambiguityWarning(ambiguity).empty());
+  QVERIFY(pare::eval::ambiguityWarning(ambiguity).empty());
 }
 
 void TestPoseClusters::groupsNearbyHypotheses() {
-  const auto clusters = pare::ui::clusterHypotheses(threePoses());
+  const auto clusters = pare::eval::clusterHypotheses(threePoses());
   QCOMPARE(clusters.size(), std::size_t{3});
   QCOMPARE(clusters[0].representative, 0);
   QCOMPARE(clusters[0].members, (std::vector<int>{0, 2, 4}));
@@ -71,14 +71,14 @@ void TestPoseClusters::groupsNearbyHypotheses() {
   QCOMPARE(clusters[1].members, (std::vector<int>{1, 5}));
   QCOMPARE(clusters[1].support, 155.0);
   QCOMPARE(clusters[2].members, (std::vector<int>{3}));
-  QCOMPARE(pare::ui::clusterOf(clusters, 5), 1);
-  QCOMPARE(pare::ui::clusterOf(clusters, 42), -1);
+  QCOMPARE(pare::eval::clusterOf(clusters, 5), 1);
+  QCOMPARE(pare::eval::clusterOf(clusters, 42), -1);
 }
 
 void TestPoseClusters::supportByCount() {
-  pare::ui::PoseClusterConfig config;
-  config.support = pare::ui::SupportMeasure::Count;
-  const auto clusters = pare::ui::clusterHypotheses(threePoses(), config);
+  pare::eval::PoseClusterConfig config;
+  config.support = pare::eval::SupportMeasure::Count;
+  const auto clusters = pare::eval::clusterHypotheses(threePoses(), config);
   QCOMPARE(clusters[0].support, 3.0);
   QCOMPARE(clusters[1].support, 2.0);
 }
@@ -87,35 +87,35 @@ void TestPoseClusters::thresholdsAreStrict() {
   // Just above 5 deg, or exactly 0.1 m (strict <), is another pose; just below is the same.
   const std::vector<Hypothesis> atLimit{hypothesis(0.0, 0.0, 10), hypothesis(5.001, 0.0, 9),
                                         hypothesis(0.0, 0.1, 8), hypothesis(4.99, 0.099, 7)};
-  const auto clusters = pare::ui::clusterHypotheses(atLimit);
+  const auto clusters = pare::eval::clusterHypotheses(atLimit);
   QCOMPARE(clusters.size(), std::size_t{3});
   QCOMPARE(clusters[0].members, (std::vector<int>{0, 3}));
 }
 
 void TestPoseClusters::ambiguousRunnerUpIsReported() {
   std::vector<Hypothesis> symmetric{hypothesis(0.0, 0.0, 100), hypothesis(180.0, 0.0, 90)};
-  const auto clusters = pare::ui::clusterHypotheses(symmetric);
-  const auto ambiguity = pare::ui::findAmbiguity(clusters, 0);
+  const auto clusters = pare::eval::clusterHypotheses(symmetric);
+  const auto ambiguity = pare::eval::findAmbiguity(clusters, 0);
   QCOMPARE(ambiguity.winnerCluster, 0);
   QCOMPARE(ambiguity.runnerUpCluster, 1);
   QCOMPARE(ambiguity.ratio, 0.9);
   QVERIFY(ambiguity.ambiguous);
-  const std::string warning = pare::ui::ambiguityWarning(ambiguity);
+  const std::string warning = pare::eval::ambiguityWarning(ambiguity);
   QVERIFY2(warning.find("90%") != std::string::npos, warning.c_str());
   QVERIFY2(warning.find("symmetric scene?") != std::string::npos, warning.c_str());
   // The engine's winner need not be the best-supported pose: the ratio is then above 1.
-  const auto flipped = pare::ui::findAmbiguity(clusters, 1);
+  const auto flipped = pare::eval::findAmbiguity(clusters, 1);
   QCOMPARE(flipped.winnerCluster, 1);
   QCOMPARE(flipped.runnerUpCluster, 0);
   QVERIFY(flipped.ratio > 1.0 && flipped.ambiguous);
 }
 
 void TestPoseClusters::clearWinnerIsNotAmbiguous() {
-  const auto clusters = pare::ui::clusterHypotheses(threePoses());
-  const auto ambiguity = pare::ui::findAmbiguity(clusters, 0);
+  const auto clusters = pare::eval::clusterHypotheses(threePoses());
+  const auto ambiguity = pare::eval::findAmbiguity(clusters, 0);
   QCOMPARE(ambiguity.ratio, 155.0 / 270.0);
   QVERIFY(!ambiguity.ambiguous);  // 57 % < 80 %
-  QVERIFY(pare::ui::ambiguityWarning(ambiguity).empty());
+  QVERIFY(pare::eval::ambiguityWarning(ambiguity).empty());
 }
 
 void TestPoseClusters::confidenceLevels() {
@@ -124,31 +124,31 @@ void TestPoseClusters::confidenceLevels() {
   result.winningHypothesis = 0;
   result.pointMatches.resize(400);
   result.numInliers = 100;
-  const auto clusters = pare::ui::clusterHypotheses(result.hypotheses);
+  const auto clusters = pare::eval::clusterHypotheses(result.hypotheses);
   auto confidence =
-      pare::ui::estimateConfidence(result, pare::ui::findAmbiguity(clusters, 0));
-  QCOMPARE(confidence.level, pare::ui::ConfidenceLevel::High);
+      pare::eval::estimateConfidence(result, pare::eval::findAmbiguity(clusters, 0));
+  QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::High);
   QCOMPARE(*confidence.inlierRatio, 0.25);
   QCOMPARE(*confidence.runnerUpRatio, 0.0);
   QVERIFY2(confidence.summary.rfind("high", 0) == 0, confidence.summary.c_str());
 
-  pare::ui::PoseAmbiguity ambiguous;
+  pare::eval::PoseAmbiguity ambiguous;
   ambiguous.winnerCluster = 0;
   ambiguous.runnerUpCluster = 1;
   ambiguous.ratio = 0.95;
   ambiguous.ambiguous = true;
-  QCOMPARE(pare::ui::estimateConfidence(result, ambiguous).level, pare::ui::ConfidenceLevel::Low);
+  QCOMPARE(pare::eval::estimateConfidence(result, ambiguous).level, pare::eval::ConfidenceLevel::Low);
   ambiguous.ratio = 0.6;
   ambiguous.ambiguous = false;
-  QCOMPARE(pare::ui::estimateConfidence(result, ambiguous).level,
-           pare::ui::ConfidenceLevel::Medium);
+  QCOMPARE(pare::eval::estimateConfidence(result, ambiguous).level,
+           pare::eval::ConfidenceLevel::Medium);
   result.status = pare::RegistrationStatus::NotConverged;
-  QCOMPARE(pare::ui::estimateConfidence(result, pare::ui::findAmbiguity(clusters, 0)).level,
-           pare::ui::ConfidenceLevel::Medium);
+  QCOMPARE(pare::eval::estimateConfidence(result, pare::eval::findAmbiguity(clusters, 0)).level,
+           pare::eval::ConfidenceLevel::Medium);
   result.status = pare::RegistrationStatus::Ok;
   result.numInliers = 5;  // too few inliers
-  QCOMPARE(pare::ui::estimateConfidence(result, std::nullopt).level,
-           pare::ui::ConfidenceLevel::Low);
+  QCOMPARE(pare::eval::estimateConfidence(result, std::nullopt).level,
+           pare::eval::ConfidenceLevel::Low);
 }
 
 void TestPoseClusters::confidenceWithoutHypothesesUsesFitness() {
@@ -157,20 +157,20 @@ void TestPoseClusters::confidenceWithoutHypothesesUsesFitness() {
   icp.numInliers = 3000;
   icp.fitness = 0.6;
   icp.pointMatches.resize(3000);
-  const auto confidence = pare::ui::estimateConfidence(icp, std::nullopt);
+  const auto confidence = pare::eval::estimateConfidence(icp, std::nullopt);
   QCOMPARE(*confidence.inlierRatio, 0.6);
   QVERIFY(!confidence.runnerUpRatio.has_value());
   // No hypotheses, so no runner-up to rule out a wrong local minimum: at most Medium.
-  QCOMPARE(confidence.level, pare::ui::ConfidenceLevel::Medium);
+  QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::Medium);
   icp.fitness = 0.01;
-  QCOMPARE(pare::ui::estimateConfidence(icp, std::nullopt).level, pare::ui::ConfidenceLevel::Low);
+  QCOMPARE(pare::eval::estimateConfidence(icp, std::nullopt).level, pare::eval::ConfidenceLevel::Low);
 }
 
 void TestPoseClusters::confidenceUnknownWithoutTransform() {
   pare::RegistrationResult failed;
   failed.status = pare::RegistrationStatus::TooFewMatches;
-  QCOMPARE(pare::ui::estimateConfidence(failed, std::nullopt).level,
-           pare::ui::ConfidenceLevel::Unknown);
+  QCOMPARE(pare::eval::estimateConfidence(failed, std::nullopt).level,
+           pare::eval::ConfidenceLevel::Unknown);
 }
 
 QTEST_GUILESS_MAIN(TestPoseClusters)
