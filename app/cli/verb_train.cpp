@@ -43,6 +43,10 @@ const char* kHelp =
     "  --accumulate N         pairs per optimizer step (gradients averaged; default 1 = the spec);\n"
     "                         an iteration is one step, so it takes ~N times as long; with 2+\n"
     "                         threads the step's pairs train in parallel (~1.3x faster per pair)\n"
+    "  --ema D                validate (and keep as best.pt, ema.pt) the moving average of the\n"
+    "                         weights, avg = D * avg + (1 - D) * weights after every step (not in\n"
+    "                         the spec; default off; e.g. 0.995 averages over ~200 steps); it\n"
+    "                         starts from the weights the run starts or resumes with\n"
     "  --init MODEL           start from these weights\n"
     "  --seed S               default 7351\n"
     "  --threads N            default: all cores\n"
@@ -61,7 +65,7 @@ std::string hms(double seconds) {
 int runTrain(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--monitor", "--validate-every", "--validate-limit",
                       "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
-                      "--min-overlap", "--backbone-coarse", "--accumulate"},
+                      "--min-overlap", "--backbone-coarse", "--accumulate", "--ema"},
                      {"--quiet", "--help", "--no-crop", "--no-rotate", "--no-noise"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -104,6 +108,10 @@ int runTrain(const std::vector<std::string>& argv) {
   if (const auto w = args.number("--backbone-coarse")) {
     if (!(*w >= 0.0)) throw UsageError{"--backbone-coarse must be >= 0"};
     c.backboneCoarseWeight = *w;
+  }
+  if (const auto d = args.number("--ema")) {
+    if (!(*d >= 0.0 && *d < 1.0)) throw UsageError{"--ema must be in [0, 1)"};
+    c.emaDecay = *d;
   }
   c.validation = args.value("--validate", "");
   c.monitor = args.value("--monitor", "");

@@ -3,7 +3,10 @@
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
+#include <pare/learned/parenet.hpp>
 #include <pare/learned/trainer.hpp>
+
+#include "parenet_model.hpp"
 
 #include <QTemporaryDir>
 #include <QtTest>
@@ -116,9 +119,10 @@ private Q_SLOTS:
   void backboneCoarseTermIsAddedAndLearns();
   void accumulatedStepAveragesItsPairs();
   void monitorSetIsLoggedButNeverPicksTheBestModel();
+  void weightAverageIsValidatedAndResumes();
 
 private:
-  void checkResume(const char* name, int threads, int accumulate);
+  void checkResume(const char* name, int threads, int accumulate, double ema = 0.0);
   /// Overfitting the one pair: same sample every iteration (no augmentation), lr 1e-3, 1 thread.
   TrainerConfig overfitConfig(const char* runName, long iterations) const {
     TrainerConfig c;
@@ -165,15 +169,16 @@ void TestTrainer::everyLossTermFallsWhenOverfittingOnePair() {
   QCOMPARE(lossRows(c.outDir / "log.csv").size(), std::size_t(13));  // header + 12
 }
 
-void TestTrainer::resumedRunEqualsUninterruptedRun() { checkResume("resume-1", 1, 1); }
+void TestTrainer::resumedRunEqualsUninterruptedRun() { checkResume("resume-1", 1, 1, 0.9); }
 
 void TestTrainer::resumedParallelRunEqualsUninterruptedRun() {
   if (std::thread::hardware_concurrency() < 2) QSKIP("needs 2 cores for pairs trained in parallel");
   checkResume("resume-2", 2, 2);  // two pairs per step on two worker threads
 }
 
-void TestTrainer::checkResume(const char* name, int threads, int accumulate) {
+void TestTrainer::checkResume(const char* name, int threads, int accumulate, double ema) {
   TrainerConfig c;
+  c.emaDecay = ema;
   c.data = {pairs_};
   c.numThreads = threads;
   c.accumulate = accumulate;
@@ -199,6 +204,10 @@ void TestTrainer::checkResume(const char* name, int threads, int accumulate) {
   for (std::size_t i = 0; i < a.size(); ++i) QCOMPARE(QString::fromStdString(b[i]), QString::fromStdString(a[i]));
   // The same weights at the end, byte for byte.
   QVERIFY(fileText(base / "straight" / "last.pt") == fileText(resumedDir / "last.pt"));
+  if (ema > 0.0) {  // and the weight average, which the checkpoint carries
+    QVERIFY(fs::exists(resumedDir / "ema.pt"));
+    QVERIFY(fileText(base / "straight" / "ema.pt") == fileText(resumedDir / "ema.pt"));
+  }
 }
 
 void TestTrainer::parallelPairsGiveTheSerialStep() {
@@ -334,6 +343,39 @@ void TestTrainer::monitorSetIsLoggedButNeverPicksTheBestModel() {
   QVERIFY(fs::exists(c.outDir / "best.pt"));
   QCOMPARE(lossRows(c.outDir / "validation.csv").size(), std::size_t(2));
   QCOMPARE(lossRows(c.outDir / "monitor.csv").size(), std::size_t(2));
+}
+
+void TestTrainer::weightAverageIsValidatedAndResumes() {
+  // With emaDecay d, after one step the average is d * (start weights) + (1 - d) * (stepped
+  // weights); validation measures it, so best.pt is the average, not the raw weights.
+  TrainerConfig c = overfitConfig("ema", 1);
+  c.emaDecay = 0.5;
+  c.validation = pairs_;
+  c.validateEvery = 1;
+  const TrainingSummary s = trainParenet(c);
+  QCOMPARE(s.validations.size(), std::size_t(1));
+  QVERIFY(s.validations.front().best);
+  const auto start = makeParenetModel(parenetConfigByName(c.configName), c.seed);
+  const auto stepped = loadParenetModel(c.outDir / "last.pt");
+  const auto average = loadParenetModel(c.outDir / "ema.pt");
+  const auto p0 = start->net->named_parameters(true), p1 = stepped->net->named_parameters(true),
+             pa = average->net->named_parameters(true);
+  double moved = 0.0;
+  for (const auto& item : pa) {
+    const torch::Tensor expected = 0.5 * p0[item.key()] + 0.5 * p1[item.key()];
+    QVERIFY2(torch::allclose(item.value(), expected, 1e-5, 1e-7), item.key().c_str());
+    moved = std::max(moved, (p1[item.key()] - p0[item.key()]).abs().max().item<double>());
+  }
+  QVERIFY(moved > 1e-5);  // the step changed the weights, so the check above has teeth
+  const auto best = loadParenetModel(c.outDir / "best.pt");
+  for (const auto& item : best->net->named_parameters(true)) {
+    QVERIFY2(torch::equal(item.value(), pa[item.key()]), item.key().c_str());
+  }
+  const auto bestBuffers = best->net->named_buffers(true), averageBuffers = average->net->named_buffers(true);
+  for (const auto& item : bestBuffers) QVERIFY2(torch::equal(item.value(), averageBuffers[item.key()]), item.key().c_str());
+  QVERIFY(fs::exists(c.outDir / "checkpoint-1.ema.pt"));
+  c.emaDecay = 1.0;
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
 }
 
 QTEST_APPLESS_MAIN(TestTrainer)

@@ -129,6 +129,7 @@ struct RunState {
 
 fs::path modelFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".pt"); }
 fs::path optimFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".optim"); }
+fs::path emaFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".ema.pt"); }
 
 void writeState(const fs::path& dir, const RunState& s) {
   io::writeFileAtomically(dir / "checkpoint.state", [&s](std::ostream& o) {
@@ -223,6 +224,16 @@ void copyParameters(ParenetModel& to, const ParenetModel& from) {
   for (const auto& item : d) c[item.key()].copy_(item.value());
 }
 
+/// ema = decay * ema + (1 - decay) * model for the parameters; the buffers (BatchNorm running
+/// statistics, already averages) are copied.
+void updateAverage(ParenetModel& ema, const ParenetModel& model, double decay) {
+  torch::NoGradGuard noGrad;
+  const auto a = ema.net->named_parameters(true), b = model.net->named_parameters(true);
+  for (const auto& item : b) a[item.key()].mul_(decay).add_(item.value(), 1.0 - decay);
+  const auto c = ema.net->named_buffers(true), d = model.net->named_buffers(true);
+  for (const auto& item : d) c[item.key()].copy_(item.value());
+}
+
 /// One pair's part of a training step: its losses and counts, and whether it backpropagated.
 struct PairOutcome {
   double coarse = 0.0, fine = 0.0, rotation = 0.0, total = 0.0, coarseBackbone = 0.0;
@@ -295,6 +306,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
   if (!(config.backboneCoarseWeight >= 0.0 && std::isfinite(config.backboneCoarseWeight))) {
     throw InvalidInput("backbone coarse loss weight must be >= 0");
   }
+  if (!(config.emaDecay >= 0.0 && config.emaDecay < 1.0)) throw InvalidInput("weight average decay (ema) must be in [0, 1)");
   PairSource data(readTrainingPairs(config.data, config.minOverlap), netConfig.initVoxelSize, config.augment.overlapRadius);
   const auto readHeldOut = [&config](const fs::path& file) {
     std::vector<io::PairEntry> pairs;
@@ -341,6 +353,20 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     say("resumed from iteration " + std::to_string(state.iteration) + " in " + config.outDir.string());
   }
   summary.firstIteration = state.iteration + 1;
+  // The weight average: from the checkpoint when it has one, else from the weights we start with.
+  std::shared_ptr<ParenetModel> average;
+  if (config.emaDecay > 0.0) {
+    average = makeParenetModel(netConfig, config.seed);
+    const fs::path saved = emaFile(config.outDir, state.iteration);
+    if (state.iteration > 0 && fs::exists(saved)) {
+      copyParameters(*average, *loadParenetModel(saved));
+    } else {
+      copyParameters(*average, *model);
+      if (state.iteration > 0) say("weight average (ema) starts from the weights of iteration " + std::to_string(state.iteration));
+    }
+  }
+  // The weights validation measures (and best.pt keeps): the average when there is one.
+  const std::shared_ptr<ParenetModel>& validated = average ? average : model;
 
   const auto checkpoint = [&](long it) {
     const long previous = state.iteration;
@@ -350,6 +376,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     const fs::path optim = optimFile(config.outDir, it), tmp = optim.string() + ".tmp";
     archive.save_to(tmp.string());
     fs::rename(tmp, optim);
+    if (average) saveParenetModel(*average, emaFile(config.outDir, it));
     std::ostringstream r;
     r << rng;
     state.rng = r.str();
@@ -359,13 +386,14 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
       std::error_code ec;
       fs::remove(modelFile(config.outDir, previous), ec);
       fs::remove(optimFile(config.outDir, previous), ec);
+      fs::remove(emaFile(config.outDir, previous), ec);
     }
     say("checkpoint at iteration " + std::to_string(it));
   };
 
   std::map<fs::path, std::shared_ptr<const PointCloud>> heldOutClouds;  // read once, kept for the run
   const auto evaluate = [&](const std::vector<io::PairEntry>& pairs, long it, bool isMonitor) {
-    const ParenetEngine engine(model);
+    const ParenetEngine engine(validated);
     const eval::MetricsConfig mc;
     std::vector<eval::PairMetrics> rows;
     for (const auto& pair : pairs) {
@@ -395,7 +423,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
       v.best = true;
       state.bestTr = v.tr;
       state.bestRe = v.medianRe;
-      saveParenetModel(*model, config.outDir / "best.pt");
+      saveParenetModel(*validated, config.outDir / "best.pt");
     }
     appendLine(config.outDir / (isMonitor ? "monitor.csv" : "validation.csv"), kValidationHeader, csvValidation(v));
     summary.validations.push_back(v);
@@ -513,6 +541,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     }
     const auto tStep = Clock::now();
     if (anyGradient) optimizer.step();
+    if (average) updateAverage(*average, *model, config.emaDecay);
     row.backwardSeconds += since(tStep);
     row.seconds = since(t0);
     recent.push_back(row.seconds);
@@ -532,6 +561,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     }
   }
   saveParenetModel(*model, config.outDir / "last.pt");
+  if (average) saveParenetModel(*average, config.outDir / "ema.pt");
   summary.lastIteration = it;
   return summary;
 }

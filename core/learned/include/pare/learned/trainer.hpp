@@ -50,6 +50,12 @@ struct TrainerConfig {
   /// With 2+ threads the step's pairs train in parallel, one torch thread each (min(accumulate,
   /// threads) workers): ~1.3x the pairs per second of one pair on all threads.
   int accumulate = 1;
+  /// Exponential moving average of the weights (not in the spec; 0 = off). After every step
+  /// ema = d * ema + (1 - d) * weights (BatchNorm statistics copied); the average starts from the
+  /// weights the run starts (or resumes) with. Validation, best.pt and ema.pt then use the
+  /// average: at a high learning rate single steps move the weights noisily, the average is
+  /// what they move around. last.pt stays the raw weights.
+  double emaDecay = 0.0;
 };
 
 /// What one iteration did (passed to the callback and written to log.csv).
@@ -93,8 +99,8 @@ struct TrainingSummary {
 };
 
 /// @brief Trains (or resumes, when outDir holds a checkpoint of the same configuration).
-///        Files in outDir: checkpoint.pt (+ .optim, .json), log.csv, validation.csv,
-///        monitor.csv, best.pt, last.pt. Every write is atomic; a run interrupted at any point resumes from the last
+///        Files in outDir: checkpoint-N.pt (+ .optim, .ema.pt with emaDecay), checkpoint.state,
+///        log.csv, validation.csv, monitor.csv, best.pt, last.pt, ema.pt (with emaDecay). Every write is atomic; a run interrupted at any point resumes from the last
 ///        checkpoint and gives the same numbers as an uninterrupted one (same thread count).
 /// @throws pare::InvalidInput / pare::IoError naming the file on bad data or options.
 TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks& callbacks = {});
