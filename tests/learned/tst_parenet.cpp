@@ -70,6 +70,7 @@ private Q_SLOTS:
   void networkFromStoredInputsMatchesReference();
   void engineFromRawPointsMatchesReference();
   void groundTruthIsNeverAnInput();
+  void objectTooSmallForTheModelIsAClearError();
 };
 
 void TestParenet::parameterCounts_data() {
@@ -244,6 +245,24 @@ void TestParenet::groundTruthIsNeverAnInput() {
   QVERIFY(a.T_target_source.matrix() == b.T_target_source.matrix());
   QCOMPARE(a.pointMatches.size(), b.pointMatches.size());
   QCOMPARE(a.winningHypothesis, b.winningHypothesis);
+}
+
+void TestParenet::objectTooSmallForTheModelIsAClearError() {
+  // A 15 cm object at the 5 cm input voxel leaves a handful of superpoints: the error says so and
+  // points to FPFH, instead of failing inside the geometric embedding.
+  auto small = std::make_shared<PointCloud>();
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) small->points.emplace_back(0.005f * i, 0.005f * j, 0.002f * ((i + j) % 7));
+  const ParenetEngine engine(makeParenetModel(parenetConfigByName("3dmatch-5cm")));
+  try {
+    (void)engine.run({small, small, Eigen::Isometry3d::Identity()});
+    QFAIL("expected InvalidInput");
+  } catch (const InvalidInput& e) {
+    const QString m = e.what();
+    QVERIFY2(m.contains("source cloud (0.14 x 0.14 x 0.01 m)") && m.contains("superpoints") &&
+                 m.contains("0.05 m input voxel") && m.contains("fpfh"),
+             e.what());
+  }
 }
 
 QTEST_APPLESS_MAIN(TestParenet)

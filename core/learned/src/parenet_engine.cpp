@@ -6,6 +6,7 @@
 #include <pare/geometry/voxel_grid.hpp>
 
 #include <chrono>
+#include <cstdio>
 
 namespace pare {
 namespace {
@@ -122,6 +123,22 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   const learned::PyramidTensors pyramid = learned::buildPyramid(
       ref, src, c, config_.referenceKnnOrder ? learned::KnnOrder::ReferenceHeap : learned::KnnOrder::Fast);
   r.timings.push_back({"preprocessing", std::chrono::duration<double>(Clock::now() - t0).count()});
+  // The geometric embedding needs more superpoints than its angle neighbours (angle_k): say what
+  // that means for the data instead of failing deep inside the network.
+  for (const auto& [which, index] : {std::pair{"source", 1}, std::pair{"target", 0}}) {
+    const long nodes = pyramid.lengths[3][index];
+    if (nodes <= c.angleK) {
+      const CloudStats stats = cloudStats(which == std::string("source") ? *input.source : *input.target);
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "the %s cloud (%.2f x %.2f x %.2f m) gives only %ld superpoints at PARE-Net's %g m input voxel "
+                    "(model config %s), at least %d are needed: this model is for room-scale scans; for other "
+                    "scales use the FPFH engine (--engine fpfh), which adapts its voxel",
+                    which, stats.extent.x(), stats.extent.y(), stats.extent.z(), nodes, c.initVoxelSize,
+                    c.name.c_str(), c.angleK + 1);
+      throw InvalidInput(text);
+    }
+  }
   for (std::size_t l = 0; l < 4; ++l) {
     r.sizes.push_back({"L" + std::to_string(l) + " source points", static_cast<std::size_t>(pyramid.lengths[l][1])});
     r.sizes.push_back({"L" + std::to_string(l) + " target points", static_cast<std::size_t>(pyramid.lengths[l][0])});
