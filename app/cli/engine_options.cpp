@@ -112,11 +112,7 @@ std::shared_ptr<const ParenetModel> parenetModel(const Args& args) {
   if (configOption && modelConfig(*model).name != configName) {
     throw UsageError{file.string() + ": model is for config " + modelConfig(*model).name + ", not " + configName};
   }
-  if (!args.value("--weights")) {
-    std::fprintf(stderr, "pare: PARE-Net model %s (config %s)\n", file.string().c_str(),
-                 modelConfig(*model).name.c_str());
-  }
-  return model;
+  return model;  // its results name the model file in a note
 }
 #endif
 
@@ -133,12 +129,27 @@ std::string defaultEngineName([[maybe_unused]] const Args& args) {
 
 }  // namespace
 
+std::string engineLabel(const Args& args) {
+  std::string name = args.value("--engine").value_or(defaultEngineName(args));
+#ifdef PARE_WITH_TORCH
+  if (name == "parenet") {
+    const std::filesystem::path file = modelFile(args);
+    name += file == "random" ? " (untrained random weights)" : " (model " + file.string() + ")";
+  }
+#endif
+  return name;
+}
+
 std::unique_ptr<Engine> makeEngine(const Args& args) {
   const std::string name = args.value("--engine").value_or(defaultEngineName(args));
   if (const auto t = args.integer("--threads"); t && (*t < 1 || *t > 1024)) {
     throw UsageError{"--threads must be between 1 and 1024"};
   }
   try {
+    // Every engine option is parsed, whichever engine runs: a malformed value is an error even
+    // where the option does not apply (e.g. `--voxel abc` with the default PARE-Net).
+    (void)fpfhConfig(args);
+    (void)icpConfig(args);
 #ifdef PARE_WITH_TORCH
     if (name == "parenet") return std::make_unique<ParenetEngine>(parenetModel(args));
 #endif

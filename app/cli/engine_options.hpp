@@ -18,5 +18,7 @@ void addEngineOptions(ArgSpec& spec);
 /// --weights, else fpfh) from its config defaults and the options
 /// given. @throws UsageError for unknown names or invalid settings.
 [[nodiscard]] std::unique_ptr<Engine> makeEngine(const Args& args);
+/// The engine makeEngine builds, as a report names it: "fpfh", "parenet (model FILE)".
+[[nodiscard]] std::string engineLabel(const Args& args);
 
 }  // namespace pare::cli

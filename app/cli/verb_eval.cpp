@@ -222,7 +222,7 @@ int runEval(const std::vector<std::string>& argv) {
     printRow(i + 1, job.pairs.size(), rows.back());
     std::fflush(stdout);
   }
-  printSummary(eval::summarize(rows, mc), mc, engine->name());
+  printSummary(eval::summarize(rows, mc), mc, engineLabel(args));
   printConfidenceSummary(rows);
   if (const auto csv = args.value("--csv")) writeCsv(*csv, rows);
   return 0;

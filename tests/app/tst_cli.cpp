@@ -85,7 +85,8 @@ void TestCli::registerDemoPairWritesOutputs() {
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
   QTemporaryDir dir;
   const QString ply = dir.filePath("aligned.ply"), txt = dir.filePath("T.txt"), json = dir.filePath("r.json");
-  const Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--gt", demo("gt.npy"), "--out", ply,
+  // FPFH named: the outputs are the point here, and its accuracy on the demo pair is known.
+  const Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "fpfh", "--gt", demo("gt.npy"), "--out", ply,
                          "--out-transform", txt, "--json", json, "--quiet"});
   QVERIFY2(r.exitCode == 0, qPrintable(r.err));
   QVERIFY(r.out.contains("status: ok"));
@@ -233,7 +234,7 @@ void TestCli::transformOutputFollowsItsExtension() {
   QTemporaryDir dir;
   for (const char* name : {"T.npy", "T.json"}) {
     const QString file = dir.filePath(name);
-    Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--out-transform", file, "--quiet"});
+    Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "fpfh", "--out-transform", file, "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const Eigen::Isometry3d T = io::readTransform(file.toStdString());
     PARE_EXPECT_POSE_NEAR(io::readTransform(demo("gt.npy").toStdString()), T, 3.0, 0.15);
@@ -273,7 +274,7 @@ void TestCli::defaultEngineFollowsTheBundledModel() {
   saveParenetModel(*makeParenetModel(parenetConfigByName("3dmatch-5cm")), model.toStdString());
   r = runPare(pair, env);  // random weights: a wrong pose (exit 1) is fine, the engine is the point
   QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains("engine: parenet"), qPrintable(r.out + r.err));
-  QVERIFY2(r.err.contains(model) && r.err.contains("config 3dmatch-5cm"), qPrintable(r.err));
+  QVERIFY2(r.out.contains("note: model " + model + ", config 3dmatch-5cm"), qPrintable(r.out));
 
   r = runPare(pair + QStringList{"--config", "3dmatch"}, env);
   QCOMPARE(r.exitCode, 2);

@@ -112,6 +112,8 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   const ParenetConfig& c = model_->net->config;
   RegistrationResult r;
   r.engine = name();
+  r.notes.push_back("model " + (model_->file.empty() ? std::string("(not from a file)") : model_->file.string()) +
+                    ", config " + c.name);
   ProgressScope progress(progressFn);
   auto t0 = Clock::now();
   const auto src = networkInput(*input.source, c, config_.voxelizeInput);

@@ -15,6 +15,7 @@
 
 #include <torch/torch.h>
 
+#include <filesystem>
 #include <mutex>
 #include <random>
 #include <string>
@@ -78,5 +79,6 @@ public:
   explicit ParenetModel(const ParenetConfig& config) : net(config) { net->eval(); }
   mutable learned::ParenetNet net;  ///< mutable: inference on a const model (under mutex)
   mutable std::mutex mutex;  ///< one forward at a time per model
+  std::filesystem::path file;  ///< the file it was loaded from ("" when made or imported)
 };
 }  // namespace pare

@@ -129,6 +129,7 @@ std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file
     assignChecked(key, t, value, file);
   });
   model->net->eval();
+  model->file = file;
   return model;
 }
 
