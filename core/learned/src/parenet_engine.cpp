@@ -127,10 +127,15 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   r.timings.push_back({"preprocessing", std::chrono::duration<double>(Clock::now() - t0).count()});
   // The geometric embedding needs more superpoints than its angle neighbours (angle_k): say what
   // that means for the data instead of failing deep inside the network.
-  for (const auto& [which, index] : {std::pair{"source", 1}, std::pair{"target", 0}}) {
+  const struct {
+    const char* which;
+    int index;  // into pyramid.lengths[level]: target 0, source 1
+    const PointCloud& cloud;
+  } clouds[] = {{"source", 1, *input.source}, {"target", 0, *input.target}};
+  for (const auto& [which, index, cloud] : clouds) {
     const long nodes = pyramid.lengths[3][index];
     if (nodes <= c.angleK) {
-      const CloudStats stats = cloudStats(which == std::string("source") ? *input.source : *input.target);
+      const CloudStats stats = cloudStats(cloud);
       char text[400];
       std::snprintf(text, sizeof text,
                     "the %s cloud (%.2f x %.2f x %.2f m) gives only %ld superpoints at PARE-Net's %g m input voxel "
