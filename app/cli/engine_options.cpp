@@ -14,7 +14,7 @@ namespace pare::cli {
 
 void addEngineOptions(ArgSpec& spec) {
   for (const char* o : {"--engine", "--voxel", "--seed", "--iterations", "--threads",
-                        "--icp-method", "--max-distance", "--weights", "--config"}) {
+                        "--icp-method", "--max-distance", "--weights", "--config", "--verify-starts"}) {
     spec.valueOptions.insert(o);
   }
   spec.flags.insert("--no-mutual");
@@ -22,6 +22,14 @@ void addEngineOptions(ArgSpec& spec) {
 }
 
 namespace {
+std::string defaultVerifyStarts() {
+#ifdef PARE_WITH_TORCH
+  return std::to_string(ParenetEngineConfig{}.verifyCandidates);
+#else
+  return "-";
+#endif
+}
+
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
@@ -51,7 +59,10 @@ std::string engineOptionsHelp() {
          ") / ICP iterations (default " + std::to_string(i.maxIterations) + ")\n"
          "  --threads N          worker threads (default: all cores)\n"
          "  --no-mutual          fpfh: keep all nearest feature matches, not only mutual ones\n"
-         "  --no-icp             fpfh: skip the final ICP polish\n"
+         "  --no-icp             fpfh: skip the final ICP polish; parenet: skip the ICP verification\n"
+         "                       (keep the network's LGR pose, as the paper evaluates it)\n"
+         "  --verify-starts N    parenet: poses the ICP verification refines, the LGR pose and the\n"
+         "                       best distinct hypotheses (default " + defaultVerifyStarts() + ")\n"
          "  --icp-method M       point-to-point | point-to-plane | gicp (default " +
          toString(i.method) + ")\n"
          "  --max-distance M     icp: max correspondence distance (default " +
@@ -85,6 +96,17 @@ IcpConfig icpConfig(const Args& args) {
 }
 
 #ifdef PARE_WITH_TORCH
+ParenetEngineConfig parenetEngineConfig(const Args& args) {
+  ParenetEngineConfig c;
+  if (auto v = args.integer("--threads")) c.numThreads = static_cast<int>(*v);
+  if (args.flag("--no-icp")) c.verifyWithIcp = false;
+  if (auto v = args.integer("--verify-starts")) {
+    if (*v < 1 || *v > 10000) throw UsageError{"--verify-starts must be between 1 and 10000"};
+    c.verifyCandidates = static_cast<int>(*v);
+  }
+  return c;
+}
+
 /// The model file --weights and --config name: --weights; else the bundled model of --config;
 /// else (neither given) the bundled indoor model. Empty when that is not bundled.
 std::filesystem::path modelFile(const Args& args) {
@@ -151,7 +173,8 @@ std::unique_ptr<Engine> makeEngine(const Args& args) {
     (void)fpfhConfig(args);
     (void)icpConfig(args);
 #ifdef PARE_WITH_TORCH
-    if (name == "parenet") return std::make_unique<ParenetEngine>(parenetModel(args));
+    const ParenetEngineConfig parenet = parenetEngineConfig(args);
+    if (name == "parenet") return std::make_unique<ParenetEngine>(parenetModel(args), parenet);
 #endif
     if (name == "fpfh") return std::make_unique<FpfhRansacEngine>(fpfhConfig(args));
     if (name == "icp") return std::make_unique<IcpEngine>(icpConfig(args));

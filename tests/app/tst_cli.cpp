@@ -157,6 +157,14 @@ void TestCli::badOptionsGiveExit2() {
     QCOMPARE(r.err.trimmed().split('\n').size(), 1);
     QVERIFY(r.err.startsWith("pare: error: "));
   }
+#ifdef PARE_WITH_TORCH
+  if (std::filesystem::exists(test::sharedDir() / "3dmatch-demo-geotr/ref.npy")) {
+    const Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "parenet", "--weights", "random",
+                           "--verify-starts", "0"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--verify-starts must be between 1 and"), qPrintable(r.err));
+  }
+#endif
 }
 
 void TestCli::evalPairsFile() {

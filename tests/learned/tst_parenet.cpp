@@ -211,6 +211,7 @@ void TestParenet::engineFromRawPointsMatchesReference() {
   ParenetEngineConfig ec;
   ec.voxelizeInput = false;     // the fixture fed the points as they are
   ec.referenceKnnOrder = true;  // bit-identical k-NN tables (tst_preprocessing)
+  ec.verifyWithIcp = false;     // the reference's LGR pose, not ours
   const ParenetEngine engine(fixtureModel("3dmatch"), ec);
   const RegistrationResult r = engine.run({src, ref, Eigen::Isometry3d::Identity()});
   QCOMPARE(r.status, RegistrationStatus::Ok);

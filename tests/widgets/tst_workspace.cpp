@@ -53,6 +53,8 @@ Workspace sampleWorkspace() {
   w.engineSettings.parenet.config = "3dmatch-5cm";
   w.engineSettings.parenet.engine.referenceKnnOrder = true;
   w.engineSettings.parenet.engine.numThreads = 3;
+  w.engineSettings.parenet.engine.verifyWithIcp = false;
+  w.engineSettings.parenet.engine.verifyCandidates = 40;
   w.viewConfig.mode = pare::ui::ViewMode::SideBySide;
   w.viewConfig.colorMode = pare::ui::ColorMode::Height;
   w.viewConfig.pointSize = 3.5f;
@@ -109,6 +111,8 @@ void TestWorkspace::jsonRoundTripIsExact() {
   QCOMPARE(back.engineSettings.parenet.config, std::string("3dmatch-5cm"));
   QCOMPARE(back.engineSettings.parenet.engine.referenceKnnOrder, true);
   QCOMPARE(back.engineSettings.parenet.engine.numThreads, 3);
+  QCOMPARE(back.engineSettings.parenet.engine.verifyWithIcp, false);
+  QCOMPARE(back.engineSettings.parenet.engine.verifyCandidates, 40);
   QCOMPARE(back.engineSettings.parenet.engine.voxelizeInput,
            pare::ParenetEngineConfig{}.voxelizeInput);
   QVERIFY(back.viewConfig == original.viewConfig);

@@ -97,6 +97,8 @@ void bindParenet(Visitor& v, Config& c) {
   v("voxelize_input", c.engine.voxelizeInput);
   v("reference_knn_order", c.engine.referenceKnnOrder);
   v("num_threads", c.engine.numThreads);
+  v("verify_with_icp", c.engine.verifyWithIcp);
+  v("verify_starts", c.engine.verifyCandidates);
 }
 
 template <typename Visitor, typename Config>

@@ -3,8 +3,11 @@
 #include "preprocessing.hpp"
 
 #include <pare/error.hpp>
+#include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
+#include <pare/registration/pose_verification.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -99,6 +102,60 @@ void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
   r.inlierRmse = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : 0.0;
 }
 
+/// Hypothesis verification (ParenetEngineConfig::verifyWithIcp). Returns false when cancelled.
+bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const ParenetEngineConfig& ec,
+                   const ProgressScope& progress, RegistrationResult& r) {
+  const auto t0 = Clock::now();
+  const double v0 = c.initVoxelSize;
+  // Starts: the LGR pose, then hypotheses by falling LGR support, skipping any within 5 deg and
+  // 4 v0 of one already taken (ICP would bring them to the same pose).
+  std::vector<Eigen::Isometry3d> starts{r.T_target_source};
+  std::vector<int> hypothesisOf{-1}, rankOf{-1};
+  std::vector<int> order(r.hypotheses.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return r.hypotheses[static_cast<std::size_t>(a)].numInliers > r.hypotheses[static_cast<std::size_t>(b)].numInliers;
+  });
+  for (std::size_t k = 0; k < order.size() && static_cast<int>(starts.size()) < ec.verifyCandidates; ++k) {
+    const Eigen::Isometry3d& T = r.hypotheses[static_cast<std::size_t>(order[k])].T_target_source;
+    const bool known = std::any_of(starts.begin(), starts.end(), [&](const Eigen::Isometry3d& x) {
+      return rotationAngleDeg(x.inverse() * T) < 5.0 && (x.translation() - T.translation()).norm() < 4.0 * v0;
+    });
+    if (known) continue;
+    starts.push_back(T);
+    hypothesisOf.push_back(order[k]);
+    rankOf.push_back(static_cast<int>(k));
+  }
+  PoseVerificationConfig vc;
+  vc.voxelSize = v0;
+  vc.numThreads = ec.numThreads;
+  const ProgressFn fn = [&progress](float f, const std::string& stage) { return progress.sub(0.0f, 1.0f).report(f, stage); };
+  const PoseVerification v = verifyPoses(*input.source, *input.target, starts, vc, fn);
+  r.timings.push_back({"icp verification", std::chrono::duration<double>(Clock::now() - t0).count()});
+  if (v.cancelled) return false;
+  if (v.poses.empty() || v.poses.front().fit < 3) {
+    r.notes.push_back("ICP verification: no pose has 3 or more source points within " +
+                      std::to_string(v.fineDistance) + " m of the target; the LGR pose is kept");
+    return true;
+  }
+  const VerifiedPose& best = v.poses.front();
+  r.T_target_source = best.T_target_source;
+  r.fitness = best.fitness;
+  const int h = hypothesisOf[best.start];
+  if (h >= 0) r.winningHypothesis = h;
+  char note[300];
+  std::snprintf(note, sizeof note,
+                "ICP verification: %zu distinct poses from %zu starts; the best fit (%.1f %% of the source within "
+                "%.3g m, next %.1f %%) refines %s",
+                v.poses.size(), starts.size(), 100.0 * best.fitness, v.fineDistance,
+                v.poses.size() > 1 ? 100.0 * v.poses[1].fitness : 0.0,
+                h < 0 ? "the LGR pose"
+                      : ("hypothesis " + std::to_string(h) + " (rank " + std::to_string(rankOf[best.start] + 1) +
+                         " by LGR inliers)").c_str());
+  r.notes.emplace_back(note);
+  return true;
+}
+
 }  // namespace
 
 ParenetEngine::ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetEngineConfig config)
@@ -152,7 +209,7 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   }
   fillSuperpoints(pyramid, r);
   reportPartial(input, r, "superpoints");
-  ProgressScope netProgress = progress.sub(0.1f, 1.0f);
+  ProgressScope netProgress = progress.sub(0.1f, config_.verifyWithIcp ? 0.9f : 1.0f);
   learned::InferenceOutput out;
   {
     const std::lock_guard<std::mutex> lock(model_->mutex);
@@ -175,6 +232,10 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     return r;
   }
   r.T_target_source = toIsometry(out.fine.estimatedTransform);
+  if (config_.verifyWithIcp && !verifyWithIcp(input, c, config_, progress.sub(0.9f, 1.0f), r)) {
+    r.status = RegistrationStatus::Cancelled;
+    return r;
+  }
   summarizeFit(c, r);
   r.status = RegistrationStatus::Ok;
   return r;

@@ -57,6 +57,8 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
       parenetThreads_(count(0, 256, this)),
       parenetVoxelize_(new QCheckBox(QStringLiteral("voxelise input at the model's voxel"), this)),
       parenetExactKnn_(new QCheckBox(QStringLiteral("exact reference k-NN order (slower)"), this)),
+      parenetVerify_(new QCheckBox(QStringLiteral("verify hypotheses with ICP"), this)),
+      parenetVerifyStarts_(count(1, 10000, this)),
       parenetModel_(new QLabel(this)),
       problems_(new QLabel(this)) {
   setWindowTitle(QStringLiteral("Engine settings"));
@@ -84,6 +86,12 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
   parenetForm->addRow(QStringLiteral("Threads"), parenetThreads_);
   parenetForm->addRow(parenetVoxelize_);
   parenetForm->addRow(parenetExactKnn_);
+  parenetVerify_->setToolTip(QStringLiteral(
+      "Refine the network's pose and its best distinct hypotheses with ICP and keep the one that "
+      "fits the clouds best. Off: the network's own (LGR) pose, as the paper evaluates it."));
+  parenetForm->addRow(parenetVerify_);
+  parenetForm->addRow(QStringLiteral("Poses verified"), parenetVerifyStarts_);
+  connect(parenetVerify_, &QCheckBox::toggled, parenetVerifyStarts_, &QWidget::setEnabled);
   parenetForm->addRow(parenetModel_);
   connect(browse, &QPushButton::clicked, this, &EngineSettingsDialog::browseWeights);
   connect(parenetWeights_, &QLineEdit::textChanged, this, &EngineSettingsDialog::validateFields);
@@ -153,6 +161,8 @@ EngineSettings EngineSettingsDialog::config() const {
   s.parenet.engine.numThreads = parenetThreads_->value();
   s.parenet.engine.voxelizeInput = parenetVoxelize_->isChecked();
   s.parenet.engine.referenceKnnOrder = parenetExactKnn_->isChecked();
+  s.parenet.engine.verifyWithIcp = parenetVerify_->isChecked();
+  s.parenet.engine.verifyCandidates = parenetVerifyStarts_->value();
   return s;
 }
 
@@ -176,6 +186,9 @@ void EngineSettingsDialog::setConfig(const EngineSettings& settings) {
   parenetThreads_->setValue(settings.parenet.engine.numThreads);
   parenetVoxelize_->setChecked(settings.parenet.engine.voxelizeInput);
   parenetExactKnn_->setChecked(settings.parenet.engine.referenceKnnOrder);
+  parenetVerify_->setChecked(settings.parenet.engine.verifyWithIcp);
+  parenetVerifyStarts_->setValue(settings.parenet.engine.verifyCandidates);
+  parenetVerifyStarts_->setEnabled(settings.parenet.engine.verifyWithIcp);
   validateFields();
 }
 

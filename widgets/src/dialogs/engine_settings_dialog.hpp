@@ -47,6 +47,8 @@ private:
   QSpinBox* parenetThreads_;
   QCheckBox* parenetVoxelize_;
   QCheckBox* parenetExactKnn_;
+  QCheckBox* parenetVerify_;
+  QSpinBox* parenetVerifyStarts_;
   QLabel* parenetModel_;
   QLabel* problems_;
 };

@@ -75,6 +75,12 @@ struct ParenetEngineConfig {
   /// of the kd-tree (same neighbours up to the order of equally distant points).
   bool referenceKnnOrder = false;
   int numThreads = 0;         ///< 0 = all cores
+  /// Hypothesis verification (ours, not in the paper): the LGR pose and the best distinct
+  /// hypotheses (by LGR inliers) are each refined by point-to-plane ICP at the input voxel v0,
+  /// the distinct results again at 0.4 v0, and the pose that then fits most source points
+  /// within 0.4 v0 wins. Off = the reference's LGR pose, as the paper evaluates it.
+  bool verifyWithIcp = true;
+  int verifyCandidates = 16;  ///< poses refined: the LGR pose + up to this many - 1 hypotheses
 };
 
 /// @brief PARE-Net registration on the Engine interface. Fills superpoints, superpoint matches,
