@@ -50,6 +50,7 @@ private Q_SLOTS:
   void confidenceLevels();
   void confidenceWithoutHypothesesUsesFitness();
   void confidenceUnknownWithoutTransform();
+  void fitCheckOutranksTheVotes();
 };
 
 void TestPoseClusters::emptyInputGivesNoCluster() {
@@ -171,6 +172,32 @@ void TestPoseClusters::confidenceUnknownWithoutTransform() {
   failed.status = pare::RegistrationStatus::TooFewMatches;
   QCOMPARE(pare::eval::estimateConfidence(failed, std::nullopt).level,
            pare::eval::ConfidenceLevel::Unknown);
+}
+
+void TestPoseClusters::fitCheckOutranksTheVotes() {
+  // Two clearly different poses with equal votes (ambiguous by the hypotheses), but on the
+  // clouds the runner-up fits only 40 % as well as the chosen one: High. And the other way round.
+  pare::RegistrationResult result;
+  result.hypotheses = {hypothesis(0.0, 0.0, 100), hypothesis(90.0, 1.0, 100)};
+  result.winningHypothesis = 0;
+  result.pointMatches.resize(400);
+  result.numInliers = 100;
+  const auto ambiguity = pare::eval::findAmbiguity(pare::eval::clusterHypotheses(result.hypotheses), 0);
+  QVERIFY(ambiguity.ambiguous);
+  QCOMPARE(pare::eval::estimateConfidence(result, ambiguity).level, pare::eval::ConfidenceLevel::Low);
+  result.fitCheck = pare::PoseFitCheck{0.5, 0.2, 2, 0.02};
+  auto confidence = pare::eval::estimateConfidence(result, ambiguity);
+  QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::High);
+  QCOMPARE(*confidence.runnerUpRatio, 0.4);
+  QVERIFY2(confidence.summary.rfind("high: runner-up fit 40", 0) == 0, confidence.summary.c_str());
+  result.fitCheck = pare::PoseFitCheck{0.5, 0.3, 2, 0.02};  // 60 %: separated, not clearly
+  QCOMPARE(pare::eval::estimateConfidence(result, ambiguity).level, pare::eval::ConfidenceLevel::Medium);
+  result.fitCheck = pare::PoseFitCheck{0.19, 0.185, 16, 0.02};  // a slid pose fits as well
+  QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
+  result.hypotheses = {hypothesis(0.0, 0.0, 100)};  // one voted pose, the fit still decides
+  QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
+  result.fitCheck = pare::PoseFitCheck{0.7, 0.0, 1, 0.02};  // every start converged to one pose
+  QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::High);
 }
 
 QTEST_GUILESS_MAIN(TestPoseClusters)

@@ -102,13 +102,21 @@ void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
   r.inlierRmse = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : 0.0;
 }
 
+/// Two poses closer than this (rotation, and translation in input voxels) are one candidate.
+constexpr double kDistinctDeg = 5.0;
+constexpr double kDistinctVoxels = 4.0;
+
+bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double degrees, double metres) {
+  return rotationAngleDeg(a.inverse() * b) < degrees && (a.translation() - b.translation()).norm() < metres;
+}
+
 /// Hypothesis verification (ParenetEngineConfig::verifyWithIcp). Returns false when cancelled.
 bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const ParenetEngineConfig& ec,
                    const ProgressScope& progress, RegistrationResult& r) {
   const auto t0 = Clock::now();
   const double v0 = c.initVoxelSize;
-  // Starts: the LGR pose, then hypotheses by falling LGR support, skipping any within 5 deg and
-  // 4 v0 of one already taken (ICP would bring them to the same pose).
+  // Starts: the LGR pose, then hypotheses by falling LGR support, skipping any as close to one
+  // already taken as two distinct candidates may be (ICP would bring them to the same pose).
   std::vector<Eigen::Isometry3d> starts{r.T_target_source};
   std::vector<int> hypothesisOf{-1}, rankOf{-1};
   std::vector<int> order(r.hypotheses.size());
@@ -119,7 +127,7 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   for (std::size_t k = 0; k < order.size() && static_cast<int>(starts.size()) < ec.verifyCandidates; ++k) {
     const Eigen::Isometry3d& T = r.hypotheses[static_cast<std::size_t>(order[k])].T_target_source;
     const bool known = std::any_of(starts.begin(), starts.end(), [&](const Eigen::Isometry3d& x) {
-      return rotationAngleDeg(x.inverse() * T) < 5.0 && (x.translation() - T.translation()).norm() < 4.0 * v0;
+      return samePose(x, T, kDistinctDeg, kDistinctVoxels * v0);
     });
     if (known) continue;
     starts.push_back(T);
@@ -141,14 +149,20 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   const VerifiedPose& best = v.poses.front();
   r.T_target_source = best.T_target_source;
   r.fitness = best.fitness;
+  // The runner-up: the best-fitting pose clearly different from the chosen one (as far apart as
+  // two starts must be), not a neighbour that ICP left a fraction of a degree away.
+  const auto runnerUp = std::find_if(v.poses.begin() + 1, v.poses.end(), [&](const VerifiedPose& x) {
+    return !samePose(x.T_target_source, best.T_target_source, kDistinctDeg, kDistinctVoxels * v0);
+  });
+  r.fitCheck = PoseFitCheck{best.fitness, runnerUp == v.poses.end() ? 0.0 : runnerUp->fitness, v.poses.size(),
+                            v.fineDistance};
   const int h = hypothesisOf[best.start];
   if (h >= 0) r.winningHypothesis = h;
   char note[300];
   std::snprintf(note, sizeof note,
                 "ICP verification: %zu distinct poses from %zu starts; the best fit (%.1f %% of the source within "
-                "%.3g m, next %.1f %%) refines %s",
-                v.poses.size(), starts.size(), 100.0 * best.fitness, v.fineDistance,
-                v.poses.size() > 1 ? 100.0 * v.poses[1].fitness : 0.0,
+                "%.3g m; the best clearly different pose %.1f %%) refines %s",
+                v.poses.size(), starts.size(), 100.0 * best.fitness, v.fineDistance, 100.0 * r.fitCheck->runnerUpFitness,
                 h < 0 ? "the LGR pose"
                       : ("hypothesis " + std::to_string(h) + " (rank " + std::to_string(rankOf[best.start] + 1) +
                          " by LGR inliers)").c_str());

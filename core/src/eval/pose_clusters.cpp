@@ -129,7 +129,12 @@ Confidence estimateConfidence(const RegistrationResult& result,
                               const ConfidenceConfig& config) {
   Confidence out;
   out.numInliers = result.numInliers;
-  if (ambiguity && ambiguity->runnerUpCluster >= 0) {
+  bool ambiguous = ambiguity && ambiguity->ambiguous;
+  if (result.fitCheck && result.fitCheck->fitness > 0.0) {
+    // The clouds themselves judged the candidates: that outranks the hypotheses' votes.
+    out.runnerUpRatio = result.fitCheck->runnerUpFitness / result.fitCheck->fitness;
+    ambiguous = *out.runnerUpRatio >= config.ambiguousFitRatio;
+  } else if (ambiguity && ambiguity->runnerUpCluster >= 0) {
     out.runnerUpRatio = ambiguity->ratio;
   } else if (ambiguity && ambiguity->winnerCluster >= 0) {
     out.runnerUpRatio = 0.0;  // a single candidate pose
@@ -149,8 +154,7 @@ Confidence estimateConfidence(const RegistrationResult& result,
   const auto inliers = static_cast<long>(result.numInliers);
   const double ratio = out.inlierRatio.value_or(1.0);
   const double runnerUp = out.runnerUpRatio.value_or(0.0);
-  if (inliers < config.minInliers || ratio < config.minInlierRatio ||
-      (ambiguity && ambiguity->ambiguous)) {
+  if (inliers < config.minInliers || ratio < config.minInlierRatio || ambiguous) {
     out.level = ConfidenceLevel::Low;
   } else if (inliers >= config.goodInliers && ratio >= config.goodInlierRatio &&
              out.runnerUpRatio && runnerUp < config.separatedRatio &&
@@ -161,7 +165,7 @@ Confidence estimateConfidence(const RegistrationResult& result,
   }
   out.summary = toString(out.level);
   if (out.runnerUpRatio) {
-    out.summary += ": runner-up " + percent(*out.runnerUpRatio);
+    out.summary += (result.fitCheck ? ": runner-up fit " : ": runner-up ") + percent(*out.runnerUpRatio);
   }
   out.summary += (out.runnerUpRatio ? " \u00b7 inliers " : ": inliers ") +
                  (out.inlierRatio ? percent(*out.inlierRatio) + " " : std::string()) + "(" +

@@ -88,7 +88,13 @@ std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& o
     << ",\n  \"num_point_matches\": " << r.pointMatches.size()
     << ",\n  \"num_superpoint_matches\": " << r.superpointMatches.size()
     << ",\n  \"num_hypotheses_scored\": " << r.numHypothesesScored
-    << ",\n  \"winning_hypothesis\": " << r.winningHypothesis
+    << ",\n  \"winning_hypothesis\": " << r.winningHypothesis;
+  if (r.fitCheck) {
+    o << ",\n  \"fit_check\": {\"fitness\": " << num(r.fitCheck->fitness)
+      << ", \"runner_up_fitness\": " << num(r.fitCheck->runnerUpFitness)
+      << ", \"distinct_poses\": " << r.fitCheck->distinctPoses << ", \"distance_m\": " << num(r.fitCheck->distance) << "}";
+  }
+  o
     << ",\n  \"total_seconds\": " << num(r.totalSeconds()) << ",\n  \"timings\": {";
   for (std::size_t i = 0; i < r.timings.size(); ++i) {
     o << (i ? ", " : "") << quoted(r.timings[i].stage) << ": " << num(r.timings[i].seconds);

@@ -70,6 +70,9 @@ struct ConfidenceConfig {
   double minInlierRatio = 0.02;     ///< below: Low
   double goodInlierRatio = 0.05;    ///< High needs at least this
   double separatedRatio = 0.5;      ///< High needs runner-up / winner below this
+  /// With a fit check (RegistrationResult::fitCheck) the runner-up ratio is that of the fits,
+  /// and at or above this it is Low: a clearly different pose fits the clouds nearly as well.
+  double ambiguousFitRatio = 0.8;
 };
 
 /// @brief A confidence indicator needing no ground truth.
@@ -82,6 +85,8 @@ struct Confidence {
 };
 
 /// @brief Low when the inliers are few or a second pose is nearly as supported (ambiguity);
+///        when the result has a fit check, "supported" means how well the pose fits the clouds
+///        (runner-up fit / chosen fit), not how many hypotheses voted for it;
 ///        High when inliers are plentiful and the winner is well separated from the runner-up;
 ///        else Medium. Without hypotheses (a refiner such as ICP: no runner-up to compare
 ///        with) or with status NotConverged it is at most Medium. Unknown for a result without

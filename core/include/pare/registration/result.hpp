@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,6 +55,17 @@ struct StageTiming {
 
 /// @brief Everything an engine knows about one registration. Fields an engine has no notion of
 ///        stay empty (ICP has no superpoints); the GUI hides those layers.
+/// @brief What a pose verification (PARE-Net: ParenetEngineConfig::verifyWithIcp) measured:
+///        each candidate refined by ICP and scored by the fraction of the source that then lies
+///        within @p distance of the target.
+struct PoseFitCheck {
+  double fitness = 0.0;          ///< of the chosen pose
+  double runnerUpFitness = 0.0;  ///< of the best clearly different pose (PARE-Net: > 5 deg or 4 input
+                                 ///< voxels away); 0 when there is none
+  std::size_t distinctPoses = 0; ///< distinct refined poses, the chosen one included
+  double distance = 0.0;         ///< [m]
+};
+
 struct RegistrationResult {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  ///< winning, refined
   RegistrationStatus status = RegistrationStatus::Ok;
@@ -72,6 +84,7 @@ struct RegistrationResult {
   std::vector<Hypothesis> hypotheses;  ///< as recorded (may be capped; see engine config)
   std::size_t numHypothesesScored = 0; ///< how many the engine scored in total
   int winningHypothesis = -1;          ///< index into hypotheses, or -1
+  std::optional<PoseFitCheck> fitCheck;  ///< set when the engine verified poses on the clouds
 
   std::vector<StageTiming> timings;                          ///< in execution order
   std::vector<std::pair<std::string, std::size_t>> sizes;    ///< e.g. {"source points", 15953}
