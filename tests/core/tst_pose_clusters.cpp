@@ -190,10 +190,17 @@ void TestPoseClusters::fitCheckOutranksTheVotes() {
   QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::High);
   QCOMPARE(*confidence.runnerUpRatio, 0.4);
   QVERIFY2(confidence.summary.rfind("high: runner-up fit 40", 0) == 0, confidence.summary.c_str());
+  QVERIFY(pare::eval::ambiguityWarning(result, ambiguity).empty());  // the fit outranks the votes
   result.fitCheck = pare::PoseFitCheck{0.5, 0.3, 2, 0.02};  // 60 %: separated, not clearly
   QCOMPARE(pare::eval::estimateConfidence(result, ambiguity).level, pare::eval::ConfidenceLevel::Medium);
   result.fitCheck = pare::PoseFitCheck{0.19, 0.185, 16, 0.02};  // a slid pose fits as well
   QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
+  const std::string warning = pare::eval::ambiguityWarning(result, std::nullopt);
+  QVERIFY2(warning.rfind("ambiguous: a clearly different pose fits the clouds 97", 0) == 0, warning.c_str());
+  result.fitCheck.reset();  // without a fit check, the votes decide
+  QCOMPARE(pare::eval::ambiguityWarning(result, ambiguity), pare::eval::ambiguityWarning(ambiguity));
+  QVERIFY(!pare::eval::ambiguityWarning(result, ambiguity).empty());
+  result.fitCheck = pare::PoseFitCheck{0.19, 0.185, 16, 0.02};
   result.hypotheses = {hypothesis(0.0, 0.0, 100)};  // one voted pose, the fit still decides
   QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
   result.fitCheck = pare::PoseFitCheck{0.7, 0.0, 1, 0.02};  // every start converged to one pose

@@ -110,6 +110,17 @@ std::string ambiguityWarning(const PoseAmbiguity& ambiguity) {
          " of the winner's support \u2014 symmetric scene?";
 }
 
+std::string ambiguityWarning(const RegistrationResult& result, const std::optional<PoseAmbiguity>& ambiguity,
+                             const ConfidenceConfig& config) {
+  if (result.fitCheck && result.fitCheck->fitness > 0.0) {
+    const double ratio = result.fitCheck->runnerUpFitness / result.fitCheck->fitness;
+    if (ratio < config.ambiguousFitRatio) return {};
+    return "ambiguous: a clearly different pose fits the clouds " + percent(ratio) +
+           " as well as the chosen one \u2014 repeated structure, or a slide along a wall?";
+  }
+  return ambiguity ? ambiguityWarning(*ambiguity) : std::string();
+}
+
 const char* toString(ConfidenceLevel level) noexcept {
   switch (level) {
     case ConfidenceLevel::Low:

@@ -145,8 +145,9 @@ void HypothesisPanel::refreshSummary() {
                                                            ? std::string("no result")
                                                            : confidence.summary)));
   const auto& ambiguity = session_.ambiguity();
+  const RegistrationResult* result = session_.result();
   const QString warning =
-      ambiguity ? QString::fromStdString(eval::ambiguityWarning(*ambiguity)) : QString();
+      result != nullptr ? QString::fromStdString(eval::ambiguityWarning(*result, ambiguity)) : QString();
   warning_->setText(warning);
   warning_->setVisible(!warning.isEmpty());
   runnerUp_->setVisible(ambiguity.has_value() && ambiguity->runnerUpCluster >= 0);

@@ -75,6 +75,13 @@ struct ConfidenceConfig {
   double ambiguousFitRatio = 0.8;
 };
 
+/// @brief The warning for a result: from its fit check when it has one (a clearly different pose
+///        that fits the clouds at least ambiguousFitRatio as well), else from the hypotheses'
+///        @p ambiguity; empty when neither is ambiguous. Agrees with estimateConfidence().
+[[nodiscard]] std::string ambiguityWarning(const RegistrationResult& result,
+                                           const std::optional<PoseAmbiguity>& ambiguity,
+                                           const ConfidenceConfig& config = {});
+
 /// @brief A confidence indicator needing no ground truth.
 struct Confidence {
   ConfidenceLevel level = ConfidenceLevel::Unknown;
