@@ -106,9 +106,6 @@ void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
 constexpr double kDistinctDeg = 5.0;
 constexpr double kDistinctVoxels = 4.0;
 
-bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double degrees, double metres) {
-  return rotationAngleDeg(a.inverse() * b) < degrees && (a.translation() - b.translation()).norm() < metres;
-}
 
 /// Hypothesis verification (ParenetEngineConfig::verifyWithIcp). Returns false when cancelled.
 bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const ParenetEngineConfig& ec,
@@ -127,7 +124,7 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   for (std::size_t k = 0; k < order.size() && static_cast<int>(starts.size()) < ec.verifyCandidates; ++k) {
     const Eigen::Isometry3d& T = r.hypotheses[static_cast<std::size_t>(order[k])].T_target_source;
     const bool known = std::any_of(starts.begin(), starts.end(), [&](const Eigen::Isometry3d& x) {
-      return samePose(x, T, kDistinctDeg, kDistinctVoxels * v0);
+      return posesWithin(x, T, kDistinctDeg, kDistinctVoxels * v0);
     });
     if (known) continue;
     starts.push_back(T);
@@ -152,7 +149,7 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   // The runner-up: the best-fitting pose clearly different from the chosen one (as far apart as
   // two starts must be), not a neighbour that ICP left a fraction of a degree away.
   const auto runnerUp = std::find_if(v.poses.begin() + 1, v.poses.end(), [&](const VerifiedPose& x) {
-    return !samePose(x.T_target_source, best.T_target_source, kDistinctDeg, kDistinctVoxels * v0);
+    return !posesWithin(x.T_target_source, best.T_target_source, kDistinctDeg, kDistinctVoxels * v0);
   });
   r.fitCheck = PoseFitCheck{best.fitness, runnerUp == v.poses.end() ? 0.0 : runnerUp->fitness, v.poses.size(),
                             v.fineDistance};

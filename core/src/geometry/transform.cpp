@@ -46,6 +46,11 @@ double rotationAngleDeg(const Eigen::Isometry3d& T) {
   return std::acos(c) * 180.0 / M_PI;
 }
 
+bool posesWithin(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double maxRotationDeg,
+                 double maxTranslation) {
+  return rotationAngleDeg(a.inverse() * b) < maxRotationDeg && (a.translation() - b.translation()).norm() < maxTranslation;
+}
+
 Eigen::Matrix3d randomRotation(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);

@@ -91,8 +91,10 @@ struct Level {
   std::vector<Eigen::Vector3f> normals;
   double maxDistance;
 
-  Level(const PointCloud& src, const PointCloud& tgt, double voxel, std::size_t maxSource, int threads)
-      : source(evenSample(gridSubsample(src.points, static_cast<float>(voxel)), maxSource)),
+  /// @p sourceVoxelised: the source at @p voxel.
+  Level(const std::vector<Eigen::Vector3f>& sourceVoxelised, const PointCloud& tgt, double voxel, std::size_t maxSource,
+        int threads)
+      : source(evenSample(sourceVoxelised, maxSource)),
         target(gridSubsample(tgt.points, static_cast<float>(voxel)), voxel),
         maxDistance(voxel) {
     constexpr int kFallbackNeighbors = 10;
@@ -131,9 +133,6 @@ Eigen::Isometry3d pointToPlane(const Level& level, Eigen::Isometry3d T, int iter
   return T;
 }
 
-bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double degrees, double metres) {
-  return rotationAngleDeg(a.inverse() * b) < degrees && (a.translation() - b.translation()).norm() < metres;
-}
 
 }  // namespace
 
@@ -145,9 +144,11 @@ PoseVerification verifyPoses(const PointCloud& source, const PointCloud& target,
   PoseVerification out;
   ProgressScope progress(progressFn);
   const double fineVoxel = c.fineFactor * c.voxelSize;
-  const Level coarse(source, target, c.voxelSize, c.maxSourcePoints, c.numThreads);
-  const Level fine(source, target, fineVoxel, c.maxSourcePoints, c.numThreads);
-  const auto fitSample = evenSample(gridSubsample(source.points, static_cast<float>(fineVoxel)), c.maxFitPoints);
+  const Level coarse(gridSubsample(source.points, static_cast<float>(c.voxelSize)), target, c.voxelSize,
+                     c.maxSourcePoints, c.numThreads);
+  const auto fineSource = gridSubsample(source.points, static_cast<float>(fineVoxel));
+  const Level fine(fineSource, target, fineVoxel, c.maxSourcePoints, c.numThreads);
+  const auto fitSample = evenSample(fineSource, c.maxFitPoints);
   out.fitSampleSize = fitSample.size();
   out.fineDistance = fineVoxel;
   const int threads = c.numThreads > 0 ? c.numThreads : omp_get_max_threads();
@@ -163,7 +164,7 @@ PoseVerification verifyPoses(const PointCloud& source, const PointCloud& target,
   std::vector<std::size_t> distinct;
   for (std::size_t i = 0; i < starts.size() && !cancelled; ++i) {
     const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](std::size_t j) {
-      return samePose(coarsePoses[j], coarsePoses[i], c.sameRotationDeg, c.sameTranslationFactor * c.voxelSize);
+      return posesWithin(coarsePoses[j], coarsePoses[i], c.sameRotationDeg, c.sameTranslationFactor * c.voxelSize);
     });
     if (!seen) distinct.push_back(i);
   }

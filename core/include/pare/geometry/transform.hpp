@@ -24,6 +24,10 @@ void transformInPlace(std::vector<Eigen::Vector3f>& points, const Eigen::Isometr
 
 /// @brief Rotation angle of T in degrees.
 [[nodiscard]] double rotationAngleDeg(const Eigen::Isometry3d& T);
+/// @brief True if @p a and @p b differ by less than @p maxRotationDeg (angle of a⁻¹ b) and
+///        their translations by less than @p maxTranslation [m].
+[[nodiscard]] bool posesWithin(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double maxRotationDeg,
+                               double maxTranslation);
 
 /// @brief A uniformly random rotation (quaternion method), deterministic from @p seed.
 [[nodiscard]] Eigen::Matrix3d randomRotation(std::uint64_t seed);
