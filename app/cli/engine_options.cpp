@@ -42,8 +42,8 @@ std::string engineOptionsHelp() {
   const IcpConfig i;
   return "engine options:\n"
          "  --engine NAME        parenet (learned, global), fpfh (FPFH + RANSAC, global) or icp\n"
-         "                       (local, from --init); default parenet when a model is bundled or\n"
-         "                       --weights/--config is given, else fpfh\n"
+         "                       (local, from --init); default fpfh, parenet when --weights or\n"
+         "                       --config is given\n"
          "  --weights FILE       parenet: model file (default: the bundled resources/models/\n"
          "                       parenet-3dmatch.pt, else parenet-3dmatch-5cm.pt; with --config,\n"
          "                       parenet-<config>.pt); 'random' = untrained seeded weights (speed\n"
@@ -138,13 +138,12 @@ std::shared_ptr<const ParenetModel> parenetModel(const Args& args) {
 }
 #endif
 
-/// Without --engine: PARE-Net when a model is bundled or a PARE-Net option (--weights, --config)
-/// is given, else FPFH.
+/// Without --engine: PARE-Net when a PARE-Net option (--weights, --config) is given, or when a
+/// model is bundled and kBundledModelIsDefault says it beats FPFH; else FPFH.
 std::string defaultEngineName([[maybe_unused]] const Args& args) {
 #ifdef PARE_WITH_TORCH
-  if (args.value("--weights") || args.value("--config") || !defaultIndoorModelFile(PARE_SOURCE_RESOURCES_DIR).empty()) {
-    return "parenet";
-  }
+  if (args.value("--weights") || args.value("--config")) return "parenet";
+  if (kBundledModelIsDefault && !defaultIndoorModelFile(PARE_SOURCE_RESOURCES_DIR).empty()) return "parenet";
 #endif
   return "fpfh";
 }

@@ -1,6 +1,7 @@
 // pare-workbench [SRC TGT] [--gt T.txt] [--engine parenet|fpfh|icp] [--weights FILE] [--run]
 // [--view overlay|side-by-side] [--screenshot FILE]: wiring only.
 
+#include <pare/resources.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
@@ -18,7 +19,8 @@
 namespace {
 
 /// --view, --weights and --engine become the session's view mode, model and default engine.
-/// Without --engine the default is PARE-Net when a model is bundled or given, else FPFH.
+/// Without --engine the default is PARE-Net when --weights is given, or when a model is bundled
+/// and pare::kBundledModelIsDefault; else FPFH.
 void applyOptions(pare::ui::MainWindow& window, pare::app::WorkbenchOptions& options) {
   pare::ui::Session& session = window.session();
   pare::ui::ViewConfig view = session.viewConfig();
@@ -27,9 +29,9 @@ void applyOptions(pare::ui::MainWindow& window, pare::app::WorkbenchOptions& opt
   pare::ui::EngineSettings engine = session.engineSettings();
   engine.parenet.weights = options.weights.toStdString();
   if (options.engine.isEmpty()) {
-    const bool haveModel = options.weights == QLatin1String("random") ||
-                           !pare::ui::parenetModelFile(engine.parenet).empty();
-    options.engine = haveModel ? QStringLiteral("parenet") : QStringLiteral("fpfh");
+    const bool useParenet = !options.weights.isEmpty() ||
+                            (pare::kBundledModelIsDefault && !pare::ui::parenetModelFile(engine.parenet).empty());
+    options.engine = useParenet ? QStringLiteral("parenet") : QStringLiteral("fpfh");
   }
   engine.engine = options.engine.toStdString();
   session.setEngineSettings(engine);

@@ -58,13 +58,14 @@ struct OptionSet {
                         QStringLiteral("T.txt")};
   QCommandLineOption engine{
       QStringLiteral("engine"),
-      QStringLiteral("engine of --run: parenet, fpfh or icp (default: parenet when a model is "
-                     "bundled or given, else fpfh)"),
+      QStringLiteral("engine of --run: parenet, fpfh or icp (default: fpfh, or parenet when "
+                     "--weights is given)"),
       QStringLiteral("parenet|fpfh|icp")};
   QCommandLineOption weights{
       QStringLiteral("weights"),
       QStringLiteral("PARE-Net model file (default: the bundled resources/models/"
-                     "parenet-3dmatch.pt); 'random' = untrained weights, for speed tests"),
+                     "parenet-3dmatch.pt, else parenet-3dmatch-5cm.pt); 'random' = untrained "
+                     "weights, for speed tests"),
       QStringLiteral("FILE")};
   QCommandLineOption run{QStringLiteral("run"),
                          QStringLiteral("run the engine (--engine) after loading")};

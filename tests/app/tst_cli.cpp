@@ -5,6 +5,7 @@
 #include <pare/io/transform_io.hpp>
 #ifdef PARE_WITH_TORCH
 #include <pare/learned/parenet.hpp>
+#include <pare/resources.hpp>
 #endif
 
 #include <QProcess>
@@ -62,7 +63,7 @@ private Q_SLOTS:
   void outputsAreCheckedFirstAndWrittenTogether();
   void transformOutputFollowsItsExtension();
   void evalWithoutPairsGivesExit2();
-  void defaultEngineFollowsTheBundledModel();
+  void bundledModelAndDefaultEngine();
 };
 
 void TestCli::helpForEveryVerb_data() {
@@ -263,12 +264,14 @@ void TestCli::evalWithoutPairsGivesExit2() {
 QTEST_GUILESS_MAIN(TestCli)
 #include "tst_cli.moc"
 
-void TestCli::defaultEngineFollowsTheBundledModel() {
+void TestCli::bundledModelAndDefaultEngine() {
 #ifndef PARE_WITH_TORCH
   QSKIP("built without LibTorch: pare has no PARE-Net engine");
 #else
-  // Without --engine, pare runs PARE-Net when a model is bundled (the 5 cm indoor model stands in
-  // for the 3dmatch one), else FPFH; an explicit --config needs its own model file.
+  // Without --engine, pare runs FPFH unless a PARE-Net option is given or the bundled model is
+  // declared the default (kBundledModelIsDefault, once it beats FPFH); `--engine parenet` finds
+  // the bundled model without --weights (the 5 cm indoor model stands in for the 3dmatch one);
+  // an explicit --config needs its own model file.
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
   QTemporaryDir resources;
   QVERIFY(QDir(resources.path()).mkpath("models"));
@@ -280,7 +283,11 @@ void TestCli::defaultEngineFollowsTheBundledModel() {
 
   const QString model = resources.filePath("models/parenet-3dmatch-5cm.pt");
   saveParenetModel(*makeParenetModel(parenetConfigByName("3dmatch-5cm")), model.toStdString());
-  r = runPare(pair, env);  // random weights: a wrong pose (exit 1) is fine, the engine is the point
+  // Random weights: a wrong pose (exit 1) is fine, the engine and the model are the point.
+  r = runPare(pair, env);
+  const char* expected = pare::kBundledModelIsDefault ? "engine: parenet" : "engine: fpfh";
+  QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains(expected), qPrintable(r.out + r.err));
+  r = runPare(pair + QStringList{"--engine", "parenet"}, env);
   QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains("engine: parenet"), qPrintable(r.out + r.err));
   QVERIFY2(r.out.contains("note: model " + model + ", config 3dmatch-5cm"), qPrintable(r.out));
 

@@ -21,4 +21,11 @@ namespace pare {
 ///        The model file records its configuration, so the caller needs no config name.
 [[nodiscard]] std::filesystem::path defaultIndoorModelFile(const std::filesystem::path& sourceFallback = {});
 
+/// @brief Whether a bundled indoor model makes PARE-Net the engine `pare` and the workbench use
+///        when none is named. False while the bundled model registers fewer of the real
+///        validation pairs than FPFH (resources/models/MODEL_CARD.md): it ships so that
+///        `--engine parenet` works without `--weights`, but FPFH stays the default. --weights or
+///        --config still select PARE-Net.
+inline constexpr bool kBundledModelIsDefault = false;
+
 }  // namespace pare

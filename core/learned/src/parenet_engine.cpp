@@ -155,11 +155,14 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
                             v.fineDistance};
   const int h = hypothesisOf[best.start];
   if (h >= 0) r.winningHypothesis = h;
-  char note[300];
+  char rival[64];
+  if (runnerUp == v.poses.end()) std::snprintf(rival, sizeof rival, "no clearly different pose fits");
+  else std::snprintf(rival, sizeof rival, "the best clearly different pose %.1f %%", 100.0 * runnerUp->fitness);
+  char note[320];
   std::snprintf(note, sizeof note,
                 "ICP verification: %zu distinct poses from %zu starts; the best fit (%.1f %% of the source within "
-                "%.3g m; the best clearly different pose %.1f %%) refines %s",
-                v.poses.size(), starts.size(), 100.0 * best.fitness, v.fineDistance, 100.0 * r.fitCheck->runnerUpFitness,
+                "%.3g m; %s) refines %s",
+                v.poses.size(), starts.size(), 100.0 * best.fitness, v.fineDistance, rival,
                 h < 0 ? "the LGR pose"
                       : ("hypothesis " + std::to_string(h) + " (rank " + std::to_string(rankOf[best.start] + 1) +
                          " by LGR inliers)").c_str());
