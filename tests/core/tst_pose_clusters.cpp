@@ -51,6 +51,7 @@ private Q_SLOTS:
   void confidenceWithoutHypothesesUsesFitness();
   void confidenceUnknownWithoutTransform();
   void fitCheckOutranksTheVotes();
+  void runnerUpFollowsTheFitCheck();
 };
 
 void TestPoseClusters::emptyInputGivesNoCluster() {
@@ -205,6 +206,23 @@ void TestPoseClusters::fitCheckOutranksTheVotes() {
   QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
   result.fitCheck = pare::PoseFitCheck{0.7, 0.0, 1, 0.02};  // every start converged to one pose
   QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::High);
+}
+
+void TestPoseClusters::runnerUpFollowsTheFitCheck() {
+  // Three voted poses; the votes rank hypothesis 1's pose second, the fit check names 2's.
+  pare::RegistrationResult result;
+  result.hypotheses = {hypothesis(0.0, 0.0, 100), hypothesis(90.0, 1.0, 80), hypothesis(30.0, 0.5, 10)};
+  result.winningHypothesis = 0;
+  const auto clusters = pare::eval::clusterHypotheses(result.hypotheses);
+  const auto ambiguity = pare::eval::findAmbiguity(clusters, 0);
+  QCOMPARE(pare::eval::runnerUpHypothesis(result, ambiguity, clusters), 1);  // by the votes
+  QCOMPARE(pare::eval::runnerUpHypothesis(result, std::nullopt, clusters), -1);
+  result.fitCheck = pare::PoseFitCheck{0.5, 0.3, 3, 0.02, 2};
+  QCOMPARE(pare::eval::runnerUpHypothesis(result, ambiguity, clusters), 2);  // by the fits
+  result.fitCheck = pare::PoseFitCheck{0.5, 0.0, 1, 0.02, -1};  // no clearly different pose fits
+  QCOMPARE(pare::eval::runnerUpHypothesis(result, ambiguity, clusters), -1);
+  result.fitCheck = pare::PoseFitCheck{0.5, 0.3, 3, 0.02, 7};  // out of range: none, not a crash
+  QCOMPARE(pare::eval::runnerUpHypothesis(result, ambiguity, clusters), -1);
 }
 
 QTEST_GUILESS_MAIN(TestPoseClusters)

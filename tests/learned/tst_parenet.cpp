@@ -71,6 +71,7 @@ private Q_SLOTS:
   void engineFromRawPointsMatchesReference();
   void groundTruthIsNeverAnInput();
   void objectTooSmallForTheModelIsAClearError();
+  void verificationNamesItsRunnerUp();
 };
 
 void TestParenet::parameterCounts_data() {
@@ -264,6 +265,25 @@ void TestParenet::objectTooSmallForTheModelIsAClearError() {
                  m.contains("0.05 m input voxel") && m.contains("fpfh"),
              e.what());
   }
+}
+
+void TestParenet::verificationNamesItsRunnerUp() {
+  // With the verification on, the fit check names the hypothesis behind the runner-up pose (the
+  // workbench's "Show runner-up"): present exactly when a clearly different pose fits at all.
+  PARE_REQUIRE_FIXTURES("3dmatch/weights");
+  const auto dir = test::sharedDir() / "3dmatch-demo-geotr";
+  if (!std::filesystem::exists(dir)) QSKIP("demo pair absent");
+  auto src = std::make_shared<PointCloud>(), ref = std::make_shared<PointCloud>();
+  src->points = toVec(learned::loadNpyTensor(dir / "src.npy").to(torch::kFloat32));
+  ref->points = toVec(learned::loadNpyTensor(dir / "ref.npy").to(torch::kFloat32));
+  const RegistrationResult r = ParenetEngine(fixtureModel("3dmatch")).run({src, ref, Eigen::Isometry3d::Identity()});
+  QVERIFY(r.fitCheck.has_value());
+  const PoseFitCheck& f = *r.fitCheck;
+  QVERIFY2(f.runnerUpFitness > 0.0 && f.distinctPoses > 1, "the demo pair has more than one distinct refined pose");
+  QVERIFY(f.runnerUpFitness <= f.fitness);
+  QVERIFY2(f.runnerUpHypothesis >= 0 && static_cast<std::size_t>(f.runnerUpHypothesis) < r.hypotheses.size(),
+           qPrintable(QString::number(f.runnerUpHypothesis)));
+  QVERIFY(f.runnerUpHypothesis != r.winningHypothesis);
 }
 
 QTEST_APPLESS_MAIN(TestParenet)

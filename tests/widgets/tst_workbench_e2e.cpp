@@ -244,14 +244,13 @@ void TestWorkbenchE2e::workspaceRestoresTheSession() {
 void TestWorkbenchE2e::runnerUpButtonPreviewsTheSecondPose() {
   auto& session = window_->session();
   auto* button = child<QPushButton>("showRunnerUp");
-  if (!session.ambiguity() || session.ambiguity()->runnerUpCluster < 0) {
+  const int expected =
+      pare::eval::runnerUpHypothesis(*session.result(), session.ambiguity(), session.poseClusters());
+  if (expected < 0) {
     QVERIFY(!button->isEnabled());
     QSKIP("this run found a single candidate pose");
   }
   button->click();
-  const int expected =
-      session.poseClusters()[static_cast<std::size_t>(session.ambiguity()->runnerUpCluster)]
-          .representative;
   QCOMPARE(session.previewHypothesis(), expected);
   qInfo("runner-up pose has %.0f%% of the winner's support", 100.0 * session.ambiguity()->ratio);
 }

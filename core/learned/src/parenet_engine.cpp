@@ -106,6 +106,24 @@ void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
 constexpr double kDistinctDeg = 5.0;
 constexpr double kDistinctVoxels = 4.0;
 
+/// The hypothesis to show for a refined pose: @p start's own when it has one, else (the start was
+/// the LGR pose) the hypothesis nearest to @p T among those within the distinct-pose limits; -1
+/// when none is.
+int hypothesisNear(const RegistrationResult& r, int start, const Eigen::Isometry3d& T, double v0) {
+  if (start >= 0) return start;
+  int nearest = -1;
+  double nearestDeg = kDistinctDeg;
+  for (std::size_t i = 0; i < r.hypotheses.size(); ++i) {
+    const Eigen::Isometry3d& H = r.hypotheses[i].T_target_source;
+    if (!posesWithin(H, T, kDistinctDeg, kDistinctVoxels * v0)) continue;
+    const double deg = rotationAngleDeg(H.inverse() * T);
+    if (nearest < 0 || deg < nearestDeg) {
+      nearest = static_cast<int>(i);
+      nearestDeg = deg;
+    }
+  }
+  return nearest;
+}
 
 /// Hypothesis verification (ParenetEngineConfig::verifyWithIcp). Returns false when cancelled.
 bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const ParenetEngineConfig& ec,
@@ -152,7 +170,8 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
     return !posesWithin(x.T_target_source, best.T_target_source, kDistinctDeg, kDistinctVoxels * v0);
   });
   r.fitCheck = PoseFitCheck{best.fitness, runnerUp == v.poses.end() ? 0.0 : runnerUp->fitness, v.poses.size(),
-                            v.fineDistance};
+                            v.fineDistance, -1};
+  if (runnerUp != v.poses.end()) r.fitCheck->runnerUpHypothesis = hypothesisNear(r, hypothesisOf[runnerUp->start], runnerUp->T_target_source, v0);
   const int h = hypothesisOf[best.start];
   if (h >= 0) r.winningHypothesis = h;
   char rival[64];

@@ -121,6 +121,21 @@ std::string ambiguityWarning(const RegistrationResult& result, const std::option
   return ambiguity ? ambiguityWarning(*ambiguity) : std::string();
 }
 
+int runnerUpHypothesis(const RegistrationResult& result, const std::optional<PoseAmbiguity>& ambiguity,
+                       const std::vector<PoseCluster>& clusters) {
+  if (result.fitCheck && result.fitCheck->fitness > 0.0) {
+    const int h = result.fitCheck->runnerUpHypothesis;
+    const bool valid = result.fitCheck->runnerUpFitness > 0.0 && h >= 0 &&
+                       static_cast<std::size_t>(h) < result.hypotheses.size();
+    return valid ? h : -1;
+  }
+  if (!ambiguity || ambiguity->runnerUpCluster < 0 ||
+      static_cast<std::size_t>(ambiguity->runnerUpCluster) >= clusters.size()) {
+    return -1;
+  }
+  return clusters[static_cast<std::size_t>(ambiguity->runnerUpCluster)].representative;
+}
+
 const char* toString(ConfidenceLevel level) noexcept {
   switch (level) {
     case ConfidenceLevel::Low:

@@ -92,7 +92,8 @@ std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& o
   if (r.fitCheck) {
     o << ",\n  \"fit_check\": {\"fitness\": " << num(r.fitCheck->fitness)
       << ", \"runner_up_fitness\": " << num(r.fitCheck->runnerUpFitness)
-      << ", \"distinct_poses\": " << r.fitCheck->distinctPoses << ", \"distance_m\": " << num(r.fitCheck->distance) << "}";
+      << ", \"distinct_poses\": " << r.fitCheck->distinctPoses << ", \"distance_m\": " << num(r.fitCheck->distance)
+      << ", \"runner_up_hypothesis\": " << r.fitCheck->runnerUpHypothesis << "}";
   }
   o
     << ",\n  \"total_seconds\": " << num(r.totalSeconds()) << ",\n  \"timings\": {";

@@ -36,7 +36,9 @@ ShowRunnerUpAction::ShowRunnerUpAction(QAction& action, MainWindow& window,
   action.setEnabled(false);
   connect(&action, &QAction::triggered, &panel, &HypothesisPanel::showRunnerUp);
   connect(&session, &Session::resultChanged, &action, [&action, &session] {
-    action.setEnabled(session.ambiguity() && session.ambiguity()->runnerUpCluster >= 0);
+    const RegistrationResult* r = session.result();
+    action.setEnabled(r != nullptr &&
+                      eval::runnerUpHypothesis(*r, session.ambiguity(), session.poseClusters()) >= 0);
   });
 }
 

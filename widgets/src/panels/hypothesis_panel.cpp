@@ -105,12 +105,12 @@ bool HypothesisPanel::acceptSelected() {
 }
 
 bool HypothesisPanel::showRunnerUp() {
-  const auto& ambiguity = session_.ambiguity();
-  if (!ambiguity || ambiguity->runnerUpCluster < 0) {
+  const RegistrationResult* result = session_.result();
+  const int h = result ? eval::runnerUpHypothesis(*result, session_.ambiguity(), session_.poseClusters()) : -1;
+  if (h < 0) {
     return false;
   }
-  const auto& clusters = session_.poseClusters();
-  selectHypothesis(clusters[static_cast<std::size_t>(ambiguity->runnerUpCluster)].representative);
+  selectHypothesis(h);
   return true;
 }
 
@@ -150,8 +150,10 @@ void HypothesisPanel::refreshSummary() {
       result != nullptr ? QString::fromStdString(eval::ambiguityWarning(*result, ambiguity)) : QString();
   warning_->setText(warning);
   warning_->setVisible(!warning.isEmpty());
-  runnerUp_->setVisible(ambiguity.has_value() && ambiguity->runnerUpCluster >= 0);
-  runnerUp_->setEnabled(ambiguity.has_value() && ambiguity->runnerUpCluster >= 0);
+  const bool haveRunnerUp =
+      result != nullptr && eval::runnerUpHypothesis(*result, ambiguity, session_.poseClusters()) >= 0;
+  runnerUp_->setVisible(haveRunnerUp);
+  runnerUp_->setEnabled(haveRunnerUp);
   QStringList parts;
   const auto& clusters = session_.poseClusters();
   for (std::size_t c = 0; c < clusters.size() && c < kPosesInSummary; ++c) {

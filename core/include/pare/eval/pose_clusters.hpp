@@ -82,6 +82,14 @@ struct ConfidenceConfig {
                                            const std::optional<PoseAmbiguity>& ambiguity,
                                            const ConfidenceConfig& config = {});
 
+/// @brief The hypothesis to show as the runner-up pose: with a fit check, the one behind its
+///        best clearly different pose (PoseFitCheck::runnerUpHypothesis; -1 when no such pose
+///        fits); else the representative of @p ambiguity's runner-up cluster; -1 when none.
+///        Agrees with ambiguityWarning(): both judge by the fits when there are fits.
+[[nodiscard]] int runnerUpHypothesis(const RegistrationResult& result,
+                                     const std::optional<PoseAmbiguity>& ambiguity,
+                                     const std::vector<PoseCluster>& clusters);
+
 /// @brief A confidence indicator needing no ground truth.
 struct Confidence {
   ConfidenceLevel level = ConfidenceLevel::Unknown;

@@ -64,6 +64,8 @@ struct PoseFitCheck {
                                  ///< voxels away); 0 when there is none
   std::size_t distinctPoses = 0; ///< distinct refined poses, the chosen one included
   double distance = 0.0;         ///< [m]
+  int runnerUpHypothesis = -1;   ///< index into hypotheses of the start refined into the runner-up
+                                 ///< pose (else the hypothesis nearest to it); -1 when there is none
 };
 
 struct RegistrationResult {
