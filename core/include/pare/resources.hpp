@@ -22,10 +22,10 @@ namespace pare {
 [[nodiscard]] std::filesystem::path defaultIndoorModelFile(const std::filesystem::path& sourceFallback = {});
 
 /// @brief Whether a bundled indoor model makes PARE-Net the engine `pare` and the workbench use
-///        when none is named. False while the bundled model registers fewer of the real
-///        validation pairs than FPFH (resources/models/MODEL_CARD.md): it ships so that
-///        `--engine parenet` works without `--weights`, but FPFH stays the default. --weights or
-///        --config still select PARE-Net.
+///        when none is named. False while a bundled model would register fewer of the real
+///        validation pairs than FPFH (resources/models/MODEL_CARD.md): `--engine parenet` finds
+///        a bundled model without `--weights` either way, and --weights or --config select
+///        PARE-Net either way.
 inline constexpr bool kBundledModelIsDefault = false;
 
 }  // namespace pare

@@ -106,11 +106,11 @@ void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
 constexpr double kDistinctDeg = 5.0;
 constexpr double kDistinctVoxels = 4.0;
 
-/// The hypothesis to show for a refined pose: @p start's own when it has one, else (the start was
-/// the LGR pose) the hypothesis nearest to @p T among those within the distinct-pose limits; -1
-/// when none is.
-int hypothesisNear(const RegistrationResult& r, int start, const Eigen::Isometry3d& T, double v0) {
-  if (start >= 0) return start;
+/// The hypothesis to show for a refined pose @p T: the hypothesis its start came from when there
+/// is one (@p startHypothesis >= 0), else (the start was the LGR pose) the hypothesis nearest to
+/// @p T among those within the distinct-pose limits; -1 when none is.
+int hypothesisNear(const RegistrationResult& r, int startHypothesis, const Eigen::Isometry3d& T, double v0) {
+  if (startHypothesis >= 0) return startHypothesis;
   int nearest = -1;
   double nearestDeg = kDistinctDeg;
   for (std::size_t i = 0; i < r.hypotheses.size(); ++i) {
@@ -171,7 +171,9 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   });
   r.fitCheck = PoseFitCheck{best.fitness, runnerUp == v.poses.end() ? 0.0 : runnerUp->fitness, v.poses.size(),
                             v.fineDistance, -1};
-  if (runnerUp != v.poses.end()) r.fitCheck->runnerUpHypothesis = hypothesisNear(r, hypothesisOf[runnerUp->start], runnerUp->T_target_source, v0);
+  if (runnerUp != v.poses.end()) {
+    r.fitCheck->runnerUpHypothesis = hypothesisNear(r, hypothesisOf[runnerUp->start], runnerUp->T_target_source, v0);
+  }
   const int h = hypothesisOf[best.start];
   if (h >= 0) r.winningHypothesis = h;
   char rival[64];
