@@ -244,8 +244,7 @@ void TestWorkbenchE2e::workspaceRestoresTheSession() {
 void TestWorkbenchE2e::runnerUpButtonPreviewsTheSecondPose() {
   auto& session = window_->session();
   auto* button = child<QPushButton>("showRunnerUp");
-  const int expected =
-      pare::eval::runnerUpHypothesis(*session.result(), session.ambiguity(), session.poseClusters());
+  const int expected = session.runnerUpHypothesis();
   if (expected < 0) {
     QVERIFY(!button->isEnabled());
     QSKIP("this run found a single candidate pose");

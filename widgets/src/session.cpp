@@ -255,6 +255,11 @@ const std::vector<eval::PoseCluster>& Session::poseClusters() const noexcept { r
 const std::optional<eval::PoseAmbiguity>& Session::ambiguity() const noexcept { return d_->ambiguity; }
 const eval::PoseClusterConfig& Session::clusterConfig() const noexcept { return d_->clusterConfig; }
 
+int Session::runnerUpHypothesis() const {
+  const RegistrationResult* current = result();
+  return current != nullptr ? eval::runnerUpHypothesis(*current, d_->ambiguity, d_->clusters) : -1;
+}
+
 eval::Confidence Session::confidence() const {
   const RegistrationResult* current = result();
   return current != nullptr ? eval::estimateConfidence(*current, d_->ambiguity) : eval::Confidence{};

@@ -36,9 +36,7 @@ ShowRunnerUpAction::ShowRunnerUpAction(QAction& action, MainWindow& window,
   action.setEnabled(false);
   connect(&action, &QAction::triggered, &panel, &HypothesisPanel::showRunnerUp);
   connect(&session, &Session::resultChanged, &action, [&action, &session] {
-    const RegistrationResult* r = session.result();
-    action.setEnabled(r != nullptr &&
-                      eval::runnerUpHypothesis(*r, session.ambiguity(), session.poseClusters()) >= 0);
+    action.setEnabled(session.runnerUpHypothesis() >= 0);
   });
 }
 

@@ -105,8 +105,7 @@ bool HypothesisPanel::acceptSelected() {
 }
 
 bool HypothesisPanel::showRunnerUp() {
-  const RegistrationResult* result = session_.result();
-  const int h = result ? eval::runnerUpHypothesis(*result, session_.ambiguity(), session_.poseClusters()) : -1;
+  const int h = session_.runnerUpHypothesis();
   if (h < 0) {
     return false;
   }
@@ -150,8 +149,7 @@ void HypothesisPanel::refreshSummary() {
       result != nullptr ? QString::fromStdString(eval::ambiguityWarning(*result, ambiguity)) : QString();
   warning_->setText(warning);
   warning_->setVisible(!warning.isEmpty());
-  const bool haveRunnerUp =
-      result != nullptr && eval::runnerUpHypothesis(*result, ambiguity, session_.poseClusters()) >= 0;
+  const bool haveRunnerUp = session_.runnerUpHypothesis() >= 0;
   runnerUp_->setVisible(haveRunnerUp);
   runnerUp_->setEnabled(haveRunnerUp);
   QStringList parts;

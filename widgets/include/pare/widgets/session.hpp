@@ -105,6 +105,8 @@ public:
   [[nodiscard]] const std::vector<eval::PoseCluster>& poseClusters() const noexcept;
   /// @brief Winner vs runner-up; empty without hypotheses.
   [[nodiscard]] const std::optional<eval::PoseAmbiguity>& ambiguity() const noexcept;
+  /// @brief The hypothesis *Show runner-up* previews (eval::runnerUpHypothesis); -1 when none.
+  [[nodiscard]] int runnerUpHypothesis() const;
   /// @brief Ground-truth-free confidence of the result; Unknown without one.
   [[nodiscard]] eval::Confidence confidence() const;
   [[nodiscard]] const eval::PoseClusterConfig& clusterConfig() const noexcept;
