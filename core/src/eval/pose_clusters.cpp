@@ -110,9 +110,17 @@ std::string ambiguityWarning(const PoseAmbiguity& ambiguity) {
          " of the winner's support \u2014 symmetric scene?";
 }
 
+namespace {
+/// Whether the result's fit check, not its hypotheses' votes, decides the warning, the runner-up
+/// and the confidence (the three must agree).
+bool judgedByFits(const RegistrationResult& result) {
+  return result.fitCheck && result.fitCheck->fitness > 0.0;
+}
+}  // namespace
+
 std::string ambiguityWarning(const RegistrationResult& result, const std::optional<PoseAmbiguity>& ambiguity,
                              const ConfidenceConfig& config) {
-  if (result.fitCheck && result.fitCheck->fitness > 0.0) {
+  if (judgedByFits(result)) {
     const double ratio = result.fitCheck->runnerUpFitness / result.fitCheck->fitness;
     if (ratio < config.ambiguousFitRatio) return {};
     return "ambiguous: a clearly different pose fits the clouds " + percent(ratio) +
@@ -123,7 +131,7 @@ std::string ambiguityWarning(const RegistrationResult& result, const std::option
 
 int runnerUpHypothesis(const RegistrationResult& result, const std::optional<PoseAmbiguity>& ambiguity,
                        const std::vector<PoseCluster>& clusters) {
-  if (result.fitCheck && result.fitCheck->fitness > 0.0) {
+  if (judgedByFits(result)) {
     const int h = result.fitCheck->runnerUpHypothesis;
     const bool valid = result.fitCheck->runnerUpFitness > 0.0 && h >= 0 &&
                        static_cast<std::size_t>(h) < result.hypotheses.size();
@@ -156,7 +164,7 @@ Confidence estimateConfidence(const RegistrationResult& result,
   Confidence out;
   out.numInliers = result.numInliers;
   bool ambiguous = ambiguity && ambiguity->ambiguous;
-  if (result.fitCheck && result.fitCheck->fitness > 0.0) {
+  if (judgedByFits(result)) {
     // The clouds themselves judged the candidates: that outranks the hypotheses' votes.
     out.runnerUpRatio = result.fitCheck->runnerUpFitness / result.fitCheck->fitness;
     ambiguous = *out.runnerUpRatio >= config.ambiguousFitRatio;
