@@ -1,50 +1,59 @@
 #!/usr/bin/env bash
 # Goes on with the PARE-Net training run on any machine, fresh or not:
-#   1. makes the simulated data when it is absent (training scenes 0..SCENES-1, two processes;
-#      monitor scenes 500-502, which training never sees);
+#   1. makes the simulated data that is absent. Training scenes 0-499 come in four chunks
+#      (sim-0: scenes 0-99, sim-100: 100-199, sim-200: 200-349, sim-350: 350-499); the first two
+#      are made before training starts (two processes, about 15 min on 2 cores), the others
+#      afterwards in the background at nice 19, where they only use the cycles the trainer leaves
+#      idle (measured: 11 s per scene, the trainer's step time unchanged). Monitor scenes 500-502,
+#      which training never sees, are made with the first two;
 #   2. resumes RUN when it holds a checkpoint, else starts it from training/parenet-3dmatch-5cm-wip.pt
-#      (random weights when that file is absent).
+#      (random weights when that file is absent). It trains on every chunk that is complete; run
+#      the script again once the background chunks are done to train on them too.
 # Usage: training/resume.sh [extra pare train options]   (runs in the foreground; use nohup)
 # Environment: PARE (the pare binary; default build/app/pare), WORK (where data and the run go;
-# default ../runs beside the checkout), RUN (default run), SCENES (default 200, at most 500),
-# ITERATIONS (default 100000).
+# default ../runs beside the checkout), RUN (default run), ITERATIONS (default 100000).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 pare=${PARE:-$here/../build/app/pare}
 work=${WORK:-$here/../../runs}
 run=${RUN:-run}
-scenes=${SCENES:-200}
 iterations=${ITERATIONS:-100000}
 [[ -x $pare ]] || { echo "resume.sh: no pare binary at $pare (build first, or set PARE)" >&2; exit 2; }
-((scenes >= 2 && scenes <= 500)) || { echo "resume.sh: SCENES must be 2..500 (500+ are held out)" >&2; exit 2; }
 mkdir -p "$work"
 cd "$work"
 
-# Two halves in parallel, one core each (pare sim is deterministic: the same scenes every time).
-half=$((scenes / 2))
-make_scenes() {  # first count dir
+# make_scenes FIRST COUNT DIR [NICE]: pare sim is deterministic, so a chunk is the same on every
+# machine. A lock keeps a second copy of this script from wiping a chunk that is being made.
+make_scenes() {
   [[ -f $3/pairs.txt ]] && return 0
+  exec 9> "$3.lock"
+  flock -n 9 || { echo "resume.sh: $3 is being made by another process; not waiting for it" >&2; return 0; }
   rm -rf "$3"
-  OMP_NUM_THREADS=1 "$pare" sim --scenes "$2" --first-scene "$1" --out "$3" --quiet > "$3.log" 2>&1 ||
+  OMP_NUM_THREADS=1 nice -n "${4:-0}" "$pare" sim --scenes "$2" --first-scene "$1" --out "$3" --quiet > "$3.log" 2>&1 ||
     { echo "resume.sh: pare sim for $3 failed, see $work/$3.log" >&2; return 1; }
 }
-make_scenes 0 "$half" sim-a-$scenes & a=$!
-make_scenes "$half" $((scenes - half)) sim-b-$scenes & b=$!
-make_scenes 500 3 simheld & c=$!
+make_scenes 0 100 sim-0 & a=$!
+make_scenes 100 100 sim-100 & b=$!
 wait $a
 wait $b
-wait $c
+( make_scenes 500 3 simheld )
+( make_scenes 200 150 sim-200 19 && make_scenes 350 150 sim-350 19 ) < /dev/null > /dev/null 2>&1 &
 
 # The monitor: 24 unseen pairs with overlap > 0.3 (every third), evaluated with the validation.
 if [[ ! -f simheld/sub.txt ]]; then
   awk '!/^#/ && NF > 4 && $4 > 0.3 { if (n++ % 3 == 0 && k++ < 24) print }' simheld/pairs.txt > simheld/sub.txt
 fi
 
+data=()
+for d in sim-0 sim-100 sim-200 sim-350; do
+  if [[ -f $d/pairs.txt ]]; then data+=("$d"); fi
+done
+echo "resume.sh: training on ${data[*]}"
 init=()
 if [[ ! -f $run/checkpoint.state && -f $here/parenet-3dmatch-5cm-wip.pt ]]; then
   init=(--init "$here/parenet-3dmatch-5cm-wip.pt")
 fi
-exec nice -n 3 "$pare" train --config 3dmatch-5cm --data sim-a-$scenes sim-b-$scenes "${init[@]}" --out "$run" \
+exec nice -n 3 "$pare" train --config 3dmatch-5cm "${data[@]}" "${init[@]}" --out "$run" \
   --lr 5e-4 --backbone-coarse 1 --accumulate 4 --epoch 3800 --ema 0.995 --iterations "$iterations" \
   --validate "$here/real_pairs.txt" --monitor simheld/sub.txt --validate-every 100 --checkpoint-every 10 \
   --threads 2 "$@"
