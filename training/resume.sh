@@ -8,7 +8,8 @@
 #      which training never sees, are made with the first two;
 #   2. resumes RUN when it holds a checkpoint, else starts it from training/parenet-3dmatch-5cm-wip.pt
 #      (random weights when that file is absent). It trains on every chunk that is complete; run
-#      the script again once the background chunks are done to train on them too.
+#      the script again once the background chunks are done to train on them too. Do not move or
+#      delete a chunk while the trainer runs: it reads the fragments as it draws them.
 # Usage: training/resume.sh [extra pare train options]   (runs in the foreground; use nohup)
 # Environment: PARE (the pare binary; default build/app/pare), WORK (where data and the run go;
 # default ../runs beside the checkout), RUN (default run), ITERATIONS (default 100000).
@@ -23,14 +24,17 @@ mkdir -p "$work"
 cd "$work"
 
 # make_scenes FIRST COUNT DIR [NICE]: pare sim is deterministic, so a chunk is the same on every
-# machine. A lock keeps a second copy of this script from wiping a chunk that is being made.
+# machine. pare sim rewrites pairs.txt every 10 scenes, so DIR/complete (written here when it
+# succeeds) marks a finished chunk; an unfinished one is made again. A lock keeps a second copy of
+# this script from wiping a chunk that is being made.
 make_scenes() {
-  [[ -f $3/pairs.txt ]] && return 0
+  [[ -f $3/complete ]] && return 0
   exec 9> "$3.lock"
   flock -n 9 || { echo "resume.sh: $3 is being made by another process; not waiting for it" >&2; return 0; }
   rm -rf "$3"
   OMP_NUM_THREADS=1 nice -n "${4:-0}" "$pare" sim --scenes "$2" --first-scene "$1" --out "$3" --quiet > "$3.log" 2>&1 ||
     { echo "resume.sh: pare sim for $3 failed, see $work/$3.log" >&2; return 1; }
+  touch "$3/complete"
 }
 make_scenes 0 100 sim-0 & a=$!
 make_scenes 100 100 sim-100 & b=$!
@@ -46,7 +50,7 @@ fi
 
 data=()
 for d in sim-0 sim-100 sim-200 sim-350; do
-  if [[ -f $d/pairs.txt ]]; then data+=("$d"); fi
+  if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
 echo "resume.sh: training on ${data[*]}"
 init=()
