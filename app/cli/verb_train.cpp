@@ -6,6 +6,7 @@
 #include <pare/error.hpp>
 #include <pare/learned/trainer.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -51,7 +52,30 @@ const char* kHelp =
     "  --seed S               default 7351\n"
     "  --threads N            default: all cores\n"
     "  --quiet                no per-iteration lines\n\n"
-    "Stop any time (Ctrl-C): the next run with the same --out resumes from the last checkpoint.\n";
+    "Stop any time with Ctrl-C or `kill` (SIGINT or SIGTERM): the run finishes the step it is in,\n"
+    "validates, writes a checkpoint and last.pt, and exits with 128 + the signal (130, 143); a\n"
+    "second signal ends it at once. The next run with the same --out resumes from the last\n"
+    "checkpoint. (A background job of a non-interactive shell ignores SIGINT; use kill.)\n";
+
+// The signal that asked the run to stop (0: none). A handler only sets it; the iteration callback
+// reads it, so the stop happens between steps, with a checkpoint.
+volatile std::sig_atomic_t gStopSignal = 0;
+
+extern "C" void requestStop(int signal) { gStopSignal = signal; }
+
+// SA_RESETHAND: the handler runs once, so a second Ctrl-C ends the process at once. A signal
+// that is ignored on entry (SIGINT in a shell's background job) stays ignored, as shells expect.
+void catchStopSignals() {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    struct sigaction old{};
+    if (sigaction(signal, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
+    struct sigaction action{};
+    action.sa_handler = requestStop;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(signal, &action, nullptr);
+  }
+}
 
 std::string hms(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
@@ -121,6 +145,12 @@ int runTrain(const std::vector<std::string>& argv) {
   TrainerCallbacks cb;
   cb.onMessage = [](const std::string& m) { std::printf("pare train: %s\n", m.c_str()); std::fflush(stdout); };
   cb.onIteration = [quiet](const TrainerIteration& r) {
+    if (const int signal = gStopSignal; signal != 0) {
+      std::printf("pare train: %s received; stopping after iteration %ld\n", signal == SIGINT ? "SIGINT" : "SIGTERM",
+                  r.iteration);
+      std::fflush(stdout);
+      return false;
+    }
     if (!quiet) {
       char aux[64] = "";
       if (r.coarseBackbone > 0.0) std::snprintf(aux, sizeof aux, " backbone %.4f/%.2f", r.coarseBackbone, r.coarseBackbonePrecision);
@@ -140,10 +170,11 @@ int runTrain(const std::vector<std::string>& argv) {
                 v.medianTe, v.medianSeconds, v.best ? "  [best]" : "");
     std::fflush(stdout);
   };
+  catchStopSignals();
   const TrainingSummary s = trainParenet(c, cb);
   std::printf("trained iterations %ld..%ld; model %s\n", s.firstIteration, s.lastIteration,
               (c.outDir / "last.pt").string().c_str());
-  return 0;
+  return s.stopped && gStopSignal != 0 ? 128 + gStopSignal : 0;
 }
 
 }  // namespace pare::cli

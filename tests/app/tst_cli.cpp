@@ -12,7 +12,9 @@
 #include <QRegularExpression>
 #include <QTemporaryDir>
 
+#include <csignal>
 #include <fstream>
+#include <iomanip>
 
 using namespace pare;
 
@@ -64,6 +66,8 @@ private Q_SLOTS:
   void transformOutputFollowsItsExtension();
   void evalWithoutPairsGivesExit2();
   void bundledModelAndDefaultEngine();
+  void trainStopsCleanlyOnSignal_data();
+  void trainStopsCleanlyOnSignal();
 };
 
 void TestCli::helpForEveryVerb_data() {
@@ -296,5 +300,63 @@ void TestCli::bundledModelAndDefaultEngine() {
   QVERIFY2(r.err.contains("parenet-3dmatch.pt is absent"), qPrintable(r.err));
   r = runPare(pair + QStringList{"--engine", "fpfh"}, env);
   QVERIFY2(r.exitCode == 0 && r.out.contains("engine: fpfh"), qPrintable(r.out + r.err));
+#endif
+}
+
+void TestCli::trainStopsCleanlyOnSignal_data() {
+  QTest::addColumn<int>("signal");
+  QTest::newRow("SIGTERM (kill)") << int{SIGTERM};
+  QTest::newRow("SIGINT (Ctrl-C)") << int{SIGINT};
+}
+
+void TestCli::trainStopsCleanlyOnSignal() {
+#ifndef PARE_WITH_TORCH
+  QSKIP("built without LibTorch: pare has no trainer");
+#else
+  // Someone stops a long run with Ctrl-C or kill: it ends after the step it is in, with a
+  // checkpoint of that step (not only the last periodic one, here never reached) and last.pt,
+  // exits with 128 + the signal, and the next run resumes from that step.
+  QFETCH(int, signal);
+  QTemporaryDir dir;
+  const auto sample = test::resourcesDir() / "sample";
+  const Eigen::Isometry3d gt = io::readTransform(sample / "gt.npy");
+  const QString pairs = dir.filePath("pairs.txt");
+  {
+    std::ofstream f(pairs.toStdString());
+    f << (sample / "src.npy").string() << ' ' << (sample / "ref.npy").string() << " demo" << std::setprecision(17);
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) f << ' ' << gt.matrix()(r, c);
+    }
+    f << '\n';
+  }
+  const QString run = dir.filePath("run");
+  const QStringList train{"train", "--config", "3dmatch-5cm", pairs, "--out", run, "--checkpoint-every", "1000", "--threads", "1"};
+  QProcess p;
+  // A background job inherits an ignored SIGINT (which pare then keeps ignoring); the test
+  // decides the child's disposition itself.
+  p.setChildProcessModifier([] { std::signal(SIGINT, SIG_DFL); });
+  p.start(PARE_CLI, train + QStringList{"--iterations", "1000"});
+  QVERIFY(p.waitForStarted());
+  QByteArray out;
+  while (!out.contains("[2/1000]") && p.waitForReadyRead(300000)) out += p.readAllStandardOutput();
+  QVERIFY2(out.contains("[2/1000]"), out.constData());
+  QCOMPARE(::kill(static_cast<pid_t>(p.processId()), signal), 0);
+  QVERIFY(p.waitForFinished(300000));
+  out += p.readAllStandardOutput();
+  QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+  QCOMPARE(p.exitCode(), 128 + signal);
+  const auto m = QRegularExpression(R"(stopping after iteration (\d+))").match(QString::fromUtf8(out));
+  QVERIFY2(m.hasMatch(), out.constData());
+  const int stoppedAt = m.captured(1).toInt();
+  QVERIFY(stoppedAt >= 2 && stoppedAt < 1000);
+  QVERIFY2(QFile::exists(run + QString("/checkpoint-%1.pt").arg(stoppedAt)), out.constData());
+  QVERIFY(QFile::exists(run + "/last.pt"));
+  QFile state(run + "/checkpoint.state");
+  QVERIFY(state.open(QIODevice::ReadOnly));
+  QVERIFY2(QString::fromUtf8(state.readAll()).contains(QString("\niteration %1\n").arg(stoppedAt)), "state of another step");
+
+  const Run r = runPare(train + QStringList{"--iterations", QString::number(stoppedAt + 1), "--quiet"});
+  QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+  QVERIFY2(r.out.contains(QString("resumed from iteration %1").arg(stoppedAt)), qPrintable(r.out));
 #endif
 }
