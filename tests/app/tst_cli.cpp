@@ -2,6 +2,7 @@
 #include "test_support.hpp"
 
 #include <pare/io/cloud_io.hpp>
+#include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 #ifdef PARE_WITH_TORCH
 #include <pare/learned/parenet.hpp>
@@ -14,7 +15,6 @@
 
 #include <csignal>
 #include <fstream>
-#include <iomanip>
 
 using namespace pare;
 
@@ -319,16 +319,13 @@ void TestCli::trainStopsCleanlyOnSignal() {
   QFETCH(int, signal);
   QTemporaryDir dir;
   const auto sample = test::resourcesDir() / "sample";
-  const Eigen::Isometry3d gt = io::readTransform(sample / "gt.npy");
+  io::PairEntry pair;
+  pair.source = sample / "src.npy";
+  pair.target = sample / "ref.npy";
+  pair.labels = {"demo"};
+  pair.T_target_source = io::readTransform(sample / "gt.npy");
   const QString pairs = dir.filePath("pairs.txt");
-  {
-    std::ofstream f(pairs.toStdString());
-    f << (sample / "src.npy").string() << ' ' << (sample / "ref.npy").string() << " demo" << std::setprecision(17);
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) f << ' ' << gt.matrix()(r, c);
-    }
-    f << '\n';
-  }
+  io::writePairsFile(pairs.toStdString(), {pair});
   const QString run = dir.filePath("run");
   const QStringList train{"train", "--config", "3dmatch-5cm", pairs, "--out", run, "--checkpoint-every", "1000", "--threads", "1"};
   QProcess p;
