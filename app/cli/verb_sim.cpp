@@ -38,7 +38,10 @@ const char* kHelp =
     "                            before; same room and camera path either way). Real 3DMatch\n"
     "                            fragments are rougher than the default rooms: at a 5 cm voxel the\n"
     "                            median local thickness within 12.5 cm is 12-15 mm in redkitchen,\n"
-    "                            about 7 mm in default ScanSim fragments\n\n"
+    "                            about 7 mm in default ScanSim fragments\n"
+    "  --kitchen P               share of rooms with a fitted kitchen along one or two walls\n"
+    "                            (cabinet fronts, handles, worktop, sink, hob, appliances, wall\n"
+    "                            units; default 0: none, the rooms as before)\n\n"
     "Self-supervised (second form): pairs of partial views of one real scan (virtual viewpoints\n"
     "near the scan origin, z-buffer visibility, random rigid motion of the source). Writes\n"
     "DIR/pair_XXXX_source.ply, DIR/pair_XXXX_target.ply and DIR/pairs.txt (label 'selfsup').\n"
@@ -94,6 +97,10 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
     if (!(*clutter >= 0.0 && *clutter <= 100.0)) throw UsageError{"--clutter must be in [0, 100]"};
     config.room.extraClutter = static_cast<float>(*clutter);
   }
+  if (const auto kitchen = args.number("--kitchen")) {
+    if (!(*kitchen >= 0.0 && *kitchen <= 1.0)) throw UsageError{"--kitchen must be in [0, 1]"};
+    config.room.kitchenProbability = *kitchen;
+  }
   const std::uint64_t seed = seedOption(args);
   createFolder(out);  // fail before any work
   const ProgressFn progress = stderrProgress("sim", showProgress);
@@ -109,8 +116,9 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
     if ((i + 1) % 10 == 0) io::writePairsFile(out / "pairs.txt", entries);  // usable if interrupted
     endProgressLine(showProgress);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s: %.1f x %.1f m room, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
-                scene.info.roomSize.x(), scene.info.roomSize.y(), scene.fragments.size(), scene.pairs.size(), seconds);
+    std::printf("%s: %.1f x %.1f m room%s, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
+                scene.info.roomSize.x(), scene.info.roomSize.y(), scene.info.numKitchenRuns > 0 ? " with a kitchen" : "",
+                scene.fragments.size(), scene.pairs.size(), seconds);
     std::fflush(stdout);
   }
   io::writePairsFile(out / "pairs.txt", entries);
@@ -150,7 +158,7 @@ int runSelfSupervised(const Args& args, const fs::path& out) {
 
 int runSim(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--scenes", "--out", "--seed", "--fragments-per-scene", "--frames-per-fragment",
-                      "--first-scene", "--from-scan", "--pairs", "--clutter"},
+                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen"},
                      {"--quiet", "--help"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {

@@ -7,6 +7,7 @@
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/sim/depth_sensor.hpp>
+#include <pare/sim/furniture.hpp>
 #include <pare/sim/ray_scene.hpp>
 #include <pare/sim/scan_sim.hpp>
 #include <pare/sim/self_supervised.hpp>
@@ -98,6 +99,10 @@ ScanSimConfig smallConfig() {
   return c;
 }
 
+QString xyz(const Eigen::Vector3f& v) {
+  return QStringLiteral("(%1, %2, %3)").arg(v.x(), 0, 'f', 3).arg(v.y(), 0, 'f', 3).arg(v.z(), 0, 'f', 3);
+}
+
 bool sameCloud(const PointCloud& a, const PointCloud& b) {
   return a.points.size() == b.points.size() &&
          std::equal(a.points.begin(), a.points.end(), b.points.begin(),
@@ -116,6 +121,7 @@ private Q_SLOTS:
   void trajectoryStaysInFreeSpace();
   void sameSeedGivesIdenticalScenes();
   void extraClutterKeepsRoomAndPath();
+  void kitchenRunsStandInTheRoom();
   void groundTruthAlignsPairs();
   void overlapCoversBothRegimes();
   void fragmentsLookLike3DMatch();
@@ -277,6 +283,51 @@ void TestScanSim::extraClutterKeepsRoomAndPath() {
   }
   ScanSimConfig bad = smallConfig();
   bad.room.extraClutter = -1.0f;
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
+}
+
+void TestScanSim::kitchenRunsStandInTheRoom() {
+  // The fitted kitchen on its own: every part inside its footprint (against the wall at -y,
+  // handles at most a few cm proud at the front) and under the ceiling; many small parts.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SimRng rng(seed);
+    const float length = static_cast<float>(rng.uniform(1.2, 4.5));
+    const FurnitureItem k = kitchenRun(length, 2.5f, seed % 4 != 0, rng);
+    QVERIFY2(k.parts.size() >= 25, qPrintable(QStringLiteral("%1 parts").arg(k.parts.size())));
+    QCOMPARE(k.halfSize.x(), 0.5f * length);
+    for (const Primitive& p : k.parts) {
+      const Eigen::AlignedBox3f box = primitiveBounds(p);
+      const QString where = QStringLiteral("seed %1: part %2..%3 (m), footprint half size %4 x %5")
+                                .arg(seed)
+                                .arg(xyz(box.min()))
+                                .arg(xyz(box.max()))
+                                .arg(k.halfSize.x())
+                                .arg(k.halfSize.y());
+      QVERIFY2(box.min().x() >= -k.halfSize.x() - 0.011f && box.max().x() <= k.halfSize.x() + 0.011f, qPrintable(where));
+      QVERIFY2(box.min().y() >= -k.halfSize.y() && box.max().y() <= k.halfSize.y() + 0.05f, qPrintable(where));
+      QVERIFY(box.min().z() >= -1e-4f && box.max().z() <= 2.5f + 1e-4f);
+    }
+  }
+  // In rooms: a kitchen in every room, off the walls' doors, and the camera never inside it.
+  RoomConfig withKitchen = config_.room;
+  withKitchen.kitchenProbability = 1.0;
+  int kitchens = 0;
+  for (int i = 0; i < 6; ++i) {
+    SimRng rngA(sceneSeed(kBaseSeed, i));
+    SimRng rngB(sceneSeed(kBaseSeed, i));
+    const Room a = generateRoom(config_.room, rngA);
+    const Room b = generateRoom(withKitchen, rngB);
+    QCOMPARE(b.outline, a.outline);
+    QCOMPARE(a.numKitchenRuns, 0);
+    kitchens += b.numKitchenRuns >= 1;
+    const RayScene scene(b.primitives);
+    for (const auto& pose : generateTrajectory(b, 300, config_.trajectory, rngB)) {
+      QVERIFY2(!scene.inside(pose.translation().cast<float>()), "the camera is inside the kitchen");
+    }
+  }
+  QVERIFY2(kitchens >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got a kitchen").arg(kitchens)));
+  ScanSimConfig bad = smallConfig();
+  bad.room.kitchenProbability = 1.5;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
 }
 

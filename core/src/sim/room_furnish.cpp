@@ -276,6 +276,29 @@ void addExtraClutter(Room& room, const std::vector<Top>& tops, float density, Si
   }
 }
 
+/// RoomConfig::kitchenProbability: a fitted kitchen along one wall, now and then a second run
+/// on another wall (an L or a galley). Wall units only where no window is above the worktop.
+void addKitchen(Room& room, SimRng& rng) {
+  const int walls = static_cast<int>(room.outline.size());
+  const int runs = rng.chance(0.35) ? 2 : 1;
+  int placed = 0;
+  for (int attempt = 0; attempt < 16 && placed < runs; ++attempt) {
+    const int i = rng.index(walls);
+    const Wall w = wall(room, i);
+    if (w.length < 1.4f) continue;
+    const float length = uni(rng, 1.2, std::min(4.5f, w.length - 0.1f));
+    const float s = uni(rng, 0.05 + 0.5 * length, w.length - 0.05 - 0.5 * length);
+    if (blockedByOpening(room, i, s - 0.5f * length, s + 0.5f * length, 0.95f)) continue;
+    const bool wallUnits = !blockedByOpening(room, i, s - 0.5f * length, s + 0.5f * length, 3.0f) && rng.chance(0.8);
+    const FurnitureItem item = kitchenRun(length, room.height, wallUnits, rng);
+    const Footprint f{w.start + w.dir * s + w.in * (item.halfSize.y() + 0.01f), item.halfSize, w.yaw};
+    if (!fits(room, f, 0.05f)) continue;
+    commit(room, item, f);
+    ++placed;
+    ++room.numKitchenRuns;
+  }
+}
+
 }  // namespace
 
 void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
@@ -290,6 +313,12 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
   std::array<float, 13> weights = {2.0f, 1.5f, 0.7f, 2.5f, 1.5f, 1.0f, 0.6f, 0.8f, 0.25f, 0.6f, 0.9f, 1.0f, 0.6f};
   for (float& w : weights) w *= uni(rng, 0.2, 1.8);
   const int target = std::min(config.maxItems, std::max(3, static_cast<int>(area * config.itemsPerSquareMetre * uni(rng, 0.6, 1.3))));
+  if (config.kitchenProbability > 0.0) {
+    // Its own stream (from a copy of rng), so rooms without a kitchen are as before.
+    SimRng peek = rng;
+    SimRng kitchen(mixSeed(peek.next(), 0x6b69746368656eull));
+    if (kitchen.chance(config.kitchenProbability)) addKitchen(room, kitchen);
+  }
   int beds = 0;
   int sofas = 0;
   std::vector<Top> tops;

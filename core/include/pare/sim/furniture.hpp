@@ -30,6 +30,14 @@ struct FurnitureItem {
 /// @brief A random item of @p kind. @p roomHeight [m] bounds tall items (columns reach it).
 [[nodiscard]] FurnitureItem makeFurniture(FurnitureKind kind, float roomHeight, SimRng& rng);
 
+/// @brief A fitted kitchen along a wall, @p length [m] long: base cabinets (recessed plinth,
+///        doors, drawer stacks, maybe an oven) under a worktop with an overhang, a sink rim and
+///        tap, a hob with pots, appliances and small things on it, maybe a fridge at one end
+///        and, with @p wallUnits, wall cabinets (open shelves now and then, a hood over the hob).
+///        Fronts, handles and rims give the many small edges of real kitchens. Kind Cabinet; its
+///        back (-y) goes against the wall.
+[[nodiscard]] FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng& rng);
+
 /// @brief True for kinds placed with their back against a wall (shelves, beds, sofas...).
 [[nodiscard]] bool standsAgainstWall(FurnitureKind kind);
 

@@ -31,6 +31,11 @@ struct RoomConfig {
   /// random stream and block nothing, so a seed keeps its room and camera path with or without
   /// them. Real 3DMatch fragments are rougher than ScanSim's default rooms (see pare sim --help).
   float extraClutter = 0.0f;
+  /// Share of rooms with a fitted kitchen (kitchenRun(): base and wall cabinets with fronts and
+  /// handles, worktop, sink, hob, appliances) along one or two walls. 0 (default): none, the
+  /// rooms as before; with it the furniture and camera path change, since the kitchen takes
+  /// floor space first. The edges of kitchen fronts are much of what makes real rooms rough.
+  double kitchenProbability = 0.0;
   float wallThickness = 0.15f;     ///< [m]
 };
 
@@ -65,6 +70,7 @@ struct Room {
   std::vector<Footprint> obstacles;      ///< furniture and door keep-clear areas, for walking
   std::vector<Eigen::Vector3f> lookTargets;  ///< [m] points an operator would aim the camera at
   int numFurniture = 0;
+  int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability), in numFurniture
 
   /// @brief True when @p p is strictly inside the floor outline.
   [[nodiscard]] bool contains(const Eigen::Vector2f& p) const;

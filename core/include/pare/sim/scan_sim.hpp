@@ -88,6 +88,7 @@ struct SimSceneInfo {
   int numPrimitives = 0;
   int numFurniture = 0;
   int numOpenings = 0;
+  int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability)
 };
 
 struct SimScene {
