@@ -308,7 +308,7 @@ void TestScanSim::kitchenRunsStandInTheRoom() {
       QVERIFY(box.min().z() >= -1e-4f && box.max().z() <= 2.5f + 1e-4f);
     }
   }
-  // In rooms: a kitchen in every room, off the walls' doors, and the camera never inside it.
+  // In rooms: a kitchen in (nearly) every room, none without the option, the camera never inside one.
   RoomConfig withKitchen = config_.room;
   withKitchen.kitchenProbability = 1.0;
   int kitchens = 0;

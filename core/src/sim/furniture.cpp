@@ -275,7 +275,7 @@ bool baseModule(Parts& parts, float x0, float x1, float z0, float z1, float face
   const float w = x1 - x0;
   const float cx = 0.5f * (x0 + x1);
   const double pick = rng.uniform();
-  if (allowOven && pick < 0.2 && w > 0.55f) {  // oven: control strip, door with a recessed window
+  if (allowOven && pick < 0.2 && w > 0.55f) {  // oven: control strip, door with a window frame, bar
     const float strip = uni(rng, 0.08, 0.12);
     slab(parts, cx, face - 0.005f, z1 - strip, w - gap, 0.01f, strip - gap);
     const float door = z1 - strip - z0 - 0.08f;
@@ -339,7 +339,7 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
   const float back = -0.5f * d - 0.5f * overhang;  // the wall side of the footprint
   float x0 = -0.5f * length;
   float x1 = 0.5f * length;
-  // A fridge at one end (the footprint grows by its few cm of extra depth).
+  // A fridge at one end, standing a few cm prouder than the units.
   if (length > 1.6f && rng.chance(0.5)) {
     const float fw = uni(rng, 0.6, 0.8);
     const float fh = std::min(uni(rng, 1.75, 2.05), roomHeight - 0.08f);

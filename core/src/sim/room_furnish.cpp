@@ -77,6 +77,11 @@ bool blockedByOpening(const Room& room, int wallIndex, float s0, float s1, float
   return false;
 }
 
+/// The footprint of an item of @p halfSize with its back against wall @p w, centred @p s along it.
+Footprint wallFootprint(const Wall& w, float s, const V2& halfSize) {
+  return Footprint{w.start + w.dir * s + w.in * (halfSize.y() + 0.01f), halfSize, w.yaw};
+}
+
 bool placeAgainstWall(Room& room, const FurnitureItem& item, SimRng& rng, Footprint& out) {
   const int walls = static_cast<int>(room.outline.size());
   for (int attempt = 0; attempt < 12; ++attempt) {
@@ -86,8 +91,7 @@ bool placeAgainstWall(Room& room, const FurnitureItem& item, SimRng& rng, Footpr
     if (w.length < 2.0f * hw + 0.1f) continue;
     const float s = uni(rng, hw + 0.02, w.length - hw - 0.02);
     if (blockedByOpening(room, i, s - hw, s + hw, item.height)) continue;
-    const V2 c = w.start + w.dir * s + w.in * (item.halfSize.y() + 0.01f);
-    const Footprint f{c, item.halfSize, w.yaw};
+    const Footprint f = wallFootprint(w, s, item.halfSize);
     if (!fits(room, f, 0.05f)) continue;
     out = f;
     commit(room, item, f);
@@ -291,7 +295,7 @@ void addKitchen(Room& room, SimRng& rng) {
     if (blockedByOpening(room, i, s - 0.5f * length, s + 0.5f * length, 0.95f)) continue;
     const bool wallUnits = !blockedByOpening(room, i, s - 0.5f * length, s + 0.5f * length, 3.0f) && rng.chance(0.8);
     const FurnitureItem item = kitchenRun(length, room.height, wallUnits, rng);
-    const Footprint f{w.start + w.dir * s + w.in * (item.halfSize.y() + 0.01f), item.halfSize, w.yaw};
+    const Footprint f = wallFootprint(w, s, item.halfSize);
     if (!fits(room, f, 0.05f)) continue;
     commit(room, item, f);
     ++placed;
