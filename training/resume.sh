@@ -2,8 +2,8 @@
 # Goes on with the PARE-Net training run on any machine, fresh or not:
 #   1. makes the simulated data that is absent. Training scenes 0-499 come in four chunks
 #      (sim-0: scenes 0-99, sim-100: 100-199, sim-200: 200-349, sim-350: 350-499), scenes
-#      600-699 with extra clutter (sim-c600) and 700-799 with clutter and fitted kitchens in half
-#      the rooms (sim-k700); the first two
+#      600-699 with extra clutter (sim-c600), 700-799 with clutter and fitted kitchens in half
+#      the rooms (sim-k700) and 800-899 with more of both (sim-k800); the first two
 #      are made before training starts (two processes, about 15 min on 2 cores), the others
 #      afterwards in the background at nice 19, where they only use the cycles the trainer leaves
 #      idle (measured: 11 s per scene, the trainer's step time unchanged). Monitor scenes 500-502,
@@ -45,9 +45,12 @@ wait $b
 ( make_scenes 500 3 simheld )
 # sim-c600: scenes 600-699 with extra clutter (pare sim --clutter 20; real fragments are rougher
 # than the default rooms); sim-k700: 700-799 with that clutter and a fitted kitchen in half the
-# rooms (--kitchen 0.5: cabinet fronts, handles, worktops, appliances). Both added from step 6 900.
+# rooms (--kitchen 0.5: cabinet fronts, handles, worktops, appliances), both from step 7 113;
+# sim-k800: 800-899 with --clutter 40 --kitchen 0.6 (the real-pair and real-view IR rose once the
+# first two were in, the unseen default-sim IR did not).
 ( make_scenes 200 150 sim-200 19 && make_scenes 350 150 sim-350 19 && make_scenes 600 100 sim-c600 19 --clutter 20 &&
-  make_scenes 700 100 sim-k700 19 --clutter 20 --kitchen 0.5 ) < /dev/null > /dev/null 2>&1 &
+  make_scenes 700 100 sim-k700 19 --clutter 20 --kitchen 0.5 && make_scenes 800 100 sim-k800 19 --clutter 40 --kitchen 0.6 ) \
+  < /dev/null > /dev/null 2>&1 &
 
 # The monitor: 24 unseen pairs with overlap > 0.3 (every third), evaluated with the validation.
 if [[ ! -f simheld/sub.txt ]]; then
@@ -55,7 +58,7 @@ if [[ ! -f simheld/sub.txt ]]; then
 fi
 
 data=()
-for d in sim-0 sim-100 sim-200 sim-350 sim-c600 sim-k700; do
+for d in sim-0 sim-100 sim-200 sim-350 sim-c600 sim-k700 sim-k800; do
   if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
 echo "resume.sh: training on ${data[*]}"
