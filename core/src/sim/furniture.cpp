@@ -312,6 +312,15 @@ bool baseModule(Parts& parts, float x0, float x1, float z0, float z1, float face
   return false;
 }
 
+/// Module borders from @p x0 to @p x1: modules of minWidth-0.9 m, the last one what is left
+/// (at most 0.95 m).
+std::vector<float> moduleCuts(float x0, float x1, double minWidth, SimRng& rng) {
+  std::vector<float> cuts{x0};
+  while (x1 - cuts.back() > 0.95f) cuts.push_back(cuts.back() + uni(rng, minWidth, 0.9));
+  cuts.push_back(x1);
+  return cuts;
+}
+
 /// A tall fridge at [x0, x1] against the back y = @p back, with a freezer door and handles.
 void fridge(Parts& parts, float x0, float x1, float back, float depth, float h, SimRng& rng) {
   const float w = x1 - x0;
@@ -357,9 +366,7 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
   slab(it.parts, 0.5f * (x0 + x1), back + 0.5f * (d + overhang + 0.02f), counterZ - top, x1 - x0 + 0.02f,
        d + overhang + 0.02f, top);
   // Base modules of 0.3-0.9 m.
-  std::vector<float> cuts{x0};
-  while (x1 - cuts.back() > 0.95f) cuts.push_back(cuts.back() + uni(rng, 0.3, 0.9));
-  cuts.push_back(x1);
+  const std::vector<float> cuts = moduleCuts(x0, x1, 0.3, rng);
   bool oven = false;
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
     oven = baseModule(it.parts, cuts[i], cuts[i + 1], plinth + 0.005f, counterZ - top - 0.005f, face + 0.01f, !oven, rng) || oven;
@@ -403,8 +410,7 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
     const float x = uni(rng, x0 + margin, x1 - margin);
     if (hob && std::abs(x - hobX) < 0.3f + margin) continue;
     const float y = back + 0.03f + 0.5f * size.y();
-    if (pick < 0.6) slab(it.parts, x, y, cz, size.x(), size.y(), size.z());
-    else if (pick < 0.8) {  // kettle on its base
+    if (pick >= 0.6 && pick < 0.8) {  // kettle on its base
       it.parts.push_back(makeCylinder(V3(x, y, cz), 0.09f, 0.02f));
       it.parts.push_back(makeCylinder(V3(x, y, cz + 0.02f), 0.075f, size.z() - 0.02f));
     } else {
@@ -421,9 +427,7 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
     const float wd = uni(rng, 0.3, 0.36);
     const float wface = back + wd;
     if (wh > 0.3f) {
-      std::vector<float> wc{x0};
-      while (x1 - wc.back() > 0.95f) wc.push_back(wc.back() + uni(rng, 0.4, 0.9));
-      wc.push_back(x1);
+      const std::vector<float> wc = moduleCuts(x0, x1, 0.4, rng);
       for (std::size_t i = 0; i + 1 < wc.size(); ++i) {
         const float a = wc[i], b = wc[i + 1], cx = 0.5f * (a + b);
         if (hob && std::abs(cx - hobX) < 0.35f) {  // the hood
