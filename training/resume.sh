@@ -3,7 +3,8 @@
 #   1. makes the simulated data that is absent. Training scenes 0-499 come in four chunks
 #      (sim-0: scenes 0-99, sim-100: 100-199, sim-200: 200-349, sim-350: 350-499), scenes
 #      600-699 with extra clutter (sim-c600), 700-799 with clutter and fitted kitchens in half
-#      the rooms (sim-k700) and 800-899 with more of both (sim-k800); the first two
+#      the rooms (sim-k700), 800-899 with more of both (sim-k800) and 1000-1099 with office rooms
+#      (sim-o1000, sim-o1050; the list `background` below); the first two
 #      are made before training starts (two processes, about 15 min on 2 cores), the others
 #      afterwards in the background at nice 19, where they only use the cycles the trainer leaves
 #      idle (measured: 11 s per scene, the trainer's step time unchanged). Monitor scenes 500-502,
@@ -38,19 +39,39 @@ make_scenes() {  # FIRST COUNT DIR [NICE [pare sim options...]]
     { echo "resume.sh: pare sim for $3 failed, see $work/$3.log" >&2; return 1; }
   touch "$3/complete"
 }
-make_scenes 0 100 sim-0 & a=$!
-make_scenes 100 100 sim-100 & b=$!
-wait $a
-wait $b
+# The chunks, one per line: FIRST COUNT DIR [pare sim options]. The foreground ones are made
+# before training starts, one process each.
+foreground=("0 100 sim-0" "100 100 sim-100")
+# The background ones, made at nice 19 while the trainer runs:
+# - sim-c600: scenes 600-699 with extra clutter (--clutter 20; real fragments are rougher than the
+#   default rooms);
+# - sim-k700: 700-799 with that clutter and a fitted kitchen in half the rooms (--kitchen 0.5:
+#   cabinet fronts, handles, worktops, appliances); both trained on from step 7 113;
+# - sim-k800: 800-899 with more of both (the real-pair and real-view IR rose once the first two
+#   were in, the unseen default-sim IR did not);
+# - sim-o1000, sim-o1050: scenes 1000-1099 with office rooms (--office 0.6: desks, monitors, swivel
+#   chairs, filing cabinets, binder shelves), some kitchens and clutter.
+background=(
+  "200 150 sim-200"
+  "350 150 sim-350"
+  "600 100 sim-c600 --clutter 20"
+  "700 100 sim-k700 --clutter 20 --kitchen 0.5"
+  "800 100 sim-k800 --clutter 40 --kitchen 0.6"
+  "1000 50 sim-o1000 --clutter 30 --kitchen 0.3 --office 0.6"
+  "1050 50 sim-o1050 --clutter 30 --kitchen 0.3 --office 0.6"
+)
+pids=()
+for chunk in "${foreground[@]}"; do
+  read -r first count dir _ <<< "$chunk"
+  make_scenes "$first" "$count" "$dir" & pids+=($!)
+done
+for pid in "${pids[@]}"; do wait "$pid"; done
 ( make_scenes 500 3 simheld )
-# sim-c600: scenes 600-699 with extra clutter (pare sim --clutter 20; real fragments are rougher
-# than the default rooms); sim-k700: 700-799 with that clutter and a fitted kitchen in half the
-# rooms (--kitchen 0.5: cabinet fronts, handles, worktops, appliances), both from step 7 113;
-# sim-k800: 800-899 with --clutter 40 --kitchen 0.6 (the real-pair and real-view IR rose once the
-# first two were in, the unseen default-sim IR did not).
-( make_scenes 200 150 sim-200 19 && make_scenes 350 150 sim-350 19 && make_scenes 600 100 sim-c600 19 --clutter 20 &&
-  make_scenes 700 100 sim-k700 19 --clutter 20 --kitchen 0.5 && make_scenes 800 100 sim-k800 19 --clutter 40 --kitchen 0.6 ) \
-  < /dev/null > /dev/null 2>&1 &
+( for chunk in "${background[@]}"; do
+    read -r first count dir options <<< "$chunk"
+    # shellcheck disable=SC2086  # the options are words
+    make_scenes "$first" "$count" "$dir" 19 $options || exit 1
+  done ) < /dev/null > /dev/null 2>&1 &
 
 # The monitor: 24 unseen pairs with overlap > 0.3 (every third), evaluated with the validation.
 if [[ ! -f simheld/sub.txt ]]; then
@@ -58,7 +79,8 @@ if [[ ! -f simheld/sub.txt ]]; then
 fi
 
 data=()
-for d in sim-0 sim-100 sim-200 sim-350 sim-c600 sim-k700 sim-k800; do
+for chunk in "${foreground[@]}" "${background[@]}"; do
+  read -r _ _ d _ <<< "$chunk"
   if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
 echo "resume.sh: training on ${data[*]}"

@@ -41,7 +41,10 @@ const char* kHelp =
     "                            about 7 mm in default ScanSim fragments\n"
     "  --kitchen P               share of rooms with a fitted kitchen along one or two walls\n"
     "                            (cabinet fronts, handles, worktop, sink, hob, appliances, wall\n"
-    "                            units; default 0: none, the rooms as before)\n\n"
+    "                            units; default 0: none, the rooms as before)\n"
+    "  --office P                share of office rooms: 2-6 desks with monitors, keyboards,\n"
+    "                            towers and swivel chairs, filing cabinets, binder shelves, a\n"
+    "                            whiteboard (default 0: none, the rooms as before)\n\n"
     "Self-supervised (second form): pairs of partial views of one real scan (virtual viewpoints\n"
     "near the scan origin, z-buffer visibility, random rigid motion of the source). Writes\n"
     "DIR/pair_XXXX_source.ply, DIR/pair_XXXX_target.ply and DIR/pairs.txt (label 'selfsup').\n"
@@ -101,6 +104,10 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
     if (!(*kitchen >= 0.0 && *kitchen <= 1.0)) throw UsageError{"--kitchen must be in [0, 1]"};
     config.room.kitchenProbability = *kitchen;
   }
+  if (const auto office = args.number("--office")) {
+    if (!(*office >= 0.0 && *office <= 1.0)) throw UsageError{"--office must be in [0, 1]"};
+    config.room.officeProbability = *office;
+  }
   const std::uint64_t seed = seedOption(args);
   createFolder(out);  // fail before any work
   const ProgressFn progress = stderrProgress("sim", showProgress);
@@ -116,9 +123,11 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
     if ((i + 1) % 10 == 0) io::writePairsFile(out / "pairs.txt", entries);  // usable if interrupted
     endProgressLine(showProgress);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s: %.1f x %.1f m room%s, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
-                scene.info.roomSize.x(), scene.info.roomSize.y(), scene.info.numKitchenRuns > 0 ? " with a kitchen" : "",
-                scene.fragments.size(), scene.pairs.size(), seconds);
+    const char* kitchen = scene.info.numKitchenRuns > 0 ? " with a kitchen" : "";
+    const char* office = scene.info.numWorkstations > 0 ? " (office)" : "";
+    std::printf("%s: %.1f x %.1f m room%s%s, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
+                scene.info.roomSize.x(), scene.info.roomSize.y(), kitchen, office, scene.fragments.size(),
+                scene.pairs.size(), seconds);
     std::fflush(stdout);
   }
   io::writePairsFile(out / "pairs.txt", entries);
@@ -158,7 +167,7 @@ int runSelfSupervised(const Args& args, const fs::path& out) {
 
 int runSim(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--scenes", "--out", "--seed", "--fragments-per-scene", "--frames-per-fragment",
-                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen"},
+                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen", "--office"},
                      {"--quiet", "--help"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {

@@ -122,6 +122,7 @@ private Q_SLOTS:
   void sameSeedGivesIdenticalScenes();
   void extraClutterKeepsRoomAndPath();
   void kitchenRunsStandInTheRoom();
+  void officesStandInTheRoom();
   void groundTruthAlignsPairs();
   void overlapCoversBothRegimes();
   void fragmentsLookLike3DMatch();
@@ -328,6 +329,59 @@ void TestScanSim::kitchenRunsStandInTheRoom() {
   QVERIFY2(kitchens >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got a kitchen").arg(kitchens)));
   ScanSimConfig bad = smallConfig();
   bad.room.kitchenProbability = 1.5;
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
+}
+
+void TestScanSim::officesStandInTheRoom() {
+  // Each office item on its own: every part inside its footprint (handles at most a few cm proud
+  // at the front, +y) and between the floor and a 2.5 m ceiling; tipped parts among them.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SimRng rng(seed);
+    const std::array<FurnitureItem, 4> items = {workstation(rng), swivelChair(rng), filingCabinet(rng), binderShelf(2.5f, rng)};
+    for (const FurnitureItem& item : items) {
+      QVERIFY(item.parts.size() >= 6);
+      for (const Primitive& p : item.parts) {
+        const Eigen::AlignedBox3f box = primitiveBounds(p);
+        const QString where = QStringLiteral("seed %1, kind %2: part %3..%4 (m), footprint half size %5 x %6")
+                                  .arg(seed)
+                                  .arg(static_cast<int>(item.kind))
+                                  .arg(xyz(box.min()))
+                                  .arg(xyz(box.max()))
+                                  .arg(item.halfSize.x())
+                                  .arg(item.halfSize.y());
+        QVERIFY2(box.min().x() >= -item.halfSize.x() - 0.011f && box.max().x() <= item.halfSize.x() + 0.011f, qPrintable(where));
+        QVERIFY2(box.min().y() >= -item.halfSize.y() - 0.011f && box.max().y() <= item.halfSize.y() + 0.05f, qPrintable(where));
+        QVERIFY2(box.min().z() >= -1e-4f && box.max().z() <= 2.5f + 1e-4f, qPrintable(where));
+      }
+    }
+    // The screens and the backrest are tipped: their local z is not the world's.
+    const auto tipped = [](const FurnitureItem& item) {
+      return std::count_if(item.parts.begin(), item.parts.end(), [](const Primitive& p) {
+        return std::abs(p.T_world_local.linear()(2, 2)) < 0.9999f;
+      });
+    };
+    QVERIFY2(tipped(items[0]) + tipped(items[1]) >= 1, qPrintable(QStringLiteral("seed %1: nothing tipped").arg(seed)));
+  }
+  // In rooms: desks in (nearly) every room, none without the option, the camera never inside.
+  RoomConfig office = config_.room;
+  office.officeProbability = 1.0;
+  int offices = 0;
+  for (int i = 0; i < 6; ++i) {
+    SimRng rngA(sceneSeed(kBaseSeed, i));
+    SimRng rngB(sceneSeed(kBaseSeed, i));
+    const Room a = generateRoom(config_.room, rngA);
+    const Room b = generateRoom(office, rngB);
+    QCOMPARE(b.outline, a.outline);
+    QCOMPARE(a.numWorkstations, 0);
+    offices += b.numWorkstations >= 2;
+    const RayScene scene(b.primitives);
+    for (const auto& pose : generateTrajectory(b, 300, config_.trajectory, rngB)) {
+      QVERIFY2(!scene.inside(pose.translation().cast<float>()), "the camera is inside office furniture");
+    }
+  }
+  QVERIFY2(offices >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got two or more desks").arg(offices)));
+  ScanSimConfig bad = smallConfig();
+  bad.room.officeProbability = -0.1;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
 }
 

@@ -116,8 +116,9 @@ bool placeFreeStanding(Room& room, const FurnitureItem& item, SimRng& rng, float
   return false;
 }
 
-/// Chairs around a table (or in front of a desk), facing it, partly pushed under it.
-void addChairs(Room& room, const Footprint& table, bool desk, SimRng& rng) {
+/// Chairs around a table (or in front of a desk), facing it, partly pushed under it; with
+/// @p swivel a swivel chair (office desks).
+void addChairs(Room& room, const Footprint& table, bool desk, SimRng& rng, bool swivel = false) {
   const int tableIndex = static_cast<int>(room.obstacles.size()) - 1;
   const V2 ax(std::cos(table.yaw), std::sin(table.yaw));
   const V2 ay(-ax.y(), ax.x());
@@ -126,7 +127,7 @@ void addChairs(Room& room, const Footprint& table, bool desk, SimRng& rng) {
   const double p = desk ? 0.9 : 0.6;
   for (int k = 0; k < (desk ? 1 : 4); ++k) {
     if (!rng.chance(p)) continue;
-    FurnitureItem chair = makeFurniture(FurnitureKind::Chair, room.height, rng);
+    FurnitureItem chair = swivel ? swivelChair(rng) : makeFurniture(FurnitureKind::Chair, room.height, rng);
     const V2 n = sides[static_cast<std::size_t>(k)];
     const V2 c = table.center + n * (reach[static_cast<std::size_t>(k)] + uni(rng, 0.05, 0.3)) +
                  V2(-n.y(), n.x()) * uni(rng, -0.15, 0.15);
@@ -303,6 +304,62 @@ void addKitchen(Room& room, SimRng& rng) {
   }
 }
 
+/// A whiteboard on a free stretch of wall: board, frame and pen tray.
+void addWhiteboard(Room& room, SimRng& rng) {
+  const int walls = static_cast<int>(room.outline.size());
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    const int i = rng.index(walls);
+    const Wall w = wall(room, i);
+    const float bw = uni(rng, 1.0, 2.4);
+    if (w.length < bw + 0.3f) continue;
+    const float s = uni(rng, 0.15 + 0.5 * bw, w.length - 0.15 - 0.5 * bw);
+    const float bottom = uni(rng, 0.85, 1.0);
+    const float bh = uni(rng, 0.9, 1.2);
+    if (blockedByOpening(room, i, s - 0.5f * bw, s + 0.5f * bw, 3.0f)) continue;
+    const Footprint f = wallFootprint(w, s, V2(0.5f * bw, 0.04f));
+    std::vector<Primitive> parts;
+    parts.push_back(makeBox(V3(0, -0.03f, bottom + 0.5f * bh), V3(bw, 0.015f, bh)));
+    for (const float z : {bottom, bottom + bh}) parts.push_back(makeBox(V3(0, -0.025f, z), V3(bw + 0.03f, 0.03f, 0.03f)));
+    for (const float x : {-0.5f * bw, 0.5f * bw}) parts.push_back(makeBox(V3(x, -0.025f, bottom + 0.5f * bh), V3(0.03f, 0.03f, bh)));
+    parts.push_back(makeBox(V3(0, 0.0f, bottom - 0.02f), V3(0.6f * bw, 0.07f, 0.02f)));  // pen tray
+    addStanding(room, parts, f);
+    room.lookTargets.emplace_back(f.center.x(), f.center.y(), bottom + 0.5f * bh);
+    return;
+  }
+}
+
+/// RoomConfig::officeProbability: workstations with swivel chairs, along the walls or back to back
+/// in the room with a screen between them; filing cabinets, binder shelves, a whiteboard.
+void addOffice(Room& room, SimRng& rng) {
+  const int desks = 2 + rng.index(5);
+  for (int k = 0, misses = 0; k < desks && misses < 12;) {
+    FurnitureItem desk = workstation(rng);
+    Footprint f;
+    bool ok = false;
+    if (rng.chance(0.55)) {
+      ok = placeAgainstWall(room, desk, rng, f);
+    } else {  // free-standing, with a screen along its back edge
+      const float zb = 0.45f;                                        // [m] screen bottom
+      const float zt = desk.height - 0.45f + uni(rng, 0.3, 0.5);     // desk top + 30-50 cm
+      desk.parts.push_back(makeBox(V3(0, 0.02f - desk.halfSize.y(), 0.5f * (zb + zt)), V3(2.0f * desk.halfSize.x(), 0.04f, zt - zb)));
+      ok = placeFreeStanding(room, desk, rng, 0.6f, f);
+    }
+    if (!ok) {
+      ++misses;
+      continue;
+    }
+    ++k;
+    ++room.numWorkstations;
+    addChairs(room, f, true, rng, true);
+  }
+  for (int k = 0, n = 1 + rng.index(4); k < n; ++k) {
+    Footprint f;
+    const FurnitureItem item = rng.chance(0.55) ? filingCabinet(rng) : binderShelf(room.height, rng);
+    (void)placeAgainstWall(room, item, rng, f);
+  }
+  if (rng.chance(0.6)) addWhiteboard(room, rng);
+}
+
 }  // namespace
 
 void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
@@ -322,6 +379,11 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
     SimRng peek = rng;
     SimRng kitchen(mixSeed(peek.next(), 0x6b69746368656eull));
     if (kitchen.chance(config.kitchenProbability)) addKitchen(room, kitchen);
+  }
+  if (config.officeProbability > 0.0) {
+    SimRng peek = rng;
+    SimRng office(mixSeed(peek.next(), 0x6f6666696365ull));
+    if (office.chance(config.officeProbability)) addOffice(room, office);
   }
   int beds = 0;
   int sofas = 0;

@@ -38,6 +38,24 @@ struct FurnitureItem {
 ///        back (-y) goes against the wall.
 [[nodiscard]] FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng& rng);
 
+/// @brief An office workstation (kind Desk, back at -y): a desk on a steel frame or panel ends,
+///        a modesty panel, maybe a drawer pedestal on castors and a computer tower, one or two
+///        monitors tipped back and turned towards the sitter, keyboard and mouse, maybe an open
+///        laptop and a desk lamp, papers and mugs.
+[[nodiscard]] FurnitureItem workstation(SimRng& rng);
+
+/// @brief A swivel chair (kind Chair, front +y): five-star base on castors, gas column, seat,
+///        reclined backrest, armrests now and then.
+[[nodiscard]] FurnitureItem swivelChair(SimRng& rng);
+
+/// @brief A filing cabinet (kind Cabinet): 2-4 drawers with handles and label holders, narrow
+///        or lateral.
+[[nodiscard]] FurnitureItem filingCabinet(SimRng& rng);
+
+/// @brief An open shelf of ring binders (kind Shelf), some leaning on the row; @p roomHeight [m]
+///        bounds its height.
+[[nodiscard]] FurnitureItem binderShelf(float roomHeight, SimRng& rng);
+
 /// @brief True for kinds placed with their back against a wall (shelves, beds, sofas...).
 [[nodiscard]] bool standsAgainstWall(FurnitureKind kind);
 

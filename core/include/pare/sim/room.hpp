@@ -36,6 +36,12 @@ struct RoomConfig {
   /// rooms as before; with it the furniture and camera path change, since the kitchen takes
   /// floor space first. The edges of kitchen fronts are much of what makes real rooms rough.
   double kitchenProbability = 0.0;
+  /// Share of office rooms: 2-6 workstations (workstation(), swivelChair()) against the walls or
+  /// back to back with a screen between them, filing cabinets, binder shelves, a whiteboard.
+  /// They take floor space after a kitchen and before the other furniture. 0 (default): none,
+  /// the rooms as before. Tipped screens, backrests and leaning binders give surfaces that are
+  /// neither level nor upright, which the other furniture lacks.
+  double officeProbability = 0.0;
   float wallThickness = 0.15f;     ///< [m]
 };
 
@@ -71,6 +77,7 @@ struct Room {
   std::vector<Eigen::Vector3f> lookTargets;  ///< [m] points an operator would aim the camera at
   int numFurniture = 0;
   int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability), in numFurniture
+  int numWorkstations = 0;  ///< office desks (RoomConfig::officeProbability), in numFurniture
 
   /// @brief True when @p p is strictly inside the floor outline.
   [[nodiscard]] bool contains(const Eigen::Vector2f& p) const;

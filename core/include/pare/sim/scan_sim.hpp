@@ -89,6 +89,7 @@ struct SimSceneInfo {
   int numFurniture = 0;
   int numOpenings = 0;
   int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability)
+  int numWorkstations = 0;  ///< office desks (RoomConfig::officeProbability)
 };
 
 struct SimScene {
