@@ -3,8 +3,9 @@
 #   1. makes the simulated data that is absent. Training scenes 0-499 come in four chunks
 #      (sim-0: scenes 0-99, sim-100: 100-199, sim-200: 200-349, sim-350: 350-499), scenes
 #      600-699 with extra clutter (sim-c600), 700-799 with clutter and fitted kitchens in half
-#      the rooms (sim-k700), 800-899 with more of both (sim-k800) and 1000-1099 with office rooms
-#      (sim-o1000, sim-o1050; the list `background` below); the first two
+#      the rooms (sim-k700), 800-899 with more of both (sim-k800), 1000-1099 with office rooms
+#      (sim-o1000, sim-o1050) and 1100-1199 with soft furnishings (sim-s1100, sim-s1150; the list
+#      `background` below); the first two
 #      are made before training starts (two processes, about 15 min on 2 cores), the others
 #      afterwards in the background at nice 19, where they only use the cycles the trainer leaves
 #      idle (measured: 11 s per scene, the trainer's step time unchanged). Monitor scenes 500-502,
@@ -51,6 +52,9 @@ foreground=("0 100 sim-0" "100 100 sim-100")
 #   were in, the unseen default-sim IR did not);
 # - sim-o1000, sim-o1050: scenes 1000-1099 with office rooms (--office 0.6: desks, monitors, swivel
 #   chairs, filing cabinets, binder shelves), some kitchens and clutter.
+# - sim-s1100, sim-s1150: scenes 1100-1199 with soft furnishings in most rooms (--soft 0.7:
+#   curtains, beds with duvets and pillows, upholstered sofas and armchairs: rounded surfaces),
+#   some offices, kitchens and clutter.
 background=(
   "200 150 sim-200"
   "350 150 sim-350"
@@ -59,6 +63,8 @@ background=(
   "800 100 sim-k800 --clutter 40 --kitchen 0.6"
   "1000 50 sim-o1000 --clutter 30 --kitchen 0.3 --office 0.6"
   "1050 50 sim-o1050 --clutter 30 --kitchen 0.3 --office 0.6"
+  "1100 50 sim-s1100 --clutter 30 --kitchen 0.2 --office 0.2 --soft 0.7"
+  "1150 50 sim-s1150 --clutter 30 --kitchen 0.2 --office 0.2 --soft 0.7"
 )
 pids=()
 for chunk in "${foreground[@]}"; do

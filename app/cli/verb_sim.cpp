@@ -44,7 +44,10 @@ const char* kHelp =
     "                            units; default 0: none, the rooms as before)\n"
     "  --office P                share of office rooms: 2-6 desks with monitors, keyboards,\n"
     "                            towers and swivel chairs, filing cabinets, binder shelves, a\n"
-    "                            whiteboard (default 0: none, the rooms as before)\n\n"
+    "                            whiteboard (default 0: none, the rooms as before)\n"
+    "  --soft P                  share of rooms with soft furnishings: curtains, beds with\n"
+    "                            duvets and pillows, upholstered sofas and armchairs, bags and\n"
+    "                            heaps of clothes (default 0: none, the rooms as before)\n\n"
     "Self-supervised (second form): pairs of partial views of one real scan (virtual viewpoints\n"
     "near the scan origin, z-buffer visibility, random rigid motion of the source). Writes\n"
     "DIR/pair_XXXX_source.ply, DIR/pair_XXXX_target.ply and DIR/pairs.txt (label 'selfsup').\n"
@@ -108,6 +111,10 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
     if (!(*office >= 0.0 && *office <= 1.0)) throw UsageError{"--office must be in [0, 1]"};
     config.room.officeProbability = *office;
   }
+  if (const auto soft = args.number("--soft")) {
+    if (!(*soft >= 0.0 && *soft <= 1.0)) throw UsageError{"--soft must be in [0, 1]"};
+    config.room.softProbability = *soft;
+  }
   const std::uint64_t seed = seedOption(args);
   createFolder(out);  // fail before any work
   const ProgressFn progress = stderrProgress("sim", showProgress);
@@ -125,8 +132,9 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const char* kitchen = scene.info.numKitchenRuns > 0 ? " with a kitchen" : "";
     const char* office = scene.info.numWorkstations > 0 ? " (office)" : "";
-    std::printf("%s: %.1f x %.1f m room%s%s, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
-                scene.info.roomSize.x(), scene.info.roomSize.y(), kitchen, office, scene.fragments.size(),
+    const char* soft = scene.info.numSoftItems > 0 ? " (soft furnishings)" : "";
+    std::printf("%s: %.1f x %.1f m room%s%s%s, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
+                scene.info.roomSize.x(), scene.info.roomSize.y(), kitchen, office, soft, scene.fragments.size(),
                 scene.pairs.size(), seconds);
     std::fflush(stdout);
   }
@@ -167,7 +175,7 @@ int runSelfSupervised(const Args& args, const fs::path& out) {
 
 int runSim(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--scenes", "--out", "--seed", "--fragments-per-scene", "--frames-per-fragment",
-                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen", "--office"},
+                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen", "--office", "--soft"},
                      {"--quiet", "--help"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {

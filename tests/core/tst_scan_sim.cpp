@@ -123,6 +123,7 @@ private Q_SLOTS:
   void extraClutterKeepsRoomAndPath();
   void kitchenRunsStandInTheRoom();
   void officesStandInTheRoom();
+  void softFurnishingsStandInTheRoom();
   void groundTruthAlignsPairs();
   void overlapCoversBothRegimes();
   void fragmentsLookLike3DMatch();
@@ -171,6 +172,24 @@ void TestScanSim::rayCasterHitsAnalyticSolids() {
   QVERIFY(!scene.intersect(o, Eigen::Vector3f::UnitZ(), 1e-4f, 3.9f).hit());  // tMax respected
   QVERIFY(scene.inside(Eigen::Vector3f(0, 0, 5)));
   QVERIFY(!scene.inside(Eigen::Vector3f(0, 0, 0)));
+  // An ellipsoid with semi-axes 1, 0.5, 0.25 at (0, 4, 0), turned 90 deg: its 1 m axis along y.
+  const RayScene egg({makeEllipsoid(Eigen::Vector3f(0, 4, 0), Eigen::Vector3f(1.0f, 0.5f, 0.25f), 1.5707963f)});
+  const RayHit e = egg.intersect(o, Eigen::Vector3f::UnitY());
+  QCOMPARE(e.primitive, 0);
+  QVERIFY(std::abs(e.t - 3.0f) < 1e-5f);
+  QVERIFY((e.normal - Eigen::Vector3f(0, -1, 0)).norm() < 1e-5f);
+  const RayHit top = egg.intersect(Eigen::Vector3f(0, 4, 3), -Eigen::Vector3f::UnitZ());
+  QVERIFY(std::abs(top.t - 2.75f) < 1e-5f);
+  QVERIFY((top.normal - Eigen::Vector3f(0, 0, 1)).norm() < 1e-5f);
+  // Off-axis: at (0.3, 4, z) the surface is at z = 0.25 sqrt(1 - (0.3 / 0.5)^2) = 0.2 (x is the 0.5 m axis now).
+  const RayHit side = egg.intersect(Eigen::Vector3f(0.3f, 4, 3), -Eigen::Vector3f::UnitZ());
+  QVERIFY(std::abs(side.t - 2.8f) < 1e-5f);
+  QVERIFY(!egg.intersect(Eigen::Vector3f(0.6f, 4, 3), -Eigen::Vector3f::UnitZ()).hit());
+  QVERIFY(egg.inside(Eigen::Vector3f(0, 4.9f, 0)));
+  QVERIFY(!egg.inside(Eigen::Vector3f(0.6f, 4, 0)));
+  const Eigen::AlignedBox3f eb = primitiveBounds(egg.primitives()[0]);
+  QVERIFY((eb.min() - Eigen::Vector3f(-0.5f, 3.0f, -0.25f)).norm() < 1e-5f);
+  QVERIFY((eb.max() - Eigen::Vector3f(0.5f, 5.0f, 0.25f)).norm() < 1e-5f);
 }
 
 void TestScanSim::sensorNoiseFollowsTheKinectModel() {
@@ -333,13 +352,16 @@ void TestScanSim::kitchenRunsStandInTheRoom() {
 }
 
 void TestScanSim::officesStandInTheRoom() {
-  // Each office item on its own: every part inside its footprint (handles at most a few cm proud
-  // at the front, +y) and between the floor and a 2.5 m ceiling; tipped parts among them.
+  // Each office and soft-furnishing item on its own: every part inside its footprint (handles at
+  // most a few cm proud at the front, +y) and between the floor and a 2.5 m ceiling; tipped parts
+  // among the screens and backrests.
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     SimRng rng(seed);
-    const std::array<FurnitureItem, 4> items = {workstation(rng), swivelChair(rng), filingCabinet(rng), binderShelf(2.5f, rng)};
+    const std::array<FurnitureItem, 8> items = {workstation(rng), swivelChair(rng),      filingCabinet(rng),
+                                                 binderShelf(2.5f, rng), softBed(rng),  nightstand(rng),
+                                                 softSofa(rng, false), softSofa(rng, true)};
     for (const FurnitureItem& item : items) {
-      QVERIFY(item.parts.size() >= 6);
+      QVERIFY(item.parts.size() >= 3);
       for (const Primitive& p : item.parts) {
         const Eigen::AlignedBox3f box = primitiveBounds(p);
         const QString where = QStringLiteral("seed %1, kind %2: part %3..%4 (m), footprint half size %5 x %6")
@@ -382,6 +404,35 @@ void TestScanSim::officesStandInTheRoom() {
   QVERIFY2(offices >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got two or more desks").arg(offices)));
   ScanSimConfig bad = smallConfig();
   bad.room.officeProbability = -0.1;
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
+}
+
+void TestScanSim::softFurnishingsStandInTheRoom() {
+  // Soft rooms: ellipsoids (bedding, cushions, bags) and curtain folds in (nearly) every room,
+  // none without the option, and the camera never inside anything.
+  RoomConfig soft = config_.room;
+  soft.softProbability = 1.0;
+  int furnished = 0;
+  for (int i = 0; i < 6; ++i) {
+    SimRng rngA(sceneSeed(kBaseSeed, i));
+    SimRng rngB(sceneSeed(kBaseSeed, i));
+    const Room a = generateRoom(config_.room, rngA);
+    const Room b = generateRoom(soft, rngB);
+    QCOMPARE(b.outline, a.outline);
+    QCOMPARE(a.numSoftItems, 0);
+    const auto ellipsoids = [](const Room& r) {
+      return std::count_if(r.primitives.begin(), r.primitives.end(), [](const Primitive& p) { return p.shape == Shape::Ellipsoid; });
+    };
+    QCOMPARE(ellipsoids(a), 0);
+    furnished += b.numSoftItems >= 1 && ellipsoids(b) >= 5;
+    const RayScene scene(b.primitives);
+    for (const auto& pose : generateTrajectory(b, 300, config_.trajectory, rngB)) {
+      QVERIFY2(!scene.inside(pose.translation().cast<float>()), "the camera is inside soft furniture");
+    }
+  }
+  QVERIFY2(furnished >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got soft furniture").arg(furnished)));
+  ScanSimConfig bad = smallConfig();
+  bad.room.softProbability = 2.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
 }
 

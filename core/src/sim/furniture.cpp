@@ -351,12 +351,20 @@ void fridge(Parts& parts, float x0, float x1, float back, float depth, float h, 
   slab(parts, hx, face + 0.06f, split + 0.06f, 0.02f, 0.02f, std::min(0.3f, h - split - 0.1f));
 }
 
-/// A box of @p size centred at @p c, turned by @p yaw about z, then tipped by @p pitch about its
-/// own x axis (positive pitch leans its top towards -y): screens, backrests, leaning binders.
-Primitive tiltedBox(const V3& c, const V3& size, float yaw, float pitch) {
+/// @p local (centred at the origin) moved to @p c, turned by @p yaw about z, then tipped by
+/// @p pitch about its own x axis (positive pitch leans its top towards -y).
+Primitive tilted(const Primitive& local, const V3& c, float yaw, float pitch) {
   const Eigen::Isometry3f T(Eigen::Translation3f(c) * Eigen::AngleAxisf(yaw, V3::UnitZ()) *
                             Eigen::AngleAxisf(pitch, V3::UnitX()));
-  return placed(makeBox(V3::Zero(), size), T);
+  return placed(local, T);
+}
+/// A box of @p size so placed: screens, backrests, leaning binders.
+Primitive tiltedBox(const V3& c, const V3& size, float yaw, float pitch) {
+  return tilted(makeBox(V3::Zero(), size), c, yaw, pitch);
+}
+/// The same for an ellipsoid with semi-axes @p half.
+Primitive tiltedEllipsoid(const V3& c, const V3& half, float yaw, float pitch) {
+  return tilted(makeEllipsoid(V3::Zero(), half), c, yaw, pitch);
 }
 
 /// A computer monitor at (x, y) on a surface at z: foot, neck and a screen (at most @p maxWidth
@@ -540,6 +548,117 @@ FurnitureItem binderShelf(float roomHeight, SimRng& rng) {
   }
   it.halfSize = V2(0.5f * w, 0.5f * d);
   it.height = h;
+  return it;
+}
+
+FurnitureItem softBed(SimRng& rng) {
+  FurnitureItem it;
+  it.kind = FurnitureKind::Bed;
+  const bool twin = rng.chance(0.35);
+  const float w = twin ? uni(rng, 0.9, 1.2) : uni(rng, 1.4, 1.8);
+  const float l = uni(rng, 1.95, 2.1);
+  const float frame = uni(rng, 0.22, 0.35);
+  const float mattress = uni(rng, 0.18, 0.26);
+  const float top = frame + mattress;
+  slab(it.parts, 0, 0, 0, w, l, frame);
+  slab(it.parts, 0, 0.02f, frame, w - 0.04f, l - 0.06f, mattress);
+  const float hb = uni(rng, 0.9, 1.25);
+  slab(it.parts, 0, -0.5f * l + 0.03f, 0, w + 0.04f, 0.06f, hb);  // headboard
+  if (rng.chance(0.5)) it.parts.push_back(makeEllipsoid(V3(0, -0.5f * l + 0.07f, top + 0.5f * (hb - top)), V3(0.5f * w, 0.05f, 0.3f * (hb - top))));
+  // A rumpled duvet: a sheet over the mattress and overlapping flattened lumps on it.
+  const float y0 = -0.5f * l + uni(rng, 0.4, 0.6);
+  slab(it.parts, 0, 0.5f * (y0 + 0.5f * l), top - 0.1f, w + 0.05f, 0.5f * l - y0 + 0.02f, 0.12f);
+  const int lumps = 4 + rng.index(4);
+  const float seg = (0.5f * l - y0) / static_cast<float>(lumps);
+  for (int k = 0; k < lumps; ++k) {
+    const float y = y0 + seg * (static_cast<float>(k) + 0.5f);
+    const float x = uni(rng, -0.15, 0.15) * w;
+    float hx = uni(rng, 0.35, 0.52) * w, hy = uni(rng, 0.8, 1.4) * seg;
+    const float hz = uni(rng, 0.03, 0.08);
+    // No lump hangs in the air beside or beyond the bed, turned by up to 0.12 rad as it is.
+    hx = std::min(hx, 0.5f * w + 0.02f - std::abs(x) - 0.12f * hy);
+    hy = std::min(hy, 0.5f * l + 0.02f - y - 0.12f * hx);
+    it.parts.push_back(makeEllipsoid(V3(x, y, top + 0.02f), V3(hx, hy, hz), uni(rng, -0.12, 0.12)));
+  }
+  // Pillows against the headboard, leaning back.
+  const int pillows = twin ? 1 + rng.index(2) : 2 + rng.index(3);
+  for (int k = 0; k < pillows; ++k) {
+    const float x = (static_cast<float>(k % 2) - 0.5f) * (twin ? 0.1f : 0.5f) * w + uni(rng, -0.05, 0.05);
+    const float hx = std::min(uni(rng, 0.25, 0.35), 0.45f * w), hy = uni(rng, 0.06, 0.1), hz = uni(rng, 0.15, 0.22);
+    const float y = -0.5f * l + 0.09f + hy + 0.06f * static_cast<float>(k / 2);
+    const float yaw = uni(rng, -0.15, 0.15);
+    it.parts.push_back(tiltedEllipsoid(V3(x, y, top + hz * 0.8f), V3(hx, hy, hz), yaw, uni(rng, 0.2, 0.7)));
+  }
+  if (rng.chance(0.4)) {  // a folded throw across the foot
+    it.parts.push_back(makeEllipsoid(V3(0, 0.5f * l - 0.3f, top + 0.06f), V3(0.5f * w + 0.02f, 0.2f, 0.05f)));
+  }
+  it.halfSize = V2(0.5f * w + 0.03f, 0.5f * l);
+  it.height = std::max(1.0f, hb);
+  return it;
+}
+
+FurnitureItem nightstand(SimRng& rng) {
+  FurnitureItem it;
+  it.kind = FurnitureKind::Cabinet;
+  const float w = uni(rng, 0.4, 0.55), d = uni(rng, 0.35, 0.45), h = uni(rng, 0.45, 0.62);
+  slab(it.parts, 0, -0.01f, 0, w, d - 0.02f, h);
+  const int n = 1 + rng.index(2);
+  drawerFronts(it.parts, -0.5f * w, 0.5f * w, 0.05f, h - 0.02f, 0.5f * d - 0.01f, n, 0.6f, false, rng);
+  if (rng.chance(0.75)) {  // a bedside lamp: foot, stem, shade
+    const float x = uni(rng, -0.1, 0.1) * w, y = -0.1f * d;
+    const float stem = uni(rng, 0.2, 0.35), shade = uni(rng, 0.1, 0.16);
+    it.parts.push_back(makeCylinder(V3(x, y, h), uni(rng, 0.05, 0.08), 0.03f));
+    it.parts.push_back(makeCylinder(V3(x, y, h + 0.03f), 0.012f, stem));
+    if (rng.chance(0.6)) it.parts.push_back(makeCylinder(V3(x, y, h + stem), shade, uni(rng, 0.15, 0.24)));
+    else it.parts.push_back(makeEllipsoid(V3(x, y, h + stem + 0.08f), V3(shade, shade, uni(rng, 0.08, 0.14))));
+  }
+  const V2 free = (V2(0.5f * w, 0.5f * d) - V2::Constant(0.23f)).cwiseMax(0.0f);
+  addClutter(it.parts, -free, free, h, rng.index(3), rng);
+  it.halfSize = V2(0.5f * w, 0.5f * d + 0.03f);
+  it.height = h;
+  return it;
+}
+
+FurnitureItem softSofa(SimRng& rng, bool armchairOnly) {
+  FurnitureItem it;
+  it.kind = FurnitureKind::Sofa;
+  const float w = armchairOnly ? uni(rng, 0.75, 0.95) : uni(rng, 1.5, 2.4);
+  const float d = uni(rng, 0.8, 0.98);
+  const float arm = uni(rng, 0.12, 0.22);
+  const float base = uni(rng, 0.3, 0.4);
+  const float legs = uni(rng, 0.04, 0.12);
+  for (const float sx : {-1.0f, 1.0f}) {
+    for (const float sy : {-1.0f, 1.0f}) {
+      it.parts.push_back(makeCylinder(V3(sx * (0.5f * w - 0.06f), sy * (0.5f * d - 0.06f), 0.0f), 0.025f, legs));
+    }
+  }
+  slab(it.parts, 0, 0, legs, w, d, base - legs);
+  const float armTop = uni(rng, 0.55, 0.68);
+  for (const float sx : {-1.0f, 1.0f}) {  // arms with a rolled top
+    slab(it.parts, sx * (0.5f * w - 0.5f * arm), 0, legs, arm, d, armTop - legs - 0.06f);
+    it.parts.push_back(makeEllipsoid(V3(sx * (0.5f * w - 0.5f * arm), 0.0f, armTop - 0.06f), V3(0.5f * arm + 0.01f, 0.5f * d, 0.07f)));
+  }
+  const float backH = uni(rng, 0.4, 0.5);
+  slab(it.parts, 0, -0.5f * d + 0.08f, base, w - 2 * arm, 0.16f, backH * 0.8f);  // back frame
+  const int seats = armchairOnly ? 1 : (w > 1.9f ? 3 : 2);
+  const float cw = (w - 2 * arm) / static_cast<float>(seats);
+  const float recline = uni(rng, 0.15, 0.35);
+  for (int i = 0; i < seats; ++i) {
+    const float x = -0.5f * w + arm + cw * (static_cast<float>(i) + 0.5f);
+    const float sh = uni(rng, 0.07, 0.11);
+    it.parts.push_back(makeEllipsoid(V3(x, 0.08f, base + 0.5f * sh), V3(0.5f * cw, 0.5f * (d - 0.22f), sh)));
+    const float bt = uni(rng, 0.09, 0.14);
+    it.parts.push_back(tiltedEllipsoid(V3(x, -0.5f * d + 0.16f + bt, base + 0.1f + 0.5f * backH), V3(0.48f * cw, bt, 0.5f * backH),
+                                       0.0f, recline));
+  }
+  for (int k = 0, n = rng.index(armchairOnly ? 2 : 4); k < n; ++k) {  // throw pillows in the corners
+    const float sx = k % 2 == 0 ? -1.0f : 1.0f;
+    const float x = sx * (0.5f * w - arm - 0.17f) * (k < 2 ? 1.0f : 0.4f);
+    const float yaw = -sx * uni(rng, 0.2, 0.6);
+    it.parts.push_back(tiltedEllipsoid(V3(x, -0.5f * d + 0.33f, base + 0.24f), V3(0.18f, 0.06f, 0.18f), yaw, uni(rng, 0.3, 0.6)));
+  }
+  it.halfSize = V2(0.5f * w, 0.5f * d);
+  it.height = base + 0.1f + backH;
   return it;
 }
 

@@ -87,6 +87,24 @@ bool hitSphere(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float r, floa
   return true;
 }
 
+/// Ray (local frame) against the ellipsoid with semi-axes @p h: the unit sphere in coordinates
+/// scaled by 1 / h, where t keeps its meaning because the direction is scaled, not renormalised.
+bool hitEllipsoid(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Eigen::Vector3f& h, float tMin,
+                  float tMax, float& t, Eigen::Vector3f& n) {
+  const Eigen::Vector3f os = o.cwiseQuotient(h);
+  const Eigen::Vector3f ds = d.cwiseQuotient(h);
+  const float a = ds.squaredNorm();
+  const float b = os.dot(ds);
+  const float c = os.squaredNorm() - 1.0f;
+  const float disc = b * b - a * c;
+  if (disc < 0.0f || a < 1e-20f) return false;
+  const float ts = (-b - std::sqrt(disc)) / a;
+  if (ts <= tMin || ts >= tMax) return false;
+  t = ts;
+  n = (o + ts * d).cwiseQuotient(h.cwiseProduct(h)).normalized();  // gradient of the implicit form
+  return true;
+}
+
 /// Slab test of a ray against an AABB; true when it overlaps (tMin, tMax).
 inline bool hitAabb(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
                     const Eigen::Vector3f& o, const Eigen::Vector3f& inv, float tMin, float tMax) {
@@ -128,6 +146,14 @@ Primitive makeSphere(const Eigen::Vector3f& center, float radius) {
   return p;
 }
 
+Primitive makeEllipsoid(const Eigen::Vector3f& center, const Eigen::Vector3f& halfAxes, float yaw) {
+  Primitive p;
+  p.shape = Shape::Ellipsoid;
+  p.T_world_local = Eigen::Translation3f(center) * Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ());
+  p.halfExtents = halfAxes.cwiseAbs();
+  return p;
+}
+
 Primitive placed(const Primitive& p, const Eigen::Isometry3f& T) {
   Primitive out = p;
   out.T_world_local = T * p.T_world_local;
@@ -142,6 +168,8 @@ Eigen::AlignedBox3f primitiveBounds(const Primitive& p) {
     half = Eigen::Vector3f::Constant(p.halfExtents.x());
   } else if (p.shape == Shape::Box) {
     half = R.cwiseAbs() * p.halfExtents;
+  } else if (p.shape == Shape::Ellipsoid) {  // exact: the support of R diag(h) along each axis
+    half = (R * p.halfExtents.asDiagonal()).rowwise().norm();
   } else {  // cylinder: disc of radius r spanned by local x/y plus the axis extent
     const Eigen::Vector3f axis = R.col(2);
     const float r = p.halfExtents.x();
@@ -265,6 +293,7 @@ void RayScene::intersectLeaf(const Node& node, const Eigen::Vector3f& origin,
       case Shape::Box: hit = hitBox(o, d, s.half, tMin, best.t, t, n); break;
       case Shape::Cylinder: hit = hitCylinder(o, d, s.half.x(), s.half.z(), tMin, best.t, t, n); break;
       case Shape::Sphere: hit = hitSphere(o, d, s.half.x(), tMin, best.t, t, n); break;
+      case Shape::Ellipsoid: hit = hitEllipsoid(o, d, s.half, tMin, best.t, t, n); break;
     }
     if (hit && t < best.t) {
       best.t = t;
@@ -312,6 +341,9 @@ bool RayScene::inside(const Eigen::Vector3f& point) const {
         break;
       case Shape::Sphere:
         if (q.norm() <= s.half.x()) return true;
+        break;
+      case Shape::Ellipsoid:
+        if (q.cwiseQuotient(s.half).squaredNorm() <= 1.0f) return true;
         break;
     }
   }

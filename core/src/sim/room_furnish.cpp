@@ -360,6 +360,95 @@ void addOffice(Room& room, SimRng& rng) {
   if (rng.chance(0.6)) addWhiteboard(room, rng);
 }
 
+/// Curtains at a window: vertical folds (overlapping upright cylinders) hanging from a rod,
+/// drawn to both sides or across part of the window, to the floor or to the sill.
+void addCurtains(Room& room, const WallOpening& o, SimRng& rng) {
+  const Wall w = wall(room, o.wall);
+  const float width = o.end - o.begin;
+  const float r = uni(rng, 0.03, 0.055);
+  const float off = uni(rng, 0.08, 0.14);
+  const float top = std::min(room.height - 0.03f, o.top + uni(rng, 0.08, 0.25));
+  const float bottom = rng.chance(0.6) ? 0.02f : std::max(0.02f, o.bottom - 0.05f);
+  std::vector<std::pair<float, float>> panels;  // [s0, s1] along the wall
+  const float beyond = uni(rng, 0.05, 0.25);
+  if (rng.chance(0.6)) {
+    const float pw = uni(rng, 0.15, 0.4) * width + 0.1f;
+    panels = {{o.begin - beyond, o.begin - beyond + pw}, {o.end + beyond - pw, o.end + beyond}};
+  } else {
+    const float s0 = o.begin - beyond;
+    panels = {{s0, s0 + uni(rng, 0.4, 1.0) * (width + 2.0f * beyond)}};
+  }
+  const float step = uni(rng, 1.3, 1.8) * r;
+  for (const auto& [a0, a1] : panels) {
+    const float s0 = std::max(a0, 0.05f + r), s1 = std::min(a1, w.length - 0.05f - r);
+    if (s1 - s0 < 2.0f * r) continue;
+    for (float s = s0; s <= s1; s += step) {
+      const V2 c = w.start + w.dir * s + w.in * (off + uni(rng, -0.3, 0.3) * r);
+      room.primitives.push_back(makeCylinder(V3(c.x(), c.y(), bottom), r, top - bottom));
+    }
+    const V2 m = w.start + w.dir * (0.5f * (s0 + s1)) + w.in * off;
+    room.primitives.push_back(makeBox(V3(m.x(), m.y(), top + 0.02f), V3(s1 - s0 + 0.1f, 0.025f, 0.025f), w.yaw));  // rod
+    room.obstacles.push_back(Footprint{w.start + w.dir * (0.5f * (s0 + s1)) + w.in * (0.5f * (off + 2.0f * r)),
+                                       V2(0.5f * (s1 - s0) + r, 0.5f * (off + 2.0f * r)), w.yaw});
+  }
+}
+
+/// RoomConfig::softProbability: a bedroom or living room with soft furnishings: curtains at the
+/// windows, a bed with bedding and bedside tables, an upholstered sofa and armchairs, bags and
+/// heaps of clothes on the floor.
+void addSoftFurnishings(Room& room, SimRng& rng) {
+  for (const WallOpening& o : room.openings) {
+    if (!o.door && rng.chance(0.85)) addCurtains(room, o, rng);
+  }
+  Footprint f;
+  if (rng.chance(0.6)) {
+    const FurnitureItem bed = softBed(rng);
+    if (placeAgainstWall(room, bed, rng, f)) {
+      ++room.numSoftItems;
+      // Bedside tables beside the headboard (the bed's -y end is at the wall).
+      const V2 ax(std::cos(f.yaw), std::sin(f.yaw));
+      const V2 ay(-ax.y(), ax.x());
+      for (const float side : {-1.0f, 1.0f}) {
+        if (!rng.chance(0.7)) continue;
+        const FurnitureItem stand = nightstand(rng);
+        const V2 c = f.center + ax * side * (f.halfSize.x() + stand.halfSize.x() + 0.05f) -
+                     ay * (f.halfSize.y() - stand.halfSize.y() - 0.01f);
+        const Footprint g{c, stand.halfSize, f.yaw};
+        if (fits(room, g, 0.02f)) {
+          commit(room, stand, g);
+          ++room.numSoftItems;
+        }
+      }
+    }
+  }
+  if (rng.chance(0.7) && placeAgainstWall(room, softSofa(rng, false), rng, f)) ++room.numSoftItems;
+  for (int k = 0, n = rng.index(3); k < n; ++k) {
+    if (placeFreeStanding(room, softSofa(rng, true), rng, 0.3f, f)) ++room.numSoftItems;
+  }
+  // Bags, backpacks and heaps of clothes on the floor, mostly by the walls.
+  const Eigen::AlignedBox2f box = floorBox(room);
+  for (int k = 0, n = rng.index(5); k < n; ++k) {
+    const Wall w = wall(room, rng.index(static_cast<int>(room.outline.size())));
+    const float rx = uni(rng, 0.12, 0.3), ry = uni(rng, 0.08, 0.2), rz = uni(rng, 0.08, 0.25);
+    V2 c = w.start + w.dir * uni(rng, 0.0, w.length) + w.in * (ry + 0.03f);
+    if (rng.chance(0.3)) {  // or anywhere
+      const float x = uni(rng, box.min().x(), box.max().x());
+      c = V2(x, uni(rng, box.min().y(), box.max().y()));
+    }
+    const Footprint g{c, V2(rx, ry), w.yaw};
+    if (!fits(room, g, 0.02f)) continue;
+    if (rng.chance(0.5)) {
+      room.primitives.push_back(makeEllipsoid(V3(c.x(), c.y(), rz), V3(rx, ry, rz), w.yaw + uni(rng, -0.5, 0.5)));
+    } else {  // a heap: flattened lumps
+      for (int j = 0, m = 3 + rng.index(4); j < m; ++j) {
+        const float dx = uni(rng, -0.6, 0.6) * rx, dy = uni(rng, -0.6, 0.6) * ry, hz = uni(rng, 0.03, 0.08);
+        room.primitives.push_back(makeEllipsoid(V3(c.x() + dx, c.y() + dy, hz), V3(0.6f * rx, 0.6f * ry, hz), uni(rng, -3.1, 3.1)));
+      }
+    }
+    room.obstacles.push_back(g);
+  }
+}
+
 }  // namespace
 
 void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
@@ -384,6 +473,11 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
     SimRng peek = rng;
     SimRng office(mixSeed(peek.next(), 0x6f6666696365ull));
     if (office.chance(config.officeProbability)) addOffice(room, office);
+  }
+  if (config.softProbability > 0.0) {
+    SimRng peek = rng;
+    SimRng soft(mixSeed(peek.next(), 0x736f6674ull));
+    if (soft.chance(config.softProbability)) addSoftFurnishings(room, soft);
   }
   int beds = 0;
   int sofas = 0;

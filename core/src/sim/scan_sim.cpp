@@ -107,6 +107,7 @@ void validate(const ScanSimConfig& c) {
   require(c.room.extraClutter >= 0.0f && c.room.extraClutter <= 100.0f, "extraClutter must be in [0, 100]");
   require(c.room.kitchenProbability >= 0.0 && c.room.kitchenProbability <= 1.0, "kitchenProbability must be in [0, 1]");
   require(c.room.officeProbability >= 0.0 && c.room.officeProbability <= 1.0, "officeProbability must be in [0, 1]");
+  require(c.room.softProbability >= 0.0 && c.room.softProbability <= 1.0, "softProbability must be in [0, 1]");
 }
 
 Eigen::AlignedBox3d worldBounds(const SimFragment& f, double grow) {
@@ -203,7 +204,7 @@ SimScene simulateScene(const ScanSimConfig& cfg, std::uint64_t seed, const Progr
   for (const auto& v : room.outline) floor.extend(v);
   out.info = {Eigen::Vector3f(floor.sizes().x(), floor.sizes().y(), room.height), room.outline.size() > 4,
               room.hasCeiling, static_cast<int>(room.primitives.size()), room.numFurniture,
-              static_cast<int>(room.openings.size()), room.numKitchenRuns, room.numWorkstations};
+              static_cast<int>(room.openings.size()), room.numKitchenRuns, room.numWorkstations, room.numSoftItems};
   const RayScene scene(room.primitives);
   const int period = cfg.framesPerFragment + cfg.framesBetweenFragments;
   const std::vector<Eigen::Isometry3d> poses = generateTrajectory(room, cfg.numFragments * period, cfg.trajectory, rng);

@@ -56,6 +56,18 @@ struct FurnitureItem {
 ///        bounds its height.
 [[nodiscard]] FurnitureItem binderShelf(float roomHeight, SimRng& rng);
 
+/// @brief A bed with soft bedding (kind Bed, headboard at -y): a rumpled duvet of overlapping
+///        flattened ellipsoids, pillows leaning on the headboard, maybe a padded headboard and a
+///        throw at the foot.
+[[nodiscard]] FurnitureItem softBed(SimRng& rng);
+
+/// @brief A bedside table (kind Cabinet): one or two drawers, usually a lamp, small things.
+[[nodiscard]] FurnitureItem nightstand(SimRng& rng);
+
+/// @brief An upholstered sofa, or with @p armchairOnly an armchair (kind Sofa, back at -y):
+///        rounded seat and reclined back cushions, rolled arms, legs, throw pillows.
+[[nodiscard]] FurnitureItem softSofa(SimRng& rng, bool armchairOnly);
+
 /// @brief True for kinds placed with their back against a wall (shelves, beds, sofas...).
 [[nodiscard]] bool standsAgainstWall(FurnitureKind kind);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file ray_scene.hpp
-/// @brief Analytic solids (oriented boxes, cylinders, spheres) and a BVH ray caster over them:
+/// @brief Analytic solids (oriented boxes, cylinders, spheres, ellipsoids) and a BVH ray caster over them:
 ///        the geometry the scan simulator renders depth images from.
 
 #include <Eigen/Core>
@@ -15,6 +15,7 @@ enum class Shape : unsigned char {
   Box,       ///< local |x| <= h.x, |y| <= h.y, |z| <= h.z
   Cylinder,  ///< local x² + y² <= h.x², |z| <= h.z (axis = local z)
   Sphere,    ///< local |p| <= h.x
+  Ellipsoid, ///< local (x/h.x)² + (y/h.y)² + (z/h.z)² <= 1
 };
 
 /// @brief One solid of a scene. The world units are metres, world z points up.
@@ -33,6 +34,10 @@ struct Primitive {
 [[nodiscard]] Primitive makeCylinder(const Eigen::Vector3f& base, float radius, float height);
 /// @brief Sphere.
 [[nodiscard]] Primitive makeSphere(const Eigen::Vector3f& center, float radius);
+/// @brief Ellipsoid with semi-axes @p halfAxes [m] centred at @p center, turned by @p yaw [rad]
+///        about z (cushions, pillows, duvets, bags: soft rounded shapes).
+[[nodiscard]] Primitive makeEllipsoid(const Eigen::Vector3f& center, const Eigen::Vector3f& halfAxes,
+                                      float yaw = 0.0f);
 /// @brief @p p moved by @p T (T_world_local := T * T_world_local).
 [[nodiscard]] Primitive placed(const Primitive& p, const Eigen::Isometry3f& T);
 

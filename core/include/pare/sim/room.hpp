@@ -42,6 +42,12 @@ struct RoomConfig {
   /// the rooms as before. Tipped screens, backrests and leaning binders give surfaces that are
   /// neither level nor upright, which the other furniture lacks.
   double officeProbability = 0.0;
+  /// Share of rooms with soft furnishings (bedrooms, living rooms, hotel rooms): curtains at the
+  /// windows, a bed with a rumpled duvet and pillows, bedside tables with lamps, an upholstered
+  /// sofa and armchairs, bags and heaps of clothes (softBed(), softSofa(): ellipsoids, the rounded
+  /// surfaces the boxes of the other furniture lack). Placed after kitchen and office. 0 (default):
+  /// none, the rooms as before.
+  double softProbability = 0.0;
   float wallThickness = 0.15f;     ///< [m]
 };
 
@@ -78,6 +84,7 @@ struct Room {
   int numFurniture = 0;
   int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability), in numFurniture
   int numWorkstations = 0;  ///< office desks (RoomConfig::officeProbability), in numFurniture
+  int numSoftItems = 0;  ///< beds, bedside tables, sofas, armchairs (RoomConfig::softProbability)
 
   /// @brief True when @p p is strictly inside the floor outline.
   [[nodiscard]] bool contains(const Eigen::Vector2f& p) const;

@@ -90,6 +90,7 @@ struct SimSceneInfo {
   int numOpenings = 0;
   int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability)
   int numWorkstations = 0;  ///< office desks (RoomConfig::officeProbability)
+  int numSoftItems = 0;  ///< soft furniture (RoomConfig::softProbability)
 };
 
 struct SimScene {
