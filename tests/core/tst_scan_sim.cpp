@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <numeric>
 
@@ -101,6 +102,31 @@ ScanSimConfig smallConfig() {
 
 QString xyz(const Eigen::Vector3f& v) {
   return QStringLiteral("(%1, %2, %3)").arg(v.x(), 0, 'f', 3).arg(v.y(), 0, 'f', 3).arg(v.z(), 0, 'f', 3);
+}
+
+/// Rooms of scenes 0-5 made with @p base and with @p with (an option switched on): the option keeps
+/// the outline, the camera path of the optioned room never enters a solid, and @p plain holds for
+/// every room without it. Returns in how many rooms with it @p got holds.
+int roomsWithOption(const RoomConfig& base, const RoomConfig& with, const TrajectoryConfig& trajectory,
+                    const std::function<bool(const Room&)>& plain, const std::function<bool(const Room&)>& got) {
+  int count = 0;
+  for (int i = 0; i < 6; ++i) {
+    SimRng rngA(sceneSeed(kBaseSeed, i));
+    SimRng rngB(sceneSeed(kBaseSeed, i));
+    const Room a = generateRoom(base, rngA);
+    const Room b = generateRoom(with, rngB);
+    if (b.outline != a.outline) QTest::qFail("the option changed the room's outline", __FILE__, __LINE__);
+    if (!plain(a)) QTest::qFail(qPrintable(QStringLiteral("room %1 without the option has it").arg(i)), __FILE__, __LINE__);
+    count += got(b);
+    const RayScene scene(b.primitives);
+    for (const auto& pose : generateTrajectory(b, 300, trajectory, rngB)) {
+      if (scene.inside(pose.translation().cast<float>())) {
+        QTest::qFail(qPrintable(QStringLiteral("room %1: the camera is inside a solid").arg(i)), __FILE__, __LINE__);
+        break;
+      }
+    }
+  }
+  return count;
 }
 
 bool sameCloud(const PointCloud& a, const PointCloud& b) {
@@ -331,20 +357,9 @@ void TestScanSim::kitchenRunsStandInTheRoom() {
   // In rooms: a kitchen in (nearly) every room, none without the option, the camera never inside one.
   RoomConfig withKitchen = config_.room;
   withKitchen.kitchenProbability = 1.0;
-  int kitchens = 0;
-  for (int i = 0; i < 6; ++i) {
-    SimRng rngA(sceneSeed(kBaseSeed, i));
-    SimRng rngB(sceneSeed(kBaseSeed, i));
-    const Room a = generateRoom(config_.room, rngA);
-    const Room b = generateRoom(withKitchen, rngB);
-    QCOMPARE(b.outline, a.outline);
-    QCOMPARE(a.numKitchenRuns, 0);
-    kitchens += b.numKitchenRuns >= 1;
-    const RayScene scene(b.primitives);
-    for (const auto& pose : generateTrajectory(b, 300, config_.trajectory, rngB)) {
-      QVERIFY2(!scene.inside(pose.translation().cast<float>()), "the camera is inside the kitchen");
-    }
-  }
+  const int kitchens = roomsWithOption(
+      config_.room, withKitchen, config_.trajectory, [](const Room& r) { return r.numKitchenRuns == 0; },
+      [](const Room& r) { return r.numKitchenRuns >= 1; });
   QVERIFY2(kitchens >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got a kitchen").arg(kitchens)));
   ScanSimConfig bad = smallConfig();
   bad.room.kitchenProbability = 1.5;
@@ -387,20 +402,9 @@ void TestScanSim::officesStandInTheRoom() {
   // In rooms: desks in (nearly) every room, none without the option, the camera never inside.
   RoomConfig office = config_.room;
   office.officeProbability = 1.0;
-  int offices = 0;
-  for (int i = 0; i < 6; ++i) {
-    SimRng rngA(sceneSeed(kBaseSeed, i));
-    SimRng rngB(sceneSeed(kBaseSeed, i));
-    const Room a = generateRoom(config_.room, rngA);
-    const Room b = generateRoom(office, rngB);
-    QCOMPARE(b.outline, a.outline);
-    QCOMPARE(a.numWorkstations, 0);
-    offices += b.numWorkstations >= 2;
-    const RayScene scene(b.primitives);
-    for (const auto& pose : generateTrajectory(b, 300, config_.trajectory, rngB)) {
-      QVERIFY2(!scene.inside(pose.translation().cast<float>()), "the camera is inside office furniture");
-    }
-  }
+  const int offices = roomsWithOption(
+      config_.room, office, config_.trajectory, [](const Room& r) { return r.numWorkstations == 0; },
+      [](const Room& r) { return r.numWorkstations >= 2; });
   QVERIFY2(offices >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got two or more desks").arg(offices)));
   ScanSimConfig bad = smallConfig();
   bad.room.officeProbability = -0.1;
@@ -412,24 +416,12 @@ void TestScanSim::softFurnishingsStandInTheRoom() {
   // none without the option, and the camera never inside anything.
   RoomConfig soft = config_.room;
   soft.softProbability = 1.0;
-  int furnished = 0;
-  for (int i = 0; i < 6; ++i) {
-    SimRng rngA(sceneSeed(kBaseSeed, i));
-    SimRng rngB(sceneSeed(kBaseSeed, i));
-    const Room a = generateRoom(config_.room, rngA);
-    const Room b = generateRoom(soft, rngB);
-    QCOMPARE(b.outline, a.outline);
-    QCOMPARE(a.numSoftItems, 0);
-    const auto ellipsoids = [](const Room& r) {
-      return std::count_if(r.primitives.begin(), r.primitives.end(), [](const Primitive& p) { return p.shape == Shape::Ellipsoid; });
-    };
-    QCOMPARE(ellipsoids(a), 0);
-    furnished += b.numSoftItems >= 1 && ellipsoids(b) >= 5;
-    const RayScene scene(b.primitives);
-    for (const auto& pose : generateTrajectory(b, 300, config_.trajectory, rngB)) {
-      QVERIFY2(!scene.inside(pose.translation().cast<float>()), "the camera is inside soft furniture");
-    }
-  }
+  const auto ellipsoids = [](const Room& r) {
+    return std::count_if(r.primitives.begin(), r.primitives.end(), [](const Primitive& p) { return p.shape == Shape::Ellipsoid; });
+  };
+  const int furnished = roomsWithOption(
+      config_.room, soft, config_.trajectory, [&](const Room& r) { return r.numSoftItems == 0 && ellipsoids(r) == 0; },
+      [&](const Room& r) { return r.numSoftItems >= 1 && ellipsoids(r) >= 5; });
   QVERIFY2(furnished >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got soft furniture").arg(furnished)));
   ScanSimConfig bad = smallConfig();
   bad.room.softProbability = 2.0;

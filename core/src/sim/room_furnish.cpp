@@ -149,22 +149,34 @@ FurnitureKind pickKind(const std::array<float, 13>& weights, SimRng& rng) {
   return FurnitureKind::Boxes;
 }
 
+/// A stretch of wall for a flat fitting: a random wall, a width in [lo, hi] and a centre at least
+/// @p margin from the corners; false when that wall is too short.
+struct WallSpot {
+  int wall = 0;
+  Wall w;
+  float width = 0.0f, s = 0.0f;
+};
+bool drawWallSpot(const Room& room, double lo, double hi, double margin, SimRng& rng, WallSpot& out) {
+  out.wall = rng.index(static_cast<int>(room.outline.size()));
+  out.w = wall(room, out.wall);
+  out.width = uni(rng, lo, hi);
+  if (out.w.length < out.width + static_cast<float>(2.0 * margin)) return false;
+  out.s = uni(rng, margin + 0.5 * out.width, out.w.length - margin - 0.5 * out.width);
+  return true;
+}
+
 /// Pictures, radiators under windows, baseboards are skipped (a 1 cm step is below the voxel
 /// size); ceiling lamps when there is a ceiling.
 void addFittings(Room& room, SimRng& rng) {
-  const int walls = static_cast<int>(room.outline.size());
   const int pictures = rng.index(5);
   for (int k = 0; k < pictures; ++k) {
-    const int i = rng.index(walls);
-    const Wall w = wall(room, i);
-    const float pw = uni(rng, 0.3, 1.2);
-    if (w.length < pw + 0.4f) continue;
-    const float s = uni(rng, 0.2 + 0.5 * pw, w.length - 0.2 - 0.5 * pw);
+    WallSpot p;
+    if (!drawWallSpot(room, 0.3, 1.2, 0.2, rng, p)) continue;
     const float z = uni(rng, 1.2, 1.7);
     const float ph = uni(rng, 0.3, 0.9);
-    if (blockedByOpening(room, i, s - 0.5f * pw, s + 0.5f * pw, 3.0f)) continue;
-    const V2 c = w.start + w.dir * s + w.in * 0.015f;
-    room.primitives.push_back(makeBox(V3(c.x(), c.y(), z), V3(pw, 0.03f, ph), w.yaw));
+    if (blockedByOpening(room, p.wall, p.s - 0.5f * p.width, p.s + 0.5f * p.width, 3.0f)) continue;
+    const V2 c = p.w.start + p.w.dir * p.s + p.w.in * 0.015f;
+    room.primitives.push_back(makeBox(V3(c.x(), c.y(), z), V3(p.width, 0.03f, ph), p.w.yaw));
   }
   for (const WallOpening& o : room.openings) {
     if (o.door || o.bottom < 0.45f || !rng.chance(0.6)) continue;
@@ -306,17 +318,14 @@ void addKitchen(Room& room, SimRng& rng) {
 
 /// A whiteboard on a free stretch of wall: board, frame and pen tray.
 void addWhiteboard(Room& room, SimRng& rng) {
-  const int walls = static_cast<int>(room.outline.size());
   for (int attempt = 0; attempt < 6; ++attempt) {
-    const int i = rng.index(walls);
-    const Wall w = wall(room, i);
-    const float bw = uni(rng, 1.0, 2.4);
-    if (w.length < bw + 0.3f) continue;
-    const float s = uni(rng, 0.15 + 0.5 * bw, w.length - 0.15 - 0.5 * bw);
+    WallSpot p;
+    if (!drawWallSpot(room, 1.0, 2.4, 0.15, rng, p)) continue;
+    const float bw = p.width;
     const float bottom = uni(rng, 0.85, 1.0);
     const float bh = uni(rng, 0.9, 1.2);
-    if (blockedByOpening(room, i, s - 0.5f * bw, s + 0.5f * bw, 3.0f)) continue;
-    const Footprint f = wallFootprint(w, s, V2(0.5f * bw, 0.04f));
+    if (blockedByOpening(room, p.wall, p.s - 0.5f * bw, p.s + 0.5f * bw, 3.0f)) continue;
+    const Footprint f = wallFootprint(p.w, p.s, V2(0.5f * bw, 0.04f));
     std::vector<Primitive> parts;
     parts.push_back(makeBox(V3(0, -0.03f, bottom + 0.5f * bh), V3(bw, 0.015f, bh)));
     for (const float z : {bottom, bottom + bh}) parts.push_back(makeBox(V3(0, -0.025f, z), V3(bw + 0.03f, 0.03f, 0.03f)));
