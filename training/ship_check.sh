@@ -6,7 +6,10 @@
 #     (pare eval --rotate-source SEED), for each seed of SEEDS.
 # Prints one line per run and the verdict; keeps every per-pair CSV in OUT_DIR.
 # Usage: training/ship_check.sh MODEL [OUT_DIR]
-# Environment: PARE (the pare binary; default build/app/pare), SEEDS (default "1 101 201").
+# Then, for information (not part of the criterion), TR and mean IR of FPFH and the model on the 36
+# real partial-view pairs of training/realviews.sh (REALVIEWS=0 skips them).
+# Environment: PARE (the pare binary; default build/app/pare), SEEDS (default "1 101 201"),
+# REALVIEWS (default 1).
 # Exit code: 0 the criterion holds, 1 it does not, 2 a run could not be made.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -40,6 +43,13 @@ for s in $seeds; do
   tr_of "parenet-rotated-$s" --engine parenet --weights "$model" --rotate-source "$s"
   (( registered >= parenet )) || ok=0
 done
+# Not part of the criterion, a broader view: the 36 real partial-view pairs (training/realviews.sh),
+# where FPFH registers 36. A model that ties FPFH on the seven pairs but loses several of these
+# is not yet better on real scans.
+if [[ ${REALVIEWS:-1} != 0 ]]; then
+  printf '%-22s %s\n' "realviews fpfh" "$(PARE=$pare "$here/realviews.sh" fpfh "$out/realviews-fpfh.csv" 2>&1 | tail -n 1)"
+  printf '%-22s %s\n' "realviews parenet" "$(PARE=$pare "$here/realviews.sh" "$model" "$out/realviews-parenet.csv" 2>&1 | tail -n 1)"
+fi
 echo "per-pair CSVs: $out"
 if (( ok )); then
   echo "ship_check.sh: criterion holds (PARE-Net >= FPFH, and rotated >= unrotated for every seed)"
