@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace pare::sim {
 namespace {
@@ -458,6 +459,13 @@ void addSoftFurnishings(Room& room, SimRng& rng) {
   }
 }
 
+/// A random stream of its own for an optional part of the room, seeded from a copy of @p rng: @p rng
+/// (and the furniture and camera path drawn from it) is the same with or without that part.
+SimRng sideStream(const SimRng& rng, std::uint64_t salt) {
+  SimRng peek = rng;
+  return SimRng(mixSeed(peek.next(), salt));
+}
+
 }  // namespace
 
 void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
@@ -472,20 +480,18 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
   std::array<float, 13> weights = {2.0f, 1.5f, 0.7f, 2.5f, 1.5f, 1.0f, 0.6f, 0.8f, 0.25f, 0.6f, 0.9f, 1.0f, 0.6f};
   for (float& w : weights) w *= uni(rng, 0.2, 1.8);
   const int target = std::min(config.maxItems, std::max(3, static_cast<int>(area * config.itemsPerSquareMetre * uni(rng, 0.6, 1.3))));
+  // Kitchen, office and soft furnishings each draw from their own stream, so rooms without them
+  // are as before.
   if (config.kitchenProbability > 0.0) {
-    // Its own stream (from a copy of rng), so rooms without a kitchen are as before.
-    SimRng peek = rng;
-    SimRng kitchen(mixSeed(peek.next(), 0x6b69746368656eull));
+    SimRng kitchen = sideStream(rng, 0x6b69746368656eull);
     if (kitchen.chance(config.kitchenProbability)) addKitchen(room, kitchen);
   }
   if (config.officeProbability > 0.0) {
-    SimRng peek = rng;
-    SimRng office(mixSeed(peek.next(), 0x6f6666696365ull));
+    SimRng office = sideStream(rng, 0x6f6666696365ull);
     if (office.chance(config.officeProbability)) addOffice(room, office);
   }
   if (config.softProbability > 0.0) {
-    SimRng peek = rng;
-    SimRng soft(mixSeed(peek.next(), 0x736f6674ull));
+    SimRng soft = sideStream(rng, 0x736f6674ull);
     if (soft.chance(config.softProbability)) addSoftFurnishings(room, soft);
   }
   int beds = 0;
@@ -519,10 +525,7 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
     room.lookTargets.emplace_back(p.x(), p.y(), uni(rng, 0.6, 1.6));
   }
   if (config.extraClutter > 0.0f) {
-    // A stream of its own, seeded from a copy of rng so that rng (and the camera path drawn from
-    // it after the room) is the same as without the extra clutter.
-    SimRng peek = rng;
-    SimRng extra(mixSeed(peek.next(), 0x636c7574746572ull));
+    SimRng extra = sideStream(rng, 0x636c7574746572ull);  // the room and camera path as without it
     addExtraClutter(room, tops, config.extraClutter, extra);
   }
 }
