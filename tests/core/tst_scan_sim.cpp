@@ -104,6 +104,26 @@ QString xyz(const Eigen::Vector3f& v) {
   return QStringLiteral("(%1, %2, %3)").arg(v.x(), 0, 'f', 3).arg(v.y(), 0, 'f', 3).arg(v.z(), 0, 'f', 3);
 }
 
+/// The first part of @p item outside its footprint (x within 1.1 cm, back -y within @p backSlack,
+/// front +y within 5 cm for handles) or outside [floor, 2.5 m ceiling], described with @p label;
+/// empty when every part is inside.
+QString partOutsideFootprint(const FurnitureItem& item, const QString& label, float backSlack) {
+  const Eigen::Vector2f h = item.halfSize;
+  for (const Primitive& p : item.parts) {
+    const Eigen::AlignedBox3f box = primitiveBounds(p);
+    const bool inside = box.min().x() >= -h.x() - 0.011f && box.max().x() <= h.x() + 0.011f &&
+                        box.min().y() >= -h.y() - backSlack && box.max().y() <= h.y() + 0.05f &&
+                        box.min().z() >= -1e-4f && box.max().z() <= 2.5f + 1e-4f;
+    if (!inside) {
+      return QStringLiteral("%1: part %2..%3 (m), footprint half size %4 x %5")
+          .arg(label, xyz(box.min()), xyz(box.max()))
+          .arg(h.x())
+          .arg(h.y());
+    }
+  }
+  return {};
+}
+
 /// Rooms of scenes 0-5 made with @p base and with @p with (an option switched on): the option keeps
 /// the outline, the camera path of the optioned room never enters a solid, and @p plain holds for
 /// every room without it. Returns in how many rooms with it @p got holds.
@@ -341,18 +361,8 @@ void TestScanSim::kitchenRunsStandInTheRoom() {
     const FurnitureItem k = kitchenRun(length, 2.5f, seed % 4 != 0, rng);
     QVERIFY2(k.parts.size() >= 25, qPrintable(QStringLiteral("%1 parts").arg(k.parts.size())));
     QCOMPARE(k.halfSize.x(), 0.5f * length);
-    for (const Primitive& p : k.parts) {
-      const Eigen::AlignedBox3f box = primitiveBounds(p);
-      const QString where = QStringLiteral("seed %1: part %2..%3 (m), footprint half size %4 x %5")
-                                .arg(seed)
-                                .arg(xyz(box.min()))
-                                .arg(xyz(box.max()))
-                                .arg(k.halfSize.x())
-                                .arg(k.halfSize.y());
-      QVERIFY2(box.min().x() >= -k.halfSize.x() - 0.011f && box.max().x() <= k.halfSize.x() + 0.011f, qPrintable(where));
-      QVERIFY2(box.min().y() >= -k.halfSize.y() && box.max().y() <= k.halfSize.y() + 0.05f, qPrintable(where));
-      QVERIFY(box.min().z() >= -1e-4f && box.max().z() <= 2.5f + 1e-4f);
-    }
+    const QString outside = partOutsideFootprint(k, QStringLiteral("seed %1").arg(seed), 0.0f);
+    QVERIFY2(outside.isEmpty(), qPrintable(outside));
   }
   // In rooms: a kitchen in (nearly) every room, none without the option, the camera never inside one.
   RoomConfig withKitchen = config_.room;
@@ -377,19 +387,9 @@ void TestScanSim::officesStandInTheRoom() {
                                                  softSofa(rng, false), softSofa(rng, true)};
     for (const FurnitureItem& item : items) {
       QVERIFY(item.parts.size() >= 3);
-      for (const Primitive& p : item.parts) {
-        const Eigen::AlignedBox3f box = primitiveBounds(p);
-        const QString where = QStringLiteral("seed %1, kind %2: part %3..%4 (m), footprint half size %5 x %6")
-                                  .arg(seed)
-                                  .arg(static_cast<int>(item.kind))
-                                  .arg(xyz(box.min()))
-                                  .arg(xyz(box.max()))
-                                  .arg(item.halfSize.x())
-                                  .arg(item.halfSize.y());
-        QVERIFY2(box.min().x() >= -item.halfSize.x() - 0.011f && box.max().x() <= item.halfSize.x() + 0.011f, qPrintable(where));
-        QVERIFY2(box.min().y() >= -item.halfSize.y() - 0.011f && box.max().y() <= item.halfSize.y() + 0.05f, qPrintable(where));
-        QVERIFY2(box.min().z() >= -1e-4f && box.max().z() <= 2.5f + 1e-4f, qPrintable(where));
-      }
+      const QString outside =
+          partOutsideFootprint(item, QStringLiteral("seed %1, kind %2").arg(seed).arg(static_cast<int>(item.kind)), 0.011f);
+      QVERIFY2(outside.isEmpty(), qPrintable(outside));
     }
     // The screens and the backrest are tipped: their local z is not the world's.
     const auto tipped = [](const FurnitureItem& item) {
