@@ -78,20 +78,22 @@ int runBench(const std::vector<std::string>& argv) {
   }
   if (args.positional().empty()) throw UsageError{"bench needs at least one pairs file (see pare bench --help)"};
   const auto pairs = collectPairs(args.positional());
+  const std::vector<std::string> names = io::pairNames(pairs);
   const auto repeat = static_cast<int>(args.integer("--repeat").value_or(1));
   const bool rssOk = resetPeakRss();
   for (const auto& engineName : split(args.value("--engine", "parenet,fpfh"), ',')) {
     std::vector<std::string> engineArgv = argv;
     engineArgv.push_back("--engine=" + engineName);
     const auto engine = makeEngine(Args(engineArgv, spec));
-    for (const auto& pair : pairs) {
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const io::PairEntry& pair = pairs[i];
       const auto src = std::make_shared<PointCloud>(io::readCloud(pair.source));
       const auto tgt = std::make_shared<PointCloud>(io::readCloud(pair.target));
       for (int r = 0; r < repeat; ++r) {
         resetPeakRss();
         const RegistrationResult res = engine->run({src, tgt, Eigen::Isometry3d::Identity()});
         std::printf("%-8s %-34s run %d  total %7.3f s  peak RSS %s MB  status %s\n", engine->name().c_str(),
-                    pair.name().c_str(), r + 1, res.totalSeconds(),
+                    names[i].c_str(), r + 1, res.totalSeconds(),
                     rssOk ? std::to_string(static_cast<long>(peakRssMb())).c_str() : "n/a", toString(res.status));
         for (const auto& t : res.timings) std::printf("           %-24s %7.3f s\n", t.stage.c_str(), t.seconds);
         std::fflush(stdout);

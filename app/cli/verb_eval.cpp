@@ -93,7 +93,7 @@ std::shared_ptr<const PointCloud> rotatedCloud(const PointCloud& cloud, const Ei
   return out;
 }
 
-eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const Job& job,
+eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const std::string& name, const Job& job,
                           std::map<fs::path, std::shared_ptr<const PointCloud>>& cache,
                           const eval::MetricsConfig& mc, const ProgressFn& progress,
                           const std::optional<Eigen::Matrix3d>& rotation) {
@@ -111,7 +111,7 @@ eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const
     m.ran = false;
     m.status = e.what();
   }
-  m.name = pair.name();
+  m.name = name;
   m.scene = pair.scene;
   m.countsForRecall = pair.sourceId < 0 || pair.targetId < 0 || pair.sourceId > pair.targetId + 1;
   return m;
@@ -210,14 +210,15 @@ int runEval(const std::vector<std::string>& argv) {
   const bool showProgress = !args.flag("--quiet");
   std::map<fs::path, std::shared_ptr<const PointCloud>> cache;
   std::vector<eval::PairMetrics> rows;
+  const std::vector<std::string> names = io::pairNames(job.pairs);
   for (std::size_t i = 0; i < job.pairs.size(); ++i) {
-    const std::string prefix = "[" + std::to_string(i + 1) + "/" + std::to_string(job.pairs.size()) + "] " + job.pairs[i].name();
+    const std::string prefix = "[" + std::to_string(i + 1) + "/" + std::to_string(job.pairs.size()) + "] " + names[i];
     std::optional<Eigen::Matrix3d> rotation;
     if (rotateSeed) {
       std::mt19937_64 rng(static_cast<std::uint64_t>(*rotateSeed) + i);
       rotation = train::rotatedBenchmarkRotation(rng);
     }
-    rows.push_back(runPair(*engine, job.pairs[i], job, cache, mc, stderrProgress(prefix, showProgress), rotation));
+    rows.push_back(runPair(*engine, job.pairs[i], names[i], job, cache, mc, stderrProgress(prefix, showProgress), rotation));
     endProgressLine(showProgress);
     printRow(i + 1, job.pairs.size(), rows.back());
     std::fflush(stdout);

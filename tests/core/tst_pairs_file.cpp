@@ -97,6 +97,7 @@ private Q_SLOTS:
   void missingFileIsIoError();
   void roundTripsThroughWrite();
   void roundTripsTheRedkitchenFile();
+  void namesEveryPairApart();
 };
 
 void TstPairsFile::readsRedkitchenPairs() {
@@ -329,6 +330,31 @@ void TstPairsFile::roundTripsThroughWrite() {
     compareEntries(back[i], pairs[i]);
     if (QTest::currentTestFailed()) return;
   }
+}
+
+void TstPairsFile::namesEveryPairApart() {
+  // Views v1 and v2 each hold pair_0000_*: their stems alone would name two rows alike.
+  std::vector<PairEntry> pairs(5);
+  pairs[0].source = "/d/v1/pair_0000_source.ply";
+  pairs[0].target = "/d/v1/pair_0000_target.ply";
+  pairs[1].source = "/d/v2/pair_0000_source.ply";
+  pairs[1].target = "/d/v2/pair_0000_target.ply";
+  pairs[2].source = "/d/cloud_bin_1.ply";  // unique: keeps the short name
+  pairs[2].target = "/d/cloud_bin_0.ply";
+  pairs[3].source = "/d/v2/pair_0000_source.ply";  // the same pair listed again
+  pairs[3].target = "/d/v2/pair_0000_target.ply";
+  pairs[3].line = 9;
+  pairs[4].source = "rel.ply";  // no folder at all, listed twice
+  pairs[4].target = "rel.ply";
+  pairs.push_back(pairs[4]);
+  const std::vector<std::string> names = pare::io::pairNames(pairs);
+  const std::vector<std::string> expected{"v1/pair_0000_source->v1/pair_0000_target",
+                                          "v2/pair_0000_source->v2/pair_0000_target (#2)",
+                                          "cloud_bin_1->cloud_bin_0",
+                                          "v2/pair_0000_source->v2/pair_0000_target (line 9)",
+                                          "rel->rel (#5)", "rel->rel (#6)"};
+  QCOMPARE(names, expected);
+  QVERIFY(pare::io::pairNames({}).empty());
 }
 
 void TstPairsFile::roundTripsTheRedkitchenFile() {

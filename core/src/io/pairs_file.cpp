@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <ostream>
 #include <stdexcept>
 #include <string_view>
@@ -228,6 +229,32 @@ std::string formatLine(const PairEntry& e, const fs::path& folder) {
 
 std::string PairEntry::name() const {
   return source.stem().string() + "->" + target.stem().string();
+}
+
+std::vector<std::string> pairNames(const std::vector<PairEntry>& pairs) {
+  const auto withFolder = [](const fs::path& p) {
+    const std::string folder = p.parent_path().filename().string();
+    return folder.empty() ? p.stem().string() : folder + "/" + p.stem().string();
+  };
+  const auto duplicated = [](const std::vector<std::string>& names) {
+    std::map<std::string, int> count;
+    for (const std::string& n : names) ++count[n];
+    std::vector<bool> out;
+    for (const std::string& n : names) out.push_back(count[n] > 1);
+    return out;
+  };
+  std::vector<std::string> names;
+  for (const PairEntry& p : pairs) names.push_back(p.name());
+  const std::vector<bool> shared = duplicated(names);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (shared[i]) names[i] = withFolder(pairs[i].source) + "->" + withFolder(pairs[i].target);
+  }
+  const std::vector<bool> stillShared = duplicated(names);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (!stillShared[i]) continue;
+    names[i] += pairs[i].line > 0 ? " (line " + std::to_string(pairs[i].line) + ")" : " (#" + std::to_string(i + 1) + ")";
+  }
+  return names;
 }
 
 std::vector<PairEntry> readPairsFile(const fs::path& file) {

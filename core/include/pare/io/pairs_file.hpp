@@ -53,4 +53,11 @@ struct PairEntry {
 /// @throws pare::InvalidInput on an empty path or a field containing `"`; pare::IoError on write.
 void writePairsFile(const std::filesystem::path& file, const std::vector<PairEntry>& pairs);
 
+/// @brief One table name per pair, all distinct: PairEntry::name(), except where two pairs of the
+///        list share it (e.g. `v1/pair_0000_source.ply` and `v2/pair_0000_source.ply`); those get
+///        their files' folder names too ("v1/pair_0000_source->v1/pair_0000_target"), and a pair
+///        listed twice gets " (line N)" as well (" (#k)", its place in the list, when not read
+///        from a file).
+[[nodiscard]] std::vector<std::string> pairNames(const std::vector<PairEntry>& pairs);
+
 }  // namespace pare::io
