@@ -1,5 +1,6 @@
 #include "open_cloud_action.hpp"
 
+#include <pare/io/pairs_file.hpp>
 #include <pare/widgets/main_window.hpp>
 
 #include "../file_loading.hpp"
@@ -11,6 +12,7 @@
 #include <QStringList>
 
 #include <exception>
+#include <string>
 #include <vector>
 
 namespace pare::ui::detail {
@@ -100,9 +102,12 @@ OpenPairAction::OpenPairAction(QAction& action, MainWindow& window)
       window_.reportError(QStringLiteral("Cannot read the pair list"), QString::fromUtf8(error.what()));
       return;
     }
+    // Distinct names: the chosen text is mapped back to its pair by its place in the list.
+    const std::vector<std::string> names = io::pairNames(pairs);
     QStringList items;
-    for (const io::PairEntry& p : pairs) {
-      QString item = QString::fromStdString(p.name());
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const io::PairEntry& p = pairs[i];
+      QString item = QString::fromStdString(names[i]);
       if (!p.scene.empty()) item += QStringLiteral("  [%1]").arg(QString::fromStdString(p.scene));
       for (const std::string& label : p.labels) item += QStringLiteral("  %1").arg(QString::fromStdString(label));
       if (p.overlap >= 0.0) item += QStringLiteral("  overlap %1").arg(p.overlap, 0, 'f', 2);
