@@ -1,6 +1,6 @@
 #pragma once
-// Private: fused CPU kernels for the element-wise tails of the VN layers (inference, no autograd)
-// and the small SIMD helpers shared with the PARE-Conv kernel. Torch's generic kernels reduce the
+// Private: fused CPU kernels for the element-wise tails of the VN layers (inference, and
+// differentiable ones for training) and the small SIMD helpers shared with the PARE-Conv kernel. Torch's generic kernels reduce the
 // size-3 xyz axis of [N, 3, C] tensors slowly (strided reductions, one pass per op); these do one
 // pass per row with the channel axis vectorised.
 
@@ -47,5 +47,13 @@ torch::Tensor vnLeakyFused(const torch::Tensor& x, const torch::Tensor& d, doubl
 /// (the decoder's upsampled part, without materialising the gather).
 torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const torch::Tensor& addRows = {},
                                const torch::Tensor& addIndex = {});
+
+/// Differentiable versions of the two kernels above for training (float32 or float64 CPU; the
+/// result is float64 only for float64 input): one pass over the rows forward, one backward, where
+/// torch's formulation takes about fifteen element-wise ops forward and twice that backward, each
+/// allocating a tensor of the input's size. No added rows. The backward is derived in
+/// vn_kernels.cpp (leakyBackwardRows).
+torch::Tensor vnLeakyTrain(const torch::Tensor& x, const torch::Tensor& d, double slope);
+torch::Tensor vnBlockTailTrain(const torch::Tensor& both, double slope);
 
 }  // namespace pare::learned

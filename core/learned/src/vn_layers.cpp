@@ -25,6 +25,12 @@ bool fusedVn(const torch::Tensor& t) {
   return !torch::GradMode::is_enabled() && t.scalar_type() == torch::kFloat && t.device().is_cpu();
 }
 
+/// Their differentiable versions serve float32/float64 CPU tensors with autograd on (training).
+bool fusedVnTrain(const torch::Tensor& t) {
+  return torch::GradMode::is_enabled() && t.device().is_cpu() &&
+         (t.scalar_type() == torch::kFloat || t.scalar_type() == torch::kDouble);
+}
+
 }  // namespace
 
 torch::Tensor swapChannelLayout(const torch::Tensor& x) {
@@ -41,6 +47,11 @@ torch::Tensor vnLinearCl(const torch::Tensor& x, const torch::Tensor& weight) {
 
 torch::Tensor vnLeakyCl(const torch::Tensor& x, const torch::Tensor& d, double slope) {
   if (fusedVn(x) && fusedVn(d)) return vnLeakyFused(x, d, slope);
+  if (fusedVnTrain(x) && d.scalar_type() == x.scalar_type() && d.device().is_cpu()) return vnLeakyTrain(x, d, slope);
+  return vnLeakyReference(x, d, slope);
+}
+
+torch::Tensor vnLeakyReference(const torch::Tensor& x, const torch::Tensor& d, double slope) {
   const torch::Tensor dot = (x * d).sum(-2, /*keepdim=*/true);
   const torch::Tensor dNormSq = (d * d).sum(-2, /*keepdim=*/true);
   const torch::Tensor projected = x - (dot / (dNormSq + kVnEps)) * d;
@@ -112,9 +123,14 @@ torch::Tensor VNLinearLeakyReLUImpl::stackedWeight() const {
 
 torch::Tensor VNLinearLeakyReLUImpl::tailCl(const torch::Tensor& both) {
   if (fusedVn(both)) return vnBlockTailFused(both, kVnSlope);
-  const int64_t c = map_to_feat->weight.size(0);
+  if (fusedVnTrain(both)) return vnBlockTailTrain(both, kVnSlope);
+  return vnBlockTailReference(both);
+}
+
+torch::Tensor vnBlockTailReference(const torch::Tensor& both, double slope) {
+  const int64_t c = both.size(-1) / 2;
   const torch::Tensor p = vnNormalizeCl(both.narrow(-1, 0, c), kVnEps);
-  return vnLeakyCl(p, both.narrow(-1, c, c));
+  return vnLeakyReference(p, both.narrow(-1, c, c), slope);
 }
 
 VNStdFeatureImpl::VNStdFeatureImpl(int64_t channels)

@@ -25,6 +25,14 @@ torch::Tensor vnLinearCl(const torch::Tensor& x, const torch::Tensor& weight);
 /// Channel-last VN leaky rule (spec §3.2) of @p x with directions @p d (both [..., 3, C]).
 torch::Tensor vnLeakyCl(const torch::Tensor& x, const torch::Tensor& d, double slope = kVnSlope);
 
+/// vnLeakyCl() as plain torch ops, whatever the mode: the reference the fused kernels are tested
+/// against.
+torch::Tensor vnLeakyReference(const torch::Tensor& x, const torch::Tensor& d, double slope = kVnSlope);
+
+/// The VN-block tail (spec §3.3 steps 2-4) as plain torch ops: both = [W x | U x] [..., 3, 2C] ->
+/// leaky(normalize(W x + EPS), U x) [..., 3, C].
+torch::Tensor vnBlockTailReference(const torch::Tensor& both, double slope = kVnSlope);
+
 /// Length of every VN vector of a channel-last [..., 3, C] tensor -> [..., C], summed as three
 /// element-wise squares (torch's norm() over the short strided xyz axis is slow). A zero vector
 /// gives ~1e-19 and gradient 0, as norm()'s subgradient.
