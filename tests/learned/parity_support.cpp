@@ -2,6 +2,8 @@
 
 #include "npy_tensor.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -92,6 +94,31 @@ torch::Tensor gatherPaddedRows(const torch::Tensor& paddedRows, const torch::Ten
   std::vector<int64_t> shape = {indices.size(0), indices.size(1)};
   for (int64_t d = 1; d < paddedRows.dim(); ++d) shape.push_back(paddedRows.size(d));
   return paddedRows.index_select(0, indices.reshape({-1})).reshape(shape);
+}
+
+std::string finiteDifferenceMismatch(const std::function<torch::Tensor()>& objective,
+                                     const std::vector<torch::Tensor>& inputs, const std::vector<torch::Tensor>& analytic,
+                                     const std::function<std::vector<int64_t>(int64_t)>& entries, double h, double tol,
+                                     int& checked) {
+  torch::NoGradGuard noGrad;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    torch::Tensor flat = inputs[i].view({-1});
+    for (const int64_t j : entries(flat.numel())) {
+      const double x0 = flat[j].item<double>();
+      flat[j] = x0 + h;
+      const double up = objective().item<double>();
+      flat[j] = x0 - h;
+      const double down = objective().item<double>();
+      flat[j] = x0;
+      const double numeric = (up - down) / (2 * h), exact = analytic[i].view({-1})[j].item<double>();
+      ++checked;
+      if (!(std::abs(numeric - exact) <= tol * std::max(1.0, std::abs(numeric)))) {
+        return "input " + std::to_string(i) + " entry " + std::to_string(j) + ": analytic " + std::to_string(exact) +
+               ", numeric " + std::to_string(numeric);
+      }
+    }
+  }
+  return "";
 }
 
 }  // namespace pare::test

@@ -5,8 +5,11 @@
 
 #include <torch/torch.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace pare::test {
 
@@ -37,6 +40,15 @@ torch::Tensor padded(const torch::Tensor& t);
 
 /// [P, K, ...] gather of rows that already end with the padding row, by patch indices [P, K].
 torch::Tensor gatherPaddedRows(const torch::Tensor& paddedRows, const torch::Tensor& indices);
+
+/// Central differences (step @p h, no grad) of @p objective at entries @p entries(numel) of each
+/// tensor of @p inputs (set and restored in place) against @p analytic[i] at the same entries:
+/// "" when |numeric - analytic| <= @p tol · max(1, |numeric|) everywhere, else the first mismatch
+/// as text. Adds the number of entries compared to @p checked.
+std::string finiteDifferenceMismatch(const std::function<torch::Tensor()>& objective,
+                                     const std::vector<torch::Tensor>& inputs, const std::vector<torch::Tensor>& analytic,
+                                     const std::function<std::vector<int64_t>(int64_t)>& entries, double h, double tol,
+                                     int& checked);
 
 }  // namespace pare::test
 

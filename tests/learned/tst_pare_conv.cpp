@@ -151,23 +151,10 @@ private Q_SLOTS:
       QVERIFY(p.grad().defined());
       analytic.push_back(p.grad().clone());
     }
-    torch::NoGradGuard noGrad;
+    const auto ends = [](int64_t n) { return std::vector<int64_t>{0, n / 2, n - 1}; };
     int checked = 0;
-    for (std::size_t i = 0; i < params.size(); ++i) {
-      torch::Tensor flat = params[i].view({-1});
-      for (int64_t j : {int64_t(0), flat.numel() / 2, flat.numel() - 1}) {
-        const double h = 1e-6, x0 = flat[j].item<double>();
-        flat[j] = x0 + h;
-        const double up = objective().item<double>();
-        flat[j] = x0 - h;
-        const double down = objective().item<double>();
-        flat[j] = x0;
-        const double numeric = (up - down) / (2 * h), exact = analytic[i].view({-1})[j].item<double>();
-        QVERIFY2(std::abs(numeric - exact) <= 1e-5 * std::max(1.0, std::abs(numeric)),
-                 qPrintable(QString("parameter %1 entry %2: analytic %3, numeric %4").arg(i).arg(j).arg(exact).arg(numeric)));
-        ++checked;
-      }
-    }
+    const std::string mismatch = pt::finiteDifferenceMismatch(objective, params, analytic, ends, 1e-6, 1e-5, checked);
+    QVERIFY2(mismatch.empty(), mismatch.c_str());
     QVERIFY(checked >= 30);
   }
 

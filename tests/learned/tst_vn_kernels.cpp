@@ -97,24 +97,14 @@ private Q_SLOTS:
       return (vnBlockTailTrain(both, kVnSlope) * w).sum() + (vnLeakyTrain(x, d, kVnSlope) * w).sum();
     };
     const auto grads = torch::autograd::grad({objective()}, {both, x, d});
-    torch::NoGradGuard noGrad;
+    const auto everyFifth = [](int64_t n) {
+      std::vector<int64_t> e;
+      for (int64_t j = 0; j < n; j += 5) e.push_back(j);
+      return e;
+    };
     int checked = 0;
-    const std::vector<torch::Tensor> inputs{both, x, d};
-    for (std::size_t i = 0; i < inputs.size(); ++i) {
-      torch::Tensor flat = inputs[i].view({-1});
-      for (int64_t j = 0; j < flat.numel(); j += 5) {
-        const double h = 1e-6, x0 = flat[j].item<double>();
-        flat[j] = x0 + h;
-        const double up = objective().item<double>();
-        flat[j] = x0 - h;
-        const double down = objective().item<double>();
-        flat[j] = x0;
-        const double numeric = (up - down) / (2 * h), exact = grads[i].view({-1})[j].item<double>();
-        QVERIFY2(std::abs(numeric - exact) <= 1e-6 * std::max(1.0, std::abs(numeric)),
-                 qPrintable(QString("input %1 entry %2: analytic %3, numeric %4").arg(i).arg(j).arg(exact).arg(numeric)));
-        ++checked;
-      }
-    }
+    const std::string mismatch = pt::finiteDifferenceMismatch(objective, {both, x, d}, grads, everyFifth, 1e-6, 1e-6, checked);
+    QVERIFY2(mismatch.empty(), mismatch.c_str());
     QVERIFY(checked >= 40);
   }
 
