@@ -2,6 +2,7 @@
 
 #include <pare/error.hpp>
 
+#include <ATen/Dispatch.h>
 #include <ATen/Parallel.h>
 
 #include <algorithm>
@@ -245,38 +246,31 @@ LeakyArgs<T> leakyArgs(const torch::Tensor& xOrBoth, const torch::Tensor& d, dou
   return {{x, 6 * c, 2 * c}, {x + c, 6 * c, 2 * c}, c, true, static_cast<T>(slope), out.data_ptr<T>()};
 }
 
-/// Forward of the differentiable kernels on rows of one dtype: d undefined = block tail.
-torch::Tensor trainForward(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope) {
+/// The forward on contiguous rows of one dtype (float32 inference, and training in float32 or
+/// float64): d undefined = block tail.
+torch::Tensor leakyForward(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope) {
   const int64_t c = d.defined() ? xOrBoth.size(2) : xOrBoth.size(2) / 2;
   torch::Tensor out = torch::empty({xOrBoth.size(0), 3, c}, xOrBoth.options());
-  if (xOrBoth.scalar_type() == torch::kDouble) {
-    runLeaky(leakyArgs<double>(xOrBoth, d, slope, out), xOrBoth.size(0));
-  } else {
-    runLeaky(leakyArgs<float>(xOrBoth, d, slope, out), xOrBoth.size(0));
-  }
+  AT_DISPATCH_FLOATING_TYPES(xOrBoth.scalar_type(), "vn_train_forward",
+                             [&] { runLeaky(leakyArgs<scalar_t>(xOrBoth, d, slope, out), xOrBoth.size(0)); });
   return out;
 }
 
 /// dL/d(xOrBoth) and dL/dd (block tail: both in one [M, 3, 2C] tensor, the second undefined).
-std::pair<torch::Tensor, torch::Tensor> trainBackward(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope,
+std::pair<torch::Tensor, torch::Tensor> leakyBackward(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope,
                                                       const torch::Tensor& gradOut) {
   const torch::Tensor g = gradOut.to(xOrBoth.scalar_type()).contiguous();
   torch::Tensor gx = torch::empty_like(xOrBoth);
   torch::Tensor gd = d.defined() ? torch::empty_like(d) : torch::Tensor();
-  const auto run = [&](auto zero) {
-    using T = decltype(zero);
+  AT_DISPATCH_FLOATING_TYPES(xOrBoth.scalar_type(), "vn_train_backward", [&] {
+    using T = scalar_t;
     const LeakyArgs<T> args = leakyArgs<T>(xOrBoth, d, slope, g);
     const int64_t c = args.channels;
     const LeakyGrads<T> grads = d.defined() ? LeakyGrads<T>{g.data_ptr<T>(), gx.data_ptr<T>(), gd.data_ptr<T>(), 3 * c, c}
                                             : LeakyGrads<T>{g.data_ptr<T>(), gx.data_ptr<T>(), gx.data_ptr<T>() + c,
                                                             6 * c, 2 * c};
     runLeakyBackward(args, grads, xOrBoth.size(0));
-  };
-  if (xOrBoth.scalar_type() == torch::kDouble) {
-    run(0.0);
-  } else {
-    run(0.0f);
-  }
+  });
   return {gx, gd};
 }
 
@@ -292,13 +286,13 @@ public:
     const torch::Tensor dr = rowsOf(d, xr.scalar_type());
     ctx->save_for_backward({xr, dr});
     ctx->saved_data["slope"] = slope;
-    return trainForward(xr, dr, slope).view(x.sizes());
+    return leakyForward(xr, dr, slope).view(x.sizes());
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
                                                  torch::autograd::variable_list gradOutputs) {
     const auto s = ctx->get_saved_variables();
-    const auto [gx, gd] = trainBackward(s[0], s[1], ctx->saved_data["slope"].toDouble(), gradOutputs[0].reshape(s[0].sizes()));
+    const auto [gx, gd] = leakyBackward(s[0], s[1], ctx->saved_data["slope"].toDouble(), gradOutputs[0].reshape(s[0].sizes()));
     const auto shape = gradOutputs[0].sizes();
     return {gx.view(shape), gd.view(shape), torch::Tensor()};
   }
@@ -312,14 +306,14 @@ public:
     ctx->save_for_backward({br});
     ctx->saved_data["slope"] = slope;
     ctx->saved_data["shape"] = both.sizes();
-    return trainForward(br, {}, slope).view(withChannels(both, br.size(2) / 2));
+    return leakyForward(br, {}, slope).view(withChannels(both, br.size(2) / 2));
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
                                                  torch::autograd::variable_list gradOutputs) {
     const torch::Tensor br = ctx->get_saved_variables()[0];
     const torch::Tensor g = gradOutputs[0].reshape({br.size(0), 3, br.size(2) / 2});
-    const torch::Tensor gb = trainBackward(br, {}, ctx->saved_data["slope"].toDouble(), g).first;
+    const torch::Tensor gb = leakyBackward(br, {}, ctx->saved_data["slope"].toDouble(), g).first;
     return {gb.view(ctx->saved_data["shape"].toIntVector()), torch::Tensor()};
   }
 };
@@ -337,11 +331,7 @@ bool cpuHasAvx2() {
 
 torch::Tensor vnLeakyFused(const torch::Tensor& x, const torch::Tensor& d, double slope) {
   if (x.sizes() != d.sizes()) throw InvalidInput("VN leaky: features and directions differ in shape");
-  const torch::Tensor xr = rowsOf(x);
-  const torch::Tensor dr = rowsOf(d);
-  torch::Tensor out = torch::empty(xr.sizes(), torch::kFloat);
-  runLeaky(leakyArgs<float>(xr, dr, slope, out), xr.size(0));
-  return out.view(x.sizes());
+  return leakyForward(rowsOf(x), rowsOf(d), slope).view(x.sizes());
 }
 
 torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const torch::Tensor& addRows,
