@@ -11,6 +11,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -120,6 +121,7 @@ private Q_SLOTS:
   void accumulatedStepAveragesItsPairs();
   void monitorSetIsLoggedButNeverPicksTheBestModel();
   void weightAverageIsValidatedAndResumes();
+  void startsOneConfigurationFromAnother();
 
 private:
   void checkResume(const char* name, int threads, int accumulate, double ema = 0.0);
@@ -211,13 +213,15 @@ void TestTrainer::checkResume(const char* name, int threads, int accumulate, dou
 }
 
 void TestTrainer::parallelPairsGiveTheSerialStep() {
-  // The pairs of a step on two worker threads (model + replica) or one after another on one
-  // thread: the same samples, the same losses, and after the summed gradients' update the same
-  // losses again (up to float summation order).
+  // The pairs of a step on two worker threads (model + replica, each taking the next pair when
+  // free) or one after another on one thread: the same samples, the same losses, and after the
+  // summed gradients' update the same losses again, to the last bit (each pair starts from the
+  // step's BatchNorm statistics; gradients and statistics are combined in pair order). Then the
+  // same weights, and the same BatchNorm statistics, byte for byte.
   if (std::thread::hardware_concurrency() < 2) QSKIP("needs 2 cores for pairs trained in parallel");
   TrainerConfig c;
   c.data = {pairs_};
-  c.accumulate = 2;
+  c.accumulate = 3;  // three pairs on two workers: the one free first takes the third
   c.iterations = 2;
   c.checkpointEvery = 100;
   c.augment.pointLimit = 2000;
@@ -235,9 +239,10 @@ void TestTrainer::parallelPairsGiveTheSerialStep() {
     for (const auto field : {&TrainerIteration::coarse, &TrainerIteration::fine, &TrainerIteration::rotation}) {
       const double a = serial[i].*field, b = parallel[i].*field;
       qInfo("iteration %zu: serial %.7f parallel %.7f", i + 1, a, b);
-      QVERIFY(std::abs(a - b) <= 1e-3 * std::abs(a) + 1e-6);
+      QCOMPARE(b, a);
     }
   }
+  QVERIFY(fileText(fs::path(tmp_.path().toStdString()) / "serial-pairs" / "last.pt") == fileText(c.outDir / "last.pt"));
 }
 
 void TestTrainer::rejectsBadOptions() {
@@ -376,6 +381,61 @@ void TestTrainer::weightAverageIsValidatedAndResumes() {
   QVERIFY(fs::exists(c.outDir / "checkpoint-1.ema.pt"));
   c.emaDecay = 1.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
+}
+
+void TestTrainer::startsOneConfigurationFromAnother() {
+  // --init with a model of another configuration of the same network (3dmatch from 3dmatch-5cm):
+  // a 3dmatch network gets the file's weights, so its first step is the step of a 3dmatch model
+  // holding the same weights; a network of other shapes (kitti) is refused, naming the file.
+  const fs::path dir = fs::path(tmp_.path().toStdString()) / "transfer";
+  fs::create_directories(dir);
+  const auto coarse = makeParenetModel(parenetConfigByName("3dmatch-5cm"), 11);
+  const auto same = makeParenetModel(parenetConfigByName("3dmatch"), 12);
+  {
+    torch::NoGradGuard noGrad;
+    const auto to = same->net->named_parameters(true);
+    for (const auto& item : coarse->net->named_parameters(true)) to[item.key()].copy_(item.value());
+  }
+  saveParenetModel(*coarse, dir / "5cm.pt");
+  saveParenetModel(*same, dir / "same.pt");
+  const auto firstStep = [](TrainerConfig c, std::vector<std::string>* messages) {
+    std::vector<TrainerIteration> rows;
+    TrainerCallbacks cb;
+    cb.onIteration = [&rows](const TrainerIteration& r) {
+      rows.push_back(r);
+      return true;
+    };
+    cb.onMessage = [messages](const std::string& m) {
+      if (messages != nullptr) messages->push_back(m);
+    };
+    (void)trainParenet(c, cb);
+    return rows.at(0);
+  };
+  TrainerConfig c = overfitConfig("transfer-5cm", 1);
+  c.initWeights = dir / "5cm.pt";
+  std::vector<std::string> messages;
+  const TrainerIteration fromCoarse = firstStep(c, &messages);
+  QVERIFY(std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
+    return m.find("trained as '3dmatch-5cm'") != std::string::npos && m.find("'3dmatch' network") != std::string::npos;
+  }));
+  c = overfitConfig("transfer-same", 1);
+  c.initWeights = dir / "same.pt";
+  const TrainerIteration fromSame = firstStep(c, nullptr);
+  c = overfitConfig("transfer-none", 1);
+  const TrainerIteration seeded = firstStep(c, nullptr);
+  qInfo("first-step loss: from the 5 cm file %.6f, from the same weights as 3dmatch %.6f, seeded %.6f", fromCoarse.loss,
+        fromSame.loss, seeded.loss);
+  QCOMPARE(fromCoarse.loss, fromSame.loss);
+  QVERIFY(std::abs(seeded.loss - fromSame.loss) > 1e-4);
+  c = overfitConfig("transfer-kitti", 1);
+  c.configName = "kitti";
+  c.initWeights = dir / "5cm.pt";
+  try {
+    (void)firstStep(c, nullptr);
+    QFAIL("a kitti network started from 3dmatch-5cm weights");
+  } catch (const InvalidInput& e) {
+    QVERIFY2(QString(e.what()).contains("5cm.pt") && QString(e.what()).contains("'kitti'"), e.what());
+  }
 }
 
 QTEST_APPLESS_MAIN(TestTrainer)

@@ -24,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <atomic>
 #include <thread>
 
 namespace pare {
@@ -224,6 +225,103 @@ void copyParameters(ParenetModel& to, const ParenetModel& from) {
   for (const auto& item : d) c[item.key()].copy_(item.value());
 }
 
+/// The model a run starts from with --init: the file's own model when it was trained with this
+/// configuration, else a model of this configuration given the file's weights, which works between
+/// configurations of one network that differ only in lengths (e.g. 3dmatch from 3dmatch-5cm).
+/// Every parameter and buffer must then match by name and shape.
+std::shared_ptr<ParenetModel> initialModel(const fs::path& file, const ParenetConfig& netConfig,
+                                           const std::function<void(const std::string&)>& message) {
+  std::shared_ptr<ParenetModel> loaded = loadParenetModel(file);
+  const ParenetConfig& own = loaded->net->config;
+  if (own.name == netConfig.name && own.outputDim == netConfig.outputDim && own.initVoxelSize == netConfig.initVoxelSize) {
+    return loaded;
+  }
+  std::shared_ptr<ParenetModel> model = makeParenetModel(netConfig, 0);
+  const auto check = [&](const torch::OrderedDict<std::string, torch::Tensor>& to,
+                         const torch::OrderedDict<std::string, torch::Tensor>& from, const char* what) {
+    const auto shape = [](const torch::Tensor& t) { return c10::str(t.sizes()); };
+    if (to.size() != from.size()) {
+      throw InvalidInput(file.string() + ": trained as '" + own.name + "', whose network has " + std::to_string(from.size()) +
+                         " " + what + "s; '" + netConfig.name + "' has " + std::to_string(to.size()));
+    }
+    for (const auto& item : from) {
+      const torch::Tensor* t = to.find(item.key());
+      if (t == nullptr || !t->sizes().equals(item.value().sizes())) {
+        throw InvalidInput(file.string() + ": trained as '" + own.name + "', whose " + what + " " + item.key() + " " +
+                           shape(item.value()) + " does not fit the '" + netConfig.name + "' network" +
+                           (t == nullptr ? std::string(" (no such ") + what + ")" : " (" + shape(*t) + ")"));
+      }
+    }
+  };
+  check(model->net->named_parameters(true), loaded->net->named_parameters(true), "parameter");
+  check(model->net->named_buffers(true), loaded->net->named_buffers(true), "buffer");
+  copyParameters(*model, *loaded);
+  message("starting the '" + netConfig.name + "' network (input voxel " + c10::str(netConfig.initVoxelSize) +
+          " m) from the weights of " + file.filename().string() + ", trained as '" + own.name + "' (input voxel " +
+          c10::str(own.initVoxelSize) + " m)");
+  return model;
+}
+
+/// What one pair of a step leaves in the model it ran on: its gradients (undefined for parameters
+/// it did not reach) and the BatchNorm statistics after its forward pass.
+struct PairTrace {
+  std::vector<torch::Tensor> gradients, buffers;
+};
+
+std::vector<torch::Tensor> cloneAll(const std::vector<torch::Tensor>& tensors) {
+  std::vector<torch::Tensor> out;
+  out.reserve(tensors.size());
+  for (const torch::Tensor& t : tensors) out.push_back(t.detach().clone());
+  return out;
+}
+
+void assignAll(const std::vector<torch::Tensor>& to, const std::vector<torch::Tensor>& from) {
+  torch::NoGradGuard noGrad;
+  for (std::size_t i = 0; i < to.size(); ++i) to[i].copy_(from[i]);
+}
+
+/// Moves the model's gradients out (the model is left without any) and copies its buffers.
+PairTrace takeTrace(ParenetModel& m) {
+  PairTrace trace;
+  for (torch::Tensor& p : m.net->parameters(true)) {
+    trace.gradients.push_back(p.grad());
+    p.mutable_grad() = torch::Tensor();
+  }
+  trace.buffers = cloneAll(m.net->buffers(true));
+  return trace;
+}
+
+/// The step's result in the model: the sum of the pairs' gradients, and the mean of the pairs'
+/// BatchNorm statistics (one update of the running averages with the step's mean batch
+/// statistics; counters from the first pair), each summed in pair order.
+void combineTraces(ParenetModel& model, const std::vector<PairTrace>& traces) {
+  torch::NoGradGuard noGrad;
+  auto params = model.net->parameters(true);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    torch::Tensor sum;
+    for (const PairTrace& t : traces) {
+      const torch::Tensor& g = t.gradients[i];
+      if (!g.defined()) continue;
+      if (sum.defined()) {
+        sum.add_(g);
+      } else {
+        sum = g.clone();
+      }
+    }
+    params[i].mutable_grad() = sum;
+  }
+  auto buffers = model.net->buffers(true);
+  for (std::size_t i = 0; i < buffers.size(); ++i) {
+    if (!buffers[i].is_floating_point()) {
+      buffers[i].copy_(traces.front().buffers[i]);
+      continue;
+    }
+    torch::Tensor sum = traces.front().buffers[i].clone();
+    for (std::size_t k = 1; k < traces.size(); ++k) sum.add_(traces[k].buffers[i]);
+    buffers[i].copy_(sum / static_cast<double>(traces.size()));
+  }
+}
+
 /// ema = decay * ema + (1 - decay) * model for the parameters; the buffers (BatchNorm running
 /// statistics, already averages) are copied.
 void updateAverage(ParenetModel& ema, const ParenetModel& model, double decay) {
@@ -321,11 +419,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
                             ? config.iterationsPerEpoch
                             : std::max<long>(1, (static_cast<long>(data.size()) + config.accumulate - 1) / config.accumulate);
 
-  std::shared_ptr<ParenetModel> model =
-      config.initWeights.empty() ? makeParenetModel(netConfig, config.seed) : loadParenetModel(config.initWeights);
-  if (model->net->config.outputDim != netConfig.outputDim || model->net->config.initVoxelSize != netConfig.initVoxelSize) {
-    throw InvalidInput(config.initWeights.string() + ": model configuration differs from '" + config.configName + "'");
-  }
+  std::shared_ptr<ParenetModel> model = config.initWeights.empty() ? makeParenetModel(netConfig, config.seed)
+                                                                    : initialModel(config.initWeights, netConfig, say);
   torch::optim::Adam optimizer(model->net->parameters(),
                                torch::optim::AdamOptions(config.learningRate).weight_decay(config.weightDecay));
   std::mt19937_64 rng(config.seed);
@@ -462,28 +557,33 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     // One step = config.accumulate pairs (1 = the spec's batch of one): each pair's loss, divided
     // by that count, is backpropagated; the gradients are summed and the row holds the means.
     // Each pair draws its sample with its own seed, drawn here in pair order, so a run depends
-    // on its seed and thread count only.
+    // on its seed only, and on the thread count only where one pair gets several (threads >
+    // pairs per step).
     const int pairsPerStep = config.accumulate;  // >= 1, checked above
     const double share = 1.0 / static_cast<double>(pairsPerStep);
     std::vector<std::uint64_t> seeds;
     for (int k = 0; k < pairsPerStep; ++k) seeds.push_back(rng());
     std::vector<PairOutcome> outcomes(static_cast<std::size_t>(pairsPerStep));
+    // The workers take the step's pairs in turn as they become free (pairs differ in size by 2x
+    // and more, so a fixed split leaves one core idle). What a pair leaves behind does not depend
+    // on the worker or on the order: each pair starts from the step's BatchNorm statistics, and
+    // its gradients and statistics are kept apart and combined in pair order afterwards.
+    std::vector<PairTrace> traces(static_cast<std::size_t>(pairsPerStep));
+    const std::vector<torch::Tensor> stepBuffers = cloneAll(model->net->buffers(true));
+    std::atomic<int> nextPair{0};
     const auto work = [&](int w) {
       ParenetModel& m = modelOf(w);
-      for (int k = w; k < pairsPerStep; k += workers) {
-        outcomes[static_cast<std::size_t>(k)] =
-            trainOnePair(m, data, seeds[static_cast<std::size_t>(k)], netConfig, config, share);
+      for (int k = nextPair++; k < pairsPerStep; k = nextPair++) {
+        const auto at = static_cast<std::size_t>(k);
+        assignAll(m.net->buffers(true), stepBuffers);
+        outcomes[at] = trainOnePair(m, data, seeds[at], netConfig, config, share);
+        traces[at] = takeTrace(m);
       }
     };
+    for (auto& r : replicas) copyParameters(*r, *model);
     if (workers == 1) {
       work(0);
     } else {
-      for (auto& r : replicas) {
-        copyParameters(*r, *model);
-        for (auto& p : r->net->parameters()) {
-          if (p.grad().defined()) p.mutable_grad().zero_();
-        }
-      }
       torch::set_num_threads(1);
       std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
       std::vector<std::thread> pool;
@@ -502,23 +602,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
       for (const auto& e : errors) {
         if (e) std::rethrow_exception(e);
       }
-      // Gradients summed in worker order onto worker 0's (the model's); the model keeps its own
-      // BatchNorm running statistics (those of worker 0's pairs).
-      torch::NoGradGuard noGrad;
-      auto mine = model->net->parameters();
-      for (auto& r : replicas) {
-        const auto theirs = r->net->parameters();
-        for (std::size_t i = 0; i < mine.size(); ++i) {
-          const torch::Tensor& g = theirs[i].grad();
-          if (!g.defined()) continue;
-          if (mine[i].grad().defined()) {
-            mine[i].mutable_grad().add_(g);
-          } else {
-            mine[i].mutable_grad() = g.clone();
-          }
-        }
-      }
     }
+    combineTraces(*model, traces);
     bool anyGradient = false;
     for (const PairOutcome& o : outcomes) {  // in pair order
       if (!o.message.empty()) say("iteration " + std::to_string(it) + ": " + o.message);
