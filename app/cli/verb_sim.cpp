@@ -47,7 +47,10 @@ const char* kHelp =
     "                            whiteboard (default 0: none, the rooms as before)\n"
     "  --soft P                  share of rooms with soft furnishings: curtains, beds with\n"
     "                            duvets and pillows, upholstered sofas and armchairs, bags and\n"
-    "                            heaps of clothes (default 0: none, the rooms as before)\n\n"
+    "                            heaps of clothes (default 0: none, the rooms as before)\n"
+    "  --drift F                 odometry error of the fusion, as a multiple of the default\n"
+    "                            random walk (0.01 deg and 0.5 mm per frame); 0 fuses with exact\n"
+    "                            poses (default 1: the rooms as before)\n\n"
     "Self-supervised (second form): pairs of partial views of one real scan (virtual viewpoints\n"
     "near the scan origin, z-buffer visibility, random rigid motion of the source). Writes\n"
     "DIR/pair_XXXX_source.ply, DIR/pair_XXXX_target.ply and DIR/pairs.txt (label 'selfsup').\n"
@@ -115,6 +118,11 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
     if (!(*soft >= 0.0 && *soft <= 1.0)) throw UsageError{"--soft must be in [0, 1]"};
     config.room.softProbability = *soft;
   }
+  if (const auto drift = args.number("--drift")) {
+    if (!(*drift >= 0.0 && *drift <= 50.0)) throw UsageError{"--drift must be in [0, 50]"};
+    config.driftRotationDeg *= static_cast<float>(*drift);
+    config.driftTranslation *= static_cast<float>(*drift);
+  }
   const std::uint64_t seed = seedOption(args);
   createFolder(out);  // fail before any work
   const ProgressFn progress = stderrProgress("sim", showProgress);
@@ -175,7 +183,7 @@ int runSelfSupervised(const Args& args, const fs::path& out) {
 
 int runSim(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--scenes", "--out", "--seed", "--fragments-per-scene", "--frames-per-fragment",
-                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen", "--office", "--soft"},
+                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen", "--office", "--soft", "--drift"},
                      {"--quiet", "--help"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {

@@ -170,6 +170,7 @@ private Q_SLOTS:
   void kitchenRunsStandInTheRoom();
   void officesStandInTheRoom();
   void softFurnishingsStandInTheRoom();
+  void odometryDriftBlursFragmentsNotPoses();
   void groundTruthAlignsPairs();
   void overlapCoversBothRegimes();
   void fragmentsLookLike3DMatch();
@@ -426,6 +427,31 @@ void TestScanSim::softFurnishingsStandInTheRoom() {
   ScanSimConfig bad = smallConfig();
   bad.room.softProbability = 2.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
+}
+
+// The fusion's odometry error (driftRotationDeg / driftTranslation, pare sim --drift) moves the
+// points of a fragment's later frames, so a fragment lies further from the one fused with exact
+// poses the larger the drift; the fragments' ground-truth poses are the same at every setting.
+void TestScanSim::odometryDriftBlursFragmentsNotPoses() {
+  const auto withDrift = [](float scale) {
+    ScanSimConfig c = smallConfig();
+    c.driftRotationDeg *= scale;
+    c.driftTranslation *= scale;
+    return simulateScene(c, 4242);
+  };
+  const SimScene exact = withDrift(0.0f), usual = withDrift(1.0f), large = withDrift(8.0f);
+  QCOMPARE(usual.fragments.size(), exact.fragments.size());
+  QCOMPARE(large.fragments.size(), exact.fragments.size());
+  for (std::size_t f = 0; f < exact.fragments.size(); ++f) {
+    QVERIFY(usual.fragments[f].T_world_fragment.matrix() == exact.fragments[f].T_world_fragment.matrix());
+    QVERIFY(large.fragments[f].T_world_fragment.matrix() == exact.fragments[f].T_world_fragment.matrix());
+    const KdTree tree(exact.fragments[f].cloud.points);
+    const double dUsual = meanDistance(usual.fragments[f].cloud.points, tree, Eigen::Isometry3d::Identity());
+    const double dLarge = meanDistance(large.fragments[f].cloud.points, tree, Eigen::Isometry3d::Identity());
+    qInfo("fragment %zu: mean distance to the exact fusion %.2f mm (default drift), %.2f mm (8x)", f, 1e3 * dUsual,
+          1e3 * dLarge);
+    QVERIFY(dLarge > dUsual + 0.002);
+  }
 }
 
 void TestScanSim::groundTruthAlignsPairs() {
