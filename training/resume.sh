@@ -58,7 +58,7 @@ foreground=("0 100 sim-0" "100 100 sim-100")
 #   some offices, kitchens and clutter.
 # - sim-d1200, sim-d1250: scenes 1200-1299, every kind of room, fused with four times the default
 #   odometry error (--drift 4). From step 9 600 to 13 200 the real pairs' IR stayed at 8.3-8.8 %
-#   (means per 600 steps) while the unseen simulated pairs' rose from 7.4 to 8.8 % and the
+#   (means per 600 steps) while the unseen simulated pairs' rose from 7.8 to 8.8 % and the
 #   training loss kept falling: what the simulated fragments lack, not training time, now limits.
 #   4x drift brings their local thickness at 5 cm (training/local_thickness.py, five fragments of
 #   scene 900 with --clutter 20) from a median of 6.3 to 9.0 mm and a 75th percentile of 17.7 to
