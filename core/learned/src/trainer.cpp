@@ -15,6 +15,7 @@
 #include <torch/serialize.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -24,7 +25,6 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
-#include <atomic>
 #include <thread>
 
 namespace pare {
@@ -557,8 +557,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     // One step = config.accumulate pairs (1 = the spec's batch of one): each pair's loss, divided
     // by that count, is backpropagated; the gradients are summed and the row holds the means.
     // Each pair draws its sample with its own seed, drawn here in pair order, so a run depends
-    // on its seed only, and on the thread count only where one pair gets several (threads >
-    // pairs per step).
+    // on its seed only; on the thread count too only with one pair per step, which then gets
+    // every thread.
     const int pairsPerStep = config.accumulate;  // >= 1, checked above
     const double share = 1.0 / static_cast<double>(pairsPerStep);
     std::vector<std::uint64_t> seeds;
