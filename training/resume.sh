@@ -5,7 +5,7 @@
 #      600-699 with extra clutter (sim-c600), 700-799 with clutter and fitted kitchens in half
 #      the rooms (sim-k700), 800-899 with more of both (sim-k800), 1000-1099 with office rooms
 #      (sim-o1000, sim-o1050), 1100-1199 with soft furnishings (sim-s1100, sim-s1150) and
-#      1200-1299 with a larger fusion drift (sim-d1200, sim-d1250; the list `background` below);
+#      1200-1399 with a larger fusion drift (sim-d1200 ... sim-d1350; the list `background` below);
 #      the first two
 #      are made before training starts (two processes, about 15 min on 2 cores), the others
 #      afterwards in the background at nice 19, where they only use the cycles the trainer leaves
@@ -56,7 +56,7 @@ foreground=("0 100 sim-0" "100 100 sim-100")
 # - sim-s1100, sim-s1150: scenes 1100-1199 with soft furnishings in most rooms (--soft 0.7:
 #   curtains, beds with duvets and pillows, upholstered sofas and armchairs: rounded surfaces),
 #   some offices, kitchens and clutter.
-# - sim-d1200, sim-d1250: scenes 1200-1299, every kind of room, fused with four times the default
+# - sim-d1200 ... sim-d1350: scenes 1200-1399, every kind of room, fused with four times the default
 #   odometry error (--drift 4). From step 9 600 to 13 200 the real pairs' IR stayed at 8.3-8.8 %
 #   (means per 600 steps) while the unseen simulated pairs' rose from 7.8 to 8.8 % and the
 #   training loss kept falling: what the simulated fragments lack, not training time, now limits.
@@ -76,6 +76,8 @@ background=(
   "1150 50 sim-s1150 --clutter 30 --kitchen 0.2 --office 0.2 --soft 0.7"
   "1200 50 sim-d1200 --clutter 30 --kitchen 0.3 --office 0.3 --soft 0.3 --drift 4"
   "1250 50 sim-d1250 --clutter 30 --kitchen 0.3 --office 0.3 --soft 0.3 --drift 4"
+  "1300 50 sim-d1300 --clutter 30 --kitchen 0.3 --office 0.3 --soft 0.3 --drift 4"
+  "1350 50 sim-d1350 --clutter 30 --kitchen 0.3 --office 0.3 --soft 0.3 --drift 4"
 )
 pids=()
 for chunk in "${foreground[@]}"; do
