@@ -293,32 +293,32 @@ PairTrace takeTrace(ParenetModel& m) {
 
 /// The step's result in the model: the sum of the pairs' gradients, and the mean of the pairs'
 /// BatchNorm statistics (one update of the running averages with the step's mean batch
-/// statistics; counters from the first pair), each summed in pair order.
-void combineTraces(ParenetModel& model, const std::vector<PairTrace>& traces) {
+/// statistics; counters from the first pair), each summed in pair order. Consumes the traces:
+/// the sums are made in the first pair's tensors.
+void combineTraces(ParenetModel& model, std::vector<PairTrace>& traces) {
   torch::NoGradGuard noGrad;
   auto params = model.net->parameters(true);
   for (std::size_t i = 0; i < params.size(); ++i) {
     torch::Tensor sum;
-    for (const PairTrace& t : traces) {
-      const torch::Tensor& g = t.gradients[i];
+    for (PairTrace& t : traces) {
+      torch::Tensor& g = t.gradients[i];
       if (!g.defined()) continue;
       if (sum.defined()) {
         sum.add_(g);
       } else {
-        sum = g.clone();
+        sum = std::move(g);
       }
     }
     params[i].mutable_grad() = sum;
   }
   auto buffers = model.net->buffers(true);
   for (std::size_t i = 0; i < buffers.size(); ++i) {
-    if (!buffers[i].is_floating_point()) {
-      buffers[i].copy_(traces.front().buffers[i]);
-      continue;
+    torch::Tensor& sum = traces.front().buffers[i];
+    if (buffers[i].is_floating_point()) {
+      for (std::size_t k = 1; k < traces.size(); ++k) sum.add_(traces[k].buffers[i]);
+      sum.div_(static_cast<double>(traces.size()));
     }
-    torch::Tensor sum = traces.front().buffers[i].clone();
-    for (std::size_t k = 1; k < traces.size(); ++k) sum.add_(traces[k].buffers[i]);
-    buffers[i].copy_(sum / static_cast<double>(traces.size()));
+    buffers[i].copy_(sum);
   }
 }
 
