@@ -5,8 +5,9 @@
 #      600-699 with extra clutter (sim-c600), 700-799 with clutter and fitted kitchens in half
 #      the rooms (sim-k700), 800-899 with more of both (sim-k800), 1000-1099 with office rooms
 #      (sim-o1000, sim-o1050), 1100-1199 with soft furnishings (sim-s1100, sim-s1150) and
-#      1200-1399 with a larger fusion drift (sim-d1200 ... sim-d1350; the list `background` below);
-#      the first two
+#      1200-1399 with a larger fusion drift (sim-d1200 ... sim-d1350; the list `background` below),
+#      and partial-view pairs of five real fragments (real-ha2 ... real-h3-15, the list `views`);
+#      the views (about 5 min) and the first two scene chunks
 #      are made before training starts (two processes, about 15 min on 2 cores), the others
 #      afterwards in the background at nice 19, where they only use the cycles the trainer leaves
 #      idle (measured: 11 s per scene, the trainer's step time unchanged). Monitor scenes 500-502,
@@ -79,6 +80,33 @@ background=(
   "1300 50 sim-d1300 --clutter 30 --kitchen 0.3 --office 0.3 --soft 0.3 --drift 4"
   "1350 50 sim-d1350 --clutter 30 --kitchen 0.3 --office 0.3 --soft 0.3 --drift 4"
 )
+# Real geometry: partial-view pairs (pare sim --from-scan) of five real 3DMatch fragments of two
+# scenes that are not the validation kitchen (training/data/real-3dmatch/MANIFEST.md). One chunk
+# per fragment: FILE PAIRS SEED DIR. About 0.2 s per pair; made before training starts, one
+# process each. From step 13 940 the real pairs' IR had stayed at 8.0-8.6 % through 900 steps of
+# the drift scenes; every kind of scene so far has helped a little and none has closed the gap.
+# The second five (other seeds, twice as many pairs) raise the real views' share of the draws
+# from 7 to 19 % with distinct views rather than repeats.
+views=("home_at-2.ply 600 11 real-ha2" "home_at-38.ply 600 12 real-ha38" "home_at-41.ply 600 13 real-ha41"
+       "hotel3-8.ply 600 14 real-h3-8" "hotel3-15.ply 600 15 real-h3-15"
+       "home_at-2.ply 1200 21 real-ha2-b" "home_at-38.ply 1200 22 real-ha38-b" "home_at-41.ply 1200 23 real-ha41-b"
+       "hotel3-8.ply 1200 24 real-h3-8-b" "hotel3-15.ply 1200 25 real-h3-15-b")
+make_views() {  # FILE PAIRS SEED DIR
+  [[ -f $4/complete ]] && return 0
+  exec 9> "$4.lock"
+  flock -n 9 || { echo "resume.sh: $4 is being made by another process; not waiting for it" >&2; return 0; }
+  rm -rf "$4"
+  OMP_NUM_THREADS=1 "$pare" sim --from-scan "$here/data/real-3dmatch/$1" --pairs "$2" --seed "$3" --out "$4" --quiet > "$4.log" 2>&1 ||
+    { echo "resume.sh: pare sim --from-scan for $4 failed, see $work/$4.log" >&2; return 1; }
+  touch "$4/complete"
+}
+pids=()
+for chunk in "${views[@]}"; do
+  read -r file count seed dir <<< "$chunk"
+  make_views "$file" "$count" "$seed" "$dir" & pids+=($!)
+  if (( ${#pids[@]} == 2 )); then wait "${pids[0]}"; pids=("${pids[1]}"); fi
+done
+for pid in "${pids[@]}"; do wait "$pid"; done
 pids=()
 for chunk in "${foreground[@]}"; do
   read -r first count dir _ <<< "$chunk"
@@ -100,6 +128,10 @@ fi
 data=()
 for chunk in "${foreground[@]}" "${background[@]}"; do
   read -r _ _ d _ <<< "$chunk"
+  if [[ -f $d/complete ]]; then data+=("$d"); fi
+done
+for chunk in "${views[@]}"; do
+  read -r _ _ _ d <<< "$chunk"
   if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
 echo "resume.sh: training on ${data[*]}"
