@@ -86,7 +86,7 @@ background=(
 # process each. From step 13 940 the real pairs' IR had stayed at 8.0-8.6 % through 900 steps of
 # the drift scenes; every kind of scene so far has helped a little and none has closed the gap.
 # The second five (other seeds, twice as many pairs) raise the real views' share of the draws
-# from 7 to 19 % with distinct views rather than repeats.
+# from 7 to 19 % with distinct views rather than repeats (VIEWS_WEIGHT below raises it further).
 views=("home_at-2.ply 600 11 real-ha2" "home_at-38.ply 600 12 real-ha38" "home_at-41.ply 600 13 real-ha41"
        "hotel3-8.ply 600 14 real-h3-8" "hotel3-15.ply 600 15 real-h3-15"
        "home_at-2.ply 1200 21 real-ha2-b" "home_at-38.ply 1200 22 real-ha38-b" "home_at-41.ply 1200 23 real-ha41-b"
@@ -130,9 +130,15 @@ for chunk in "${foreground[@]}" "${background[@]}"; do
   read -r _ _ d _ <<< "$chunk"
   if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
+# The trainer draws pairs uniformly, so a chunk listed k times has k times the share. Each view
+# chunk goes in VIEWS_WEIGHT times (default 3: 27 000 of 64 718 draws, 42 %). Each listing keeps
+# its own cache of the fragments (about 0.1 GB per 1 000 pairs at 5 cm).
+views_weight=${VIEWS_WEIGHT:-3}
 for chunk in "${views[@]}"; do
   read -r _ _ _ d <<< "$chunk"
-  if [[ -f $d/complete ]]; then data+=("$d"); fi
+  if [[ -f $d/complete ]]; then
+    for ((k = 0; k < views_weight; ++k)); do data+=("$d"); done
+  fi
 done
 echo "resume.sh: training on ${data[*]}"
 init=()
