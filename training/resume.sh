@@ -82,11 +82,11 @@ background=(
 )
 # Real geometry: partial-view pairs (pare sim --from-scan) of five real 3DMatch fragments of two
 # scenes that are not the validation kitchen (training/data/real-3dmatch/MANIFEST.md). One chunk
-# per fragment: FILE PAIRS SEED DIR. About 0.2 s per pair; made before training starts, one
-# process each. From step 13 940 the real pairs' IR had stayed at 8.0-8.6 % through 900 steps of
-# the drift scenes; every kind of scene so far has helped a little and none has closed the gap.
-# The second five (other seeds, twice as many pairs) raise the real views' share of the draws
-# from 7 to 19 % with distinct views rather than repeats (VIEWS_WEIGHT below raises it further).
+# per fragment: FILE PAIRS SEED DIR. About 0.1-0.2 s per pair; made before training starts, two
+# at a time. The second five (other seeds, twice as many pairs) make the views 19 % of the draws
+# with distinct views rather than repeats. In training from step 14 181 (19 %; 42 % from 15 291
+# to 15 981): the real pairs' IR stayed where it was (means 8.5-9.0 %), and 300 steps on the views
+# alone lowered it (training/README.md, session 16). Kept at 19 % as real geometry in the mix.
 views=("home_at-2.ply 600 11 real-ha2" "home_at-38.ply 600 12 real-ha38" "home_at-41.ply 600 13 real-ha41"
        "hotel3-8.ply 600 14 real-h3-8" "hotel3-15.ply 600 15 real-h3-15"
        "home_at-2.ply 1200 21 real-ha2-b" "home_at-38.ply 1200 22 real-ha38-b" "home_at-41.ply 1200 23 real-ha41-b"
@@ -131,9 +131,9 @@ for chunk in "${foreground[@]}" "${background[@]}"; do
   if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
 # The trainer draws pairs uniformly, so a chunk listed k times has k times the share. Each view
-# chunk goes in VIEWS_WEIGHT times (default 3: 27 000 of 64 718 draws, 42 %). Each listing keeps
-# its own cache of the fragments (about 0.1 GB per 1 000 pairs at 5 cm).
-views_weight=${VIEWS_WEIGHT:-3}
+# chunk goes in VIEWS_WEIGHT times (default 1: 9 000 of 46 718 draws, 19 %; 3 gives 42 %). Each listing keeps
+# its own cache of the fragments.
+views_weight=${VIEWS_WEIGHT:-1}
 for chunk in "${views[@]}"; do
   read -r _ _ _ d <<< "$chunk"
   if [[ -f $d/complete ]]; then
