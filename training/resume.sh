@@ -29,18 +29,23 @@ iterations=${ITERATIONS:-100000}
 mkdir -p "$work"
 cd "$work"
 
-# make_scenes FIRST COUNT DIR [NICE]: pare sim is deterministic, so a chunk is the same on every
-# machine. pare sim rewrites pairs.txt every 10 scenes, so DIR/complete (written here when it
-# succeeds) marks a finished chunk; an unfinished one is made again. A lock keeps a second copy of
-# this script from wiping a chunk that is being made.
+# make_chunk DIR NICE OPTIONS...: runs pare sim OPTIONS into DIR. pare sim is deterministic, so a
+# chunk is the same on every machine. pare sim rewrites pairs.txt as it goes, so DIR/complete
+# (written here when it succeeds) marks a finished chunk; an unfinished one is made again. A lock
+# keeps a second copy of this script from wiping a chunk that is being made.
+make_chunk() {  # DIR NICE [pare sim options...]
+  local dir=$1 niceness=$2
+  shift 2
+  [[ -f $dir/complete ]] && return 0
+  exec 9> "$dir.lock"
+  flock -n 9 || { echo "resume.sh: $dir is being made by another process; not waiting for it" >&2; return 0; }
+  rm -rf "$dir"
+  OMP_NUM_THREADS=1 nice -n "$niceness" "$pare" sim "$@" --out "$dir" --quiet > "$dir.log" 2>&1 ||
+    { echo "resume.sh: pare sim for $dir failed, see $work/$dir.log" >&2; return 1; }
+  touch "$dir/complete"
+}
 make_scenes() {  # FIRST COUNT DIR [NICE [pare sim options...]]
-  [[ -f $3/complete ]] && return 0
-  exec 9> "$3.lock"
-  flock -n 9 || { echo "resume.sh: $3 is being made by another process; not waiting for it" >&2; return 0; }
-  rm -rf "$3"
-  OMP_NUM_THREADS=1 nice -n "${4:-0}" "$pare" sim --scenes "$2" --first-scene "$1" --out "$3" --quiet "${@:5}" > "$3.log" 2>&1 ||
-    { echo "resume.sh: pare sim for $3 failed, see $work/$3.log" >&2; return 1; }
-  touch "$3/complete"
+  make_chunk "$3" "${4:-0}" --scenes "$2" --first-scene "$1" "${@:5}"
 }
 # The chunks, one per line: FIRST COUNT DIR [pare sim options]. The foreground ones are made
 # before training starts, one process each.
@@ -92,13 +97,7 @@ views=("home_at-2.ply 600 11 real-ha2" "home_at-38.ply 600 12 real-ha38" "home_a
        "home_at-2.ply 1200 21 real-ha2-b" "home_at-38.ply 1200 22 real-ha38-b" "home_at-41.ply 1200 23 real-ha41-b"
        "hotel3-8.ply 1200 24 real-h3-8-b" "hotel3-15.ply 1200 25 real-h3-15-b")
 make_views() {  # FILE PAIRS SEED DIR
-  [[ -f $4/complete ]] && return 0
-  exec 9> "$4.lock"
-  flock -n 9 || { echo "resume.sh: $4 is being made by another process; not waiting for it" >&2; return 0; }
-  rm -rf "$4"
-  OMP_NUM_THREADS=1 "$pare" sim --from-scan "$here/data/real-3dmatch/$1" --pairs "$2" --seed "$3" --out "$4" --quiet > "$4.log" 2>&1 ||
-    { echo "resume.sh: pare sim --from-scan for $4 failed, see $work/$4.log" >&2; return 1; }
-  touch "$4/complete"
+  make_chunk "$4" 0 --from-scan "$here/data/real-3dmatch/$1" --pairs "$2" --seed "$3"
 }
 pids=()
 for chunk in "${views[@]}"; do
@@ -131,8 +130,8 @@ for chunk in "${foreground[@]}" "${background[@]}"; do
   if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
 # The trainer draws pairs uniformly, so a chunk listed k times has k times the share. Each view
-# chunk goes in VIEWS_WEIGHT times (default 1: 9 000 of 46 718 draws, 19 %; 3 gives 42 %). Each listing keeps
-# its own cache of the fragments.
+# chunk goes in VIEWS_WEIGHT times (default 1: 9 000 of 46 718 draws, 19 %; 3 gives 42 %). Each
+# listing keeps its own cache of the fragments.
 views_weight=${VIEWS_WEIGHT:-1}
 for chunk in "${views[@]}"; do
   read -r _ _ _ d <<< "$chunk"
