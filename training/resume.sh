@@ -133,6 +133,7 @@ done
 # chunk goes in VIEWS_WEIGHT times (default 1: 9 000 of 46 718 draws, 19 %; 3 gives 42 %). Each
 # listing keeps its own cache of the fragments.
 views_weight=${VIEWS_WEIGHT:-1}
+[[ $views_weight =~ ^[0-9]+$ ]] || { echo "resume.sh: VIEWS_WEIGHT must be a whole number >= 0, not '$views_weight'" >&2; exit 2; }
 for chunk in "${views[@]}"; do
   read -r _ _ _ d <<< "$chunk"
   if [[ -f $d/complete ]]; then
