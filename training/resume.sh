@@ -147,9 +147,11 @@ if [[ ! -f $run/checkpoint.state && -f $here/parenet-3dmatch-5cm-wip.pt ]]; then
 fi
 # LR: 5e-4 from random weights to step 4 819, then 2.5e-4 (the loss fell about 0.1 within 500 steps
 # of the drop, against 0.01-0.04 per 400 steps before it), then 1.25e-4 from step 10 400 (the
-# training loss means had flattened: coarse 0.849 -> 0.845 over steps 8 171-10 270). The LR printed
-# is this x0.95 per --epoch.
+# training loss means had flattened: coarse 0.849 -> 0.845 over steps 8 171-10 270), then 5e-5 from
+# step 16 210 (session 17: from the same average and on the same 1 200 pairs, 3e-5 gave a lower
+# training loss than 1.25e-4 from the first 300 pairs on, and twice the updates per pair did not
+# help; training/README.md). The LR printed is this x0.95 per --epoch, counted from the run's start.
 exec nice -n 3 "$pare" train --config 3dmatch-5cm "${data[@]}" "${init[@]}" --out "$run" \
-  --lr 1.25e-4 --backbone-coarse 1 --accumulate 4 --epoch 3800 --ema 0.995 --iterations "$iterations" \
+  --lr 5e-5 --backbone-coarse 1 --accumulate 4 --epoch 3800 --ema 0.995 --iterations "$iterations" \
   --validate "$here/real_pairs.txt" --monitor simheld/sub.txt --validate-every 100 --checkpoint-every 10 \
   --threads 2 "$@"
