@@ -1,22 +1,21 @@
 // Diagnostic, not built by default (training/README.md, session 17): PARE-Net over K grid
 // placements of each pair, and a consensus pick. Placement D adds one point D m below each cloud's
 // minimum corner on every axis: the pyramid's grids start at that corner (spec §2.2), so every
-// grid moves (the point itself is one isolated node far from the surfaces). The point matches of all K runs (loaded frames) are pooled;
-// of the K final poses the one with the most pooled matches within R m wins. ROT_SEED=S turns
+// grid moves (the point itself is one isolated node far from the surfaces). The point matches of
+// all K runs (loaded frames) are pooled; of the K final poses the one with the most pooled matches within R m wins. ROT_SEED=S turns
 // each source by a uniform random rotation first (the ground truth follows).
 // Build: ln -s ../../training/diag/consensus_diag.cpp tests/learned/tst_zdiag.cpp, re-run cmake,
 // cmake --build build --target tst_zdiag (remove the link afterwards: ctest would run it).
 // Run:   build/tests/tst_zdiag PAIRS MODEL R D1 D2 ...   e.g. R 0.2 and D 0 0.13 0.23 0.35.
+#include <pare/eval/metrics.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/learned/parenet.hpp>
 #include <Eigen/Geometry>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <random>
-#include <algorithm>
 #include <string>
 #include <vector>
 using namespace pare;
@@ -31,11 +30,14 @@ static std::shared_ptr<PointCloud> withCorner(const PointCloud& c, double d) {
   return o;
 }
 static void errors(const Eigen::Isometry3d& T, const Eigen::Isometry3d& G, double& re, double& te) {
-  const Eigen::Matrix3d dR = T.linear().transpose() * G.linear();
-  re = std::acos(std::clamp((dR.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
-  te = (T.translation() - G.translation()).norm();
+  re = eval::rotationErrorDeg(T.linear(), G.linear());
+  te = eval::translationError(T.translation(), G.translation());
 }
 int main(int argc, char** argv) {
+  if (argc < 5) {
+    std::fprintf(stderr, "usage: %s PAIRS MODEL R D1 [D2...]\n", argv[0]);
+    return 2;
+  }
   const auto pairs = io::readPairsFile(argv[1]);
   auto model = loadParenetModel(argv[2]);
   const double R = std::atof(argv[3]);
