@@ -70,9 +70,8 @@ int main(int argc, char** argv) {
       poses.push_back(r.T_target_source);
       own.push_back(static_cast<int>(r.numInliers));
       pool.insert(pool.end(), r.pointMatches.begin(), r.pointMatches.end());
-      double re, te;
-      errors(r.T_target_source, G, re, te);
-      okRun.push_back(re < 15 && te < 0.3);
+      // TR as pare eval counts it (the 3DMatch thresholds of eval::MetricsConfig).
+      okRun.push_back(eval::evaluatePair(G, r.T_target_source, eval::MetricsConfig{}, nullptr, nullptr).transformOk);
     }
     int best = 0, bestCount = -1;
     std::vector<int> counts;
