@@ -8,7 +8,8 @@
 #   makes WORK/realviews (default ../runs/realviews beside the checkout) when it is absent, runs
 #   pare eval on it (PARE-Net with MODEL, or FPFH), keeps the per-pair CSV (default
 #   WORK/realviews/<model name>.csv) and prints "TR k/36, mean IR x %".
-# Environment: PARE (the pare binary; default build/app/pare), WORK, SHARED (default ../shared).
+# Environment: PARE (the pare binary; default build/app/pare), WORK, SHARED (default ../shared),
+# PARENET_ARGS (extra pare eval options of a PARE-Net run; word-split).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 pare=${PARE:-$here/../build/app/pare}
@@ -37,7 +38,8 @@ if [[ $model == fpfh ]]; then
   engine=(--engine fpfh)
 else
   [[ -f $model ]] || { echo "realviews.sh: no model file $model" >&2; exit 2; }
-  engine=(--engine parenet --weights "$model")
+  read -r -a extra <<< "${PARENET_ARGS:-}"
+  engine=(--engine parenet --weights "$model" "${extra[@]}")
 fi
 csv=${2:-$views/$(basename "${model%.pt}").csv}
 "$pare" eval "$views/all.txt" "${engine[@]}" --quiet --csv "$csv" > /dev/null

@@ -9,7 +9,8 @@
 # Then, for information (not part of the criterion), TR and mean IR of FPFH and the model on the 36
 # real partial-view pairs of training/realviews.sh (REALVIEWS=0 skips them).
 # Environment: PARE (the pare binary; default build/app/pare), SEEDS (default "1 101 201"),
-# REALVIEWS (default 1).
+# REALVIEWS (default 1), PARENET_ARGS (extra pare eval options of every PARE-Net run, e.g.
+# "--grid-placements 1"; word-split).
 # Exit code: 0 the criterion holds, 1 it does not, 2 a run could not be made.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -36,11 +37,12 @@ tr_of() {
 
 ok=1
 tr_of fpfh --engine fpfh; fpfh=$registered
-tr_of parenet --engine parenet --weights "$model"; parenet=$registered
+read -r -a extra <<< "${PARENET_ARGS:-}"
+tr_of parenet --engine parenet --weights "$model" "${extra[@]}"; parenet=$registered
 (( parenet >= fpfh )) || ok=0
 for s in $seeds; do
   tr_of "fpfh-rotated-$s" --engine fpfh --rotate-source "$s"
-  tr_of "parenet-rotated-$s" --engine parenet --weights "$model" --rotate-source "$s"
+  tr_of "parenet-rotated-$s" --engine parenet --weights "$model" "${extra[@]}" --rotate-source "$s"
   (( registered >= parenet )) || ok=0
 done
 # Not part of the criterion, a broader view: the 36 real partial-view pairs (training/realviews.sh),

@@ -14,7 +14,7 @@ namespace pare::cli {
 
 void addEngineOptions(ArgSpec& spec) {
   for (const char* o : {"--engine", "--voxel", "--seed", "--iterations", "--threads",
-                        "--icp-method", "--max-distance", "--weights", "--config", "--verify-starts"}) {
+                        "--icp-method", "--max-distance", "--weights", "--config", "--verify-starts", "--grid-placements"}) {
     spec.valueOptions.insert(o);
   }
   spec.flags.insert("--no-mutual");
@@ -25,6 +25,14 @@ namespace {
 std::string defaultVerifyStarts() {
 #ifdef PARE_WITH_TORCH
   return std::to_string(ParenetEngineConfig{}.verifyCandidates);
+#else
+  return "-";
+#endif
+}
+
+std::string defaultGridPlacements() {
+#ifdef PARE_WITH_TORCH
+  return std::to_string(ParenetEngineConfig{}.gridPlacements);
 #else
   return "-";
 #endif
@@ -63,6 +71,9 @@ std::string engineOptionsHelp() {
          "                       (keep the network's LGR pose, as the paper evaluates it)\n"
          "  --verify-starts N    parenet: poses the ICP verification refines, the LGR pose and the\n"
          "                       best distinct hypotheses (default " + defaultVerifyStarts() + ")\n"
+         "  --grid-placements K  parenet: run the network on K placements of its voxel grids (1-8) and\n"
+         "                       keep the pose the most pooled point matches support; 1 = the\n"
+         "                       reference's grids only (default " + defaultGridPlacements() + "; costs K runs)\n"
          "  --icp-method M       point-to-point | point-to-plane | gicp (default " +
          toString(i.method) + ")\n"
          "  --max-distance M     icp: max correspondence distance (default " +
@@ -103,6 +114,12 @@ ParenetEngineConfig parenetEngineConfig(const Args& args) {
   if (auto v = args.integer("--verify-starts")) {
     if (*v < 1 || *v > 10000) throw UsageError{"--verify-starts must be between 1 and 10000"};
     c.verifyCandidates = static_cast<int>(*v);
+  }
+  if (auto v = args.integer("--grid-placements")) {
+    if (*v < 1 || *v > ParenetEngineConfig::kMaxGridPlacements) {
+      throw UsageError{"--grid-placements must be between 1 and " + std::to_string(ParenetEngineConfig::kMaxGridPlacements)};
+    }
+    c.gridPlacements = static_cast<int>(*v);
   }
   return c;
 }

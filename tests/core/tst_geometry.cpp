@@ -22,6 +22,7 @@ class TestGeometry : public QObject {
 private Q_SLOTS:
   void voxelGridMatchesBruteForce();
   void voxelGridRejectsBadVoxel();
+  void voxelGridAtAGivenOrigin();
   void voxelDownsampleKeepsAttributes();
   void kdtreeKnnMatchesBruteForce();
   void kdtreeSmallSupportRepeatsFirstPoint();
@@ -78,6 +79,31 @@ void TestGeometry::voxelGridRejectsBadVoxel() {
   std::vector<Eigen::Vector3f> huge = {{0, 0, 0}, {1e6f, 1e6f, 1e6f}};
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(huge, 1e-6f));
   QVERIFY(gridSubsample({}, 0.1f).empty());
+}
+
+void TestGeometry::voxelGridAtAGivenOrigin() {
+  // x = 0, 0.08, 0.12 at 0.1 m: from the minimum the cells are {0, 0.08} and {0.12}; from an origin
+  // 0.05 m lower they are {0} and {0.08, 0.12}.
+  const std::vector<Eigen::Vector3f> pts = {{0.0f, 0, 0}, {0.08f, 0, 0}, {0.12f, 0, 0}};
+  const auto fromMin = gridSubsample(pts, 0.1f);
+  QCOMPARE(fromMin.size(), std::size_t(2));
+  QVERIFY(std::abs(fromMin[0].x() - 0.04f) < 1e-6f && std::abs(fromMin[1].x() - 0.12f) < 1e-6f);
+  const auto lowered = gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(-0.05f, 0, 0));
+  QCOMPARE(lowered.size(), std::size_t(2));
+  QVERIFY(std::abs(lowered[0].x() - 0.0f) < 1e-6f && std::abs(lowered[1].x() - 0.10f) < 1e-6f);
+  // The minimum given explicitly is the default, bit for bit, in both orders.
+  const auto cloud = test::uniformPoints(3000, 5, -0.5f, 0.5f);
+  const Eigen::Vector3f mn = computeBounds(cloud).min;
+  for (const VoxelOrder order : {VoxelOrder::AscendingKey, VoxelOrder::ReferenceHash}) {
+    const auto a = gridSubsample(cloud, 0.1f, order);
+    const auto b = gridSubsample(cloud, 0.1f, order, mn);
+    QCOMPARE(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i] == b[i]);
+  }
+  // An origin above a point on any axis, or not finite, is refused.
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(0.01f, 0, 0)));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(0, 0, 1e-3f)));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(std::nanf(""), 0, 0)));
 }
 
 void TestGeometry::voxelDownsampleKeepsAttributes() {

@@ -1,9 +1,11 @@
 // Pose verification: refine several candidate poses with ICP and rank them by how much of the
 // source then lies on the target. A synthetic room (always available) and a real 3DMatch pair.
+// Also the consensus rule that chooses among several runs by their pooled point matches.
 #include <pare/error.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
+#include <pare/registration/consensus.hpp>
 #include <pare/registration/pose_verification.hpp>
 #include "test_support.hpp"
 
@@ -49,6 +51,7 @@ private Q_SLOTS:
   void picksTheTrueAlignmentOnARealPair();
   void rejectsABadConfig();
   void cancelReturnsNothing();
+  void pooledSupportFavoursThePoseRunsShare();
 };
 
 void TestPoseVerification::picksTheStartThatFitsOnASyntheticRoom() {
@@ -128,6 +131,42 @@ void TestPoseVerification::cancelReturnsNothing() {
       verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, {}, [](float, const std::string&) { return false; });
   QVERIFY(v.cancelled);
   QVERIFY(v.poses.empty());
+}
+
+void TestPoseVerification::pooledSupportFavoursThePoseRunsShare() {
+  // Three runs: two reach the identity with 3 and 2 matches of their own, one slides 1 m in x
+  // with 4 matches that fit the slide. By its own matches the slide would win (4 > 3); pooled,
+  // the identity has 3 + 2 = 5 against 4, and the first run reaching it wins the tie.
+  const auto run = [](const Eigen::Vector3d& shift, int matches, float x0) {
+    RegistrationResult r;
+    r.status = RegistrationStatus::Ok;
+    r.T_target_source = Eigen::Isometry3d::Identity();
+    r.T_target_source.translation() = shift;
+    for (int i = 0; i < matches; ++i) {
+      const Eigen::Vector3f s(x0 + static_cast<float>(i), 0.5f * static_cast<float>(i), 0.0f);
+      r.pointMatches.push_back({s, s + shift.cast<float>() + Eigen::Vector3f(0.0f, 0.0f, 0.05f), 1.0f, -1});
+    }
+    return r;
+  };
+  std::vector<RegistrationResult> runs{run({0, 0, 0}, 3, 0.0f), run({1, 0, 0}, 4, 10.0f), run({0, 0, 0}, 2, 20.0f)};
+  PooledSupport p = pooledSupport(runs, 0.1);
+  QCOMPARE(p.pooled, std::size_t(9));
+  QCOMPARE(p.support, (std::vector<std::size_t>{5, 4, 5}));
+  QCOMPARE(p.best, 0);
+  // The 0.05 m residual of every match is outside a 0.04 m radius: nothing supports anything.
+  p = pooledSupport(runs, 0.04);
+  QCOMPARE(p.support, (std::vector<std::size_t>{0, 0, 0}));
+  QCOMPARE(p.best, 0);
+  // A run without a pose lends its matches to the pool but cannot win.
+  runs[0].status = RegistrationStatus::TooFewMatches;
+  runs[2].status = RegistrationStatus::TooFewMatches;
+  p = pooledSupport(runs, 0.1);
+  QCOMPARE(p.support, (std::vector<std::size_t>{0, 4, 0}));
+  QCOMPARE(p.best, 1);
+  runs[1].status = RegistrationStatus::TooFewMatches;
+  QCOMPARE(pooledSupport(runs, 0.1).best, -1);
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)pooledSupport(runs, 0.0));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)pooledSupport(runs, std::nan("")));
 }
 
 QTEST_APPLESS_MAIN(TestPoseVerification)

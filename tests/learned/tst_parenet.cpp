@@ -5,7 +5,9 @@
 #include "npy_tensor.hpp"
 
 #include <pare/error.hpp>
+#include <pare/io/cloud_io.hpp>
 #include <pare/learned/parenet.hpp>
+#include <pare/registration/consensus.hpp>
 
 #include <QTemporaryDir>
 
@@ -72,6 +74,8 @@ private Q_SLOTS:
   void groundTruthIsNeverAnInput();
   void objectTooSmallForTheModelIsAClearError();
   void verificationNamesItsRunnerUp();
+  void gridConsensusPicksByPooledSupport();
+  void gridPlacementsOutOfRangeAreRefused();
 };
 
 void TestParenet::parameterCounts_data() {
@@ -213,6 +217,7 @@ void TestParenet::engineFromRawPointsMatchesReference() {
   ec.voxelizeInput = false;     // the fixture fed the points as they are
   ec.referenceKnnOrder = true;  // bit-identical k-NN tables (tst_preprocessing)
   ec.verifyWithIcp = false;     // the reference's LGR pose, not ours
+  ec.gridPlacements = 1;        // the reference's grids only
   const ParenetEngine engine(fixtureModel("3dmatch"), ec);
   const RegistrationResult r = engine.run({src, ref, Eigen::Isometry3d::Identity()});
   QCOMPARE(r.status, RegistrationStatus::Ok);
@@ -239,7 +244,9 @@ void TestParenet::groundTruthIsNeverAnInput() {
   auto src = std::make_shared<PointCloud>(), ref = std::make_shared<PointCloud>();
   src->points = toVec(s);
   ref->points = toVec(t);
-  const ParenetEngine engine(fixtureModel("3dmatch"));
+  ParenetEngineConfig ec;
+  ec.gridPlacements = 2;  // the consensus too: it must not depend on anything but the clouds
+  const ParenetEngine engine(fixtureModel("3dmatch"), ec);
   const RegistrationResult a = engine.run({src, ref, Eigen::Isometry3d::Identity()});
   const torch::Tensor gt = learned::loadNpyTensor(dir / "gt.npy");  // loaded, never passed
   QCOMPARE(gt.size(0), int64_t(4));
@@ -276,7 +283,9 @@ void TestParenet::verificationNamesItsRunnerUp() {
   auto src = std::make_shared<PointCloud>(), ref = std::make_shared<PointCloud>();
   src->points = toVec(learned::loadNpyTensor(dir / "src.npy").to(torch::kFloat32));
   ref->points = toVec(learned::loadNpyTensor(dir / "ref.npy").to(torch::kFloat32));
-  const RegistrationResult r = ParenetEngine(fixtureModel("3dmatch")).run({src, ref, Eigen::Isometry3d::Identity()});
+  ParenetEngineConfig ec;
+  ec.gridPlacements = 1;  // one run's verification
+  const RegistrationResult r = ParenetEngine(fixtureModel("3dmatch"), ec).run({src, ref, Eigen::Isometry3d::Identity()});
   QVERIFY(r.fitCheck.has_value());
   const PoseFitCheck& f = *r.fitCheck;
   QVERIFY2(f.runnerUpFitness > 0.0 && f.distinctPoses > 1, "the demo pair has more than one distinct refined pose");
@@ -284,6 +293,61 @@ void TestParenet::verificationNamesItsRunnerUp() {
   QVERIFY2(f.runnerUpHypothesis >= 0 && static_cast<std::size_t>(f.runnerUpHypothesis) < r.hypotheses.size(),
            qPrintable(QString::number(f.runnerUpHypothesis)));
   QVERIFY(f.runnerUpHypothesis != r.winningHypothesis);
+}
+
+void TestParenet::gridConsensusPicksByPooledSupport() {
+  // Each placement run alone, then the consensus over the same placements: the consensus returns
+  // the run whose pose the pooled matches of all three support most, bit for bit. Untrained
+  // weights on the bundled pair (5 cm config): every placement lands somewhere else, so the
+  // choice is not trivial.
+  const auto dir = test::resourcesDir() / "sample";
+  const auto src = std::make_shared<PointCloud>(io::readCloud((dir / "src.npy").string()));
+  const auto ref = std::make_shared<PointCloud>(io::readCloud((dir / "ref.npy").string()));
+  const RegistrationInput input(src, ref);
+  const std::shared_ptr<const ParenetModel> model = makeParenetModel(parenetConfigByName("3dmatch-5cm"));
+  ParenetEngineConfig ec;
+  ec.gridPlacements = 1;
+  std::vector<RegistrationResult> alone;
+  for (int k = 0; k < 3; ++k) {
+    ec.firstGridPlacement = k;
+    alone.push_back(ParenetEngine(model, ec).run(input));
+    QCOMPARE(alone.back().status, RegistrationStatus::Ok);
+  }
+  // The placements see different grids: their superpoints differ.
+  QVERIFY(alone[0].sourceSuperpoints != alone[1].sourceSuperpoints);
+  QVERIFY(alone[1].targetSuperpoints != alone[2].targetSuperpoints);
+  ec.firstGridPlacement = 0;
+  ec.gridPlacements = 3;
+  const RegistrationResult r = ParenetEngine(model, ec).run(input);
+  const PooledSupport expected = pooledSupport(alone, ec.consensusRadius);
+  QVERIFY(expected.best >= 0);
+  qInfo("pooled support of placements 0-2: %zu %zu %zu of %zu; placement %d wins", expected.support[0], expected.support[1],
+        expected.support[2], expected.pooled, expected.best);
+  const auto& winner = alone[static_cast<std::size_t>(expected.best)];
+  QCOMPARE(r.status, RegistrationStatus::Ok);
+  QVERIFY(r.T_target_source.matrix() == winner.T_target_source.matrix());
+  QCOMPARE(r.pointMatches.size(), winner.pointMatches.size());
+  QVERIFY(r.sourceSuperpoints == winner.sourceSuperpoints);
+  const QString note = QStringLiteral("placement %1 (").arg(expected.best);
+  const QString wins = QStringLiteral("wins with %1 of %2 pooled").arg(expected.support[static_cast<std::size_t>(expected.best)]).arg(expected.pooled);
+  const bool noted = std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) {
+    return QString::fromStdString(n).contains(note) && QString::fromStdString(n).contains(wins);
+  });
+  QVERIFY2(noted, qPrintable(QStringLiteral("expected a note with '%1' and '%2'").arg(note, wins)));
+  QVERIFY(std::any_of(r.timings.begin(), r.timings.end(), [](const StageTiming& t) { return t.stage == "grid consensus (all placements)"; }));
+}
+
+void TestParenet::gridPlacementsOutOfRangeAreRefused() {
+  const std::shared_ptr<const ParenetModel> model = makeParenetModel(parenetConfigByName("3dmatch-5cm"));
+  for (const auto& [k, first] : {std::pair{0, 0}, std::pair{9, 0}, std::pair{2, 7}, std::pair{1, -1}}) {
+    ParenetEngineConfig ec;
+    ec.gridPlacements = k;
+    ec.firstGridPlacement = first;
+    QVERIFY_THROWS_EXCEPTION(InvalidInput, ParenetEngine(model, ec));
+  }
+  ParenetEngineConfig ec;
+  ec.consensusRadius = 0.0;
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, ParenetEngine(model, ec));
 }
 
 QTEST_APPLESS_MAIN(TestParenet)

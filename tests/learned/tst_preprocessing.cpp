@@ -73,6 +73,7 @@ private Q_SLOTS:
   void referenceHeapTablesAreIdentical();
   void referenceHeapSmallSupport();
   void runEstimateMatchesThePyramid();
+  void sharedOriginNestsTheGrids();
 };
 
 void TestPreprocessing::pyramidMatchesReference_data() {
@@ -192,6 +193,30 @@ void TestPreprocessing::runEstimateMatchesThePyramid() {
   QVERIFY2(mib > 340.0 && mib < 420.0, qPrintable(QString::number(mib)));
   const double fixed = estimateParenetRun(c, PointCloud{}, PointCloud{}).peakMemoryBytes;
   QVERIFY(e.peakMemoryBytes > fixed);
+}
+
+void TestPreprocessing::sharedOriginNestsTheGrids() {
+  // The reference starts each level's grid at the minimum of the level below; centroids move
+  // inward, so its grids do not nest and the cascade keeps fewer superpoints than one grid at the
+  // coarsest voxel. With one origin for every level (the engine's other grid placements) the
+  // grids nest: each level then equals a single grid of the input at that level's voxel.
+  const auto dir = test::resourcesDir() / "sample";
+  const PointCloud src = io::readCloud((dir / "src.npy").string());
+  const ParenetConfig c = parenetConfigByName("3dmatch-5cm");
+  const auto l0 = voxelDownsample(src, static_cast<float>(c.initVoxelSize)).points;
+  const Eigen::Vector3f origin = computeBounds(l0).min - Eigen::Vector3f::Constant(0.13f);
+  const auto nested = learned::buildLevels(l0, c, origin);
+  const auto reference = learned::buildLevels(l0, c);
+  for (int l = 1; l < 4; ++l) {
+    const auto v = static_cast<float>(c.levelVoxel(l));
+    const std::size_t single = gridSubsample(l0, v, VoxelOrder::AscendingKey, origin).size();
+    QVERIFY2(nested[static_cast<std::size_t>(l)].size() == single,
+             qPrintable(QStringLiteral("level %1: nested cascade %2, single grid %3").arg(l)
+                            .arg(nested[static_cast<std::size_t>(l)].size()).arg(single)));
+  }
+  const std::size_t singleAtMin = gridSubsample(l0, static_cast<float>(c.levelVoxel(3))).size();
+  QVERIFY2(reference[3].size() < singleAtMin,
+           qPrintable(QStringLiteral("reference cascade %1 superpoints, one grid %2").arg(reference[3].size()).arg(singleAtMin)));
 }
 
 QTEST_APPLESS_MAIN(TestPreprocessing)

@@ -55,6 +55,7 @@ Workspace sampleWorkspace() {
   w.engineSettings.parenet.engine.numThreads = 3;
   w.engineSettings.parenet.engine.verifyWithIcp = false;
   w.engineSettings.parenet.engine.verifyCandidates = 40;
+  w.engineSettings.parenet.engine.gridPlacements = 5;
   w.viewConfig.mode = pare::ui::ViewMode::SideBySide;
   w.viewConfig.colorMode = pare::ui::ColorMode::Height;
   w.viewConfig.pointSize = 3.5f;
@@ -113,6 +114,7 @@ void TestWorkspace::jsonRoundTripIsExact() {
   QCOMPARE(back.engineSettings.parenet.engine.numThreads, 3);
   QCOMPARE(back.engineSettings.parenet.engine.verifyWithIcp, false);
   QCOMPARE(back.engineSettings.parenet.engine.verifyCandidates, 40);
+  QCOMPARE(back.engineSettings.parenet.engine.gridPlacements, 5);
   QCOMPARE(back.engineSettings.parenet.engine.voxelizeInput,
            pare::ParenetEngineConfig{}.voxelizeInput);
   QVERIFY(back.viewConfig == original.viewConfig);

@@ -99,6 +99,7 @@ void bindParenet(Visitor& v, Config& c) {
   v("num_threads", c.engine.numThreads);
   v("verify_with_icp", c.engine.verifyWithIcp);
   v("verify_starts", c.engine.verifyCandidates);
+  v("grid_placements", c.engine.gridPlacements);
 }
 
 template <typename Visitor, typename Config>

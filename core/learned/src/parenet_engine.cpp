@@ -5,10 +5,12 @@
 #include <pare/error.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
+#include <pare/registration/consensus.hpp>
 #include <pare/registration/pose_verification.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 namespace pare {
@@ -17,9 +19,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// The cloud at the network's input voxel, unless it is already that sparse (>= 95 % kept).
-std::vector<Eigen::Vector3f> networkInput(const PointCloud& cloud, const ParenetConfig& c, bool voxelize) {
+/// The grid starts at @p origin when one is given, else at the cloud's minimum.
+std::vector<Eigen::Vector3f> networkInput(const PointCloud& cloud, const ParenetConfig& c, bool voxelize,
+                                          const std::optional<Eigen::Vector3f>& origin) {
   if (!voxelize) return cloud.points;
-  auto v = gridSubsample(cloud.points, static_cast<float>(c.initVoxelSize));
+  auto v = gridSubsample(cloud.points, static_cast<float>(c.initVoxelSize), VoxelOrder::AscendingKey, origin);
   if (static_cast<double>(v.size()) >= 0.95 * static_cast<double>(cloud.size())) return cloud.points;
   return v;
 }
@@ -191,31 +195,131 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   return true;
 }
 
+/// Grid origins of placement @p k: none (the reference's) for k = 0, else each cloud's minimum
+/// corner lowered by the placement's shift on every axis.
+learned::GridOrigins gridOrigins(const RegistrationInput& input, const ParenetConfig& c, int k) {
+  if (k == 0) return {};
+  const auto shift = static_cast<float>(ParenetEngineConfig::kGridShiftsInVoxels[k] * c.initVoxelSize);
+  const auto lowered = [shift](const PointCloud& cloud) {
+    return Eigen::Vector3f(computeBounds(cloud.points).min - Eigen::Vector3f::Constant(shift));
+  };
+  return {lowered(*input.target), lowered(*input.source)};
+}
+
+/// Adds the timings of @p from to @p into stage by stage (stages in the order first met).
+void addTimings(const std::vector<StageTiming>& from, std::vector<StageTiming>& into) {
+  for (const StageTiming& t : from) {
+    auto it = std::find_if(into.begin(), into.end(), [&t](const StageTiming& x) { return x.stage == t.stage; });
+    if (it == into.end()) into.push_back(t);
+    else it->seconds += t.seconds;
+  }
+}
+
 }  // namespace
 
 ParenetEngine::ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetEngineConfig config)
     : model_(std::move(model)), config_(config) {
   if (!model_) throw InvalidInput("PARE-Net engine needs a model");
+  const int maxK = ParenetEngineConfig::kMaxGridPlacements;
+  if (config_.gridPlacements < 1 || config_.gridPlacements > maxK) {
+    throw InvalidInput("grid placements must be between 1 and " + std::to_string(maxK) + ", got " +
+                       std::to_string(config_.gridPlacements));
+  }
+  if (config_.firstGridPlacement < 0 || config_.firstGridPlacement + config_.gridPlacements > maxK) {
+    throw InvalidInput("grid placements " + std::to_string(config_.firstGridPlacement) + " to " +
+                       std::to_string(config_.firstGridPlacement + config_.gridPlacements - 1) + " do not exist (0 to " +
+                       std::to_string(maxK - 1) + ")");
+  }
+  if (!(config_.consensusRadius > 0.0) || !std::isfinite(config_.consensusRadius)) {
+    throw InvalidInput("consensus radius must be a positive number of metres");
+  }
   configureTorchThreads(config_.numThreads);
 }
 
 RegistrationResult ParenetEngine::run(const RegistrationInput& input, const ProgressFn& progressFn) const {
   validateInput(input);
+  const int K = config_.gridPlacements;
+  ProgressScope progress(progressFn);
+  const int first = config_.firstGridPlacement;
+  if (K == 1) {
+    RegistrationResult r = runPlacement(input, progress, first);
+    if (first > 0) r.notes.push_back("grid placement " + std::to_string(first) + " alone");
+    return r;
+  }
+  const auto t0 = Clock::now();
+  std::vector<RegistrationResult> runs;
+  std::vector<int> placementOf;  // runs skip a placement whose grids leave too few superpoints
+  std::vector<std::string> skipped;
+  for (int i = 0; i < K; ++i) {
+    const int k = first + i;
+    RegistrationInput placementInput = input;
+    if (i > 0) placementInput.onPartialResult = nullptr;  // partial results show the first placement only
+    const float a = static_cast<float>(i) / static_cast<float>(K), b = static_cast<float>(i + 1) / static_cast<float>(K);
+    try {
+      runs.push_back(runPlacement(placementInput, progress.sub(a, b), k));
+      placementOf.push_back(k);
+    } catch (const InvalidInput& e) {
+      if (i == 0) throw;  // the first placement's verdict on the input stands
+      skipped.push_back("placement " + std::to_string(k) + ": " + e.what());
+      continue;
+    }
+    if (runs.back().status == RegistrationStatus::Cancelled) return runs.back();
+  }
+  // Pool the point matches of every run; each run's pose is scored by the pooled matches it fits.
+  const PooledSupport pooled = pooledSupport(runs, config_.consensusRadius);
+  const int best = std::max(pooled.best, 0);  // no run found a pose: the first placement's result says why
+  const std::vector<std::size_t>& support = pooled.support;
+  const double v0 = model_->net->config.initVoxelSize;
+  RegistrationResult r = runs[static_cast<std::size_t>(best)];
+  // Every run's support, and how many agree with the winner (as close as two distinct candidates may be).
+  std::string perRun;
+  int agreeing = 0;
+  std::size_t rival = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const bool ok = runs[k].status == RegistrationStatus::Ok;
+    const bool same = ok && posesWithin(runs[k].T_target_source, r.T_target_source, kDistinctDeg, kDistinctVoxels * v0);
+    agreeing += same;
+    if (ok && !same) rival = std::max(rival, support[k]);
+    perRun += (k ? ", " : "") + std::to_string(placementOf[k]) + ": " +
+              (ok ? std::to_string(support[k]) + (same ? "*" : "") : std::string("no pose"));
+  }
+  const int winner = placementOf[static_cast<std::size_t>(best)];
+  char where[96] = "the reference's grids";
+  if (winner > 0) {
+    std::snprintf(where, sizeof where, "grids shared by all levels, %.3g m below the minimum corners",
+                  ParenetEngineConfig::kGridShiftsInVoxels[winner] * v0);
+  }
+  char note[480];
+  std::snprintf(note, sizeof note,
+                "grid consensus over %zu placements: placement %d (%s) wins with %zu of %zu pooled point matches "
+                "within %.3g m; %d of %zu placements reach its pose; the best clearly different pose has %zu",
+                runs.size(), winner, where, support[static_cast<std::size_t>(best)], pooled.pooled,
+                config_.consensusRadius, agreeing, runs.size(), rival);
+  r.notes.emplace_back(note);
+  r.notes.push_back("grid consensus support per placement (* = the chosen pose): " + perRun);
+  for (const std::string& s : skipped) r.notes.push_back("grid consensus skipped " + s);
+  r.timings.clear();
+  for (const RegistrationResult& run : runs) addTimings(run.timings, r.timings);
+  r.timings.push_back({"grid consensus (all placements)", std::chrono::duration<double>(Clock::now() - t0).count()});
+  return r;
+}
+
+RegistrationResult ParenetEngine::runPlacement(const RegistrationInput& input, ProgressScope progress, int placement) const {
   const ParenetConfig& c = model_->net->config;
   RegistrationResult r;
   r.engine = name();
   r.notes.push_back("model " + (model_->file.empty() ? std::string("(not from a file)") : model_->file.string()) +
                     ", config " + c.name);
-  ProgressScope progress(progressFn);
   auto t0 = Clock::now();
-  const auto src = networkInput(*input.source, c, config_.voxelizeInput);
-  const auto ref = networkInput(*input.target, c, config_.voxelizeInput);
+  const learned::GridOrigins origins = gridOrigins(input, c, placement);
+  const auto src = networkInput(*input.source, c, config_.voxelizeInput, origins.src);
+  const auto ref = networkInput(*input.target, c, config_.voxelizeInput, origins.ref);
   if (!progress.report(0.02f, "preprocessing")) {
     r.status = RegistrationStatus::Cancelled;
     return r;
   }
   const learned::PyramidTensors pyramid = learned::buildPyramid(
-      ref, src, c, config_.referenceKnnOrder ? learned::KnnOrder::ReferenceHeap : learned::KnnOrder::Fast);
+      ref, src, c, config_.referenceKnnOrder ? learned::KnnOrder::ReferenceHeap : learned::KnnOrder::Fast, origins);
   r.timings.push_back({"preprocessing", std::chrono::duration<double>(Clock::now() - t0).count()});
   // The geometric embedding needs more superpoints than its angle neighbours (angle_k): say what
   // that means for the data instead of failing deep inside the network.

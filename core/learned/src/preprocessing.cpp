@@ -112,21 +112,22 @@ std::vector<int64_t> referenceHeapKnn(const std::vector<Eigen::Vector3f>& querie
 }
 
 std::array<std::vector<Eigen::Vector3f>, 4> buildLevels(const std::vector<Eigen::Vector3f>& cloud,
-                                                        const ParenetConfig& config) {
+                                                        const ParenetConfig& config,
+                                                        const std::optional<Eigen::Vector3f>& origin) {
   std::array<std::vector<Eigen::Vector3f>, 4> levels;
   levels[0] = cloud;
   for (int l = 1; l < 4; ++l) {
     // The voxel is computed in double and handed over as float32, like the reference.
     const auto voxel = static_cast<float>(config.levelVoxel(l));
-    levels[static_cast<std::size_t>(l)] = gridSubsample(levels[static_cast<std::size_t>(l - 1)], voxel, VoxelOrder::ReferenceHash);
+    levels[static_cast<std::size_t>(l)] = gridSubsample(levels[static_cast<std::size_t>(l - 1)], voxel, VoxelOrder::ReferenceHash, origin);
   }
   return levels;
 }
 
 PyramidTensors buildPyramid(const std::vector<Eigen::Vector3f>& ref, const std::vector<Eigen::Vector3f>& src,
-                            const ParenetConfig& config, KnnOrder order) {
-  const auto r = buildLevels(ref, config);
-  const auto s = buildLevels(src, config);
+                            const ParenetConfig& config, KnnOrder order, const GridOrigins& origins) {
+  const auto r = buildLevels(ref, config, origins.ref);
+  const auto s = buildLevels(src, config, origins.src);
   const int k = config.numNeighbors;
   PyramidTensors p;
   for (std::size_t l = 0; l < 4; ++l) {

@@ -8,14 +8,23 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <vector>
 
 namespace pare::learned {
 
 /// Levels of one cloud: L0 = the input, L_l = grid(L_{l-1}, v0 r^l), in the reference's voxel
-/// order (VoxelOrder::ReferenceHash).
+/// order (VoxelOrder::ReferenceHash). Without @p origin each grid starts at the minimum of the
+/// level below, as in the reference (centroids move inward, so the grids do not nest); with it
+/// every level's grid starts there (nested grids).
 std::array<std::vector<Eigen::Vector3f>, 4> buildLevels(const std::vector<Eigen::Vector3f>& cloud,
-                                                        const ParenetConfig& config);
+                                                        const ParenetConfig& config,
+                                                        const std::optional<Eigen::Vector3f>& origin = std::nullopt);
+
+/// Where each cloud's pyramid grids start (buildLevels); empty = the reference's placement.
+struct GridOrigins {
+  std::optional<Eigen::Vector3f> ref, src;
+};
 
 /// How k-NN lists order (and, at the k-th place, choose among) equally distant points.
 enum class KnnOrder {
@@ -33,7 +42,7 @@ enum class KnnOrder {
 /// first point (spec §2.4).
 PyramidTensors buildPyramid(const std::vector<Eigen::Vector3f>& ref,
                             const std::vector<Eigen::Vector3f>& src, const ParenetConfig& config,
-                            KnnOrder order = KnnOrder::Fast);
+                            KnnOrder order = KnnOrder::Fast, const GridOrigins& origins = {});
 
 /// One cloud's k-NN table of @p queries in @p support in the reference's heap order (see
 /// KnnOrder::ReferenceHeap); row-major [queries, k] local indices, tail index 0 if support < k.

@@ -488,7 +488,11 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
 
   std::map<fs::path, std::shared_ptr<const PointCloud>> heldOutClouds;  // read once, kept for the run
   const auto evaluate = [&](const std::vector<io::PairEntry>& pairs, long it, bool isMonitor) {
-    const ParenetEngine engine(validated);
+    // One run per pair, the reference's grids: validation measures the network itself (and
+    // stays comparable across the run); the grid consensus is an inference-time choice.
+    ParenetEngineConfig ec;
+    ec.gridPlacements = 1;
+    const ParenetEngine engine(validated, ec);
     const eval::MetricsConfig mc;
     std::vector<eval::PairMetrics> rows;
     for (const auto& pair : pairs) {

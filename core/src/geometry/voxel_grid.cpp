@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numeric>
 #include <string>
 #include <unordered_map>
@@ -12,13 +13,20 @@ namespace pare {
 namespace {
 
 /// Voxel key per point, exactly as the reference grid subsampling computes it (spec §2.2).
-std::vector<std::uint64_t> voxelKeys(const std::vector<Eigen::Vector3f>& points, float voxelSize) {
+std::vector<std::uint64_t> voxelKeys(const std::vector<Eigen::Vector3f>& points, float voxelSize,
+                                     const std::optional<Eigen::Vector3f>& givenOrigin = std::nullopt) {
   if (!(voxelSize > 0.0f) || !std::isfinite(voxelSize)) {
     throw InvalidInput("voxel size must be a positive finite number, got " +
                        std::to_string(voxelSize));
   }
   const Bounds bounds = computeBounds(points);
-  const Eigen::Vector3f& origin = bounds.min;
+  if (givenOrigin && (!givenOrigin->allFinite() || (givenOrigin->array() > bounds.min.array()).any())) {
+    char text[200];
+    std::snprintf(text, sizeof text, "grid origin (%g, %g, %g) is not finite or lies above the cloud's minimum (%g, %g, %g)",
+                  givenOrigin->x(), givenOrigin->y(), givenOrigin->z(), bounds.min.x(), bounds.min.y(), bounds.min.z());
+    throw InvalidInput(text);
+  }
+  const Eigen::Vector3f origin = givenOrigin.value_or(bounds.min);
   // n_x, n_y as in the reference; n_z only for the overflow check.
   const Eigen::Vector3d cells = ((bounds.max - origin).cast<double>() / voxelSize).array().floor() + 1.0;
   if (cells.prod() > 9.0e18) {
@@ -59,9 +67,10 @@ std::size_t assignSlots(const std::vector<std::uint64_t>& keys, std::vector<int>
 }  // namespace
 
 std::vector<Eigen::Vector3f> gridSubsample(const std::vector<Eigen::Vector3f>& points,
-                                           float voxelSize, VoxelOrder order) {
+                                           float voxelSize, VoxelOrder order,
+                                           const std::optional<Eigen::Vector3f>& origin) {
   if (points.empty()) return {};
-  const std::vector<std::uint64_t> keys = voxelKeys(points, voxelSize);
+  const std::vector<std::uint64_t> keys = voxelKeys(points, voxelSize, origin);
   std::vector<int> slotOfPoint;
   std::size_t numSlots = 0;
   if (order == VoxelOrder::AscendingKey) {

@@ -59,6 +59,7 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
       parenetExactKnn_(new QCheckBox(QStringLiteral("exact reference k-NN order (slower)"), this)),
       parenetVerify_(new QCheckBox(QStringLiteral("verify hypotheses with ICP"), this)),
       parenetVerifyStarts_(count(1, 10000, this)),
+      parenetGridPlacements_(count(1, ParenetEngineConfig::kMaxGridPlacements, this)),
       parenetModel_(new QLabel(this)),
       problems_(new QLabel(this)) {
   setWindowTitle(QStringLiteral("Engine settings"));
@@ -92,6 +93,12 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
   parenetForm->addRow(parenetVerify_);
   parenetForm->addRow(QStringLiteral("Poses verified"), parenetVerifyStarts_);
   connect(parenetVerify_, &QCheckBox::toggled, parenetVerifyStarts_, &QWidget::setEnabled);
+  parenetGridPlacements_->setObjectName(QStringLiteral("parenetGridPlacements"));
+  parenetGridPlacements_->setToolTip(QStringLiteral(
+      "Run the network on this many placements of its voxel grids and keep the pose that the most "
+      "pooled point matches support. Where the grids fall can decide a hard pair; each placement "
+      "costs one more run. 1 = the reference's grids only."));
+  parenetForm->addRow(QStringLiteral("Grid placements"), parenetGridPlacements_);
   parenetForm->addRow(parenetModel_);
   connect(browse, &QPushButton::clicked, this, &EngineSettingsDialog::browseWeights);
   connect(parenetWeights_, &QLineEdit::textChanged, this, &EngineSettingsDialog::validateFields);
@@ -163,6 +170,7 @@ EngineSettings EngineSettingsDialog::config() const {
   s.parenet.engine.referenceKnnOrder = parenetExactKnn_->isChecked();
   s.parenet.engine.verifyWithIcp = parenetVerify_->isChecked();
   s.parenet.engine.verifyCandidates = parenetVerifyStarts_->value();
+  s.parenet.engine.gridPlacements = parenetGridPlacements_->value();
   return s;
 }
 
@@ -189,6 +197,7 @@ void EngineSettingsDialog::setConfig(const EngineSettings& settings) {
   parenetVerify_->setChecked(settings.parenet.engine.verifyWithIcp);
   parenetVerifyStarts_->setValue(settings.parenet.engine.verifyCandidates);
   parenetVerifyStarts_->setEnabled(settings.parenet.engine.verifyWithIcp);
+  parenetGridPlacements_->setValue(settings.parenet.engine.gridPlacements);
   validateFields();
 }
 

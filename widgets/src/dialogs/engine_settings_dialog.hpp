@@ -49,6 +49,7 @@ private:
   QCheckBox* parenetExactKnn_;
   QCheckBox* parenetVerify_;
   QSpinBox* parenetVerifyStarts_;
+  QSpinBox* parenetGridPlacements_;
   QLabel* parenetModel_;
   QLabel* problems_;
 };

@@ -81,6 +81,27 @@ struct ParenetEngineConfig {
   /// within 0.4 v0 wins. Off = the reference's LGR pose, as the paper evaluates it.
   bool verifyWithIcp = true;
   int verifyCandidates = 16;  ///< poses refined: the LGR pose + up to this many - 1 hypotheses
+  /// Grid-placement consensus (ours, not in the paper). The pyramid's grids start at each
+  /// cloud's minimum corner (spec §2.2), and where they fall can decide a pair: a learned model
+  /// may register it in one placement and slide in the next. With K > 1 the whole run (network
+  /// and verification) is repeated for K placements: the reference's, then grids that start
+  /// kGridShiftsInVoxels[k] input voxels below each cloud's minimum on every axis and are shared
+  /// by all levels. The point matches of all runs (in the clouds' own frames whatever the
+  /// placement) are pooled, and the run whose pose has the most pooled matches within
+  /// consensusRadius wins; its result is returned with a note of every run's support.
+  /// 1 = the reference alone (the parity tests and the trainer's validation run that way).
+  /// Costs K times one run. Default 8: the shipped 5 cm model registers one real pair in 3 of 9
+  /// placements alone, and all seven real pairs, turned or not, with the consensus of 8
+  /// (resources/models/MODEL_CARD.md).
+  int gridPlacements = 8;
+  /// The placements run are firstGridPlacement ... firstGridPlacement + gridPlacements - 1
+  /// (e.g. 3 with 1 placement: that placement alone, to inspect it).
+  int firstGridPlacement = 0;
+  double consensusRadius = 0.1;  ///< [m] a pooled match supports a pose within this distance
+  static constexpr int kMaxGridPlacements = 8;
+  /// Shift of placement k (k >= 1), in input voxels; the first four are spread over the
+  /// coarsest cell (8 voxels), the rest fill in between.
+  static constexpr double kGridShiftsInVoxels[kMaxGridPlacements] = {0.0, 2.6, 4.6, 7.0, 2.2, 3.4, 5.8, 8.2};
 };
 
 /// @brief PARE-Net registration on the Engine interface. Fills superpoints, superpoint matches,
@@ -95,6 +116,9 @@ public:
                                        const ProgressFn& progress = {}) const override;
 
 private:
+  /// One run of the network (and the verification) with the grids of placement @p placement.
+  [[nodiscard]] RegistrationResult runPlacement(const RegistrationInput& input, ProgressScope progress,
+                                                int placement) const;
   std::shared_ptr<const ParenetModel> model_;
   ParenetEngineConfig config_;
 };
