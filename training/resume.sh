@@ -13,7 +13,8 @@
 #      idle (measured: 11 s per scene, the trainer's step time unchanged). Monitor scenes 500-502,
 #      which training never sees, are made with the first two;
 #   2. resumes RUN when it holds a checkpoint, else starts it from training/parenet-3dmatch-5cm-wip.pt
-#      (random weights when that file is absent). It trains on every chunk that is complete; run
+#      (a newer candidate, when one is kept there), else from the shipped
+#      resources/models/parenet-3dmatch-5cm.pt (random weights when neither exists). It trains on every chunk that is complete; run
 #      the script again once the background chunks are done to train on them too. Do not move or
 #      delete a chunk while the trainer runs: it reads the fragments as it draws them.
 # Usage: training/resume.sh [extra pare train options]   (runs in the foreground; use nohup)
@@ -142,8 +143,11 @@ for chunk in "${views[@]}"; do
 done
 echo "resume.sh: training on ${data[*]}"
 init=()
-if [[ ! -f $run/checkpoint.state && -f $here/parenet-3dmatch-5cm-wip.pt ]]; then
-  init=(--init "$here/parenet-3dmatch-5cm-wip.pt")
+if [[ ! -f $run/checkpoint.state ]]; then
+  # A newer candidate kept here, else the shipped model (resources/models, the step-16 210 average).
+  for f in "$here/parenet-3dmatch-5cm-wip.pt" "$here/../resources/models/parenet-3dmatch-5cm.pt"; do
+    if [[ -f $f ]]; then init=(--init "$f"); break; fi
+  done
 fi
 # LR: 5e-4 from random weights to step 4 819, then 2.5e-4 (the loss fell about 0.1 within 500 steps
 # of the drop, against 0.01-0.04 per 400 steps before it), then 1.25e-4 from step 10 400 (the

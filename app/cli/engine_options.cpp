@@ -22,20 +22,20 @@ void addEngineOptions(ArgSpec& spec) {
 }
 
 namespace {
-std::string defaultVerifyStarts() {
-#ifdef PARE_WITH_TORCH
-  return std::to_string(ParenetEngineConfig{}.verifyCandidates);
-#else
-  return "-";
-#endif
-}
+/// Defaults of the PARE-Net engine for the help text ("-" in a build without LibTorch).
+struct ParenetDefaults {
+  std::string verifyStarts = "-";
+  std::string gridPlacements = "-";
+};
 
-std::string defaultGridPlacements() {
+ParenetDefaults parenetDefaults() {
+  ParenetDefaults d;
 #ifdef PARE_WITH_TORCH
-  return std::to_string(ParenetEngineConfig{}.gridPlacements);
-#else
-  return "-";
+  const ParenetEngineConfig c;
+  d.verifyStarts = std::to_string(c.verifyCandidates);
+  d.gridPlacements = std::to_string(c.gridPlacements);
 #endif
+  return d;
 }
 
 std::string number(double v) {
@@ -48,10 +48,14 @@ std::string number(double v) {
 std::string engineOptionsHelp() {
   const FpfhRansacConfig f;
   const IcpConfig i;
+  const ParenetDefaults p = parenetDefaults();
   return "engine options:\n"
          "  --engine NAME        parenet (learned, global), fpfh (FPFH + RANSAC, global) or icp\n"
-         "                       (local, from --init); default fpfh, parenet when --weights or\n"
-         "                       --config is given\n"
+         "                       (local, from --init); default " +
+         std::string(kBundledModelIsDefault ? "parenet when a model is bundled (else fpfh)\n"
+                                              "                       or when --weights or --config is given\n"
+                                            : "fpfh, parenet when --weights or\n"
+                                              "                       --config is given\n") +
          "  --weights FILE       parenet: model file (default: the bundled resources/models/\n"
          "                       parenet-3dmatch.pt, else parenet-3dmatch-5cm.pt; with --config,\n"
          "                       parenet-<config>.pt); 'random' = untrained seeded weights (speed\n"
@@ -70,10 +74,10 @@ std::string engineOptionsHelp() {
          "  --no-icp             fpfh: skip the final ICP polish; parenet: skip the ICP verification\n"
          "                       (keep the network's LGR pose, as the paper evaluates it)\n"
          "  --verify-starts N    parenet: poses the ICP verification refines, the LGR pose and the\n"
-         "                       best distinct hypotheses (default " + defaultVerifyStarts() + ")\n"
+         "                       best distinct hypotheses (default " + p.verifyStarts + ")\n"
          "  --grid-placements K  parenet: run the network on K placements of its voxel grids (1-8) and\n"
          "                       keep the pose the most pooled point matches support; 1 = the\n"
-         "                       reference's grids only (default " + defaultGridPlacements() + "; costs K runs)\n"
+         "                       reference's grids only (default " + p.gridPlacements + "; costs K runs)\n"
          "  --icp-method M       point-to-point | point-to-plane | gicp (default " +
          toString(i.method) + ")\n"
          "  --max-distance M     icp: max correspondence distance (default " +

@@ -334,7 +334,16 @@ void TestParenet::gridConsensusPicksByPooledSupport() {
     return QString::fromStdString(n).contains(note) && QString::fromStdString(n).contains(wins);
   });
   QVERIFY2(noted, qPrintable(QStringLiteral("expected a note with '%1' and '%2'").arg(note, wins)));
-  QVERIFY(std::any_of(r.timings.begin(), r.timings.end(), [](const StageTiming& t) { return t.stage == "grid consensus (all placements)"; }));
+  // Stages are summed over the runs (the total stays the work done), and the pick is a stage.
+  QVERIFY(std::any_of(r.timings.begin(), r.timings.end(), [](const StageTiming& t) { return t.stage == "grid consensus"; }));
+  const auto seconds = [](const RegistrationResult& x, const std::string& stage) {
+    for (const StageTiming& t : x.timings) if (t.stage == stage) return t.seconds;
+    return -1.0;
+  };
+  double backbone = 0.0;
+  for (const RegistrationResult& a : alone) backbone += seconds(a, "backbone");
+  QVERIFY2(seconds(r, "backbone") > 0.33 * backbone && seconds(r, "backbone") < 3.0 * backbone,
+           qPrintable(QStringLiteral("consensus backbone %1 s, three runs alone %2 s").arg(seconds(r, "backbone")).arg(backbone)));
 }
 
 void TestParenet::gridPlacementsOutOfRangeAreRefused() {

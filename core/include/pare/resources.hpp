@@ -22,10 +22,11 @@ namespace pare {
 [[nodiscard]] std::filesystem::path defaultIndoorModelFile(const std::filesystem::path& sourceFallback = {});
 
 /// @brief Whether a bundled indoor model makes PARE-Net the engine `pare` and the workbench use
-///        when none is named. False while a bundled model would register fewer of the real
-///        validation pairs than FPFH (resources/models/MODEL_CARD.md): `--engine parenet` finds
-///        a bundled model without `--weights` either way, and --weights or --config select
-///        PARE-Net either way.
-inline constexpr bool kBundledModelIsDefault = false;
+///        when none is named. True since the bundled 5 cm model (with the engine's default grid
+///        consensus) registers as many of the real validation pairs as FPFH, turned or not
+///        (resources/models/MODEL_CARD.md); it would go back to false for a model that does not.
+///        `--engine parenet` finds a bundled model without `--weights` either way, and
+///        --weights or --config select PARE-Net either way.
+inline constexpr bool kBundledModelIsDefault = true;
 
 }  // namespace pare

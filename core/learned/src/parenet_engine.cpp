@@ -246,7 +246,6 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     if (first > 0) r.notes.push_back("grid placement " + std::to_string(first) + " alone");
     return r;
   }
-  const auto t0 = Clock::now();
   std::vector<RegistrationResult> runs;
   std::vector<int> placementOf;  // runs skip a placement whose grids leave too few superpoints
   std::vector<std::string> skipped;
@@ -266,6 +265,7 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     if (runs.back().status == RegistrationStatus::Cancelled) return runs.back();
   }
   // Pool the point matches of every run; each run's pose is scored by the pooled matches it fits.
+  const auto tPick = Clock::now();
   const PooledSupport pooled = pooledSupport(runs, config_.consensusRadius);
   const int best = std::max(pooled.best, 0);  // no run found a pose: the first placement's result says why
   const std::vector<std::size_t>& support = pooled.support;
@@ -300,7 +300,8 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   for (const std::string& s : skipped) r.notes.push_back("grid consensus skipped " + s);
   r.timings.clear();
   for (const RegistrationResult& run : runs) addTimings(run.timings, r.timings);
-  r.timings.push_back({"grid consensus (all placements)", std::chrono::duration<double>(Clock::now() - t0).count()});
+  // Stages summed over the runs, plus the pick itself: the total stays the wall time.
+  r.timings.push_back({"grid consensus", std::chrono::duration<double>(Clock::now() - tPick).count()});
   return r;
 }
 
