@@ -160,9 +160,13 @@ void TestMainWindow::dataPanelDescribesThePair() {
   loadSample();
   const QString summary = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
   // Counts, the PARE-Net view of the data and the memory prediction (no warnings: real metres).
+  // The coarsest level is 8 input voxels: 20 cm for a 2.5 cm model, 40 cm for the 5 cm one (the
+  // bundled model, which stands in for the 3dmatch config).
+  const QString coarsest = summary.contains(QStringLiteral("PARE-Net (3dmatch-5cm)")) ? QStringLiteral("superpoints at 40.0 cm")
+                                                                                     : QStringLiteral("superpoints at 20.0 cm");
   QVERIFY2(summary.contains(QStringLiteral("15,953 points")) &&
                summary.contains(QStringLiteral("18,977 points")) &&
-               summary.contains(QStringLiteral("superpoints at 20.0 cm")) &&
+               summary.contains(coarsest) &&
                summary.contains(QStringLiteral("predicted peak memory")),
            qPrintable(summary));
   QVERIFY2(window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text().isEmpty(),
@@ -204,7 +208,9 @@ void TestMainWindow::smallObjectRegistersWithAnAdaptedVoxel() {
   window_->loadSource(QString::fromStdString((dir / "bun045.ply").string()));
   window_->loadTarget(QString::fromStdString((dir / "bun000.ply").string()));
   const QString summary = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
-  QVERIFY2(summary.contains(QStringLiteral("FPFH:")) && !summary.contains(QStringLiteral("at 5.0 cm")),
+  // The FPFH lines (one per cloud) name the adapted voxel, not the 5 cm default.
+  const QStringList fpfhLines = summary.split(QStringLiteral("<br>")).filter(QStringLiteral("FPFH:"));
+  QVERIFY2(fpfhLines.size() == 2 && !fpfhLines.join(QLatin1Char('|')).contains(QStringLiteral("at 5.0 cm")),
            qPrintable(summary));
   // No FPFH warning (its voxel adapted); PARE-Net's 3DMatch pyramid rightly warns: one superpoint.
   const QString warnings = window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text();

@@ -3,6 +3,8 @@
 
 #include "test_support.hpp"
 
+#include <pare/resources.hpp>
+
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -130,9 +132,10 @@ void TestWorkbenchApp::screenshotAfterRegistration() {
                                600000);
   QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
   verifyScreenshot(png);
-  // stdout carries the status line: "fpfh: ok · N inliers · T s · RE x° TE y m".
-  QVERIFY2(run.out.contains(QStringLiteral("fpfh: ok"), Qt::CaseInsensitive),
-           qPrintable(describe(run)));
+  // stdout carries the status line: "<engine>: ok · N inliers · T s · RE x° TE y m". The engine is
+  // the default a user gets: PARE-Net with the bundled model once it is declared the default.
+  const QString expected = pare::kBundledModelIsDefault ? QStringLiteral("parenet: ok") : QStringLiteral("fpfh: ok");
+  QVERIFY2(run.out.contains(expected, Qt::CaseInsensitive), qPrintable(describe(run)));
   const QRegularExpression errors(QStringLiteral("RE ([0-9.]+)\u00b0 TE ([0-9.]+) m"));
   const auto match = errors.match(run.out);
   QVERIFY2(match.hasMatch(), qPrintable(describe(run)));

@@ -118,8 +118,9 @@ QImage TestWorkbenchScript::screenshot(const QStringList& arguments, const QStri
 
 void TestWorkbenchScript::sideBySideScreenshotShowsGreenAndRedMatches() {
   Run run;
-  const QImage image = screenshot({QStringLiteral("--run"), QStringLiteral("--view"),
-                                   QStringLiteral("side-by-side")},
+  // FPFH named: its matches on the bundled pair are the known mix of inliers and outliers.
+  const QImage image = screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run"),
+                                   QStringLiteral("--view"), QStringLiteral("side-by-side")},
                                   QStringLiteral("side_by_side.png"), &run);
   QVERIFY2(!image.isNull(), qPrintable(describe(run)));
   QCOMPARE(image.size(), QSize(1280, 800));
@@ -135,7 +136,8 @@ void TestWorkbenchScript::sideBySideScreenshotShowsGreenAndRedMatches() {
 }
 
 void TestWorkbenchScript::overlayScreenshotShowsMatchLines() {
-  const QImage image = screenshot({QStringLiteral("--run")}, QStringLiteral("overlay.png"));
+  const QImage image = screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run")},
+                                  QStringLiteral("overlay.png"));
   QVERIFY(!image.isNull());
   // Under ground truth most FPFH matches are outliers: red lines dominate, some green remain.
   const int green = countNear(image, palette::kInlier);
