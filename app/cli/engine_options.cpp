@@ -3,6 +3,7 @@
 #include <pare/engines/fpfh_ransac.hpp>
 #include <pare/engines/icp.hpp>
 #include <pare/error.hpp>
+#include <pare/registration/input_check.hpp>
 #include <pare/resources.hpp>
 #ifdef PARE_WITH_TORCH
 #include <pare/learned/parenet.hpp>
@@ -53,7 +54,9 @@ std::string engineOptionsHelp() {
          "  --engine NAME        parenet (learned, global), fpfh (FPFH + RANSAC, global) or icp\n"
          "                       (local, from --init); default " +
          std::string(kBundledModelIsDefault ? "parenet when a model is bundled (else fpfh)\n"
-                                              "                       or when --weights or --config is given\n"
+                                              "                       or when --weights or --config is given;\n"
+                                              "                       register: fpfh for clouds outside the bundled\n"
+                                              "                       model's room scale (a note says why)\n"
                                             : "fpfh, parenet when --weights or\n"
                                               "                       --config is given\n") +
          "  --weights FILE       parenet: model file (default: the bundled resources/models/\n"
@@ -170,6 +173,33 @@ std::string defaultEngineName([[maybe_unused]] const Args& args) {
 }
 
 }  // namespace
+
+std::unique_ptr<Engine> defaultEngineForScale([[maybe_unused]] const Args& args, [[maybe_unused]] const Engine& engine,
+                                              [[maybe_unused]] const PointCloud& source,
+                                              [[maybe_unused]] const PointCloud& target, [[maybe_unused]] std::string& why) {
+#ifdef PARE_WITH_TORCH
+  if (args.value("--engine") || args.value("--weights") || args.value("--config")) return nullptr;
+  const auto* parenet = dynamic_cast<const ParenetEngine*>(&engine);
+  if (!parenet) return nullptr;
+  const ParenetConfig& c = parenet->networkConfig();
+  const ParenetRunEstimate e = estimateParenetRun(c, source, target);
+  // Room scale: 3DMatch fragments give 60-110 superpoints at the 5 cm model's 0.4 m, so 1 000 is
+  // already a building floor or a street; the engine handles up to kMostSuperpoints, slowly (a
+  // 100 m LiDAR sweep took minutes at 8 grid placements).
+  constexpr std::size_t kRoomScaleSuperpoints = 1000;
+  for (const auto& [name, counts] : {std::pair{"source", e.source}, std::pair{"target", e.target}}) {
+    if (counts.superpoints >= kFewestSuperpoints && counts.superpoints <= kRoomScaleSuperpoints) continue;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "default engine fpfh, not the bundled PARE-Net model: the %s cloud gives about %zu superpoints at "
+                  "its %g m voxel (config %s; it works with %zu-%zu, room-scale scans); --engine parenet forces it",
+                  name, counts.superpoints, counts.superpointVoxel, c.name.c_str(), kFewestSuperpoints, kRoomScaleSuperpoints);
+    why = text;
+    return std::make_unique<FpfhRansacEngine>(fpfhConfig(args));
+  }
+#endif
+  return nullptr;
+}
 
 std::string engineLabel(const Args& args) {
   std::string name = args.value("--engine").value_or(defaultEngineName(args));

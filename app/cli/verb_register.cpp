@@ -78,7 +78,7 @@ int runRegister(const std::vector<std::string>& argv) {
   if (args.positional().size() != 2) {
     throw UsageError{"register needs exactly two clouds, SRC and TGT (see pare register --help)"};
   }
-  const auto engine = makeEngine(args);
+  auto engine = makeEngine(args);
   // Refuse unusable output paths before any work.
   const auto outCloud = args.value("--out"), outTransform = args.value("--out-transform"), outJson = args.value("--json");
   if (outCloud && toLowerAscii(std::filesystem::path(*outCloud).extension().string()) != ".ply") {
@@ -95,8 +95,13 @@ int runRegister(const std::vector<std::string>& argv) {
   RegistrationInput input{source, target, init ? io::readTransform(*init) : Eigen::Isometry3d::Identity()};
   const std::optional<Eigen::Isometry3d> gt = gtFile ? std::optional(io::readTransform(*gtFile)) : std::nullopt;
 
+  // The default engine for clouds outside the bundled model's scale is FPFH (a note says why).
+  std::string why;
+  if (auto scaled = defaultEngineForScale(args, *engine, *source, *target, why)) engine = std::move(scaled);
+
   const bool showProgress = !args.flag("--quiet");
-  const RegistrationResult r = engine->run(input, stderrProgress("register", showProgress));
+  RegistrationResult r = engine->run(input, stderrProgress("register", showProgress));
+  if (!why.empty()) r.notes.insert(r.notes.begin(), why);
   endProgressLine(showProgress);
   printResult(r);
   if (gt) printErrors(r, *gt, *source);

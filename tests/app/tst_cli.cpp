@@ -66,6 +66,7 @@ private Q_SLOTS:
   void transformOutputFollowsItsExtension();
   void evalWithoutPairsGivesExit2();
   void bundledModelAndDefaultEngine();
+  void defaultEngineFollowsTheScale();
   void trainStopsCleanlyOnSignal_data();
   void trainStopsCleanlyOnSignal();
 };
@@ -300,6 +301,34 @@ void TestCli::bundledModelAndDefaultEngine() {
   QVERIFY2(r.err.contains("parenet-3dmatch.pt is absent"), qPrintable(r.err));
   r = runPare(pair + QStringList{"--engine", "fpfh"}, env);
   QVERIFY2(r.exitCode == 0 && r.out.contains("engine: fpfh"), qPrintable(r.out + r.err));
+#endif
+}
+
+void TestCli::defaultEngineFollowsTheScale() {
+#ifndef PARE_WITH_TORCH
+  QSKIP("built without LibTorch: pare has no PARE-Net engine");
+#else
+  // Two 15 cm bunny scans: the bundled model would see one superpoint. Without --engine, register
+  // runs FPFH and says why; --engine parenet still runs the model, and refuses with the reason.
+  if (!pare::kBundledModelIsDefault || pare::defaultIndoorModelFile(test::resourcesDir()).empty()) {
+    QSKIP("no bundled PARE-Net model is the default");
+  }
+  PARE_REQUIRE_SHARED("stanford-bunny/bun045.ply");
+  const QString dir = QString::fromStdString((test::sharedDir() / "stanford-bunny").string());
+  const QStringList pair{"register", dir + "/bun045.ply", dir + "/bun000.ply", "--quiet"};
+  Run r = runPare(pair);
+  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: fpfh"), qPrintable(r.out + r.err));
+  QVERIFY2(QRegularExpression("note: default engine fpfh, not the bundled PARE-Net model: the source cloud gives "
+                               "about [0-3] superpoints at its 0.4 m voxel").match(r.out).hasMatch(),
+           qPrintable(r.out));
+  r = runPare(pair + QStringList{"--engine", "parenet"});
+  QCOMPARE(r.exitCode, 2);
+  QVERIFY2(r.err.contains("superpoints") && r.err.contains("--engine fpfh"), qPrintable(r.err));
+  // The room-scale demo pair keeps the default model: no such note.
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
+  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--quiet", "--grid-placements", "1"});
+  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: parenet") && !r.out.contains("default engine fpfh"),
+           qPrintable(r.out + r.err));
 #endif
 }
 

@@ -128,12 +128,12 @@ std::vector<std::string> inputWarnings(const std::string& name, const CloudStats
                               stats.medianSpacing, pyramid.inputVoxel));
   }
   if (pyramid.superpointVoxel > 0.0) {
-    if (pyramid.superpoints < 24) {
+    if (pyramid.superpoints < kFewestSuperpoints) {
       w.push_back(name + format(": only %.0f superpoints at %.2f m; too few to match (wrong "
                                 "units, or a config for larger scenes?)",
                                 static_cast<double>(pyramid.superpoints),
                                 pyramid.superpointVoxel));
-    } else if (pyramid.superpoints > 4000) {
+    } else if (pyramid.superpoints > kMostSuperpoints) {
       w.push_back(name + format(": %.0f superpoints at %.2f m; coarse attention grows with "
                                 "their square (slow, memory-hungry): crop the scan or use a "
                                 "coarser config",

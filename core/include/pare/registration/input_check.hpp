@@ -51,6 +51,11 @@ struct PyramidCounts {
 [[nodiscard]] PyramidCounts pyramidCounts(const PointCloud& cloud, double inputVoxel,
                                           double voxelRatio, int levels);
 
+/// @brief Superpoint counts a learned engine handles well: fewer are too few to match, more make
+///        the coarse attention slow and memory-hungry (inputWarnings() warns outside them).
+inline constexpr std::size_t kFewestSuperpoints = 24;
+inline constexpr std::size_t kMostSuperpoints = 4000;
+
 /// @brief Plausibility of one cloud for an engine working at @p inputVoxel with superpoints at
 ///        @p superpointVoxel. Each warning is one sentence naming @p name and the numbers.
 ///        Warns when the data look like millimetres or centimetres (extent and spacing far

@@ -112,6 +112,8 @@ class ParenetEngine final : public Engine {
 public:
   explicit ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetEngineConfig config = {});
   [[nodiscard]] std::string name() const override { return "parenet"; }
+  /// The network's configuration (the model file's).
+  [[nodiscard]] const ParenetConfig& networkConfig() const { return modelConfig(*model_); }
   [[nodiscard]] RegistrationResult run(const RegistrationInput& input,
                                        const ProgressFn& progress = {}) const override;
 
