@@ -335,11 +335,11 @@ void TestParenet::gridConsensusPicksByPooledSupport() {
   });
   QVERIFY2(noted, qPrintable(QStringLiteral("expected a note with '%1' and '%2'").arg(note, wins)));
   // Stages are summed over the runs (the total stays the work done), and the pick is a stage.
-  QVERIFY(std::any_of(r.timings.begin(), r.timings.end(), [](const StageTiming& t) { return t.stage == "grid consensus"; }));
-  const auto seconds = [](const RegistrationResult& x, const std::string& stage) {
+  const auto seconds = [](const RegistrationResult& x, const std::string& stage) {  // -1: no such stage
     for (const StageTiming& t : x.timings) if (t.stage == stage) return t.seconds;
     return -1.0;
   };
+  QVERIFY(seconds(r, "grid consensus") >= 0.0);
   double backbone = 0.0;
   for (const RegistrationResult& a : alone) backbone += seconds(a, "backbone");
   QVERIFY2(seconds(r, "backbone") > 0.33 * backbone && seconds(r, "backbone") < 3.0 * backbone,
