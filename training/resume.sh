@@ -155,7 +155,9 @@ fi
 # step 16 210 (session 17: from the same average and on the same 1 200 pairs, 3e-5 gave a lower
 # training loss than 1.25e-4 from the first 300 pairs on, and twice the updates per pair did not
 # help; training/README.md). The LR printed is this x0.95 per --epoch, counted from the run's start.
+# --random-grids 0.5 (session 19 on): half the clouds get nested grids at a random origin, as the
+# engine's grid placements run them (where the grid falls decided the hard real pairs).
 exec nice -n 3 "$pare" train --config 3dmatch-5cm "${data[@]}" "${init[@]}" --out "$run" \
-  --lr 5e-5 --backbone-coarse 1 --accumulate 4 --epoch 3800 --ema 0.995 --iterations "$iterations" \
+  --lr 5e-5 --backbone-coarse 1 --accumulate 4 --epoch 3800 --ema 0.995 --random-grids 0.5 --iterations "$iterations" \
   --validate "$here/real_pairs.txt" --monitor simheld/sub.txt --validate-every 100 --checkpoint-every 10 \
   --threads 2 "$@"

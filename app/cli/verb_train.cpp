@@ -66,6 +66,9 @@ const char* kHelp =
     "                         weights, avg = D * avg + (1 - D) * weights after every step (not in\n"
     "                         the spec; default off; e.g. 0.995 averages over ~200 steps); it\n"
     "                         starts from the weights the run starts or resumes with\n"
+    "  --random-grids P       build the pyramid of a share P of the clouds on nested grids at a\n"
+    "                         random origin (up to one superpoint cell below the cloud's corner),\n"
+    "                         as the engine's --grid-placements run them (not in the spec; default 0)\n"
     "  --init MODEL           start from these weights; a model of another configuration of the\n"
     "                         same network (e.g. 3dmatch-5cm for --config 3dmatch) gives its\n"
     "                         weights to this one\n"
@@ -109,7 +112,7 @@ std::string hms(double seconds) {
 int runTrain(const std::vector<std::string>& argv) {
   const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--monitor", "--validate-every", "--validate-limit",
                       "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
-                      "--min-overlap", "--backbone-coarse", "--accumulate", "--ema"},
+                      "--min-overlap", "--backbone-coarse", "--accumulate", "--ema", "--random-grids"},
                      {"--quiet", "--help", "--no-crop", "--no-rotate", "--no-noise"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -153,6 +156,10 @@ int runTrain(const std::vector<std::string>& argv) {
   if (const auto w = args.number("--backbone-coarse")) {
     if (!(*w >= 0.0)) throw UsageError{"--backbone-coarse must be >= 0"};
     c.backboneCoarseWeight = *w;
+  }
+  if (const auto g = args.number("--random-grids")) {
+    if (!(*g >= 0.0 && *g <= 1.0)) throw UsageError{"--random-grids must be in [0, 1]"};
+    c.randomGrids = *g;
   }
   if (const auto d = args.number("--ema")) {
     if (!(*d >= 0.0 && *d < 1.0)) throw UsageError{"--ema must be in [0, 1)"};

@@ -119,6 +119,7 @@ private Q_SLOTS:
   void rejectsBadOptions();
   void backboneCoarseTermIsAddedAndLearns();
   void accumulatedStepAveragesItsPairs();
+  void randomGridsMoveTheNodesNotTheLoss();
   void monitorSetIsLoggedButNeverPicksTheBestModel();
   void weightAverageIsValidatedAndResumes();
   void startsOneConfigurationFromAnother();
@@ -289,6 +290,26 @@ void TestTrainer::backboneCoarseTermIsAddedAndLearns() {
   QVERIFY(last < first);
   c.backboneCoarseWeight = -1.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
+}
+
+void TestTrainer::randomGridsMoveTheNodesNotTheLoss() {
+  // TrainerConfig::randomGrids = 1: every cloud's pyramid is built on nested grids at a random
+  // origin. The same sample then gives other superpoints (other ground-truth node pairs or a
+  // different loss) and still a finite loss; 0 is the reference's cascade, bit for bit.
+  const auto a = run(overfitConfig("grids-off", 1));
+  TrainerConfig on = overfitConfig("grids-on", 1);
+  on.randomGrids = 1.0;
+  const auto b = run(on);
+  TrainerConfig zero = overfitConfig("grids-zero", 1);
+  zero.randomGrids = 0.0;
+  const auto c = run(zero);
+  QCOMPARE(a.size(), std::size_t(1));
+  QCOMPARE(b.size(), std::size_t(1));
+  QVERIFY(std::isfinite(b[0].loss) && b[0].loss > 0.0);
+  QVERIFY(b[0].loss != a[0].loss || b[0].gtNodeCorrespondences != a[0].gtNodeCorrespondences);
+  QCOMPARE(c[0].loss, a[0].loss);
+  on.randomGrids = 1.5;
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(on));
 }
 
 void TestTrainer::accumulatedStepAveragesItsPairs() {

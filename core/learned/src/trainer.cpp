@@ -24,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -342,6 +343,25 @@ struct PairOutcome {
   std::string message;  ///< a skipped pair's reason
 };
 
+/// Per cloud, with probability @p share, an origin for nested grids up to one superpoint cell
+/// below its minimum corner on each axis (TrainerConfig::randomGrids); draws nothing at 0.
+learned::GridOrigins randomGridOrigins(const train::TrainingSample& sample, const ParenetConfig& c, double share,
+                                       std::mt19937_64& rng) {
+  learned::GridOrigins origins;
+  if (!(share > 0.0)) return origins;
+  const auto cell = static_cast<float>(c.levelVoxel(3));
+  std::uniform_real_distribution<float> below(0.0f, cell);
+  std::bernoulli_distribution pick(share);
+  const auto draw = [&](const std::vector<Eigen::Vector3f>& cloud) -> std::optional<Eigen::Vector3f> {
+    if (!pick(rng) || cloud.empty()) return std::nullopt;
+    const Eigen::Vector3f shift(below(rng), below(rng), below(rng));
+    return Eigen::Vector3f(computeBounds(cloud).min - shift);
+  };
+  origins.ref = draw(sample.ref);
+  origins.src = draw(sample.src);
+  return origins;
+}
+
 /// One pair of a training step on @p model: draws a training pair and its augmentation with a
 /// generator seeded by @p seed, runs forward and backward, and adds the loss scaled by @p share
 /// to the model's gradients. Runs on a worker thread: touches nothing but the model, its
@@ -358,7 +378,9 @@ PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t se
   }
   if (!drawn) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
   const train::TrainingSample& sample = *drawn;
-  const learned::PyramidTensors pyramid = learned::buildPyramid(sample.ref, sample.src, netConfig);
+  const learned::PyramidTensors pyramid =
+      learned::buildPyramid(sample.ref, sample.src, netConfig, learned::KnnOrder::Fast,
+                            randomGridOrigins(sample, netConfig, config.randomGrids, rng));
   o.dataSeconds = since(tData);
   const auto tForward = Clock::now();
   learned::TrainingLosses L =
@@ -405,6 +427,7 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     throw InvalidInput("backbone coarse loss weight must be >= 0");
   }
   if (!(config.emaDecay >= 0.0 && config.emaDecay < 1.0)) throw InvalidInput("weight average decay (ema) must be in [0, 1)");
+  if (!(config.randomGrids >= 0.0 && config.randomGrids <= 1.0)) throw InvalidInput("random grid share must be in [0, 1]");
   PairSource data(readTrainingPairs(config.data, config.minOverlap), netConfig.initVoxelSize, config.augment.overlapRadius);
   const auto readHeldOut = [&config](const fs::path& file) {
     std::vector<io::PairEntry> pairs;

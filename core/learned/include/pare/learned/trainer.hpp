@@ -56,6 +56,13 @@ struct TrainerConfig {
   /// average: at a high learning rate single steps move the weights noisily, the average is
   /// what they move around. last.pt stays the raw weights.
   double emaDecay = 0.0;
+  /// Share of training clouds whose voxel pyramid is built on nested grids at a random origin
+  /// (one origin for every level, drawn uniformly up to one superpoint cell below the cloud's
+  /// minimum corner on each axis) instead of the reference's cascade (not in the spec; 0 = off).
+  /// The engine's grid placements (ParenetEngineConfig::gridPlacements) run such grids, and
+  /// where a grid falls changes the features of a hard pair: training on them teaches the
+  /// network not to depend on it.
+  double randomGrids = 0.0;
 };
 
 /// What one iteration did (passed to the callback and written to log.csv).
