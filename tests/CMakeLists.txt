@@ -46,11 +46,13 @@ if(PARE_BUILD_GUI)
   endforeach()
 endif()
 
-# The CLI test saves a (random) model file to test which model and engine `pare` picks.
-if(PARE_WITH_TORCH AND TARGET tst_cli)
-  target_link_libraries(tst_cli PRIVATE pare_learned)
-  target_compile_definitions(tst_cli PRIVATE PARE_WITH_TORCH=1)
-endif()
+# The CLI tests save (random) model files: which model and engine `pare` picks, damaged models.
+foreach(name tst_cli tst_hostile_inputs)
+  if(PARE_WITH_TORCH AND TARGET ${name})
+    target_link_libraries(${name} PRIVATE pare_learned)
+    target_compile_definitions(${name} PRIVATE PARE_WITH_TORCH=1)
+  endif()
+endforeach()
 
 # The ICP test compares our wrapper with PCL's ICP called directly.
 if(TARGET tst_icp)

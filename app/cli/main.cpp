@@ -3,9 +3,11 @@
 #include "verbs.hpp"
 
 #include <pare/error.hpp>
+#include <pare/io/atomic_file.hpp>
 
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,12 @@ int dispatch(const std::string& verb, const std::vector<std::string>& rest) {
   throw pare::cli::UsageError{"unknown verb '" + verb + "' (see pare --help)"};
 }
 
+/// The first line of @p text: some libraries' messages (torch's) carry a C++ backtrace.
+std::string firstLine(std::string text) {
+  if (const auto newline = text.find('\n'); newline != std::string::npos) text.resize(newline);
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -45,14 +53,23 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   const std::vector<std::string> rest(argv + 2, argv + argc);
+  pare::io::removeTemporariesOnSignal();
   try {
     return dispatch(argv[1], rest);
   } catch (const pare::cli::UsageError& e) {
     std::fprintf(stderr, "pare: error: %s\n", e.message.c_str());
   } catch (const pare::Error& e) {
-    std::fprintf(stderr, "pare: error: %s\n", e.what());
+    std::fprintf(stderr, "pare: error: %s\n", firstLine(e.what()).c_str());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "pare: error: out of memory (the data need more memory than this process may use)\n");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "pare: internal error: %s\n", e.what());
+    const std::string what = firstLine(e.what());
+    // torch's allocator reports running out of memory as a plain error.
+    if (what.find("can't allocate memory") != std::string::npos || what.find("not enough memory") != std::string::npos) {
+      std::fprintf(stderr, "pare: error: out of memory: %s\n", what.c_str());
+    } else {
+      std::fprintf(stderr, "pare: internal error: %s\n", what.c_str());
+    }
   }
   return 2;
 }

@@ -2,11 +2,13 @@
 #include "args.hpp"
 #include "engine_options.hpp"
 #include "progress_printer.hpp"
+#include "run_checks.hpp"
 #include "verbs.hpp"
 
 #include <pare/error.hpp>
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/threedmatch.hpp>
+#include <pare/geometry/transform.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
@@ -26,7 +28,9 @@ namespace fs = std::filesystem;
 const char* kHelp =
     "usage: pare eval PAIRS_FILE|3DMATCH_DIR [options]\n"
     "Registers every pair and reports TR, RR, IR/FMR, RE/TE and times (parenet-spec.md §8).\n\n"
-    "  PAIRS_FILE             lines 'SRC TGT [LABEL ...] T00 .. T33' (T = T_tgt_src)\n"
+    "  PAIRS_FILE             lines 'SRC TGT [LABEL ...] T00 .. T33' (T = T_tgt_src); a line\n"
+    "                         without the matrix is a pair without ground truth: it is run and\n"
+    "                         listed, and counted in no figure of the summary\n"
     "  3DMATCH_DIR            a scene folder with gt.log (+gt.info, gt_overlap.log) or a folder\n"
     "                         of such scenes; fragments cloud_bin_N.* next to gt.log or under\n"
     "                         --fragments ROOT/<scene>/\n"
@@ -69,7 +73,9 @@ std::shared_ptr<const PointCloud> cachedCloud(std::map<fs::path, std::shared_ptr
                                               const fs::path& file) {
   auto it = cache.find(file);
   if (it == cache.end()) {
-    it = cache.emplace(file, std::make_shared<PointCloud>(io::readCloud(file))).first;
+    std::vector<std::string> notes;
+    it = cache.emplace(file, std::make_shared<PointCloud>(io::readCloud(file, &notes))).first;
+    for (const std::string& note : notes) std::fprintf(stderr, "pare eval: note: %s\n", note.c_str());
   }
   return it->second;
 }
@@ -101,12 +107,20 @@ eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const
   try {
     const auto src = cachedCloud(cache, pair.source);
     const auto tgt = cachedCloud(cache, pair.target);
-    RegistrationResult r =
-        engine.run({rotation ? rotatedCloud(*src, *rotation) : src, tgt, Eigen::Isometry3d::Identity()}, progress);
+    checkMemoryBudget(engine, *src, *tgt);
+    // The engine works on the stored points (PointCloud::origin); the ground truth is between the
+    // files' coordinates.
+    const Eigen::Isometry3d start = toLocalFrame(Eigen::Isometry3d::Identity(), src->origin, tgt->origin);
+    RegistrationResult r = runNamingFiles(engine, {rotation ? rotatedCloud(*src, *rotation) : src, tgt, start},
+                                          pair.source, pair.target, progress);
     if (rotation) unrotateResult(r, *rotation);
-    const auto info = job.info.find({pair.scene, {pair.targetId, pair.sourceId}});
-    m = eval::evaluateResult(r, pair.T_target_source, mc, info == job.info.end() ? nullptr : &info->second,
-                             &src->points);
+    if (!pair.hasGroundTruth) {
+      m = eval::describeResult(r);
+    } else {
+      const auto info = job.info.find({pair.scene, {pair.targetId, pair.sourceId}});
+      m = eval::evaluateResult(r, toLocalFrame(pair.T_target_source, src->origin, tgt->origin), mc,
+                               info == job.info.end() ? nullptr : &info->second, &src->points);
+    }
   } catch (const Error& e) {
     m.ran = false;
     m.status = e.what();
@@ -131,6 +145,11 @@ void printRow(std::size_t i, std::size_t n, const eval::PairMetrics& m) {
     std::fprintf(stderr, "pare eval: pair %zu (%s) did not run: %s\n", i, m.name.c_str(), m.status.c_str());
     return;
   }
+  if (!m.hasGroundTruth) {
+    std::printf("[%zu/%zu] %-32s %-8s no ground truth  inliers %5d  %-6s  %6.2f s\n", i, n, m.name.c_str(),
+                m.status.c_str(), m.numInliers, m.confidence.c_str(), m.seconds);
+    return;
+  }
   std::printf("[%zu/%zu] %-32s %-8s RE %7.3f deg  TE %6.3f m  RMSE %s  IR %s  inliers %5d  %-6s  %6.2f s  %s\n",
               i, n, m.name.c_str(), m.status.c_str(), m.re, m.te, opt(m.rmse, "%.3f").c_str(),
               opt(m.ir, "%.3f").c_str(), m.numInliers, m.confidence.c_str(), m.seconds,
@@ -139,6 +158,10 @@ void printRow(std::size_t i, std::size_t n, const eval::PairMetrics& m) {
 
 void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc, const std::string& engine) {
   std::printf("\nsummary: engine %s, %d pairs\n", engine.c_str(), s.numPairs);
+  if (s.numWithoutGroundTruth > 0) {
+    std::printf("  %d more pair%s without ground truth: run and listed above, counted in no figure below\n",
+                s.numWithoutGroundTruth, s.numWithoutGroundTruth == 1 ? "" : "s");
+  }
   std::printf("  TR (RE < %g deg, TE < %g m): %d/%d = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
               mc.reThresholdDeg, mc.teThreshold, s.numTransformOk, s.numPairs, 100.0 * s.trPair, 100.0 * s.trScene);
   if (s.hasRmse) {
@@ -164,7 +187,7 @@ void printConfidenceSummary(const std::vector<eval::PairMetrics>& rows) {
   for (const char* level : {"high", "medium", "low", "unknown"}) {
     int n = 0, ok = 0;
     for (const auto& m : rows) {
-      if (m.ran && m.confidence == level) {
+      if (m.ran && m.hasGroundTruth && m.confidence == level) {
         ++n;
         ok += m.transformOk ? 1 : 0;
       }
@@ -177,13 +200,14 @@ void printConfidenceSummary(const std::vector<eval::PairMetrics>& rows) {
 void writeCsv(const fs::path& file, const std::vector<eval::PairMetrics>& rows) {
   io::writeFileAtomically(file, [&rows](std::ostream& o) {
     o << "pair,scene,ran,status,re_deg,te_m,rmse_m,ir,inliers,seconds,transform_ok,rmse_ok,counts_for_recall,"
-         "confidence\n";
+         "has_ground_truth,confidence\n";
     for (const auto& m : rows) {
       std::string status = m.status;
       for (char& c : status) if (c == ',' || c == '\n') c = ';';
       o << m.name << ',' << m.scene << ',' << m.ran << ',' << status << ',' << m.re << ',' << m.te << ','
         << opt(m.rmse, "%.6f") << ',' << opt(m.ir, "%.6f") << ',' << m.numInliers << ',' << m.seconds
-        << ',' << m.transformOk << ',' << m.rmseOk << ',' << m.countsForRecall << ',' << m.confidence << '\n';
+        << ',' << m.transformOk << ',' << m.rmseOk << ',' << m.countsForRecall << ',' << m.hasGroundTruth << ','
+        << m.confidence << '\n';
     }
   });
 }
@@ -200,6 +224,7 @@ int runEval(const std::vector<std::string>& argv) {
   }
   if (args.positional().size() != 1) throw UsageError{"eval needs one PAIRS_FILE or 3DMATCH_DIR (see pare eval --help)"};
   const auto engine = makeEngine(args);
+  checkOutputs({{"--csv", args.value("--csv")}});
   Job job = loadJob(args.positional()[0], args);
   if (const auto limit = args.integer("--limit"); limit && *limit >= 0 && static_cast<std::size_t>(*limit) < job.pairs.size()) {
     job.pairs.resize(static_cast<std::size_t>(*limit));

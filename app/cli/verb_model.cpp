@@ -21,7 +21,9 @@ const char* kConvertHelp =
     "Converts weights in the reference implementation's state-dict naming into our model format.\n"
     "SOURCE: a PyTorch checkpoint of the official code (.pth / .pth.tar: a state dict, or a dict\n"
     "holding it under 'model'), or a folder of <key>.npy files (optionally with weights/index.json,\n"
-    "the parity fixtures' layout). Every key and shape is checked against the config.\n";
+    "the parity fixtures' layout). Every key and shape is checked against the config.\n"
+    "SOURCE may also be one of our model files of an older format version: it is re-saved in the\n"
+    "current one (with a checksum), its weights and configuration unchanged (--config is ignored).\n";
 
 }  // namespace
 
@@ -53,7 +55,13 @@ int runConvertWeights(const std::vector<std::string>& argv) {
   if (args.positional().size() != 1 || !args.value("--out")) {
     throw UsageError{"convert-weights needs SOURCE and --out FILE (see pare convert-weights --help)"};
   }
-  const auto model = importReferenceWeights(args.positional()[0], parenetConfigByName(args.value("--config", "3dmatch")));
+  const std::filesystem::path source = args.positional()[0];
+  std::shared_ptr<ParenetModel> model;
+  if (isParenetModelFile(source)) {
+    model = loadParenetModel(source);
+  } else {
+    model = importReferenceWeights(source, parenetConfigByName(args.value("--config", "3dmatch")));
+  }
   saveParenetModel(*model, *args.value("--out"));
   std::printf("wrote %s: config %s, %lld parameters\n", args.value("--out")->c_str(),
               modelConfig(*model).name.c_str(), static_cast<long long>(totalParameterCount(*model)));

@@ -2,6 +2,7 @@
 #include "args.hpp"
 #include "engine_options.hpp"
 #include "progress_printer.hpp"
+#include "run_checks.hpp"
 #include "verbs.hpp"
 
 #include <pare/eval/metrics.hpp>
@@ -27,14 +28,16 @@ std::string toLowerAscii(std::string s) {
 const char* kHelp =
     "usage: pare register SRC TGT [options]\n"
     "Estimates T_target_source (p_tgt = T * p_src) for one pair of clouds.\n\n"
-    "  --init T.txt           initial alignment (4x4 text/json/npy); refiners start here\n"
+    "  --init T.txt           initial alignment (4x4 text/json/npy); refiners start here; one\n"
+    "                         that puts the source more than ten cloud sizes away is refused\n"
     "  --gt T.txt             ground truth: prints RE/TE/RMSE against it\n"
     "  --out aligned.ply      every source point, in input order, transformed (binary PLY)\n"
     "  --out-transform T.txt  the estimated T_target_source: T.txt 16 numbers row-major, T.json,\n"
     "                         or T.npy (4x4 float64); --init and --gt read all three back\n"
     "  --json result.json     the full result (status, timings, hypotheses...)\n"
     "  --quiet                no progress on stderr\n\n"
-    "Exit codes: 0 registered; 1 ran but found no trustworthy transform (nothing written but\n"
+    "Exit codes: 0 registered; 1 ran but found no trustworthy transform (too-few-matches,\n"
+    "degenerate: planar or collinear data; nothing written but\n"
     "--json); 2 could not run (bad input or options; nothing written). Output paths are\n"
     "checked before the registration starts, and the outputs appear together or not at all.\n\n";
 
@@ -58,10 +61,13 @@ void printResult(const RegistrationResult& r) {
   std::printf(")\n");
 }
 
-void printErrors(const RegistrationResult& r, const Eigen::Isometry3d& gt, const PointCloud& src) {
-  const double re = eval::rotationErrorDeg(r.T_target_source.linear(), gt.linear());
-  const double te = eval::translationError(r.T_target_source.translation(), gt.translation());
-  const double rmse = eval::transformRmse(src.points, gt, r.T_target_source);
+/// RE / TE / RMSE of @p T against @p gt, both between the stored points (TE is then measured at
+/// the clouds' origins, which is what a georeferenced pair needs: in UTM coordinates a 0.1 deg
+/// error alone moves the origin kilometres).
+void printErrors(const Eigen::Isometry3d& T, const Eigen::Isometry3d& gt, const PointCloud& src) {
+  const double re = eval::rotationErrorDeg(T.linear(), gt.linear());
+  const double te = eval::translationError(T.translation(), gt.translation());
+  const double rmse = eval::transformRmse(src.points, gt, T);
   std::printf("RE: %.4f deg\nTE: %.4f m\nRMSE: %.4f m\n", re, te, rmse);
 }
 
@@ -84,34 +90,48 @@ int runRegister(const std::vector<std::string>& argv) {
   if (outCloud && toLowerAscii(std::filesystem::path(*outCloud).extension().string()) != ".ply") {
     throw UsageError{"--out " + *outCloud + ": the aligned cloud is written as binary PLY; name it .ply"};
   }
-  for (const auto& o : {outCloud, outTransform, outJson}) {
-    if (o) io::checkWritable(*o);
-  }
+  checkOutputs({{"--out", outCloud}, {"--out-transform", outTransform}, {"--json", outJson}});
   // Read everything first: a bad file must stop us before any work or output.
-  auto source = std::make_shared<PointCloud>(io::readCloud(args.positional()[0]));
-  auto target = std::make_shared<PointCloud>(io::readCloud(args.positional()[1]));
+  const std::string sourceFile = args.positional()[0], targetFile = args.positional()[1];
+  std::vector<std::string> readNotes;
+  auto source = std::make_shared<PointCloud>(io::readCloud(sourceFile, &readNotes));
+  auto target = std::make_shared<PointCloud>(io::readCloud(targetFile, &readNotes));
   const auto init = args.value("--init");
   const auto gtFile = args.value("--gt");
-  RegistrationInput input{source, target, init ? io::readTransform(*init) : Eigen::Isometry3d::Identity()};
-  const std::optional<Eigen::Isometry3d> gt = gtFile ? std::optional(io::readTransform(*gtFile)) : std::nullopt;
+  // Transforms from and to files are between the files' coordinates; the engines work on the
+  // stored points (PointCloud::origin: georeferenced clouds are stored against an offset).
+  const Eigen::Vector3d so = source->origin, to = target->origin;
+  RegistrationInput input{source, target,
+                          toLocalFrame(init ? io::readTransform(*init) : Eigen::Isometry3d::Identity(), so, to)};
+  const std::optional<Eigen::Isometry3d> gt =
+      gtFile ? std::optional(toLocalFrame(io::readTransform(*gtFile), so, to)) : std::nullopt;
 
   // The default engine for clouds outside the bundled model's scale is FPFH (a note says why).
   std::string why;
   if (auto scaled = defaultEngineForScale(args, *engine, *source, *target, why)) engine = std::move(scaled);
+  checkMemoryBudget(*engine, *source, *target);
 
   const bool showProgress = !args.flag("--quiet");
-  RegistrationResult r = engine->run(input, stderrProgress("register", showProgress));
+  RegistrationResult r = runNamingFiles(*engine, input, sourceFile, targetFile, stderrProgress("register", showProgress));
   if (!why.empty()) r.notes.insert(r.notes.begin(), why);
+  r.notes.insert(r.notes.begin(), readNotes.begin(), readNotes.end());
   endProgressLine(showProgress);
+  const Eigen::Isometry3d T_local = r.T_target_source;
+  if (!so.isZero(0.0) || !to.isZero(0.0)) {
+    r.notes.push_back(originNote(so, to));
+    resultToFileFrame(r, so, to);
+  }
   printResult(r);
-  if (gt) printErrors(r, *gt, *source);
+  if (gt) printErrors(T_local, *gt, *source);
 
   const bool usable = r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged;
   io::AtomicWriteBatch outputs;
   std::string json, transformBytes;
   if (outJson) {
     io::ResultJsonOptions opt;
-    opt.T_groundTruth = gt;
+    if (gt) opt.T_groundTruth = toFileFrame(*gt, so, to);
+    opt.sourceOrigin = so;
+    opt.targetOrigin = to;
     json = io::resultToJson(r, opt);
     outputs.add(*outJson, [&json](std::ostream& o) { o << json; });
   }
@@ -121,7 +141,8 @@ int runRegister(const std::vector<std::string>& argv) {
     outputs.add(*outTransform, [&transformBytes](std::ostream& o) { o << transformBytes; });
   }
   if (usable && outCloud) {
-    aligned = transformed(*source, r.T_target_source);
+    aligned = transformed(*source, T_local);
+    aligned.origin = to;  // now in the target's frame
     io::addPlyToBatch(outputs, *outCloud, aligned);
   }
   outputs.commit();

@@ -1,6 +1,7 @@
 // pare-workbench [SRC TGT] [--gt T.txt] [--engine parenet|fpfh|icp] [--weights FILE] [--run]
 // [--view overlay|side-by-side] [--screenshot FILE]: wiring only.
 
+#include <pare/io/atomic_file.hpp>
 #include <pare/resources.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
@@ -106,6 +107,7 @@ int runBench(QApplication& app, pare::ui::MainWindow& window,
 int main(int argc, char** argv) {
   pare::ui::VtkView::setDefaultSurfaceFormat();  // before QApplication
   QApplication app(argc, argv);
+  pare::io::removeTemporariesOnSignal();
   QApplication::setOrganizationName(QStringLiteral("pare-workbench"));
   QApplication::setApplicationName(QStringLiteral("pare-workbench"));
   QApplication::setApplicationVersion(QStringLiteral("0.1.0"));

@@ -19,6 +19,11 @@ std::string PointCloud::consistencyProblem() const {
   return {};
 }
 
+Eigen::Vector3d originFor(const Eigen::Vector3d& first) noexcept {
+  if (!first.allFinite() || first.cwiseAbs().maxCoeff() <= kLargeCoordinate) return Eigen::Vector3d::Zero();
+  return first.array().round().matrix();
+}
+
 long PointCloud::firstNonFinitePoint() const noexcept {
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) return static_cast<long>(i);

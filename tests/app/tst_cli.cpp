@@ -1,4 +1,5 @@
 // The pare CLI run as a process: exit codes, parsed output, written files, malformed inputs.
+#include "cli_run.hpp"
 #include "test_support.hpp"
 
 #include <pare/io/cloud_io.hpp>
@@ -17,35 +18,15 @@
 #include <fstream>
 
 using namespace pare;
+using pare::test::field;
+using pare::test::Run;
+using pare::test::runPare;
+using pare::test::writeBytes;
 
 namespace {
 
-struct Run {
-  int exitCode = -1;
-  QString out;
-  QString err;
-};
-
-Run runPare(const QStringList& args, const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
-  QProcess p;
-  p.setProcessEnvironment(env);
-  p.start(PARE_CLI, args);
-  if (!p.waitForFinished(600000)) return {};
-  return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
-}
-
-double field(const QString& text, const QString& name) {
-  const QRegularExpression re("^" + name + ": ([-0-9.eE+]+)", QRegularExpression::MultilineOption);
-  const auto m = re.match(text);
-  return m.hasMatch() ? m.captured(1).toDouble() : std::nan("");
-}
-
 QString demo(const char* file) {
   return QString::fromStdString((test::sharedDir() / "3dmatch-demo-geotr" / file).string());
-}
-
-void writeBytes(const QString& path, const std::string& bytes) {
-  std::ofstream(path.toStdString(), std::ios::binary) << bytes;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // pcl::IterativeClosestPoint run directly on the same inputs.
 #include <pare/engines/icp.hpp>
 #include <pare/error.hpp>
+#include <pare/geometry/kdtree.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
 #include <pare/io/cloud_io.hpp>
@@ -43,7 +44,48 @@ private Q_SLOTS:
   void cancelStopsPromptly();
   void methodNames();
   void keepsACorrectStartOnSparseLidar();
+  void flatCloudGivesAFinitePose();
+  void absurdStartIsRefused();
 };
+
+void TestIcp::flatCloudGivesAFinitePose() {
+  // An exactly planar cloud leaves three of the six pose parameters free: point-to-plane solves a
+  // singular system (NaN), which used to reach the k-d tree and abort. A NaN query finds nothing,
+  // and ICP returns its start with status Degenerate.
+  auto floor = std::make_shared<PointCloud>();
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) floor->points.emplace_back(0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.0f);
+  const KdTree tree(floor->points);
+  QCOMPARE(tree.nearest(Eigen::Vector3f::Constant(std::nanf(""))).first, -1);
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.translation() = Eigen::Vector3d(0.01, 0.0, 0.005);
+  for (const IcpMethod m : {IcpMethod::PointToPlane, IcpMethod::PointToPoint, IcpMethod::Gicp}) {
+    IcpConfig c;
+    c.method = m;
+    const RegistrationResult r = IcpEngine(c).run({floor, floor, start});
+    QVERIFY2(r.T_target_source.matrix().allFinite(), toString(m));
+    if (r.status == RegistrationStatus::Degenerate) {
+      QVERIFY(r.T_target_source.isApprox(start));
+      QVERIFY(!r.message.empty());
+    }
+    qInfo("%s on a plane: %s", toString(m), toString(r.status));
+  }
+}
+
+void TestIcp::absurdStartIsRefused() {
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->points = test::uniformPoints(500, 1, 0.0f, 2.0f);
+  for (const double t : {1e30, 1e20, 100.0}) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation().x() = t;
+    QVERIFY(!initialPoseProblem(*cloud, *cloud, T).empty());
+    QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)IcpEngine().run({cloud, cloud, T}));
+  }
+  Eigen::Isometry3d near = Eigen::Isometry3d::Identity();
+  near.translation().x() = 5.0;  // a few cloud sizes: a (bad) start, not an error
+  QVERIFY(initialPoseProblem(*cloud, *cloud, near).empty());
+  QVERIFY(initialPoseProblem(*cloud, *cloud, Eigen::Isometry3d::Identity()).empty());
+}
 
 void TestIcp::keepsACorrectStartOnSparseLidar() {
   // An outdoor LiDAR pair started at its reference alignment. Far returns are sparser than the
@@ -128,11 +170,15 @@ void TestIcp::agreesWithPclReference() {
 void TestIcp::farStartGivesTooFewMatches() {
   PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
   const Pair p = redkitchen(false);
+  // 10 m off (the fragments are about 4 m across): a start, too far for any correspondence.
   Eigen::Isometry3d far = p.gt;
-  far.translation() += Eigen::Vector3d(50, 0, 0);
+  far.translation() += Eigen::Vector3d(10, 0, 0);
   const RegistrationResult r = IcpEngine().run({p.source, p.target, far});
   QCOMPARE(r.status, RegistrationStatus::TooFewMatches);
   QVERIFY(!r.message.empty());
+  // 50 m off is more than ten cloud sizes: no start for these clouds at all (initialPoseProblem).
+  far.translation() += Eigen::Vector3d(40, 0, 0);
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)IcpEngine().run({p.source, p.target, far}));
 }
 
 void TestIcp::cancelStopsPromptly() {

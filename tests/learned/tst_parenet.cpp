@@ -11,6 +11,8 @@
 
 #include <QTemporaryDir>
 
+#include <torch/serialize.h>
+#include <limits>
 #include <fstream>
 #include <tuple>
 
@@ -68,6 +70,7 @@ private Q_SLOTS:
   void parameterCounts();
   void saveLoadRoundTrip();
   void corruptOrMismatchedModelIsClearError();
+  void editedOrNonFiniteModelIsRefused();
   void networkFromStoredInputsMatchesReference_data();
   void networkFromStoredInputsMatchesReference();
   void engineFromRawPointsMatchesReference();
@@ -133,6 +136,60 @@ void TestParenet::corruptOrMismatchedModelIsClearError() {
   // Reference weights for one config do not import into the other.
   PARE_REQUIRE_FIXTURES("kitti/weights");
   QVERIFY_THROWS_EXCEPTION(ModelLoadError, (void)importReferenceWeights(test::parityDir() / "kitti", ParenetConfig{}));
+}
+
+void TestParenet::editedOrNonFiniteModelIsRefused() {
+  // A model file whose stored settings were edited (sigma_d 0, 7 attention heads) or whose
+  // weights hold a NaN: refused on load, naming the file, instead of an internal error later.
+  // Written as format version 1 (no checksum), which still loads, so that only these checks stand.
+  QTemporaryDir dir;
+  const auto model = makeParenetModel(parenetConfigByName("3dmatch-5cm"));
+  const std::filesystem::path good = dir.filePath("good.pt").toStdString();
+  saveParenetModel(*model, good);
+  std::string config;
+  {
+    torch::serialize::InputArchive in;
+    in.load_from(good.string());
+    c10::IValue text;
+    in.read("pare.config", text);
+    config = text.toStringRef();
+  }
+  const auto writeV1 = [&](const char* name, const std::string& text, bool nan) {
+    torch::serialize::OutputArchive out;
+    out.write("pare.format", c10::IValue(std::string("pare-workbench parenet weights")));
+    out.write("pare.version", c10::IValue(static_cast<int64_t>(1)));
+    out.write("pare.config", c10::IValue(text));
+    bool first = true;
+    for (const auto& p : model->net->named_parameters(true)) {
+      torch::Tensor t = p.value().detach().clone();
+      if (nan && first) t.view(-1)[0] = std::numeric_limits<float>::quiet_NaN();
+      first = false;
+      out.write(p.key(), t, false);
+    }
+    for (const auto& b : model->net->named_buffers(true)) out.write(b.key(), b.value(), true);
+    const std::string file = dir.filePath(name).toStdString();
+    out.save_to(file);
+    return std::filesystem::path(file);
+  };
+  const auto replaced = [&config](const std::string& from, const std::string& to) {
+    std::string s = config;
+    const auto at = s.find(from);
+    if (at == std::string::npos) return std::string();
+    return s.replace(at, from.size(), to);
+  };
+  QVERIFY(loadParenetModel(writeV1("v1.pt", config, false)));
+  for (const auto& [name, text, nan, word] :
+       {std::tuple{"sigma.pt", replaced("sigmaD=0.2", "sigmaD=0"), false, "sigmaD"},
+        std::tuple{"heads.pt", replaced("numHeads=4", "numHeads=7"), false, "numHeads"},
+        std::tuple{"nan.pt", config, true, "NaN"}}) {
+    QVERIFY2(!text.empty(), name);
+    try {
+      (void)loadParenetModel(writeV1(name, text, nan));
+      QFAIL(qPrintable(QString("%1 loaded").arg(name)));
+    } catch (const ModelLoadError& e) {
+      QVERIFY2(QString(e.what()).contains(name) && QString(e.what()).contains(word), e.what());
+    }
+  }
 }
 
 void TestParenet::networkFromStoredInputsMatchesReference_data() {

@@ -40,6 +40,7 @@ private Q_SLOTS:
   void runNeedsBothClouds();
   void menusHaveTheActions();
   void fpfhThenIcpAlignTheSample();
+  void icpRefineOnAFlatPairKeepsAFinitePose();
   void dataPanelDescribesThePair();
   void millimetreDataIsFlaggedOnLoad();
   void smallObjectRegistersWithAnAdaptedVoxel();
@@ -154,6 +155,30 @@ void TestMainWindow::fpfhThenIcpAlignTheSample() {
   QVERIFY(window_->cloudView().sourcePose().isApprox(icp.T_target_source));
   PARE_EXPECT_POSE_NEAR(T_gt, icp.T_target_source, 15.0, 0.3);
   qInfo("%s", qPrintable(window_->resultStatusText()));
+}
+
+void TestMainWindow::icpRefineOnAFlatPairKeepsAFinitePose() {
+  // An exactly planar pair (a floor): point-to-plane ICP's system is singular. The refine must
+  // end normally with a finite pose on screen (the start pose when the update was not finite).
+  QTemporaryDir dir;
+  pare::PointCloud floor;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) floor.points.emplace_back(0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.0f);
+  const QString file = dir.filePath("floor.ply");
+  pare::io::writePly(file.toStdString(), floor);
+  window_->loadSource(file);
+  window_->loadTarget(file);
+  QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
+  action("actionRunIcp")->trigger();
+  QVERIFY(ended.wait(300000));
+  QCOMPARE(ended.takeFirst().at(0).toBool(), true);
+  const pare::RegistrationResult icp = *window_->lastResult();
+  QVERIFY(icp.T_target_source.matrix().allFinite());
+  QVERIFY(window_->cloudView().sourcePose().matrix().allFinite());
+  if (icp.status == pare::RegistrationStatus::Degenerate) {
+    QVERIFY(window_->cloudView().sourcePose().isApprox(Eigen::Isometry3d::Identity()));
+  }
+  qInfo("flat pair: ICP status %s", pare::toString(icp.status));
 }
 
 void TestMainWindow::dataPanelDescribesThePair() {

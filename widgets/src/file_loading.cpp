@@ -4,6 +4,7 @@
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/transform_io.hpp>
 
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <utility>
@@ -35,6 +36,16 @@ std::shared_ptr<const PointCloud> loadCloudFile(const QString& path) {
   auto cloud = readNamed(file, [&file] { return io::readCloud(file); });
   if (cloud.empty()) {
     throw IoError(file, "the cloud has no points");
+  }
+  // The views, the session and the exports work on the stored points: a cloud stored against an
+  // offset (PointCloud::origin) would have its transforms and exports silently shifted.
+  if (!cloud.origin.isZero(0.0)) {
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "coordinates beyond %.0f km (georeferenced, near (%.0f, %.0f, %.0f) m): the workbench does not "
+                  "handle them yet; use `pare register`, which keeps them exact, or shift the cloud near the origin",
+                  kLargeCoordinate / 1000.0, cloud.origin.x(), cloud.origin.y(), cloud.origin.z());
+    throw IoError(file, text);
   }
   return std::make_shared<const PointCloud>(std::move(cloud));
 }

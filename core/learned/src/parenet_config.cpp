@@ -57,7 +57,21 @@ std::vector<std::string> validate(const ParenetConfig& c) {
   if (!(c.voxelRatio > 1.0)) p.push_back("voxelRatio must be > 1");
   if (c.numNeighbors < 1) p.push_back("numNeighbors must be >= 1");
   if (c.outputDim < 6) p.push_back("outputDim must be >= 6");
-  if (c.transformerHiddenDim % c.numHeads != 0) p.push_back("transformerHiddenDim must be a multiple of numHeads");
+  if (c.numKernels < 1) p.push_back("numKernels must be >= 1");
+  if (c.numHeads < 1 || c.transformerHiddenDim < 1 || c.transformerHiddenDim % c.numHeads != 0) {
+    p.push_back("transformerHiddenDim must be a positive multiple of numHeads");
+  }
+  if (c.transformerInputDim < 1 || c.transformerOutputDim < 1) p.push_back("transformer dims must be >= 1");
+  if (!(c.sigmaD > 0.0) || !(c.sigmaA > 0.0) || !std::isfinite(c.sigmaD) || !std::isfinite(c.sigmaA)) {
+    p.push_back("sigmaD and sigmaA must be > 0");
+  }
+  if (c.angleK < 1 || c.fineTopK < 1 || c.numRefinementSteps < 0) p.push_back("angleK and fineTopK must be >= 1");
+  if (!(c.confidenceThreshold >= 0.0) || !(c.gtMatchingRadius > 0.0) || !(c.evalInlierRadius > 0.0)) {
+    p.push_back("thresholds and radii must be positive numbers");
+  }
+  if (!std::isfinite(c.initVoxelSize) || !std::isfinite(c.voxelRatio) || !std::isfinite(c.acceptanceRadius)) {
+    p.push_back("voxel sizes and radii must be finite");
+  }
   if (c.numPointsInPatch < 1 || c.numCorrespondences < 1 || c.numHypotheses < 1) p.push_back("counts must be >= 1");
   if (!(c.acceptanceRadius > 0.0)) p.push_back("acceptanceRadius must be > 0");
   if (c.queryChunk < 1) p.push_back("queryChunk must be >= 1");

@@ -377,6 +377,13 @@ RegistrationResult ParenetEngine::runPlacement(const RegistrationInput& input, P
     return r;
   }
   summarizeFit(c, r);
+  // As FPFH and ICP: a pose that fewer than 3 of the point matches agree with is no estimate.
+  if (r.numInliers < 3) {
+    r.status = RegistrationStatus::TooFewMatches;
+    r.message = "only " + std::to_string(r.numInliers) + " of the " + std::to_string(r.pointMatches.size()) +
+                " point matches agree with the pose (3 are needed): no trustworthy transform";
+    return r;
+  }
   r.status = RegistrationStatus::Ok;
   return r;
 }

@@ -6,6 +6,7 @@
 
 #include <torch/serialize.h>
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -15,7 +16,20 @@ namespace pare {
 namespace {
 
 constexpr const char* kFormatTag = "pare-workbench parenet weights";
-constexpr int kFormatVersion = 1;
+/// 2 adds "pare.checksum" (version 1 files, without it, still load).
+constexpr int kFormatVersion = 2;
+
+/// A torch error's message without the C++ backtrace torch appends, on one line.
+std::string messageOf(const std::exception& e) {
+  const auto* torchError = dynamic_cast<const c10::Error*>(&e);
+  std::string m = torchError ? torchError->what_without_backtrace() : e.what();
+  if (const auto newline = m.find('\n'); newline != std::string::npos) m.resize(newline);
+  return m;
+}
+
+/// FNV-1a (64 bit) over the config text and every tensor's key, shape and bytes, in the model's
+/// order: a flipped byte anywhere in the weights changes it.
+std::string modelChecksum(const std::string& configText, learned::ParenetNetImpl& net);
 
 /// Every config field that changes the network or its behaviour, as "key=value" lines.
 #define PARE_CONFIG_FIELDS(X)                                                                    \
@@ -60,6 +74,24 @@ void forEachTensor(learned::ParenetNetImpl& net, Fn&& fn) {
   for (auto& b : net.named_buffers(true)) fn(b.key(), b.value(), true);
 }
 
+std::string modelChecksum(const std::string& configText, learned::ParenetNetImpl& net) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  mix(configText.data(), configText.size());
+  forEachTensor(net, [&](const std::string& key, torch::Tensor& t, bool) {
+    mix(key.data(), key.size());
+    for (const auto d : t.sizes()) mix(&d, sizeof d);
+    const torch::Tensor c = t.contiguous();
+    mix(c.data_ptr(), static_cast<std::size_t>(c.numel()) * c.element_size());
+  });
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
 void assignChecked(const std::string& key, torch::Tensor& target, torch::Tensor value,
                    const std::filesystem::path& file) {
   // Scalars (BatchNorm's num_batches_tracked) are stored as shape (1,) by some exporters.
@@ -87,7 +119,9 @@ void saveParenetModel(const ParenetModel& model, const std::filesystem::path& fi
   torch::serialize::OutputArchive archive;
   archive.write("pare.format", c10::IValue(std::string(kFormatTag)));
   archive.write("pare.version", c10::IValue(static_cast<int64_t>(kFormatVersion)));
-  archive.write("pare.config", c10::IValue(serializeConfig(model.net->config)));
+  const std::string configText = serializeConfig(model.net->config);
+  archive.write("pare.config", c10::IValue(configText));
+  archive.write("pare.checksum", c10::IValue(modelChecksum(configText, *model.net)));
   forEachTensor(*model.net, [&](const std::string& key, torch::Tensor& t, bool buffer) {
     archive.write(key, t, buffer);
   });
@@ -98,14 +132,27 @@ void saveParenetModel(const ParenetModel& model, const std::filesystem::path& fi
   } catch (const std::exception& e) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw IoError(file, std::string("cannot write model: ") + e.what());
+    throw IoError(file, "cannot write model: " + messageOf(e));
+  }
+}
+
+bool isParenetModelFile(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return false;
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(file.string());
+    c10::IValue tag;
+    return archive.try_read("pare.format", tag) && tag.isString() && tag.toStringRef() == kFormatTag;
+  } catch (const std::exception&) {
+    return false;
   }
 }
 
 std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file)) throw ModelLoadError(file, "model file not found");
   torch::serialize::InputArchive archive;
-  c10::IValue tag, version, configText;
+  c10::IValue tag, version, configText, checksum;
   try {
     archive.load_from(file.string());
     if (!archive.try_read("pare.format", tag) || !tag.isString() || tag.toStringRef() != kFormatTag) {
@@ -113,21 +160,41 @@ std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file
     }
     archive.read("pare.version", version);
     archive.read("pare.config", configText);
+    if (!version.isInt() || !configText.isString()) throw ModelLoadError(file, "corrupt model header");
+    if (version.toInt() < 1 || version.toInt() > kFormatVersion) {
+      throw ModelLoadError(file, "model format version " + std::to_string(version.toInt()) + ", this build reads 1 to " +
+                                     std::to_string(kFormatVersion));
+    }
+    if (version.toInt() >= 2 && (!archive.try_read("pare.checksum", checksum) || !checksum.isString())) {
+      throw ModelLoadError(file, "model file lacks its checksum: it is damaged");
+    }
   } catch (const ModelLoadError&) {
     throw;
   } catch (const std::exception& e) {
-    throw ModelLoadError(file, std::string("corrupt or unreadable model file (") + e.what() + ")");
+    throw ModelLoadError(file, "corrupt or unreadable model file (" + messageOf(e) + ")");
   }
-  if (version.toInt() != kFormatVersion) {
-    throw ModelLoadError(file, "model format version " + std::to_string(version.toInt()) + ", this build reads " +
-                                   std::to_string(kFormatVersion));
+  const ParenetConfig config = parseConfig(configText.toStringRef(), file);
+  if (const auto problems = validate(config); !problems.empty()) {
+    throw ModelLoadError(file, "the model's stored settings are invalid (" + problems.front() + "): the file is damaged or edited");
   }
-  auto model = std::make_shared<ParenetModel>(parseConfig(configText.toStringRef(), file));
-  forEachTensor(*model->net, [&](const std::string& key, torch::Tensor& t, bool buffer) {
-    torch::Tensor value;
-    if (!archive.try_read(key, value, buffer)) throw ModelLoadError(file, "model lacks tensor '" + key + "'");
-    assignChecked(key, t, value, file);
-  });
+  auto model = std::make_shared<ParenetModel>(config);
+  try {
+    forEachTensor(*model->net, [&](const std::string& key, torch::Tensor& t, bool buffer) {
+      torch::Tensor value;
+      if (!archive.try_read(key, value, buffer)) throw ModelLoadError(file, "model lacks tensor '" + key + "'");
+      assignChecked(key, t, value, file);
+      if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>()) {
+        throw ModelLoadError(file, "tensor '" + key + "' holds NaN or Inf values: the file is damaged");
+      }
+    });
+  } catch (const ModelLoadError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ModelLoadError(file, "corrupt or unreadable model file (" + messageOf(e) + ")");
+  }
+  if (version.toInt() >= 2 && checksum.toStringRef() != modelChecksum(configText.toStringRef(), *model->net)) {
+    throw ModelLoadError(file, "checksum mismatch: the weights are damaged (copy the file again)");
+  }
   model->net->eval();
   model->file = file;
   return model;
@@ -162,7 +229,7 @@ std::map<std::string, torch::Tensor> referenceCheckpoint(const std::filesystem::
   try {
     value = torch::pickle_load(bytes);
   } catch (const std::exception& e) {
-    throw ModelLoadError(file, std::string("not a readable PyTorch checkpoint (") + e.what() + ")");
+    throw ModelLoadError(file, "not a readable PyTorch checkpoint (" + messageOf(e) + ")");
   }
   if (!value.isGenericDict()) throw ModelLoadError(file, "checkpoint is not a dict");
   for (const char* nested : {"model", "state_dict"}) {

@@ -152,11 +152,11 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
     if (icp.status == RegistrationStatus::Cancelled) return cancelled();
     // ICP is a local polish: keep it only when it found pairs and does not lose the RANSAC
     // pose's support (a polish that drops most feature inliers slid into another basin).
-    if (icp.status != RegistrationStatus::TooFewMatches) {
+    if (icp.status == RegistrationStatus::Ok || icp.status == RegistrationStatus::NotConverged) {
       double rmseAfter = 0.0;
       const std::size_t after =
           detail::correspondenceInliers(putative.source, putative.target, icp.T_target_source, dist, &rmseAfter).size();
-      if (2 * after >= inliers) {
+      if (2 * after >= inliers && after >= 3) {
         T = icp.T_target_source;
         inliers = after;
         rmse = rmseAfter;
@@ -170,6 +170,11 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
   r.T_target_source = T;
   r.numInliers = inliers;
   r.inlierRmse = rmse;
+  if (inliers < 3) {
+    r.status = RegistrationStatus::TooFewMatches;
+    r.message = "only " + std::to_string(inliers) + " feature matches agree with the refined pose (3 are needed)";
+    return r;
+  }
   r.status = RegistrationStatus::Ok;
   return r;
 }

@@ -183,7 +183,16 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
       r.message = "no correspondences within " + std::to_string(maxDist) + " m";
       break;
     }
-    const Eigen::Isometry3d next = orthonormalized(icp->getFinalTransformation().cast<double>());
+    const Eigen::Matrix4d step = icp->getFinalTransformation().cast<double>();
+    if (!step.allFinite()) {
+      // A singular system (all points on a plane or a line) solves to NaN: keep the start pose.
+      r.status = RegistrationStatus::Degenerate;
+      r.message = "ICP's update is not finite: the clouds do not determine the pose (planar or collinear "
+                  "data?); returning the start pose";
+      T = input.T_initial;
+      break;
+    }
+    const Eigen::Isometry3d next = orthonormalized(step);
     const Eigen::Isometry3d delta = next * T.inverse();
     T = next;
     lastScore = scoreFit(src, tgtTree, T, maxDist);
@@ -204,7 +213,7 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   }
   // Only a clear loss counts (> 2 % of the sampled inliers): iterates near an optimum trade a
   // few boundary points back and forth. (When T is the best pose the two scores are equal.)
-  if (r.status != RegistrationStatus::Cancelled &&
+  if (r.status != RegistrationStatus::Cancelled && r.status != RegistrationStatus::Degenerate &&
       static_cast<double>(bestScore.inliers) > 1.02 * static_cast<double>(lastScore.inliers) + 2.0) {
     char note[200];
     const std::string where = bestIteration == 0 ? std::string("its starting pose")
@@ -220,7 +229,7 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   timer.stop("icp");
   r.T_target_source = T;
   describeFit(src, tgtTree, T, maxDist, r);
-  if (r.status != RegistrationStatus::Cancelled && r.numInliers < 3) {
+  if (r.status != RegistrationStatus::Cancelled && r.status != RegistrationStatus::Degenerate && r.numInliers < 3) {
     r.status = RegistrationStatus::TooFewMatches;
     if (r.message.empty()) r.message = "fewer than 3 correspondences at the final pose";
   }

@@ -164,8 +164,14 @@ PairMetrics evaluatePair(const Eigen::Isometry3d& T_gt, const Eigen::Isometry3d&
   return m;
 }
 
-MetricsSummary summarize(const std::vector<PairMetrics>& pairs, const MetricsConfig& config) {
+MetricsSummary summarize(const std::vector<PairMetrics>& all, const MetricsConfig& config) {
   MetricsSummary s;
+  std::vector<PairMetrics> pairs;
+  pairs.reserve(all.size());
+  for (const PairMetrics& p : all) {
+    if (p.hasGroundTruth) pairs.push_back(p);
+  }
+  s.numWithoutGroundTruth = static_cast<int>(all.size() - pairs.size());
   s.numPairs = static_cast<int>(pairs.size());
   s.hasIr = std::any_of(pairs.begin(), pairs.end(),
                         [](const PairMetrics& p) { return p.ran && p.ir.has_value(); });
@@ -208,9 +214,22 @@ PairMetrics evaluateResult(const RegistrationResult& r, const Eigen::Isometry3d&
     }
     m.ir = inlierRatio(a, b, T_gt, config.inlierRadius);
   }
-  if (r.status == RegistrationStatus::TooFewMatches || r.status == RegistrationStatus::Cancelled) {
+  if (r.status == RegistrationStatus::TooFewMatches || r.status == RegistrationStatus::Cancelled ||
+      r.status == RegistrationStatus::Degenerate) {
     m.transformOk = m.rmseOk = false;
   }
+  return m;
+}
+
+PairMetrics describeResult(const RegistrationResult& r) {
+  PairMetrics m;
+  m.ran = true;
+  m.hasGroundTruth = false;
+  m.re = m.te = std::numeric_limits<double>::quiet_NaN();
+  m.status = toString(r.status);
+  m.seconds = r.totalSeconds();
+  m.numInliers = static_cast<int>(r.numInliers);
+  m.confidence = toString(estimateConfidence(r).level);
   return m;
 }
 

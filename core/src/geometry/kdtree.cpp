@@ -33,7 +33,8 @@ std::size_t KdTree::size() const noexcept { return impl_->points.size(); }
 const std::vector<Eigen::Vector3f>& KdTree::points() const noexcept { return impl_->points; }
 
 std::pair<int, float> KdTree::nearest(const Eigen::Vector3f& query) const {
-  if (impl_->points.empty()) return {-1, std::numeric_limits<float>::infinity()};
+  // FLANN aborts on a NaN/Inf query; such a point has no neighbour.
+  if (impl_->points.empty() || !query.allFinite()) return {-1, std::numeric_limits<float>::infinity()};
   std::vector<int> idx(1);
   std::vector<float> d(1);
   impl_->tree.nearestKSearch(toPcl(query), 1, idx, d);
@@ -44,7 +45,7 @@ void KdTree::knn(const Eigen::Vector3f& query, int k, std::vector<int>& indices,
                  std::vector<float>& sqDistances) const {
   indices.clear();
   sqDistances.clear();
-  if (impl_->points.empty() || k <= 0) return;
+  if (impl_->points.empty() || k <= 0 || !query.allFinite()) return;
   impl_->tree.nearestKSearch(toPcl(query), k, indices, sqDistances);
 }
 
@@ -52,7 +53,7 @@ void KdTree::radius(const Eigen::Vector3f& query, float radius, std::vector<int>
                     std::vector<float>& sqDistances, int maxNeighbors) const {
   indices.clear();
   sqDistances.clear();
-  if (impl_->points.empty() || !(radius > 0.0f)) return;
+  if (impl_->points.empty() || !(radius > 0.0f) || !query.allFinite()) return;
   impl_->tree.radiusSearch(toPcl(query), radius, indices, sqDistances,
                            static_cast<unsigned int>(std::max(0, maxNeighbors)));
 }

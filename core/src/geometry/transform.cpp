@@ -16,6 +16,20 @@ PointCloud transformed(const PointCloud& cloud, const Eigen::Isometry3d& T) {
   return out;
 }
 
+Eigen::Isometry3d toFileFrame(const Eigen::Isometry3d& T_local, const Eigen::Vector3d& sourceOrigin,
+                              const Eigen::Vector3d& targetOrigin) {
+  Eigen::Isometry3d T = T_local;
+  T.translation() = targetOrigin + T_local.translation() - T_local.linear() * sourceOrigin;
+  return T;
+}
+
+Eigen::Isometry3d toLocalFrame(const Eigen::Isometry3d& T_file, const Eigen::Vector3d& sourceOrigin,
+                               const Eigen::Vector3d& targetOrigin) {
+  Eigen::Isometry3d T = T_file;
+  T.translation() = T_file.translation() + T_file.linear() * sourceOrigin - targetOrigin;
+  return T;
+}
+
 void transformInPlace(std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();

@@ -17,17 +17,19 @@ CloudFormat formatFromExtension(const std::filesystem::path& file) {
                                         " (supported: .ply .pcd .xyz .txt .csv .pts .npy .bin)");
 }
 
-PointCloud readCloud(const std::filesystem::path& file) {
+PointCloud readCloud(const std::filesystem::path& file, std::vector<std::string>* notes) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) throw IoError(file, "is a directory, not a file");
-  if (!std::filesystem::exists(file, ec)) throw IoError(file, "file not found");
+  const bool exists = std::filesystem::exists(file, ec);
+  if (ec) throw IoError(file, "cannot access: " + ec.message());
+  if (!exists) throw IoError(file, "file not found");
   switch (formatFromExtension(file)) {
     case CloudFormat::Ply:
-      return readPly(file);
+      return readPly(file, notes);
     case CloudFormat::Pcd:
-      return readPcd(file);
+      return readPcd(file, notes);
     case CloudFormat::Xyz:
-      return readXyz(file);
+      return readXyz(file, notes);
     case CloudFormat::Npy:
       return readNpyCloud(file);
     case CloudFormat::KittiBin:

@@ -1,4 +1,6 @@
 #include "io_detail.hpp"
+
+#include <pare/system_memory.hpp>
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -6,7 +8,12 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <system_error>
+
+
 
 namespace pare::io::detail {
 
@@ -15,22 +22,53 @@ namespace fs = std::filesystem;
 std::string readFileBytes(const fs::path& file) {
   std::error_code ec;
   const auto status = fs::status(file, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) throw IoError(file, "cannot access: " + ec.message());
   if (ec || !fs::exists(status)) throw IoError(file, "file not found");
   if (fs::is_directory(status)) throw IoError(file, "is a directory, not a file");
+  // A device (/dev/zero, /dev/urandom) never ends; a pipe is read to its end, within memory.
+  if (fs::is_character_file(status) || fs::is_block_file(status) || fs::is_socket(status)) {
+    throw IoError(file, "is a device or socket, not a file of points");
+  }
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw IoError(file, "cannot open file for reading");
+  if (!in) throw IoError(file, std::string("cannot open file for reading: ") + std::strerror(errno));
+  const double budget = availableMemoryBytes();
   std::string bytes;
   const auto size = fs::file_size(file, ec);
-  if (!ec && size > 0) {
-    bytes.resize(static_cast<std::size_t>(size));
-    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    bytes.resize(static_cast<std::size_t>(in.gcount()));
-  } else {
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  try {
+    if (!ec && size > 0) {
+      if (budget > 0.0 && static_cast<double>(size) > budget) {
+        throw IoError(file, "out of memory: the file has " + std::to_string(size) + " bytes, more than the " +
+                                std::to_string(static_cast<std::uintmax_t>(budget)) + " bytes of memory available");
+      }
+      bytes.resize(static_cast<std::size_t>(size));
+      in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      bytes.resize(static_cast<std::size_t>(in.gcount()));
+    } else {
+      constexpr std::size_t kChunk = 1 << 20;
+      std::vector<char> chunk(kChunk);
+      while (in.read(chunk.data(), static_cast<std::streamsize>(kChunk)) || in.gcount() > 0) {
+        bytes.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+        if (budget > 0.0 && static_cast<double>(bytes.size()) > budget) {
+          throw IoError(file, "out of memory: the stream goes on past the " +
+                                  std::to_string(static_cast<std::uintmax_t>(budget)) + " bytes of memory available");
+        }
+      }
+    }
+  } catch (const std::bad_alloc&) {
+    throw IoError(file, "out of memory (" + std::to_string(!ec ? size : bytes.size()) + " bytes needed to read it)");
   }
   if (in.bad()) throw IoError(file, "read error");
   if (bytes.empty()) throw IoError(file, "file is empty (0 bytes)");
   return bytes;
+}
+
+
+void refuseWideText(const fs::path& file, std::string_view bytes) {
+  const auto starts = [&bytes](std::string_view mark) { return bytes.substr(0, mark.size()) == mark; };
+  if (starts(std::string_view("\xFF\xFE", 2)) || starts(std::string_view("\xFE\xFF", 2)) ||
+      starts(std::string_view("\x00\x00\xFE\xFF", 4))) {
+    throw IoError(file, "UTF-16/UTF-32 text (byte-order mark at the start): save it as UTF-8 or ASCII");
+  }
 }
 
 bool LineReader::next(std::string_view& line) {
@@ -162,9 +200,10 @@ CloudBuilder::CloudBuilder(AttributeSet attributes, std::size_t expectedPoints, 
 }
 
 void CloudBuilder::add(const RoleValues& v) {
-  const Eigen::Vector3f p(static_cast<float>(v[RoleX]), static_cast<float>(v[RoleY]),
-                          static_cast<float>(v[RoleZ]));
-  if (dropNonFinite_ && !p.allFinite()) return;
+  const Eigen::Vector3d full(v[RoleX], v[RoleY], v[RoleZ]);
+  if (dropNonFinite_ && !full.allFinite()) return;
+  if (cloud_.points.empty()) cloud_.origin = originFor(full);
+  const Eigen::Vector3f p = (full - cloud_.origin).cast<float>();
   cloud_.points.push_back(p);
   if (attributes_.normals) {
     cloud_.normals.emplace_back(static_cast<float>(v[RoleNx]), static_cast<float>(v[RoleNy]),
@@ -183,6 +222,10 @@ double colorChannel(double value, bool isFloat, std::size_t byteSize) noexcept {
   if (isFloat) return value * 255.0;
   if (byteSize == 2) return value / 257.0;
   return value;
+}
+
+void addNote(std::vector<std::string>* notes, const fs::path& file, const std::string& text) {
+  if (notes) notes->push_back(file.string() + ": " + text);
 }
 
 void checkCloud(const fs::path& file, const PointCloud& cloud) {

@@ -14,15 +14,21 @@
 
 namespace pare::io::detail {
 
+/// @throws pare::IoError when @p bytes start with a UTF-16 or UTF-32 byte-order mark (text a
+///        reader would misread as binary noise).
+void refuseWideText(const std::filesystem::path& file, std::string_view bytes);
+
 /// Whole contents of @p file.
-/// @throws pare::IoError: not found, a directory, unreadable, empty (0 bytes).
+/// @throws pare::IoError: not found, a directory, a device, unreadable, larger than the memory
+///         available, empty (0 bytes).
 std::string readFileBytes(const std::filesystem::path& file);
 
 /// Iterates over the lines of a text buffer ('\n' or "\r\n" endings; the '\r' is removed).
 class LineReader {
 public:
+  /// A UTF-8 byte-order mark at the start of @p text is skipped (spreadsheets write one).
   explicit LineReader(std::string_view text, std::size_t firstLineNumber = 1)
-      : text_(text), nextLineNumber_(firstLineNumber) {}
+      : text_(text), pos_(text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0), nextLineNumber_(firstLineNumber) {}
   /// Next line, or false at the end of the buffer.
   bool next(std::string_view& line);
   /// Next line that is neither blank nor a `#` comment, or false at the end.
@@ -34,7 +40,7 @@ public:
 
 private:
   std::string_view text_;
-  std::size_t pos_ = 0;
+  std::size_t pos_;
   std::size_t nextLineNumber_;
 };
 
@@ -94,6 +100,9 @@ private:
 
 /// 0..255 colour channel from a stored value: float types are 0..1, 16-bit types 0..65535.
 [[nodiscard]] double colorChannel(double value, bool isFloat, std::size_t byteSize) noexcept;
+
+/// Adds "<file>: <text>" to @p notes when given (a reader's ignored rows or bytes).
+void addNote(std::vector<std::string>* notes, const std::filesystem::path& file, const std::string& text);
 
 /// @throws pare::IoError "no points" or "non-finite coordinate (NaN/Inf) at point i".
 void checkCloud(const std::filesystem::path& file, const PointCloud& cloud);

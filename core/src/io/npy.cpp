@@ -193,9 +193,10 @@ PointCloud readNpyCloud(const fs::path& file) {
   const std::size_t cols = array.shape[1];
   PointCloud cloud;
   cloud.points.resize(n);
+  if (n > 0) cloud.origin = originFor(Eigen::Vector3d(array.data[0], array.data[1], array.data[2]));
   for (std::size_t i = 0; i < n; ++i) {
     const double* row = array.data.data() + i * cols;
-    cloud.points[i] = Eigen::Vector3d(row[0], row[1], row[2]).cast<float>();
+    cloud.points[i] = (Eigen::Vector3d(row[0], row[1], row[2]) - cloud.origin).cast<float>();
   }
   checkCloud(file, cloud);
   return cloud;

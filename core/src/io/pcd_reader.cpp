@@ -209,7 +209,7 @@ PointCloud readBinaryPoints(const PcdHeader& h, const PcdLayout& layout, const c
 }
 
 PointCloud readBinary(const fs::path& file, const PcdHeader& h, const PcdLayout& layout,
-                      std::string_view bytes) {
+                      std::string_view bytes, std::vector<std::string>* notes) {
   const std::size_t avail = bytes.size() - h.dataOffset;
   if (h.points > avail / h.pointBytes) {
     throw IoError(file, "truncated data: PCD header declares " + std::to_string(h.points) +
@@ -219,6 +219,10 @@ PointCloud readBinary(const fs::path& file, const PcdHeader& h, const PcdLayout&
   std::vector<std::size_t> start(h.fields.size());
   for (std::size_t k = 0; k < h.fields.size(); ++k) start[k] = h.fields[k].offset;
   const std::vector<std::size_t> step(h.fields.size(), h.pointBytes);
+  if (const std::size_t extra = avail - h.points * h.pointBytes; extra > 0) {
+    addNote(notes, file, std::to_string(extra) + " bytes after the " + std::to_string(h.points) +
+                             " points the header declares (ignored)");
+  }
   return readBinaryPoints(h, layout, bytes.data() + h.dataOffset, start, step);
 }
 
@@ -284,7 +288,7 @@ void parseAsciiRow(const fs::path& file, std::size_t lineNo, std::string_view li
 }
 
 PointCloud readAscii(const fs::path& file, const PcdHeader& h, const PcdLayout& layout,
-                     std::string_view bytes) {
+                     std::string_view bytes, std::vector<std::string>* notes) {
   const std::size_t avail = bytes.size() - h.dataOffset;
   if (h.points > avail / (2 * h.rowValues - 1) + 1) {
     throw IoError(file, "truncated data: PCD header declares " + std::to_string(h.points) +
@@ -311,20 +315,26 @@ PointCloud readAscii(const fs::path& file, const PcdHeader& h, const PcdLayout& 
     }
     builder.add(v);
   }
+  std::size_t extra = 0;
+  while (lines.nextContent(line)) ++extra;
+  if (extra > 0) {
+    addNote(notes, file, std::to_string(extra) + " rows after the " + std::to_string(h.points) +
+                             " points the header declares (ignored)");
+  }
   return builder.take();
 }
 
 }  // namespace
 
-PointCloud readPcd(const fs::path& file) {
+PointCloud readPcd(const fs::path& file, std::vector<std::string>* notes) {
   const std::string bytes = readFileBytes(file);
   const PcdHeader header = parsePcdHeader(file, bytes);
   const PcdLayout layout = pcdLayout(file, header);
   PointCloud cloud;
   if (header.data == "ascii") {
-    cloud = readAscii(file, header, layout, bytes);
+    cloud = readAscii(file, header, layout, bytes, notes);
   } else if (header.data == "binary") {
-    cloud = readBinary(file, header, layout, bytes);
+    cloud = readBinary(file, header, layout, bytes, notes);
   } else if (header.data == "binary_compressed") {
     cloud = readCompressed(file, header, layout, bytes);
   } else {

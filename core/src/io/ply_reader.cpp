@@ -107,7 +107,7 @@ const char* skipBinaryElement(const fs::path& file, const PlyElement& e, const c
 }
 
 PointCloud readBinaryVertices(const fs::path& file, const PlyHeader& h, std::size_t vertexIndex,
-                              std::string_view bytes) {
+                              std::string_view bytes, std::vector<std::string>* notes) {
   const bool swap = (h.encoding == PlyEncoding::BinaryBigEndian) == hostIsLittleEndian();
   const char* p = bytes.data() + h.dataOffset;
   const char* end = bytes.data() + bytes.size();
@@ -133,6 +133,17 @@ PointCloud readBinaryVertices(const fs::path& file, const PlyHeader& h, std::siz
     }
     builder.add(values);
     p += n;
+  }
+  if (notes) {
+    try {
+      for (std::size_t k = vertexIndex + 1; k < h.elements.size(); ++k)
+        p = skipBinaryElement(file, h.elements[k], p, end, swap);
+      if (p < end) {
+        addNote(notes, file, std::to_string(end - p) + " bytes after the last element the header declares (ignored)");
+      }
+    } catch (const IoError&) {
+      // A truncated element after the vertices: they are all there, and nothing else is read.
+    }
   }
   return builder.take();
 }
@@ -186,7 +197,7 @@ void parseAsciiItem(const fs::path& file, std::size_t lineNo, std::string_view l
 }
 
 PointCloud readAsciiVertices(const fs::path& file, const PlyHeader& h, std::size_t vertexIndex,
-                             std::string_view bytes) {
+                             std::string_view bytes, std::vector<std::string>* notes) {
   LineReader lines(bytes.substr(h.dataOffset), h.headerLines + 1);
   for (std::size_t k = 0; k < vertexIndex; ++k) {
     for (std::uint64_t i = 0; i < h.elements[k].count; ++i) {
@@ -216,12 +227,28 @@ PointCloud readAsciiVertices(const fs::path& file, const PlyHeader& h, std::size
     }
     builder.add(values);
   }
+  if (notes) {
+    try {
+      for (std::size_t k = vertexIndex + 1; k < h.elements.size(); ++k) {
+        for (std::uint64_t i = 0; i < h.elements[k].count; ++i) nextAsciiItem(file, lines, h.elements[k], i);
+      }
+      std::size_t extra = 0;
+      std::string_view line;
+      while (lines.next(line)) extra += trim(line).empty() ? 0 : 1;
+      if (extra > 0) {
+        addNote(notes, file, std::to_string(extra) + " rows after the " + std::to_string(vertex.count) +
+                                 " vertices (and other elements) the header declares (ignored)");
+      }
+    } catch (const IoError&) {
+      // A truncated element after the vertices: they are all there, and nothing else is read.
+    }
+  }
   return builder.take();
 }
 
 }  // namespace
 
-PointCloud readPly(const fs::path& file) {
+PointCloud readPly(const fs::path& file, std::vector<std::string>* notes) {
   const std::string bytes = readFileBytes(file);
   const PlyHeader header = parsePlyHeader(file, bytes);
   std::size_t vertexIndex = header.elements.size();
@@ -234,8 +261,8 @@ PointCloud readPly(const fs::path& file) {
   if (vertexIndex == header.elements.size()) throw IoError(file, "PLY file has no vertex element");
   if (header.elements[vertexIndex].count == 0) throw IoError(file, "no points (0 vertices)");
   PointCloud cloud = header.encoding == PlyEncoding::Ascii
-                         ? readAsciiVertices(file, header, vertexIndex, bytes)
-                         : readBinaryVertices(file, header, vertexIndex, bytes);
+                         ? readAsciiVertices(file, header, vertexIndex, bytes, notes)
+                         : readBinaryVertices(file, header, vertexIndex, bytes, notes);
   checkCloud(file, cloud);
   return cloud;
 }

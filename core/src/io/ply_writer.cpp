@@ -14,7 +14,9 @@ namespace {
 std::string plyHeader(const PointCloud& cloud) {
   std::string h = "ply\nformat binary_little_endian 1.0\ncomment written by PARE Workbench\n";
   h += "element vertex " + std::to_string(cloud.size()) + "\n";
-  h += "property float x\nproperty float y\nproperty float z\n";
+  // A cloud stored against an origin is written in its file coordinates, which need double.
+  h += cloud.origin.isZero(0.0) ? "property float x\nproperty float y\nproperty float z\n"
+                                : "property double x\nproperty double y\nproperty double z\n";
   if (cloud.hasNormals()) h += "property float nx\nproperty float ny\nproperty float nz\n";
   if (cloud.hasColors()) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (cloud.hasIntensity()) h += "property float intensity\n";
@@ -33,7 +35,11 @@ void putLittleEndian(std::string& out, T value) {
 }
 
 void appendVertex(std::string& out, const PointCloud& cloud, std::size_t i) {
-  for (int k = 0; k < 3; ++k) putLittleEndian(out, cloud.points[i][k]);
+  if (cloud.origin.isZero(0.0)) {
+    for (int k = 0; k < 3; ++k) putLittleEndian(out, cloud.points[i][k]);
+  } else {
+    for (int k = 0; k < 3; ++k) putLittleEndian(out, static_cast<double>(cloud.points[i][k]) + cloud.origin[k]);
+  }
   if (cloud.hasNormals()) {
     for (int k = 0; k < 3; ++k) putLittleEndian(out, cloud.normals[i][k]);
   }
@@ -48,7 +54,7 @@ void writePlyBody(std::ostream& out, const PointCloud& cloud) {
   const std::string header = plyHeader(cloud);
   out.write(header.data(), static_cast<std::streamsize>(header.size()));
   std::string chunk;
-  chunk.reserve(kChunkPoints * 31);
+  chunk.reserve(kChunkPoints * 43);
   for (std::size_t start = 0; start < cloud.size() && out; start += kChunkPoints) {
     chunk.clear();
     const std::size_t stop = std::min(cloud.size(), start + kChunkPoints);

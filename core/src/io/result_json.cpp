@@ -1,3 +1,4 @@
+#include <pare/geometry/transform.hpp>
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/pose_clusters.hpp>
 #include <pare/io/atomic_file.hpp>
@@ -105,11 +106,21 @@ std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& o
     o << (i ? ", " : "") << quoted(r.sizes[i].first) << ": " << r.sizes[i].second;
   }
   o << "}";
+  const bool offset = !opt.sourceOrigin.isZero(0.0) || !opt.targetOrigin.isZero(0.0);
+  if (offset) {
+    const auto vec = [](const Eigen::Vector3d& v) {
+      return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+    };
+    o << ",\n  \"source_origin\": " << vec(opt.sourceOrigin) << ",\n  \"target_origin\": " << vec(opt.targetOrigin);
+  }
   if (opt.T_groundTruth) {
     const auto& gt = *opt.T_groundTruth;
+    // TE at the clouds' origins (as `pare register` prints it): see ResultJsonOptions.
+    const Eigen::Isometry3d est = toLocalFrame(r.T_target_source, opt.sourceOrigin, opt.targetOrigin);
+    const Eigen::Isometry3d truth = toLocalFrame(gt, opt.sourceOrigin, opt.targetOrigin);
     o << ",\n  \"ground_truth\": " << matrix(gt) << ",\n  \"errors\": {\"re_deg\": "
-      << num(eval::rotationErrorDeg(r.T_target_source.linear(), gt.linear()))
-      << ", \"te_m\": " << num(eval::translationError(r.T_target_source.translation(), gt.translation()))
+      << num(eval::rotationErrorDeg(est.linear(), truth.linear()))
+      << ", \"te_m\": " << num(eval::translationError(est.translation(), truth.translation()))
       << "}";
   }
   writeLists(o, r, opt);

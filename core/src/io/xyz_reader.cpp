@@ -3,6 +3,8 @@
 #include <pare/io/cloud_io.hpp>
 #include "io_detail.hpp"
 
+#include <optional>
+
 namespace pare::io {
 
 namespace {
@@ -117,12 +119,19 @@ void parseRow(const fs::path& file, std::size_t lineNo, std::string_view line,
 
 }  // namespace
 
-PointCloud readXyz(const fs::path& file) {
+PointCloud readXyz(const fs::path& file, std::vector<std::string>* notes) {
   const std::string bytes = readFileBytes(file);
+  refuseWideText(file, bytes);
   LineReader lines(bytes);
   std::string_view line;
   if (!lines.nextContent(line)) throw IoError(file, "no points (only blank or comment lines)");
-  if (isSingleInteger(line) && !lines.nextContent(line)) throw IoError(file, "no points");
+  // A PTS file's first line is its point count.
+  std::optional<std::uint64_t> declared;
+  if (isSingleInteger(line)) {
+    std::uint64_t n = 0;
+    if (parseUnsigned(trim(line), n)) declared = n;
+    if (!lines.nextContent(line)) throw IoError(file, "no points");
+  }
   std::string_view header;
   TextLayout layout;
   layout.column.fill(-1);
@@ -152,6 +161,10 @@ PointCloud readXyz(const fs::path& file) {
   } while (lines.nextContent(line));
   PointCloud cloud = builder.take();
   checkCloud(file, cloud);
+  if (declared && *declared != cloud.size()) {
+    addNote(notes, file, "the count line says " + std::to_string(*declared) + " points, the file has " +
+                             std::to_string(cloud.size()) + " (all read)");
+  }
   return cloud;
 }
 

@@ -66,6 +66,15 @@ std::size_t occupiedVoxels(const PointCloud& cloud, double voxelSize) {
   return gridSubsample(cloud.points, static_cast<float>(voxelSize)).size();
 }
 
+std::size_t distinctPoints(const PointCloud& cloud) {
+  std::vector<Eigen::Vector3f> p = cloud.points;
+  const auto less = [](const Eigen::Vector3f& u, const Eigen::Vector3f& v) {
+    return std::lexicographical_compare(u.data(), u.data() + 3, v.data(), v.data() + 3);
+  };
+  std::sort(p.begin(), p.end(), less);
+  return static_cast<std::size_t>(std::unique(p.begin(), p.end()) - p.begin());
+}
+
 double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferred, std::size_t minPoints,
                         std::size_t maxPoints) {
   if (a.points.empty() || b.points.empty() || !(preferred > 0.0)) return preferred;
@@ -75,10 +84,23 @@ double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferr
   double v = preferred;
   std::size_t n = kept(v);
   if (n < minPoints) {
-    const std::size_t all = std::min(a.size(), b.size());
+    // Distinct points: a cloud stored twice (or with many points at one place) never keeps
+    // 90 % of its size at any voxel, and the search would shrink to nothing.
+    const std::size_t all = std::min(distinctPoints(a), distinctPoints(b));
     for (int i = 0; i < kMaxSteps && n < minPoints && n < all * 9 / 10; ++i) n = kept(v /= kStep);
   } else if (n > maxPoints) {
     for (int i = 0; i < kMaxSteps && n > maxPoints; ++i) n = kept(v *= kStep);
+  }
+  // Points far apart for the voxel (an object in millimetres read as metres: 150 "m" across with
+  // 1 "m" spacing) keep their count at any finer voxel, and neighbourhoods of a few voxels then
+  // hold no neighbour: grow the voxel to about 4 spacings (what the defaults are to room scans
+  // of 1-1.5 cm spacing) while enough points remain.
+  // (Only measured where the voxel keeps most points: otherwise it is not finer than the data.)
+  const bool keepsMost = 2 * n >= std::min(a.size(), b.size());
+  const double spacing =
+      keepsMost ? std::max(cloudStats(a, 500).medianSpacing, cloudStats(b, 500).medianSpacing) : 0.0;
+  if (spacing > 4.0 * v) {
+    for (int i = 0; i < kMaxSteps && v < 4.0 * spacing && kept(v * kStep) >= minPoints; ++i) v *= kStep;
   }
   return v;
 }

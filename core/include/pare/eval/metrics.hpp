@@ -66,6 +66,8 @@ struct PairMetrics {
   double seconds = 0.0;         ///< engine wall time
   int numInliers = 0;
   std::string confidence;       ///< the result's confidence level (estimateConfidence), "" if none
+  /// False for a pair without ground truth (describeResult()): reported, counted in no rate.
+  bool hasGroundTruth = true;
 };
 
 /// @brief Fills RE/TE/TR/RMSE for one pair and sets ran = true. RE = rotationErrorDeg(R_est,
@@ -81,10 +83,15 @@ struct PairMetrics {
 
 /// @brief evaluatePair() for an engine result, plus what the result itself tells: ran = true,
 ///        status, seconds, numInliers, confidence, and IR of its point matches under @p T_gt (when it has
-///        any). A result that is TooFewMatches or Cancelled counts as a failure (TR and RR false).
+///        any). A result that is TooFewMatches, Cancelled or Degenerate counts as a failure (TR
+///        and RR false).
 [[nodiscard]] PairMetrics evaluateResult(const RegistrationResult& result, const Eigen::Isometry3d& T_gt,
                                          const MetricsConfig& config, const InfoMatrix* info,
                                          const std::vector<Eigen::Vector3f>* sourcePoints);
+
+/// @brief What a result tells without ground truth (status, seconds, inliers, confidence);
+///        hasGroundTruth false, RE / TE NaN.
+[[nodiscard]] PairMetrics describeResult(const RegistrationResult& result);
 
 /// @brief Summary over pairs. "pair" values average over pairs; "scene" values average the
 ///        per-scene averages (the 3DMatch convention; scenes are PairMetrics::scene, "" is one
@@ -112,6 +119,9 @@ struct MetricsSummary {
   int numRmseOk = 0;           ///< over recall pairs
   bool hasRmse = false;        ///< some pair that ran has rmse
   bool hasIr = false;          ///< some pair that ran has ir
+  /// Pairs without ground truth (PairMetrics::hasGroundTruth false): left out of every figure
+  /// above, numPairs included.
+  int numWithoutGroundTruth = 0;
 };
 
 [[nodiscard]] MetricsSummary summarize(const std::vector<PairMetrics>& pairs,

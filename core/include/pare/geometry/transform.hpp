@@ -22,6 +22,16 @@ void transformInPlace(std::vector<Eigen::Vector3f>& points, const Eigen::Isometr
 /// @brief Projects the linear part of @p M onto SO(3) (SVD) and returns the rigid transform.
 [[nodiscard]] Eigen::Isometry3d orthonormalized(const Eigen::Matrix4d& M);
 
+/// @brief T between two clouds' file coordinates (PointCloud::origin added) from @p T_local
+///        between their stored points: translate(targetOrigin) * T_local * translate(-sourceOrigin),
+///        in double. Both origins zero: @p T_local itself.
+[[nodiscard]] Eigen::Isometry3d toFileFrame(const Eigen::Isometry3d& T_local, const Eigen::Vector3d& sourceOrigin,
+                                            const Eigen::Vector3d& targetOrigin);
+/// @brief The inverse of toFileFrame(): a transform between file coordinates (an --init or a
+///        ground truth) as one between the stored points.
+[[nodiscard]] Eigen::Isometry3d toLocalFrame(const Eigen::Isometry3d& T_file, const Eigen::Vector3d& sourceOrigin,
+                                             const Eigen::Vector3d& targetOrigin);
+
 /// @brief Rotation angle of T in degrees.
 [[nodiscard]] double rotationAngleDeg(const Eigen::Isometry3d& T);
 /// @brief True if @p a and @p b differ by less than @p maxRotationDeg (angle of a⁻¹ b) and

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace pare::io {
 
@@ -26,12 +27,15 @@ enum class CloudFormat { Ply, Pcd, Xyz, Npy, KittiBin };
 /// shape N×3 or N×≥3: columns 0..2 are xyz), KITTI .bin (float32 x y z reflectance).
 /// @throws pare::IoError naming the file and the problem: missing, empty, truncated, wrong header,
 ///         NaN/Inf coordinates, inconsistent counts, unsupported type. Never crashes.
-[[nodiscard]] PointCloud readCloud(const std::filesystem::path& file);
+/// @p notes, when given, receives what was read but not used, one sentence each naming the
+/// file: rows beyond a declared count (ASCII PLY / PCD, a PTS count line), bytes after the last
+/// declared element (binary PLY / PCD).
+[[nodiscard]] PointCloud readCloud(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
 
 /// @brief Per-format readers (same contract as readCloud()).
-[[nodiscard]] PointCloud readPly(const std::filesystem::path& file);
-[[nodiscard]] PointCloud readPcd(const std::filesystem::path& file);
-[[nodiscard]] PointCloud readXyz(const std::filesystem::path& file);
+[[nodiscard]] PointCloud readPly(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
+[[nodiscard]] PointCloud readPcd(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
+[[nodiscard]] PointCloud readXyz(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
 [[nodiscard]] PointCloud readNpyCloud(const std::filesystem::path& file);
 [[nodiscard]] PointCloud readKittiBin(const std::filesystem::path& file);
 

@@ -16,6 +16,10 @@ struct ResultJsonOptions {
   bool includeMatches = false;     ///< point matches (can be large)
   /// Ground truth, when known: adds "ground_truth" and "errors" {re_deg, te_m}.
   std::optional<Eigen::Isometry3d> T_groundTruth;
+  /// The clouds' PointCloud::origin. When either is not zero the transforms are between file
+  /// coordinates, the matches' points are relative to the origins (written as "source_origin",
+  /// "target_origin"), and te_m is measured at the origins.
+  Eigen::Vector3d sourceOrigin = Eigen::Vector3d::Zero(), targetOrigin = Eigen::Vector3d::Zero();
 };
 
 /// @brief The JSON text (UTF-8, numbers at %.17g).

@@ -49,7 +49,14 @@ public:
 };
 
 /// @brief Throws InvalidInput unless both clouds exist, are consistent, finite and have at least
-///        @p minPoints points. Engines call it first.
+///        @p minPoints points, and T_initial is finite and passes initialPoseProblem(). Engines
+///        call it first.
 void validateInput(const RegistrationInput& input, std::size_t minPoints = 3);
+
+/// @brief Why @p T_initial cannot be a start for these clouds, or "": it moves the source's
+///        bounding box more than ten cloud sizes away from the target's (a wrong unit or a
+///        wrong direction, e.g. T_source_target). The identity is always accepted.
+[[nodiscard]] std::string initialPoseProblem(const PointCloud& source, const PointCloud& target,
+                                             const Eigen::Isometry3d& T_initial);
 
 }  // namespace pare

@@ -31,10 +31,17 @@ struct CloudStats {
 /// @brief Occupied voxels of @p cloud at @p voxelSize (the points a voxel grid would keep).
 [[nodiscard]] std::size_t occupiedVoxels(const PointCloud& cloud, double voxelSize);
 
+/// @brief Points of @p cloud at distinct positions (exact duplicates counted once).
+[[nodiscard]] std::size_t distinctPoints(const PointCloud& cloud);
+
 /// @brief A voxel size that suits both clouds: @p preferred when the smaller of the two voxelised
 ///        clouds keeps between @p minPoints and @p maxPoints points; otherwise the voxel (a
 ///        factor 1.25 step from @p preferred) at which it first does. Shrinking stops once the
-///        voxel grid keeps ~all points of the sparser cloud (finer cannot help). For clouds far
+///        voxel grid keeps ~all distinct points of the sparser cloud (finer cannot help;
+///        duplicates do not count). When the points lie more than 4 voxels apart (median
+///        spacing of the sparser cloud), the voxel then grows towards 4 spacings while
+///        @p minPoints remain: a voxel far finer than the data (an object in millimetres)
+///        leaves every neighbourhood empty. For clouds far
 ///        from the scale a default was tuned for: a 15 cm bunny at a 5 cm voxel keeps ~30 points.
 [[nodiscard]] double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferred,
                                       std::size_t minPoints, std::size_t maxPoints);

@@ -20,6 +20,9 @@ enum class RegistrationStatus {
   NotConverged,   ///< an iterative method stopped at its iteration limit
   TooFewMatches,  ///< not enough correspondences / inliers to trust any transform
   Cancelled,      ///< the progress callback asked to stop
+  /// The data do not determine the pose (planar or collinear clouds give ICP a singular
+  /// system): the transform returned is the start pose, not an estimate.
+  Degenerate,
 };
 
 [[nodiscard]] const char* toString(RegistrationStatus status) noexcept;
@@ -94,5 +97,11 @@ struct RegistrationResult {
   [[nodiscard]] double totalSeconds() const;
   [[nodiscard]] bool succeeded() const noexcept { return status == RegistrationStatus::Ok; }
 };
+
+/// @brief Expresses @p result's transforms (T_target_source, hypotheses) between file coordinates
+///        (toFileFrame()) for clouds stored against @p sourceOrigin / @p targetOrigin; point
+///        matches and superpoints stay relative to the origins.
+void resultToFileFrame(RegistrationResult& result, const Eigen::Vector3d& sourceOrigin,
+                       const Eigen::Vector3d& targetOrigin);
 
 }  // namespace pare

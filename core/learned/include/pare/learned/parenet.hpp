@@ -26,7 +26,11 @@ class ParenetModel;  ///< opaque: owns the LibTorch modules (defined in core/lea
 ///         format version, corrupt data, tensors that do not match the stored config.
 [[nodiscard]] std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file);
 
-/// @brief Saves config and weights (our format, versioned), atomically.
+/// @brief True when @p file is one of our model files (any format version, damaged or not):
+///        it carries our format tag.
+[[nodiscard]] bool isParenetModelFile(const std::filesystem::path& file);
+
+/// @brief Saves config and weights (our format, versioned, with a checksum), atomically.
 void saveParenetModel(const ParenetModel& model, const std::filesystem::path& file);
 
 /// @brief Imports weights in the reference implementation's state-dict key naming: either a
