@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Measures the ship criterion of a PARE-Net model file (issue 4) on the real validation pairs
-# (real_pairs.txt: the six redkitchen pairs and the demo pair, never trained on):
+# (real_pairs.txt: the six redkitchen pairs and the demo pair, never trained on; and, when
+# ../shared/data/3dmatch-val-voxel is there, its 6 3DMatch and 5 3DLoMatch pairs, each set
+# printed on its own line, 3DLoMatch apart; the demo pair is in both, at two resolutions):
 #   - PARE-Net registers at least as many pairs (TR) as FPFH + RANSAC in the same run, and
 #   - PARE-Net's TR does not drop when every source cloud is turned by a random rotation
 #     (pare eval --rotate-source SEED), for each seed of SEEDS.
@@ -22,17 +24,35 @@ out=${2:-$(mktemp -d)}
 [[ -f $model ]] || { echo "ship_check.sh: no model file $model" >&2; exit 2; }
 mkdir -p "$out"
 
-# tr NAME ARGS...: runs pare eval, prints "NAME k/n", leaves k in $registered.
+# The sets: NAME FILE. 3dmatch-val-voxel's pairs file is split by its benchmark label.
+sets=("real $here/real_pairs.txt")
+val=$here/../../shared/data/3dmatch-val-voxel/pairs.txt
+if [[ -f $val ]]; then
+  for bench in 3DMatch 3DLoMatch; do
+    # The split copies live in OUT_DIR, so their paths (relative to the pairs file) are made absolute.
+    awk -v b="$bench" -v d="$(dirname "$val")" '!/^#/ && NF > 2 && $3 == b { $1 = d "/" $1; $2 = d "/" $2; print }' \
+      "$val" > "$out/val-$bench.txt"
+    sets+=("val-$bench $out/val-$bench.txt")
+  done
+fi
+
+# tr NAME ARGS...: runs pare eval on every set, prints "NAME k/n (set k/n ...)", leaves the
+# total k in $registered.
 tr_of() {
   local name=$1; shift
-  local summary
-  summary=$("$pare" eval "$here/real_pairs.txt" --quiet --csv "$out/$name.csv" "$@") ||
-    { echo "ship_check.sh: pare eval failed for $name" >&2; exit 2; }
-  local frac
-  frac=$(grep -oE 'TR \(RE[^:]*: [0-9]+/[0-9]+' <<< "$summary" | grep -oE '[0-9]+/[0-9]+$') ||
-    { echo "ship_check.sh: no TR line in the output for $name" >&2; exit 2; }
-  registered=${frac%/*}
-  printf '%-22s %s\n' "$name" "$frac"
+  local total=0 count=0 parts="" set file summary frac
+  for entry in "${sets[@]}"; do
+    read -r set file <<< "$entry"
+    summary=$("$pare" eval "$file" --quiet --csv "$out/$name-$set.csv" "$@") ||
+      { echo "ship_check.sh: pare eval failed for $name on $set" >&2; exit 2; }
+    frac=$(grep -oE 'TR \(RE[^:]*: [0-9]+/[0-9]+' <<< "$summary" | grep -oE '[0-9]+/[0-9]+$') ||
+      { echo "ship_check.sh: no TR line in the output for $name on $set" >&2; exit 2; }
+    total=$((total + ${frac%/*}))
+    count=$((count + ${frac#*/}))
+    parts+=" $set $frac"
+  done
+  registered=$total
+  printf '%-22s %s (%s)\n' "$name" "$total/$count" "${parts# }"
 }
 
 ok=1

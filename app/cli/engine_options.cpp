@@ -6,6 +6,7 @@
 #include <pare/registration/input_check.hpp>
 #include <pare/resources.hpp>
 #ifdef PARE_WITH_TORCH
+#include <pare/learned/auto_engine.hpp>
 #include <pare/learned/parenet.hpp>
 #endif
 
@@ -51,8 +52,9 @@ std::string engineOptionsHelp() {
   const IcpConfig i;
   const ParenetDefaults p = parenetDefaults();
   return "engine options:\n"
-         "  --engine NAME        parenet (learned, global), fpfh (FPFH + RANSAC, global) or icp\n"
-         "                       (local, from --init); default " +
+         "  --engine NAME        auto (parenet and fpfh, their candidates judged by one ICP fit\n"
+         "                       check), parenet (learned, global), fpfh (FPFH + RANSAC, global) or\n"
+         "                       icp (local, from --init); default " +
          std::string(kBundledModelIsDefault ? "parenet when a model is bundled (else fpfh)\n"
                                               "                       or when --weights or --config is given;\n"
                                               "                       register: fpfh for clouds outside the bundled\n"
@@ -131,6 +133,18 @@ ParenetEngineConfig parenetEngineConfig(const Args& args) {
   return c;
 }
 
+/// The auto engine: FPFH's and PARE-Net's options as given, except the engines' own final
+/// refinements (the joint verification refines) and one grid placement unless one is asked for.
+AutoEngineConfig autoConfig(const Args& args) {
+  AutoEngineConfig c;
+  c.fpfh = fpfhConfig(args);
+  c.fpfh.refineWithIcp = false;
+  c.parenet = parenetEngineConfig(args);
+  c.parenet.verifyWithIcp = false;
+  if (!args.integer("--grid-placements")) c.parenet.gridPlacements = 1;
+  return c;
+}
+
 /// The model file --weights and --config name: --weights; else the bundled model of --config;
 /// else (neither given) the bundled indoor model. Empty when that is not bundled.
 std::filesystem::path modelFile(const Args& args) {
@@ -204,7 +218,7 @@ std::unique_ptr<Engine> defaultEngineForScale([[maybe_unused]] const Args& args,
 std::string engineLabel(const Args& args) {
   std::string name = args.value("--engine").value_or(defaultEngineName(args));
 #ifdef PARE_WITH_TORCH
-  if (name == "parenet") {
+  if (name == "parenet" || name == "auto") {
     const std::filesystem::path file = modelFile(args);
     name += file == "random" ? " (untrained random weights)" : " (model " + file.string() + ")";
   }
@@ -225,13 +239,14 @@ std::unique_ptr<Engine> makeEngine(const Args& args) {
 #ifdef PARE_WITH_TORCH
     const ParenetEngineConfig parenet = parenetEngineConfig(args);
     if (name == "parenet") return std::make_unique<ParenetEngine>(parenetModel(args), parenet);
+    if (name == "auto") return std::make_unique<AutoEngine>(parenetModel(args), autoConfig(args));
 #endif
     if (name == "fpfh") return std::make_unique<FpfhRansacEngine>(fpfhConfig(args));
     if (name == "icp") return std::make_unique<IcpEngine>(icpConfig(args));
   } catch (const InvalidInput& e) {
     throw UsageError{e.what()};
   }
-  throw UsageError{"unknown engine '" + name + "' (known: parenet, fpfh, icp)"};
+  throw UsageError{"unknown engine '" + name + "' (known: auto, parenet, fpfh, icp)"};
 }
 
 }  // namespace pare::cli

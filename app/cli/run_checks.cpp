@@ -6,6 +6,7 @@
 #include <pare/io/atomic_file.hpp>
 #include <pare/system_memory.hpp>
 #ifdef PARE_WITH_TORCH
+#include <pare/learned/auto_engine.hpp>
 #include <pare/learned/parenet.hpp>
 #endif
 
@@ -32,9 +33,18 @@ void checkOutputs(const std::vector<std::pair<std::string, std::optional<std::st
 void checkMemoryBudget([[maybe_unused]] const Engine& engine, [[maybe_unused]] const PointCloud& source,
                        [[maybe_unused]] const PointCloud& target) {
 #ifdef PARE_WITH_TORCH
-  const auto* parenet = dynamic_cast<const ParenetEngine*>(&engine);
-  if (!parenet) return;
-  const double need = estimateParenetRun(parenet->networkConfig(), source, target).peakMemoryBytes;
+  const ParenetConfig* config = nullptr;
+  if (const auto* parenet = dynamic_cast<const ParenetEngine*>(&engine)) config = &parenet->networkConfig();
+  if (const auto* automatic = dynamic_cast<const AutoEngine*>(&engine)) {
+    // Outside room scale the auto engine runs FPFH alone: no network to fit in memory.
+    const ParenetRunEstimate e = estimateParenetRun(automatic->networkConfig(), source, target);
+    const auto inScale = [&](const PyramidCounts& p) {
+      return p.superpoints >= automatic->config().fewestSuperpoints && p.superpoints <= automatic->config().mostSuperpoints;
+    };
+    if (inScale(e.source) && inScale(e.target)) config = &automatic->networkConfig();
+  }
+  if (!config) return;
+  const double need = estimateParenetRun(*config, source, target).peakMemoryBytes;
   const double have = availableMemoryBytes();
   if (have > 0.0 && need > 0.9 * have) {
     char text[400];

@@ -171,16 +171,18 @@ void TestParenet::editedOrNonFiniteModelIsRefused() {
     out.save_to(file);
     return std::filesystem::path(file);
   };
-  const auto replaced = [&config](const std::string& from, const std::string& to) {
+  // The config with KEY's line set to "KEY=VALUE" (values are stored at full precision).
+  const auto replaced = [&config](const std::string& key, const std::string& value) {
     std::string s = config;
-    const auto at = s.find(from);
+    const auto at = s.find("\n" + key + "=");
     if (at == std::string::npos) return std::string();
-    return s.replace(at, from.size(), to);
+    const auto end = s.find('\n', at + 1);
+    return s.replace(at + 1, end - at - 1, key + "=" + value);
   };
   QVERIFY(loadParenetModel(writeV1("v1.pt", config, false)));
   for (const auto& [name, text, nan, word] :
-       {std::tuple{"sigma.pt", replaced("sigmaD=0.2", "sigmaD=0"), false, "sigmaD"},
-        std::tuple{"heads.pt", replaced("numHeads=4", "numHeads=7"), false, "numHeads"},
+       {std::tuple{"sigma.pt", replaced("sigmaD", "0"), false, "sigmaD"},
+        std::tuple{"heads.pt", replaced("numHeads", "7"), false, "numHeads"},
         std::tuple{"nan.pt", config, true, "NaN"}}) {
     QVERIFY2(!text.empty(), name);
     try {

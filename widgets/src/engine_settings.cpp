@@ -1,6 +1,7 @@
 #include <pare/widgets/engine_settings.hpp>
 
 #include <pare/engines/engine_factory.hpp>
+#include <pare/learned/auto_engine.hpp>
 #include <pare/error.hpp>
 #include <pare/resources.hpp>
 
@@ -85,7 +86,7 @@ IcpConfig defaultWorkbenchIcp() {
 }
 
 const std::vector<std::string>& engineNames() {
-  static const std::vector<std::string> names{"parenet", "fpfh", "icp"};
+  static const std::vector<std::string> names{"auto", "parenet", "fpfh", "icp"};
   return names;
 }
 
@@ -103,6 +104,15 @@ std::filesystem::path parenetModelFile(const ParenetSettings& settings) {
 }
 
 std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineSettings& settings) {
+  if (name == "auto") {
+    AutoEngineConfig c;
+    c.fpfh = settings.fpfh;
+    c.fpfh.refineWithIcp = false;  // the joint verification refines every candidate
+    c.parenet = settings.parenet.engine;
+    c.parenet.verifyWithIcp = false;
+    c.parenet.gridPlacements = 1;
+    return std::make_unique<AutoEngine>(parenetModel(settings.parenet), c);
+  }
   if (name == "parenet") {
     return std::make_unique<ParenetEngine>(parenetModel(settings.parenet), settings.parenet.engine);
   }

@@ -123,6 +123,8 @@ QVariant HypothesisTableModel::display(int row, int column) const {
       return errors_.empty() ? QString() : QString::number(errors_[r].re, 'f', 2);
     case TranslationError:
       return errors_.empty() ? QString() : QString::number(errors_[r].te, 'f', 3);
+    case Engine:
+      return QString::fromStdString(h.engine.empty() ? session_.result()->engine : h.engine);
     default:
       return {};
   }
@@ -144,6 +146,8 @@ QVariant HypothesisTableModel::sortValue(int row, int column) const {
       return errors_.empty() ? 0.0 : errors_[r].re;
     case TranslationError:
       return errors_.empty() ? 0.0 : errors_[r].te;
+    case Engine:
+      return QString::fromStdString(h.engine);
     default:
       return {};
   }
@@ -167,6 +171,8 @@ QVariant HypothesisTableModel::headerData(int section, Qt::Orientation orientati
       return QStringLiteral("RE [\u00b0]");
     case TranslationError:
       return QStringLiteral("TE [m]");
+    case Engine:
+      return QStringLiteral("Engine");
     default:
       return {};
   }

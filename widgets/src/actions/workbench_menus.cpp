@@ -124,6 +124,10 @@ void buildFileMenu(MainWindow& window) {
 
 void buildRegistrationMenu(MainWindow& window) {
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&Registration"));
+  new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &auto (PARE-Net + FPFH)"),
+                                       QStringLiteral("actionRunAuto"),
+                                       QKeySequence(QStringLiteral("Ctrl+Shift+A"))),
+                            window, QStringLiteral("auto"));
   new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &PARE-Net"),
                                        QStringLiteral("actionRunParenet"),
                                        QKeySequence(QStringLiteral("Ctrl+Shift+R"))),

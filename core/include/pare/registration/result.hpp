@@ -49,6 +49,8 @@ struct Hypothesis {
   /// Point matches (indices into RegistrationResult::pointMatches) the hypothesis was built from:
   /// one for PARE-Net's per-correspondence proposer, three for a RANSAC sample.
   std::vector<int> fromMatches;
+  /// The engine that proposed it, when a result pools several (the auto engine); else "".
+  std::string engine;
 };
 
 struct StageTiming {

@@ -19,7 +19,8 @@ class HypothesisTableModel final : public QAbstractTableModel {
   Q_OBJECT
 
 public:
-  enum Column { Id, Pose, FromMatches, Inliers, RotationError, TranslationError, ColumnCount };
+  /// Engine: which engine proposed the hypothesis (the auto engine pools PARE-Net's and FPFH's).
+  enum Column { Id, Pose, FromMatches, Inliers, RotationError, TranslationError, Engine, ColumnCount };
   static constexpr int kSortRole = Qt::UserRole;        ///< numbers for sorting
   static constexpr int kHypothesisRole = Qt::UserRole + 1;  ///< the hypothesis index (int)
 
