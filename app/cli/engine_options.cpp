@@ -195,20 +195,14 @@ std::unique_ptr<Engine> defaultEngineForScale([[maybe_unused]] const Args& args,
   if (args.value("--engine") || args.value("--weights") || args.value("--config")) return nullptr;
   const auto* parenet = dynamic_cast<const ParenetEngine*>(&engine);
   if (!parenet) return nullptr;
-  const ParenetConfig& c = parenet->networkConfig();
-  const ParenetRunEstimate e = estimateParenetRun(c, source, target);
   // Room scale: 3DMatch fragments give 60-110 superpoints at the 5 cm model's 0.4 m, so 1 000 is
   // already a building floor or a street; the engine handles up to kMostSuperpoints, slowly (a
   // 100 m LiDAR sweep took minutes at 8 grid placements).
-  constexpr std::size_t kRoomScaleSuperpoints = 1000;
-  for (const auto& [name, counts] : {std::pair{"source", e.source}, std::pair{"target", e.target}}) {
-    if (counts.superpoints >= kFewestSuperpoints && counts.superpoints <= kRoomScaleSuperpoints) continue;
-    char text[400];
-    std::snprintf(text, sizeof text,
-                  "default engine fpfh, not the bundled PARE-Net model: the %s cloud gives about %zu superpoints at "
-                  "its %g m voxel (config %s; it works with %zu-%zu, room-scale scans); --engine parenet forces it",
-                  name, counts.superpoints, counts.superpointVoxel, c.name.c_str(), kFewestSuperpoints, kRoomScaleSuperpoints);
-    why = text;
+  const AutoEngineConfig room;
+  if (const std::string problem = parenetScaleProblem(parenet->networkConfig(), source, target, room.fewestSuperpoints,
+                                                      room.mostSuperpoints);
+      !problem.empty()) {
+    why = "default engine fpfh, not the bundled PARE-Net model: " + problem + "; --engine parenet forces it";
     return std::make_unique<FpfhRansacEngine>(fpfhConfig(args));
   }
 #endif

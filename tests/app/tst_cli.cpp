@@ -300,7 +300,7 @@ void TestCli::defaultEngineFollowsTheScale() {
   Run r = runPare(pair);
   QVERIFY2(r.exitCode == 0 && r.out.contains("engine: fpfh"), qPrintable(r.out + r.err));
   QVERIFY2(QRegularExpression("note: default engine fpfh, not the bundled PARE-Net model: the source cloud gives "
-                               "about [0-3] superpoints at its 0.4 m voxel").match(r.out).hasMatch(),
+                               "about [0-3] superpoints at the 0.4 m voxel").match(r.out).hasMatch(),
            qPrintable(r.out));
   r = runPare(pair + QStringList{"--engine", "parenet"});
   QCOMPARE(r.exitCode, 2);

@@ -7,6 +7,7 @@
 #include <pare/geometry/transform.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
+#include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/registration/input_check.hpp>
 #ifdef PARE_WITH_TORCH
@@ -49,8 +50,7 @@ PointCloud degenerateCloud(bool line) {
     for (int i = 0; i < 3000; ++i) c.points.emplace_back(0.001f * static_cast<float>(i), 0.0f, 0.0f);
     return c;
   }
-  for (int i = 0; i < 60; ++i)
-    for (int j = 0; j < 60; ++j) c.points.emplace_back(0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.0f);
+  c.points = test::floorGrid(60, 0.02f);
   return c;
 }
 
@@ -81,6 +81,7 @@ private Q_SLOTS:
   void georeferencedPairKeepsItsPrecision();
   void duplicatePointsKeepAUsableVoxel();
   void sceneInMillimetresGetsAVoxelThatFits();
+  void smallObjectInMillimetresIsNotAFalseSuccess();
   void byteOrderMarkIsSkipped();
   void pairWithoutGroundTruthCountsInNoRate();
   void outputsMayNotShareAFileAndStreamsAreAppended();
@@ -244,6 +245,32 @@ void TestHostileInputs::sceneInMillimetresGetsAVoxelThatFits() {
   qInfo("RE %.3f deg, TE %.1f mm", field(r.out, "RE"), field(r.out, "TE"));
   QVERIFY2(field(r.out, "RE") < 5.0 && field(r.out, "TE") < 200.0, qPrintable(r.out));
   QVERIFY2(r.out.contains("engine: fpfh"), qPrintable(r.out));
+}
+
+void TestHostileInputs::smallObjectInMillimetresIsNotAFalseSuccess() {
+  // The Stanford bunny scans (397 points each) in millimetres: 150 "m" across, points "metres"
+  // apart. FPFH must register it (its voxel grown towards the spacing), and the default engine
+  // must be FPFH too (the model would see every point as its own superpoint), never a wrong "ok".
+  PARE_REQUIRE_SHARED("pcl-bunny/pair.txt");
+  QTemporaryDir dir;
+  const auto pairs = io::readPairsFile(test::sharedDir() / "pcl-bunny/pair.txt");
+  PointCloud src = io::readCloud(pairs.at(0).source), tgt = io::readCloud(pairs.at(0).target);
+  for (auto* c : {&src, &tgt}) {
+    c->normals.clear();
+    for (auto& p : c->points) p *= 1000.0f;
+  }
+  io::writePly(path(dir, "src.ply"), src);
+  io::writePly(path(dir, "tgt.ply"), tgt);
+  Eigen::Isometry3d gt = pairs.at(0).T_target_source;
+  gt.translation() *= 1000.0;
+  writeBytes(dir.filePath("gt.txt"), io::formatTransform(gt));
+  for (const QStringList& engine : {QStringList{}, QStringList{"--engine", "fpfh"}, QStringList{"--engine", "auto"}}) {
+    const Run r = runPare(QStringList{"register", dir.filePath("src.ply"), dir.filePath("tgt.ply"), "--gt",
+                                      dir.filePath("gt.txt"), "--quiet"} + engine);
+    const QString name = engine.isEmpty() ? QString("default") : engine.back();
+    qInfo("%s: exit %d, RE %.2f deg, TE %.1f mm", qPrintable(name), r.exitCode, field(r.out, "RE"), field(r.out, "TE"));
+    QVERIFY2(r.exitCode == 0 && field(r.out, "RE") < 5.0 && field(r.out, "TE") < 10.0, qPrintable(name + ": " + r.out + r.err));
+  }
 }
 
 void TestHostileInputs::byteOrderMarkIsSkipped() {

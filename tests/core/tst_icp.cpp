@@ -53,8 +53,7 @@ void TestIcp::flatCloudGivesAFinitePose() {
   // singular system (NaN), which used to reach the k-d tree and abort. A NaN query finds nothing,
   // and ICP returns its start with status Degenerate.
   auto floor = std::make_shared<PointCloud>();
-  for (int i = 0; i < 60; ++i)
-    for (int j = 0; j < 60; ++j) floor->points.emplace_back(0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.0f);
+  floor->points = test::floorGrid(60, 0.02f);
   const KdTree tree(floor->points);
   QCOMPARE(tree.nearest(Eigen::Vector3f::Constant(std::nanf(""))).first, -1);
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity();

@@ -30,6 +30,13 @@ std::string poseErrorText(const Eigen::Isometry3d& expected, const Eigen::Isomet
   return buf;
 }
 
+std::vector<Eigen::Vector3f> floorGrid(int n, float spacing) {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) points.emplace_back(spacing * static_cast<float>(i), spacing * static_cast<float>(j), 0.0f);
+  return points;
+}
+
 std::vector<Eigen::Vector3f> uniformPoints(std::size_t n, std::uint32_t seed, float lo, float hi) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(lo, hi);

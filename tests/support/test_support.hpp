@@ -30,6 +30,8 @@ std::string poseErrorText(const Eigen::Isometry3d& expected, const Eigen::Isomet
 
 /// n points uniform in the cube [lo, hi)³ (std::mt19937 seeded with @p seed).
 std::vector<Eigen::Vector3f> uniformPoints(std::size_t n, std::uint32_t seed, float lo, float hi);
+/// An exactly flat n x n grid of points @p spacing apart at z = 0 (a floor: degenerate for ICP).
+std::vector<Eigen::Vector3f> floorGrid(int n, float spacing);
 /// A fixed, non-trivial rigid transform (0.7 rad about (1,2,3), translation (0.4, -1.2, 2.5)).
 Eigen::Isometry3d knownTransform();
 

@@ -162,8 +162,7 @@ void TestMainWindow::icpRefineOnAFlatPairKeepsAFinitePose() {
   // end normally with a finite pose on screen (the start pose when the update was not finite).
   QTemporaryDir dir;
   pare::PointCloud floor;
-  for (int i = 0; i < 60; ++i)
-    for (int j = 0; j < 60; ++j) floor.points.emplace_back(0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.0f);
+  floor.points = pare::test::floorGrid(60, 0.02f);
   const QString file = dir.filePath("floor.ply");
   pare::io::writePly(file.toStdString(), floor);
   window_->loadSource(file);

@@ -97,19 +97,13 @@ RegistrationResult AutoEngine::run(const RegistrationInput& input, const Progres
 
   // Outside room scale the model sees too few superpoints to match, or so many that it is slow
   // and was never trained there: FPFH alone, as its own engine would run.
-  const ParenetRunEstimate e = estimateParenetRun(c, *input.source, *input.target);
-  for (const auto& [which, counts] : {std::pair{"source", e.source}, std::pair{"target", e.target}}) {
-    if (counts.superpoints >= config_.fewestSuperpoints && counts.superpoints <= config_.mostSuperpoints) continue;
+  if (const std::string why =
+          parenetScaleProblem(c, *input.source, *input.target, config_.fewestSuperpoints, config_.mostSuperpoints);
+      !why.empty()) {
     FpfhRansacConfig alone = config_.fpfh;
     alone.refineWithIcp = true;
     RegistrationResult r = FpfhRansacEngine(alone).run(input, progressFn);
-    char note[320];
-    std::snprintf(note, sizeof note,
-                  "auto: FPFH alone: the %s cloud gives about %zu superpoints at the model's %g m voxel (config %s "
-                  "works with %zu-%zu, room-scale scans)",
-                  which, counts.superpoints, counts.superpointVoxel, c.name.c_str(), config_.fewestSuperpoints,
-                  config_.mostSuperpoints);
-    r.notes.insert(r.notes.begin(), note);
+    r.notes.insert(r.notes.begin(), "auto: FPFH alone: " + why);
     r.engine = name();
     for (Hypothesis& h : r.hypotheses) h.engine = "fpfh";
     return r;

@@ -100,7 +100,9 @@ double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferr
   const double spacing =
       keepsMost ? std::max(cloudStats(a, 500).medianSpacing, cloudStats(b, 500).medianSpacing) : 0.0;
   if (spacing > 4.0 * v) {
-    for (int i = 0; i < kMaxSteps && v < 4.0 * spacing && kept(v * kStep) >= minPoints; ++i) v *= kStep;
+    // A small cloud (fewer than minPoints) may lose up to half its points on the way.
+    const std::size_t keep = std::min<std::size_t>(minPoints, std::min(distinctPoints(a), distinctPoints(b)) / 2);
+    for (int i = 0; i < kMaxSteps && v < 4.0 * spacing && kept(v * kStep) >= keep; ++i) v *= kStep;
   }
   return v;
 }

@@ -71,6 +71,13 @@ struct ParenetRunEstimate {
                                                     const PointCloud& source,
                                                     const PointCloud& target);
 
+/// @brief Why PARE-Net with @p config should not run on this pair, or "": a cloud gives fewer than
+///        @p fewestSuperpoints or more than @p mostSuperpoints superpoints, or its points lie
+///        more than 4 input voxels apart (median). The default engines then run FPFH instead.
+[[nodiscard]] std::string parenetScaleProblem(const ParenetConfig& config, const PointCloud& source,
+                                              const PointCloud& target, std::size_t fewestSuperpoints,
+                                              std::size_t mostSuperpoints);
+
 /// @brief Settings of the learned engine around the network.
 struct ParenetEngineConfig {
   bool voxelizeInput = true;  ///< voxelise each cloud at v0 unless it already is (>= 95 % kept)
