@@ -2,6 +2,8 @@
 // validation on real pairs.
 #include "parenet_model.hpp"
 #include "preprocessing.hpp"
+#include "trainer_files.hpp"
+#include "trainer_steps.hpp"
 
 #include <pare/error.hpp>
 #include <pare/eval/metrics.hpp>
@@ -30,6 +32,8 @@
 
 namespace pare {
 namespace {
+
+using namespace trainer_detail;
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -120,104 +124,6 @@ torch::Tensor toTensor(const Eigen::Isometry3d& T) {
   return t;
 }
 
-// ---- checkpoint files --------------------------------------------------------------------
-
-struct RunState {
-  long iteration = 0;
-  double bestTr = -1.0, bestRe = 0.0;
-  std::string rng;  ///< std::mt19937_64 text state
-  std::string config;
-};
-
-fs::path modelFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".pt"); }
-fs::path optimFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".optim"); }
-fs::path emaFile(const fs::path& dir, long it) { return dir / ("checkpoint-" + std::to_string(it) + ".ema.pt"); }
-
-void writeState(const fs::path& dir, const RunState& s) {
-  io::writeFileAtomically(dir / "checkpoint.state", [&s](std::ostream& o) {
-    o << "pare-train-state 1\n"
-      << "config " << s.config << '\n'
-      << "iteration " << s.iteration << '\n';
-    o.precision(17);
-    o << "best_tr " << s.bestTr << '\n' << "best_re " << s.bestRe << '\n' << "rng " << s.rng << '\n';
-  });
-}
-
-bool readState(const fs::path& dir, RunState& s) {
-  const fs::path file = dir / "checkpoint.state";
-  std::ifstream in(file);
-  if (!in) return false;
-  std::string key, magic;
-  int version = 0;
-  if (!(in >> magic >> version) || magic != "pare-train-state" || version != 1) throw IoError(file, "not a training state file");
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const auto sp = line.find(' ');
-    if (sp == std::string::npos) continue;
-    key = line.substr(0, sp);
-    const std::string value = line.substr(sp + 1);
-    if (key == "config") s.config = value;
-    else if (key == "iteration") s.iteration = std::stol(value);
-    else if (key == "best_tr") s.bestTr = std::stod(value);
-    else if (key == "best_re") s.bestRe = std::stod(value);
-    else if (key == "rng") s.rng = value;
-  }
-  if (s.iteration <= 0 || s.rng.empty()) throw IoError(file, "incomplete training state");
-  return true;
-}
-
-/// Keeps the header and rows whose first field (iteration) is <= @p last.
-void truncateCsv(const fs::path& file, long last) {
-  std::ifstream in(file);
-  if (!in) return;
-  std::vector<std::string> keep;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (header || (!line.empty() && std::stol(line.substr(0, line.find(','))) <= last)) keep.push_back(line);
-    header = false;
-  }
-  in.close();
-  io::writeFileAtomically(file, [&keep](std::ostream& o) {
-    for (const auto& l : keep) o << l << '\n';
-  });
-}
-
-void appendLine(const fs::path& file, const std::string& header, const std::string& line) {
-  const bool fresh = !fs::exists(file) || fs::file_size(file) == 0;
-  std::ofstream o(file, std::ios::app);
-  if (!o) throw IoError(file, "cannot append");
-  if (fresh) o << header << '\n';
-  o << line << '\n';
-  o.flush();
-  if (!o) throw IoError(file, "write failed");
-}
-
-std::string csvIteration(const TrainerIteration& r) {
-  std::ostringstream o;
-  o.precision(7);
-  o << r.iteration << ',' << r.learningRate << ',' << r.coarse << ',' << r.fine << ',' << r.rotation << ',' << r.loss
-    << ',' << r.gtNodeCorrespondences << ',' << r.patchPairs << ',' << r.coarsePrecision << ',' << r.refPoints << ','
-    << r.srcPoints << ',' << r.seconds << ',' << r.dataSeconds << ',' << r.forwardSeconds << ',' << r.backwardSeconds
-    << ',' << r.coarseBackbone << ',' << r.coarseBackbonePrecision;
-  return o.str();
-}
-
-std::string csvValidation(const TrainerValidation& v) {
-  std::ostringstream o;
-  o.precision(7);
-  o << v.iteration << ',' << v.pairs << ',' << v.transformOk << ',' << v.tr << ',' << v.rr << ',' << v.ir << ','
-    << v.fmr << ',' << v.medianRe << ',' << v.medianTe << ',' << v.medianSeconds << ',' << (v.best ? 1 : 0);
-  return o.str();
-}
-
-const char* kIterationHeader =
-    "iteration,lr,coarse_loss,fine_loss,rotation_loss,loss,gt_node_corr,patch_pairs,coarse_precision,ref_points,"
-    "src_points,seconds,data_seconds,forward_seconds,backward_seconds,coarse_backbone_loss,"
-    "coarse_backbone_precision";
-const char* kValidationHeader = "iteration,pairs,transform_ok,tr,rr,ir,fmr,median_re_deg,median_te_m,median_seconds,best";
-
 void copyParameters(ParenetModel& to, const ParenetModel& from) {
   torch::NoGradGuard noGrad;
   const auto a = to.net->named_parameters(true), b = from.net->named_parameters(true);
@@ -261,76 +167,6 @@ std::shared_ptr<ParenetModel> initialModel(const fs::path& file, const ParenetCo
           " m) from the weights of " + file.filename().string() + ", trained as '" + own.name + "' (input voxel " +
           c10::str(own.initVoxelSize) + " m)");
   return model;
-}
-
-/// What one pair of a step leaves in the model it ran on: its gradients (undefined for parameters
-/// it did not reach) and the BatchNorm statistics after its forward pass.
-struct PairTrace {
-  std::vector<torch::Tensor> gradients, buffers;
-};
-
-std::vector<torch::Tensor> cloneAll(const std::vector<torch::Tensor>& tensors) {
-  std::vector<torch::Tensor> out;
-  out.reserve(tensors.size());
-  for (const torch::Tensor& t : tensors) out.push_back(t.detach().clone());
-  return out;
-}
-
-void assignAll(const std::vector<torch::Tensor>& to, const std::vector<torch::Tensor>& from) {
-  torch::NoGradGuard noGrad;
-  for (std::size_t i = 0; i < to.size(); ++i) to[i].copy_(from[i]);
-}
-
-/// Moves the model's gradients out (the model is left without any) and copies its buffers.
-PairTrace takeTrace(ParenetModel& m) {
-  PairTrace trace;
-  for (torch::Tensor& p : m.net->parameters(true)) {
-    trace.gradients.push_back(p.grad());
-    p.mutable_grad() = torch::Tensor();
-  }
-  trace.buffers = cloneAll(m.net->buffers(true));
-  return trace;
-}
-
-/// The step's result in the model: the sum of the pairs' gradients, and the mean of the pairs'
-/// BatchNorm statistics (one update of the running averages with the step's mean batch
-/// statistics; counters from the first pair), each summed in pair order. Consumes the traces:
-/// the sums are made in the first pair's tensors.
-void combineTraces(ParenetModel& model, std::vector<PairTrace>& traces) {
-  torch::NoGradGuard noGrad;
-  auto params = model.net->parameters(true);
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    torch::Tensor sum;
-    for (PairTrace& t : traces) {
-      torch::Tensor& g = t.gradients[i];
-      if (!g.defined()) continue;
-      if (sum.defined()) {
-        sum.add_(g);
-      } else {
-        sum = std::move(g);
-      }
-    }
-    params[i].mutable_grad() = sum;
-  }
-  auto buffers = model.net->buffers(true);
-  for (std::size_t i = 0; i < buffers.size(); ++i) {
-    torch::Tensor& sum = traces.front().buffers[i];
-    if (buffers[i].is_floating_point()) {
-      for (std::size_t k = 1; k < traces.size(); ++k) sum.add_(traces[k].buffers[i]);
-      sum.div_(static_cast<double>(traces.size()));
-    }
-    buffers[i].copy_(sum);
-  }
-}
-
-/// ema = decay * ema + (1 - decay) * model for the parameters; the buffers (BatchNorm running
-/// statistics, already averages) are copied.
-void updateAverage(ParenetModel& ema, const ParenetModel& model, double decay) {
-  torch::NoGradGuard noGrad;
-  const auto a = ema.net->named_parameters(true), b = model.net->named_parameters(true);
-  for (const auto& item : b) a[item.key()].mul_(decay).add_(item.value(), 1.0 - decay);
-  const auto c = ema.net->named_buffers(true), d = model.net->named_buffers(true);
-  for (const auto& item : d) c[item.key()].copy_(item.value());
 }
 
 /// One pair's part of a training step: its losses and counts, and whether it backpropagated.
