@@ -36,12 +36,11 @@ void checkMemoryBudget([[maybe_unused]] const Engine& engine, [[maybe_unused]] c
   const ParenetConfig* config = nullptr;
   if (const auto* parenet = dynamic_cast<const ParenetEngine*>(&engine)) config = &parenet->networkConfig();
   if (const auto* automatic = dynamic_cast<const AutoEngine*>(&engine)) {
-    // Outside room scale the auto engine runs FPFH alone: no network to fit in memory.
-    const ParenetRunEstimate e = estimateParenetRun(automatic->networkConfig(), source, target);
-    const auto inScale = [&](const PyramidCounts& p) {
-      return p.superpoints >= automatic->config().fewestSuperpoints && p.superpoints <= automatic->config().mostSuperpoints;
-    };
-    if (inScale(e.source) && inScale(e.target)) config = &automatic->networkConfig();
+    // Where the auto engine runs FPFH alone there is no network to fit in memory.
+    const AutoEngineConfig& a = automatic->config();
+    if (parenetScaleProblem(automatic->networkConfig(), source, target, a.fewestSuperpoints, a.mostSuperpoints).empty()) {
+      config = &automatic->networkConfig();
+    }
   }
   if (!config) return;
   const double need = estimateParenetRun(*config, source, target).peakMemoryBytes;

@@ -21,7 +21,7 @@ struct AutoEngineConfig {
   int startsPerEngine = 8;
   /// Superpoints (at the model's voxel) per cloud within which the model runs; outside them
   /// (objects, LiDAR sweeps) FPFH runs alone, with its own ICP.
-  std::size_t fewestSuperpoints = 24, mostSuperpoints = 1000;
+  std::size_t fewestSuperpoints = kFewestSuperpoints, mostSuperpoints = 1000;
 };
 
 /// @brief Runs FPFH + RANSAC and PARE-Net (the model given), refines the candidates (each engine's
