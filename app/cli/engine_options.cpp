@@ -55,11 +55,12 @@ std::string engineOptionsHelp() {
          "  --engine NAME        auto (parenet and fpfh, their candidates judged by one ICP fit\n"
          "                       check), parenet (learned, global), fpfh (FPFH + RANSAC, global) or\n"
          "                       icp (local, from --init); default " +
-         std::string(kBundledModelIsDefault ? "parenet when a model is bundled (else fpfh)\n"
-                                              "                       or when --weights or --config is given;\n"
-                                              "                       register: fpfh for clouds outside the bundled\n"
-                                              "                       model's room scale (a note says why)\n"
-                                            : "fpfh, parenet when --weights or\n"
+         std::string(kBundledModelIsDefault ? "auto when a PARE-Net model is bundled or\n"
+                                              "                       given with --weights or --config, else fpfh;\n"
+                                              "                       auto runs fpfh alone for clouds outside the\n"
+                                              "                       model's room scale (objects, LiDAR; a note\n"
+                                              "                       says why)\n"
+                                            : "fpfh, auto when --weights or\n"
                                               "                       --config is given\n") +
          "  --weights FILE       parenet: model file (default: the bundled resources/models/\n"
          "                       parenet-3dmatch.pt, else parenet-3dmatch-5cm.pt; with --config,\n"
@@ -176,41 +177,22 @@ std::shared_ptr<const ParenetModel> parenetModel(const Args& args) {
 }
 #endif
 
-/// Without --engine: PARE-Net when a PARE-Net option (--weights, --config) is given, or when a
-/// model is bundled and kBundledModelIsDefault says it beats FPFH; else FPFH.
+/// Without --engine: auto when a PARE-Net option (--weights, --config) is given, or when a model
+/// is bundled and kBundledModelIsDefault; else FPFH.
 std::string defaultEngineName([[maybe_unused]] const Args& args) {
 #ifdef PARE_WITH_TORCH
-  if (args.value("--weights") || args.value("--config")) return "parenet";
-  if (kBundledModelIsDefault && !defaultIndoorModelFile(PARE_SOURCE_RESOURCES_DIR).empty()) return "parenet";
+  if (args.value("--weights") || args.value("--config")) return "auto";
+  if (kBundledModelIsDefault && !defaultIndoorModelFile(PARE_SOURCE_RESOURCES_DIR).empty()) return "auto";
 #endif
   return "fpfh";
 }
 
 }  // namespace
 
-std::unique_ptr<Engine> defaultEngineForScale([[maybe_unused]] const Args& args, [[maybe_unused]] const Engine& engine,
-                                              [[maybe_unused]] const PointCloud& source,
-                                              [[maybe_unused]] const PointCloud& target, [[maybe_unused]] std::string& why) {
-#ifdef PARE_WITH_TORCH
-  if (args.value("--engine") || args.value("--weights") || args.value("--config")) return nullptr;
-  const auto* parenet = dynamic_cast<const ParenetEngine*>(&engine);
-  if (!parenet) return nullptr;
-  // Room scale: 3DMatch fragments give 60-110 superpoints at the 5 cm model's 0.4 m, so 1 000 is
-  // already a building floor or a street; the engine handles up to kMostSuperpoints, slowly (a
-  // 100 m LiDAR sweep took minutes at 8 grid placements).
-  const AutoEngineConfig room;
-  if (const std::string problem = parenetScaleProblem(parenet->networkConfig(), source, target, room.fewestSuperpoints,
-                                                      room.mostSuperpoints);
-      !problem.empty()) {
-    why = "default engine fpfh, not the bundled PARE-Net model: " + problem + "; --engine parenet forces it";
-    return std::make_unique<FpfhRansacEngine>(fpfhConfig(args));
-  }
-#endif
-  return nullptr;
-}
+std::string engineName(const Args& args) { return args.value("--engine").value_or(defaultEngineName(args)); }
 
 std::string engineLabel(const Args& args) {
-  std::string name = args.value("--engine").value_or(defaultEngineName(args));
+  std::string name = engineName(args);
 #ifdef PARE_WITH_TORCH
   if (name == "parenet" || name == "auto") {
     const std::filesystem::path file = modelFile(args);
@@ -221,7 +203,7 @@ std::string engineLabel(const Args& args) {
 }
 
 std::unique_ptr<Engine> makeEngine(const Args& args) {
-  const std::string name = args.value("--engine").value_or(defaultEngineName(args));
+  const std::string name = engineName(args);
   if (const auto t = args.integer("--threads"); t && (*t < 1 || *t > 1024)) {
     throw UsageError{"--threads must be between 1 and 1024"};
   }

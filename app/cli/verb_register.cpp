@@ -106,14 +106,10 @@ int runRegister(const std::vector<std::string>& argv) {
   const std::optional<Eigen::Isometry3d> gt =
       gtFile ? std::optional(toLocalFrame(io::readTransform(*gtFile), so, to)) : std::nullopt;
 
-  // The default engine for clouds outside the bundled model's scale is FPFH (a note says why).
-  std::string why;
-  if (auto scaled = defaultEngineForScale(args, *engine, *source, *target, why)) engine = std::move(scaled);
   checkMemoryBudget(*engine, *source, *target);
 
   const bool showProgress = !args.flag("--quiet");
   RegistrationResult r = runNamingFiles(*engine, input, sourceFile, targetFile, stderrProgress("register", showProgress));
-  if (!why.empty()) r.notes.insert(r.notes.begin(), why);
   r.notes.insert(r.notes.begin(), readNotes.begin(), readNotes.end());
   endProgressLine(showProgress);
   const Eigen::Isometry3d T_local = r.T_target_source;

@@ -1,4 +1,4 @@
-// pare-workbench [SRC TGT] [--gt T.txt] [--engine parenet|fpfh|icp] [--weights FILE] [--run]
+// pare-workbench [SRC TGT] [--gt T.txt] [--engine auto|parenet|fpfh|icp] [--weights FILE] [--run]
 // [--view overlay|side-by-side] [--screenshot FILE]: wiring only.
 
 #include <pare/io/atomic_file.hpp>
@@ -20,8 +20,8 @@
 namespace {
 
 /// --view, --weights and --engine become the session's view mode, model and default engine.
-/// Without --engine the default is PARE-Net when --weights is given, or when a model is bundled
-/// and pare::kBundledModelIsDefault; else FPFH.
+/// Without --engine the default is auto (PARE-Net and FPFH) when --weights is given, or when a
+/// model is bundled and pare::kBundledModelIsDefault; else FPFH.
 void applyOptions(pare::ui::MainWindow& window, pare::app::WorkbenchOptions& options) {
   pare::ui::Session& session = window.session();
   pare::ui::ViewConfig view = session.viewConfig();
@@ -30,9 +30,9 @@ void applyOptions(pare::ui::MainWindow& window, pare::app::WorkbenchOptions& opt
   pare::ui::EngineSettings engine = session.engineSettings();
   engine.parenet.weights = options.weights.toStdString();
   if (options.engine.isEmpty()) {
-    const bool useParenet = !options.weights.isEmpty() ||
-                            (pare::kBundledModelIsDefault && !pare::ui::parenetModelFile(engine.parenet).empty());
-    options.engine = useParenet ? QStringLiteral("parenet") : QStringLiteral("fpfh");
+    const bool haveModel = !options.weights.isEmpty() ||
+                           (pare::kBundledModelIsDefault && !pare::ui::parenetModelFile(engine.parenet).empty());
+    options.engine = haveModel ? QStringLiteral("auto") : QStringLiteral("fpfh");
   }
   engine.engine = options.engine.toStdString();
   session.setEngineSettings(engine);

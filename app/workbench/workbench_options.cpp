@@ -58,9 +58,9 @@ struct OptionSet {
                         QStringLiteral("T.txt")};
   QCommandLineOption engine{
       QStringLiteral("engine"),
-      QStringLiteral("engine of --run: parenet, fpfh or icp (default: fpfh, or parenet when "
-                     "--weights is given)"),
-      QStringLiteral("parenet|fpfh|icp")};
+      QStringLiteral("engine of --run: auto, parenet, fpfh or icp (default: auto when a PARE-Net "
+                     "model is bundled or --weights is given, else fpfh)"),
+      QStringLiteral("auto|parenet|fpfh|icp")};
   QCommandLineOption weights{
       QStringLiteral("weights"),
       QStringLiteral("PARE-Net model file (default: the bundled resources/models/"
@@ -114,9 +114,9 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set,
                    .arg(parser.value(set.benchFrames)));
     return false;
   }
-  if (!options.engine.isEmpty() && options.engine != QLatin1String("parenet") &&
+  if (!options.engine.isEmpty() && options.engine != QLatin1String("auto") && options.engine != QLatin1String("parenet") &&
       options.engine != QLatin1String("fpfh") && options.engine != QLatin1String("icp")) {
-    printError(QStringLiteral("--engine: expected parenet, fpfh or icp, got %1").arg(options.engine));
+    printError(QStringLiteral("--engine: expected auto, parenet, fpfh or icp, got %1").arg(options.engine));
     return false;
   }
   if (options.view != QLatin1String("overlay") && options.view != QLatin1String("side-by-side")) {

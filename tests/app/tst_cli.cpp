@@ -254,8 +254,8 @@ void TestCli::bundledModelAndDefaultEngine() {
 #ifndef PARE_WITH_TORCH
   QSKIP("built without LibTorch: pare has no PARE-Net engine");
 #else
-  // Without --engine, pare runs FPFH unless a PARE-Net option is given or the bundled model is
-  // declared the default (kBundledModelIsDefault, once it beats FPFH); `--engine parenet` finds
+  // Without --engine, pare runs FPFH unless a PARE-Net option is given or a bundled model is
+  // declared fit for the default (kBundledModelIsDefault): then auto; `--engine parenet` finds
   // the bundled model without --weights (the 5 cm indoor model stands in for the 3dmatch one);
   // an explicit --config needs its own model file.
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
@@ -271,7 +271,7 @@ void TestCli::bundledModelAndDefaultEngine() {
   saveParenetModel(*makeParenetModel(parenetConfigByName("3dmatch-5cm")), model.toStdString());
   // Random weights: a wrong pose (exit 1) is fine, the engine and the model are the point.
   r = runPare(pair, env);
-  const char* expected = pare::kBundledModelIsDefault ? "engine: parenet" : "engine: fpfh";
+  const char* expected = pare::kBundledModelIsDefault ? "engine: auto" : "engine: fpfh";
   QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains(expected), qPrintable(r.out + r.err));
   r = runPare(pair + QStringList{"--engine", "parenet"}, env);
   QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains("engine: parenet"), qPrintable(r.out + r.err));
@@ -290,7 +290,7 @@ void TestCli::defaultEngineFollowsTheScale() {
   QSKIP("built without LibTorch: pare has no PARE-Net engine");
 #else
   // Two 15 cm bunny scans: the bundled model would see one superpoint. Without --engine, register
-  // runs FPFH and says why; --engine parenet still runs the model, and refuses with the reason.
+  // runs auto, which runs FPFH alone and says why; --engine parenet refuses, with the reason.
   if (!pare::kBundledModelIsDefault || pare::defaultIndoorModelFile(test::resourcesDir()).empty()) {
     QSKIP("no bundled PARE-Net model is the default");
   }
@@ -298,18 +298,20 @@ void TestCli::defaultEngineFollowsTheScale() {
   const QString dir = QString::fromStdString((test::sharedDir() / "stanford-bunny").string());
   const QStringList pair{"register", dir + "/bun045.ply", dir + "/bun000.ply", "--quiet"};
   Run r = runPare(pair);
-  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: fpfh"), qPrintable(r.out + r.err));
-  QVERIFY2(QRegularExpression("note: default engine fpfh, not the bundled PARE-Net model: the source cloud gives "
-                               "about [0-3] superpoints at the 0.4 m voxel").match(r.out).hasMatch(),
+  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: auto"), qPrintable(r.out + r.err));
+  QVERIFY2(QRegularExpression("note: auto: FPFH alone: the source cloud gives about [0-3] superpoints at the "
+                               "0.4 m voxel").match(r.out).hasMatch(),
            qPrintable(r.out));
   r = runPare(pair + QStringList{"--engine", "parenet"});
   QCOMPARE(r.exitCode, 2);
   QVERIFY2(r.err.contains("superpoints") && r.err.contains("--engine fpfh"), qPrintable(r.err));
-  // The room-scale demo pair keeps the default model: no such note.
+  // The room-scale demo pair runs both engines: no such note, and one saying whose candidate won.
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
-  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--quiet", "--grid-placements", "1"});
-  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: parenet") && !r.out.contains("default engine fpfh"),
+  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--quiet", "--gt", demo("gt.npy")});
+  QVERIFY2(r.exitCode == 0 && r.out.contains("engine: auto") && !r.out.contains("FPFH alone"),
            qPrintable(r.out + r.err));
+  QVERIFY2(QRegularExpression("note: auto: (parenet|fpfh)'s candidate won").match(r.out).hasMatch(), qPrintable(r.out));
+  QVERIFY2(field(r.out, "RE") < 5.0 && field(r.out, "TE") < 0.2, qPrintable(r.out));
 #endif
 }
 

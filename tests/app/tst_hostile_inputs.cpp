@@ -229,7 +229,8 @@ void TestHostileInputs::duplicatePointsKeepAUsableVoxel() {
 
 void TestHostileInputs::sceneInMillimetresGetsAVoxelThatFits() {
   // The sample pair in millimetres (3 000 "m" across, 25 "m" apart): the default engine must
-  // register it (FPFH, its voxel grown to the spacing), not fail or report a 1-inlier "ok".
+  // register it (auto runs FPFH alone, its voxel grown to the spacing), not fail or report a
+  // 1-inlier "ok".
   QTemporaryDir dir;
   PointCloud src = io::readCloud(sample("src.npy").toStdString()), tgt = io::readCloud(sample("ref.npy").toStdString());
   for (auto* c : {&src, &tgt}) {
@@ -244,7 +245,7 @@ void TestHostileInputs::sceneInMillimetresGetsAVoxelThatFits() {
   QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
   qInfo("RE %.3f deg, TE %.1f mm", field(r.out, "RE"), field(r.out, "TE"));
   QVERIFY2(field(r.out, "RE") < 5.0 && field(r.out, "TE") < 200.0, qPrintable(r.out));
-  QVERIFY2(r.out.contains("engine: fpfh"), qPrintable(r.out));
+  QVERIFY2(r.out.contains("engine: auto") && r.out.contains("note: auto: FPFH alone"), qPrintable(r.out));
 }
 
 void TestHostileInputs::smallObjectInMillimetresIsNotAFalseSuccess() {

@@ -52,6 +52,7 @@ private Q_SLOTS:
   void confidenceUnknownWithoutTransform();
   void fitCheckOutranksTheVotes();
   void runnerUpFollowsTheFitCheck();
+  void decisiveSupportOutvotesACloseFit();
 };
 
 void TestPoseClusters::emptyInputGivesNoCluster() {
@@ -223,6 +224,26 @@ void TestPoseClusters::runnerUpFollowsTheFitCheck() {
   QCOMPARE(pare::eval::runnerUpHypothesis(result, ambiguity, clusters), -1);
   result.fitCheck = pare::PoseFitCheck{0.5, 0.3, 3, 0.02, 7};  // out of range: none, not a crash
   QCOMPARE(pare::eval::runnerUpHypothesis(result, ambiguity, clusters), -1);
+}
+
+void TestPoseClusters::decisiveSupportOutvotesACloseFit() {
+  // The auto engine: a clearly different pose fits better (low overlap: a slide), but the chosen
+  // pose has many more FPFH feature matches behind it. Medium, never High; Low without the margin.
+  pare::RegistrationResult result;
+  result.pointMatches.resize(400);
+  result.numInliers = 100;
+  result.fitCheck = pare::PoseFitCheck{0.15, 0.18, 6, 0.02};
+  QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
+  result.pick = pare::EnginePick{"fpfh", "parenet", 30, 12};
+  const auto confidence = pare::eval::estimateConfidence(result);
+  QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::Medium);
+  QVERIFY2(confidence.summary.find("support 30 vs 12") != std::string::npos, confidence.summary.c_str());
+  QVERIFY(pare::eval::ambiguityWarning(result, std::nullopt).empty());
+  result.pick->runnerUpSupport = 16;  // less than twice the rival's support: the fit decides
+  QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
+  QVERIFY(!pare::eval::ambiguityWarning(result, std::nullopt).empty());
+  result.pick = pare::EnginePick{"fpfh", "parenet", 11, 2};  // too few matches to outvote anything
+  QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
 }
 
 QTEST_GUILESS_MAIN(TestPoseClusters)

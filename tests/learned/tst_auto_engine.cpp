@@ -49,8 +49,13 @@ void TestAutoEngine::picksTheCandidateTheFeaturesSupport() {
   QCOMPARE(r.engine, std::string("auto"));
   QCOMPARE(r.status, RegistrationStatus::Ok);
   PARE_EXPECT_POSE_NEAR(p.gt, r.T_target_source, 3.0, 0.1);
-  QVERIFY2(hasNote(r, "auto: the chosen pose refines fpfh"), r.notes.front().c_str());
+  QVERIFY2(hasNote(r, "auto: fpfh's candidate won: the chosen pose refines fpfh"), r.notes.front().c_str());
   QVERIFY(r.fitCheck.has_value() && r.fitCheck->fitness > 0.0);
+  // Whose candidate won and by what margin, for the JSON and the confidence.
+  QVERIFY(r.pick.has_value());
+  QCOMPARE(r.pick->engine, std::string("fpfh"));
+  QVERIFY2(r.pick->support > r.pick->runnerUpSupport,
+           (std::to_string(r.pick->support) + " vs " + std::to_string(r.pick->runnerUpSupport)).c_str());
   // Both engines' hypotheses are kept, each tagged with its engine.
   const auto count = [&r](const char* e) {
     return std::count_if(r.hypotheses.begin(), r.hypotheses.end(), [e](const Hypothesis& h) { return h.engine == e; });
@@ -72,7 +77,8 @@ void TestAutoEngine::bundledModelRegistersTheSample() {
   QCOMPARE(r.status, RegistrationStatus::Ok);
   PARE_EXPECT_POSE_NEAR(p.gt, r.T_target_source, 3.0, 0.1);
   qInfo("%s", r.notes.front().c_str());
-  QVERIFY(hasNote(r, "auto: the chosen pose refines"));
+  QVERIFY(hasNote(r, "'s candidate won: the chosen pose refines"));
+  QVERIFY(r.pick && (r.pick->engine == "parenet" || r.pick->engine == "fpfh"));
 }
 
 void TestAutoEngine::objectsRunFpfhAlone() {

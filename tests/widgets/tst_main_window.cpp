@@ -16,6 +16,7 @@
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 
@@ -47,6 +48,7 @@ private Q_SLOTS:
   void parenetRefusesWhatWouldExhaustMemory();
   void parenetWithoutAModelSaysWhereItLooked();
   void opensAPairFromAPairsFile();
+  void cancelSaysCancellingAtOnce();
   void closingDuringARunIsSafe();
   void destroyingDuringARunIsSafe();
 
@@ -316,6 +318,28 @@ void TestMainWindow::opensAPairFromAPairsFile() {
   } catch (const pare::IoError& error) {
     QVERIFY2(QString::fromUtf8(error.what()).contains(QStringLiteral("src.npy")), error.what());
   }
+}
+
+void TestMainWindow::cancelSaysCancellingAtOnce() {
+  // Cancel must show at once that it was heard (the engine may need a moment to stop), and the
+  // run must end as cancelled (how fast is measured by `pare bench --cancel-after`).
+  loadSample();
+  QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
+  QVERIFY(window_->runRegistration(QStringLiteral("fpfh")));
+  QTest::qWait(100);
+  QVERIFY(window_->isRegistrationRunning());
+  auto* bar = window_->findChild<QProgressBar*>(QStringLiteral("registrationProgress"));
+  auto* cancel = window_->findChild<QPushButton*>(QStringLiteral("cancelRegistration"));
+  QVERIFY(bar && cancel);
+  QElapsedTimer clock;
+  clock.start();
+  cancel->click();
+  QVERIFY2(bar->format().startsWith(QStringLiteral("cancelling")), qPrintable(bar->format()));
+  QVERIFY(!cancel->isEnabled());
+  QTRY_VERIFY_WITH_TIMEOUT(ended.count() == 1, 5000);
+  qInfo("FPFH stopped %lld ms after Cancel", static_cast<long long>(clock.elapsed()));
+  QCOMPARE(ended.at(0).at(1).toString(), QStringLiteral("cancelled"));
+  QVERIFY(bar->isHidden());
 }
 
 void TestMainWindow::closingDuringARunIsSafe() {

@@ -133,8 +133,8 @@ void TestWorkbenchApp::screenshotAfterRegistration() {
   QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
   verifyScreenshot(png);
   // stdout carries the status line: "<engine>: ok · N inliers · T s · RE x° TE y m". The engine is
-  // the default a user gets: PARE-Net with the bundled model once it is declared the default.
-  const QString expected = pare::kBundledModelIsDefault ? QStringLiteral("parenet: ok") : QStringLiteral("fpfh: ok");
+  // the default a user gets: auto (PARE-Net and FPFH) with the bundled model, else FPFH.
+  const QString expected = pare::kBundledModelIsDefault ? QStringLiteral("auto: ok") : QStringLiteral("fpfh: ok");
   QVERIFY2(run.out.contains(expected, Qt::CaseInsensitive), qPrintable(describe(run)));
   const QRegularExpression errors(QStringLiteral("RE ([0-9.]+)\u00b0 TE ([0-9.]+) m"));
   const auto match = errors.match(run.out);

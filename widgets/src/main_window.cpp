@@ -318,7 +318,11 @@ bool MainWindow::runRegistration(const QString& engineName) {
   return state_->controller->start(std::move(engine), std::move(input));
 }
 
-void MainWindow::cancelRegistration() { state_->controller->cancel(); }
+void MainWindow::cancelRegistration() {
+  if (!isRegistrationRunning()) return;
+  state_->controller->cancel();
+  state_->status->showCancelling();
+}
 
 bool MainWindow::isRegistrationRunning() const noexcept {
   return state_->controller->isRunning();

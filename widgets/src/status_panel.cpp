@@ -42,6 +42,7 @@ QString StatusPanel::resultText() const { return result_->text(); }
 
 void StatusPanel::showProgress(const QString& engineName) {
   engineName_ = engineName;
+  cancelling_ = false;
   progress_->setValue(0);
   progress_->setFormat(QStringLiteral("starting %1").arg(engineName_));
   progress_->show();
@@ -50,9 +51,17 @@ void StatusPanel::showProgress(const QString& engineName) {
 }
 
 void StatusPanel::setProgress(int percent, const QString& stage) {
+  if (cancelling_) return;
   progress_->setValue(percent);
   // The engine name is already in the result label ("running fpfh..."): stage and percent only.
   progress_->setFormat(QStringLiteral("%1 %p%").arg(stage));
+}
+
+void StatusPanel::showCancelling() {
+  if (!progress_->isVisible()) return;
+  cancelling_ = true;
+  progress_->setFormat(QStringLiteral("cancelling\u2026"));
+  cancel_->setEnabled(false);
 }
 
 void StatusPanel::hideProgress() {

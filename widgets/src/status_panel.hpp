@@ -22,7 +22,10 @@ public:
   void setResult(const QString& text);
   /// Shows the progress bar and the Cancel button.
   void showProgress(const QString& engineName);
+  /// Ignored after showCancelling(): the engine's last reports must not hide that it is stopping.
   void setProgress(int percent, const QString& stage);
+  /// Says "cancelling..." at once and disables Cancel until the engine has stopped.
+  void showCancelling();
   void hideProgress();
   [[nodiscard]] QString resultText() const;
 
@@ -35,6 +38,7 @@ private:
   QProgressBar* progress_;
   QPushButton* cancel_;
   QString engineName_;
+  bool cancelling_ = false;
 };
 
 }  // namespace pare::ui::detail

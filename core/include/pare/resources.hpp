@@ -21,12 +21,12 @@ namespace pare {
 ///        The model file records its configuration, so the caller needs no config name.
 [[nodiscard]] std::filesystem::path defaultIndoorModelFile(const std::filesystem::path& sourceFallback = {});
 
-/// @brief Whether a bundled indoor model makes PARE-Net the engine `pare` and the workbench use
-///        when none is named. True since the bundled 5 cm model (with the engine's default grid
-///        consensus) registers as many of the real validation pairs as FPFH, turned or not
-///        (resources/models/MODEL_CARD.md); it would go back to false for a model that does not.
-///        `--engine parenet` finds a bundled model without `--weights` either way, and
-///        --weights or --config select PARE-Net either way.
+/// @brief Whether a bundled indoor model makes the auto engine (PARE-Net and FPFH, their candidates
+///        judged together) what `pare` and the workbench use when no engine is named. True since
+///        auto with the bundled 5 cm model registers at least as many of the real validation pairs
+///        as FPFH over the rotations tried (README); with false they would run FPFH.
+///        `--engine parenet` finds a bundled model without `--weights` either way, and --weights
+///        or --config select auto either way.
 inline constexpr bool kBundledModelIsDefault = true;
 
 }  // namespace pare

@@ -194,6 +194,15 @@ RegistrationResult AutoEngine::run(const RegistrationInput& input, const Progres
   };
   out.fitCheck = PoseFitCheck{best.fitness, runnerUp == v.poses.end() ? 0.0 : runnerUp->fitness, v.poses.size(),
                               v.fineDistance, runnerUp == v.poses.end() ? -1 : hypothesisIndex(starts[runnerUp->start])};
+  // The margin of the pick: the most support any clearly different candidate has.
+  std::size_t rivalSupport = 0;
+  for (std::size_t i = 0; i < v.poses.size(); ++i) {
+    if (!posesWithin(v.poses[i].T_target_source, best.T_target_source, kDistinctDeg, kDistinctVoxels * v0)) {
+      rivalSupport = std::max(rivalSupport, support[i]);
+    }
+  }
+  out.pick = EnginePick{won.engine, runnerUp == v.poses.end() ? std::string() : starts[runnerUp->start].engine,
+                        support[chosen], rivalSupport};
   out.winningHypothesis = hypothesisIndex(won);
   // Inliers: pooled matches the pose explains, within the model's acceptance radius.
   const double tau2 = c.acceptanceRadius * c.acceptanceRadius;
@@ -213,9 +222,11 @@ RegistrationResult AutoEngine::run(const RegistrationInput& input, const Progres
   };
   char note[500];
   std::snprintf(note, sizeof note,
-                "auto: the chosen pose refines %s: %zu of fpfh's %zu feature matches support it, and it fits %.1f %% of "
-                "the source within %.3g m; %s; %zu distinct poses from %zu starts (parenet's own pose %s, fpfh's %s)",
-                describe(won).c_str(), support[chosen], fpfh.pointMatches.size(), 100.0 * best.fitness, v.fineDistance,
+                "auto: %s's candidate won: the chosen pose refines %s: %zu of fpfh's %zu feature matches support it "
+                "(a clearly different candidate: at most %zu), and it fits %.1f %% of the source within %.3g m; %s; "
+                "%zu distinct poses from %zu starts (parenet's own pose %s, fpfh's %s)",
+                won.engine, describe(won).c_str(), support[chosen], fpfh.pointMatches.size(), rivalSupport,
+                100.0 * best.fitness, v.fineDistance,
                 runnerUp == v.poses.end()
                     ? "no clearly different pose fits"
                     : ("the best clearly different pose (" + describe(starts[runnerUp->start]) + ") fits " +

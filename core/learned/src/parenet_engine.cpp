@@ -85,7 +85,8 @@ void fillMatches(const learned::InferenceOutput& o, const learned::PyramidTensor
   for (int64_t i = 0; i < o.fine.hypotheses.size(0); ++i) {
     r.hypotheses.push_back({toIsometry(o.fine.hypotheses[i]),
                             static_cast<int>(std::lround(ratio.data_ptr<double>()[i] * static_cast<double>(numVoters))),
-                            {static_cast<int>(i)}});
+                            {static_cast<int>(i)},
+                            {}});
   }
   r.numHypothesesScored = r.hypotheses.size();
   r.winningHypothesis = static_cast<int>(o.fine.best);

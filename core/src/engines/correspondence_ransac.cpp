@@ -149,7 +149,7 @@ RansacOutcome runCorrespondenceRansac(const std::vector<Eigen::Vector3f>& s,
   }
   out.iterations = static_cast<int>(std::min<long>(block * kBlockIterations, cfg.maxIterations));
   for (const auto& h : pool) {
-    out.hypotheses.push_back(Hypothesis{h.T, h.inliers, {h.sample[0], h.sample[1], h.sample[2]}});
+    out.hypotheses.push_back(Hypothesis{h.T, h.inliers, {h.sample[0], h.sample[1], h.sample[2]}, {}});
   }
   if (!pool.empty()) {
     out.T_target_source = pool.front().T;

@@ -158,12 +158,20 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   r.sizes = {{"source points", input.source->size()}, {"target points", input.target->size()},
              {"source points (voxelised)", src.size()}, {"target points (voxelised)", tgt.size()}};
   timer.stop("voxelise");
+  // Large clouds spend about a second in the set-up below: a cancel is looked at between its steps.
+  const auto cancelledNow = [&] {
+    if (progress.report(0.0f, "icp")) return false;
+    r.status = RegistrationStatus::Cancelled;
+    return true;
+  };
+  if (cancelledNow()) return r;
   const bool needNormals = config_.method == IcpMethod::PointToPlane;
   constexpr int kNormalFallback = 10;  // nearest points for a normal where the radius holds < 3
   const float normalRadius = static_cast<float>(config_.normalRadiusFactor * (v > 0.0f ? v : 0.025));
   const auto srcN = needNormals ? detail::estimateNormals(src, normalRadius, 30, config_.numThreads, kNormalFallback) : std::vector<Eigen::Vector3f>{};
   const auto tgtN = needNormals ? detail::estimateNormals(tgt, normalRadius, 30, config_.numThreads, kNormalFallback) : std::vector<Eigen::Vector3f>{};
   timer.stop("normals");
+  if (cancelledNow()) return r;
   detail::silencePclConsole();
   auto icp = makeIcp(config_.method);
   icp->setInputSource(toPcl(src, srcN));
@@ -175,6 +183,7 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   Eigen::Isometry3d T = input.T_initial, best = T;
   FitScore bestScore = scoreFit(src, tgtTree, T, maxDist), lastScore = bestScore;  // lastScore: of T
   int bestIteration = 0;
+  if (cancelledNow()) return r;
   r.status = RegistrationStatus::NotConverged;
   for (int it = 0; it < config_.maxIterations; ++it) {
     icp->align(aligned, T.matrix().cast<float>());

@@ -116,13 +116,28 @@ namespace {
 bool judgedByFits(const RegistrationResult& result) {
   return result.fitCheck && result.fitCheck->fitness > 0.0;
 }
+
+/// The auto engine's pick outvotes a close fit: the chosen pose explains many FPFH feature
+/// matches, and several times more than any clearly different candidate.
+bool decisiveSupport(const RegistrationResult& result, const ConfidenceConfig& config) {
+  if (!result.pick) return false;
+  const EnginePick& p = *result.pick;
+  return p.support >= config.decisiveSupport &&
+         static_cast<double>(p.support) >= config.decisiveSupportRatio * static_cast<double>(p.runnerUpSupport);
+}
+
+/// A clearly different pose fits (nearly) as well, and no decisive support outvotes it.
+bool ambiguousFit(const RegistrationResult& result, const ConfidenceConfig& config) {
+  return result.fitCheck->runnerUpFitness / result.fitCheck->fitness >= config.ambiguousFitRatio &&
+         !decisiveSupport(result, config);
+}
 }  // namespace
 
 std::string ambiguityWarning(const RegistrationResult& result, const std::optional<PoseAmbiguity>& ambiguity,
                              const ConfidenceConfig& config) {
   if (judgedByFits(result)) {
     const double ratio = result.fitCheck->runnerUpFitness / result.fitCheck->fitness;
-    if (ratio < config.ambiguousFitRatio) return {};
+    if (!ambiguousFit(result, config)) return {};
     return "ambiguous: a clearly different pose fits the clouds " + percent(ratio) +
            " as well as the chosen one \u2014 repeated structure, or a slide along a wall?";
   }
@@ -167,7 +182,7 @@ Confidence estimateConfidence(const RegistrationResult& result,
   if (judgedByFits(result)) {
     // The clouds themselves judged the candidates: that outranks the hypotheses' votes.
     out.runnerUpRatio = result.fitCheck->runnerUpFitness / result.fitCheck->fitness;
-    ambiguous = *out.runnerUpRatio >= config.ambiguousFitRatio;
+    ambiguous = ambiguousFit(result, config);
   } else if (ambiguity && ambiguity->runnerUpCluster >= 0) {
     out.runnerUpRatio = ambiguity->ratio;
   } else if (ambiguity && ambiguity->winnerCluster >= 0) {
@@ -200,6 +215,10 @@ Confidence estimateConfidence(const RegistrationResult& result,
   out.summary = toString(out.level);
   if (out.runnerUpRatio) {
     out.summary += (result.fitCheck ? ": runner-up fit " : ": runner-up ") + percent(*out.runnerUpRatio);
+    if (result.fitCheck && result.pick) {
+      out.summary += " \u00b7 support " + std::to_string(result.pick->support) + " vs " +
+                     std::to_string(result.pick->runnerUpSupport);
+    }
   }
   out.summary += (out.runnerUpRatio ? " \u00b7 inliers " : ": inliers ") +
                  (out.inlierRatio ? percent(*out.inlierRatio) + " " : std::string()) + "(" +

@@ -96,6 +96,11 @@ std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& o
       << ", \"distinct_poses\": " << r.fitCheck->distinctPoses << ", \"distance_m\": " << num(r.fitCheck->distance)
       << ", \"runner_up_hypothesis\": " << r.fitCheck->runnerUpHypothesis << "}";
   }
+  if (r.pick) {
+    o << ",\n  \"pick\": {\"engine\": " << quoted(r.pick->engine) << ", \"runner_up_engine\": "
+      << (r.pick->runnerUpEngine.empty() ? std::string("null") : quoted(r.pick->runnerUpEngine))
+      << ", \"support\": " << r.pick->support << ", \"runner_up_support\": " << r.pick->runnerUpSupport << "}";
+  }
   o
     << ",\n  \"total_seconds\": " << num(r.totalSeconds()) << ",\n  \"timings\": {";
   for (std::size_t i = 0; i < r.timings.size(); ++i) {

@@ -126,7 +126,7 @@ void buildRegistrationMenu(MainWindow& window) {
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&Registration"));
   new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &auto (PARE-Net + FPFH)"),
                                        QStringLiteral("actionRunAuto"),
-                                       QKeySequence(QStringLiteral("Ctrl+Shift+A"))),
+                                       QKeySequence(QStringLiteral("Ctrl+R"))),
                             window, QStringLiteral("auto"));
   new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &PARE-Net"),
                                        QStringLiteral("actionRunParenet"),
@@ -134,7 +134,7 @@ void buildRegistrationMenu(MainWindow& window) {
                             window, QStringLiteral("parenet"));
   new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &FPFH + RANSAC"),
                                        QStringLiteral("actionRunFpfh"),
-                                       QKeySequence(QStringLiteral("Ctrl+R"))),
+                                       QKeySequence(QStringLiteral("Ctrl+Shift+F"))),
                             window, QStringLiteral("fpfh"));
   new RunRegistrationAction(*addAction(menu, QStringLiteral("Refine with &ICP"),
                                        QStringLiteral("actionRunIcp"),

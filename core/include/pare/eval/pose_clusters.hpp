@@ -73,6 +73,12 @@ struct ConfidenceConfig {
   /// With a fit check (RegistrationResult::fitCheck) the runner-up ratio is that of the fits,
   /// and at or above this it is Low: a clearly different pose fits the clouds nearly as well.
   double ambiguousFitRatio = 0.8;
+  /// With the auto engine's support counts (RegistrationResult::pick) a close or better fit of a
+  /// clearly different pose is outvoted, and the result is Medium rather than Low, when the chosen
+  /// pose explains at least decisiveSupport FPFH feature matches and decisiveSupportRatio times
+  /// as many as any clearly different candidate.
+  std::size_t decisiveSupport = 12;
+  double decisiveSupportRatio = 2.0;
 };
 
 /// @brief The warning for a result: from its fit check when it has one (a clearly different pose

@@ -58,8 +58,6 @@ struct StageTiming {
   double seconds = 0.0;
 };
 
-/// @brief Everything an engine knows about one registration. Fields an engine has no notion of
-///        stay empty (ICP has no superpoints); the GUI hides those layers.
 /// @brief What a pose verification (PARE-Net: ParenetEngineConfig::verifyWithIcp) measured:
 ///        each candidate refined by ICP and scored by the fraction of the source that then lies
 ///        within @p distance of the target.
@@ -72,6 +70,17 @@ struct PoseFitCheck {
   int runnerUpHypothesis = -1;   ///< index into hypotheses of the start refined into the runner-up
                                  ///< pose (else the hypothesis nearest to it); -1 when there is none
 };
+
+/// @brief How the auto engine chose between its engines' candidates: whose won, and by what margin.
+struct EnginePick {
+  std::string engine;          ///< whose candidate became the chosen pose ("parenet", "fpfh")
+  std::string runnerUpEngine;  ///< whose candidate became the fit check's runner-up; "" when none
+  std::size_t support = 0;     ///< FPFH feature matches the chosen pose explains
+  std::size_t runnerUpSupport = 0;  ///< the most that any clearly different candidate explains
+};
+
+/// @brief Everything an engine knows about one registration. Fields an engine has no notion of
+///        stay empty (ICP has no superpoints); the GUI hides those layers.
 
 struct RegistrationResult {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  ///< winning, refined
@@ -92,6 +101,7 @@ struct RegistrationResult {
   std::size_t numHypothesesScored = 0; ///< how many the engine scored in total
   int winningHypothesis = -1;          ///< index into hypotheses, or -1
   std::optional<PoseFitCheck> fitCheck;  ///< set when the engine verified poses on the clouds
+  std::optional<EnginePick> pick;        ///< set when the auto engine chose between engines
 
   std::vector<StageTiming> timings;                          ///< in execution order
   std::vector<std::pair<std::string, std::size_t>> sizes;    ///< e.g. {"source points", 15953}

@@ -29,7 +29,9 @@ struct AutoEngineConfig {
 ///        voxel and returns the refined pose that most FPFH feature matches support (ties: the
 ///        better fit). The result pools both engines'
 ///        point matches and hypotheses (Hypothesis::engine says whose), names the winning
-///        engine and the margin in its notes, and carries the fit check the confidence reads.
+///        engine and the margin in its notes and in RegistrationResult::pick, and carries the
+///        fit check the confidence reads. FPFH runs first, then the network: each already
+///        uses every core, so running them side by side gains next to nothing.
 ///        Outside the model's room scale it is FPFH alone, with a note.
 class AutoEngine final : public Engine {
 public:
