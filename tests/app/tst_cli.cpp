@@ -48,6 +48,7 @@ private Q_SLOTS:
   void evalWithoutPairsGivesExit2();
   void bundledModelAndDefaultEngine();
   void defaultEngineFollowsTheScale();
+  void benchCancelsAndNamesTheBaseline();
   void trainStopsCleanlyOnSignal_data();
   void trainStopsCleanlyOnSignal();
 };
@@ -313,6 +314,27 @@ void TestCli::defaultEngineFollowsTheScale() {
   QVERIFY2(QRegularExpression("note: auto: (parenet|fpfh)'s candidate won").match(r.out).hasMatch(), qPrintable(r.out));
   QVERIFY2(field(r.out, "RE") < 5.0 && field(r.out, "TE") < 0.2, qPrintable(r.out));
 #endif
+}
+
+void TestCli::benchCancelsAndNamesTheBaseline() {
+  // --cancel-after 0: the run must stop at its first progress report and say how long that took.
+  // Without Open3D the baseline line must say so, not fail or print a ratio.
+  PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
+  const QString pair = demo("src.npy") + ":" + demo("ref.npy");
+  Run r = runPare({"bench", pair, "--engine", "fpfh", "--cancel-after", "0"});
+  QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+  QVERIFY2(r.out.contains("status cancelled"), qPrintable(r.out));
+  QVERIFY2(QRegularExpression("cancel asked at 0.000 s \\(after stage ''\\), seen in '[a-z ]+', run returned [0-9.]+ s "
+                              "later \\(cancelled\\)")
+               .match(r.out)
+               .hasMatch(),
+           qPrintable(r.out));
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("PARE_PYTHON", "/nonexistent/python3");
+  r = runPare({"bench", pair, "--engine", "fpfh"}, env);
+  QVERIFY2(r.exitCode == 0 && r.out.contains("status ok"), qPrintable(r.out + r.err));
+  QVERIFY2(r.out.contains("open3d   baseline not run: no Open3D for /nonexistent/python3"), qPrintable(r.out));
+  QVERIFY2(!r.out.contains("x\n"), qPrintable(r.out));
 }
 
 void TestCli::trainStopsCleanlyOnSignal_data() {
