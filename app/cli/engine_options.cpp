@@ -21,6 +21,7 @@ void addEngineOptions(ArgSpec& spec) {
   }
   spec.flags.insert("--no-mutual");
   spec.flags.insert("--no-icp");
+  spec.flags.insert("--all-placements");
 }
 
 namespace {
@@ -83,7 +84,9 @@ std::string engineOptionsHelp() {
          "                       best distinct hypotheses (default " + p.verifyStarts + ")\n"
          "  --grid-placements K  parenet: run the network on K placements of its voxel grids (1-8) and\n"
          "                       keep the pose the most pooled point matches support; 1 = the\n"
-         "                       reference's grids only (default " + p.gridPlacements + "; costs K runs)\n"
+         "                       reference's grids only (default " + p.gridPlacements + "; costs up to K runs:\n"
+         "                       it stops once two placements agree and lead every other pose 2:1)\n"
+         "  --all-placements     parenet: run all K placements, no early stop\n"
          "  --icp-method M       point-to-point | point-to-plane | gicp (default " +
          toString(i.method) + ")\n"
          "  --max-distance M     icp: max correspondence distance (default " +
@@ -131,6 +134,7 @@ ParenetEngineConfig parenetEngineConfig(const Args& args) {
     }
     c.gridPlacements = static_cast<int>(*v);
   }
+  if (args.flag("--all-placements")) c.earlyExitMargin = 0.0;
   return c;
 }
 

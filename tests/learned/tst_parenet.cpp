@@ -6,12 +6,15 @@
 
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
+#include <pare/io/transform_io.hpp>
 #include <pare/learned/parenet.hpp>
 #include <pare/registration/consensus.hpp>
+#include <pare/resources.hpp>
 
 #include <QTemporaryDir>
 
 #include <torch/serialize.h>
+#include <algorithm>
 #include <limits>
 #include <fstream>
 #include <tuple>
@@ -78,6 +81,7 @@ private Q_SLOTS:
   void objectTooSmallForTheModelIsAClearError();
   void verificationNamesItsRunnerUp();
   void gridConsensusPicksByPooledSupport();
+  void gridConsensusStopsOnceTwoAgree();
   void gridPlacementsOutOfRangeAreRefused();
 };
 
@@ -377,7 +381,10 @@ void TestParenet::gridConsensusPicksByPooledSupport() {
   QVERIFY(alone[1].targetSuperpoints != alone[2].targetSuperpoints);
   ec.firstGridPlacement = 0;
   ec.gridPlacements = 3;
+  ec.earlyExitMargin = 0.0;  // all three, to compare with the three runs alone
   const RegistrationResult r = ParenetEngine(model, ec).run(input);
+  QVERIFY(std::find(r.sizes.begin(), r.sizes.end(), std::pair<std::string, std::size_t>("grid placements run", 3)) !=
+          r.sizes.end());
   const PooledSupport expected = pooledSupport(alone, ec.consensusRadius);
   QVERIFY(expected.best >= 0);
   qInfo("pooled support of placements 0-2: %zu %zu %zu of %zu; placement %d wins", expected.support[0], expected.support[1],
@@ -403,6 +410,29 @@ void TestParenet::gridConsensusPicksByPooledSupport() {
   for (const RegistrationResult& a : alone) backbone += seconds(a, "backbone");
   QVERIFY2(seconds(r, "backbone") > 0.33 * backbone && seconds(r, "backbone") < 3.0 * backbone,
            qPrintable(QStringLiteral("consensus backbone %1 s, three runs alone %2 s").arg(seconds(r, "backbone")).arg(backbone)));
+}
+
+void TestParenet::gridConsensusStopsOnceTwoAgree() {
+  // The bundled model on the bundled pair: the first placements agree on the right pose, far
+  // ahead of any other, so the consensus of 8 stops early, says so, and keeps that pose.
+  const auto file = defaultIndoorModelFile(test::resourcesDir());
+  if (file.empty()) QSKIP("no bundled model in resources/models");
+  const auto dir = test::resourcesDir() / "sample";
+  const RegistrationInput input(std::make_shared<PointCloud>(io::readCloud((dir / "src.npy").string())),
+                                std::make_shared<PointCloud>(io::readCloud((dir / "ref.npy").string())));
+  const ParenetEngineConfig ec;
+  QCOMPARE(ec.gridPlacements, 8);
+  const RegistrationResult r = ParenetEngine(loadParenetModel(file), ec).run(input);
+  QCOMPARE(r.status, RegistrationStatus::Ok);
+  PARE_EXPECT_POSE_NEAR(io::readTransform(dir / "gt.npy"), r.T_target_source, 3.0, 0.1);
+  std::size_t used = 0;
+  for (const auto& [name, n] : r.sizes) if (name == "grid placements run") used = n;
+  qInfo("grid placements run: %zu of 8", used);
+  QVERIFY2(used >= 2 && used < 8, qPrintable(QString::number(used)));
+  const bool noted = std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) {
+    return n.rfind("grid consensus stopped after " + std::to_string(used) + " of 8 placements", 0) == 0;
+  });
+  QVERIFY(noted);
 }
 
 void TestParenet::gridPlacementsOutOfRangeAreRefused() {

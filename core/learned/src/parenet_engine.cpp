@@ -237,6 +237,34 @@ ParenetEngine::ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetE
   configureTorchThreads(config_.numThreads);
 }
 
+namespace {
+
+/// How the runs so far agree: the pooled pick, how many runs reach its pose (as close as two
+/// distinct candidates may be) and the best pooled support of a clearly different run pose.
+struct Agreement {
+  PooledSupport pooled;
+  std::size_t best = 0;
+  int agreeing = 0;
+  std::size_t rival = 0;
+  std::vector<bool> same;  ///< per run: reaches the pick's pose
+};
+
+Agreement agreement(const std::vector<RegistrationResult>& runs, double radius, double v0) {
+  Agreement a;
+  a.pooled = pooledSupport(runs, radius);
+  a.best = static_cast<std::size_t>(std::max(a.pooled.best, 0));  // no pose at all: the first run says why
+  const Eigen::Isometry3d& T = runs[a.best].T_target_source;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const bool ok = runs[k].status == RegistrationStatus::Ok;
+    a.same.push_back(ok && posesWithin(runs[k].T_target_source, T, kDistinctDeg, kDistinctVoxels * v0));
+    a.agreeing += a.same.back();
+    if (ok && !a.same.back()) a.rival = std::max(a.rival, a.pooled.support[k]);
+  }
+  return a;
+}
+
+}  // namespace
+
 RegistrationResult ParenetEngine::run(const RegistrationInput& input, const ProgressFn& progressFn) const {
   validateInput(input);
   const int K = config_.gridPlacements;
@@ -247,6 +275,8 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     if (first > 0) r.notes.push_back("grid placement " + std::to_string(first) + " alone");
     return r;
   }
+  const double v0 = model_->net->config.initVoxelSize;
+  bool stoppedEarly = false;
   std::vector<RegistrationResult> runs;
   std::vector<int> placementOf;  // runs skip a placement whose grids leave too few superpoints
   std::vector<std::string> skipped;
@@ -264,27 +294,32 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
       continue;
     }
     if (runs.back().status == RegistrationStatus::Cancelled) return runs.back();
+    if (config_.earlyExitMargin > 0.0 && runs.size() >= 2 && i + 1 < K) {
+      const Agreement a = agreement(runs, config_.consensusRadius, v0);
+      const double lead = static_cast<double>(a.pooled.support[a.best]);
+      if (a.agreeing >= 2 && lead >= config_.earlyExitMargin * static_cast<double>(a.rival) && lead > 0.0) {
+        stoppedEarly = true;
+        break;
+      }
+    }
   }
   // Pool the point matches of every run; each run's pose is scored by the pooled matches it fits.
   const auto tPick = Clock::now();
-  const PooledSupport pooled = pooledSupport(runs, config_.consensusRadius);
-  const int best = std::max(pooled.best, 0);  // no run found a pose: the first placement's result says why
+  const Agreement a = agreement(runs, config_.consensusRadius, v0);
+  const PooledSupport& pooled = a.pooled;
+  const std::size_t best = a.best;
   const std::vector<std::size_t>& support = pooled.support;
-  const double v0 = model_->net->config.initVoxelSize;
-  RegistrationResult r = runs[static_cast<std::size_t>(best)];
-  // Every run's support, and how many agree with the winner (as close as two distinct candidates may be).
+  RegistrationResult r = runs[best];
+  // Every run's support, and how many agree with the winner.
   std::string perRun;
-  int agreeing = 0;
-  std::size_t rival = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const bool ok = runs[k].status == RegistrationStatus::Ok;
-    const bool same = ok && posesWithin(runs[k].T_target_source, r.T_target_source, kDistinctDeg, kDistinctVoxels * v0);
-    agreeing += same;
-    if (ok && !same) rival = std::max(rival, support[k]);
     perRun += (k ? ", " : "") + std::to_string(placementOf[k]) + ": " +
-              (ok ? std::to_string(support[k]) + (same ? "*" : "") : std::string("no pose"));
+              (ok ? std::to_string(support[k]) + (a.same[k] ? "*" : "") : std::string("no pose"));
   }
-  const int winner = placementOf[static_cast<std::size_t>(best)];
+  const int agreeing = a.agreeing;
+  const std::size_t rival = a.rival;
+  const int winner = placementOf[best];
   char where[96] = "the reference's grids";
   if (winner > 0) {
     std::snprintf(where, sizeof where, "grids shared by all levels, %.3g m below the minimum corners",
@@ -294,9 +329,20 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   std::snprintf(note, sizeof note,
                 "grid consensus over %zu placements: placement %d (%s) wins with %zu of %zu pooled point matches "
                 "within %.3g m; %d of %zu placements reach its pose; the best clearly different pose has %zu",
-                runs.size(), winner, where, support[static_cast<std::size_t>(best)], pooled.pooled,
-                config_.consensusRadius, agreeing, runs.size(), rival);
+                runs.size(), winner, where, support[best], pooled.pooled, config_.consensusRadius, agreeing,
+                runs.size(), rival);
   r.notes.emplace_back(note);
+  if (stoppedEarly) {
+    char lead[96] = "and no clearly different pose";
+    if (rival > 0) {
+      std::snprintf(lead, sizeof lead, "with %.3g times the pooled support of any clearly different pose",
+                    static_cast<double>(support[best]) / static_cast<double>(rival));
+    }
+    std::snprintf(note, sizeof note, "grid consensus stopped after %zu of %d placements: %d agree, %s (%.3g asked)",
+                  runs.size(), K, agreeing, lead, config_.earlyExitMargin);
+    r.notes.emplace_back(note);
+  }
+  r.sizes.emplace_back("grid placements run", runs.size());
   r.notes.push_back("grid consensus support per placement (* = the chosen pose): " + perRun);
   for (const std::string& s : skipped) r.notes.push_back("grid consensus skipped " + s);
   r.timings.clear();

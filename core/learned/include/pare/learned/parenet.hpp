@@ -101,14 +101,18 @@ struct ParenetEngineConfig {
   /// placement) are pooled, and the run whose pose has the most pooled matches within
   /// consensusRadius wins; its result is returned with a note of every run's support.
   /// 1 = the reference alone (the parity tests and the trainer's validation run that way).
-  /// Costs K times one run. Default 8: the shipped 5 cm model registers one real pair in 3 of 9
-  /// placements alone, and all seven real pairs, turned or not, with the consensus of 8
-  /// (resources/models/MODEL_CARD.md).
+  /// Costs up to K times one run (earlyExitMargin stops it sooner). Default 8: the shipped 5 cm
+  /// model registers one real pair in 3 of 9 placements alone, and all seven real pairs, turned
+  /// or not, with the consensus of 8 (resources/models/MODEL_CARD.md).
   int gridPlacements = 8;
   /// The placements run are firstGridPlacement ... firstGridPlacement + gridPlacements - 1
   /// (e.g. 3 with 1 placement: that placement alone, to inspect it).
   int firstGridPlacement = 0;
   double consensusRadius = 0.1;  ///< [m] a pooled match supports a pose within this distance
+  /// Early exit of the consensus: after each placement from the second on, stop when at least
+  /// two runs reach the pooled pick's pose and it has at least this many times the pooled
+  /// support of any clearly different run pose. 0 runs all gridPlacements.
+  double earlyExitMargin = 2.0;
   static constexpr int kMaxGridPlacements = 8;
   /// Shift of placement k (k >= 1), in input voxels; the first four are spread over the
   /// coarsest cell (8 voxels), the rest fill in between.
