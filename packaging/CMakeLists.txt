@@ -15,7 +15,9 @@ if(PARE_BUILD_GUI)
   install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/io.github.pareworkbench.Workbench.svg
           DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 endif()
+# The code's licence; resources/ keeps the licences of its data (resources/*/LICENSES).
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/pare-workbench)
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/pare-workbench RENAME copyright)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME pare-workbench)
@@ -24,6 +26,7 @@ set(CPACK_PACKAGE_VENDOR "PARE Workbench")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Align pairs of 3D scans: PARE-Net, FPFH + RANSAC and ICP, with a workbench to inspect them")
 set(CPACK_PACKAGE_DESCRIPTION
     "PARE Workbench registers two 3D scans with a learned engine (a LibTorch port of PARE-Net) or classical ones (FPFH + RANSAC, ICP), shows superpoints, matches and hypotheses, and exports aligned PLYs and transforms. Includes the pare command-line tool for batch registration, evaluation, benchmarks and training.")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGE_CONTACT "PARE Workbench developers <pare-workbench@localhost>")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)

@@ -2,6 +2,7 @@
 <component type="desktop-application">
   <id>io.github.pareworkbench.Workbench</id>
   <metadata_license>CC0-1.0</metadata_license>
+  <project_license>BSD-3-Clause</project_license>
   <name>PARE Workbench</name>
   <summary>Align pairs of 3D scans and see why a registration worked or failed</summary>
   <description>

@@ -10,10 +10,14 @@
 #include <pare/resources.hpp>
 #endif
 
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QRegularExpression>
 #include <QTemporaryDir>
 
+#include <cmath>
 #include <csignal>
 #include <fstream>
 
@@ -92,7 +96,23 @@ void TestCli::registerDemoPairWritesOutputs() {
     const Eigen::Vector3d expected = T * src.points[i].cast<double>();
     QVERIFY((aligned.points[i].cast<double>() - expected).norm() < 1e-5);
   }
-  QVERIFY(QFile(json).size() > 100);
+  // The JSON parses and says what the run said: engine, status, the same pose, stage timings.
+  QFile jsonFile(json);
+  QVERIFY(jsonFile.open(QIODevice::ReadOnly));
+  QJsonParseError error;
+  const QJsonObject o = QJsonDocument::fromJson(jsonFile.readAll(), &error).object();
+  QVERIFY2(error.error == QJsonParseError::NoError, qPrintable(error.errorString()));
+  QCOMPARE(o["engine"].toString(), QString("fpfh"));
+  QCOMPARE(o["status"].toString(), QString("ok"));
+  const QJsonArray rows = o["T_target_source"].toArray();
+  QCOMPARE(rows.size(), 4);
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) QVERIFY(std::abs(rows[i].toArray()[j].toDouble() - T.matrix()(i, j)) < 1e-9);
+  }
+  QVERIFY(o["num_inliers"].toInt() > 0);
+  QVERIFY(o["timings"].toObject().contains("ransac"));
+  QVERIFY(o["total_seconds"].toDouble() > 0.0);
+  QVERIFY(!o.contains("pick"));  // a single engine chose nothing between engines
 }
 
 void TestCli::malformedInputGivesExit2_data() {
@@ -308,9 +328,17 @@ void TestCli::defaultEngineFollowsTheScale() {
   QVERIFY2(r.err.contains("superpoints") && r.err.contains("--engine fpfh"), qPrintable(r.err));
   // The room-scale demo pair runs both engines: no such note, and one saying whose candidate won.
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
-  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--quiet", "--gt", demo("gt.npy")});
+  QTemporaryDir out;
+  const QString json = out.filePath("r.json");
+  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--quiet", "--gt", demo("gt.npy"), "--json", json});
   QVERIFY2(r.exitCode == 0 && r.out.contains("engine: auto") && !r.out.contains("FPFH alone"),
            qPrintable(r.out + r.err));
+  QFile jsonFile(json);
+  QVERIFY(jsonFile.open(QIODevice::ReadOnly));
+  const QJsonObject pick = QJsonDocument::fromJson(jsonFile.readAll()).object()["pick"].toObject();
+  QVERIFY2(pick["engine"].toString() == "parenet" || pick["engine"].toString() == "fpfh",
+           qPrintable(pick["engine"].toString()));
+  QVERIFY(pick["support"].toInt() > pick["runner_up_support"].toInt());
   QVERIFY2(QRegularExpression("note: auto: (parenet|fpfh)'s candidate won").match(r.out).hasMatch(), qPrintable(r.out));
   QVERIFY2(field(r.out, "RE") < 5.0 && field(r.out, "TE") < 0.2, qPrintable(r.out));
 #endif

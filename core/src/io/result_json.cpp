@@ -18,7 +18,7 @@ std::string num(double v) {
   return buf;
 }
 
-std::string quoted(const std::string& s) {
+std::string jsonString(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
@@ -79,10 +79,10 @@ void writeLists(std::ostringstream& o, const RegistrationResult& r, const Result
 
 std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& opt) {
   std::ostringstream o;
-  o << "{\n  \"engine\": " << quoted(r.engine) << ",\n  \"status\": " << quoted(toString(r.status))
-    << ",\n  \"message\": " << quoted(r.message)
-    << ",\n  \"confidence\": " << quoted(eval::estimateConfidence(r).summary) << ",\n  \"notes\": [";
-  for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << quoted(r.notes[i]);
+  o << "{\n  \"engine\": " << jsonString(r.engine) << ",\n  \"status\": " << jsonString(toString(r.status))
+    << ",\n  \"message\": " << jsonString(r.message)
+    << ",\n  \"confidence\": " << jsonString(eval::estimateConfidence(r).summary) << ",\n  \"notes\": [";
+  for (std::size_t i = 0; i < r.notes.size(); ++i) o << (i ? ", " : "") << jsonString(r.notes[i]);
   o << "],\n  \"T_target_source\": "
     << matrix(r.T_target_source) << ",\n  \"num_inliers\": " << r.numInliers
     << ",\n  \"inlier_rmse\": " << num(r.inlierRmse) << ",\n  \"fitness\": " << num(r.fitness)
@@ -97,18 +97,18 @@ std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& o
       << ", \"runner_up_hypothesis\": " << r.fitCheck->runnerUpHypothesis << "}";
   }
   if (r.pick) {
-    o << ",\n  \"pick\": {\"engine\": " << quoted(r.pick->engine) << ", \"runner_up_engine\": "
-      << (r.pick->runnerUpEngine.empty() ? std::string("null") : quoted(r.pick->runnerUpEngine))
+    o << ",\n  \"pick\": {\"engine\": " << jsonString(r.pick->engine) << ", \"runner_up_engine\": "
+      << (r.pick->runnerUpEngine.empty() ? std::string("null") : jsonString(r.pick->runnerUpEngine))
       << ", \"support\": " << r.pick->support << ", \"runner_up_support\": " << r.pick->runnerUpSupport << "}";
   }
   o
     << ",\n  \"total_seconds\": " << num(r.totalSeconds()) << ",\n  \"timings\": {";
   for (std::size_t i = 0; i < r.timings.size(); ++i) {
-    o << (i ? ", " : "") << quoted(r.timings[i].stage) << ": " << num(r.timings[i].seconds);
+    o << (i ? ", " : "") << jsonString(r.timings[i].stage) << ": " << num(r.timings[i].seconds);
   }
   o << "},\n  \"sizes\": {";
   for (std::size_t i = 0; i < r.sizes.size(); ++i) {
-    o << (i ? ", " : "") << quoted(r.sizes[i].first) << ": " << r.sizes[i].second;
+    o << (i ? ", " : "") << jsonString(r.sizes[i].first) << ": " << r.sizes[i].second;
   }
   o << "}";
   const bool offset = !opt.sourceOrigin.isZero(0.0) || !opt.targetOrigin.isZero(0.0);
