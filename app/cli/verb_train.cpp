@@ -10,26 +10,8 @@
 #include <cstdio>
 #include <iostream>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 namespace pare::cli {
 namespace {
-
-/// A training step allocates and frees hundreds of tensors of up to tens of MB. With glibc's
-/// defaults every block above the (adaptive) mmap threshold is a fresh mmap that the kernel zeroes
-/// page by page, and the top of the heap is handed back after every step. Keeping freed memory in
-/// the heap instead (this process only; the peak stays what it was): 16 training steps at
-/// 3dmatch-5cm on 2 cores took 2.63-2.99 s per step in three runs without (mean 2.83) and
-/// 2.25-2.71 s in five runs with (mean 2.44; through mallopt or the MALLOC_*_ variables).
-void keepFreedTensorMemory() {
-#if defined(__GLIBC__)
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest glibc accepts; fixes it (no adaptation)
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 256 << 20);
-#endif
-}
 
 const char* kHelp =
     "usage: pare train --data DIR|PAIRS [DIR|PAIRS...] --out RUN_DIR [options]\n"
@@ -119,7 +101,6 @@ int runTrain(const std::vector<std::string>& argv) {
     std::cout << kHelp;
     return 0;
   }
-  keepFreedTensorMemory();
   TrainerConfig c;
   if (const auto d = args.value("--data")) c.data.emplace_back(*d);
   for (const auto& p : args.positional()) c.data.emplace_back(p);

@@ -17,10 +17,22 @@ namespace {
 
 /// Torch's own intra-op threads already cover the cores, and torch calls the BLAS from inside
 /// them. A threaded BLAS (Debian's libopenblas0-pthread, which the machine setup installs for its
-/// kernels) then starts its own pool on top: 4 threads on 2 cores, busy-waiting on each other.
-/// Measured on this machine (25 training steps at 3dmatch-5cm): 43.5 s with the OpenBLAS pool,
-/// 21.5 s with one BLAS thread, and the losses no longer depend on the BLAS thread count.
+/// kernels) then starts its own pool on top: twice as many threads as cores, busy-waiting on
+/// each other. With one BLAS thread the losses also stop depending on the BLAS thread count.
 /// Looked up at run time so that any BLAS links; an explicit OPENBLAS_NUM_THREADS is respected.
+/// Tensors are freed and reallocated every layer (and every training step). With glibc's
+/// defaults each block above the adaptive mmap threshold is a fresh mmap that the kernel zeroes
+/// page by page, and the heap top is handed back after every step. Serve blocks up to glibc's
+/// largest fixed threshold from the heap and keep freed memory there; larger tensors still come
+/// from mmap, and the peak stays what it was. The values are this process's only ones.
+void keepFreedTensorMemory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest glibc accepts; it also stops the adaptation
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+#endif
+}
+
 void useSingleThreadedBlas() {
   if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return;
   using SetThreads = void (*)(int);
@@ -32,11 +44,7 @@ void useSingleThreadedBlas() {
 int configureTorchThreads(int numThreads) {
   static std::once_flag once;
   std::call_once(once, [] {
-    // Tensors are freed and reallocated every layer; serve those up to glibc's largest mmap
-    // threshold (32 MiB) from the heap and keep freed memory there, instead of a fresh mmap (and
-    // its page faults) each time. Larger tensors still come from mmap.
-    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
-    mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+    keepFreedTensorMemory();
     useSingleThreadedBlas();
   });
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -392,9 +392,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     if (!monitor.empty()) evaluate(monitor, it, true);
   };
 
-  // Pairs of one step run in parallel, one torch thread each: two processes of one thread train
-  // ~1.4x more pairs per second on this 2-core machine than one process of two threads, whose
-  // intra-op parallelism is poor at these sizes. Worker 0 uses the model itself, the others
+  // Pairs of one step run in parallel, one torch thread each: that trains more pairs per second
+  // than one pair on every thread, whose intra-op parallelism is poor at these sizes. Worker 0 uses the model itself, the others
   // replicas that get its parameters and buffers before every step.
   const int workers = std::max(1, std::min(config.accumulate, threads));
   std::vector<std::shared_ptr<ParenetModel>> replicas;
