@@ -5,7 +5,7 @@
 
 #include <pare/engines/fpfh_ransac.hpp>
 #include <pare/error.hpp>
-#include <pare/eval/threedmatch.hpp>
+#include <pare/eval/pair_list.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/resources.hpp>
@@ -60,11 +60,8 @@ std::vector<io::PairEntry> collectPairs(const std::vector<std::string>& inputs) 
       e.target = in.substr(colon + 1);
       e.hasGroundTruth = false;
       pairs.push_back(e);
-    } else if (std::filesystem::is_directory(in)) {
-      const auto more = eval::benchmarkPairs(eval::readBenchmark(in), {});
-      pairs.insert(pairs.end(), more.begin(), more.end());
     } else {
-      const auto more = io::readPairsFile(in);
+      const auto more = eval::readPairList(in).pairs;
       pairs.insert(pairs.end(), more.begin(), more.end());
     }
   }

@@ -7,6 +7,7 @@
 
 #include <pare/error.hpp>
 #include <pare/eval/metrics.hpp>
+#include <pare/eval/pair_list.hpp>
 #include <pare/eval/threedmatch.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/io/atomic_file.hpp>
@@ -51,21 +52,12 @@ struct Job {
 
 Job loadJob(const fs::path& input, const Args& args) {
   Job job;
-  if (!fs::is_directory(input)) {
-    job.pairs = io::readPairsFile(input);
-    if (job.pairs.empty()) throw IoError(input, "no pairs in the file (only comments or blank lines)");
-    return job;
-  }
-  const auto scenes = eval::readBenchmark(input);
-  int missing = 0;
-  job.pairs = eval::benchmarkPairs(scenes, args.value("--fragments", ""), &missing);
-  for (const auto& s : scenes) {
+  const eval::PairList list = eval::readPairList(input, args.value("--fragments", ""));
+  job.pairs = list.pairs;
+  for (const auto& s : list.scenes) {
     for (const auto& [key, m] : s.gtInfo) job.info[{s.name, key}] = m;
   }
-  if (job.pairs.empty()) {
-    throw IoError(input, "no pair has its fragments (cloud_bin_N.*) beside gt.log or under --fragments");
-  }
-  if (missing > 0) std::fprintf(stderr, "pare eval: %d pairs skipped: fragments not found\n", missing);
+  if (list.missing > 0) std::fprintf(stderr, "pare eval: %d pairs skipped: fragments not found\n", list.missing);
   return job;
 }
 

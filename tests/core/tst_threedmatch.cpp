@@ -2,6 +2,7 @@
 // malformed records, and turning scenes into pairs with fragments found on disk.
 
 #include <pare/error.hpp>
+#include <pare/eval/pair_list.hpp>
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/pairs_file.hpp>
 
@@ -75,6 +76,7 @@ private Q_SLOTS:
   void findsFragments();
   void buildsBenchmarkPairs();
   void benchmarkPairsRoundTripThroughPairsFile();
+  void readPairListTakesEveryForm();
   void redkitchenPairsMatchTheSharedPairsFile();
 };
 
@@ -403,6 +405,43 @@ void TstThreeDMatch::benchmarkPairsRoundTripThroughPairsFile() {
     QCOMPARE(back[i].overlap, pairs[i].overlap);
     QCOMPARE(back[i].labels, pairs[i].labels);
     QVERIFY(back[i].T_target_source.isApprox(pairs[i].T_target_source, 1e-15));
+  }
+}
+
+void TstThreeDMatch::readPairListTakesEveryForm() {
+  // One reader for eval, bench and the workbench: a benchmark folder (fragments under a root), its
+  // gt.log, a pairs file; and clear errors for an empty file or a benchmark without fragments.
+  const fs::path mini = pare::test::testDataDir() / "eval/mini/3DMatch";
+  QTemporaryDir tmp;
+  const fs::path dir = tmpPath(tmp);
+  for (const char* f : {"cloud_bin_0.ply", "cloud_bin_1.ply", "cloud_bin_2.pcd"}) touch(dir / "scene-a" / f);
+  const pare::eval::PairList folder = pare::eval::readPairList(mini, dir);
+  QCOMPARE(folder.pairs.size(), std::size_t(3));
+  QCOMPARE(folder.missing, 1);  // scene-b's pair: no fragments
+  QCOMPARE(folder.scenes.size(), std::size_t(2));
+  pare::io::writePairsFile(dir / "pairs.txt", folder.pairs);
+  const pare::eval::PairList file = pare::eval::readPairList(dir / "pairs.txt");
+  QCOMPARE(file.pairs.size(), std::size_t(3));
+  QVERIFY(file.scenes.empty());
+  QCOMPARE(file.pairs[2].source, folder.pairs[2].source);
+  // A scene's gt.log names its folder; fragments beside it.
+  for (const char* f : {"gt.log", "cloud_bin_0.ply", "cloud_bin_3.ply"}) {
+    fs::create_directories(dir / "b");
+    fs::copy_file(std::string(f) == "gt.log" ? mini / "scene-b" / f : dir / "scene-a" / "cloud_bin_0.ply", dir / "b" / f);
+  }
+  QCOMPARE(pare::eval::readPairList(dir / "b" / "gt.log").pairs.size(), std::size_t(1));
+  writeText(dir / "empty.txt", "# only a comment\n\n");
+  try {
+    (void)pare::eval::readPairList(dir / "empty.txt");
+    QFAIL("an empty pairs file was accepted");
+  } catch (const pare::IoError& e) {
+    QVERIFY2(std::string(e.what()).find("empty.txt") != std::string::npos && std::string(e.what()).find("no pairs") != std::string::npos, e.what());
+  }
+  try {
+    (void)pare::eval::readPairList(mini);  // no fragments beside gt.log
+    QFAIL("a benchmark without fragments was accepted");
+  } catch (const pare::IoError& e) {
+    QVERIFY2(std::string(e.what()).find("missing") != std::string::npos, e.what());
   }
 }
 

@@ -1,7 +1,7 @@
 #include <pare/widgets/main_window.hpp>
 
 #include <pare/error.hpp>
-#include <pare/eval/threedmatch.hpp>
+#include <pare/eval/pair_list.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/registration_controller.hpp>
 #include <pare/widgets/scene_binder.hpp>
@@ -157,23 +157,7 @@ bool MainWindow::openWorkspace(const QString& path) {
 }
 
 std::vector<io::PairEntry> MainWindow::readPairList(const QString& path) {
-  const std::filesystem::path file(path.toStdString());
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec) || file.filename() == "gt.log") {
-    const std::filesystem::path folder = std::filesystem::is_directory(file, ec) ? file : file.parent_path();
-    int missing = 0;
-    auto pairs = eval::benchmarkPairs(eval::readBenchmark(folder), {}, &missing);
-    if (pairs.empty()) {
-      throw IoError(folder, "no pair of this benchmark has its fragments beside gt.log (" +
-                                std::to_string(missing) + " missing)");
-    }
-    return pairs;
-  }
-  auto pairs = io::readPairsFile(file);
-  if (pairs.empty()) {
-    throw IoError(file, "the pairs file lists no pair");
-  }
-  return pairs;
+  return eval::readPairList(std::filesystem::path(path.toStdString())).pairs;
 }
 
 bool MainWindow::openPair(const io::PairEntry& pair) {
