@@ -92,7 +92,7 @@ background=(
 # at a time. The second five (other seeds, twice as many pairs) make the views 19 % of the draws
 # with distinct views rather than repeats. In training from step 14 181 (19 %; 42 % from 15 291
 # to 15 981): the real pairs' IR stayed where it was (means 8.5-9.0 %), and 300 steps on the views
-# alone lowered it (training/README.md, session 16). Kept at 19 % as real geometry in the mix.
+# alone lowered it (docs/training-notes.md, session 16). Kept at 19 % as real geometry in the mix.
 views=("home_at-2.ply 600 11 real-ha2" "home_at-38.ply 600 12 real-ha38" "home_at-41.ply 600 13 real-ha41"
        "hotel3-8.ply 600 14 real-h3-8" "hotel3-15.ply 600 15 real-h3-15"
        "home_at-2.ply 1200 21 real-ha2-b" "home_at-38.ply 1200 22 real-ha38-b" "home_at-41.ply 1200 23 real-ha41-b"
@@ -154,7 +154,7 @@ fi
 # training loss means had flattened: coarse 0.849 -> 0.845 over steps 8 171-10 270), then 5e-5 from
 # step 16 210 (session 17: from the same average and on the same 1 200 pairs, 3e-5 gave a lower
 # training loss than 1.25e-4 from the first 300 pairs on, and twice the updates per pair did not
-# help; training/README.md). The LR printed is this x0.95 per --epoch, counted from the run's start.
+# help; docs/training-notes.md). The LR printed is this x0.95 per --epoch, counted from the run's start.
 # --random-grids 0.5 (session 19 on): half the clouds get nested grids at a random origin, as the
 # engine's grid placements run them (where the grid falls decided the hard real pairs).
 exec nice -n 3 "$pare" train --config 3dmatch-5cm "${data[@]}" "${init[@]}" --out "$run" \
