@@ -13,13 +13,7 @@ namespace {
 using namespace detail;
 namespace fs = std::filesystem;
 
-struct NpyHeader {
-  char kind = 'f';  ///< 'f', 'i' or 'u'
-  std::size_t itemSize = 8;
-  bool swap = false;
-  bool fortran = false;
-  std::vector<std::size_t> shape;
-};
+using NpyHeader = NpyLayout;
 
 /// The text after `'key':` in the header dict, or an empty view.
 std::string_view dictValue(std::string_view dict, std::string_view key) {
@@ -43,11 +37,11 @@ void parseDescr(const fs::path& file, std::string_view value, NpyHeader& h) {
   std::uint64_t size = 0;
   const bool ok = descr.size() >= 3 &&
                   std::string_view("<>|=").find(descr[0]) != std::string_view::npos &&
-                  std::string_view("fiu").find(descr[1]) != std::string_view::npos &&
+                  std::string_view("fiub").find(descr[1]) != std::string_view::npos &&
                   parseUnsigned(descr.substr(2), size);
-  const bool okSize =
-      descr.size() >= 3 && (descr[1] == 'f' ? (size == 4 || size == 8)
-                                            : (size == 1 || size == 2 || size == 4 || size == 8));
+  const bool okSize = descr.size() >= 3 && (descr[1] == 'f'   ? (size == 4 || size == 8)
+                                            : descr[1] == 'b' ? size == 1
+                                                              : (size == 1 || size == 2 || size == 4 || size == 8));
   if (!ok || !okSize)
     throw IoError(file, "unsupported .npy dtype " + detail::quoted(descr) + " (need <f4 or <f8)");
   h.kind = descr[1];
@@ -81,17 +75,11 @@ NpyHeader parseNpyHeader(const fs::path& file, std::string_view dict) {
   parseDescr(file, dictValue(dict, "descr"), h);
   const std::string_view order = dictValue(dict, "fortran_order");
   if (order.substr(0, 4) == "True") {
-    h.fortran = true;
+    throw IoError(file, "Fortran-order .npy arrays are not supported (need C order)");
   } else if (order.substr(0, 5) != "False") {
     throw IoError(file, "malformed .npy header (fortran_order)");
   }
-  if (h.fortran) throw IoError(file, "Fortran-order .npy arrays are not supported (need C order)");
   parseShape(file, dictValue(dict, "shape"), h);
-  if (h.shape.empty()) throw IoError(file, "0-dimensional .npy array (need 1-D or 2-D)");
-  if (h.shape.size() > 2) {
-    throw IoError(file, "unsupported .npy array with " + std::to_string(h.shape.size()) +
-                            " dimensions (need 1-D or 2-D)");
-  }
   return h;
 }
 
@@ -123,8 +111,7 @@ std::string shapeText(const std::vector<std::size_t>& shape) {
 
 }  // namespace
 
-NpyArray readNpy(const fs::path& file) {
-  const std::string bytes = readFileBytes(file);
+NpyLayout parseNpyLayout(const fs::path& file, std::string_view bytes) {
   if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) {
     throw IoError(file, "not a .npy file (bad magic)");
   }
@@ -139,8 +126,8 @@ NpyArray readNpy(const fs::path& file) {
   const std::size_t dataOffset = 8 + lengthBytes + headerLength;
   if (headerLength > bytes.size() || dataOffset > bytes.size())
     throw IoError(file, "truncated .npy header");
-  const NpyHeader h =
-      parseNpyHeader(file, std::string_view(bytes).substr(8 + lengthBytes, headerLength));
+  NpyLayout h = parseNpyHeader(file, bytes.substr(8 + lengthBytes, headerLength));
+  h.dataOffset = dataOffset;
   std::size_t count = 1;
   for (const std::size_t n : h.shape) {
     const bool overflows = n != 0 && count > std::numeric_limits<std::size_t>::max() / n;
@@ -151,11 +138,24 @@ NpyArray readNpy(const fs::path& file) {
     throw IoError(file, "truncated data: shape " + shapeText(h.shape) + " needs more than the " +
                             std::to_string(avail) + " bytes that follow the header");
   }
+  return h;
+}
+
+NpyArray readNpy(const fs::path& file) {
+  const std::string bytes = readFileBytes(file);
+  const NpyLayout h = parseNpyLayout(file, bytes);
+  if (h.shape.empty()) throw IoError(file, "0-dimensional .npy array (need 1-D or 2-D)");
+  if (h.shape.size() > 2) {
+    throw IoError(file, "unsupported .npy array with " + std::to_string(h.shape.size()) +
+                            " dimensions (need 1-D or 2-D)");
+  }
+  std::size_t count = 1;
+  for (const std::size_t n : h.shape) count *= n;
   NpyArray array;
   array.shape = h.shape;
-  array.kind = h.kind;
+  array.kind = h.kind == 'b' ? 'u' : h.kind;
   array.data.resize(count);
-  const char* p = bytes.data() + dataOffset;
+  const char* p = bytes.data() + h.dataOffset;
   for (std::size_t i = 0; i < count; ++i) array.data[i] = npyValue(p + i * h.itemSize, h);
   return array;
 }
