@@ -3,7 +3,7 @@ file(GLOB pare_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c
                                              ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.hpp)
 add_executable(pare ${pare_cli_sources})
 pare_set_target_defaults(pare)
-target_link_libraries(pare PRIVATE pare_core)
+target_link_libraries(pare PRIVATE pare_core pare_sim)
 target_compile_definitions(pare PRIVATE PARE_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 if(PARE_WITH_TORCH AND EXISTS ${PROJECT_SOURCE_DIR}/core/learned/src/parenet_engine.cpp)
   target_link_libraries(pare PRIVATE pare_learned)

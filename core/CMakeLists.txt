@@ -1,7 +1,13 @@
 # pare_core: clouds, IO, geometry, classical engines, metrics. Eigen PUBLIC, PCL PRIVATE.
-# No Qt, no VTK, no torch.
+# No Qt, no VTK, no torch. The scan simulator (src/sim, include/pare/sim) is its own library,
+# pare_sim, below: only `pare sim` and its tests use it.
 file(GLOB_RECURSE pare_core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB_RECURSE pare_core_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp)
+file(GLOB_RECURSE pare_sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp
+                                                     ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.hpp)
+file(GLOB_RECURSE pare_sim_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/pare/sim/*.hpp)
+list(REMOVE_ITEM pare_core_sources ${pare_sim_sources})
+list(REMOVE_ITEM pare_core_headers ${pare_sim_headers})
 
 add_library(pare_core STATIC ${pare_core_sources} ${pare_core_headers})
 pare_set_target_defaults(pare_core)
@@ -12,3 +18,9 @@ target_link_libraries(pare_core PUBLIC Eigen3::Eigen
 target_include_directories(pare_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pare_core PRIVATE ${PCL_DEFINITIONS})
 set_target_properties(pare_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# pare_sim: simulated rooms, depth scans and partial views for training data (`pare sim`).
+add_library(pare_sim STATIC ${pare_sim_sources} ${pare_sim_headers})
+pare_set_target_defaults(pare_sim)
+target_include_directories(pare_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pare_sim PUBLIC pare_core PRIVATE OpenMP::OpenMP_CXX)

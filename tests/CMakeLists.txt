@@ -54,6 +54,11 @@ foreach(name tst_cli tst_hostile_inputs)
   endif()
 endforeach()
 
+# The simulator is its own library.
+if(TARGET tst_scan_sim)
+  target_link_libraries(tst_scan_sim PRIVATE pare_sim)
+endif()
+
 # The ICP test compares our wrapper with PCL's ICP called directly.
 if(TARGET tst_icp)
   target_link_libraries(tst_icp PRIVATE ${PCL_LIBRARIES})
