@@ -2,7 +2,7 @@
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/transform_io.hpp>
 
-#include "io/io_detail.hpp"
+#include "io/text_input.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,7 +1,7 @@
 // Format dispatch for point-cloud files.
 
 #include <pare/io/cloud_io.hpp>
-#include "io_detail.hpp"
+#include "text_input.hpp"
 
 namespace pare::io {
 

@@ -1,7 +1,9 @@
 // KITTI velodyne scans (.bin): float32 x y z reflectance per point, little-endian, no header.
 
 #include <pare/io/cloud_io.hpp>
-#include "io_detail.hpp"
+#include "text_input.hpp"
+#include "cloud_builder.hpp"
+#include "byte_order.hpp"
 
 namespace pare::io {
 

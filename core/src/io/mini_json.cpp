@@ -1,7 +1,7 @@
 #include "mini_json.hpp"
 #include <algorithm>
 #include <cctype>
-#include "io_detail.hpp"
+#include "text_input.hpp"
 
 namespace pare::io::detail {
 

@@ -4,7 +4,9 @@
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
 #include <limits>
-#include "io_detail.hpp"
+#include "text_input.hpp"
+#include "cloud_builder.hpp"
+#include "byte_order.hpp"
 
 namespace pare::io {
 

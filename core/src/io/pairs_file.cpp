@@ -3,7 +3,7 @@
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 
-#include "io/io_detail.hpp"
+#include "io/text_input.hpp"
 
 #include <array>
 #include <charconv>

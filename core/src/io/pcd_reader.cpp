@@ -3,7 +3,9 @@
 #include <pare/io/cloud_io.hpp>
 #include <cctype>
 #include <limits>
-#include "io_detail.hpp"
+#include "text_input.hpp"
+#include "cloud_builder.hpp"
+#include "byte_order.hpp"
 #include "lzf.hpp"
 
 namespace pare::io {

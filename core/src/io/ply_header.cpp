@@ -1,4 +1,5 @@
-#include "io_detail.hpp"
+#include "text_input.hpp"
+#include "byte_order.hpp"
 #include "ply_format.hpp"
 
 namespace pare::io::detail {

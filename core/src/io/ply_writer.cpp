@@ -1,11 +1,12 @@
 // Binary little-endian PLY writing, through writeFileAtomically().
 
+#include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <algorithm>
 #include <ostream>
 #include <utility>
-#include "io_detail.hpp"
+#include "byte_order.hpp"
 
 namespace pare::io {
 

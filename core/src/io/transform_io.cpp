@@ -7,7 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <ostream>
-#include "io_detail.hpp"
+#include "text_input.hpp"
 #include "mini_json.hpp"
 
 namespace pare::io {

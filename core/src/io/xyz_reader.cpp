@@ -1,7 +1,8 @@
 // Delimited text clouds (.xyz .txt .csv .pts): one point a line, delimiter auto-detected.
 
 #include <pare/io/cloud_io.hpp>
-#include "io_detail.hpp"
+#include "text_input.hpp"
+#include "cloud_builder.hpp"
 
 #include <optional>
 
