@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 
 namespace pare {
@@ -276,7 +277,7 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     return r;
   }
   const double v0 = model_->net->config.initVoxelSize;
-  bool stoppedEarly = false;
+  std::optional<Agreement> early;  // set when the runs so far already decide
   std::vector<RegistrationResult> runs;
   std::vector<int> placementOf;  // runs skip a placement whose grids leave too few superpoints
   std::vector<std::string> skipped;
@@ -295,17 +296,17 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     }
     if (runs.back().status == RegistrationStatus::Cancelled) return runs.back();
     if (config_.earlyExitMargin > 0.0 && runs.size() >= 2 && i + 1 < K) {
-      const Agreement a = agreement(runs, config_.consensusRadius, v0);
+      Agreement a = agreement(runs, config_.consensusRadius, v0);
       const double lead = static_cast<double>(a.pooled.support[a.best]);
       if (a.agreeing >= 2 && lead >= config_.earlyExitMargin * static_cast<double>(a.rival) && lead > 0.0) {
-        stoppedEarly = true;
+        early = std::move(a);
         break;
       }
     }
   }
   // Pool the point matches of every run; each run's pose is scored by the pooled matches it fits.
   const auto tPick = Clock::now();
-  const Agreement a = agreement(runs, config_.consensusRadius, v0);
+  const Agreement a = early ? *early : agreement(runs, config_.consensusRadius, v0);
   const PooledSupport& pooled = a.pooled;
   const std::size_t best = a.best;
   const std::vector<std::size_t>& support = pooled.support;
@@ -332,7 +333,7 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
                 runs.size(), winner, where, support[best], pooled.pooled, config_.consensusRadius, agreeing,
                 runs.size(), rival);
   r.notes.emplace_back(note);
-  if (stoppedEarly) {
+  if (early) {
     char lead[96] = "and no clearly different pose";
     if (rival > 0) {
       std::snprintf(lead, sizeof lead, "with %.3g times the pooled support of any clearly different pose",
