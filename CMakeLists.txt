@@ -20,6 +20,7 @@ set(QT_NO_CREATE_VERSIONLESS_FUNCTIONS ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # header-only, PRIVATE to pare_core
 
 if(PARE_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)

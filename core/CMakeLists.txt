@@ -14,7 +14,7 @@ pare_set_target_defaults(pare_core)
 target_include_directories(pare_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pare_core PUBLIC Eigen3::Eigen
-                                PRIVATE OpenMP::OpenMP_CXX ${PCL_LIBRARIES})
+                                PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${PCL_LIBRARIES})
 target_include_directories(pare_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pare_core PRIVATE ${PCL_DEFINITIONS})
 set_target_properties(pare_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -76,3 +76,8 @@ if(PARE_WITH_TORCH)
                                                ${CMAKE_CURRENT_SOURCE_DIR}/learned)
   endforeach()
 endif()
+
+# The engine-catalogue test opens the (private) settings dialog.
+if(TARGET tst_engine_catalogue)
+  target_include_directories(tst_engine_catalogue PRIVATE ${PROJECT_SOURCE_DIR}/widgets/src)
+endif()

@@ -19,6 +19,7 @@ const char* kUsage =
     "  register SRC TGT   align one pair of clouds\n"
     "  eval PAIRS|DIR     evaluate an engine over a pairs file or a 3DMatch benchmark folder\n"
     "  bench PAIRS...     per-stage time and peak memory of engines on pairs\n"
+    "  engines            the engines and all their options (--json for tools)\n"
     "  model-info         PARE-Net parameter counts per module\n"
     "  convert-weights    reference (official) PARE-Net weights -> our model file\n"
     "  sim                synthetic training pairs with exact ground truth (ScanSim)\n"
@@ -30,6 +31,7 @@ int dispatch(const std::string& verb, const std::vector<std::string>& rest) {
   if (verb == "register") return pare::cli::runRegister(rest);
   if (verb == "eval") return pare::cli::runEval(rest);
   if (verb == "bench") return pare::cli::runBench(rest);
+  if (verb == "engines") return pare::cli::runEngines(rest);
   if (verb == "sim") return pare::cli::runSim(rest);
 #ifdef PARE_WITH_TORCH
   if (verb == "model-info") return pare::cli::runModelInfo(rest);

@@ -135,7 +135,8 @@ int runBench(const std::vector<std::string>& argv) {
   const bool rssOk = resetPeakRss();
   // Median engine time per engine and pair, for the comparison with the baseline.
   std::vector<std::pair<std::string, std::vector<double>>> engineSeconds;
-  for (const auto& name : split(args.value("--engine", engineName(args)), ',')) {
+  const std::optional<std::string> engineList = args.value("--engine");  // a comma list: not one name
+  for (const auto& name : split(engineList ? *engineList : engineName(args), ',')) {
     std::vector<std::string> engineArgv = argv;
     engineArgv.push_back("--engine=" + name);
     const auto engine = makeEngine(Args(engineArgv, spec));
@@ -190,7 +191,7 @@ int runBench(const std::vector<std::string>& argv) {
                                                 : ("no " + script.string()).c_str());
     return 0;
   }
-  const double voxel = args.number("--voxel").value_or(FpfhRansacConfig{}.voxelSize);
+  const double voxel = optionDouble(engineCatalogue().value(engineSettings(args), "fpfh", "voxel_size"));
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (!open3dReadable(pairs[i].source) || !open3dReadable(pairs[i].target)) {
       std::printf("open3d   %-34s not run: Open3D reads .npy, .ply and .pcd here\n", names[i].c_str());

@@ -12,6 +12,7 @@ int runEval(const std::vector<std::string>& args);
 int runBench(const std::vector<std::string>& args);
 int runModelInfo(const std::vector<std::string>& args);
 int runConvertWeights(const std::vector<std::string>& args);
+int runEngines(const std::vector<std::string>& args);
 int runSim(const std::vector<std::string>& args);
 int runTrain(const std::vector<std::string>& args);
 

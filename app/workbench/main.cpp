@@ -19,22 +19,19 @@
 
 namespace {
 
-/// --view, --weights and --engine become the session's view mode, model and default engine.
-/// Without --engine the default is auto (PARE-Net and FPFH) when --weights is given, or when a
-/// model is bundled and pare::kBundledModelIsDefault; else FPFH.
+/// --view, --weights and --engine become the session's view mode, model and engine. Without
+/// --engine the engine catalogue's default rule picks one (the same as pare's).
 void applyOptions(pare::ui::MainWindow& window, pare::app::WorkbenchOptions& options) {
   pare::ui::Session& session = window.session();
   pare::ui::ViewConfig view = session.viewConfig();
   pare::ui::viewModeFromString(options.view.toLatin1().constData(), view.mode);
   session.setViewConfig(view);
   pare::ui::EngineSettings engine = session.engineSettings();
-  engine.parenet.weights = options.weights.toStdString();
-  if (options.engine.isEmpty()) {
-    const bool haveModel = !options.weights.isEmpty() ||
-                           (pare::kBundledModelIsDefault && !pare::ui::parenetModelFile(engine.parenet).empty());
-    options.engine = haveModel ? QStringLiteral("auto") : QStringLiteral("fpfh");
+  if (!options.weights.isEmpty()) {
+    pare::ui::engineCatalogue().set(engine, "parenet", "weights", options.weights.toStdString());
   }
   engine.engine = options.engine.toStdString();
+  options.engine = QString::fromStdString(pare::ui::engineName(engine.engine, engine));
   session.setEngineSettings(engine);
 }
 

@@ -1,5 +1,7 @@
 #include "workbench_options.hpp"
 
+#include <pare/widgets/engine_settings.hpp>
+
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QDir>
@@ -11,6 +13,13 @@
 namespace pare::app {
 
 namespace {
+
+/// "auto|parenet|fpfh|icp" (with @p separator), from the engine catalogue.
+QString engineNames(const char* separator) {
+  QStringList names;
+  for (const std::string& name : pare::ui::engineCatalogue().names()) names << QString::fromStdString(name);
+  return names.join(QLatin1String(separator));
+}
 
 void printError(const QString& message) {
   std::fprintf(stderr, "pare-workbench: %s\n", message.toLocal8Bit().constData());
@@ -58,9 +67,9 @@ struct OptionSet {
                         QStringLiteral("T.txt")};
   QCommandLineOption engine{
       QStringLiteral("engine"),
-      QStringLiteral("engine of --run: auto, parenet, fpfh or icp (default: auto when a PARE-Net "
-                     "model is bundled or --weights is given, else fpfh)"),
-      QStringLiteral("auto|parenet|fpfh|icp")};
+      QStringLiteral("engine of --run: %1 (default: %2)")
+          .arg(engineNames(", "), QString::fromStdString(pare::ui::engineCatalogue().defaultRuleDescription())),
+      engineNames("|")};
   QCommandLineOption weights{
       QStringLiteral("weights"),
       QStringLiteral("PARE-Net model file (default: the bundled resources/models/"
@@ -114,9 +123,8 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set,
                    .arg(parser.value(set.benchFrames)));
     return false;
   }
-  if (!options.engine.isEmpty() && options.engine != QLatin1String("auto") && options.engine != QLatin1String("parenet") &&
-      options.engine != QLatin1String("fpfh") && options.engine != QLatin1String("icp")) {
-    printError(QStringLiteral("--engine: expected auto, parenet, fpfh or icp, got %1").arg(options.engine));
+  if (!options.engine.isEmpty() && pare::ui::engineCatalogue().find(options.engine.toStdString()) == nullptr) {
+    printError(QStringLiteral("--engine: expected one of %1, got %2").arg(engineNames(", "), options.engine));
     return false;
   }
   if (options.view != QLatin1String("overlay") && options.view != QLatin1String("side-by-side")) {

@@ -40,6 +40,7 @@ class TestCli : public QObject {
 private Q_SLOTS:
   void helpForEveryVerb_data();
   void helpForEveryVerb();
+  void enginesListsTheCatalogue();
   void registerDemoPairWritesOutputs();
   void malformedInputGivesExit2_data();
   void malformedInputGivesExit2();
@@ -64,6 +65,7 @@ void TestCli::helpForEveryVerb_data() {
   QTest::newRow("eval") << QStringList{"eval", "--help"};
   QTest::newRow("sim") << QStringList{"sim", "--help"};
   QTest::newRow("train") << QStringList{"train", "--help"};
+  QTest::newRow("engines") << QStringList{"engines", "--help"};
 }
 
 void TestCli::helpForEveryVerb() {
@@ -71,6 +73,46 @@ void TestCli::helpForEveryVerb() {
   const Run r = runPare(args);
   QCOMPARE(r.exitCode, 0);
   QVERIFY(r.out.contains("usage: pare"));
+}
+
+void TestCli::enginesListsTheCatalogue() {
+  // `pare engines --json` is the catalogue the verbs parse with, and every option's flag is in
+  // the help of a verb that runs engines.
+  Run r = runPare({"engines", "--json"});
+  QCOMPARE(r.exitCode, 0);
+  QJsonParseError error{};
+  const QJsonObject root = QJsonDocument::fromJson(r.out.toUtf8(), &error).object();
+  QVERIFY2(error.error == QJsonParseError::NoError, qPrintable(error.errorString()));
+  const Run help = runPare({"register", "--help"});
+  const QJsonArray engines = root["engines"].toArray();
+  QStringList names;
+  int options = 0;
+  for (const QJsonValue& e : engines) {
+    names << e["name"].toString();
+    for (const QJsonValue& o : e["options"].toArray()) {
+      ++options;
+      const QString where = e["name"].toString() + "." + o["key"].toString();
+      QVERIFY2(!o["help"].toString().isEmpty() && o.toObject().contains("default"), qPrintable(where));
+      QVERIFY2(help.out.contains(o["flag"].toString() + " ") || help.out.contains(o["flag"].toString() + "\n"),
+               qPrintable(where + " " + o["flag"].toString()));
+    }
+  }
+#ifdef PARE_WITH_TORCH
+  QCOMPARE(names, (QStringList{"auto", "parenet", "fpfh", "icp"}));
+#else
+  QCOMPARE(names, (QStringList{"fpfh", "icp"}));
+#endif
+  QVERIFY(options > 30);
+  QVERIFY(!root["default_engine"]["rule"].toString().isEmpty());
+  // An option's range is enforced with the flag in the message, for every engine that has it.
+  r = runPare({"register", "a.ply", "b.ply", "--seed", "-3"});
+  QVERIFY2(r.exitCode == 2 && r.err.contains("--seed must be between 0 and"), qPrintable(r.err));
+  r = runPare({"register", "a.ply", "b.ply", "--icp-method", "magic"});
+  QVERIFY2(r.exitCode == 2 && r.err.contains("--icp-method must be one of point-to-point"), qPrintable(r.err));
+  // The text listing names every engine.
+  r = runPare({"engines"});
+  QCOMPARE(r.exitCode, 0);
+  for (const QString& name : names) QVERIFY2(r.out.contains("\n" + name + ": "), qPrintable(name));
 }
 
 void TestCli::registerDemoPairWritesOutputs() {

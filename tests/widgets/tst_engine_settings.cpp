@@ -2,6 +2,7 @@
 // chosen config, the other indoor model when only that one is bundled, never an indoor model for
 // KITTI; an explicit file or "random" as given.
 
+#include <pare/resources.hpp>
 #include <pare/widgets/engine_settings.hpp>
 
 #include "test_support.hpp"
@@ -29,10 +30,10 @@ void touch(const QString& file) {
   QVERIFY(f.open(QIODevice::WriteOnly));
 }
 
-pare::ui::ParenetSettings settingsFor(const char* config, const char* weights = "") {
-  pare::ui::ParenetSettings s;
-  s.config = config;
-  s.weights = weights;
+pare::EngineSettings settingsFor(const char* config, const char* weights = "") {
+  pare::EngineSettings s;
+  pare::ui::engineCatalogue().set(s, "parenet", "config", std::string(config));
+  pare::ui::engineCatalogue().set(s, "parenet", "weights", std::string(weights));
   return s;
 }
 
@@ -50,11 +51,14 @@ void TestEngineSettings::modelFileFollowsTheBundledModels() {
   using pare::ui::parenetModelFile;
   const std::filesystem::path models = resources_->filePath("models").toStdString();
   QVERIFY(parenetModelFile(settingsFor("3dmatch")).empty());  // nothing bundled
+  QCOMPARE(pare::ui::engineCatalogue().defaultEngine({}), std::string("fpfh"));
 
   touch(resources_->filePath("models/parenet-3dmatch-5cm.pt"));
   QCOMPARE(parenetModelFile(settingsFor("3dmatch")), models / "parenet-3dmatch-5cm.pt");
   QCOMPARE(parenetModelFile(settingsFor("3dmatch-5cm")), models / "parenet-3dmatch-5cm.pt");
   QVERIFY(parenetModelFile(settingsFor("kitti")).empty());  // an indoor model is no LiDAR model
+  QCOMPARE(pare::ui::engineCatalogue().defaultEngine({}),
+           std::string(pare::kBundledModelIsDefault ? "auto" : "fpfh"));
 
   touch(resources_->filePath("models/parenet-3dmatch.pt"));
   QCOMPARE(parenetModelFile(settingsFor("3dmatch")), models / "parenet-3dmatch.pt");
@@ -65,5 +69,4 @@ void TestEngineSettings::modelFileFollowsTheBundledModels() {
 }
 
 QTEST_APPLESS_MAIN(TestEngineSettings)
-
 #include "tst_engine_settings.moc"

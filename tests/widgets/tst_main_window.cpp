@@ -200,8 +200,9 @@ void TestMainWindow::dataPanelDescribesThePair() {
   // An engine-settings change updates the FPFH line (the clouds' stats are reused, the text
   // must not change otherwise).
   pare::ui::EngineSettings settings = window_->session().engineSettings();
-  settings.fpfh.voxelSize = 0.1;
-  settings.fpfh.adaptVoxel = false;  // (on, 10 cm would keep < 2 000 points and adapt to 6.4 cm)
+  pare::ui::engineCatalogue().set(settings, "fpfh", "voxel_size", 0.1);
+  // (on, 10 cm would keep < 2 000 points and adapt to 6.4 cm)
+  pare::ui::engineCatalogue().set(settings, "fpfh", "adapt_voxel", false);
   window_->session().setEngineSettings(settings);
   const QString coarser = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
   QVERIFY2(coarser.contains(QStringLiteral("points at 10.0 cm")) && !summary.contains(QStringLiteral("points at 10.0 cm")),
@@ -268,7 +269,7 @@ void TestMainWindow::parenetRefusesWhatWouldExhaustMemory() {
   window_->session().setSource(spread, QStringLiteral("spread.ply"));
   window_->session().setTarget(spread, QStringLiteral("spread.ply"));
   pare::ui::EngineSettings settings = window_->session().engineSettings();
-  settings.parenet.weights = "random";
+  pare::ui::engineCatalogue().set(settings, "parenet", "weights", std::string("random"));
   window_->session().setEngineSettings(settings);
   QVERIFY(!window_->runRegistration(QStringLiteral("parenet")));
   QVERIFY(!window_->isRegistrationRunning());
@@ -280,7 +281,7 @@ void TestMainWindow::parenetWithoutAModelSaysWhereItLooked() {
   loadSample();
   pare::ui::EngineSettings settings = window_->session().engineSettings();
   QTemporaryDir dir;
-  settings.parenet.weights = dir.filePath(QStringLiteral("absent.pt")).toStdString();
+  pare::ui::engineCatalogue().set(settings, "parenet", "weights", dir.filePath(QStringLiteral("absent.pt")).toStdString());
   window_->session().setEngineSettings(settings);
   QVERIFY(!window_->runRegistration(QStringLiteral("parenet")));
   QVERIFY2(window_->resultStatusText().contains(QStringLiteral("absent.pt")),

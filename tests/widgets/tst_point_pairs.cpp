@@ -166,7 +166,7 @@ private Q_SLOTS:
     fromTruth.target = window_->session().target();
     fromTruth.T_initial = T_gt_;
     const auto icpOptimum =
-        pare::IcpEngine(window_->session().engineSettings().icp).run(fromTruth).T_target_source;
+        pare::IcpEngine(pare::ui::icpConfig(window_->session().engineSettings())).run(fromTruth).T_target_source;
     PARE_EXPECT_POSE_NEAR(icpOptimum, window_->session().alignment(), 0.3, 0.01);
     QCOMPARE(window_->session().undoStack().count(), before + 3);
   }

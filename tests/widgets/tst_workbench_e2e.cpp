@@ -273,9 +273,9 @@ void TestWorkbenchE2e::icpRefinesTheCurrentAlignment() {
 void TestWorkbenchE2e::parenetFillsItsLayers() {
   auto& session = window_->session();
   pare::ui::EngineSettings settings = session.engineSettings();
-  const bool bundled = !pare::ui::parenetModelFile(settings.parenet).empty();
+  const bool bundled = !pare::ui::parenetModelFile(settings).empty();
   if (!bundled) {
-    settings.parenet.weights = "random";  // the layers do not need a trained model
+    pare::ui::engineCatalogue().set(settings, "parenet", "weights", std::string("random"));  // the layers do not need a trained model
     qInfo("no bundled PARE-Net model: untrained weights, no pose check");
   }
   session.setEngineSettings(settings);

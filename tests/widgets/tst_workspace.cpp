@@ -42,20 +42,22 @@ Workspace sampleWorkspace() {
   }
   w.historyIndex = 2;
   w.engineSettings.engine = "icp";
-  w.engineSettings.fpfh.voxelSize = 0.0375;
-  w.engineSettings.fpfh.seed = 18446744073709551557ULL;  // beyond 2^53
-  w.engineSettings.fpfh.mutualFilter = false;
-  w.engineSettings.fpfh.adaptVoxel = false;  // the workbench default is true
-  w.engineSettings.icp.distanceFixed = true;
-  w.engineSettings.icp.method = pare::IcpMethod::Gicp;
-  w.engineSettings.icp.maxCorrespondenceDistance = 0.123456789;
-  w.engineSettings.parenet.weights = "/models/run 7/best.pt";
-  w.engineSettings.parenet.config = "3dmatch-5cm";
-  w.engineSettings.parenet.engine.referenceKnnOrder = true;
-  w.engineSettings.parenet.engine.numThreads = 3;
-  w.engineSettings.parenet.engine.verifyWithIcp = false;
-  w.engineSettings.parenet.engine.verifyCandidates = 40;
-  w.engineSettings.parenet.engine.gridPlacements = 5;
+  const pare::Catalogue& c = pare::ui::engineCatalogue();
+  c.set(w.engineSettings, "fpfh", "voxel_size", 0.0375);
+  c.set(w.engineSettings, "fpfh", "seed", std::int64_t{2147483647});
+  c.set(w.engineSettings, "fpfh", "mutual_filter", false);
+  c.set(w.engineSettings, "fpfh", "adapt_voxel", false);  // the default is true
+  c.set(w.engineSettings, "icp", "distance_fixed", true);
+  c.set(w.engineSettings, "icp", "method", std::string("gicp"));
+  c.set(w.engineSettings, "icp", "max_correspondence_distance", 0.123456789);
+  c.set(w.engineSettings, "parenet", "weights", std::string("/models/run 7/best.pt"));
+  c.set(w.engineSettings, "parenet", "config", std::string("3dmatch-5cm"));
+  c.set(w.engineSettings, "parenet", "reference_knn_order", true);
+  c.set(w.engineSettings, "parenet", "num_threads", std::int64_t{3});
+  c.set(w.engineSettings, "parenet", "verify_with_icp", false);
+  c.set(w.engineSettings, "parenet", "verify_starts", std::int64_t{40});
+  c.set(w.engineSettings, "parenet", "grid_placements", std::int64_t{5});
+  c.set(w.engineSettings, "auto", "grid_placements", std::int64_t{2});
   w.viewConfig.mode = pare::ui::ViewMode::SideBySide;
   w.viewConfig.colorMode = pare::ui::ColorMode::Height;
   w.viewConfig.pointSize = 3.5f;
@@ -98,25 +100,30 @@ void TestWorkspace::jsonRoundTripIsExact() {
     QVERIFY2(identical(back.history[i].T_target_source, original.history[i].T_target_source),
              qPrintable(QStringLiteral("history entry %1 changed").arg(i)));
   }
+  const pare::Catalogue& c = pare::ui::engineCatalogue();
   QCOMPARE(back.engineSettings.engine, std::string("icp"));
-  QCOMPARE(back.engineSettings.fpfh.voxelSize, 0.0375);
-  QCOMPARE(back.engineSettings.fpfh.adaptVoxel, false);
-  QCOMPARE(back.engineSettings.icp.adaptVoxel, true);
-  QCOMPARE(back.engineSettings.icp.distanceFixed, true);
-  QCOMPARE(back.engineSettings.fpfh.seed, original.engineSettings.fpfh.seed);
-  QCOMPARE(back.engineSettings.fpfh.mutualFilter, false);
-  QCOMPARE(back.engineSettings.fpfh.maxIterations, pare::FpfhRansacConfig{}.maxIterations);
-  QCOMPARE(back.engineSettings.icp.method, pare::IcpMethod::Gicp);
-  QCOMPARE(back.engineSettings.icp.maxCorrespondenceDistance, 0.123456789);
-  QCOMPARE(back.engineSettings.parenet.weights, std::string("/models/run 7/best.pt"));
-  QCOMPARE(back.engineSettings.parenet.config, std::string("3dmatch-5cm"));
-  QCOMPARE(back.engineSettings.parenet.engine.referenceKnnOrder, true);
-  QCOMPARE(back.engineSettings.parenet.engine.numThreads, 3);
-  QCOMPARE(back.engineSettings.parenet.engine.verifyWithIcp, false);
-  QCOMPARE(back.engineSettings.parenet.engine.verifyCandidates, 40);
-  QCOMPARE(back.engineSettings.parenet.engine.gridPlacements, 5);
-  QCOMPARE(back.engineSettings.parenet.engine.voxelizeInput,
-           pare::ParenetEngineConfig{}.voxelizeInput);
+  QVERIFY(back.engineSettings == original.engineSettings);
+  const pare::FpfhRansacConfig fpfh = pare::ui::fpfhConfig(back.engineSettings);
+  const pare::IcpConfig icp = pare::ui::icpConfig(back.engineSettings);
+  const pare::ParenetEngineConfig parenet = pare::parenetEngineConfig(back.engineSettings.of("parenet"));
+  QCOMPARE(fpfh.voxelSize, 0.0375);
+  QCOMPARE(fpfh.adaptVoxel, false);
+  QCOMPARE(icp.adaptVoxel, true);
+  QCOMPARE(icp.distanceFixed, true);
+  QCOMPARE(fpfh.seed, std::uint64_t{2147483647});
+  QCOMPARE(fpfh.mutualFilter, false);
+  QCOMPARE(fpfh.maxIterations, pare::FpfhRansacConfig{}.maxIterations);
+  QCOMPARE(icp.method, pare::IcpMethod::Gicp);
+  QCOMPARE(icp.maxCorrespondenceDistance, 0.123456789);
+  QCOMPARE(pare::ui::parenetModelFile(back.engineSettings), std::filesystem::path("/models/run 7/best.pt"));
+  QCOMPARE(pare::optionText(c.value(back.engineSettings, "parenet", "config")), std::string("3dmatch-5cm"));
+  QCOMPARE(parenet.referenceKnnOrder, true);
+  QCOMPARE(parenet.numThreads, 3);
+  QCOMPARE(parenet.verifyWithIcp, false);
+  QCOMPARE(parenet.verifyCandidates, 40);
+  QCOMPARE(parenet.gridPlacements, 5);
+  QCOMPARE(parenet.voxelizeInput, pare::ParenetEngineConfig{}.voxelizeInput);
+  QCOMPARE(pare::optionInt(c.value(back.engineSettings, "auto", "grid_placements")), std::int64_t{2});
   QVERIFY(back.viewConfig == original.viewConfig);
 }
 
@@ -127,8 +134,9 @@ void TestWorkspace::missingSettingsKeepDefaults() {
   QCOMPARE(w.sourcePath, QStringLiteral("a.ply"));
   QVERIFY(w.history.empty());
   QVERIFY(w.viewConfig == pare::ui::ViewConfig{});
-  QCOMPARE(w.engineSettings.fpfh.voxelSize, pare::FpfhRansacConfig{}.voxelSize);
-  QCOMPARE(w.engineSettings.engine, std::string("fpfh"));
+  QCOMPARE(pare::ui::fpfhConfig(w.engineSettings).voxelSize, pare::FpfhRansacConfig{}.voxelSize);
+  QVERIFY(w.engineSettings.values.empty());
+  QCOMPARE(w.engineSettings.engine, std::string());  // the catalogue's default engine
 }
 
 void TestWorkspace::invalidJsonIsRejected() {
@@ -141,6 +149,26 @@ void TestWorkspace::invalidJsonIsRejected() {
                            pare::ui::workspaceFromJson(
                                R"({"format": "pare-workbench-workspace", "version": 99})",
                                QStringLiteral("x")));
+  // An engine option of the wrong type or out of range names the file and the option; an
+  // option this version does not know (a newer file's) is skipped; a seed written as text (as
+  // older versions did) is read.
+  const auto engineJson = [](const char* engine) {
+    return QByteArray(R"({"format": "pare-workbench-workspace", "version": 1, "engine": )") + engine + "}";
+  };
+  for (const char* bad : {R"({"fpfh": {"voxel_size": "five"}})", R"({"fpfh": {"voxel_size": -1}})",
+                          R"({"icp": {"method": "magic"}})", R"({"parenet": {"grid_placements": 2.5}})",
+                          R"({"name": "nope"})"}) {
+    try {
+      (void)pare::ui::workspaceFromJson(engineJson(bad), QStringLiteral("w.json"));
+      QFAIL(bad);
+    } catch (const pare::InvalidInput& e) {
+      const QString what = QString::fromUtf8(e.what());
+      QVERIFY2(what.startsWith(QStringLiteral("w.json: engine.")), qPrintable(what));
+    }
+  }
+  const Workspace w = pare::ui::workspaceFromJson(
+      engineJson(R"({"fpfh": {"seed": "77", "future_option": 3}, "future_engine": {"x": 1}})"), QStringLiteral("w"));
+  QCOMPARE(pare::ui::fpfhConfig(w.engineSettings).seed, std::uint64_t{77});
 }
 
 void TestWorkspace::nonRigidTransformIsRejected() {

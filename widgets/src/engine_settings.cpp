@@ -1,10 +1,5 @@
 #include <pare/widgets/engine_settings.hpp>
 
-#include <pare/engines/engine_factory.hpp>
-#include <pare/learned/auto_engine.hpp>
-#include <pare/error.hpp>
-#include <pare/resources.hpp>
-
 #include <mutex>
 #include <system_error>
 
@@ -51,78 +46,32 @@ ModelCache& modelCache() {
   return cache;
 }
 
-std::shared_ptr<const ParenetModel> parenetModel(const ParenetSettings& s) {
-  if (s.weights == "random") {
-    return makeParenetModel(parenetConfigByName(s.config));
-  }
-  const std::filesystem::path file = parenetModelFile(s);
-  if (file.empty()) {
-    const std::filesystem::path resources = findResourcesDir(sourceResources());
-    throw InvalidInput("no PARE-Net model for config " + s.config + ": " +
-                       (resources.empty() ? std::string("no resources folder found")
-                                          : (resources / "models").string() + " has no parenet-" +
-                                                s.config + ".pt") +
-                       "; choose a model file in Registration > Engine settings");
-  }
-  return loadCachedParenetModel(file);
-}
-
 }  // namespace
 
 std::shared_ptr<const ParenetModel> loadCachedParenetModel(const std::filesystem::path& file) {
   return modelCache().load(file);
 }
 
-FpfhRansacConfig defaultWorkbenchFpfh() {
-  FpfhRansacConfig c;
-  c.adaptVoxel = true;
-  return c;
+const Catalogue& engineCatalogue() {
+  static const Catalogue catalogue = pare::engineCatalogue({sourceResources(), loadCachedParenetModel});
+  return catalogue;
 }
 
-IcpConfig defaultWorkbenchIcp() {
-  IcpConfig c;
-  c.adaptVoxel = true;
-  return c;
-}
-
-const std::vector<std::string>& engineNames() {
-  static const std::vector<std::string> names{"auto", "parenet", "fpfh", "icp"};
-  return names;
-}
-
-std::filesystem::path parenetModelFile(const ParenetSettings& settings) {
-  if (settings.weights == "random") {
-    return {};
-  }
-  if (!settings.weights.empty()) {
-    return settings.weights;
-  }
-  if (auto file = defaultModelFile(settings.config, sourceResources()); !file.empty()) return file;
-  // The two indoor configurations stand in for each other: the model file brings its config.
-  if (settings.config == "3dmatch" || settings.config == "3dmatch-5cm") return defaultIndoorModelFile(sourceResources());
-  return {};
+std::string engineName(const std::string& name, const EngineSettings& settings) {
+  return name.empty() ? engineCatalogue().engineName(settings) : name;
 }
 
 std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineSettings& settings) {
-  if (name == "auto") {
-    AutoEngineConfig c;
-    c.fpfh = settings.fpfh;
-    c.fpfh.refineWithIcp = false;  // the joint verification refines every candidate
-    c.parenet = settings.parenet.engine;
-    c.parenet.verifyWithIcp = false;
-    c.parenet.gridPlacements = 1;
-    return std::make_unique<AutoEngine>(parenetModel(settings.parenet), c);
-  }
-  if (name == "parenet") {
-    return std::make_unique<ParenetEngine>(parenetModel(settings.parenet), settings.parenet.engine);
-  }
-  if (name == "fpfh") {
-    return std::make_unique<FpfhRansacEngine>(settings.fpfh);
-  }
-  if (name == "icp") {
-    return std::make_unique<IcpEngine>(settings.icp);
-  }
-  return makeClassicalEngine(name);
+  EngineSettings s = settings;
+  s.engine = engineName(name, settings);
+  return engineCatalogue().make(s);
 }
+
+std::filesystem::path parenetModelFile(const EngineSettings& settings) {
+  return pare::parenetModelFile(settings.of("parenet"), sourceResources());
+}
+
+FpfhRansacConfig fpfhConfig(const EngineSettings& settings) { return pare::fpfhConfig(settings.of("fpfh")); }
+IcpConfig icpConfig(const EngineSettings& settings) { return pare::icpConfig(settings.of("icp")); }
 
 }  // namespace pare::ui

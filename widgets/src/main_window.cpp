@@ -277,8 +277,7 @@ bool MainWindow::runRegistration(const QString& engineName) {
     state_->status->setResult(QStringLiteral("A registration is already running."));
     return false;
   }
-  const std::string name = engineName.isEmpty() ? session_->engineSettings().engine
-                                                : engineName.toStdString();
+  const std::string name = pare::ui::engineName(engineName.toStdString(), session_->engineSettings());
   if (name == "parenet" && state_->data->check().parenetWouldExhaustMemory()) {
     reportError(QStringLiteral("PARE-Net"),
                 QStringLiteral("PARE-Net not started: predicted peak memory %1 GiB exceeds this "

@@ -3,6 +3,7 @@
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/transform_io.hpp>
+#include <pare/widgets/engine_settings.hpp>
 
 #include "file_loading.hpp"
 
@@ -15,6 +16,8 @@
 
 #include <ostream>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 namespace pare::ui {
 
@@ -58,51 +61,6 @@ struct Reader {
 };
 
 template <typename Visitor, typename Config>
-void bindFpfh(Visitor& v, Config& c) {
-  v("voxel_size", c.voxelSize);
-  v("normal_radius_factor", c.normalRadiusFactor);
-  v("normal_max_neighbors", c.normalMaxNeighbors);
-  v("feature_radius_factor", c.featureRadiusFactor);
-  v("feature_max_neighbors", c.featureMaxNeighbors);
-  v("mutual_filter", c.mutualFilter);
-  v("distance_factor", c.distanceFactor);
-  v("edge_length_ratio", c.edgeLengthRatio);
-  v("max_iterations", c.maxIterations);
-  v("confidence", c.confidence);
-  v("seed", c.seed);
-  v("num_threads", c.numThreads);
-  v("max_recorded_hypotheses", c.maxRecordedHypotheses);
-  v("refine_with_icp", c.refineWithIcp);
-  v("icp_distance_factor", c.icpDistanceFactor);
-  v("adapt_voxel", c.adaptVoxel);
-}
-
-template <typename Visitor, typename Config>
-void bindIcp(Visitor& v, Config& c) {
-  v("voxel_size", c.voxelSize);
-  v("max_correspondence_distance", c.maxCorrespondenceDistance);
-  v("max_iterations", c.maxIterations);
-  v("translation_epsilon", c.translationEpsilon);
-  v("rotation_epsilon_deg", c.rotationEpsilonDeg);
-  v("normal_radius_factor", c.normalRadiusFactor);
-  v("num_threads", c.numThreads);
-  v("adapt_voxel", c.adaptVoxel);
-  v("distance_fixed", c.distanceFixed);
-}
-
-template <typename Visitor, typename Config>
-void bindParenet(Visitor& v, Config& c) {
-  v("weights", c.weights);
-  v("config", c.config);
-  v("voxelize_input", c.engine.voxelizeInput);
-  v("reference_knn_order", c.engine.referenceKnnOrder);
-  v("num_threads", c.engine.numThreads);
-  v("verify_with_icp", c.engine.verifyWithIcp);
-  v("verify_starts", c.engine.verifyCandidates);
-  v("grid_placements", c.engine.gridPlacements);
-}
-
-template <typename Visitor, typename Config>
 void bindView(Visitor& v, Config& c) {
   v("point_size", c.pointSize);
   v("inlier_radius", c.inlierRadius);
@@ -135,32 +93,71 @@ Eigen::Isometry3d matrixFromJson(const QJsonValue& value, const QString& what) {
   return io::transformFromRowMajor(m, what.toStdString());
 }
 
+/// The options set, per engine, under the catalogue's keys (unset ones follow the defaults of
+/// the version that reads the file).
 QJsonObject engineJson(const EngineSettings& settings) {
-  Writer fpfh;
-  bindFpfh(fpfh, settings.fpfh);
-  Writer icp;
-  bindIcp(icp, settings.icp);
-  icp.object[QStringLiteral("method")] = QLatin1String(toString(settings.icp.method));
-  Writer parenet;
-  bindParenet(parenet, settings.parenet);
-  return {{QStringLiteral("name"), QString::fromStdString(settings.engine)},
-          {QStringLiteral("fpfh"), fpfh.object},
-          {QStringLiteral("icp"), icp.object},
-          {QStringLiteral("parenet"), parenet.object}};
+  QJsonObject object{{QStringLiteral("name"), QString::fromStdString(settings.engine)}};
+  for (const auto& [engine, values] : settings.values) {
+    QJsonObject options;
+    for (const auto& [key, value] : values) {
+      options[QString::fromStdString(key)] = std::visit(
+          [](const auto& v) -> QJsonValue {
+            using V = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<V, std::string>) {
+              return QString::fromStdString(v);
+            } else if constexpr (std::is_same_v<V, std::int64_t>) {
+              return static_cast<qint64>(v);
+            } else {
+              return v;
+            }
+          },
+          value);
+    }
+    object[QString::fromStdString(engine)] = options;
+  }
+  return object;
 }
 
-EngineSettings engineFromJson(const QJsonObject& object) {
+/// A JSON value as the option's type; an integer written as text (older files' seeds) is read.
+OptionValue optionFromJson(const OptionSpec& spec, const QJsonValue& value) {
+  switch (spec.type) {
+    case OptionType::Bool:
+      if (value.isBool()) return value.toBool();
+      break;
+    case OptionType::Int:
+      if (value.isString()) return parseOptionValue(spec, value.toString().toStdString());
+      if (value.isDouble()) return value.toDouble();  // checked as a whole number by Catalogue::set
+      break;
+    case OptionType::Double:
+      if (value.isDouble()) return value.toDouble();
+      break;
+    default:
+      if (value.isString()) return value.toString().toStdString();
+      break;
+  }
+  throw InvalidInput(std::string("must be ") + (spec.type == OptionType::Bool ? "true or false" : spec.type == OptionType::Int || spec.type == OptionType::Double ? "a number" : "text"));
+}
+
+/// Options of engines or keys this version does not know are skipped (a newer file); a value of
+/// the wrong type or out of range is an error naming it.
+EngineSettings engineFromJson(const QJsonObject& object, const QString& what) {
+  const Catalogue& catalogue = engineCatalogue();
   EngineSettings settings;
-  settings.engine = object[QStringLiteral("name")].toString(QStringLiteral("fpfh")).toStdString();
-  Reader fpfh{object[QStringLiteral("fpfh")].toObject()};
-  bindFpfh(fpfh, settings.fpfh);
-  Reader icp{object[QStringLiteral("icp")].toObject()};
-  bindIcp(icp, settings.icp);
-  Reader parenet{object[QStringLiteral("parenet")].toObject()};
-  bindParenet(parenet, settings.parenet);
-  const QString method = icp.object[QStringLiteral("method")].toString();
-  if (!method.isEmpty()) {
-    settings.icp.method = icpMethodFromString(method.toStdString());
+  settings.engine = object[QStringLiteral("name")].toString().toStdString();
+  if (!settings.engine.empty() && catalogue.find(settings.engine) == nullptr) {
+    throw InvalidInput(what.toStdString() + ": engine.name: unknown engine '" + settings.engine + "'");
+  }
+  for (const EngineSpec& engine : catalogue.engines()) {
+    const QJsonObject options = object[QString::fromStdString(engine.name)].toObject();
+    for (const OptionSpec& spec : engine.options) {
+      const QJsonValue value = options[QString::fromStdString(spec.key)];
+      if (value.isUndefined() || value.isNull()) continue;
+      try {
+        catalogue.set(settings, engine.name, spec.key, optionFromJson(spec, value));
+      } catch (const InvalidInput& error) {
+        throw InvalidInput(what.toStdString() + ": engine." + engine.name + "." + spec.key + ": " + error.what());
+      }
+    }
   }
   return settings;
 }
@@ -259,7 +256,7 @@ Workspace workspaceFromJson(const QByteArray& json, const QString& what) {
   workspace.targetPath = root[QStringLiteral("target")].toString();
   workspace.groundTruthPath = root[QStringLiteral("ground_truth")].toString();
   historyFromJson(root[QStringLiteral("history")].toObject(), workspace, what);
-  workspace.engineSettings = engineFromJson(root[QStringLiteral("engine")].toObject());
+  workspace.engineSettings = engineFromJson(root[QStringLiteral("engine")].toObject(), what);
   workspace.viewConfig = viewFromJson(root[QStringLiteral("view")].toObject());
   return workspace;
 }

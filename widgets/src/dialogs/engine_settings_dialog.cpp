@@ -1,249 +1,252 @@
 #include "engine_settings_dialog.hpp"
 
+#include <pare/error.hpp>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QHBoxLayout>
-#include <QLineEdit>
 #include <QFormLayout>
-#include <QGroupBox>
+#include <QHBoxLayout>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStringList>
+#include <QTabWidget>
 #include <QVBoxLayout>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
 
 namespace pare::ui::detail {
 
 namespace {
 
-QDoubleSpinBox* metres(double hi, QWidget* parent) {
-  auto* spin = new QDoubleSpinBox(parent);
-  spin->setRange(0.0, hi);
-  spin->setDecimals(4);
-  spin->setSingleStep(0.005);
-  spin->setSuffix(QStringLiteral(" m"));
-  return spin;
+QString tooltip(const OptionSpec& spec) {
+  QString tip = QString::fromStdString(spec.help);
+  if (spec.type != OptionType::Bool) {
+    const std::string value = toString(spec.defaultValue);
+    tip += QStringLiteral("\nDefault: %1%2").arg(value.empty() ? QStringLiteral("none") : QString::fromStdString(value),
+                                                  spec.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(spec.unit));
+  }
+  if (!spec.flag.empty()) tip += QStringLiteral("\npare: %1").arg(QString::fromStdString(spec.flag));
+  return tip;
 }
 
-QSpinBox* count(int lo, int hi, QWidget* parent) {
-  auto* spin = new QSpinBox(parent);
-  spin->setRange(lo, hi);
-  return spin;
+/// The default's magnitude sets the digits and the step: 0.05 m shows as 0.05000 and steps by 0.005.
+double magnitude(const OptionSpec& spec) {
+  const double d = std::abs(optionDouble(spec.defaultValue));
+  return d > 0.0 ? d : 1.0;
+}
+
+int decimalsFor(const OptionSpec& spec) {
+  return std::clamp(static_cast<int>(std::ceil(-std::log10(magnitude(spec)))) + 3, 2, 8);
 }
 
 }  // namespace
 
+QWidget* EngineSettingsDialog::makeField(const EngineSpec& engine, const OptionSpec& spec) {
+  Field f;
+  f.engine = engine.name;
+  f.spec = &spec;
+  const QString label = QString::fromStdString(spec.label);
+  QWidget* row = nullptr;
+  switch (spec.type) {
+    case OptionType::Bool: {
+      auto* box = new QCheckBox(label, this);
+      f.widget = row = box;
+      f.read = [box] { return OptionValue{box->isChecked()}; };
+      f.write = [box](const OptionValue& v) { box->setChecked(optionBool(v)); };
+      connect(box, &QCheckBox::toggled, this, &EngineSettingsDialog::validateFields);
+      break;
+    }
+    case OptionType::Int: {
+      auto* spin = new QSpinBox(this);
+      spin->setRange(static_cast<int>(std::max<double>(spec.minimum, INT_MIN)),
+                     static_cast<int>(std::min<double>(spec.maximum, INT_MAX)));
+      if (spec.key == "num_threads") spin->setSpecialValueText(QStringLiteral("all cores"));
+      f.widget = row = spin;
+      f.read = [spin] { return OptionValue{std::int64_t{spin->value()}}; };
+      f.write = [spin](const OptionValue& v) { spin->setValue(static_cast<int>(optionInt(v))); };
+      connect(spin, &QSpinBox::valueChanged, this, &EngineSettingsDialog::validateFields);
+      break;
+    }
+    case OptionType::Double: {
+      auto* spin = new QDoubleSpinBox(this);
+      spin->setDecimals(decimalsFor(spec));
+      spin->setRange(spec.minimum, spec.maximum);
+      spin->setSingleStep(magnitude(spec) / 10.0);
+      if (!spec.unit.empty()) spin->setSuffix(QStringLiteral(" ") + QString::fromStdString(spec.unit));
+      f.widget = row = spin;
+      f.read = [spin] { return OptionValue{spin->value()}; };
+      f.write = [spin](const OptionValue& v) { spin->setValue(optionDouble(v)); };
+      connect(spin, &QDoubleSpinBox::valueChanged, this, &EngineSettingsDialog::validateFields);
+      break;
+    }
+    case OptionType::Choice: {
+      auto* combo = new QComboBox(this);
+      for (const std::string& c : spec.choices) combo->addItem(QString::fromStdString(c));
+      f.widget = row = combo;
+      f.read = [combo] { return OptionValue{combo->currentText().toStdString()}; };
+      f.write = [combo](const OptionValue& v) { combo->setCurrentText(QString::fromStdString(optionText(v))); };
+      connect(combo, &QComboBox::currentTextChanged, this, &EngineSettingsDialog::validateFields);
+      break;
+    }
+    case OptionType::Text:
+    case OptionType::File: {
+      auto* edit = new QLineEdit(this);
+      f.widget = edit;
+      f.read = [edit] { return OptionValue{edit->text().trimmed().toStdString()}; };
+      f.write = [edit](const OptionValue& v) { edit->setText(QString::fromStdString(optionText(v))); };
+      connect(edit, &QLineEdit::textChanged, this, &EngineSettingsDialog::validateFields);
+      row = edit;
+      if (spec.type == OptionType::File) {
+        edit->setPlaceholderText(QStringLiteral("none"));
+        auto* box = new QWidget(this);
+        auto* layout = new QHBoxLayout(box);
+        layout->setContentsMargins(0, 0, 0, 0);
+        auto* browse = new QPushButton(QStringLiteral("Browse..."), box);
+        layout->addWidget(edit);
+        layout->addWidget(browse);
+        connect(browse, &QPushButton::clicked, this, [this, edit] {
+          const QString file = QFileDialog::getOpenFileName(this, QStringLiteral("Choose a file"), edit->text(),
+                                                            QStringLiteral("PARE Workbench models (*.pt);;All files (*)"));
+          if (!file.isEmpty()) edit->setText(file);
+        });
+        row = box;
+      }
+      break;
+    }
+  }
+  f.widget->setObjectName(QString::fromStdString(engine.name + "." + spec.key));
+  f.widget->setToolTip(tooltip(spec));
+  fields_.push_back(std::move(f));
+  return row;
+}
+
 EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
-    : QDialog(parent),
-      engine_(new QComboBox(this)),
-      fpfhVoxel_(metres(10.0, this)),
-      fpfhDistance_(new QDoubleSpinBox(this)),
-      fpfhIterations_(count(1, 100000000, this)),
-      fpfhSeed_(count(0, 2147483647, this)),
-      fpfhRecorded_(count(0, 100000, this)),
-      fpfhMutual_(new QCheckBox(QStringLiteral("mutual nearest features only"), this)),
-      fpfhIcp_(new QCheckBox(QStringLiteral("refine with ICP"), this)),
-      adaptVoxel_(new QCheckBox(QStringLiteral("adapt voxel sizes to the clouds' scale"), this)),
-      icpMethod_(new QComboBox(this)),
-      icpVoxel_(metres(10.0, this)),
-      icpDistance_(metres(100.0, this)),
-      icpIterations_(count(1, 100000, this)),
-      parenetWeights_(new QLineEdit(this)),
-      parenetConfig_(new QComboBox(this)),
-      parenetThreads_(count(0, 256, this)),
-      parenetVoxelize_(new QCheckBox(QStringLiteral("voxelise input at the model's voxel"), this)),
-      parenetExactKnn_(new QCheckBox(QStringLiteral("exact reference k-NN order (slower)"), this)),
-      parenetVerify_(new QCheckBox(QStringLiteral("verify hypotheses with ICP"), this)),
-      parenetVerifyStarts_(count(1, 10000, this)),
-      parenetGridPlacements_(count(1, ParenetEngineConfig::kMaxGridPlacements, this)),
-      parenetModel_(new QLabel(this)),
-      problems_(new QLabel(this)) {
+    : QDialog(parent), engine_(new QComboBox(this)), parenetModel_(new QLabel(this)), problems_(new QLabel(this)) {
   setWindowTitle(QStringLiteral("Engine settings"));
-  for (const std::string& name : engineNames()) {
-    engine_->addItem(QString::fromStdString(name));
+  const Catalogue& catalogue = engineCatalogue();
+  engine_->setObjectName(QStringLiteral("engine"));
+  auto* tabs = new QTabWidget(this);
+  for (const EngineSpec& engine : catalogue.engines()) {
+    engine_->addItem(QString::fromStdString(engine.name));
+    engine_->setItemData(engine_->count() - 1, QString::fromStdString(engine.summary), Qt::ToolTipRole);
+    auto* page = new QWidget(tabs);
+    auto* form = new QFormLayout(page);
+    auto* summary = new QLabel(QString::fromStdString(engine.summary), page);
+    summary->setWordWrap(true);
+    form->addRow(summary);
+    if (!engine.uses.empty()) {
+      QStringList uses;
+      for (const auto& u : engine.uses) uses << QString::fromStdString(catalogue.engine(u).title);
+      form->addRow(new QLabel(QStringLiteral("Also uses the settings of: %1").arg(uses.join(QStringLiteral(", "))), page));
+    }
+    for (const OptionSpec& spec : engine.options) {
+      QWidget* row = makeField(engine, spec);
+      if (spec.type == OptionType::Bool) {
+        form->addRow(row);
+      } else {
+        form->addRow(QString::fromStdString(spec.label), row);
+      }
+    }
+    if (engine.name == "parenet") {
+      parenetModel_->setObjectName(QStringLiteral("parenetModel"));
+      parenetModel_->setWordWrap(true);
+      form->addRow(parenetModel_);
+    }
+    tabs->addTab(page, QString::fromStdString(engine.title));
   }
-  for (const std::string& name : parenetConfigNames()) {
-    parenetConfig_->addItem(QString::fromStdString(name));
+  // An option that needs a switch is greyed out while the switch is off.
+  for (const Field& f : fields_) {
+    if (f.spec->enabledBy.empty()) continue;
+    const auto it = std::find_if(fields_.begin(), fields_.end(), [&f](const Field& g) {
+      return g.engine == f.engine && g.spec->key == f.spec->enabledBy;
+    });
+    if (it != fields_.end()) {
+      auto* box = qobject_cast<QCheckBox*>(it->widget);
+      connect(box, &QCheckBox::toggled, f.widget, &QWidget::setEnabled);
+    }
   }
-  parenetWeights_->setObjectName(QStringLiteral("parenetWeights"));
-  parenetWeights_->setPlaceholderText(QStringLiteral("bundled model of the config"));
-  parenetWeights_->setToolTip(QStringLiteral(
-      "A model file (.pt) saved by pare train; empty = the bundled model of the config; "
-      "'random' = untrained weights (speed tests only)"));
-  parenetThreads_->setSpecialValueText(QStringLiteral("all cores"));
-  parenetModel_->setWordWrap(true);
-  auto* parenet = new QGroupBox(QStringLiteral("PARE-Net"), this);
-  auto* parenetForm = new QFormLayout(parenet);
-  auto* weightsRow = new QHBoxLayout;
-  auto* browse = new QPushButton(QStringLiteral("Browse..."), this);
-  weightsRow->addWidget(parenetWeights_);
-  weightsRow->addWidget(browse);
-  parenetForm->addRow(QStringLiteral("Model file"), weightsRow);
-  parenetForm->addRow(QStringLiteral("Config"), parenetConfig_);
-  parenetForm->addRow(QStringLiteral("Threads"), parenetThreads_);
-  parenetForm->addRow(parenetVoxelize_);
-  parenetForm->addRow(parenetExactKnn_);
-  parenetVerify_->setToolTip(QStringLiteral(
-      "Refine the network's pose and its best distinct hypotheses with ICP and keep the one that "
-      "fits the clouds best. Off: the network's own (LGR) pose, as the paper evaluates it."));
-  parenetForm->addRow(parenetVerify_);
-  parenetForm->addRow(QStringLiteral("Poses verified"), parenetVerifyStarts_);
-  connect(parenetVerify_, &QCheckBox::toggled, parenetVerifyStarts_, &QWidget::setEnabled);
-  parenetGridPlacements_->setObjectName(QStringLiteral("parenetGridPlacements"));
-  parenetGridPlacements_->setToolTip(QStringLiteral(
-      "Run the network on this many placements of its voxel grids and keep the pose that the most "
-      "pooled point matches support. Where the grids fall can decide a hard pair; each placement "
-      "costs one more run. 1 = the reference's grids only."));
-  parenetForm->addRow(QStringLiteral("Grid placements"), parenetGridPlacements_);
-  parenetForm->addRow(parenetModel_);
-  connect(browse, &QPushButton::clicked, this, &EngineSettingsDialog::browseWeights);
-  connect(parenetWeights_, &QLineEdit::textChanged, this, &EngineSettingsDialog::validateFields);
-  connect(parenetConfig_, &QComboBox::currentTextChanged, this,
-          &EngineSettingsDialog::validateFields);
-  connect(engine_, &QComboBox::currentTextChanged, this, &EngineSettingsDialog::validateFields);
-  icpMethod_->addItems({QStringLiteral("point-to-point"), QStringLiteral("point-to-plane"),
-                        QStringLiteral("gicp")});
-  fpfhDistance_->setRange(0.1, 100.0);
-  auto* fpfh = new QGroupBox(QStringLiteral("FPFH + RANSAC"), this);
-  auto* fpfhForm = new QFormLayout(fpfh);
-  fpfhForm->addRow(QStringLiteral("Voxel size"), fpfhVoxel_);
-  fpfhForm->addRow(QStringLiteral("Inlier distance \u00d7 voxel"), fpfhDistance_);
-  fpfhForm->addRow(QStringLiteral("Max iterations"), fpfhIterations_);
-  fpfhForm->addRow(QStringLiteral("Seed"), fpfhSeed_);
-  fpfhForm->addRow(QStringLiteral("Hypotheses kept"), fpfhRecorded_);
-  fpfhForm->addRow(fpfhMutual_);
-  fpfhForm->addRow(fpfhIcp_);
-  auto* icp = new QGroupBox(QStringLiteral("ICP"), this);
-  auto* icpForm = new QFormLayout(icp);
-  icpForm->addRow(QStringLiteral("Method"), icpMethod_);
-  icpForm->addRow(QStringLiteral("Voxel size"), icpVoxel_);
-  icpForm->addRow(QStringLiteral("Max correspondence distance"), icpDistance_);
-  icpForm->addRow(QStringLiteral("Max iterations"), icpIterations_);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
-  auto* layout = new QVBoxLayout(this);
+  auto* defaults = buttons->addButton(QStringLiteral("Defaults"), QDialogButtonBox::ResetRole);
+  connect(defaults, &QPushButton::clicked, this, [this] {
+    EngineSettings none;
+    none.engine = engine_->currentText().toStdString();
+    setConfig(none);
+  });
   auto* top = new QFormLayout;
   top->addRow(QStringLiteral("Run engine"), engine_);
-  adaptVoxel_->setObjectName(QStringLiteral("adaptVoxel"));
-  adaptVoxel_->setToolTip(QStringLiteral(
-      "FPFH and ICP: the voxel sizes below are for room-scale scans. When a cloud would keep fewer "
-      "than 2 000 or more than 60 000 points (a small object, a large LiDAR sweep), use the voxel "
-      "that keeps about that many instead; the result's status says which."));
-  top->addRow(adaptVoxel_);
+  auto* layout = new QVBoxLayout(this);
   layout->addLayout(top);
-  layout->addWidget(parenet);
-  layout->addWidget(fpfh);
-  layout->addWidget(icp);
+  layout->addWidget(tabs);
+  problems_->setObjectName(QStringLiteral("settingsProblems"));
+  problems_->setWordWrap(true);
   layout->addWidget(problems_);
   layout->addWidget(buttons);
   connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-  for (auto* spin : {fpfhVoxel_, fpfhDistance_, icpVoxel_, icpDistance_}) {
-    connect(spin, &QDoubleSpinBox::valueChanged, this, &EngineSettingsDialog::validateFields);
-  }
+  connect(engine_, &QComboBox::currentTextChanged, this, &EngineSettingsDialog::validateFields);
   setConfig(EngineSettings{});
 }
 
 EngineSettings EngineSettingsDialog::config() const {
-  EngineSettings s = base_;
+  const Catalogue& catalogue = engineCatalogue();
+  EngineSettings s;
   s.engine = engine_->currentText().toStdString();
-  s.fpfh.voxelSize = fpfhVoxel_->value();
-  s.fpfh.distanceFactor = fpfhDistance_->value();
-  s.fpfh.maxIterations = fpfhIterations_->value();
-  s.fpfh.seed = static_cast<std::uint64_t>(fpfhSeed_->value());
-  s.fpfh.maxRecordedHypotheses = fpfhRecorded_->value();
-  s.fpfh.mutualFilter = fpfhMutual_->isChecked();
-  s.fpfh.refineWithIcp = fpfhIcp_->isChecked();
-  s.fpfh.adaptVoxel = adaptVoxel_->isChecked();
-  s.icp.adaptVoxel = adaptVoxel_->isChecked();
-  s.icp.method = icpMethodFromString(icpMethod_->currentText().toStdString());
-  s.icp.voxelSize = icpVoxel_->value();
-  s.icp.maxCorrespondenceDistance = icpDistance_->value();
-  s.icp.maxIterations = icpIterations_->value();
-  s.parenet.weights = parenetWeights_->text().trimmed().toStdString();
-  s.parenet.config = parenetConfig_->currentText().toStdString();
-  s.parenet.engine.numThreads = parenetThreads_->value();
-  s.parenet.engine.voxelizeInput = parenetVoxelize_->isChecked();
-  s.parenet.engine.referenceKnnOrder = parenetExactKnn_->isChecked();
-  s.parenet.engine.verifyWithIcp = parenetVerify_->isChecked();
-  s.parenet.engine.verifyCandidates = parenetVerifyStarts_->value();
-  s.parenet.engine.gridPlacements = parenetGridPlacements_->value();
+  for (const Field& f : fields_) {
+    try {
+      catalogue.set(s, f.engine, f.spec->key, f.read());  // a default is stored as unset
+    } catch (const InvalidInput&) {
+      // A widget's range is the option's: only a free-text value can be invalid, and
+      // validateFields() says which.
+    }
+  }
   return s;
 }
 
 void EngineSettingsDialog::setConfig(const EngineSettings& settings) {
-  base_ = settings;
-  engine_->setCurrentText(QString::fromStdString(settings.engine));
-  fpfhVoxel_->setValue(settings.fpfh.voxelSize);
-  fpfhDistance_->setValue(settings.fpfh.distanceFactor);
-  fpfhIterations_->setValue(settings.fpfh.maxIterations);
-  fpfhSeed_->setValue(static_cast<int>(settings.fpfh.seed & 0x7fffffffU));
-  fpfhRecorded_->setValue(settings.fpfh.maxRecordedHypotheses);
-  fpfhMutual_->setChecked(settings.fpfh.mutualFilter);
-  fpfhIcp_->setChecked(settings.fpfh.refineWithIcp);
-  adaptVoxel_->setChecked(settings.fpfh.adaptVoxel);
-  icpMethod_->setCurrentText(QLatin1String(toString(settings.icp.method)));
-  icpVoxel_->setValue(settings.icp.voxelSize);
-  icpDistance_->setValue(settings.icp.maxCorrespondenceDistance);
-  icpIterations_->setValue(settings.icp.maxIterations);
-  parenetWeights_->setText(QString::fromStdString(settings.parenet.weights));
-  parenetConfig_->setCurrentText(QString::fromStdString(settings.parenet.config));
-  parenetThreads_->setValue(settings.parenet.engine.numThreads);
-  parenetVoxelize_->setChecked(settings.parenet.engine.voxelizeInput);
-  parenetExactKnn_->setChecked(settings.parenet.engine.referenceKnnOrder);
-  parenetVerify_->setChecked(settings.parenet.engine.verifyWithIcp);
-  parenetVerifyStarts_->setValue(settings.parenet.engine.verifyCandidates);
-  parenetVerifyStarts_->setEnabled(settings.parenet.engine.verifyWithIcp);
-  parenetGridPlacements_->setValue(settings.parenet.engine.gridPlacements);
+  const Catalogue& catalogue = engineCatalogue();
+  engine_->setCurrentText(QString::fromStdString(catalogue.engineName(settings)));
+  for (const Field& f : fields_) {
+    f.write(catalogue.value(settings, f.engine, f.spec->key));
+  }
+  for (const Field& f : fields_) {
+    if (auto* box = qobject_cast<QCheckBox*>(f.widget)) Q_EMIT box->toggled(box->isChecked());
+  }
   validateFields();
 }
 
 void EngineSettingsDialog::validateFields() {
   const EngineSettings s = config();
   QStringList problems;
-  for (const std::string& p : validate(s.fpfh)) {
-    problems << QStringLiteral("FPFH: %1").arg(QString::fromStdString(p));
-  }
-  for (const std::string& p : validate(s.icp)) {
-    problems << QStringLiteral("ICP: %1").arg(QString::fromStdString(p));
-  }
-  // PARE-Net: say which model would load; a missing one blocks only when it is the run engine.
-  const std::filesystem::path model = parenetModelFile(s.parenet);
+  for (const std::string& p : engineCatalogue().problems(s)) problems << QString::fromStdString(p);
+  // Which model PARE-Net would load; a missing one blocks only when the engine runs the network.
+  const std::string weights = optionText(engineCatalogue().value(s, "parenet", "weights"));
+  const std::string config = optionText(engineCatalogue().value(s, "parenet", "config"));
+  const std::filesystem::path model = parenetModelFile(s);
   QString modelProblem;
-  if (s.parenet.weights == "random") {
-    parenetModel_->setText(QStringLiteral("untrained weights of %1: for speed tests only")
-                               .arg(QString::fromStdString(s.parenet.config)));
+  if (weights == "random") {
+    parenetModel_->setText(QStringLiteral("untrained weights of %1: for speed tests only").arg(QString::fromStdString(config)));
   } else if (model.empty()) {
-    modelProblem = QStringLiteral("no bundled model for config %1; choose a model file")
-                       .arg(QString::fromStdString(s.parenet.config));
+    modelProblem = QStringLiteral("no bundled model for config %1; choose a model file").arg(QString::fromStdString(config));
   } else if (!QFileInfo(QString::fromStdString(model.string())).isFile()) {
-    modelProblem = QStringLiteral("model file %1 does not exist")
-                       .arg(QString::fromStdString(model.string()));
+    modelProblem = QStringLiteral("model file %1 does not exist").arg(QString::fromStdString(model.string()));
   } else {
-    parenetModel_->setText(
-        QStringLiteral("loads %1").arg(QString::fromStdString(model.string())));
+    parenetModel_->setText(QStringLiteral("loads %1").arg(QString::fromStdString(model.string())));
   }
   if (!modelProblem.isEmpty()) {
     parenetModel_->setText(modelProblem);
-    if (s.engine == "parenet") {
-      problems << QStringLiteral("PARE-Net: %1").arg(modelProblem);
-    }
+    if (s.engine == "parenet" || s.engine == "auto") problems << QStringLiteral("PARE-Net: %1").arg(modelProblem);
   }
   problems_->setText(problems.join(QLatin1Char('\n')));
   if (auto* buttons = findChild<QDialogButtonBox*>()) {
     buttons->button(QDialogButtonBox::Ok)->setEnabled(problems.isEmpty());
-  }
-}
-
-void EngineSettingsDialog::browseWeights() {
-  const QString file = QFileDialog::getOpenFileName(
-      this, QStringLiteral("PARE-Net model"), parenetWeights_->text(),
-      QStringLiteral("PARE Workbench models (*.pt);;All files (*)"));
-  if (!file.isEmpty()) {
-    parenetWeights_->setText(file);
   }
 }
 

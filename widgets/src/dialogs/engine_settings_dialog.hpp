@@ -1,20 +1,22 @@
 #pragma once
-// Private: Registration > Engine settings...: the main fields of every engine.
+// Private: Registration > Engine settings...: every option of every engine, one tab per engine,
+// built from the engine catalogue.
 
 #include <pare/widgets/engine_settings.hpp>
 
 #include <QDialog>
 
-class QCheckBox;
+#include <functional>
+#include <vector>
+
 class QComboBox;
-class QDoubleSpinBox;
 class QLabel;
-class QLineEdit;
-class QSpinBox;
+class QWidget;
 
 namespace pare::ui::detail {
 
-/// Edits one EngineSettings; fields it does not show keep the value given to setConfig().
+/// Edits one EngineSettings. Each option's widget is named "<engine>.<key>" (e.g.
+/// "fpfh.voxel_size") and shows the option's help, default and range as its tooltip.
 class EngineSettingsDialog final : public QDialog {
   Q_OBJECT
 
@@ -25,31 +27,20 @@ public:
   void setConfig(const EngineSettings& settings);
 
 private:
-  void validateFields();
-  void browseWeights();
+  /// One option's widget, read and written as catalogue values.
+  struct Field {
+    std::string engine;
+    const OptionSpec* spec = nullptr;
+    QWidget* widget = nullptr;
+    std::function<OptionValue()> read;
+    std::function<void(const OptionValue&)> write;
+  };
 
-  EngineSettings base_;
+  QWidget* makeField(const EngineSpec& engine, const OptionSpec& spec);
+  void validateFields();
+
+  std::vector<Field> fields_;
   QComboBox* engine_;
-  QDoubleSpinBox* fpfhVoxel_;
-  QDoubleSpinBox* fpfhDistance_;
-  QSpinBox* fpfhIterations_;
-  QSpinBox* fpfhSeed_;
-  QSpinBox* fpfhRecorded_;
-  QCheckBox* fpfhMutual_;
-  QCheckBox* fpfhIcp_;
-  QCheckBox* adaptVoxel_;
-  QComboBox* icpMethod_;
-  QDoubleSpinBox* icpVoxel_;
-  QDoubleSpinBox* icpDistance_;
-  QSpinBox* icpIterations_;
-  QLineEdit* parenetWeights_;
-  QComboBox* parenetConfig_;
-  QSpinBox* parenetThreads_;
-  QCheckBox* parenetVoxelize_;
-  QCheckBox* parenetExactKnn_;
-  QCheckBox* parenetVerify_;
-  QSpinBox* parenetVerifyStarts_;
-  QSpinBox* parenetGridPlacements_;
   QLabel* parenetModel_;
   QLabel* problems_;
 };

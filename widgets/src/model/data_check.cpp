@@ -25,7 +25,7 @@ bool DataCheck::parenetWouldExhaustMemory() const noexcept {
          *parenetPeakMemoryBytes > 0.9 * physicalMemoryBytes;
 }
 
-ParenetConfig effectiveParenetConfig(const ParenetSettings& settings) {
+ParenetConfig effectiveParenetConfig(const EngineSettings& settings) {
   const std::filesystem::path file = parenetModelFile(settings);
   if (!file.empty()) {
     try {
@@ -34,19 +34,19 @@ ParenetConfig effectiveParenetConfig(const ParenetSettings& settings) {
       // Unreadable: the run will report it; predict with the named config meanwhile.
     }
   }
-  return parenetConfigByName(settings.config);
+  return parenetConfigByName(optionText(engineCatalogue().value(settings, "parenet", "config")));
 }
 
 DataCheck checkData(const PointCloud* source, const PointCloud* target,
                     const EngineSettings& settings, const KnownStats& known) {
   DataCheck check;
   check.physicalMemoryBytes = physicalMemory();
-  const ParenetConfig config = effectiveParenetConfig(settings.parenet);
+  const ParenetConfig config = effectiveParenetConfig(settings);
   check.parenetConfig = config.name;
-  check.fpfhVoxel = settings.fpfh.voxelSize;
-  if (settings.fpfh.adaptVoxel && source != nullptr && target != nullptr) {
-    check.fpfhVoxel = adaptedVoxelSize(*source, *target, settings.fpfh.voxelSize, settings.fpfh.adaptMinPoints,
-                                       settings.fpfh.adaptMaxPoints);
+  const FpfhRansacConfig fpfh = fpfhConfig(settings);
+  check.fpfhVoxel = fpfh.voxelSize;
+  if (fpfh.adaptVoxel && source != nullptr && target != nullptr) {
+    check.fpfhVoxel = adaptedVoxelSize(*source, *target, fpfh.voxelSize, fpfh.adaptMinPoints, fpfh.adaptMaxPoints);
   }
   struct Slot {
     const char* role;

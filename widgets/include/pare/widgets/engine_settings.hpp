@@ -1,10 +1,10 @@
 #pragma once
 /// @file engine_settings.hpp
-/// @brief The engine settings of a workbench session: which engine and its configs.
+/// @brief The engines as the workbench runs them: the one engine catalogue (pare_learned's),
+///        with the models of the resources folder and the last model loaded kept in memory.
 
-#include <pare/engines/fpfh_ransac.hpp>
-#include <pare/engines/icp.hpp>
-#include <pare/learned/parenet.hpp>
+#include <pare/engines/catalogue.hpp>
+#include <pare/learned/engine_catalogue.hpp>
 #include <pare/registration/engine.hpp>
 
 #include <filesystem>
@@ -13,48 +13,32 @@
 
 namespace pare::ui {
 
-/// @brief Which PARE-Net model runs, and the engine settings around it.
-struct ParenetSettings {
-  /// Model file; empty = the bundled `resources/models/parenet-<config>.pt` (for an indoor
-  /// config, the other indoor model when only that one is bundled); "random" = untrained
-  /// seeded weights of @ref config (speed tests only).
-  std::string weights;
-  /// Config of the bundled model and of random weights; a model file brings its own.
-  std::string config = ParenetConfig{}.name;
-  ParenetEngineConfig engine;
-};
+/// @brief Which engine Registration > Run uses and every engine option set (the catalogue's
+///        keys); unset options have the catalogue's defaults, the same as the CLI's.
+using pare::EngineSettings;
 
-/// @brief The engines' defaults as the workbench uses them: voxel sizes adapt to the clouds'
-///        scale (FpfhRansacConfig::adaptVoxel), as in the CLI without --voxel.
-[[nodiscard]] FpfhRansacConfig defaultWorkbenchFpfh();
-[[nodiscard]] IcpConfig defaultWorkbenchIcp();
+/// @brief The catalogue the settings dialog, the workspace file and makeEngine() use.
+[[nodiscard]] const Catalogue& engineCatalogue();
 
-/// @brief One Config for the settings dialog and the workspace file; defaults are the engines'
-///        (with adaptive voxels, above).
-struct EngineSettings {
-  std::string engine = "fpfh";  ///< engine of Registration > Run ("parenet", "fpfh" or "icp")
-  FpfhRansacConfig fpfh = defaultWorkbenchFpfh();
-  IcpConfig icp = defaultWorkbenchIcp();
-  ParenetSettings parenet;
-};
-
-/// @brief The engines makeEngine() knows, in menu order.
-[[nodiscard]] const std::vector<std::string>& engineNames();
-
-/// @brief An engine configured from @p settings.
-/// @throws pare::InvalidInput for an unknown name or an invalid config, pare::ModelLoadError
+/// @brief The engine @p name (empty: the settings' engine, else the catalogue's default).
+/// @throws pare::InvalidInput for an unknown name or invalid settings, pare::ModelLoadError
 ///         (naming the file) when the PARE-Net model cannot be loaded, and an InvalidInput
-///         saying where it was looked for when no bundled model exists.
-[[nodiscard]] std::unique_ptr<Engine> makeEngine(const std::string& name,
-                                                 const EngineSettings& settings);
+///         saying where it looked when no model exists.
+[[nodiscard]] std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineSettings& settings);
+
+/// @brief The engine makeEngine(name, settings) builds, by name.
+[[nodiscard]] std::string engineName(const std::string& name, const EngineSettings& settings);
 
 /// @brief Loads @p file, or returns the model loaded last when the file is unchanged since.
 /// @throws pare::ModelLoadError naming the file.
-[[nodiscard]] std::shared_ptr<const ParenetModel> loadCachedParenetModel(
-    const std::filesystem::path& file);
+[[nodiscard]] std::shared_ptr<const ParenetModel> loadCachedParenetModel(const std::filesystem::path& file);
 
 /// @brief The model file PARE-Net would load under @p settings (empty for "random" and when
 ///        no bundled model exists).
-[[nodiscard]] std::filesystem::path parenetModelFile(const ParenetSettings& settings);
+[[nodiscard]] std::filesystem::path parenetModelFile(const EngineSettings& settings);
+
+/// @brief The configs the settings make, for the views that predict what an engine will do.
+[[nodiscard]] FpfhRansacConfig fpfhConfig(const EngineSettings& settings);
+[[nodiscard]] IcpConfig icpConfig(const EngineSettings& settings);
 
 }  // namespace pare::ui

@@ -47,6 +47,6 @@ struct KnownStats {
 
 /// @brief The config PARE-Net runs with under @p settings: the model file's own when one is
 ///        given and readable, else the named config.
-[[nodiscard]] ParenetConfig effectiveParenetConfig(const ParenetSettings& settings);
+[[nodiscard]] ParenetConfig effectiveParenetConfig(const EngineSettings& settings);
 
 }  // namespace pare::ui
