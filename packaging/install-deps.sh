@@ -16,6 +16,8 @@ packages=(
   libtorch-dev libopenblas0-pthread
   # headless GUI tests and screenshots: X virtual framebuffer and Mesa software GL
   xvfb xauth libgl1-mesa-dri libglx-mesa0
+  # CI's format check (.clang-format)
+  clang-format
   # the .deb (CPack): dpkg-shlibdeps comes with build-essential's dpkg-dev; CPack needs `file`
   file
 )

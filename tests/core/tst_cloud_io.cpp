@@ -1,186 +1,20 @@
 // Point-cloud readers and the PLY writer: real data from ../shared, fixtures in tests/data/io
-// (made with PCL 1.13, see tests/data/io/README.md), files the tests write, malformed files.
+// (made with PCL 1.13, see tests/data/io/README.md), files the tests write. Malformed, truncated
+// and corrupted files: tst_cloud_io_hostile.
 
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
-#include <QtTest/QtTest>
-#include <chrono>
-#include <cmath>
-#include <cstring>
-#include <fstream>
-#include <functional>
-#include <limits>
-#include <random>
-#include <string>
+
+#include "cloud_io_samples.hpp"
 #include "test_support.hpp"
 
-namespace fs = std::filesystem;
-using pare::PointCloud;
+#include <QtTest/QtTest>
 
-namespace {
+#include <chrono>
+#include <random>
 
-/// The IoError message of @p f, "NO EXCEPTION", or "WRONG EXCEPTION: ...".
-std::string ioErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const pare::IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("WRONG EXCEPTION: ") + e.what();
-  }
-  return "NO EXCEPTION";
-}
-
-void writeBytes(const fs::path& file, const std::string& bytes) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
-bool samePoint(const Eigen::Vector3f& p, double x, double y, double z) {
-  return p.x() == static_cast<float>(x) && p.y() == static_cast<float>(y) &&
-         p.z() == static_cast<float>(z);
-}
-
-QString pointText(const Eigen::Vector3f& p) {
-  return QString("(%1, %2, %3)").arg(p.x(), 0, 'g', 9).arg(p.y(), 0, 'g', 9).arg(p.z(), 0, 'g', 9);
-}
-
-#define EXPECT_POINT(p, x, y, z) \
-  QVERIFY2(samePoint((p), (x), (y), (z)), qPrintable("got " + pointText(p)))
-
-template <typename T>
-void putBinary(std::string& out, T value, bool bigEndian) {
-  char b[sizeof(T)];
-  std::memcpy(b, &value, sizeof(T));
-  if (bigEndian) std::reverse(b, b + sizeof(T));
-  out.append(b, sizeof(T));
-}
-
-/// Appends @p v as PLY type @p type in @p encoding (ascii: the number and a space).
-void putPly(std::string& out, const std::string& encoding, const std::string& type, double v) {
-  if (encoding == "ascii") {
-    out += QString::number(v, 'g', 17).toStdString() + " ";
-    return;
-  }
-  const bool big = encoding == "binary_big_endian";
-  if (type == "char" || type == "int8") putBinary(out, static_cast<std::int8_t>(v), big);
-  if (type == "uchar" || type == "uint8") putBinary(out, static_cast<std::uint8_t>(v), big);
-  if (type == "short" || type == "int16") putBinary(out, static_cast<std::int16_t>(v), big);
-  if (type == "ushort" || type == "uint16") putBinary(out, static_cast<std::uint16_t>(v), big);
-  if (type == "int" || type == "int32") putBinary(out, static_cast<std::int32_t>(v), big);
-  if (type == "uint" || type == "uint32") putBinary(out, static_cast<std::uint32_t>(v), big);
-  if (type == "float" || type == "float32") putBinary(out, static_cast<float>(v), big);
-  if (type == "double" || type == "float64") putBinary(out, v, big);
-}
-
-void endItem(std::string& out, const std::string& encoding) {
-  if (encoding == "ascii") out.back() = '\n';
-}
-
-constexpr int kPlyVertices = 5;
-
-/// A PLY with a scalar element and a face-list element before the vertex element and an edge
-/// element after it; vertex i is (0.5 i, -0.25 i, i - 2), normal (i%2, 1-i%2, 0), colour
-/// (10i, 20i, 30i+5), intensity 1.5 i, plus skipped properties of other types.
-std::string makeTestPly(const std::string& encoding, bool aliases) {
-  const auto t = [aliases](const char* classic, const char* alias) {
-    return std::string(aliases ? alias : classic);
-  };
-  std::string h = "ply\nformat " + encoding + " 1.0\ncomment made by tst_cloud_io\nobj_info x\n";
-  h += "element camera 1\nproperty " + t("float", "float32") + " view_px\nproperty " +
-       t("char", "int8") + " flag\n";
-  h += "element face 2\nproperty list " + t("uchar", "uint8") + " " + t("int", "int32") +
-       " vertex_indices\n";
-  h += "element vertex " + std::to_string(kPlyVertices) + "\n";
-  const std::vector<std::pair<std::string, std::string>> props = {
-      {t("double", "float64"), "x"},
-      {t("float", "float32"), "y"},
-      {t("int", "int32"), "z"},
-      {t("short", "int16"), "extra"},
-      {t("float", "float32"), "nx"},
-      {t("float", "float32"), "ny"},
-      {t("float", "float32"), "nz"},
-      {t("uchar", "uint8"), "red"},
-      {t("uchar", "uint8"), "green"},
-      {t("uchar", "uint8"), "blue"},
-      {t("uchar", "uint8"), "alpha"},
-      {t("ushort", "uint16"), "skipme"},
-      {t("float", "float32"), "intensity"}};
-  for (const auto& [type, name] : props) h += "property " + type + " " + name + "\n";
-  h += "element edge 1\nproperty " + t("uint", "uint32") + " vertex1\nproperty " +
-       t("uint", "uint32") + " vertex2\nend_header\n";
-  std::string d;
-  putPly(d, encoding, t("float", "float32"), 1.5);
-  putPly(d, encoding, t("char", "int8"), -3);
-  endItem(d, encoding);
-  for (const int corners : {3, 4}) {
-    putPly(d, encoding, t("uchar", "uint8"), corners);
-    for (int k = 0; k < corners; ++k) putPly(d, encoding, t("int", "int32"), k);
-    endItem(d, encoding);
-  }
-  for (int i = 0; i < kPlyVertices; ++i) {
-    const double values[] = {
-        0.5 * i,  -0.25 * i,    i - 2.0, -7,    double(i % 2), double(1 - i % 2), 0, 10.0 * i,
-        20.0 * i, 30.0 * i + 5, 255,     65535, 1.5 * i};
-    for (std::size_t k = 0; k < props.size(); ++k) putPly(d, encoding, props[k].first, values[k]);
-    endItem(d, encoding);
-  }
-  putPly(d, encoding, "uint", 0);
-  putPly(d, encoding, "uint", 1);
-  endItem(d, encoding);
-  return h + d;
-}
-
-std::string makeNpy(const std::string& descr, const std::string& shape, const std::string& data,
-                    int version = 1, const char* order = "False") {
-  std::string dict =
-      "{'descr': '" + descr + "', 'fortran_order': " + order + ", 'shape': " + shape + ", }";
-  const std::size_t prefix = version == 1 ? 10 : 12;
-  while ((prefix + dict.size() + 1) % 64 != 0) dict += ' ';
-  dict += '\n';
-  std::string out = "\x93NUMPY";
-  out += static_cast<char>(version);
-  out += '\0';
-  if (version == 1) {
-    putBinary(out, static_cast<std::uint16_t>(dict.size()), false);
-  } else {
-    putBinary(out, static_cast<std::uint32_t>(dict.size()), false);
-  }
-  return out + dict + data;
-}
-
-template <typename T>
-std::string packed(std::initializer_list<double> values, bool bigEndian = false) {
-  std::string out;
-  for (const double v : values) putBinary(out, static_cast<T>(v), bigEndian);
-  return out;
-}
-
-const std::string kPlyXyzBinaryHeader =
-    "ply\nformat binary_little_endian 1.0\nelement vertex %1\nproperty float x\n"
-    "property float y\nproperty float z\nend_header\n";
-
-std::string plyBinaryXyz(const std::string& count, int storedPoints) {
-  std::string h = QString::fromStdString(kPlyXyzBinaryHeader).arg(count.c_str()).toStdString();
-  for (int i = 0; i < storedPoints; ++i) h += packed<float>({1.0 * i, 2.0, 3.0});
-  return h;
-}
-
-std::string pcdHeader(const std::string& fields, const std::string& size, const std::string& type,
-                      const std::string& count, const std::string& width, const std::string& height,
-                      const std::string& data) {
-  return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " +
-         size + "\nTYPE " + type + "\nCOUNT " + count + "\nWIDTH " + width + "\nHEIGHT " + height +
-         "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
-         std::to_string(std::stoull(width) * std::stoull(height)) + "\nDATA " + data + "\n";
-}
-
-std::string pcdXyz(const std::string& width, const std::string& data) {
-  return pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", width, "1", data);
-}
-
-}  // namespace
+using namespace cloud_io_samples;
 
 class TestCloudIo : public QObject {
   Q_OBJECT
@@ -593,184 +427,12 @@ private Q_SLOTS:
     QCOMPARE(k.intensity, (std::vector<float>{0.25f, 0.75f}));
   }
 
-  void rejectsMalformedFiles_data();
-  void rejectsMalformedFiles() {
-    QFETCH(QString, name);
-    QFETCH(QByteArray, content);
-    QFETCH(QString, keyword);
-    const fs::path file = tempPath(name);
-    if (!content.isNull()) writeBytes(file, content.toStdString());
-    const std::string error = ioErrorOf([&] { (void)pare::io::readCloud(file); });
-    QVERIFY2(error.rfind(file.string() + ": ", 0) == 0, error.c_str());
-    QVERIFY2(QString::fromStdString(error).contains(keyword, Qt::CaseInsensitive), error.c_str());
-  }
-
-  void directoryIsNamedAsSuch() {
-    // With or without an extension, a folder given as a cloud says so (not "no extension").
-    for (const char* name : {"adir", "bdir.ply"}) {
-      const fs::path folder = tempPath(name);
-      fs::create_directories(folder);
-      const std::string error = ioErrorOf([&] { (void)pare::io::readCloud(folder); });
-      QVERIFY2(error.find("is a directory") != std::string::npos, error.c_str());
-    }
-  }
-
-  void survivesTruncationAndCorruption();
-  void isFast();
+  void readsLargeClouds();
 };
 
-void TestCloudIo::rejectsMalformedFiles_data() {
-  QTest::addColumn<QString>("name");
-  QTest::addColumn<QByteArray>("content");  // null: do not create the file
-  QTest::addColumn<QString>("keyword");
-  const auto row = [](const char* tag, const char* name, const std::string& bytes,
-                      const char* keyword) {
-    QTest::newRow(tag) << QString(name) << QByteArray::fromStdString(bytes) << QString(keyword);
-  };
-  QTest::newRow("missing file") << "nothere.ply" << QByteArray() << "not found";
-  QTest::newRow("unknown extension")
-      << "cloud.obj" << QByteArray("v 1 2 3\n") << "unknown cloud format";
-  const std::string asciiHead =
-      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
-      "z\nend_header\n";
-  row("ply empty", "e.ply", "", "empty");
-  row("ply wrong magic", "m.ply", "plx\nformat ascii 1.0\n", "not a PLY");
-  row("ply no end_header", "h.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n",
-      "end_header");
-  row("ply unknown format", "f.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n",
-      "unknown format");
-  row("ply unknown type", "t.ply",
-      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n",
-      "unknown property type");
-  row("ply unknown keyword", "k.ply", "ply\nformat ascii 1.0\nbanana 3\nend_header\n",
-      "unknown keyword");
-  row("ply no vertex element", "v.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n",
-      "no vertex element");
-  row("ply no z", "z.ply",
-      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 "
-      "2\n",
-      "no x, y and z");
-  row("ply zero vertices", "0.ply", plyBinaryXyz("0", 0), "no points");
-  row("ply ascii fewer rows", "r.ply", asciiHead + "1 2 3\n4 5 6\n", "truncated");
-  row("ply ascii bad number", "n.ply", asciiHead + "1 2 3\n4 5 six\n7 8 9\n", "line 9");
-  row("ply ascii short row", "s.ply", asciiHead + "1 2 3\n4 5\n7 8 9\n", "too few values");
-  row("ply ascii long row", "l.ply", asciiHead + "1 2 3\n4 5 6 7\n7 8 9\n", "found 4");
-  row("ply ascii NaN", "nan.ply", asciiHead + "1 2 3\nnan 5 6\n7 8 9\n", "point 1");
-  row("ply ascii Inf", "inf.ply", asciiHead + "1 2 3\n4 5 6\n7 8 -inf\n", "non-finite");
-  row("ply binary truncated", "bt.ply", plyBinaryXyz("10", 5), "truncated");
-  row("ply binary huge count", "bh.ply", plyBinaryXyz("4000000000000", 1), "truncated");
-  std::string lie =
-      "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uchar int idx\n" +
-      QString::fromStdString(kPlyXyzBinaryHeader).arg(1).toStdString().substr(36);
-  row("ply list count overruns", "bl.ply", lie + "\xC8" + packed<std::int32_t>({0, 1}),
-      "truncated");
-  row("ply binary NaN", "bn.ply", plyBinaryXyz("2", 1) + packed<float>({0, std::nan(""), 0}),
-      "point 1");
-  row("pcd empty", "e.pcd", "", "empty");
-  row("pcd garbage", "g.pcd", "\x89PNG\r\n\x1a\n\x01\x02", "not a PCD");
-  row("pcd no DATA", "d.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n",
-      "DATA");
-  row("pcd SIZE/TYPE mismatch", "s.pcd",
-      pcdHeader("x y z", "4 4", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n",
-      "different lengths");
-  row("pcd bad type", "bt.pcd",
-      pcdHeader("x y z", "4 4 3", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n", "unsupported");
-  row("pcd no x", "nx.pcd",
-      pcdHeader("a y z", "4 4 4", "F F F", "1 1 1", "1", "1", "ascii") + "1 2 3\n",
-      "no x, y and z");
-  row("pcd POINTS lies", "p.pcd",
-      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n",
-      "differs");
-  row("pcd unknown DATA", "u.pcd", pcdXyz("1", "binary_zstd"), "unsupported");
-  row("pcd binary truncated", "b.pcd", pcdXyz("10", "binary") + packed<float>({1, 2, 3}),
-      "truncated");
-  row("pcd huge POINTS", "h.pcd", pcdXyz("900000000000", "binary") + packed<float>({1, 2, 3}),
-      "truncated");
-  row("pcd ascii fewer rows", "a.pcd", pcdXyz("3", "ascii") + "1 2 3\n4 5 6\n", "truncated");
-  row("pcd ascii NaN unorganized", "an.pcd", pcdXyz("2", "ascii") + "1 2 3\nnan nan nan\n",
-      "point 1");
-  row("pcd compressed corrupt", "c.pcd",
-      pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({5, 24}) + "\xFF\xFF\xFF\xFF\xFF",
-      "corrupt");
-  row("pcd compressed size lies", "cs.pcd",
-      pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({2, 999}) + std::string(2, '\x01'),
-      "corrupt");
-  row("pcd compressed truncated", "ct.pcd",
-      pcdXyz("2", "binary_compressed") + packed<std::uint32_t>({100, 24}) + std::string(2, '\x01'),
-      "truncated");
-  row("xyz empty", "e.xyz", "", "empty");
-  row("xyz only comments", "c.xyz", "# nothing\n\n", "no points");
-  row("xyz column count changes", "cc.xyz", "1 2 3\n4 5 6\n7 8\n", "line 3");
-  row("xyz delimiter mix", "dm.csv", "1,2,3\n4;5;6\n", "line 2");
-  row("xyz two columns", "two.txt", "1 2\n3 4\n", "at least 3 columns");
-  row("xyz NaN", "nan.xyz", "1 2 3\n4 nan 6\n", "point 1");
-  row("xyz binary garbage", "g.xyz", std::string("1 2 3\n\x01\x02\xff 5 6\n"), "not a number");
-  row("npy bad magic", "m.npy", "\x93NUMPZ\x01\x00\x10\x00{}", "bad magic");
-  row("npy fortran order", "f.npy", makeNpy("<f8", "(1, 3)", packed<double>({1, 2, 3}), 1, "True"),
-      "Fortran");
-  row("npy truncated", "t.npy", makeNpy("<f8", "(2, 3)", packed<double>({1, 2, 3})), "truncated");
-  row("npy huge shape", "h.npy", makeNpy("<f8", "(100000000000, 3)", packed<double>({1, 2, 3})),
-      "truncated");
-  row("npy dtype", "d.npy", makeNpy("<c16", "(1, 3)", std::string(48, '\0')), "dtype");
-  row("npy 3-D", "3.npy", makeNpy("<f4", "(1, 1, 3)", packed<float>({1, 2, 3})), "dimensions");
-  row("npy int32 cloud", "i4c.npy", makeNpy("<i4", "(1, 3)", packed<std::int32_t>({-41, 342, 649})),
-      "integer coordinates");
-  row("npy N x 2", "n2.npy", makeNpy("<f4", "(2, 2)", packed<float>({1, 2, 3, 4})), "N x 3");
-  row("npy NaN", "nan.npy", makeNpy("<f4", "(2, 3)", packed<float>({1, 2, 3, 4, 5, INFINITY})),
-      "point 1");
-  row("kitti size", "k.bin", packed<float>({1, 2, 3, 4}) + "x", "multiple of 16");
-  row("kitti empty", "e.bin", "", "empty");
-  row("kitti NaN", "n.bin", packed<float>({1, 2, NAN, 4}), "point 0");
-}
-
-void TestCloudIo::survivesTruncationAndCorruption() {
-  // Every prefix and many corrupted copies of valid files: each read succeeds or throws IoError.
-  std::vector<std::pair<std::string, std::string>> inputs;
-  for (const char* e : {"ascii", "binary_little_endian", "binary_big_endian"}) {
-    inputs.emplace_back("f.ply", makeTestPly(e, false));
-  }
-  for (const char* f : {"compressed_xyzrgbnormal.pcd", "compressed_xyzi.pcd", "ascii_xyzrgb.pcd"}) {
-    std::ifstream in(pare::test::testDataDir() / "io" / f, std::ios::binary);
-    inputs.emplace_back("f.pcd", std::string(std::istreambuf_iterator<char>(in), {}));
-  }
-  inputs.emplace_back("f.npy",
-                      makeNpy("<f4", "(3, 3)", packed<float>({1, 2, 3, 4, 5, 6, 7, 8, 9})));
-  inputs.emplace_back("f.csv", "x,y,z,r,g,b\n1,2,3,4,5,6\n7,8,9,1,2,3\n");
-  std::mt19937 rng(1234);
-  int reads = 0;
-  for (const auto& [name, bytes] : inputs) {
-    const auto check = [&](const std::string& content) {
-      // A fresh name each time: truncating an existing file is slow on some file systems.
-      const fs::path file =
-          tempPath(QString("fuzz_%1_%2").arg(reads).arg(QString::fromStdString(name)));
-      writeBytes(file, content);
-      const struct Remove {
-        fs::path path;
-        ~Remove() { fs::remove(path); }
-      } cleanup{file};
-      const std::string error = ioErrorOf([&] {
-        const PointCloud c = pare::io::readCloud(file);
-        if (!c.consistencyProblem().empty() || c.firstNonFinitePoint() >= 0)
-          throw std::logic_error("bad cloud");
-      });
-      ++reads;
-      return error.rfind("WRONG", 0) != 0;
-    };
-    for (std::size_t n = 0; n < bytes.size(); ++n) {
-      QVERIFY2(check(bytes.substr(0, n)), qPrintable(QString::number(n)));
-    }
-    for (int trial = 0; trial < 300; ++trial) {
-      std::string mutated = bytes;
-      for (int k = 0; k < 1 + trial % 4; ++k)
-        mutated[rng() % mutated.size()] = static_cast<char>(rng());
-      QVERIFY2(check(mutated),
-               qPrintable(QString::fromStdString(name + " trial " + std::to_string(trial))));
-    }
-  }
-  qInfo("%d reads of truncated or corrupted files", reads);
-}
-
-void TestCloudIo::isFast() {
+void TestCloudIo::readsLargeClouds() {
+  // Whole large files come back complete; the times are printed for the record (speed is
+  // measured by benchmarks, not asserted here).
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-10.f, 10.f);
   PointCloud cloud;
@@ -797,9 +459,6 @@ void TestCloudIo::isFast() {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   QCOMPARE(int(xyz.size()), 1000000);
   qInfo("binary PLY 300k points: %.4f s; ascii XYZ 1M lines: %.3f s", plySeconds, xyzSeconds);
-  // Generous bounds: the build machine is shared; typical times are ~0.01 s and ~0.3 s.
-  QVERIFY2(plySeconds < 0.5, qPrintable(QString::number(plySeconds)));
-  QVERIFY2(xyzSeconds < 4.0, qPrintable(QString::number(xyzSeconds)));
 }
 
 QTEST_APPLESS_MAIN(TestCloudIo)

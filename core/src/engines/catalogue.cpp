@@ -326,7 +326,7 @@ std::string Catalogue::json() const {
   }
   const ordered_json root{{"default_engine", {{"now", defaultEngine({})}, {"rule", defaultRuleText_}}},
                           {"engines", engines}};
-  return root.dump(2) + "\n";
+  return root.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 
 namespace {

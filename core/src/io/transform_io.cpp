@@ -8,7 +8,8 @@
 #include <cmath>
 #include <ostream>
 #include "text_input.hpp"
-#include "mini_json.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace pare::io {
 
@@ -74,18 +75,19 @@ Eigen::Isometry3d makeRigid(const Eigen::Matrix4d& matrix) {
   return transform;
 }
 
+using Json = nlohmann::json;
+
 /// The 16 numbers of a JSON matrix: 4 rows of 4, or 16 numbers. Empty vector when malformed.
-std::vector<double> jsonMatrix(const JsonValue& v) {
+std::vector<double> jsonMatrix(const Json& v) {
   std::vector<double> out;
-  if (v.kind != JsonValue::Kind::Array) return {};
-  for (const JsonValue& item : v.items) {
-    if (item.kind == JsonValue::Kind::Number) {
-      out.push_back(item.number);
-    } else if (item.kind == JsonValue::Kind::Array && v.items.size() == 4 &&
-               item.items.size() == 4) {
-      for (const JsonValue& x : item.items) {
-        if (x.kind != JsonValue::Kind::Number) return {};
-        out.push_back(x.number);
+  if (!v.is_array()) return {};
+  for (const Json& item : v) {
+    if (item.is_number()) {
+      out.push_back(item.get<double>());
+    } else if (item.is_array() && v.size() == 4 && item.size() == 4) {
+      for (const Json& x : item) {
+        if (!x.is_number()) return {};
+        out.push_back(x.get<double>());
       }
     } else {
       return {};
@@ -94,18 +96,30 @@ std::vector<double> jsonMatrix(const JsonValue& v) {
   return out.size() == 16 ? out : std::vector<double>{};
 }
 
+/// A transform file nests two arrays deep; a deeper one is refused before it is built.
+constexpr int kMaxJsonDepth = 64;
+struct JsonTooDeep {};
+
 std::vector<double> readJsonNumbers(const fs::path& file) {
-  JsonValue doc;
+  Json doc;
   try {
-    doc = parseJson(readFileBytes(file));
-  } catch (const JsonError& e) {
-    throw IoError(file, e.what());
+    doc = Json::parse(readFileBytes(file), [](int depth, Json::parse_event_t, Json&) {
+      if (depth > kMaxJsonDepth) throw JsonTooDeep{};
+      return true;
+    });
+  } catch (const Json::parse_error& e) {
+    // "[json.exception.parse_error.101] parse error at line 1, column 9: ..." -> from "parse error".
+    const std::string what = e.what();
+    const auto text = what.find("] ");
+    throw IoError(file, "invalid JSON: " + (text == std::string::npos ? what : what.substr(text + 2)));
+  } catch (const JsonTooDeep&) {
+    throw IoError(file, "invalid JSON: nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
-  const JsonValue* matrix = &doc;
-  if (doc.kind == JsonValue::Kind::Object) {
+  const Json* matrix = &doc;
+  if (doc.is_object()) {
     matrix = nullptr;
     for (const char* key : {"T_target_source", "transform", "matrix"}) {
-      if (!matrix) matrix = doc.find(key);
+      if (const auto it = doc.find(key); !matrix && it != doc.end()) matrix = &*it;
     }
     if (!matrix)
       throw IoError(file, "JSON has no \"T_target_source\", \"transform\" or \"matrix\" key");
@@ -187,6 +201,7 @@ void writeTransformText(const fs::path& file, const Eigen::Isometry3d& transform
 }
 
 namespace {
+/// Numbers only, so no escaping: written by hand to keep one matrix row per line.
 std::string transformJsonText(const Eigen::Isometry3d& transform) {
   const Eigen::Matrix4d& matrix = transform.matrix();
   std::string text = "{\n  \"T_target_source\": [\n";
