@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace pare::trainer_detail {
 
@@ -49,6 +50,9 @@ bool readState(const fs::path& dir, RunState& s) {
   return true;
 }
 
+namespace {
+
+/// Keeps the header and rows whose first field (iteration) is <= @p last.
 void truncateCsv(const fs::path& file, long last) {
   std::ifstream in(file);
   if (!in) return;
@@ -93,10 +97,24 @@ std::string csvValidation(const TrainerValidation& v) {
   return o.str();
 }
 
-const char* const kIterationHeader =
+constexpr const char* kIterationHeader =
     "iteration,lr,coarse_loss,fine_loss,rotation_loss,loss,gt_node_corr,patch_pairs,coarse_precision,ref_points,"
     "src_points,seconds,data_seconds,forward_seconds,backward_seconds,coarse_backbone_loss,"
     "coarse_backbone_precision";
-const char* const kValidationHeader = "iteration,pairs,transform_ok,tr,rr,ir,fmr,median_re_deg,median_te_m,median_seconds,best";
+constexpr const char* kValidationHeader = "iteration,pairs,transform_ok,tr,rr,ir,fmr,median_re_deg,median_te_m,median_seconds,best";
+
+}  // namespace
+
+void RunLog::truncate(long last) const {
+  truncateCsv(dir_ / "log.csv", last);
+  truncateCsv(dir_ / "validation.csv", last);
+  truncateCsv(dir_ / "monitor.csv", last);
+}
+
+void RunLog::append(const TrainerIteration& row) const { appendLine(dir_ / "log.csv", kIterationHeader, csvIteration(row)); }
+
+void RunLog::append(const TrainerValidation& v) const {
+  appendLine(dir_ / (v.monitor ? "monitor.csv" : "validation.csv"), kValidationHeader, csvValidation(v));
+}
 
 }  // namespace pare::trainer_detail

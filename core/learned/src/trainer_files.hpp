@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 namespace pare::trainer_detail {
 
@@ -21,12 +22,19 @@ std::filesystem::path optimFile(const std::filesystem::path& dir, long it);
 std::filesystem::path emaFile(const std::filesystem::path& dir, long it);
 void writeState(const std::filesystem::path& dir, const RunState& s);
 bool readState(const std::filesystem::path& dir, RunState& s);
-/// Keeps the header and rows whose first field (iteration) is <= @p last.
-void truncateCsv(const std::filesystem::path& file, long last);
-void appendLine(const std::filesystem::path& file, const std::string& header, const std::string& line);
-std::string csvIteration(const TrainerIteration& r);
-std::string csvValidation(const TrainerValidation& v);
-extern const char* const kIterationHeader;
-extern const char* const kValidationHeader;
+
+/// A run folder's CSV logs: log.csv (one row per iteration), validation.csv and monitor.csv (one
+/// row per pass over the validation or monitor set).
+class RunLog {
+public:
+  explicit RunLog(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  /// Drops the rows after iteration @p last from every log (a resumed run rewrites them).
+  void truncate(long last) const;
+  void append(const TrainerIteration& row) const;
+  void append(const TrainerValidation& v) const;
+
+private:
+  std::filesystem::path dir_;
+};
 
 }  // namespace pare::trainer_detail

@@ -1,7 +1,21 @@
-// One training step over several pairs: gradients and statistics combined, weights averaged.
+// One training step over several pairs: the pairs trained in parallel, their gradients and
+// statistics combined, weights averaged.
 #include "trainer_steps.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
 namespace pare::trainer_detail {
+
+void copyParameters(ParenetModel& to, const ParenetModel& from) {
+  torch::NoGradGuard noGrad;
+  const auto a = to.net->named_parameters(true), b = from.net->named_parameters(true);
+  for (const auto& item : b) a[item.key()].copy_(item.value());
+  const auto c = to.net->named_buffers(true), d = from.net->named_buffers(true);
+  for (const auto& item : d) c[item.key()].copy_(item.value());
+}
 
 std::vector<torch::Tensor> cloneAll(const std::vector<torch::Tensor>& tensors) {
   std::vector<torch::Tensor> out;
@@ -58,6 +72,61 @@ void updateAverage(ParenetModel& ema, const ParenetModel& model, double decay) {
   for (const auto& item : b) a[item.key()].mul_(decay).add_(item.value(), 1.0 - decay);
   const auto c = ema.net->named_buffers(true), d = model.net->named_buffers(true);
   for (const auto& item : d) c[item.key()].copy_(item.value());
+}
+
+StepWorkers::StepWorkers(const ParenetConfig& netConfig, const TrainerConfig& config, int threads)
+    : netConfig_(netConfig), config_(config), threads_(threads), workers_(std::max(1, std::min(config.accumulate, threads))) {
+  for (int w = 1; w < workers_; ++w) {
+    replicas_.push_back(makeParenetModel(netConfig, config.seed));
+    replicas_.back()->net->train();
+  }
+}
+
+std::vector<PairOutcome> StepWorkers::train(ParenetModel& model, PairSource& data, const std::vector<std::uint64_t>& seeds,
+                                            double share) {
+  const auto pairs = static_cast<int>(seeds.size());
+  std::vector<PairOutcome> outcomes(seeds.size());
+  // The workers take the step's pairs in turn as they become free (pairs differ in size by 2x
+  // and more, so a fixed split leaves one core idle). What a pair leaves behind does not depend
+  // on the worker or on the order: each pair starts from the step's BatchNorm statistics, and
+  // its gradients and statistics are kept apart and combined in pair order afterwards.
+  std::vector<PairTrace> traces(seeds.size());
+  const std::vector<torch::Tensor> stepBuffers = cloneAll(model.net->buffers(true));
+  std::atomic<int> nextPair{0};
+  const auto work = [&](int w) {
+    ParenetModel& m = w == 0 ? model : *replicas_[static_cast<std::size_t>(w - 1)];
+    for (int k = nextPair++; k < pairs; k = nextPair++) {
+      const auto at = static_cast<std::size_t>(k);
+      assignAll(m.net->buffers(true), stepBuffers);
+      outcomes[at] = trainOnePair(m, data, seeds[at], netConfig_, config_, share);
+      traces[at] = takeTrace(m);
+    }
+  };
+  for (auto& r : replicas_) copyParameters(*r, model);
+  if (workers_ == 1) {
+    work(0);
+  } else {
+    torch::set_num_threads(1);
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers_));
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers_; ++w) {
+      pool.emplace_back([&, w] {
+        try {
+          torch::set_num_threads(1);  // OpenMP's thread count is per calling thread
+          work(w);
+        } catch (...) {
+          errors[static_cast<std::size_t>(w)] = std::current_exception();
+        }
+      });
+    }
+    for (auto& t : pool) t.join();
+    configureTorchThreads(threads_);  // validation and inference use all threads
+    for (const auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+  combineTraces(model, traces);
+  return outcomes;
 }
 
 }  // namespace pare::trainer_detail
