@@ -44,7 +44,7 @@ struct GeometricIndices {
   torch::Tensor angle;     ///< [M, M, k] theta_ijx = angle * 180 / (sigma_a * pi)
 };
 
-struct GseTables;  // tabulated projections (geometric_transformer.cpp)
+struct GseTables;  // tabulated projections (interpolation_kernel.hpp)
 
 /// Geometric structure embedding R [M, M, d] of one cloud's nodes.
 class GeometricStructureEmbeddingImpl : public torch::nn::Module {

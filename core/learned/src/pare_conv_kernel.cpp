@@ -1,6 +1,7 @@
 #include "pare_conv_kernel.hpp"
 
-#include "vn_kernels.hpp"
+#include "cpu_dispatch.hpp"
+#include "vn_kernels.hpp"  // sqrtClamp
 
 #include <pare/error.hpp>
 

@@ -1,5 +1,6 @@
 #include "pare_conv_train_kernel.hpp"
-#include "vn_kernels.hpp"  // cpuHasAvx2
+
+#include "cpu_dispatch.hpp"
 
 #include <pare/error.hpp>
 
@@ -14,36 +15,32 @@ namespace {
 
 // The kernels are compiled twice from pare_conv_train_kernel_impl.inc: for the build's baseline
 // x86-64 instruction set (4 floats per vector) and for AVX2 + FMA (8 per vector, fused
-// multiply-add), the latter picked at run time on CPUs that have it, as the inference kernels'
-// PARE_TARGET_AVX2 clones are. A pragma region rather than the attribute, because OpenMP's
-// outlined loop bodies must be compiled for AVX2 too. Measured with perf over 10 training steps
-// at 3dmatch-5cm (--accumulate 4): backward 2 218 -> 1 625 samples, forward 771 -> 521, about
-// 6 % of a training step.
+// multiply-add), the latter picked at run time by cpuHasAvx2(). In an AVX2 region rather than
+// through PARE_TARGET_AVX2 wrappers: OpenMP outlines the loop bodies into functions of their own,
+// which the attribute of the enclosing function would not reach.
 #define PARE_KERNEL_ISA baseline
 #include "pare_conv_train_kernel_impl.inc"
 #undef PARE_KERNEL_ISA
 
-#if defined(__GNUC__) && defined(__x86_64__)
-#define PARE_HAVE_AVX2_KERNELS 1
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
+#ifdef PARE_SIMD_X86
+PARE_BEGIN_AVX2_REGION
 #define PARE_KERNEL_ISA avx2
 #include "pare_conv_train_kernel_impl.inc"
 #undef PARE_KERNEL_ISA
-#pragma GCC pop_options
+PARE_END_AVX2_REGION
 #endif
 
 }  // namespace
 
 torch::Tensor trainKernelForward(const TrainKernelInputs& in) {
-#ifdef PARE_HAVE_AVX2_KERNELS
+#ifdef PARE_SIMD_X86
   if (cpuHasAvx2()) return avx2::forward(in);
 #endif
   return baseline::forward(in);
 }
 
 TrainKernelGrads trainKernelBackward(const TrainKernelInputs& in, const torch::Tensor& gradOut) {
-#ifdef PARE_HAVE_AVX2_KERNELS
+#ifdef PARE_SIMD_X86
   if (cpuHasAvx2()) return avx2::backward(in, gradOut);
 #endif
   return baseline::backward(in, gradOut);

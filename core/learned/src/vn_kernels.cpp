@@ -320,15 +320,6 @@ public:
 
 }  // namespace
 
-bool cpuHasAvx2() {
-#ifdef PARE_SIMD_X86
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return has;
-#else
-  return false;
-#endif
-}
-
 torch::Tensor vnLeakyFused(const torch::Tensor& x, const torch::Tensor& d, double slope) {
   if (x.sizes() != d.sizes()) throw InvalidInput("VN leaky: features and directions differ in shape");
   return leakyForward(rowsOf(x), rowsOf(d), slope).view(x.sizes());

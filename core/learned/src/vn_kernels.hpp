@@ -4,25 +4,18 @@
 // size-3 xyz axis of [N, 3, C] tensors slowly (strided reductions, one pass per op); these do one
 // pass per row with the channel axis vectorised.
 
+#include "cpu_dispatch.hpp"
+
 #include <torch/torch.h>
 
 #include <cmath>
 #include <cstdint>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#ifdef PARE_SIMD_X86
 #include <immintrin.h>
-#define PARE_SIMD_X86 1
-#define PARE_ALWAYS_INLINE inline __attribute__((always_inline))
-#define PARE_TARGET_AVX2 __attribute__((target("avx2,fma")))
-#else
-#define PARE_ALWAYS_INLINE inline
-#define PARE_TARGET_AVX2
 #endif
 
 namespace pare::learned {
-
-/// True when the CPU runs the AVX2 clones of the fused kernels.
-bool cpuHasAvx2();
 
 /// out[o] = max(sqrt(in[o]), eps) for o < n (NaN propagates). SSE is x86-64 baseline, so this is
 /// vectorised in every clone (std::sqrt keeps errno semantics and would not vectorise).
