@@ -30,13 +30,6 @@ struct TabulatedRows {
   int64_t cols;          ///< contractRows: N
 };
 
-// The kernels are also compiled for AVX2/FMA and picked at run time (GCC function multiversioning).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define PARE_GSE_MULTIVERSION __attribute__((target_clones("arch=haswell", "default")))
-#else
-#define PARE_GSE_MULTIVERSION
-#endif
-
 /// e = (f_d(rho_r) + b_d) + (max_x f_a(theta_rx) + b_a), the reference's sum order; a: scratch [d].
 PARE_ALWAYS_INLINE void embedRow(const TabulatedRows& job, int64_t r, float* e, float* a) {
   const int64_t d = job.dim;
@@ -68,13 +61,13 @@ PARE_ALWAYS_INLINE float dot(const float* x, const float* y, int64_t n) {
 }
 
 /// Embedding rows into job.out [rows, d].
-PARE_GSE_MULTIVERSION void tabulatedRows(const TabulatedRows& job, int64_t begin, int64_t end) {
+PARE_ALWAYS_INLINE void embedRows(const TabulatedRows& job, int64_t begin, int64_t end) {
   std::vector<float> scratch(static_cast<size_t>(job.dim));
   for (int64_t r = begin; r < end; ++r) embedRow(job, r, job.out + r * job.dim, scratch.data());
 }
 
 /// out[i, h, j] = queries[i, h, :] . R[i, j, :] without storing R.
-PARE_GSE_MULTIVERSION void contractRows(const TabulatedRows& job, int64_t begin, int64_t end) {
+PARE_ALWAYS_INLINE void contractEmbeddedRows(const TabulatedRows& job, int64_t begin, int64_t end) {
   const int64_t d = job.dim;
   std::vector<float> scratch(static_cast<size_t>(2 * d));
   float* e = scratch.data();
@@ -85,6 +78,36 @@ PARE_GSE_MULTIVERSION void contractRows(const TabulatedRows& job, int64_t begin,
     const float* q = job.queries + i * job.heads * d;
     for (int64_t h = 0; h < job.heads; ++h) job.out[(i * job.heads + h) * job.cols + j] = dot(q + h * d, e, d);
   }
+}
+
+// Two builds picked by cpuHasAvx2(), not GCC's target_clones("arch=haswell"), whose resolver
+// tests the CPU model and so picks the AVX2 clone on Haswell CPUs only.
+void tabulatedRowsDefault(const TabulatedRows& job, int64_t begin, int64_t end) { embedRows(job, begin, end); }
+void contractRowsDefault(const TabulatedRows& job, int64_t begin, int64_t end) {
+  contractEmbeddedRows(job, begin, end);
+}
+
+#ifdef PARE_SIMD_X86
+PARE_TARGET_AVX2 void tabulatedRowsAvx2(const TabulatedRows& job, int64_t begin, int64_t end) {
+  embedRows(job, begin, end);
+}
+PARE_TARGET_AVX2 void contractRowsAvx2(const TabulatedRows& job, int64_t begin, int64_t end) {
+  contractEmbeddedRows(job, begin, end);
+}
+#endif
+
+void tabulatedRows(const TabulatedRows& job, int64_t begin, int64_t end) {
+#ifdef PARE_SIMD_X86
+  if (cpuHasAvx2()) return tabulatedRowsAvx2(job, begin, end);
+#endif
+  tabulatedRowsDefault(job, begin, end);
+}
+
+void contractRows(const TabulatedRows& job, int64_t begin, int64_t end) {
+#ifdef PARE_SIMD_X86
+  if (cpuHasAvx2()) return contractRowsAvx2(job, begin, end);
+#endif
+  contractRowsDefault(job, begin, end);
 }
 
 /// One cloud's embedding evaluated from the tables on demand: contract() fuses evaluation and
