@@ -12,7 +12,8 @@ namespace pare::cli {
 const Catalogue& engineCatalogue() {
 #ifdef PARE_WITH_TORCH
   static const Catalogue catalogue = pare::engineCatalogue(
-      {PARE_SOURCE_RESOURCES_DIR, [](const std::filesystem::path& file) -> std::shared_ptr<const ParenetModel> {
+      {PARE_SOURCE_RESOURCES_DIR,
+       [](const std::filesystem::path& file) -> std::shared_ptr<const ParenetModel> {
          return loadParenetModel(file);
        }});
 #else
@@ -35,19 +36,26 @@ namespace {
 
 std::string metavar(const OptionSpec& o) {
   switch (o.type) {
-    case OptionType::Bool: return "";
-    case OptionType::Int: return "N";
-    case OptionType::Double: return o.unit == "m" ? "M" : "X";
-    case OptionType::Choice: return "NAME";
-    case OptionType::Text: return "TEXT";
-    case OptionType::File: return "FILE";
+    case OptionType::Bool:
+      return "";
+    case OptionType::Int:
+      return "N";
+    case OptionType::Double:
+      return o.unit == "m" ? "M" : "X";
+    case OptionType::Choice:
+      return "NAME";
+    case OptionType::Text:
+      return "TEXT";
+    case OptionType::File:
+      return "FILE";
   }
   return "";
 }
 
 /// @p text wrapped at 100 columns; the first line starts with @p line (already indented), the
 /// others with @p indent spaces.
-void appendWrapped(std::string& out, std::string line, std::size_t indent, const std::string& text) {
+void appendWrapped(std::string& out, std::string line, std::size_t indent,
+                   const std::string& text) {
   constexpr std::size_t width = 100;
   const std::size_t first = line.size();
   std::size_t start = 0;
@@ -81,11 +89,14 @@ void appendEntry(std::string& out, const std::string& head, const std::string& h
 std::string defaultText(const OptionSpec& o) {
   if (o.type == OptionType::Bool) return "";
   const std::string v = toString(o.defaultValue);
-  return " (default " + (v.empty() ? std::string("none") : v) + (o.unit.empty() ? "" : " " + o.unit) + ")";
+  return " (default " + (v.empty() ? std::string("none") : v) +
+         (o.unit.empty() ? "" : " " + o.unit) + ")";
 }
 
 /// Whether @p flag is on the command line (a value option or a switch).
-bool given(const Args& args, const std::string& flag) { return args.flag(flag) || args.value(flag).has_value(); }
+bool given(const Args& args, const std::string& flag) {
+  return args.flag(flag) || args.value(flag).has_value();
+}
 
 }  // namespace
 
@@ -93,8 +104,9 @@ std::string engineOptionsHelp() {
   const Catalogue& catalogue = engineCatalogue();
   std::string names;
   for (const auto& n : catalogue.names()) names += (names.empty() ? "" : " | ") + n;
-  std::string out = "engine options (`pare engines` lists them with their ranges; a flag sets the option of\n"
-                    "every engine that has it):\n";
+  std::string out =
+      "engine options (`pare engines` lists them with their ranges; a flag sets the option of\n"
+      "every engine that has it):\n";
   appendEntry(out, "--engine NAME", names + "; default: " + catalogue.defaultRuleDescription());
   for (const EngineSpec& e : catalogue.engines()) {
     std::string summary = e.summary;
@@ -147,7 +159,9 @@ EngineSettings engineSettings(const Args& args) {
   return s;
 }
 
-std::string engineName(const Args& args) { return engineCatalogue().engineName(engineSettings(args)); }
+std::string engineName(const Args& args) {
+  return engineCatalogue().engineName(engineSettings(args));
+}
 
 std::string engineLabel(const Args& args) {
   const EngineSettings s = engineSettings(args);
@@ -156,7 +170,8 @@ std::string engineLabel(const Args& args) {
   if (name == "parenet" || name == "auto") {
     const auto& p = s.of("parenet");
     const auto weights = p.find("weights");
-    if (weights != p.end() && optionText(weights->second) == "random") return name + " (untrained random weights)";
+    if (weights != p.end() && optionText(weights->second) == "random")
+      return name + " (untrained random weights)";
     name += " (model " + parenetModelFile(p, PARE_SOURCE_RESOURCES_DIR).string() + ")";
   }
 #endif
@@ -169,7 +184,8 @@ std::unique_ptr<Engine> makeEngine(const Args& args) {
   const auto& p = s.of("parenet");
   if (const auto w = p.find("weights");
       (name == "parenet" || name == "auto") && w != p.end() && optionText(w->second) == "random") {
-    std::fprintf(stderr, "pare: warning: PARE-Net with untrained random weights (speed tests only)\n");
+    std::fprintf(stderr,
+                 "pare: warning: PARE-Net with untrained random weights (speed tests only)\n");
   }
   try {
     return engineCatalogue().make(s);

@@ -2,13 +2,13 @@
 // Engine selection and engine settings for the verbs that run engines: the engine catalogue's
 // options as command-line flags.
 
-#include "args.hpp"
-
 #include <pare/engines/catalogue.hpp>
 #include <pare/registration/engine.hpp>
 
 #include <memory>
 #include <string>
+
+#include "args.hpp"
 
 namespace pare::cli {
 

@@ -1,7 +1,4 @@
 // pare: the command-line front end of PARE Workbench. Wiring only: verbs live in verb_*.cpp.
-#include "args.hpp"
-#include "verbs.hpp"
-
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
 
@@ -10,6 +7,9 @@
 #include <new>
 #include <string>
 #include <vector>
+
+#include "args.hpp"
+#include "verbs.hpp"
 
 namespace {
 
@@ -63,11 +63,14 @@ int main(int argc, char** argv) {
   } catch (const pare::Error& e) {
     std::fprintf(stderr, "pare: error: %s\n", firstLine(e.what()).c_str());
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "pare: error: out of memory (the data need more memory than this process may use)\n");
+    std::fprintf(
+        stderr,
+        "pare: error: out of memory (the data need more memory than this process may use)\n");
   } catch (const std::exception& e) {
     const std::string what = firstLine(e.what());
     // torch's allocator reports running out of memory as a plain error.
-    if (what.find("can't allocate memory") != std::string::npos || what.find("not enough memory") != std::string::npos) {
+    if (what.find("can't allocate memory") != std::string::npos ||
+        what.find("not enough memory") != std::string::npos) {
       std::fprintf(stderr, "pare: error: out of memory: %s\n", what.c_str());
     } else {
       std::fprintf(stderr, "pare: internal error: %s\n", what.c_str());

@@ -1,8 +1,7 @@
 #include "progress_printer.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
+#include <unistd.h>
 
 namespace pare::cli {
 

@@ -18,16 +18,20 @@ namespace pare::cli {
 void checkOutputs(const std::vector<std::pair<std::string, std::optional<std::string>>>& outputs);
 
 /// PARE-Net's predicted peak memory for these clouds (estimateParenetRun) against
-/// availableMemoryBytes(). @throws pare::InvalidInput when the run would not fit. Other engines pass.
+/// availableMemoryBytes(). @throws pare::InvalidInput when the run would not fit. Other engines
+/// pass.
 void checkMemoryBudget(const Engine& engine, const PointCloud& source, const PointCloud& target);
 
 /// engine.run(), with a rejection of one cloud ("source cloud has 2 points") reported as an
 /// IoError naming that cloud's file.
-[[nodiscard]] RegistrationResult runNamingFiles(const Engine& engine, const RegistrationInput& input,
+[[nodiscard]] RegistrationResult runNamingFiles(const Engine& engine,
+                                                const RegistrationInput& input,
                                                 const std::filesystem::path& sourceFile,
-                                                const std::filesystem::path& targetFile, const ProgressFn& progress);
+                                                const std::filesystem::path& targetFile,
+                                                const ProgressFn& progress);
 
 /// The note a report gets when a cloud is stored against an origin (PointCloud::origin).
-[[nodiscard]] std::string originNote(const Eigen::Vector3d& sourceOrigin, const Eigen::Vector3d& targetOrigin);
+[[nodiscard]] std::string originNote(const Eigen::Vector3d& sourceOrigin,
+                                     const Eigen::Vector3d& targetOrigin);
 
 }  // namespace pare::cli

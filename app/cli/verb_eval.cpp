@@ -1,10 +1,4 @@
 // pare eval PAIRS_FILE|3DMATCH_DIR ...: runs an engine over many pairs and reports metrics.
-#include "args.hpp"
-#include "engine_options.hpp"
-#include "progress_printer.hpp"
-#include "run_checks.hpp"
-#include "verbs.hpp"
-
 #include <pare/error.hpp>
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/pair_list.hpp>
@@ -20,6 +14,12 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+
+#include "args.hpp"
+#include "engine_options.hpp"
+#include "progress_printer.hpp"
+#include "run_checks.hpp"
+#include "verbs.hpp"
 
 namespace pare::cli {
 namespace {
@@ -57,17 +57,19 @@ Job loadJob(const fs::path& input, const Args& args) {
   for (const auto& s : list.scenes) {
     for (const auto& [key, m] : s.gtInfo) job.info[{s.name, key}] = m;
   }
-  if (list.missing > 0) std::fprintf(stderr, "pare eval: %d pairs skipped: fragments not found\n", list.missing);
+  if (list.missing > 0)
+    std::fprintf(stderr, "pare eval: %d pairs skipped: fragments not found\n", list.missing);
   return job;
 }
 
-std::shared_ptr<const PointCloud> cachedCloud(std::map<fs::path, std::shared_ptr<const PointCloud>>& cache,
-                                              const fs::path& file) {
+std::shared_ptr<const PointCloud> cachedCloud(
+    std::map<fs::path, std::shared_ptr<const PointCloud>>& cache, const fs::path& file) {
   auto it = cache.find(file);
   if (it == cache.end()) {
     std::vector<std::string> notes;
     it = cache.emplace(file, std::make_shared<PointCloud>(io::readCloud(file, &notes))).first;
-    for (const std::string& note : notes) std::fprintf(stderr, "pare eval: note: %s\n", note.c_str());
+    for (const std::string& note : notes)
+      std::fprintf(stderr, "pare eval: note: %s\n", note.c_str());
   }
   return it->second;
 }
@@ -91,7 +93,8 @@ std::shared_ptr<const PointCloud> rotatedCloud(const PointCloud& cloud, const Ei
   return out;
 }
 
-eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const std::string& name, const Job& job,
+eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const std::string& name,
+                          const Job& job,
                           std::map<fs::path, std::shared_ptr<const PointCloud>>& cache,
                           const eval::MetricsConfig& mc, const ProgressFn& progress,
                           const std::optional<Eigen::Matrix3d>& rotation) {
@@ -102,9 +105,11 @@ eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const
     checkMemoryBudget(engine, *src, *tgt);
     // The engine works on the stored points (PointCloud::origin); the ground truth is between the
     // files' coordinates.
-    const Eigen::Isometry3d start = toLocalFrame(Eigen::Isometry3d::Identity(), src->origin, tgt->origin);
-    RegistrationResult r = runNamingFiles(engine, {rotation ? rotatedCloud(*src, *rotation) : src, tgt, start},
-                                          pair.source, pair.target, progress);
+    const Eigen::Isometry3d start =
+        toLocalFrame(Eigen::Isometry3d::Identity(), src->origin, tgt->origin);
+    RegistrationResult r =
+        runNamingFiles(engine, {rotation ? rotatedCloud(*src, *rotation) : src, tgt, start},
+                       pair.source, pair.target, progress);
     if (rotation) unrotateResult(r, *rotation);
     if (!pair.hasGroundTruth) {
       m = eval::describeResult(r);
@@ -134,39 +139,50 @@ void printRow(std::size_t i, std::size_t n, const eval::PairMetrics& m) {
   if (!m.ran) {
     std::printf("[%zu/%zu] %-32s ERROR %s\n", i, n, m.name.c_str(), m.status.c_str());
     // Also on stderr: a typo in a pairs file must not pass as a registration failure.
-    std::fprintf(stderr, "pare eval: pair %zu (%s) did not run: %s\n", i, m.name.c_str(), m.status.c_str());
+    std::fprintf(stderr, "pare eval: pair %zu (%s) did not run: %s\n", i, m.name.c_str(),
+                 m.status.c_str());
     return;
   }
   if (!m.hasGroundTruth) {
-    std::printf("[%zu/%zu] %-32s %-8s no ground truth  inliers %5d  %-6s  %6.2f s\n", i, n, m.name.c_str(),
-                m.status.c_str(), m.numInliers, m.confidence.c_str(), m.seconds);
+    std::printf("[%zu/%zu] %-32s %-8s no ground truth  inliers %5d  %-6s  %6.2f s\n", i, n,
+                m.name.c_str(), m.status.c_str(), m.numInliers, m.confidence.c_str(), m.seconds);
     return;
   }
-  std::printf("[%zu/%zu] %-32s %-8s RE %7.3f deg  TE %6.3f m  RMSE %s  IR %s  inliers %5d  %-6s  %6.2f s  %s\n",
-              i, n, m.name.c_str(), m.status.c_str(), m.re, m.te, opt(m.rmse, "%.3f").c_str(),
-              opt(m.ir, "%.3f").c_str(), m.numInliers, m.confidence.c_str(), m.seconds,
-              m.transformOk ? "OK" : "FAIL");
+  std::printf(
+      "[%zu/%zu] %-32s %-8s RE %7.3f deg  TE %6.3f m  RMSE %s  IR %s  inliers %5d  %-6s  %6.2f s  "
+      "%s\n",
+      i, n, m.name.c_str(), m.status.c_str(), m.re, m.te, opt(m.rmse, "%.3f").c_str(),
+      opt(m.ir, "%.3f").c_str(), m.numInliers, m.confidence.c_str(), m.seconds,
+      m.transformOk ? "OK" : "FAIL");
 }
 
-void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc, const std::string& engine) {
+void printSummary(const eval::MetricsSummary& s, const eval::MetricsConfig& mc,
+                  const std::string& engine) {
   std::printf("\nsummary: engine %s, %d pairs\n", engine.c_str(), s.numPairs);
   if (s.numWithoutGroundTruth > 0) {
-    std::printf("  %d more pair%s without ground truth: run and listed above, counted in no figure below\n",
-                s.numWithoutGroundTruth, s.numWithoutGroundTruth == 1 ? "" : "s");
+    std::printf(
+        "  %d more pair%s without ground truth: run and listed above, counted in no figure below\n",
+        s.numWithoutGroundTruth, s.numWithoutGroundTruth == 1 ? "" : "s");
   }
-  std::printf("  TR (RE < %g deg, TE < %g m): %d/%d = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
-              mc.reThresholdDeg, mc.teThreshold, s.numTransformOk, s.numPairs, 100.0 * s.trPair, 100.0 * s.trScene);
+  std::printf(
+      "  TR (RE < %g deg, TE < %g m): %d/%d = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
+      mc.reThresholdDeg, mc.teThreshold, s.numTransformOk, s.numPairs, 100.0 * s.trPair,
+      100.0 * s.trScene);
   if (s.hasRmse) {
-    std::printf("  RR (RMSE < %g m): %d/%d recall pairs = %.1f%% (pair-averaged), %.1f%% (scene-averaged)\n",
-                mc.rmseThreshold, s.numRmseOk, s.numRecallPairs, 100.0 * s.rrPair, 100.0 * s.rrScene);
+    std::printf(
+        "  RR (RMSE < %g m): %d/%d recall pairs = %.1f%% (pair-averaged), %.1f%% "
+        "(scene-averaged)\n",
+        mc.rmseThreshold, s.numRmseOk, s.numRecallPairs, 100.0 * s.rrPair, 100.0 * s.rrScene);
   }
   if (s.hasIr) {
     std::printf("  IR (%g m): %.1f%%, FMR (IR >= %g): %.1f%% (pair-averaged)\n", mc.inlierRadius,
                 100.0 * s.irPair, mc.fmrThreshold, 100.0 * s.fmrPair);
   }
-  std::printf("  median RE %.3f deg, median TE %.3f m, median time %.2f s\n", s.medianRe, s.medianTe, s.medianSeconds);
+  std::printf("  median RE %.3f deg, median TE %.3f m, median time %.2f s\n", s.medianRe,
+              s.medianTe, s.medianSeconds);
   if (s.numTransformOk > 0) {
-    std::printf("  mean RE %.3f deg, mean TE %.3f m over the %d successful pairs\n", s.meanReOk, s.meanTeOk, s.numTransformOk);
+    std::printf("  mean RE %.3f deg, mean TE %.3f m over the %d successful pairs\n", s.meanReOk,
+                s.meanTeOk, s.numTransformOk);
   } else {
     std::printf("  no successful pair (no mean RE / TE)\n");
   }
@@ -184,22 +200,26 @@ void printConfidenceSummary(const std::vector<eval::PairMetrics>& rows) {
         ok += m.transformOk ? 1 : 0;
       }
     }
-    if (n > 0) line += (line.empty() ? "" : ", ") + std::string(level) + " " + std::to_string(n) + " (" + std::to_string(ok) + " OK)";
+    if (n > 0)
+      line += (line.empty() ? "" : ", ") + std::string(level) + " " + std::to_string(n) + " (" +
+              std::to_string(ok) + " OK)";
   }
   if (!line.empty()) std::printf("  confidence: %s\n", line.c_str());
 }
 
 void writeCsv(const fs::path& file, const std::vector<eval::PairMetrics>& rows) {
   io::writeFileAtomically(file, [&rows](std::ostream& o) {
-    o << "pair,scene,ran,status,re_deg,te_m,rmse_m,ir,inliers,seconds,transform_ok,rmse_ok,counts_for_recall,"
+    o << "pair,scene,ran,status,re_deg,te_m,rmse_m,ir,inliers,seconds,transform_ok,rmse_ok,counts_"
+         "for_recall,"
          "has_ground_truth,confidence\n";
     for (const auto& m : rows) {
       std::string status = m.status;
-      for (char& c : status) if (c == ',' || c == '\n') c = ';';
-      o << m.name << ',' << m.scene << ',' << m.ran << ',' << status << ',' << m.re << ',' << m.te << ','
-        << opt(m.rmse, "%.6f") << ',' << opt(m.ir, "%.6f") << ',' << m.numInliers << ',' << m.seconds
-        << ',' << m.transformOk << ',' << m.rmseOk << ',' << m.countsForRecall << ',' << m.hasGroundTruth << ','
-        << m.confidence << '\n';
+      for (char& c : status)
+        if (c == ',' || c == '\n') c = ';';
+      o << m.name << ',' << m.scene << ',' << m.ran << ',' << status << ',' << m.re << ',' << m.te
+        << ',' << opt(m.rmse, "%.6f") << ',' << opt(m.ir, "%.6f") << ',' << m.numInliers << ','
+        << m.seconds << ',' << m.transformOk << ',' << m.rmseOk << ',' << m.countsForRecall << ','
+        << m.hasGroundTruth << ',' << m.confidence << '\n';
     }
   });
 }
@@ -214,11 +234,13 @@ int runEval(const std::vector<std::string>& argv) {
     std::cout << kHelp << engineOptionsHelp();
     return 0;
   }
-  if (args.positional().size() != 1) throw UsageError{"eval needs one PAIRS_FILE or 3DMATCH_DIR (see pare eval --help)"};
+  if (args.positional().size() != 1)
+    throw UsageError{"eval needs one PAIRS_FILE or 3DMATCH_DIR (see pare eval --help)"};
   const auto engine = makeEngine(args);
   checkOutputs({{"--csv", args.value("--csv")}});
   Job job = loadJob(args.positional()[0], args);
-  if (const auto limit = args.integer("--limit"); limit && *limit >= 0 && static_cast<std::size_t>(*limit) < job.pairs.size()) {
+  if (const auto limit = args.integer("--limit");
+      limit && *limit >= 0 && static_cast<std::size_t>(*limit) < job.pairs.size()) {
     job.pairs.resize(static_cast<std::size_t>(*limit));
   }
   const auto rotateSeed = args.integer("--rotate-source");
@@ -229,13 +251,15 @@ int runEval(const std::vector<std::string>& argv) {
   std::vector<eval::PairMetrics> rows;
   const std::vector<std::string> names = io::pairNames(job.pairs);
   for (std::size_t i = 0; i < job.pairs.size(); ++i) {
-    const std::string prefix = "[" + std::to_string(i + 1) + "/" + std::to_string(job.pairs.size()) + "] " + names[i];
+    const std::string prefix =
+        "[" + std::to_string(i + 1) + "/" + std::to_string(job.pairs.size()) + "] " + names[i];
     std::optional<Eigen::Matrix3d> rotation;
     if (rotateSeed) {
       std::mt19937_64 rng(static_cast<std::uint64_t>(*rotateSeed) + i);
       rotation = train::rotatedBenchmarkRotation(rng);
     }
-    rows.push_back(runPair(*engine, job.pairs[i], names[i], job, cache, mc, stderrProgress(prefix, showProgress), rotation));
+    rows.push_back(runPair(*engine, job.pairs[i], names[i], job, cache, mc,
+                           stderrProgress(prefix, showProgress), rotation));
     endProgressLine(showProgress);
     printRow(i + 1, job.pairs.size(), rows.back());
     std::fflush(stdout);

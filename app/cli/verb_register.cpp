@@ -1,21 +1,21 @@
 // pare register SRC TGT ...: one pair, printed result, optional outputs.
-#include "args.hpp"
-#include "engine_options.hpp"
-#include "progress_printer.hpp"
-#include "run_checks.hpp"
-#include "verbs.hpp"
-
 #include <pare/eval/metrics.hpp>
+#include <pare/eval/pose_clusters.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
-#include <pare/eval/pose_clusters.hpp>
 #include <pare/io/result_json.hpp>
 #include <pare/io/transform_io.hpp>
 
 #include <cctype>
 #include <cstdio>
 #include <iostream>
+
+#include "args.hpp"
+#include "engine_options.hpp"
+#include "progress_printer.hpp"
+#include "run_checks.hpp"
+#include "verbs.hpp"
 
 namespace pare::cli {
 namespace {
@@ -52,7 +52,8 @@ void printResult(const RegistrationResult& r) {
   std::printf("inliers: %zu (rmse %.4f m); %zu point matches recorded\n", r.numInliers,
               r.inlierRmse, r.pointMatches.size());
   if (r.numHypothesesScored > 0) {
-    std::printf("hypotheses: %zu scored, %zu recorded\n", r.numHypothesesScored, r.hypotheses.size());
+    std::printf("hypotheses: %zu scored, %zu recorded\n", r.numHypothesesScored,
+                r.hypotheses.size());
   }
   std::printf("time: %.3f s (", r.totalSeconds());
   for (std::size_t i = 0; i < r.timings.size(); ++i) {
@@ -86,9 +87,11 @@ int runRegister(const std::vector<std::string>& argv) {
   }
   auto engine = makeEngine(args);
   // Refuse unusable output paths before any work.
-  const auto outCloud = args.value("--out"), outTransform = args.value("--out-transform"), outJson = args.value("--json");
+  const auto outCloud = args.value("--out"), outTransform = args.value("--out-transform"),
+             outJson = args.value("--json");
   if (outCloud && toLowerAscii(std::filesystem::path(*outCloud).extension().string()) != ".ply") {
-    throw UsageError{"--out " + *outCloud + ": the aligned cloud is written as binary PLY; name it .ply"};
+    throw UsageError{"--out " + *outCloud +
+                     ": the aligned cloud is written as binary PLY; name it .ply"};
   }
   checkOutputs({{"--out", outCloud}, {"--out-transform", outTransform}, {"--json", outJson}});
   // Read everything first: a bad file must stop us before any work or output.
@@ -101,15 +104,17 @@ int runRegister(const std::vector<std::string>& argv) {
   // Transforms from and to files are between the files' coordinates; the engines work on the
   // stored points (PointCloud::origin: georeferenced clouds are stored against an offset).
   const Eigen::Vector3d so = source->origin, to = target->origin;
-  RegistrationInput input{source, target,
-                          toLocalFrame(init ? io::readTransform(*init) : Eigen::Isometry3d::Identity(), so, to)};
+  RegistrationInput input{
+      source, target,
+      toLocalFrame(init ? io::readTransform(*init) : Eigen::Isometry3d::Identity(), so, to)};
   const std::optional<Eigen::Isometry3d> gt =
       gtFile ? std::optional(toLocalFrame(io::readTransform(*gtFile), so, to)) : std::nullopt;
 
   checkMemoryBudget(*engine, *source, *target);
 
   const bool showProgress = !args.flag("--quiet");
-  RegistrationResult r = runNamingFiles(*engine, input, sourceFile, targetFile, stderrProgress("register", showProgress));
+  RegistrationResult r = runNamingFiles(*engine, input, sourceFile, targetFile,
+                                        stderrProgress("register", showProgress));
   r.notes.insert(r.notes.begin(), readNotes.begin(), readNotes.end());
   endProgressLine(showProgress);
   const Eigen::Isometry3d T_local = r.T_target_source;
@@ -120,7 +125,8 @@ int runRegister(const std::vector<std::string>& argv) {
   printResult(r);
   if (gt) printErrors(T_local, *gt, *source);
 
-  const bool usable = r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged;
+  const bool usable =
+      r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged;
   io::AtomicWriteBatch outputs;
   std::string json, transformBytes;
   if (outJson) {

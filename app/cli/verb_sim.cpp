@@ -1,8 +1,4 @@
 // pare sim: synthetic 3DMatch-like training data (ScanSim) or self-supervised pairs from a scan.
-#include "args.hpp"
-#include "progress_printer.hpp"
-#include "verbs.hpp"
-
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
@@ -14,6 +10,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+
+#include "args.hpp"
+#include "progress_printer.hpp"
+#include "verbs.hpp"
 
 namespace pare::cli {
 namespace {
@@ -36,7 +36,8 @@ const char* kHelp =
     "  --clutter X               extra small objects per m² of furniture top, with floor clutter,\n"
     "                            wall shelves and piles in proportion (default 0: the rooms as\n"
     "                            before; same room and camera path either way). Real 3DMatch\n"
-    "                            fragments are rougher than the default rooms: at a 5 cm voxel the\n"
+    "                            fragments are rougher than the default rooms: at a 5 cm voxel "
+    "the\n"
     "                            median local thickness within 12.5 cm is 12-15 mm in redkitchen,\n"
     "                            about 7 mm in default ScanSim fragments\n"
     "  --kitchen P               share of rooms with a fitted kitchen along one or two walls\n"
@@ -84,14 +85,16 @@ std::uint64_t seedOption(const Args& args) {
 void createFolder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw IoError(dir, "cannot create folder" + (ec ? ": " + ec.message() : ""));
+  if (ec || !fs::is_directory(dir))
+    throw IoError(dir, "cannot create folder" + (ec ? ": " + ec.message() : ""));
 }
 
 /// Scene-local progress mapped onto the whole run.
 ProgressFn sceneProgress(const ProgressFn& overall, long index, long count) {
   if (!overall) return {};
   return [overall, index, count](float fraction, const std::string& stage) {
-    const std::string name = "scene " + std::to_string(index + 1) + "/" + std::to_string(count) + " " + stage;
+    const std::string name =
+        "scene " + std::to_string(index + 1) + "/" + std::to_string(count) + " " + stage;
     return overall((static_cast<float>(index) + fraction) / static_cast<float>(count), name);
   };
 }
@@ -100,8 +103,10 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
   const long scenes = positiveInteger(args, "--scenes", 0, 1);
   const long first = positiveInteger(args, "--first-scene", 0, 0);
   sim::ScanSimConfig config;
-  config.numFragments = static_cast<int>(positiveInteger(args, "--fragments-per-scene", config.numFragments, 1));
-  config.framesPerFragment = static_cast<int>(positiveInteger(args, "--frames-per-fragment", config.framesPerFragment, 1));
+  config.numFragments =
+      static_cast<int>(positiveInteger(args, "--fragments-per-scene", config.numFragments, 1));
+  config.framesPerFragment =
+      static_cast<int>(positiveInteger(args, "--frames-per-fragment", config.framesPerFragment, 1));
   if (const auto clutter = args.number("--clutter")) {
     if (!(*clutter >= 0.0 && *clutter <= 100.0)) throw UsageError{"--clutter must be in [0, 100]"};
     config.room.extraClutter = static_cast<float>(*clutter);
@@ -131,24 +136,29 @@ int runScanSim(const Args& args, const fs::path& out, bool showProgress) {
   for (long i = 0; i < scenes; ++i) {
     const int index = static_cast<int>(first + i);
     const auto start = std::chrono::steady_clock::now();
-    const sim::SimScene scene = sim::simulateScene(config, sim::sceneSeed(seed, index), sceneProgress(progress, i, scenes));
+    const sim::SimScene scene =
+        sim::simulateScene(config, sim::sceneSeed(seed, index), sceneProgress(progress, i, scenes));
     const auto written = sim::writeSimSceneFiles(out, index, scene);
     entries.insert(entries.end(), written.begin(), written.end());
-    for (const auto& p : scene.pairs) histogram[static_cast<std::size_t>(std::min(9, static_cast<int>(p.overlap * 10)))] += 1;
+    for (const auto& p : scene.pairs)
+      histogram[static_cast<std::size_t>(std::min(9, static_cast<int>(p.overlap * 10)))] += 1;
     if ((i + 1) % 10 == 0) io::writePairsFile(out / "pairs.txt", entries);  // usable if interrupted
     endProgressLine(showProgress);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const char* kitchen = scene.info.numKitchenRuns > 0 ? " with a kitchen" : "";
     const char* office = scene.info.numWorkstations > 0 ? " (office)" : "";
     const char* soft = scene.info.numSoftItems > 0 ? " (soft furnishings)" : "";
-    std::printf("%s: %.1f x %.1f m room%s%s%s, %zu fragments, %zu pairs, %.1f s\n", sim::sceneName(index).c_str(),
-                scene.info.roomSize.x(), scene.info.roomSize.y(), kitchen, office, soft, scene.fragments.size(),
-                scene.pairs.size(), seconds);
+    std::printf("%s: %.1f x %.1f m room%s%s%s, %zu fragments, %zu pairs, %.1f s\n",
+                sim::sceneName(index).c_str(), scene.info.roomSize.x(), scene.info.roomSize.y(),
+                kitchen, office, soft, scene.fragments.size(), scene.pairs.size(), seconds);
     std::fflush(stdout);
   }
   io::writePairsFile(out / "pairs.txt", entries);
-  std::printf("%zu pairs in %s; overlap histogram:", entries.size(), (out / "pairs.txt").string().c_str());
-  for (std::size_t b = 1; b < histogram.size(); ++b) std::printf(" %.1f-%.1f:%d", b / 10.0, (b + 1) / 10.0, histogram[b]);
+  std::printf("%zu pairs in %s; overlap histogram:", entries.size(),
+              (out / "pairs.txt").string().c_str());
+  for (std::size_t b = 1; b < histogram.size(); ++b)
+    std::printf(" %.1f-%.1f:%d", b / 10.0, (b + 1) / 10.0, histogram[b]);
   std::printf("\n");
   return 0;
 }
@@ -175,29 +185,33 @@ int runSelfSupervised(const Args& args, const fs::path& out) {
     entries.push_back(e);
   }
   io::writePairsFile(out / "pairs.txt", entries);
-  std::printf("%zu of %ld pairs in %s\n", pairs.size(), count, (out / "pairs.txt").string().c_str());
+  std::printf("%zu of %ld pairs in %s\n", pairs.size(), count,
+              (out / "pairs.txt").string().c_str());
   return 0;
 }
 
 }  // namespace
 
 int runSim(const std::vector<std::string>& argv) {
-  const ArgSpec spec{{"--scenes", "--out", "--seed", "--fragments-per-scene", "--frames-per-fragment",
-                      "--first-scene", "--from-scan", "--pairs", "--clutter", "--kitchen", "--office", "--soft", "--drift"},
+  const ArgSpec spec{{"--scenes", "--out", "--seed", "--fragments-per-scene",
+                      "--frames-per-fragment", "--first-scene", "--from-scan", "--pairs",
+                      "--clutter", "--kitchen", "--office", "--soft", "--drift"},
                      {"--quiet", "--help"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
     std::cout << kHelp;
     return 0;
   }
-  if (!args.positional().empty()) throw UsageError{"sim takes no positional arguments (see pare sim --help)"};
+  if (!args.positional().empty())
+    throw UsageError{"sim takes no positional arguments (see pare sim --help)"};
   const auto out = args.value("--out");
   if (!out || out->empty()) throw UsageError{"sim needs --out DIR (see pare sim --help)"};
   if (args.value("--from-scan")) {
     if (args.value("--scenes")) throw UsageError{"--from-scan and --scenes do not go together"};
     return runSelfSupervised(args, *out);
   }
-  if (!args.value("--scenes")) throw UsageError{"sim needs --scenes N or --from-scan CLOUD (see pare sim --help)"};
+  if (!args.value("--scenes"))
+    throw UsageError{"sim needs --scenes N or --from-scan CLOUD (see pare sim --help)"};
   return runScanSim(args, *out, !args.flag("--quiet"));
 }
 

@@ -1,14 +1,14 @@
 // pare train: PARE-Net training on simulated / self-supervised pairs, validated on real ones.
 #ifdef PARE_WITH_TORCH
-#include "args.hpp"
-#include "verbs.hpp"
-
 #include <pare/error.hpp>
 #include <pare/learned/trainer.hpp>
 
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+
+#include "args.hpp"
+#include "verbs.hpp"
 
 namespace pare::cli {
 namespace {
@@ -19,14 +19,18 @@ const char* kHelp =
     "random rotation, noise, RandomCrop). Resumes when RUN_DIR holds a checkpoint.\n\n"
     "  --data DIR|PAIRS       training pairs: a pairs file, or a folder with pairs.txt (pare sim)\n"
     "  --out RUN_DIR          checkpoint-N.pt/.optim + checkpoint.state, log.csv (every loss term\n"
-    "                         per iteration), validation.csv, monitor.csv, best.pt (best validation\n"
+    "                         per iteration), validation.csv, monitor.csv, best.pt (best "
+    "validation\n"
     "                         TR), last.pt\n"
-    "  --config NAME          3dmatch (default), 3dmatch-5cm (5 cm input voxel, ~4x cheaper) or kitti\n"
+    "  --config NAME          3dmatch (default), 3dmatch-5cm (5 cm input voxel, ~4x cheaper) or "
+    "kitti\n"
     "  --iterations N         total iterations of the run (default 1000; a resumed run continues)\n"
     "  --validate PAIRS       held-out real pairs, evaluated every --validate-every iterations\n"
-    "  --monitor PAIRS        held-out pairs of the training domain (e.g. `pare sim` scenes not in\n"
+    "  --monitor PAIRS        held-out pairs of the training domain (e.g. `pare sim` scenes not "
+    "in\n"
     "                         --data), evaluated with --validate into monitor.csv, never picks\n"
-    "                         best.pt: training pairs registered but these not = memorising scenes\n"
+    "                         best.pt: training pairs registered but these not = memorising "
+    "scenes\n"
     "  --validate-every K     default 500 (and at the end)\n"
     "  --validate-limit N     only the first N validation pairs\n"
     "  --checkpoint-every K   default 50\n"
@@ -35,13 +39,17 @@ const char* kHelp =
     "  --lr X                 initial learning rate (default 1e-4)\n"
     "  --point-limit N        points per cloud after voxelisation (default 30000, spec §2.1)\n"
     "  --no-crop              no RandomCrop\n"
-    "  --no-rotate            no random rotation (with --no-noise and --no-crop: overfitting checks)\n"
+    "  --no-rotate            no random rotation (with --no-noise and --no-crop: overfitting "
+    "checks)\n"
     "  --no-noise             no point noise\n"
     "  --min-overlap X        only pairs whose recorded overlap is >= X (a curriculum; default 0)\n"
-    "  --backbone-coarse W    add W x the circle loss on the backbone's coarse features (before the\n"
-    "                         transformer; not in the spec, default 0): keeps the coarse head learning\n"
+    "  --backbone-coarse W    add W x the circle loss on the backbone's coarse features (before "
+    "the\n"
+    "                         transformer; not in the spec, default 0): keeps the coarse head "
+    "learning\n"
     "                         while the transformer output is collapsed early in training\n"
-    "  --accumulate N         pairs per optimizer step (gradients averaged; default 1 = the spec);\n"
+    "  --accumulate N         pairs per optimizer step (gradients averaged; default 1 = the "
+    "spec);\n"
     "                         an iteration is one step, so it takes ~N times as long; with 2+\n"
     "                         threads the step's pairs train in parallel (~1.3x faster per pair)\n"
     "  --ema D                validate (and keep as best.pt, ema.pt) the moving average of the\n"
@@ -50,7 +58,8 @@ const char* kHelp =
     "                         starts from the weights the run starts or resumes with\n"
     "  --random-grids P       build the pyramid of a share P of the clouds on nested grids at a\n"
     "                         random origin (up to one superpoint cell below the cloud's corner),\n"
-    "                         as the engine's --grid-placements run them (not in the spec; default 0)\n"
+    "                         as the engine's --grid-placements run them (not in the spec; default "
+    "0)\n"
     "  --init MODEL           start from these weights; a model of another configuration of the\n"
     "                         same network (e.g. 3dmatch-5cm for --config 3dmatch) gives its\n"
     "                         weights to this one\n"
@@ -72,9 +81,9 @@ extern "C" void requestStop(int signal) { gStopSignal = signal; }
 // that is ignored on entry (SIGINT in a shell's background job) stays ignored, as shells expect.
 void catchStopSignals() {
   for (const int signal : {SIGINT, SIGTERM}) {
-    struct sigaction old{};
+    struct sigaction old {};
     if (sigaction(signal, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
-    struct sigaction action{};
+    struct sigaction action {};
     action.sa_handler = requestStop;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESETHAND;
@@ -92,9 +101,26 @@ std::string hms(double seconds) {
 }  // namespace
 
 int runTrain(const std::vector<std::string>& argv) {
-  const ArgSpec spec{{"--data", "--out", "--config", "--iterations", "--validate", "--monitor", "--validate-every", "--validate-limit",
-                      "--checkpoint-every", "--epoch", "--lr", "--point-limit", "--init", "--seed", "--threads",
-                      "--min-overlap", "--backbone-coarse", "--accumulate", "--ema", "--random-grids"},
+  const ArgSpec spec{{"--data",
+                      "--out",
+                      "--config",
+                      "--iterations",
+                      "--validate",
+                      "--monitor",
+                      "--validate-every",
+                      "--validate-limit",
+                      "--checkpoint-every",
+                      "--epoch",
+                      "--lr",
+                      "--point-limit",
+                      "--init",
+                      "--seed",
+                      "--threads",
+                      "--min-overlap",
+                      "--backbone-coarse",
+                      "--accumulate",
+                      "--ema",
+                      "--random-grids"},
                      {"--quiet", "--help", "--no-crop", "--no-rotate", "--no-noise"}};
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -119,7 +145,8 @@ int runTrain(const std::vector<std::string>& argv) {
   c.checkpointEvery = positive("--checkpoint-every", c.checkpointEvery);
   c.iterationsPerEpoch = positive("--epoch", 0);
   c.validationLimit = static_cast<std::size_t>(positive("--validate-limit", 0));
-  c.augment.pointLimit = static_cast<std::size_t>(positive("--point-limit", static_cast<long>(c.augment.pointLimit)));
+  c.augment.pointLimit =
+      static_cast<std::size_t>(positive("--point-limit", static_cast<long>(c.augment.pointLimit)));
   c.seed = static_cast<std::uint64_t>(positive("--seed", static_cast<long>(c.seed)));
   c.numThreads = static_cast<int>(positive("--threads", 0));
   c.accumulate = static_cast<int>(positive("--accumulate", 1));
@@ -152,31 +179,41 @@ int runTrain(const std::vector<std::string>& argv) {
   const bool quiet = args.flag("--quiet");
 
   TrainerCallbacks cb;
-  cb.onMessage = [](const std::string& m) { std::printf("pare train: %s\n", m.c_str()); std::fflush(stdout); };
+  cb.onMessage = [](const std::string& m) {
+    std::printf("pare train: %s\n", m.c_str());
+    std::fflush(stdout);
+  };
   cb.onIteration = [quiet](const TrainerIteration& r) {
     if (const int signal = gStopSignal; signal != 0) {
-      std::printf("pare train: %s received; stopping after iteration %ld\n", signal == SIGINT ? "SIGINT" : "SIGTERM",
-                  r.iteration);
+      std::printf("pare train: %s received; stopping after iteration %ld\n",
+                  signal == SIGINT ? "SIGINT" : "SIGTERM", r.iteration);
       std::fflush(stdout);
       return false;
     }
     if (!quiet) {
       char aux[64] = "";
-      if (r.coarseBackbone > 0.0) std::snprintf(aux, sizeof aux, " backbone %.4f/%.2f", r.coarseBackbone, r.coarseBackbonePrecision);
-      std::printf("[%ld/%ld] loss %.4f (coarse %.4f fine %.4f rotation %.4f%s) gt %ld pp %ld prec %.2f pts %ld/%ld "
-                  "lr %.3g %.1f s (data %.1f fwd %.1f bwd %.1f) ETA %s\n",
-                  r.iteration, r.total, r.loss, r.coarse, r.fine, r.rotation, aux, r.gtNodeCorrespondences, r.patchPairs,
-                  r.coarsePrecision, r.refPoints, r.srcPoints, r.learningRate, r.seconds, r.dataSeconds,
-                  r.forwardSeconds, r.backwardSeconds, hms(r.etaSeconds).c_str());
+      if (r.coarseBackbone > 0.0)
+        std::snprintf(aux, sizeof aux, " backbone %.4f/%.2f", r.coarseBackbone,
+                      r.coarseBackbonePrecision);
+      std::printf(
+          "[%ld/%ld] loss %.4f (coarse %.4f fine %.4f rotation %.4f%s) gt %ld pp %ld prec %.2f pts "
+          "%ld/%ld "
+          "lr %.3g %.1f s (data %.1f fwd %.1f bwd %.1f) ETA %s\n",
+          r.iteration, r.total, r.loss, r.coarse, r.fine, r.rotation, aux, r.gtNodeCorrespondences,
+          r.patchPairs, r.coarsePrecision, r.refPoints, r.srcPoints, r.learningRate, r.seconds,
+          r.dataSeconds, r.forwardSeconds, r.backwardSeconds, hms(r.etaSeconds).c_str());
       std::fflush(stdout);
     }
     return true;
   };
   cb.onValidation = [](const TrainerValidation& v) {
-    std::printf("%s @%ld: TR %d/%d (%.1f%%), RR %.1f%%, IR %.1f%%, FMR %.1f%%, median RE %.2f deg TE %.3f m, "
-                "%.2f s/pair%s\n",
-                v.monitor ? "monitor" : "validation", v.iteration, v.transformOk, v.pairs, 100 * v.tr, 100 * v.rr, 100 * v.ir, 100 * v.fmr, v.medianRe,
-                v.medianTe, v.medianSeconds, v.best ? "  [best]" : "");
+    std::printf(
+        "%s @%ld: TR %d/%d (%.1f%%), RR %.1f%%, IR %.1f%%, FMR %.1f%%, median RE %.2f deg TE %.3f "
+        "m, "
+        "%.2f s/pair%s\n",
+        v.monitor ? "monitor" : "validation", v.iteration, v.transformOk, v.pairs, 100 * v.tr,
+        100 * v.rr, 100 * v.ir, 100 * v.fmr, v.medianRe, v.medianTe, v.medianSeconds,
+        v.best ? "  [best]" : "");
     std::fflush(stdout);
   };
   catchStopSignals();

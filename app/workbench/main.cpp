@@ -7,15 +7,15 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include "render_bench.hpp"
-#include "screenshot_job.hpp"
-#include "workbench_options.hpp"
-
 #include <QApplication>
 #include <QTimer>
 
 #include <cstdio>
 #include <exception>
+
+#include "render_bench.hpp"
+#include "screenshot_job.hpp"
+#include "workbench_options.hpp"
 
 namespace {
 

@@ -28,8 +28,7 @@ void ScreenshotJob::start() {
     captureWhenDrawn();
     return;
   }
-  connect(&window_, &ui::MainWindow::registrationEnded, this,
-          &ScreenshotJob::onRegistrationEnded);
+  connect(&window_, &ui::MainWindow::registrationEnded, this, &ScreenshotJob::onRegistrationEnded);
   if (!window_.runRegistration(engine_)) {
     fail(QStringLiteral("cannot start the registration: %1").arg(window_.resultStatusText()));
   }
@@ -53,8 +52,7 @@ void ScreenshotJob::captureWhenDrawn() {
   // The 3D view presents its first frame asynchronously after show(); grab after it (or after
   // a timeout: grab() renders the view itself anyway).
   ui::CloudView& view = window_.cloudView();
-  connect(&view, &ui::CloudView::frameSwapped, this, &ScreenshotJob::capture,
-          Qt::QueuedConnection);
+  connect(&view, &ui::CloudView::frameSwapped, this, &ScreenshotJob::capture, Qt::QueuedConnection);
   QTimer::singleShot(kFirstFrameTimeoutMs, this, &ScreenshotJob::capture);
   view.update();
 }

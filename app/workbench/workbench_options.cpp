@@ -17,7 +17,8 @@ namespace {
 /// "auto|parenet|fpfh|icp" (with @p separator), from the engine catalogue.
 QString engineNames(const char* separator) {
   QStringList names;
-  for (const std::string& name : pare::ui::engineCatalogue().names()) names << QString::fromStdString(name);
+  for (const std::string& name : pare::ui::engineCatalogue().names())
+    names << QString::fromStdString(name);
   return names.join(QLatin1String(separator));
 }
 
@@ -45,8 +46,7 @@ bool useBundledSample(WorkbenchOptions& options) {
 
 QString findResourcesDir() {
   const QDir exeDir(QCoreApplication::applicationDirPath());
-  const QString installed =
-      exeDir.filePath(QStringLiteral("../share/pare-workbench/resources"));
+  const QString installed = exeDir.filePath(QStringLiteral("../share/pare-workbench/resources"));
   if (QFileInfo(installed).isDir()) {
     return QDir::cleanPath(installed);
   }
@@ -68,7 +68,8 @@ struct OptionSet {
   QCommandLineOption engine{
       QStringLiteral("engine"),
       QStringLiteral("engine of --run: %1 (default: %2)")
-          .arg(engineNames(", "), QString::fromStdString(pare::ui::engineCatalogue().defaultRuleDescription())),
+          .arg(engineNames(", "),
+               QString::fromStdString(pare::ui::engineCatalogue().defaultRuleDescription())),
       engineNames("|")};
   QCommandLineOption weights{
       QStringLiteral("weights"),
@@ -107,8 +108,7 @@ void describe(QCommandLineParser& parser, const OptionSet& set) {
 }
 
 /// The option values; false after printing an error for an invalid one.
-bool readValues(const QCommandLineParser& parser, const OptionSet& set,
-                WorkbenchOptions& options) {
+bool readValues(const QCommandLineParser& parser, const OptionSet& set, WorkbenchOptions& options) {
   options.groundTruth = parser.value(set.gt);
   options.run = parser.isSet(set.run);
   options.engine = parser.value(set.engine);
@@ -123,8 +123,10 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set,
                    .arg(parser.value(set.benchFrames)));
     return false;
   }
-  if (!options.engine.isEmpty() && pare::ui::engineCatalogue().find(options.engine.toStdString()) == nullptr) {
-    printError(QStringLiteral("--engine: expected one of %1, got %2").arg(engineNames(", "), options.engine));
+  if (!options.engine.isEmpty() &&
+      pare::ui::engineCatalogue().find(options.engine.toStdString()) == nullptr) {
+    printError(QStringLiteral("--engine: expected one of %1, got %2")
+                   .arg(engineNames(", "), options.engine));
     return false;
   }
   if (options.view != QLatin1String("overlay") && options.view != QLatin1String("side-by-side")) {

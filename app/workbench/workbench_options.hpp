@@ -10,18 +10,18 @@
 namespace pare::app {
 
 struct WorkbenchOptions {
-  QString source;      ///< cloud file; the bundled sample when no positional arguments
-  QString target;      ///< cloud file
-  QString groundTruth; ///< optional T_target_source file
+  QString source;       ///< cloud file; the bundled sample when no positional arguments
+  QString target;       ///< cloud file
+  QString groundTruth;  ///< optional T_target_source file
   /// Engine of --run and of Registration > Run: parenet when a model is bundled (or given with
   /// --weights), else fpfh; --engine overrides.
   QString engine;
-  QString weights;     ///< PARE-Net model file (or "random"); empty = the bundled one
-  bool run = false;                            ///< start the engine right after loading
-  QString view = QStringLiteral("overlay");    ///< "overlay" or "side-by-side"
-  QString screenshot;  ///< non-empty: render, save this PNG, exit
-  bool benchRender = false;  ///< print the view's frames per second and exit
-  int benchFrames = 60;      ///< frames per mode of --bench-render
+  QString weights;   ///< PARE-Net model file (or "random"); empty = the bundled one
+  bool run = false;  ///< start the engine right after loading
+  QString view = QStringLiteral("overlay");  ///< "overlay" or "side-by-side"
+  QString screenshot;                        ///< non-empty: render, save this PNG, exit
+  bool benchRender = false;                  ///< print the view's frames per second and exit
+  int benchFrames = 60;                      ///< frames per mode of --bench-render
 };
 
 /// Parses @p arguments (argv as a list); handles --help / --version itself (prints, exits 0).

@@ -20,7 +20,8 @@ std::string PointCloud::consistencyProblem() const {
 }
 
 Eigen::Vector3d originFor(const Eigen::Vector3d& first) noexcept {
-  if (!first.allFinite() || first.cwiseAbs().maxCoeff() <= kLargeCoordinate) return Eigen::Vector3d::Zero();
+  if (!first.allFinite() || first.cwiseAbs().maxCoeff() <= kLargeCoordinate)
+    return Eigen::Vector3d::Zero();
   return first.array().round().matrix();
 }
 

@@ -18,7 +18,8 @@ std::filesystem::path findResourcesDir(const std::filesystem::path& sourceFallba
   return {};
 }
 
-std::filesystem::path defaultModelFile(const std::string& configName, const std::filesystem::path& sourceFallback) {
+std::filesystem::path defaultModelFile(const std::string& configName,
+                                       const std::filesystem::path& sourceFallback) {
   const auto dir = findResourcesDir(sourceFallback);
   if (dir.empty()) return {};
   const auto file = dir / "models" / ("parenet-" + configName + ".pt");

@@ -1,10 +1,9 @@
 #include <pare/system_memory.hpp>
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <sys/resource.h>
 
 namespace pare {
 

@@ -19,13 +19,14 @@ struct Run {
   bool crashed = false;  ///< ended by a signal (abort, segfault), or did not finish
 };
 
-inline Run runPare(const QStringList& args, const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
+inline Run runPare(const QStringList& args,
+                   const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment()) {
   QProcess p;
   p.setProcessEnvironment(env);
   p.start(PARE_CLI, args);
   if (!p.waitForFinished(600000)) return {-1, {}, {}, true};
-  return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError()),
-          p.exitStatus() == QProcess::CrashExit};
+  return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
+          QString::fromUtf8(p.readAllStandardError()), p.exitStatus() == QProcess::CrashExit};
 }
 
 /// The number after "NAME: " at the start of a line of @p text, or NaN.

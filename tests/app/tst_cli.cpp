@@ -1,10 +1,10 @@
 // The pare CLI run as a process: exit codes, parsed output, written files, malformed inputs.
-#include "cli_run.hpp"
-#include "test_support.hpp"
-
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
+
+#include "cli_run.hpp"
+#include "test_support.hpp"
 #ifdef PARE_WITH_TORCH
 #include <pare/learned/parenet.hpp>
 #include <pare/resources.hpp>
@@ -92,8 +92,10 @@ void TestCli::enginesListsTheCatalogue() {
     for (const QJsonValue& o : e["options"].toArray()) {
       ++options;
       const QString where = e["name"].toString() + "." + o["key"].toString();
-      QVERIFY2(!o["help"].toString().isEmpty() && o.toObject().contains("default"), qPrintable(where));
-      QVERIFY2(help.out.contains(o["flag"].toString() + " ") || help.out.contains(o["flag"].toString() + "\n"),
+      QVERIFY2(!o["help"].toString().isEmpty() && o.toObject().contains("default"),
+               qPrintable(where));
+      QVERIFY2(help.out.contains(o["flag"].toString() + " ") ||
+                   help.out.contains(o["flag"].toString() + "\n"),
                qPrintable(where + " " + o["flag"].toString()));
     }
   }
@@ -108,7 +110,8 @@ void TestCli::enginesListsTheCatalogue() {
   r = runPare({"register", "a.ply", "b.ply", "--seed", "-3"});
   QVERIFY2(r.exitCode == 2 && r.err.contains("--seed must be between 0 and"), qPrintable(r.err));
   r = runPare({"register", "a.ply", "b.ply", "--icp-method", "magic"});
-  QVERIFY2(r.exitCode == 2 && r.err.contains("--icp-method must be one of point-to-point"), qPrintable(r.err));
+  QVERIFY2(r.exitCode == 2 && r.err.contains("--icp-method must be one of point-to-point"),
+           qPrintable(r.err));
   // The text listing names every engine.
   r = runPare({"engines"});
   QCOMPARE(r.exitCode, 0);
@@ -118,13 +121,16 @@ void TestCli::enginesListsTheCatalogue() {
 void TestCli::registerDemoPairWritesOutputs() {
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
   QTemporaryDir dir;
-  const QString ply = dir.filePath("aligned.ply"), txt = dir.filePath("T.txt"), json = dir.filePath("r.json");
+  const QString ply = dir.filePath("aligned.ply"), txt = dir.filePath("T.txt"),
+                json = dir.filePath("r.json");
   // FPFH named: the outputs are the point here, and its accuracy on the demo pair is known.
-  const Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "fpfh", "--gt", demo("gt.npy"), "--out", ply,
-                         "--out-transform", txt, "--json", json, "--quiet"});
+  const Run r =
+      runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "fpfh", "--gt",
+               demo("gt.npy"), "--out", ply, "--out-transform", txt, "--json", json, "--quiet"});
   QVERIFY2(r.exitCode == 0, qPrintable(r.err));
   QVERIFY(r.out.contains("status: ok"));
-  QVERIFY2(QRegularExpression("\nconfidence: (high|medium|low)").match(r.out).hasMatch(), qPrintable(r.out));
+  QVERIFY2(QRegularExpression("\nconfidence: (high|medium|low)").match(r.out).hasMatch(),
+           qPrintable(r.out));
   const double re = field(r.out, "RE"), te = field(r.out, "TE");
   QVERIFY2(re < 3.0 && te < 0.1, qPrintable(r.out));
   // --out-transform: full precision, and it is what the aligned PLY was made with.
@@ -149,7 +155,8 @@ void TestCli::registerDemoPairWritesOutputs() {
   const QJsonArray rows = o["T_target_source"].toArray();
   QCOMPARE(rows.size(), 4);
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) QVERIFY(std::abs(rows[i].toArray()[j].toDouble() - T.matrix()(i, j)) < 1e-9);
+    for (int j = 0; j < 4; ++j)
+      QVERIFY(std::abs(rows[i].toArray()[j].toDouble() - T.matrix()(i, j)) < 1e-9);
   }
   QVERIFY(o["num_inliers"].toInt() > 0);
   QVERIFY(o["timings"].toObject().contains("ransac"));
@@ -161,20 +168,25 @@ void TestCli::malformedInputGivesExit2_data() {
   QTest::addColumn<QString>("name");
   QTest::addColumn<QByteArray>("bytes");
   QTest::addColumn<QString>("problemWord");
-  const std::string plyHeader = "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
-                                "property float y\nproperty float z\nend_header\n";
+  const std::string plyHeader =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n";
   QTest::newRow("missing") << "missing.ply" << QByteArray() << "";
   QTest::newRow("empty ply") << "empty.ply" << QByteArray("") << "empty";
-  QTest::newRow("truncated ply") << "trunc.ply" << QByteArray::fromStdString(plyHeader + std::string(50, '\0')) << "truncated";
+  QTest::newRow("truncated ply") << "trunc.ply"
+                                 << QByteArray::fromStdString(plyHeader + std::string(50, '\0'))
+                                 << "truncated";
   QTest::newRow("bad header ply") << "bad.ply" << QByteArray("plyx\nformat ascii 1.0\n") << "";
   QTest::newRow("nan xyz") << "nan.xyz" << QByteArray("0 0 0\n1 nan 0\n0 1 0\n") << "";
   QTest::newRow("ragged csv") << "ragged.csv" << QByteArray("1,2,3\n4,5\n") << "";
   QTest::newRow("bad npy") << "bad.npy" << QByteArray("NOTNUMPY") << "";
   QTest::newRow("kitti size") << "scan.bin" << QByteArray(30, '\0') << "";
-  QTest::newRow("pcd count") << "lies.pcd"
-                             << QByteArray("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                                           "WIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA ascii\n0 0 0\n1 1 1\n")
-                             << "";
+  QTest::newRow("pcd count")
+      << "lies.pcd"
+      << QByteArray(
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+             "WIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA ascii\n0 0 0\n1 1 1\n")
+      << "";
 }
 
 void TestCli::malformedInputGivesExit2() {
@@ -186,22 +198,26 @@ void TestCli::malformedInputGivesExit2() {
   const QString bad = dir.filePath(name);
   if (name != "missing.ply") writeBytes(bad, bytes.toStdString());
   const QString out = dir.filePath("out.ply"), txt = dir.filePath("T.txt");
-  const Run r = runPare({"register", bad, demo("ref.npy"), "--out", out, "--out-transform", txt, "--quiet"});
+  const Run r =
+      runPare({"register", bad, demo("ref.npy"), "--out", out, "--out-transform", txt, "--quiet"});
   QCOMPARE(r.exitCode, 2);
   const QStringList lines = r.err.trimmed().split('\n');
   QVERIFY2(lines.size() == 1, qPrintable(r.err));
   QVERIFY2(lines[0].contains(name), qPrintable(lines[0]));  // names the file
-  if (!problemWord.isEmpty()) QVERIFY2(lines[0].contains(problemWord, Qt::CaseInsensitive), qPrintable(lines[0]));
+  if (!problemWord.isEmpty())
+    QVERIFY2(lines[0].contains(problemWord, Qt::CaseInsensitive), qPrintable(lines[0]));
   QVERIFY(!QFile::exists(out));  // nothing written when registration cannot run
   QVERIFY(!QFile::exists(txt));
-  QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot).size(), name == "missing.ply" ? 0 : 1);
+  QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot).size(),
+           name == "missing.ply" ? 0 : 1);
 }
 
 void TestCli::badOptionsGiveExit2() {
-  for (const QStringList& args : {QStringList{"register", "a.ply"}, QStringList{"register", "a", "b", "--bogus"},
-                                  QStringList{"register", "a", "b", "--engine", "nope"},
-                                  QStringList{"register", "a", "b", "--voxel", "abc"}, QStringList{"frobnicate"},
-                                  QStringList{"eval", "/nonexistent/pairs.txt"}}) {
+  for (const QStringList& args :
+       {QStringList{"register", "a.ply"}, QStringList{"register", "a", "b", "--bogus"},
+        QStringList{"register", "a", "b", "--engine", "nope"},
+        QStringList{"register", "a", "b", "--voxel", "abc"}, QStringList{"frobnicate"},
+        QStringList{"eval", "/nonexistent/pairs.txt"}}) {
     const Run r = runPare(args);
     QCOMPARE(r.exitCode, 2);
     QCOMPARE(r.err.trimmed().split('\n').size(), 1);
@@ -209,8 +225,8 @@ void TestCli::badOptionsGiveExit2() {
   }
 #ifdef PARE_WITH_TORCH
   if (std::filesystem::exists(test::sharedDir() / "3dmatch-demo-geotr/ref.npy")) {
-    const Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "parenet", "--weights", "random",
-                           "--verify-starts", "0"});
+    const Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "parenet",
+                           "--weights", "random", "--verify-starts", "0"});
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(r.err.contains("--verify-starts must be between 1 and"), qPrintable(r.err));
   }
@@ -221,8 +237,10 @@ void TestCli::evalPairsFile() {
   PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
   QTemporaryDir dir;
   const QString csv = dir.filePath("rows.csv");
-  const QString pairs = QString::fromStdString((test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt").string());
-  const Run r = runPare({"eval", pairs, "--engine", "fpfh", "--limit", "2", "--csv", csv, "--quiet"});
+  const QString pairs =
+      QString::fromStdString((test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt").string());
+  const Run r =
+      runPare({"eval", pairs, "--engine", "fpfh", "--limit", "2", "--csv", csv, "--quiet"});
   QVERIFY2(r.exitCode == 0, qPrintable(r.err));
   const auto m = QRegularExpression(R"(TR \(RE < 15 deg, TE < 0.3 m\): (\d+)/(\d+))").match(r.out);
   QVERIFY2(m.hasMatch(), qPrintable(r.out));
@@ -245,8 +263,10 @@ void TestCli::evalRotatedSourceKeepsGroundTruthFrame() {
   // invariant, so the pair still registers, and RE/TE are measured against the pair's own GT
   // (a frame mix-up would show as an RE of tens of degrees).
   PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/pairs.txt");
-  const QString pairs = QString::fromStdString((test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt").string());
-  const Run r = runPare({"eval", pairs, "--engine", "fpfh", "--limit", "1", "--rotate-source", "3", "--quiet"});
+  const QString pairs =
+      QString::fromStdString((test::sharedDir() / "3dmatch-redkitchen-raw/pairs.txt").string());
+  const Run r = runPare(
+      {"eval", pairs, "--engine", "fpfh", "--limit", "1", "--rotate-source", "3", "--quiet"});
   QVERIFY2(r.exitCode == 0, qPrintable(r.err));
   const auto m = QRegularExpression(R"(RE +([0-9.]+) deg +TE +([0-9.]+) m)").match(r.out);
   QVERIFY2(m.hasMatch(), qPrintable(r.out));
@@ -258,8 +278,9 @@ void TestCli::evalReportsUnreadablePairAsFailure() {
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
   QTemporaryDir dir;
   const QString pairs = dir.filePath("pairs.txt");
-  writeBytes(pairs, (demo("src.npy") + " " + demo("ref.npy") + " 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n" +
-                     dir.filePath("gone.ply") + " " + demo("ref.npy") + " 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n")
+  writeBytes(pairs, (demo("src.npy") + " " + demo("ref.npy") +
+                     " 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n" + dir.filePath("gone.ply") + " " +
+                     demo("ref.npy") + " 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n")
                         .toStdString());
   const Run r = runPare({"eval", pairs, "--engine", "icp", "--quiet"});
   QCOMPARE(r.exitCode, 0);
@@ -276,11 +297,13 @@ void TestCli::outputsAreCheckedFirstAndWrittenTogether() {
   Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--out", "/nonexistent-dir/a.ply",
                    "--out-transform", txt, "--json", json, "--quiet"});
   QCOMPARE(r.exitCode, 2);
-  QVERIFY2(r.err.contains("/nonexistent-dir") && r.err.trimmed().split('\n').size() == 1, qPrintable(r.err));
+  QVERIFY2(r.err.contains("/nonexistent-dir") && r.err.trimmed().split('\n').size() == 1,
+           qPrintable(r.err));
   QVERIFY2(!r.out.contains("engine:"), qPrintable(r.out));  // nothing ran
   QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot).size(), 0);
   // A cloud output that is not .ply would be PLY bytes under another name: refused.
-  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--out", dir.filePath("a.pcd"), "--quiet"});
+  r = runPare(
+      {"register", demo("src.npy"), demo("ref.npy"), "--out", dir.filePath("a.pcd"), "--quiet"});
   QCOMPARE(r.exitCode, 2);
   QVERIFY2(r.err.contains("a.pcd") && r.err.contains(".ply"), qPrintable(r.err));
   QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::NoDotAndDotDot).size(), 0);
@@ -292,11 +315,13 @@ void TestCli::transformOutputFollowsItsExtension() {
   QTemporaryDir dir;
   for (const char* name : {"T.npy", "T.json"}) {
     const QString file = dir.filePath(name);
-    Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "fpfh", "--out-transform", file, "--quiet"});
+    Run r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "fpfh",
+                     "--out-transform", file, "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const Eigen::Isometry3d T = io::readTransform(file.toStdString());
     PARE_EXPECT_POSE_NEAR(io::readTransform(demo("gt.npy").toStdString()), T, 3.0, 0.15);
-    r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "icp", "--init", file, "--quiet"});
+    r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "icp", "--init", file,
+                 "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
   }
 }
@@ -335,9 +360,11 @@ void TestCli::bundledModelAndDefaultEngine() {
   // Random weights: a wrong pose (exit 1) is fine, the engine and the model are the point.
   r = runPare(pair, env);
   const char* expected = pare::kBundledModelIsDefault ? "engine: auto" : "engine: fpfh";
-  QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains(expected), qPrintable(r.out + r.err));
+  QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains(expected),
+           qPrintable(r.out + r.err));
   r = runPare(pair + QStringList{"--engine", "parenet"}, env);
-  QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains("engine: parenet"), qPrintable(r.out + r.err));
+  QVERIFY2((r.exitCode == 0 || r.exitCode == 1) && r.out.contains("engine: parenet"),
+           qPrintable(r.out + r.err));
   QVERIFY2(r.out.contains("note: model " + model + ", config 3dmatch-5cm"), qPrintable(r.out));
 
   r = runPare(pair + QStringList{"--config", "3dmatch"}, env);
@@ -362,8 +389,11 @@ void TestCli::defaultEngineFollowsTheScale() {
   const QStringList pair{"register", dir + "/bun045.ply", dir + "/bun000.ply", "--quiet"};
   Run r = runPare(pair);
   QVERIFY2(r.exitCode == 0 && r.out.contains("engine: auto"), qPrintable(r.out + r.err));
-  QVERIFY2(QRegularExpression("note: auto: FPFH alone: the source cloud gives about [0-3] superpoints at the "
-                               "0.4 m voxel").match(r.out).hasMatch(),
+  QVERIFY2(QRegularExpression(
+               "note: auto: FPFH alone: the source cloud gives about [0-3] superpoints at the "
+               "0.4 m voxel")
+               .match(r.out)
+               .hasMatch(),
            qPrintable(r.out));
   r = runPare(pair + QStringList{"--engine", "parenet"});
   QCOMPARE(r.exitCode, 2);
@@ -372,7 +402,8 @@ void TestCli::defaultEngineFollowsTheScale() {
   PARE_REQUIRE_SHARED("3dmatch-demo-geotr/src.npy");
   QTemporaryDir out;
   const QString json = out.filePath("r.json");
-  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--quiet", "--gt", demo("gt.npy"), "--json", json});
+  r = runPare({"register", demo("src.npy"), demo("ref.npy"), "--quiet", "--gt", demo("gt.npy"),
+               "--json", json});
   QVERIFY2(r.exitCode == 0 && r.out.contains("engine: auto") && !r.out.contains("FPFH alone"),
            qPrintable(r.out + r.err));
   QFile jsonFile(json);
@@ -381,7 +412,8 @@ void TestCli::defaultEngineFollowsTheScale() {
   QVERIFY2(pick["engine"].toString() == "parenet" || pick["engine"].toString() == "fpfh",
            qPrintable(pick["engine"].toString()));
   QVERIFY(pick["support"].toInt() > pick["runner_up_support"].toInt());
-  QVERIFY2(QRegularExpression("note: auto: (parenet|fpfh)'s candidate won").match(r.out).hasMatch(), qPrintable(r.out));
+  QVERIFY2(QRegularExpression("note: auto: (parenet|fpfh)'s candidate won").match(r.out).hasMatch(),
+           qPrintable(r.out));
   QVERIFY2(field(r.out, "RE") < 5.0 && field(r.out, "TE") < 0.2, qPrintable(r.out));
 #endif
 }
@@ -394,16 +426,19 @@ void TestCli::benchCancelsAndNamesTheBaseline() {
   Run r = runPare({"bench", pair, "--engine", "fpfh", "--cancel-after", "0"});
   QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
   QVERIFY2(r.out.contains("status cancelled"), qPrintable(r.out));
-  QVERIFY2(QRegularExpression("cancel asked at 0.000 s \\(after stage ''\\), seen in '[a-z ]+', run returned [0-9.]+ s "
-                              "later \\(cancelled\\)")
-               .match(r.out)
-               .hasMatch(),
-           qPrintable(r.out));
+  QVERIFY2(
+      QRegularExpression(
+          "cancel asked at 0.000 s \\(after stage ''\\), seen in '[a-z ]+', run returned [0-9.]+ s "
+          "later \\(cancelled\\)")
+          .match(r.out)
+          .hasMatch(),
+      qPrintable(r.out));
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
   env.insert("PARE_PYTHON", "/nonexistent/python3");
   r = runPare({"bench", pair, "--engine", "fpfh"}, env);
   QVERIFY2(r.exitCode == 0 && r.out.contains("status ok"), qPrintable(r.out + r.err));
-  QVERIFY2(r.out.contains("open3d   baseline not run: no Open3D for /nonexistent/python3"), qPrintable(r.out));
+  QVERIFY2(r.out.contains("open3d   baseline not run: no Open3D for /nonexistent/python3"),
+           qPrintable(r.out));
   QVERIFY2(!r.out.contains("x\n"), qPrintable(r.out));
 }
 
@@ -431,7 +466,8 @@ void TestCli::trainStopsCleanlyOnSignal() {
   const QString pairs = dir.filePath("pairs.txt");
   io::writePairsFile(pairs.toStdString(), {pair});
   const QString run = dir.filePath("run");
-  const QStringList train{"train", "--config", "3dmatch-5cm", pairs, "--out", run, "--checkpoint-every", "1000", "--threads", "1"};
+  const QStringList train{"train", "--config",           "3dmatch-5cm", pairs,       "--out",
+                          run,     "--checkpoint-every", "1000",        "--threads", "1"};
   QProcess p;
   // A background job inherits an ignored SIGINT (which pare then keeps ignoring); the test
   // decides the child's disposition itself.
@@ -446,7 +482,8 @@ void TestCli::trainStopsCleanlyOnSignal() {
   out += p.readAllStandardOutput();
   QCOMPARE(p.exitStatus(), QProcess::NormalExit);
   QCOMPARE(p.exitCode(), 128 + signal);
-  const auto m = QRegularExpression(R"(stopping after iteration (\d+))").match(QString::fromUtf8(out));
+  const auto m =
+      QRegularExpression(R"(stopping after iteration (\d+))").match(QString::fromUtf8(out));
   QVERIFY2(m.hasMatch(), out.constData());
   const int stoppedAt = m.captured(1).toInt();
   QVERIFY(stoppedAt >= 2 && stoppedAt < 1000);
@@ -454,9 +491,11 @@ void TestCli::trainStopsCleanlyOnSignal() {
   QVERIFY(QFile::exists(run + "/last.pt"));
   QFile state(run + "/checkpoint.state");
   QVERIFY(state.open(QIODevice::ReadOnly));
-  QVERIFY2(QString::fromUtf8(state.readAll()).contains(QString("\niteration %1\n").arg(stoppedAt)), "state of another step");
+  QVERIFY2(QString::fromUtf8(state.readAll()).contains(QString("\niteration %1\n").arg(stoppedAt)),
+           "state of another step");
 
-  const Run r = runPare(train + QStringList{"--iterations", QString::number(stoppedAt + 1), "--quiet"});
+  const Run r =
+      runPare(train + QStringList{"--iterations", QString::number(stoppedAt + 1), "--quiet"});
   QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
   QVERIFY2(r.out.contains(QString("resumed from iteration %1").arg(stoppedAt)), qPrintable(r.out));
 #endif

@@ -22,7 +22,6 @@ namespace cloud_io_samples {
 namespace fs = std::filesystem;
 using pare::PointCloud;
 
-
 /// The IoError message of @p f, "NO EXCEPTION", or "WRONG EXCEPTION: ...".
 inline std::string ioErrorOf(const std::function<void()>& f) {
   try {
@@ -61,7 +60,8 @@ inline void putBinary(std::string& out, T value, bool bigEndian) {
 }
 
 /// Appends @p v as PLY type @p type in @p encoding (ascii: the number and a space).
-inline void putPly(std::string& out, const std::string& encoding, const std::string& type, double v) {
+inline void putPly(std::string& out, const std::string& encoding, const std::string& type,
+                   double v) {
   if (encoding == "ascii") {
     out += QString::number(v, 'g', 17).toStdString() + " ";
     return;
@@ -135,8 +135,8 @@ inline std::string makeTestPly(const std::string& encoding, bool aliases) {
   return h + d;
 }
 
-inline std::string makeNpy(const std::string& descr, const std::string& shape, const std::string& data,
-                    int version = 1, const char* order = "False") {
+inline std::string makeNpy(const std::string& descr, const std::string& shape,
+                           const std::string& data, int version = 1, const char* order = "False") {
   std::string dict =
       "{'descr': '" + descr + "', 'fortran_order': " + order + ", 'shape': " + shape + ", }";
   const std::size_t prefix = version == 1 ? 10 : 12;
@@ -170,9 +170,10 @@ inline std::string plyBinaryXyz(const std::string& count, int storedPoints) {
   return h;
 }
 
-inline std::string pcdHeader(const std::string& fields, const std::string& size, const std::string& type,
-                      const std::string& count, const std::string& width, const std::string& height,
-                      const std::string& data) {
+inline std::string pcdHeader(const std::string& fields, const std::string& size,
+                             const std::string& type, const std::string& count,
+                             const std::string& width, const std::string& height,
+                             const std::string& data) {
   return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " +
          size + "\nTYPE " + type + "\nCOUNT " + count + "\nWIDTH " + width + "\nHEIGHT " + height +
          "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
@@ -182,6 +183,5 @@ inline std::string pcdHeader(const std::string& fields, const std::string& size,
 inline std::string pcdXyz(const std::string& width, const std::string& data) {
   return pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", width, "1", data);
 }
-
 
 }  // namespace cloud_io_samples

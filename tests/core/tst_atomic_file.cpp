@@ -2,10 +2,13 @@
 
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
+
 #include <QtTest/QtTest>
+
 #include <fstream>
 #include <stdexcept>
 #include <string>
+
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -176,12 +179,15 @@ private Q_SLOTS:
   void deviceIsWrittenInPlaceNotReplaced() {
     // /dev/null must stay a character device (as root a rename would replace it); /dev/full
     // reports the failed write.
-    if (!fs::exists("/dev/null") || !fs::exists("/dev/full")) QSKIP("no /dev/null or /dev/full here");
-    pare::io::writeFileAtomically("/dev/null", [](std::ostream& out) { out << std::string(100000, 'x'); });
+    if (!fs::exists("/dev/null") || !fs::exists("/dev/full"))
+      QSKIP("no /dev/null or /dev/full here");
+    pare::io::writeFileAtomically("/dev/null",
+                                  [](std::ostream& out) { out << std::string(100000, 'x'); });
     QVERIFY(fs::is_character_file("/dev/null"));
     bool threw = false;
     try {
-      pare::io::writeFileAtomically("/dev/full", [](std::ostream& out) { out << std::string(100000, 'x'); });
+      pare::io::writeFileAtomically("/dev/full",
+                                    [](std::ostream& out) { out << std::string(100000, 'x'); });
     } catch (const pare::IoError& e) {
       threw = std::string(e.what()).find("/dev/full") != std::string::npos;
     }

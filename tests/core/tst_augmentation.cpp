@@ -4,12 +4,12 @@
 #include <pare/geometry/kdtree.hpp>
 #include <pare/train/augmentation.hpp>
 
-#include "test_support.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
+
+#include "test_support.hpp"
 
 using namespace pare;
 using namespace pare::train;

@@ -6,13 +6,13 @@
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
 
-#include "cloud_io_samples.hpp"
-#include "test_support.hpp"
-
 #include <QtTest/QtTest>
 
 #include <chrono>
 #include <random>
+
+#include "cloud_io_samples.hpp"
+#include "test_support.hpp"
 
 using namespace cloud_io_samples;
 

@@ -5,10 +5,11 @@
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/registration/input_check.hpp>
-#include "test_support.hpp"
 
 #include <fstream>
 #include <sstream>
+
+#include "test_support.hpp"
 
 using namespace pare;
 
@@ -165,11 +166,13 @@ void TestFpfhRansac::adaptsVoxelToASmallObject() {
   // room-scale pair the voxel stays 5 cm (the redkitchen rows above run with adaptVoxel off).
   PARE_REQUIRE_SHARED("stanford-bunny/poses_world_from_scan.txt");
   const auto dir = test::sharedDir() / "stanford-bunny";
-  const RegistrationInput in{load(dir / "bun045.ply"), load(dir / "bun000.ply"), Eigen::Isometry3d::Identity()};
+  const RegistrationInput in{load(dir / "bun045.ply"), load(dir / "bun000.ply"),
+                             Eigen::Isometry3d::Identity()};
   const Eigen::Isometry3d gt = bunnyPose("bun000.ply").inverse() * bunnyPose("bun045.ply");
   FpfhRansacConfig c;
   const RegistrationResult fixed = FpfhRansacEngine(c).run(in);
-  QVERIFY2(fixed.status != RegistrationStatus::Ok || test::rotationErrorDeg(gt, fixed.T_target_source) > 5.0,
+  QVERIFY2(fixed.status != RegistrationStatus::Ok ||
+               test::rotationErrorDeg(gt, fixed.T_target_source) > 5.0,
            "the fixed 5 cm voxel was expected to fail on a 15 cm object");
   c.adaptVoxel = true;
   const RegistrationResult r = FpfhRansacEngine(c).run(in);

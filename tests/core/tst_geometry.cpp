@@ -5,17 +5,17 @@
 #include <pare/geometry/procrustes.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
+
 #include <cmath>
 #include <map>
 #include <random>
 #include <tuple>
+
 #include "test_support.hpp"
 
 using namespace pare;
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 class TestGeometry : public QObject {
   Q_OBJECT
@@ -88,7 +88,8 @@ void TestGeometry::voxelGridAtAGivenOrigin() {
   const auto fromMin = gridSubsample(pts, 0.1f);
   QCOMPARE(fromMin.size(), std::size_t(2));
   QVERIFY(std::abs(fromMin[0].x() - 0.04f) < 1e-6f && std::abs(fromMin[1].x() - 0.12f) < 1e-6f);
-  const auto lowered = gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(-0.05f, 0, 0));
+  const auto lowered =
+      gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(-0.05f, 0, 0));
   QCOMPARE(lowered.size(), std::size_t(2));
   QVERIFY(std::abs(lowered[0].x() - 0.0f) < 1e-6f && std::abs(lowered[1].x() - 0.10f) < 1e-6f);
   // The minimum given explicitly is the default, bit for bit, in both orders.
@@ -101,9 +102,12 @@ void TestGeometry::voxelGridAtAGivenOrigin() {
     for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i] == b[i]);
   }
   // An origin above a point on any axis, or not finite, is refused.
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(0.01f, 0, 0)));
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(0, 0, 1e-3f)));
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey, Eigen::Vector3f(std::nanf(""), 0, 0)));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey,
+                                                             Eigen::Vector3f(0.01f, 0, 0)));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey,
+                                                             Eigen::Vector3f(0, 0, 1e-3f)));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)gridSubsample(pts, 0.1f, VoxelOrder::AscendingKey,
+                                                             Eigen::Vector3f(std::nanf(""), 0, 0)));
 }
 
 void TestGeometry::voxelDownsampleKeepsAttributes() {
@@ -198,9 +202,11 @@ void TestGeometry::procrustesWeightsAndNoReflection() {
 
 void TestGeometry::procrustesRejectsBadInput() {
   QVERIFY_THROWS_EXCEPTION(InvalidInput,
-                           (void)weightedProcrustes(test::uniformPoints(3, 1, -1.0f, 1.0f), test::uniformPoints(4, 1, -1.0f, 1.0f)));
+                           (void)weightedProcrustes(test::uniformPoints(3, 1, -1.0f, 1.0f),
+                                                    test::uniformPoints(4, 1, -1.0f, 1.0f)));
   QVERIFY_THROWS_EXCEPTION(
-      InvalidInput, (void)weightedProcrustes(test::uniformPoints(3, 1, -1.0f, 1.0f), test::uniformPoints(3, 2, -1.0f, 1.0f), {0, 0, 0}));
+      InvalidInput, (void)weightedProcrustes(test::uniformPoints(3, 1, -1.0f, 1.0f),
+                                             test::uniformPoints(3, 2, -1.0f, 1.0f), {0, 0, 0}));
 }
 
 void TestGeometry::rigidChecksAndPerturbation() {

@@ -8,8 +8,10 @@
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
+
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
+
 #include "test_support.hpp"
 
 using namespace pare;
@@ -98,7 +100,8 @@ void TestIcp::keepsACorrectStartOnSparseLidar() {
   IcpConfig c;
   c.maxIterations = 30;
   const RegistrationResult r = IcpEngine(c).run({src, tgt, ref});
-  QVERIFY2(r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged, toString(r.status));
+  QVERIFY2(r.status == RegistrationStatus::Ok || r.status == RegistrationStatus::NotConverged,
+           toString(r.status));
   PARE_EXPECT_POSE_NEAR(ref, r.T_target_source, 0.5, 0.03);
 }
 

@@ -123,7 +123,8 @@ private Q_SLOTS:
     QVERIFY2(anyContains(wb, "superpoints at 0.20 m; coarse attention"), qPrintable(joined(wb)));
     // Spacing far coarser than the input voxel.
     const PointCloud sparse = grid(40, 40, 1, 0.2f);
-    const auto wp = inputWarnings("sparse", cloudStats(sparse), pyramidCounts(sparse, 0.025, 2.0, 3));
+    const auto wp =
+        inputWarnings("sparse", cloudStats(sparse), pyramidCounts(sparse, 0.025, 2.0, 3));
     QVERIFY2(anyContains(wp, "much coarser than the 0.025 m input voxel"), qPrintable(joined(wp)));
   }
 

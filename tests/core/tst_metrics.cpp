@@ -4,12 +4,12 @@
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/threedmatch.hpp>
 
-#include "test_support.hpp"
-
 #include <Eigen/Geometry>
 
 #include <cmath>
 #include <limits>
+
+#include "test_support.hpp"
 
 using pare::eval::InfoMatrix;
 using pare::eval::MetricsConfig;

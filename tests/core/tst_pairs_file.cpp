@@ -3,8 +3,6 @@
 #include <pare/error.hpp>
 #include <pare/io/pairs_file.hpp>
 
-#include "test_support.hpp"
-
 #include <QTemporaryDir>
 
 #include <Eigen/Geometry>
@@ -12,6 +10,8 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using pare::io::PairEntry;
@@ -352,7 +352,8 @@ void TstPairsFile::namesEveryPairApart() {
                                           "v2/pair_0000_source->v2/pair_0000_target (#2)",
                                           "cloud_bin_1->cloud_bin_0",
                                           "v2/pair_0000_source->v2/pair_0000_target (line 9)",
-                                          "rel->rel (#5)", "rel->rel (#6)"};
+                                          "rel->rel (#5)",
+                                          "rel->rel (#6)"};
   QCOMPARE(names, expected);
   QVERIFY(pare::io::pairNames({}).empty());
 }

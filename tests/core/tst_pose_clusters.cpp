@@ -3,11 +3,11 @@
 
 #include <pare/eval/pose_clusters.hpp>
 
-#include "test_support.hpp"
-
 #include <QCoreApplication>
 
 #include <Eigen/Geometry>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -31,8 +31,8 @@ Hypothesis hypothesis(double angleDeg, double tx, int inliers) {
 /// Pose A (0 deg, 0 m) with 3 hypotheses of 100 + 90 + 80 inliers; pose B (180 deg, 0 m) with
 /// 2 hypotheses of 95 + 60; pose C (30 deg, 1 m) with one of 10.
 std::vector<Hypothesis> threePoses() {
-  return {hypothesis(0.0, 0.0, 100),  hypothesis(180.0, 0.0, 95), hypothesis(1.0, 0.02, 90),
-          hypothesis(30.0, 1.0, 10),  hypothesis(-2.0, 0.05, 80), hypothesis(181.0, 0.03, 60)};
+  return {hypothesis(0.0, 0.0, 100), hypothesis(180.0, 0.0, 95), hypothesis(1.0, 0.02, 90),
+          hypothesis(30.0, 1.0, 10), hypothesis(-2.0, 0.05, 80), hypothesis(181.0, 0.03, 60)};
 }
 
 }  // namespace
@@ -128,8 +128,7 @@ void TestPoseClusters::confidenceLevels() {
   result.pointMatches.resize(400);
   result.numInliers = 100;
   const auto clusters = pare::eval::clusterHypotheses(result.hypotheses);
-  auto confidence =
-      pare::eval::estimateConfidence(result, pare::eval::findAmbiguity(clusters, 0));
+  auto confidence = pare::eval::estimateConfidence(result, pare::eval::findAmbiguity(clusters, 0));
   QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::High);
   QCOMPARE(*confidence.inlierRatio, 0.25);
   QCOMPARE(*confidence.runnerUpRatio, 0.0);
@@ -140,7 +139,8 @@ void TestPoseClusters::confidenceLevels() {
   ambiguous.runnerUpCluster = 1;
   ambiguous.ratio = 0.95;
   ambiguous.ambiguous = true;
-  QCOMPARE(pare::eval::estimateConfidence(result, ambiguous).level, pare::eval::ConfidenceLevel::Low);
+  QCOMPARE(pare::eval::estimateConfidence(result, ambiguous).level,
+           pare::eval::ConfidenceLevel::Low);
   ambiguous.ratio = 0.6;
   ambiguous.ambiguous = false;
   QCOMPARE(pare::eval::estimateConfidence(result, ambiguous).level,
@@ -166,7 +166,8 @@ void TestPoseClusters::confidenceWithoutHypothesesUsesFitness() {
   // No hypotheses, so no runner-up to rule out a wrong local minimum: at most Medium.
   QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::Medium);
   icp.fitness = 0.01;
-  QCOMPARE(pare::eval::estimateConfidence(icp, std::nullopt).level, pare::eval::ConfidenceLevel::Low);
+  QCOMPARE(pare::eval::estimateConfidence(icp, std::nullopt).level,
+           pare::eval::ConfidenceLevel::Low);
 }
 
 void TestPoseClusters::confidenceUnknownWithoutTransform() {
@@ -184,23 +185,28 @@ void TestPoseClusters::fitCheckOutranksTheVotes() {
   result.winningHypothesis = 0;
   result.pointMatches.resize(400);
   result.numInliers = 100;
-  const auto ambiguity = pare::eval::findAmbiguity(pare::eval::clusterHypotheses(result.hypotheses), 0);
+  const auto ambiguity =
+      pare::eval::findAmbiguity(pare::eval::clusterHypotheses(result.hypotheses), 0);
   QVERIFY(ambiguity.ambiguous);
-  QCOMPARE(pare::eval::estimateConfidence(result, ambiguity).level, pare::eval::ConfidenceLevel::Low);
+  QCOMPARE(pare::eval::estimateConfidence(result, ambiguity).level,
+           pare::eval::ConfidenceLevel::Low);
   result.fitCheck = pare::PoseFitCheck{0.5, 0.2, 2, 0.02};
   auto confidence = pare::eval::estimateConfidence(result, ambiguity);
   QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::High);
   QCOMPARE(*confidence.runnerUpRatio, 0.4);
   QVERIFY2(confidence.summary.rfind("high: runner-up fit 40", 0) == 0, confidence.summary.c_str());
   QVERIFY(pare::eval::ambiguityWarning(result, ambiguity).empty());  // the fit outranks the votes
-  result.fitCheck = pare::PoseFitCheck{0.5, 0.3, 2, 0.02};  // 60 %: separated, not clearly
-  QCOMPARE(pare::eval::estimateConfidence(result, ambiguity).level, pare::eval::ConfidenceLevel::Medium);
+  result.fitCheck = pare::PoseFitCheck{0.5, 0.3, 2, 0.02};           // 60 %: separated, not clearly
+  QCOMPARE(pare::eval::estimateConfidence(result, ambiguity).level,
+           pare::eval::ConfidenceLevel::Medium);
   result.fitCheck = pare::PoseFitCheck{0.19, 0.185, 16, 0.02};  // a slid pose fits as well
   QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);
   const std::string warning = pare::eval::ambiguityWarning(result, std::nullopt);
-  QVERIFY2(warning.rfind("ambiguous: a clearly different pose fits the clouds 97", 0) == 0, warning.c_str());
+  QVERIFY2(warning.rfind("ambiguous: a clearly different pose fits the clouds 97", 0) == 0,
+           warning.c_str());
   result.fitCheck.reset();  // without a fit check, the votes decide
-  QCOMPARE(pare::eval::ambiguityWarning(result, ambiguity), pare::eval::ambiguityWarning(ambiguity));
+  QCOMPARE(pare::eval::ambiguityWarning(result, ambiguity),
+           pare::eval::ambiguityWarning(ambiguity));
   QVERIFY(!pare::eval::ambiguityWarning(result, ambiguity).empty());
   result.fitCheck = pare::PoseFitCheck{0.19, 0.185, 16, 0.02};
   result.hypotheses = {hypothesis(0.0, 0.0, 100)};  // one voted pose, the fit still decides
@@ -212,7 +218,8 @@ void TestPoseClusters::fitCheckOutranksTheVotes() {
 void TestPoseClusters::runnerUpFollowsTheFitCheck() {
   // Three voted poses; the votes rank hypothesis 1's pose second, the fit check names 2's.
   pare::RegistrationResult result;
-  result.hypotheses = {hypothesis(0.0, 0.0, 100), hypothesis(90.0, 1.0, 80), hypothesis(30.0, 0.5, 10)};
+  result.hypotheses = {hypothesis(0.0, 0.0, 100), hypothesis(90.0, 1.0, 80),
+                       hypothesis(30.0, 0.5, 10)};
   result.winningHypothesis = 0;
   const auto clusters = pare::eval::clusterHypotheses(result.hypotheses);
   const auto ambiguity = pare::eval::findAmbiguity(clusters, 0);
@@ -237,7 +244,8 @@ void TestPoseClusters::decisiveSupportOutvotesACloseFit() {
   result.pick = pare::EnginePick{"fpfh", "parenet", 30, 12};
   const auto confidence = pare::eval::estimateConfidence(result);
   QCOMPARE(confidence.level, pare::eval::ConfidenceLevel::Medium);
-  QVERIFY2(confidence.summary.find("support 30 vs 12") != std::string::npos, confidence.summary.c_str());
+  QVERIFY2(confidence.summary.find("support 30 vs 12") != std::string::npos,
+           confidence.summary.c_str());
   QVERIFY(pare::eval::ambiguityWarning(result, std::nullopt).empty());
   result.pick->runnerUpSupport = 16;  // less than twice the rival's support: the fit decides
   QCOMPARE(pare::eval::estimateConfidence(result).level, pare::eval::ConfidenceLevel::Low);

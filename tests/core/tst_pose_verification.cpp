@@ -7,9 +7,10 @@
 #include <pare/io/pairs_file.hpp>
 #include <pare/registration/consensus.hpp>
 #include <pare/registration/pose_verification.hpp>
-#include "test_support.hpp"
 
 #include <cmath>
+
+#include "test_support.hpp"
 
 using namespace pare;
 
@@ -19,12 +20,13 @@ namespace {
 /// shifted by @p offset (so two samplings of the same room share no point).
 PointCloud room(float step, float offset) {
   PointCloud c;
-  const auto plane = [&](const Eigen::Vector3f& origin, const Eigen::Vector3f& u, const Eigen::Vector3f& v, float lu,
-                         float lv) {
+  const auto plane = [&](const Eigen::Vector3f& origin, const Eigen::Vector3f& u,
+                         const Eigen::Vector3f& v, float lu, float lv) {
     for (float a = offset; a < lu; a += step)
       for (float b = offset; b < lv; b += step) c.points.push_back(origin + a * u + b * v);
   };
-  const Eigen::Vector3f X = Eigen::Vector3f::UnitX(), Y = Eigen::Vector3f::UnitY(), Z = Eigen::Vector3f::UnitZ();
+  const Eigen::Vector3f X = Eigen::Vector3f::UnitX(), Y = Eigen::Vector3f::UnitY(),
+                        Z = Eigen::Vector3f::UnitZ();
   plane({0, 0, 0}, X, Y, 4.0f, 3.0f);  // floor
   plane({0, 0, 0}, X, Z, 4.0f, 2.5f);  // wall y = 0
   plane({0, 0, 0}, Y, Z, 3.0f, 2.5f);  // wall x = 0
@@ -61,7 +63,8 @@ void TestPoseVerification::picksTheStartThatFitsOnASyntheticRoom() {
   const PointCloud source = transformed(room(0.02f, 0.01f), gt.inverse());
   // Wrong starts first: a quarter turn about the vertical, the room shifted by 1 m, identity.
   Eigen::Isometry3d turned = gt;
-  turned.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix() * gt.linear();
+  turned.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix() * gt.linear();
   Eigen::Isometry3d shifted = gt;
   shifted.translation() += Eigen::Vector3d(1.0, 0.0, 0.0);
   const std::vector<Eigen::Isometry3d> starts{turned, shifted, Eigen::Isometry3d::Identity(),
@@ -76,7 +79,8 @@ void TestPoseVerification::picksTheStartThatFitsOnASyntheticRoom() {
   QVERIFY2(v.poses.front().fitness > 0.9, qPrintable(QString::number(v.poses.front().fitness)));
   for (std::size_t i = 1; i < v.poses.size(); ++i) {
     QVERIFY(v.poses[i - 1].fit >= v.poses[i].fit);
-    QVERIFY2(v.poses[i].fitness < 0.8 * v.poses.front().fitness, qPrintable(QString::number(v.poses[i].fitness)));
+    QVERIFY2(v.poses[i].fitness < 0.8 * v.poses.front().fitness,
+             qPrintable(QString::number(v.poses[i].fitness)));
   }
   QCOMPARE(v.fineDistance, 0.4 * c.voxelSize);
 }
@@ -85,8 +89,8 @@ void TestPoseVerification::mergesStartsThatConvergeToOnePose() {
   const PointCloud target = room(0.02f, 0.0f);
   const Eigen::Isometry3d gt = test::knownTransform();
   const PointCloud source = transformed(room(0.02f, 0.01f), gt.inverse());
-  const std::vector<Eigen::Isometry3d> starts{perturbed(gt, 4.0, 0.08, 1), perturbed(gt, 5.0, 0.1, 2),
-                                              perturbed(gt, 3.0, 0.05, 3)};
+  const std::vector<Eigen::Isometry3d> starts{
+      perturbed(gt, 4.0, 0.08, 1), perturbed(gt, 5.0, 0.1, 2), perturbed(gt, 3.0, 0.05, 3)};
   const PoseVerification v = verifyPoses(source, target, starts, {});
   QCOMPARE(v.poses.size(), std::size_t(1));
   QCOMPARE(v.poses.front().start, std::size_t(0));
@@ -101,11 +105,13 @@ void TestPoseVerification::picksTheTrueAlignmentOnARealPair() {
   const auto& p = pairs.at(0);
   const PointCloud source = io::readCloud(p.source), target = io::readCloud(p.target);
   Eigen::Isometry3d turned = p.T_target_source;
-  turned.linear() = Eigen::AngleAxisd(40.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                    turned.linear();
+  turned.linear() =
+      Eigen::AngleAxisd(40.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+      turned.linear();
   Eigen::Isometry3d slid = p.T_target_source;
   slid.translation() += Eigen::Vector3d(0.8, 0.0, 0.0);
-  const std::vector<Eigen::Isometry3d> starts{turned, slid, perturbed(p.T_target_source, 8.0, 0.15, 5)};
+  const std::vector<Eigen::Isometry3d> starts{turned, slid,
+                                              perturbed(p.T_target_source, 8.0, 0.15, 5)};
   const PoseVerification v = verifyPoses(source, target, starts, {});
   QVERIFY(!v.poses.empty());
   QCOMPARE(v.poses.front().start, std::size_t(2));
@@ -117,18 +123,21 @@ void TestPoseVerification::rejectsABadConfig() {
   const PointCloud c = room(0.05f, 0.0f);
   PoseVerificationConfig bad;
   bad.voxelSize = 0.0;
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, bad));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput,
+                           (void)verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, bad));
   bad.voxelSize = std::nan("");
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, bad));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput,
+                           (void)verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, bad));
   bad.voxelSize = 0.05;
   bad.fineFactor = -1.0;
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, bad));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput,
+                           (void)verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, bad));
 }
 
 void TestPoseVerification::cancelReturnsNothing() {
   const PointCloud c = room(0.05f, 0.0f);
-  const PoseVerification v =
-      verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, {}, [](float, const std::string&) { return false; });
+  const PoseVerification v = verifyPoses(c, c, {Eigen::Isometry3d::Identity()}, {},
+                                         [](float, const std::string&) { return false; });
   QVERIFY(v.cancelled);
   QVERIFY(v.poses.empty());
 }
@@ -144,11 +153,13 @@ void TestPoseVerification::pooledSupportFavoursThePoseRunsShare() {
     r.T_target_source.translation() = shift;
     for (int i = 0; i < matches; ++i) {
       const Eigen::Vector3f s(x0 + static_cast<float>(i), 0.5f * static_cast<float>(i), 0.0f);
-      r.pointMatches.push_back({s, s + shift.cast<float>() + Eigen::Vector3f(0.0f, 0.0f, 0.05f), 1.0f, -1});
+      r.pointMatches.push_back(
+          {s, s + shift.cast<float>() + Eigen::Vector3f(0.0f, 0.0f, 0.05f), 1.0f, -1});
     }
     return r;
   };
-  std::vector<RegistrationResult> runs{run({0, 0, 0}, 3, 0.0f), run({1, 0, 0}, 4, 10.0f), run({0, 0, 0}, 2, 20.0f)};
+  std::vector<RegistrationResult> runs{run({0, 0, 0}, 3, 0.0f), run({1, 0, 0}, 4, 10.0f),
+                                       run({0, 0, 0}, 2, 20.0f)};
   PooledSupport p = pooledSupport(runs, 0.1);
   QCOMPARE(p.pooled, std::size_t(9));
   QCOMPARE(p.support, (std::vector<std::size_t>{5, 4, 5}));

@@ -12,8 +12,6 @@
 #include <pare/sim/scan_sim.hpp>
 #include <pare/sim/self_supervised.hpp>
 
-#include "test_support.hpp"
-
 #include <QElapsedTimer>
 #include <QTemporaryDir>
 
@@ -24,6 +22,8 @@
 #include <functional>
 #include <memory>
 #include <numeric>
+
+#include "test_support.hpp"
 
 using namespace pare;
 using namespace pare::sim;
@@ -45,13 +45,15 @@ std::vector<double> nnDistances(const std::vector<Eigen::Vector3f>& source, cons
   std::vector<double> d;
   d.reserve(source.size());
   const Eigen::Isometry3f Tf = T.cast<float>();
-  for (const auto& p : source) d.push_back(std::sqrt(static_cast<double>(target.nearest(Tf * p).second)));
+  for (const auto& p : source)
+    d.push_back(std::sqrt(static_cast<double>(target.nearest(Tf * p).second)));
   return d;
 }
 
 /// The source points (every @p stride-th) that overlap the target under T_gt (NN < radius).
 std::vector<Eigen::Vector3f> overlappingPoints(const PointCloud& source, const KdTree& target,
-                                               const Eigen::Isometry3d& T_gt, double radius, std::size_t stride) {
+                                               const Eigen::Isometry3d& T_gt, double radius,
+                                               std::size_t stride) {
   std::vector<Eigen::Vector3f> sampled;
   for (std::size_t i = 0; i < source.size(); i += stride) sampled.push_back(source.points[i]);
   const std::vector<double> d = nnDistances(sampled, target, T_gt);
@@ -63,7 +65,8 @@ std::vector<Eigen::Vector3f> overlappingPoints(const PointCloud& source, const K
 }
 
 /// Mean NN distance [m] of @p points mapped by T, each capped at 10 cm.
-double meanDistance(const std::vector<Eigen::Vector3f>& points, const KdTree& target, const Eigen::Isometry3d& T) {
+double meanDistance(const std::vector<Eigen::Vector3f>& points, const KdTree& target,
+                    const Eigen::Isometry3d& T) {
   double sum = 0.0;
   for (const double d : nnDistances(points, target, T)) sum += std::min(d, 0.1);
   return sum / static_cast<double>(std::max<std::size_t>(1, points.size()));
@@ -71,11 +74,12 @@ double meanDistance(const std::vector<Eigen::Vector3f>& points, const KdTree& ta
 
 /// Mean of meanDistance() under T turned by @p angleDeg about each axis of the target frame
 /// (a rotation error of angleDeg).
-double meanAfterTurns(const std::vector<Eigen::Vector3f>& points, const KdTree& target, const Eigen::Isometry3d& T,
-                      double angleDeg) {
+double meanAfterTurns(const std::vector<Eigen::Vector3f>& points, const KdTree& target,
+                      const Eigen::Isometry3d& T, double angleDeg) {
   double sum = 0.0;
   for (int axis = 0; axis < 3; ++axis) {
-    const Eigen::Isometry3d R(Eigen::AngleAxisd(angleDeg * M_PI / 180.0, Eigen::Vector3d::Unit(axis)));
+    const Eigen::Isometry3d R(
+        Eigen::AngleAxisd(angleDeg * M_PI / 180.0, Eigen::Vector3d::Unit(axis)));
     sum += meanDistance(points, target, R * T);
   }
   return sum / 3.0;
@@ -83,13 +87,17 @@ double meanAfterTurns(const std::vector<Eigen::Vector3f>& points, const KdTree& 
 
 /// Checks that T_gt aligns the overlap to sensor noise (median NN distance < 1.5 cm) and that a
 /// 2-degree rotation error is clearly worse. Returns the worse / good ratio of mean distances.
-double checkGroundTruth(const PointCloud& source, const KdTree& target, const Eigen::Isometry3d& T_gt, double radius) {
+double checkGroundTruth(const PointCloud& source, const KdTree& target,
+                        const Eigen::Isometry3d& T_gt, double radius) {
   const std::vector<Eigen::Vector3f> points = overlappingPoints(source, target, T_gt, radius, 2);
   const double med = median(nnDistances(points, target, T_gt));
   const double good = meanDistance(points, target, T_gt);
   const double turned = meanAfterTurns(points, target, T_gt, 2.0);
-  if (!(med < 0.015)) QTest::qFail(qPrintable(QString("median NN distance %1 m").arg(med)), __FILE__, __LINE__);
-  if (!(turned > 1.3 * good)) QTest::qFail(qPrintable(QString("turned %1 vs %2 m").arg(turned).arg(good)), __FILE__, __LINE__);
+  if (!(med < 0.015))
+    QTest::qFail(qPrintable(QString("median NN distance %1 m").arg(med)), __FILE__, __LINE__);
+  if (!(turned > 1.3 * good))
+    QTest::qFail(qPrintable(QString("turned %1 vs %2 m").arg(turned).arg(good)), __FILE__,
+                 __LINE__);
   return turned / good;
 }
 
@@ -101,7 +109,10 @@ ScanSimConfig smallConfig() {
 }
 
 QString xyz(const Eigen::Vector3f& v) {
-  return QStringLiteral("(%1, %2, %3)").arg(v.x(), 0, 'f', 3).arg(v.y(), 0, 'f', 3).arg(v.z(), 0, 'f', 3);
+  return QStringLiteral("(%1, %2, %3)")
+      .arg(v.x(), 0, 'f', 3)
+      .arg(v.y(), 0, 'f', 3)
+      .arg(v.z(), 0, 'f', 3);
 }
 
 /// The first part of @p item outside its footprint (x within 1.1 cm, back -y within @p backSlack,
@@ -127,21 +138,27 @@ QString partOutsideFootprint(const FurnitureItem& item, const QString& label, fl
 /// Rooms of scenes 0-5 made with @p base and with @p with (an option switched on): the option keeps
 /// the outline, the camera path of the optioned room never enters a solid, and @p plain holds for
 /// every room without it. Returns in how many rooms with it @p got holds.
-int roomsWithOption(const RoomConfig& base, const RoomConfig& with, const TrajectoryConfig& trajectory,
-                    const std::function<bool(const Room&)>& plain, const std::function<bool(const Room&)>& got) {
+int roomsWithOption(const RoomConfig& base, const RoomConfig& with,
+                    const TrajectoryConfig& trajectory,
+                    const std::function<bool(const Room&)>& plain,
+                    const std::function<bool(const Room&)>& got) {
   int count = 0;
   for (int i = 0; i < 6; ++i) {
     SimRng rngA(sceneSeed(kBaseSeed, i));
     SimRng rngB(sceneSeed(kBaseSeed, i));
     const Room a = generateRoom(base, rngA);
     const Room b = generateRoom(with, rngB);
-    if (b.outline != a.outline) QTest::qFail("the option changed the room's outline", __FILE__, __LINE__);
-    if (!plain(a)) QTest::qFail(qPrintable(QStringLiteral("room %1 without the option has it").arg(i)), __FILE__, __LINE__);
+    if (b.outline != a.outline)
+      QTest::qFail("the option changed the room's outline", __FILE__, __LINE__);
+    if (!plain(a))
+      QTest::qFail(qPrintable(QStringLiteral("room %1 without the option has it").arg(i)), __FILE__,
+                   __LINE__);
     count += got(b);
     const RayScene scene(b.primitives);
     for (const auto& pose : generateTrajectory(b, 300, trajectory, rngB)) {
       if (scene.inside(pose.translation().cast<float>())) {
-        QTest::qFail(qPrintable(QStringLiteral("room %1: the camera is inside a solid").arg(i)), __FILE__, __LINE__);
+        QTest::qFail(qPrintable(QStringLiteral("room %1: the camera is inside a solid").arg(i)),
+                     __FILE__, __LINE__);
         break;
       }
     }
@@ -220,7 +237,8 @@ void TestScanSim::rayCasterHitsAnalyticSolids() {
   QVERIFY(scene.inside(Eigen::Vector3f(0, 0, 5)));
   QVERIFY(!scene.inside(Eigen::Vector3f(0, 0, 0)));
   // An ellipsoid with semi-axes 1, 0.5, 0.25 at (0, 4, 0), turned 90 deg: its 1 m axis along y.
-  const RayScene egg({makeEllipsoid(Eigen::Vector3f(0, 4, 0), Eigen::Vector3f(1.0f, 0.5f, 0.25f), 1.5707963f)});
+  const RayScene egg(
+      {makeEllipsoid(Eigen::Vector3f(0, 4, 0), Eigen::Vector3f(1.0f, 0.5f, 0.25f), 1.5707963f)});
   const RayHit e = egg.intersect(o, Eigen::Vector3f::UnitY());
   QCOMPARE(e.primitive, 0);
   QVERIFY(std::abs(e.t - 3.0f) < 1e-5f);
@@ -228,7 +246,8 @@ void TestScanSim::rayCasterHitsAnalyticSolids() {
   const RayHit top = egg.intersect(Eigen::Vector3f(0, 4, 3), -Eigen::Vector3f::UnitZ());
   QVERIFY(std::abs(top.t - 2.75f) < 1e-5f);
   QVERIFY((top.normal - Eigen::Vector3f(0, 0, 1)).norm() < 1e-5f);
-  // Off-axis: at (0.3, 4, z) the surface is at z = 0.25 sqrt(1 - (0.3 / 0.5)^2) = 0.2 (x is the 0.5 m axis now).
+  // Off-axis: at (0.3, 4, z) the surface is at z = 0.25 sqrt(1 - (0.3 / 0.5)^2) = 0.2 (x is the 0.5
+  // m axis now).
   const RayHit side = egg.intersect(Eigen::Vector3f(0.3f, 4, 3), -Eigen::Vector3f::UnitZ());
   QVERIFY(std::abs(side.t - 2.8f) < 1e-5f);
   QVERIFY(!egg.intersect(Eigen::Vector3f(0.6f, 4, 3), -Eigen::Vector3f::UnitZ()).hit());
@@ -259,7 +278,8 @@ void TestScanSim::sensorNoiseFollowsTheKinectModel() {
   qInfo("depth noise at 2 m: mean %.4f m, sigma %.4f m", sum / n, sigma);
   QVERIFY2(sigma > 0.005 && sigma < 0.009, qPrintable(QString::number(sigma)));
   QVERIFY(std::abs(sum / n) < 0.002);
-  for (std::size_t i = 0; i < frame.points.size(); ++i) QVERIFY(std::abs(frame.truePoints[i].z() - 2.0f) < 1e-4f);
+  for (std::size_t i = 0; i < frame.points.size(); ++i)
+    QVERIFY(std::abs(frame.truePoints[i].z() - 2.0f) < 1e-4f);
 }
 
 void TestScanSim::sensorRangeAndGrazingDropout() {
@@ -333,8 +353,9 @@ void TestScanSim::extraClutterKeepsRoomAndPath() {
     QCOMPARE(b.outline.size(), a.outline.size());
     QCOMPARE(b.obstacles.size(), a.obstacles.size());
     QCOMPARE(b.numFurniture, a.numFurniture);
-    QVERIFY2(b.primitives.size() >= a.primitives.size() + 20,
-             qPrintable(QStringLiteral("%1 vs %2").arg(b.primitives.size()).arg(a.primitives.size())));
+    QVERIFY2(
+        b.primitives.size() >= a.primitives.size() + 20,
+        qPrintable(QStringLiteral("%1 vs %2").arg(b.primitives.size()).arg(a.primitives.size())));
     for (std::size_t k = 0; k < a.primitives.size(); ++k) {
       QVERIFY(a.primitives[k].T_world_local.matrix() == b.primitives[k].T_world_local.matrix());
       QVERIFY(a.primitives[k].halfExtents == b.primitives[k].halfExtents);
@@ -345,7 +366,8 @@ void TestScanSim::extraClutterKeepsRoomAndPath() {
     const RayScene sceneB(b.primitives);
     for (std::size_t k = 0; k < posesA.size(); ++k) {
       QVERIFY(posesA[k].matrix() == posesB[k].matrix());
-      QVERIFY2(!sceneB.inside(posesB[k].translation().cast<float>()), "the camera is inside the clutter");
+      QVERIFY2(!sceneB.inside(posesB[k].translation().cast<float>()),
+               "the camera is inside the clutter");
     }
   }
   ScanSimConfig bad = smallConfig();
@@ -365,11 +387,13 @@ void TestScanSim::kitchenRunsStandInTheRoom() {
     const QString outside = partOutsideFootprint(k, QStringLiteral("seed %1").arg(seed), 0.0f);
     QVERIFY2(outside.isEmpty(), qPrintable(outside));
   }
-  // In rooms: a kitchen in (nearly) every room, none without the option, the camera never inside one.
+  // In rooms: a kitchen in (nearly) every room, none without the option, the camera never inside
+  // one.
   RoomConfig withKitchen = config_.room;
   withKitchen.kitchenProbability = 1.0;
   const int kitchens = roomsWithOption(
-      config_.room, withKitchen, config_.trajectory, [](const Room& r) { return r.numKitchenRuns == 0; },
+      config_.room, withKitchen, config_.trajectory,
+      [](const Room& r) { return r.numKitchenRuns == 0; },
       [](const Room& r) { return r.numKitchenRuns >= 1; });
   QVERIFY2(kitchens >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got a kitchen").arg(kitchens)));
   ScanSimConfig bad = smallConfig();
@@ -383,13 +407,14 @@ void TestScanSim::officesStandInTheRoom() {
   // among the screens and backrests.
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     SimRng rng(seed);
-    const std::array<FurnitureItem, 8> items = {workstation(rng), swivelChair(rng),      filingCabinet(rng),
-                                                 binderShelf(2.5f, rng), softBed(rng),  nightstand(rng),
-                                                 softSofa(rng, false), softSofa(rng, true)};
+    const std::array<FurnitureItem, 8> items = {
+        workstation(rng), swivelChair(rng), filingCabinet(rng),   binderShelf(2.5f, rng),
+        softBed(rng),     nightstand(rng),  softSofa(rng, false), softSofa(rng, true)};
     for (const FurnitureItem& item : items) {
       QVERIFY(item.parts.size() >= 3);
-      const QString outside =
-          partOutsideFootprint(item, QStringLiteral("seed %1, kind %2").arg(seed).arg(static_cast<int>(item.kind)), 0.011f);
+      const QString outside = partOutsideFootprint(
+          item, QStringLiteral("seed %1, kind %2").arg(seed).arg(static_cast<int>(item.kind)),
+          0.011f);
       QVERIFY2(outside.isEmpty(), qPrintable(outside));
     }
     // The screens and the backrest are tipped: their local z is not the world's.
@@ -398,15 +423,18 @@ void TestScanSim::officesStandInTheRoom() {
         return std::abs(p.T_world_local.linear()(2, 2)) < 0.9999f;
       });
     };
-    QVERIFY2(tipped(items[0]) + tipped(items[1]) >= 1, qPrintable(QStringLiteral("seed %1: nothing tipped").arg(seed)));
+    QVERIFY2(tipped(items[0]) + tipped(items[1]) >= 1,
+             qPrintable(QStringLiteral("seed %1: nothing tipped").arg(seed)));
   }
   // In rooms: desks in (nearly) every room, none without the option, the camera never inside.
   RoomConfig office = config_.room;
   office.officeProbability = 1.0;
   const int offices = roomsWithOption(
-      config_.room, office, config_.trajectory, [](const Room& r) { return r.numWorkstations == 0; },
+      config_.room, office, config_.trajectory,
+      [](const Room& r) { return r.numWorkstations == 0; },
       [](const Room& r) { return r.numWorkstations >= 2; });
-  QVERIFY2(offices >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got two or more desks").arg(offices)));
+  QVERIFY2(offices >= 5,
+           qPrintable(QStringLiteral("%1 of 6 rooms got two or more desks").arg(offices)));
   ScanSimConfig bad = smallConfig();
   bad.room.officeProbability = -0.1;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
@@ -418,12 +446,15 @@ void TestScanSim::softFurnishingsStandInTheRoom() {
   RoomConfig soft = config_.room;
   soft.softProbability = 1.0;
   const auto ellipsoids = [](const Room& r) {
-    return std::count_if(r.primitives.begin(), r.primitives.end(), [](const Primitive& p) { return p.shape == Shape::Ellipsoid; });
+    return std::count_if(r.primitives.begin(), r.primitives.end(),
+                         [](const Primitive& p) { return p.shape == Shape::Ellipsoid; });
   };
   const int furnished = roomsWithOption(
-      config_.room, soft, config_.trajectory, [&](const Room& r) { return r.numSoftItems == 0 && ellipsoids(r) == 0; },
+      config_.room, soft, config_.trajectory,
+      [&](const Room& r) { return r.numSoftItems == 0 && ellipsoids(r) == 0; },
       [&](const Room& r) { return r.numSoftItems >= 1 && ellipsoids(r) >= 5; });
-  QVERIFY2(furnished >= 5, qPrintable(QStringLiteral("%1 of 6 rooms got soft furniture").arg(furnished)));
+  QVERIFY2(furnished >= 5,
+           qPrintable(QStringLiteral("%1 of 6 rooms got soft furniture").arg(furnished)));
   ScanSimConfig bad = smallConfig();
   bad.room.softProbability = 2.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(bad, 1));
@@ -443,13 +474,17 @@ void TestScanSim::odometryDriftBlursFragmentsNotPoses() {
   QCOMPARE(usual.fragments.size(), exact.fragments.size());
   QCOMPARE(large.fragments.size(), exact.fragments.size());
   for (std::size_t f = 0; f < exact.fragments.size(); ++f) {
-    QVERIFY(usual.fragments[f].T_world_fragment.matrix() == exact.fragments[f].T_world_fragment.matrix());
-    QVERIFY(large.fragments[f].T_world_fragment.matrix() == exact.fragments[f].T_world_fragment.matrix());
+    QVERIFY(usual.fragments[f].T_world_fragment.matrix() ==
+            exact.fragments[f].T_world_fragment.matrix());
+    QVERIFY(large.fragments[f].T_world_fragment.matrix() ==
+            exact.fragments[f].T_world_fragment.matrix());
     const KdTree tree(exact.fragments[f].cloud.points);
-    const double dUsual = meanDistance(usual.fragments[f].cloud.points, tree, Eigen::Isometry3d::Identity());
-    const double dLarge = meanDistance(large.fragments[f].cloud.points, tree, Eigen::Isometry3d::Identity());
-    qInfo("fragment %zu: mean distance to the exact fusion %.2f mm (default drift), %.2f mm (8x)", f, 1e3 * dUsual,
-          1e3 * dLarge);
+    const double dUsual =
+        meanDistance(usual.fragments[f].cloud.points, tree, Eigen::Isometry3d::Identity());
+    const double dLarge =
+        meanDistance(large.fragments[f].cloud.points, tree, Eigen::Isometry3d::Identity());
+    qInfo("fragment %zu: mean distance to the exact fusion %.2f mm (default drift), %.2f mm (8x)",
+          f, 1e3 * dUsual, 1e3 * dLarge);
     QVERIFY(dLarge > dUsual + 0.002);
   }
 }
@@ -463,8 +498,10 @@ void TestScanSim::groundTruthAlignsPairs() {
     for (const SimPair& p : scene.pairs) {
       const PointCloud& src = scene.fragments[static_cast<std::size_t>(p.source)].cloud;
       const KdTree& tgt = *trees[static_cast<std::size_t>(p.target)];
-      const Eigen::Isometry3d T_world_s = scene.fragments[static_cast<std::size_t>(p.source)].T_world_fragment;
-      const Eigen::Isometry3d T_world_t = scene.fragments[static_cast<std::size_t>(p.target)].T_world_fragment;
+      const Eigen::Isometry3d T_world_s =
+          scene.fragments[static_cast<std::size_t>(p.source)].T_world_fragment;
+      const Eigen::Isometry3d T_world_t =
+          scene.fragments[static_cast<std::size_t>(p.target)].T_world_fragment;
       PARE_EXPECT_POSE_NEAR(T_world_t.inverse() * T_world_s, p.T_target_source, 1e-5, 1e-9);
       ratios.push_back(checkGroundTruth(src, tgt, p.T_target_source, config_.overlapRadius));
       if (QTest::currentTestFailed()) return;
@@ -472,7 +509,8 @@ void TestScanSim::groundTruthAlignsPairs() {
     }
   }
   QVERIFY(checked >= 10);
-  qInfo("%d pairs: 2-degree turns raise the mean NN distance %.2f x (median over pairs)", checked, median(ratios));
+  qInfo("%d pairs: 2-degree turns raise the mean NN distance %.2f x (median over pairs)", checked,
+        median(ratios));
   QVERIFY(median(ratios) > 1.8);
 }
 
@@ -488,14 +526,17 @@ void TestScanSim::overlapCoversBothRegimes() {
     // The sampled overlap agrees with the overlap of all points.
     for (std::size_t k = 0; k < scene.pairs.size(); k += 5) {
       const SimPair& p = scene.pairs[k];
-      const double exact = overlapRatio(scene.fragments[static_cast<std::size_t>(p.source)].cloud.points,
-                                        scene.fragments[static_cast<std::size_t>(p.target)].cloud.points,
-                                        p.T_target_source, config_.overlapRadius);
-      QVERIFY2(std::abs(exact - p.overlap) < 0.03, qPrintable(QString("%1 vs %2").arg(exact).arg(p.overlap)));
+      const double exact =
+          overlapRatio(scene.fragments[static_cast<std::size_t>(p.source)].cloud.points,
+                       scene.fragments[static_cast<std::size_t>(p.target)].cloud.points,
+                       p.T_target_source, config_.overlapRadius);
+      QVERIFY2(std::abs(exact - p.overlap) < 0.03,
+               qPrintable(QString("%1 vs %2").arg(exact).arg(p.overlap)));
     }
   }
   QString text;
-  for (std::size_t b = 0; b < histogram.size(); ++b) text += QString(" [%1,%2):%3").arg(b / 10.0).arg((b + 1) / 10.0).arg(histogram[b]);
+  for (std::size_t b = 0; b < histogram.size(); ++b)
+    text += QString(" [%1,%2):%3").arg(b / 10.0).arg((b + 1) / 10.0).arg(histogram[b]);
   qInfo("overlap histogram:%s", qPrintable(text));
   QVERIFY2(lo >= 3, "too few 3DLoMatch-like pairs (overlap 0.1-0.3)");
   QVERIFY2(hi >= 10, "too few 3DMatch-like pairs (overlap > 0.3)");
@@ -514,7 +555,8 @@ void TestScanSim::fragmentsLookLike3DMatch() {
       inRange += f.cloud.size() >= 5000 && f.cloud.size() <= 60000;
       // Extent of a few metres, inside the 3DMatch fusion volume, in front of the camera.
       const Eigen::Vector3f e = computeBounds(f.cloud.points).extent();
-      QVERIFY2(e.maxCoeff() > 1.0f && e.maxCoeff() < 4.0f, qPrintable(QString::number(e.maxCoeff())));
+      QVERIFY2(e.maxCoeff() > 1.0f && e.maxCoeff() < 4.0f,
+               qPrintable(QString::number(e.maxCoeff())));
       for (const auto& p : f.cloud.points) QVERIFY(config_.fusionVolume.exteriorDistance(p) < 0.1f);
       // Voxelised at 2.5 cm: neighbours about one voxel apart.
       const KdTree tree(f.cloud.points);
@@ -530,7 +572,8 @@ void TestScanSim::fragmentsLookLike3DMatch() {
     }
   }
   std::sort(counts.begin(), counts.end());
-  qInfo("fragment points: min %.0f median %.0f max %.0f", counts.front(), counts[counts.size() / 2], counts.back());
+  qInfo("fragment points: min %.0f median %.0f max %.0f", counts.front(), counts[counts.size() / 2],
+        counts.back());
   QVERIFY(counts[counts.size() / 2] >= 8000 && counts[counts.size() / 2] <= 40000);
   QVERIFY(inRange >= static_cast<int>(0.9 * static_cast<double>(counts.size())));
 }
@@ -568,22 +611,26 @@ void TestScanSim::rejectsBadSettings() {
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)simulateScene(cfg, 1));
   PointCloud tiny;
   tiny.points.assign(10, Eigen::Vector3f::Zero());
-  QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)makeSelfSupervisedPairs(tiny, 1, SelfSupervisedConfig{}, 1));
+  QVERIFY_THROWS_EXCEPTION(InvalidInput,
+                           (void)makeSelfSupervisedPairs(tiny, 1, SelfSupervisedConfig{}, 1));
   // Cancelling stops promptly and says so.
   int calls = 0;
-  const SimScene s = simulateScene(smallConfig(), 1, [&calls](float, const std::string&) { return ++calls < 2; });
+  const SimScene s =
+      simulateScene(smallConfig(), 1, [&calls](float, const std::string&) { return ++calls < 2; });
   QVERIFY(s.cancelled);
   QVERIFY(s.fragments.size() < 3);
 }
 
 void TestScanSim::selfSupervisedPairsFromRealScan() {
   PARE_REQUIRE_SHARED("3dmatch-redkitchen-raw/cloud_bin_0.ply");
-  const PointCloud scan = io::readCloud(test::sharedDir() / "3dmatch-redkitchen-raw/cloud_bin_0.ply");
+  const PointCloud scan =
+      io::readCloud(test::sharedDir() / "3dmatch-redkitchen-raw/cloud_bin_0.ply");
   const SelfSupervisedConfig cfg;
   const auto pairs = makeSelfSupervisedPairs(scan, 8, cfg, 11);
   QCOMPARE(pairs.size(), std::size_t(8));
   const auto again = makeSelfSupervisedPairs(scan, 2, cfg, 11);
-  QVERIFY(sameCloud(again[0].source, pairs[0].source) && sameCloud(again[1].target, pairs[1].target));
+  QVERIFY(sameCloud(again[0].source, pairs[0].source) &&
+          sameCloud(again[1].target, pairs[1].target));
   int low = 0;
   for (const auto& p : pairs) {
     QVERIFY(p.overlap >= cfg.minOverlap && p.overlap <= cfg.maxOverlap);
@@ -591,7 +638,9 @@ void TestScanSim::selfSupervisedPairsFromRealScan() {
     const KdTree tgt(p.target.points);
     checkGroundTruth(p.source, tgt, p.T_target_source, cfg.overlapRadius);
     if (QTest::currentTestFailed()) return;
-    QVERIFY(std::abs(overlapRatio(p.source.points, p.target.points, p.T_target_source, cfg.overlapRadius) - p.overlap) < 1e-12);
+    QVERIFY(std::abs(overlapRatio(p.source.points, p.target.points, p.T_target_source,
+                                  cfg.overlapRadius) -
+                     p.overlap) < 1e-12);
   }
   qInfo("self-supervised: %d of %zu pairs below 0.3 overlap", low, pairs.size());
 }

@@ -6,12 +6,12 @@
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/pairs_file.hpp>
 
-#include "test_support.hpp"
-
 #include <QTemporaryDir>
 
 #include <cmath>
 #include <fstream>
+
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using pare::eval::BenchmarkScene;
@@ -414,7 +414,8 @@ void TstThreeDMatch::readPairListTakesEveryForm() {
   const fs::path mini = pare::test::testDataDir() / "eval/mini/3DMatch";
   QTemporaryDir tmp;
   const fs::path dir = tmpPath(tmp);
-  for (const char* f : {"cloud_bin_0.ply", "cloud_bin_1.ply", "cloud_bin_2.pcd"}) touch(dir / "scene-a" / f);
+  for (const char* f : {"cloud_bin_0.ply", "cloud_bin_1.ply", "cloud_bin_2.pcd"})
+    touch(dir / "scene-a" / f);
   const pare::eval::PairList folder = pare::eval::readPairList(mini, dir);
   QCOMPARE(folder.pairs.size(), std::size_t(3));
   QCOMPARE(folder.missing, 1);  // scene-b's pair: no fragments
@@ -427,7 +428,9 @@ void TstThreeDMatch::readPairListTakesEveryForm() {
   // A scene's gt.log names its folder; fragments beside it.
   for (const char* f : {"gt.log", "cloud_bin_0.ply", "cloud_bin_3.ply"}) {
     fs::create_directories(dir / "b");
-    fs::copy_file(std::string(f) == "gt.log" ? mini / "scene-b" / f : dir / "scene-a" / "cloud_bin_0.ply", dir / "b" / f);
+    fs::copy_file(
+        std::string(f) == "gt.log" ? mini / "scene-b" / f : dir / "scene-a" / "cloud_bin_0.ply",
+        dir / "b" / f);
   }
   QCOMPARE(pare::eval::readPairList(dir / "b" / "gt.log").pairs.size(), std::size_t(1));
   writeText(dir / "empty.txt", "# only a comment\n\n");
@@ -435,7 +438,9 @@ void TstThreeDMatch::readPairListTakesEveryForm() {
     (void)pare::eval::readPairList(dir / "empty.txt");
     QFAIL("an empty pairs file was accepted");
   } catch (const pare::IoError& e) {
-    QVERIFY2(std::string(e.what()).find("empty.txt") != std::string::npos && std::string(e.what()).find("no pairs") != std::string::npos, e.what());
+    QVERIFY2(std::string(e.what()).find("empty.txt") != std::string::npos &&
+                 std::string(e.what()).find("no pairs") != std::string::npos,
+             e.what());
   }
   try {
     (void)pare::eval::readPairList(mini);  // no fragments beside gt.log

@@ -2,13 +2,16 @@
 
 #include <pare/error.hpp>
 #include <pare/io/transform_io.hpp>
+
 #include <QtTest/QtTest>
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <functional>
 #include <random>
 #include <string>
+
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -275,7 +278,8 @@ private Q_SLOTS:
     const std::string bytes = pare::io::encodeTransform("T.npy", Eigen::Isometry3d::Identity());
     QCOMPARE(int(bytes.size()), 128 + 16 * 8);
     QCOMPARE(bytes.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
-    QVERIFY(bytes.find("'descr': '<f8', 'fortran_order': False, 'shape': (4, 4), }") != std::string::npos);
+    QVERIFY(bytes.find("'descr': '<f8', 'fortran_order': False, 'shape': (4, 4), }") !=
+            std::string::npos);
     QCOMPARE(bytes[127], '\n');
     double first = 0.0;
     std::memcpy(&first, bytes.data() + 128, sizeof first);

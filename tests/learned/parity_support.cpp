@@ -1,13 +1,13 @@
 #include "parity_support.hpp"
 
-#include "npy_tensor.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+
+#include "npy_tensor.hpp"
 
 namespace pare::test {
 
@@ -22,7 +22,8 @@ torch::Tensor fixture(const std::string& rel) {
 
 namespace {
 
-/// key -> file from a weights/index.json ({"key": {"shape": [...], "dtype": "...", "file": "..."}}).
+/// key -> file from a weights/index.json ({"key": {"shape": [...], "dtype": "...", "file":
+/// "..."}}).
 std::map<std::string, std::string> readWeightsIndex(const std::filesystem::path& indexFile) {
   std::ifstream in(indexFile);
   if (!in) throw std::runtime_error("cannot open " + indexFile.string());
@@ -31,7 +32,8 @@ std::map<std::string, std::string> readWeightsIndex(const std::filesystem::path&
   const std::string text = ss.str();
   std::map<std::string, std::string> out;
   const std::regex entry(R"re("([^"]+)"\s*:\s*\{[^{}]*?"file"\s*:\s*"([^"]+)")re");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry);
+       it != std::sregex_iterator(); ++it) {
     out[(*it)[1].str()] = (*it)[2].str();
   }
   return out;
@@ -52,7 +54,8 @@ void loadFixtureWeights(torch::nn::Module& module, const std::filesystem::path& 
     if (target.dim() == 0 && value.dim() == 1 && value.numel() == 1) value = value.reshape({});
     if (value.sizes() != target.sizes()) {
       std::ostringstream msg;
-      msg << "shape mismatch for " << prefix << name << ": module " << target.sizes() << ", fixture " << value.sizes();
+      msg << "shape mismatch for " << prefix << name << ": module " << target.sizes()
+          << ", fixture " << value.sizes();
       throw std::runtime_error(msg.str());
     }
     target.copy_(value.to(target.scalar_type()));
@@ -71,10 +74,12 @@ std::string describeDiff(const torch::Tensor& actual, const torch::Tensor& expec
   std::ostringstream s;
   s << "shape " << actual.sizes() << " vs " << expected.sizes();
   if (actual.sizes() == expected.sizes() && actual.numel() > 0) {
-    const torch::Tensor d = (actual.to(torch::kDouble) - expected.to(torch::kDouble)).abs().flatten();
+    const torch::Tensor d =
+        (actual.to(torch::kDouble) - expected.to(torch::kDouble)).abs().flatten();
     const auto idx = d.argmax().item<int64_t>();
     s << ", max |diff| " << d[idx].item<double>() << " at flat index " << idx << " (actual "
-      << actual.flatten()[idx].item<double>() << ", expected " << expected.flatten()[idx].item<double>() << ")";
+      << actual.flatten()[idx].item<double>() << ", expected "
+      << expected.flatten()[idx].item<double>() << ")";
   }
   return s.str();
 }
@@ -97,9 +102,10 @@ torch::Tensor gatherPaddedRows(const torch::Tensor& paddedRows, const torch::Ten
 }
 
 std::string finiteDifferenceMismatch(const std::function<torch::Tensor()>& objective,
-                                     const std::vector<torch::Tensor>& inputs, const std::vector<torch::Tensor>& analytic,
-                                     const std::function<std::vector<int64_t>(int64_t)>& entries, double h, double tol,
-                                     int& checked) {
+                                     const std::vector<torch::Tensor>& inputs,
+                                     const std::vector<torch::Tensor>& analytic,
+                                     const std::function<std::vector<int64_t>(int64_t)>& entries,
+                                     double h, double tol, int& checked) {
   torch::NoGradGuard noGrad;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     torch::Tensor flat = inputs[i].view({-1});
@@ -110,11 +116,12 @@ std::string finiteDifferenceMismatch(const std::function<torch::Tensor()>& objec
       flat[j] = x0 - h;
       const double down = objective().item<double>();
       flat[j] = x0;
-      const double numeric = (up - down) / (2 * h), exact = analytic[i].view({-1})[j].item<double>();
+      const double numeric = (up - down) / (2 * h),
+                   exact = analytic[i].view({-1})[j].item<double>();
       ++checked;
       if (!(std::abs(numeric - exact) <= tol * std::max(1.0, std::abs(numeric)))) {
-        return "input " + std::to_string(i) + " entry " + std::to_string(j) + ": analytic " + std::to_string(exact) +
-               ", numeric " + std::to_string(numeric);
+        return "input " + std::to_string(i) + " entry " + std::to_string(j) + ": analytic " +
+               std::to_string(exact) + ", numeric " + std::to_string(numeric);
       }
     }
   }

@@ -1,8 +1,6 @@
 #pragma once
 // Helpers for the PARE-Net parity tests against ../shared/fixtures/parity (see its README).
 
-#include "test_support.hpp"
-
 #include <torch/torch.h>
 
 #include <cstdint>
@@ -10,6 +8,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "test_support.hpp"
 
 namespace pare::test {
 
@@ -46,30 +46,31 @@ torch::Tensor gatherPaddedRows(const torch::Tensor& paddedRows, const torch::Ten
 /// "" when |numeric - analytic| <= @p tol · max(1, |numeric|) everywhere, else the first mismatch
 /// as text. Adds the number of entries compared to @p checked.
 std::string finiteDifferenceMismatch(const std::function<torch::Tensor()>& objective,
-                                     const std::vector<torch::Tensor>& inputs, const std::vector<torch::Tensor>& analytic,
-                                     const std::function<std::vector<int64_t>(int64_t)>& entries, double h, double tol,
-                                     int& checked);
+                                     const std::vector<torch::Tensor>& inputs,
+                                     const std::vector<torch::Tensor>& analytic,
+                                     const std::function<std::vector<int64_t>(int64_t)>& entries,
+                                     double h, double tol, int& checked);
 
 }  // namespace pare::test
 
-#define PARE_REQUIRE_FIXTURES(rel)                                                            \
-  do {                                                                                        \
-    const auto pare_fx_path_ = ::pare::test::parityDir() / (rel);                             \
-    if (!std::filesystem::exists(pare_fx_path_)) {                                            \
-      QSKIP(qPrintable(QString("parity fixtures not found: %1 (needs ../shared beside the "   \
-                               "checkout)")                                                   \
-                           .arg(QString::fromStdString(pare_fx_path_.string()))));            \
-    }                                                                                         \
+#define PARE_REQUIRE_FIXTURES(rel)                                                          \
+  do {                                                                                      \
+    const auto pare_fx_path_ = ::pare::test::parityDir() / (rel);                           \
+    if (!std::filesystem::exists(pare_fx_path_)) {                                          \
+      QSKIP(qPrintable(QString("parity fixtures not found: %1 (needs ../shared beside the " \
+                               "checkout)")                                                 \
+                           .arg(QString::fromStdString(pare_fx_path_.string()))));          \
+    }                                                                                       \
   } while (false)
 
 /// Same shape and max |actual - expected| <= atol.
-#define PARE_EXPECT_TENSOR_NEAR(actual, expected, atol)                                       \
-  do {                                                                                        \
-    const double pare_diff_ = ::pare::test::maxAbsDiff((actual), (expected));                 \
-    QVERIFY2(pare_diff_ <= (atol),                                                            \
-             qPrintable(QString("%1 vs %2: %3 (atol %4)")                                     \
-                            .arg(#actual, #expected,                                          \
-                                 QString::fromStdString(                                      \
-                                     ::pare::test::describeDiff((actual), (expected))))       \
-                            .arg(atol)));                                                     \
+#define PARE_EXPECT_TENSOR_NEAR(actual, expected, atol)                                 \
+  do {                                                                                  \
+    const double pare_diff_ = ::pare::test::maxAbsDiff((actual), (expected));           \
+    QVERIFY2(pare_diff_ <= (atol),                                                      \
+             qPrintable(QString("%1 vs %2: %3 (atol %4)")                               \
+                            .arg(#actual, #expected,                                    \
+                                 QString::fromStdString(                                \
+                                     ::pare::test::describeDiff((actual), (expected)))) \
+                            .arg(atol)));                                               \
   } while (false)

@@ -1,12 +1,12 @@
 // The auto engine: PARE-Net and FPFH + RANSAC candidates judged by one ICP fit check.
-#include "test_support.hpp"
-
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/learned/auto_engine.hpp>
 #include <pare/resources.hpp>
 
 #include <algorithm>
+
+#include "test_support.hpp"
 
 using namespace pare;
 
@@ -20,11 +20,13 @@ struct SamplePair {
 SamplePair samplePair() {
   const auto dir = test::resourcesDir() / "sample";
   return {std::make_shared<PointCloud>(io::readCloud(dir / "src.npy")),
-          std::make_shared<PointCloud>(io::readCloud(dir / "ref.npy")), io::readTransform(dir / "gt.npy")};
+          std::make_shared<PointCloud>(io::readCloud(dir / "ref.npy")),
+          io::readTransform(dir / "gt.npy")};
 }
 
 bool hasNote(const RegistrationResult& r, const std::string& text) {
-  return std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) { return n.find(text) != std::string::npos; });
+  return std::any_of(r.notes.begin(), r.notes.end(),
+                     [&](const std::string& n) { return n.find(text) != std::string::npos; });
 }
 
 }  // namespace
@@ -49,23 +51,28 @@ void TestAutoEngine::picksTheCandidateTheFeaturesSupport() {
   QCOMPARE(r.engine, std::string("auto"));
   QCOMPARE(r.status, RegistrationStatus::Ok);
   PARE_EXPECT_POSE_NEAR(p.gt, r.T_target_source, 3.0, 0.1);
-  QVERIFY2(hasNote(r, "auto: fpfh's candidate won: the chosen pose refines fpfh"), r.notes.front().c_str());
+  QVERIFY2(hasNote(r, "auto: fpfh's candidate won: the chosen pose refines fpfh"),
+           r.notes.front().c_str());
   QVERIFY(r.fitCheck.has_value() && r.fitCheck->fitness > 0.0);
   // Whose candidate won and by what margin, for the JSON and the confidence.
   QVERIFY(r.pick.has_value());
   QCOMPARE(r.pick->engine, std::string("fpfh"));
-  QVERIFY2(r.pick->support > r.pick->runnerUpSupport,
-           (std::to_string(r.pick->support) + " vs " + std::to_string(r.pick->runnerUpSupport)).c_str());
+  QVERIFY2(
+      r.pick->support > r.pick->runnerUpSupport,
+      (std::to_string(r.pick->support) + " vs " + std::to_string(r.pick->runnerUpSupport)).c_str());
   // Both engines' hypotheses are kept, each tagged with its engine.
   const auto count = [&r](const char* e) {
-    return std::count_if(r.hypotheses.begin(), r.hypotheses.end(), [e](const Hypothesis& h) { return h.engine == e; });
+    return std::count_if(r.hypotheses.begin(), r.hypotheses.end(),
+                         [e](const Hypothesis& h) { return h.engine == e; });
   };
   QVERIFY(count("parenet") > 0 && count("fpfh") > 0);
   QCOMPARE(static_cast<std::size_t>(count("parenet") + count("fpfh")), r.hypotheses.size());
   for (const Hypothesis& h : r.hypotheses) {
-    for (const int m : h.fromMatches) QVERIFY(m >= 0 && static_cast<std::size_t>(m) < r.pointMatches.size());
+    for (const int m : h.fromMatches)
+      QVERIFY(m >= 0 && static_cast<std::size_t>(m) < r.pointMatches.size());
   }
-  QVERIFY(r.winningHypothesis < 0 || r.hypotheses[static_cast<std::size_t>(r.winningHypothesis)].engine == "fpfh");
+  QVERIFY(r.winningHypothesis < 0 ||
+          r.hypotheses[static_cast<std::size_t>(r.winningHypothesis)].engine == "fpfh");
 }
 
 void TestAutoEngine::bundledModelRegistersTheSample() {
@@ -96,8 +103,9 @@ void TestAutoEngine::cancelStops() {
   const SamplePair p = samplePair();
   const AutoEngine engine(makeParenetModel(parenetConfigByName("3dmatch-5cm")));
   int calls = 0;
-  const RegistrationResult r = engine.run({p.source, p.target, Eigen::Isometry3d::Identity()},
-                                          [&calls](float, const std::string&) { return ++calls < 3; });
+  const RegistrationResult r =
+      engine.run({p.source, p.target, Eigen::Isometry3d::Identity()},
+                 [&calls](float, const std::string&) { return ++calls < 3; });
   QCOMPARE(r.status, RegistrationStatus::Cancelled);
 }
 

@@ -2,28 +2,27 @@
 // the stored 3DMatch demo pair and the synthetic KITTI pair (fixtures/parity), whole and stage by
 // stage; parameter keys and counts; rotation equivariance; forward timing.
 
-#include "backbone.hpp"
-#include "parity_support.hpp"
-
 #include <pare/error.hpp>
 #include <pare/learned/parenet_config.hpp>
-
-#include <QtTest/QtTest>
 
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QRegularExpression>
+#include <QtTest/QtTest>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include "backbone.hpp"
+#include "parity_support.hpp"
 
 using namespace pare::learned;
 namespace pt = pare::test;
@@ -31,11 +30,11 @@ namespace pt = pare::test;
 namespace {
 
 // Fixtures README §7 tolerances for an independent implementation.
-constexpr double kVnTol = 5e-3;       // backbone VN features
-constexpr double kCoarseTol = 1e-3;   // ri_feats_c (and the coarse frame)
-constexpr double kFineTol = 1e-4;     // ri_feats_f, m_scores
-constexpr double kFrameTol = 1e-3;    // frames (no README value): Gram-Schmidt of two learned
-                                      // vectors, ill-conditioned where they are nearly parallel
+constexpr double kVnTol = 5e-3;      // backbone VN features
+constexpr double kCoarseTol = 1e-3;  // ri_feats_c (and the coarse frame)
+constexpr double kFineTol = 1e-4;    // ri_feats_f, m_scores
+constexpr double kFrameTol = 1e-3;   // frames (no README value): Gram-Schmidt of two learned
+                                     // vectors, ill-conditioned where they are nearly parallel
 
 using pt::loadFixtureWeights;
 
@@ -52,14 +51,16 @@ int64_t rowStride(const std::string& cfg, const std::string& file) {
   for (const auto& entry : cache[cfg]["files"].toArray()) {
     const QJsonObject o = entry.toObject();
     if (o["file"].toString().toStdString() != file) continue;
-    const QRegularExpressionMatch m = QRegularExpression("every (\\d+)-th row").match(o["rows"].toString());
+    const QRegularExpressionMatch m =
+        QRegularExpression("every (\\d+)-th row").match(o["rows"].toString());
     return m.hasMatch() ? m.captured(1).toLongLong() : 1;
   }
   throw std::runtime_error("index.json of " + cfg + " lacks " + file);
 }
 
 /// |actual[rows] - stored| (flattened) where rows are the stored subset of the full tensor.
-torch::Tensor absDiffToFixture(const torch::Tensor& actual, const std::string& cfg, const std::string& file) {
+torch::Tensor absDiffToFixture(const torch::Tensor& actual, const std::string& cfg,
+                               const std::string& file) {
   const torch::Tensor expected = pt::fixture(cfg + "/" + file);
   const torch::Tensor rows = actual.slice(0, 0, actual.size(0), rowStride(cfg, file));
   if (rows.sizes() != expected.sizes()) {
@@ -70,7 +71,8 @@ torch::Tensor absDiffToFixture(const torch::Tensor& actual, const std::string& c
 
 double quantileOf(const torch::Tensor& v, double q) {
   if (v.numel() == 0) return 0.0;
-  const auto k = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(q * static_cast<double>(v.numel()))));
+  const auto k =
+      std::max<int64_t>(1, static_cast<int64_t>(std::ceil(q * static_cast<double>(v.numel()))));
   return std::get<0>(v.kthvalue(k)).item<double>();
 }
 
@@ -78,9 +80,10 @@ double quantileOf(const torch::Tensor& v, double q) {
 #define EXPECT_FIXTURE_NEAR(actual, cfg, file, tol)                                              \
   do {                                                                                           \
     const std::string name_ = std::string(cfg) + "/" + (file);                                   \
-    const double d_ = absDiffToFixture((actual), (cfg), (file)).max().item<double>();           \
+    const double d_ = absDiffToFixture((actual), (cfg), (file)).max().item<double>();            \
     qInfo("%-42s max |diff| %.3g (tol %.0e)", name_.c_str(), d_, double(tol));                   \
-    QVERIFY2(d_ <= (tol), qPrintable(QString("%1: max |diff| %2 > %3").arg(name_.c_str()).arg(d_).arg(tol))); \
+    QVERIFY2(d_ <= (tol),                                                                        \
+             qPrintable(QString("%1: max |diff| %2 > %3").arg(name_.c_str()).arg(d_).arg(tol))); \
   } while (false)
 
 /// End-to-end parity, a sanity check (README §7: "chaining amplifies the noise"; run parity per
@@ -97,14 +100,16 @@ constexpr double kChainTolMax = 5e-2;
     const torch::Tensor d_ = absDiffToFixture((actual), (cfg), (file));                          \
     const double max_ = d_.max().item<double>();                                                 \
     const double q99_ = quantileOf(d_, 0.99);                                                    \
-    qInfo("%-42s chained: max |diff| %.3g, 99.9%% %.3g, 99%% %.3g, 50%% %.3g", name_.c_str(), max_, \
-          quantileOf(d_, 0.999), q99_, quantileOf(d_, 0.5));                                    \
+    qInfo("%-42s chained: max |diff| %.3g, 99.9%% %.3g, 99%% %.3g, 50%% %.3g", name_.c_str(),    \
+          max_, quantileOf(d_, 0.999), q99_, quantileOf(d_, 0.5));                               \
     QVERIFY2(q99_ <= kChainTol99 && max_ <= kChainTolMax,                                        \
              qPrintable(QString("%1: max %2, 99%% %3").arg(name_.c_str()).arg(max_).arg(q99_))); \
   } while (false)
 
 PyramidTensors loadPyramid(const std::string& cfg) {
-  const auto in = [&cfg](const std::string& name) { return pt::fixture(cfg + "/inputs/" + name + ".npy"); };
+  const auto in = [&cfg](const std::string& name) {
+    return pt::fixture(cfg + "/inputs/" + name + ".npy");
+  };
   PyramidTensors p;
   for (int l = 0; l < 4; ++l) {
     p.points[l] = in("points_l" + std::to_string(l));
@@ -126,7 +131,9 @@ Backbone loadedBackbone(const std::string& cfg) {
   return model;
 }
 
-torch::Tensor stored(const std::string& cfg, const std::string& file) { return pt::fixture(cfg + "/" + file); }
+torch::Tensor stored(const std::string& cfg, const std::string& file) {
+  return pt::fixture(cfg + "/" + file);
+}
 torch::Tensor storedCl(const std::string& cfg, const std::string& file) {
   return stored(cfg, file).transpose(1, 2).contiguous();
 }
@@ -145,7 +152,8 @@ void printTimings(const Backbone& model, const char* what) {
     total += seconds;
     line += QString(" %1 %2 ms;").arg(QString::fromStdString(name)).arg(seconds * 1e3, 0, 'f', 1);
   }
-  qInfo("%s: backbone forward %.3f s (%d torch threads):%s", what, total, at::get_num_threads(), qPrintable(line));
+  qInfo("%s: backbone forward %.3f s (%d torch threads):%s", what, total, at::get_num_threads(),
+        qPrintable(line));
 }
 
 /// Final outputs of a full forward against the fixtures of @p cfg (end-to-end criterion).
@@ -202,12 +210,23 @@ void TstBackbone::parameterCounts() {
   QCOMPARE(mk->parameterCount(true), int64_t{1464592 + 64});
   // Spec §9 rows (3DMatch / KITTI differ only in the fine-level modules).
   const std::map<std::string, std::pair<int64_t, int64_t>> rows = {
-      {"encoder2_1", {1580, 1580}},       {"encoder2_2", {15596, 15596}},   {"encoder2_3", {21740, 21740}},
-      {"encoder3_1", {61804, 61804}},     {"encoder3_2", {86380, 86380}},   {"encoder3_3", {86380, 86380}},
-      {"encoder4_1", {246380, 246380}},   {"encoder4_2", {344684, 344684}}, {"encoder4_3", {344684, 344684}},
-      {"coarse_RI_head", {65536, 65536}}, {"coarse_std_feature", {82048, 82048}},
-      {"decoder3", {98304, 98304}},       {"decoder2", {32640, 8064}},      {"RI_head", {7225, 441}},
-      {"RE_head", {7225, 441}},           {"fine_std_feature", {8946, 530}}, {"matching_score_proj", {256, 64}}};
+      {"encoder2_1", {1580, 1580}},
+      {"encoder2_2", {15596, 15596}},
+      {"encoder2_3", {21740, 21740}},
+      {"encoder3_1", {61804, 61804}},
+      {"encoder3_2", {86380, 86380}},
+      {"encoder3_3", {86380, 86380}},
+      {"encoder4_1", {246380, 246380}},
+      {"encoder4_2", {344684, 344684}},
+      {"encoder4_3", {344684, 344684}},
+      {"coarse_RI_head", {65536, 65536}},
+      {"coarse_std_feature", {82048, 82048}},
+      {"decoder3", {98304, 98304}},
+      {"decoder2", {32640, 8064}},
+      {"RI_head", {7225, 441}},
+      {"RE_head", {7225, 441}},
+      {"fine_std_feature", {8946, 530}},
+      {"matching_score_proj", {256, 64}}};
   const auto c3 = m3->parameterCounts();
   const auto ck = mk->parameterCounts();
   QCOMPARE(c3.size(), rows.size());
@@ -216,7 +235,8 @@ void TstBackbone::parameterCounts() {
     QCOMPARE(c3[i].second, rows.at(c3[i].first).first);
     QCOMPARE(ck[i].second, rows.at(ck[i].first).second);
   }
-  QCOMPARE(QString::fromStdString(backboneModuleLabel("encoder2_1")), QString("S1.1 geometric conv (L0->L1)"));
+  QCOMPARE(QString::fromStdString(backboneModuleLabel("encoder2_1")),
+           QString("S1.1 geometric conv (L0->L1)"));
 }
 
 void TstBackbone::fullForward3dmatch() {
@@ -231,9 +251,11 @@ void TstBackbone::fullForward3dmatch() {
   out = model->forward(pyr, &taps);
   printTimings(model, "3dmatch (second run)");
   checkFinalOutputs(out, cfg);
-  const char* enc[] = {"enc2_1", "enc2_2", nullptr, "enc3_1", "enc3_2", nullptr, "enc4_1", "enc4_2", nullptr};
+  const char* enc[] = {"enc2_1", "enc2_2", nullptr,  "enc3_1", "enc3_2",
+                       nullptr,  "enc4_1", "enc4_2", nullptr};
   for (int i = 0; i < 9; ++i) {
-    if (enc[i] != nullptr) EXPECT_FIXTURE_CHAIN(taps.encoderOut[i], cfg, std::string("backbone/") + enc[i] + "_out.npy");
+    if (enc[i] != nullptr)
+      EXPECT_FIXTURE_CHAIN(taps.encoderOut[i], cfg, std::string("backbone/") + enc[i] + "_out.npy");
   }
   EXPECT_FIXTURE_CHAIN(taps.coarseRiHeadOut, cfg, "backbone/coarse_ri_head_out.npy");
   EXPECT_FIXTURE_CHAIN(taps.coarseFrame, cfg, "backbone/coarse_frame.npy");
@@ -261,7 +283,8 @@ void TstBackbone::stageL2Chain3dmatch() {
   Backbone model = loadedBackbone("3dmatch");
   torch::NoGradGuard noGrad;
   BackboneTaps taps;
-  const torch::Tensor f2 = model->encodeStageCl(2, loadPyramid("3dmatch"), storedCl("3dmatch", "backbone/feats_l1.npy"), &taps);
+  const torch::Tensor f2 = model->encodeStageCl(
+      2, loadPyramid("3dmatch"), storedCl("3dmatch", "backbone/feats_l1.npy"), &taps);
   EXPECT_FIXTURE_NEAR(taps.encoderOut[3], "3dmatch", "backbone/enc3_1_out.npy", kVnTol);
   EXPECT_FIXTURE_NEAR(taps.encoderOut[4], "3dmatch", "backbone/enc3_2_out.npy", kVnTol);
   EXPECT_FIXTURE_NEAR(f2.transpose(1, 2), "3dmatch", "backbone/feats_l2.npy", kVnTol);
@@ -290,9 +313,9 @@ void TstBackbone::stageHeads3dmatch() {
   Backbone model = loadedBackbone(cfg);
   torch::NoGradGuard noGrad;
   BackboneTaps taps;
-  const BackboneOutput out = model->headsCl(loadPyramid(cfg), storedCl(cfg, "backbone/feats_l1.npy"),
-                                            storedCl(cfg, "backbone/feats_l2.npy"),
-                                            storedCl(cfg, "backbone/feats_l3.npy"), &taps);
+  const BackboneOutput out = model->headsCl(
+      loadPyramid(cfg), storedCl(cfg, "backbone/feats_l1.npy"),
+      storedCl(cfg, "backbone/feats_l2.npy"), storedCl(cfg, "backbone/feats_l3.npy"), &taps);
   EXPECT_FIXTURE_NEAR(out.riFeatsC, cfg, "backbone/ri_feats_c.npy", kCoarseTol);
   EXPECT_FIXTURE_NEAR(taps.coarseFrame, cfg, "backbone/coarse_frame.npy", kFrameTol);
   EXPECT_FIXTURE_NEAR(taps.coarseRiHeadOut, cfg, "backbone/coarse_ri_head_out.npy", 1e-5);
@@ -327,7 +350,8 @@ void TstBackbone::stageCoarseHeadKitti() {
   torch::NoGradGuard noGrad;
   const VnStdResult r = model->coarse_std_feature->forwardCl(
       model->coarse_RI_head->forwardCl(storedCl("kitti", "backbone/feats_l3.npy")));
-  EXPECT_FIXTURE_NEAR(r.xStd.reshape({r.xStd.size(0), -1}), "kitti", "backbone/ri_feats_c.npy", kCoarseTol);
+  EXPECT_FIXTURE_NEAR(r.xStd.reshape({r.xStd.size(0), -1}), "kitti", "backbone/ri_feats_c.npy",
+                      kCoarseTol);
   EXPECT_FIXTURE_NEAR(r.frame, "kitti", "backbone/coarse_frame.npy", kFrameTol);
 }
 
@@ -350,8 +374,9 @@ EquivarianceErrors equivarianceErrors(Backbone& model, torch::Dtype dtype) {
     return ((x - y).abs() / y.abs().max()).flatten().to(torch::kDouble);
   };
   const auto rot = [&r](const torch::Tensor& f) { return torch::matmul(f, r.t()); };  // [N, C, 3]
-  return {rel(b.featsL1, rot(a.featsL1)), rel(b.featsL3, rot(a.featsL3)), rel(b.reFeatsF, rot(a.reFeatsF)),
-          rel(b.riFeatsC, a.riFeatsC),     rel(b.riFeatsF, a.riFeatsF),     rel(b.mScores, a.mScores)};
+  return {rel(b.featsL1, rot(a.featsL1)),   rel(b.featsL3, rot(a.featsL3)),
+          rel(b.reFeatsF, rot(a.reFeatsF)), rel(b.riFeatsC, a.riFeatsC),
+          rel(b.riFeatsF, a.riFeatsF),      rel(b.mScores, a.mScores)};
 }
 
 void printErrors(const char* what, const EquivarianceErrors& e) {
@@ -361,9 +386,11 @@ void printErrors(const char* what, const EquivarianceErrors& e) {
         .arg(quantileOf(d, 0.99), 0, 'g', 2)
         .arg(quantileOf(d, 0.5), 0, 'g', 2);
   };
-  qInfo("%s relative errors: featsL1 %s; featsL3 %s; reFeatsF %s; riFeatsC %s; riFeatsF %s; mScores %s", what,
-        qPrintable(line(e.l1)), qPrintable(line(e.l3)), qPrintable(line(e.re)), qPrintable(line(e.coarse)),
-        qPrintable(line(e.fine)), qPrintable(line(e.scores)));
+  qInfo(
+      "%s relative errors: featsL1 %s; featsL3 %s; reFeatsF %s; riFeatsC %s; riFeatsF %s; mScores "
+      "%s",
+      what, qPrintable(line(e.l1)), qPrintable(line(e.l3)), qPrintable(line(e.re)),
+      qPrintable(line(e.coarse)), qPrintable(line(e.fine)), qPrintable(line(e.scores)));
 }
 
 }  // namespace
@@ -387,14 +414,18 @@ void TstBackbone::rotationEquivariance() {
     {
       torch::NoGradGuard noGrad;
       for (auto& p : exact->parameters()) p.requires_grad_(false);
-      for (size_t i = 0; i < model->parameters().size(); ++i) exact->parameters()[i].copy_(model->parameters()[i]);
+      for (size_t i = 0; i < model->parameters().size(); ++i)
+        exact->parameters()[i].copy_(model->parameters()[i]);
     }
     exact->setConvImplementation(ConvImplementation::Reference);
     const EquivarianceErrors e = equivarianceErrors(exact, torch::kDouble);
     printErrors("float64 reference ops:", e);
     for (const auto* d : {&e.l1, &e.l3, &e.re, &e.coarse, &e.fine, &e.scores}) {
-      QVERIFY2(quantileOf(*d, 0.5) <= 1e-6 && quantileOf(*d, 0.99) <= 1e-4 && d->max().item<double>() <= 1e-2,
-               qPrintable(QString("max %1, 99%% %2").arg(d->max().item<double>()).arg(quantileOf(*d, 0.99))));
+      QVERIFY2(
+          quantileOf(*d, 0.5) <= 1e-6 && quantileOf(*d, 0.99) <= 1e-4 &&
+              d->max().item<double>() <= 1e-2,
+          qPrintable(
+              QString("max %1, 99%% %2").arg(d->max().item<double>()).arg(quantileOf(*d, 0.99))));
     }
   }
   // Float32 inference path: rounding (1e-7) amplified by the network's conditioning, the same
@@ -403,8 +434,9 @@ void TstBackbone::rotationEquivariance() {
   const EquivarianceErrors f = equivarianceErrors(model, torch::kFloat);
   printErrors("float32 fused kernels:", f);
   for (const auto* d : {&f.l1, &f.l3, &f.re, &f.coarse, &f.fine, &f.scores}) {
-    QVERIFY2(quantileOf(*d, 0.5) <= 1e-3 && quantileOf(*d, 0.99) <= 1e-2,
-             qPrintable(QString("50%% %1, 99%% %2").arg(quantileOf(*d, 0.5)).arg(quantileOf(*d, 0.99))));
+    QVERIFY2(
+        quantileOf(*d, 0.5) <= 1e-3 && quantileOf(*d, 0.99) <= 1e-2,
+        qPrintable(QString("50%% %1, 99%% %2").arg(quantileOf(*d, 0.5)).arg(quantileOf(*d, 0.99))));
   }
 }
 

@@ -1,10 +1,10 @@
 // PARE-Net training targets and losses (spec §6) on hand-made tiny inputs with hand-computed
 // values, GT node correspondences against the parity fixture, and gradients against finite
 // differences.
+#include <cmath>
+
 #include "losses.hpp"
 #include "parity_support.hpp"
-
-#include <cmath>
 
 using namespace pare;
 using learned::GtNodeCorrespondences;
@@ -54,7 +54,8 @@ void TestLosses::circleLossHandComputed() {
   const ParenetConfig c;
   const float s = std::sqrt(1.0f - 0.875f * 0.875f);
   const torch::Tensor ref = t2({{1, 0}, {0, 1}}), src = t2({{0.875f, s}, {0, 1}});
-  GtNodeCorrespondences gt{torch::tensor({0, 0, 1, 1}, torch::kLong).view({2, 2}), torch::tensor({0.5f, 0.05f})};
+  GtNodeCorrespondences gt{torch::tensor({0, 0, 1, 1}, torch::kLong).view({2, 2}),
+                           torch::tensor({0.5f, 0.05f})};
   const double loss = learned::coarseCircleLoss(ref, src, gt, 2, 2, c).item<double>();
   QVERIFY2(std::abs(loss - 0.205337747) < 1e-6, qPrintable(QString::number(loss, 'g', 10)));
 }
@@ -63,7 +64,8 @@ void TestLosses::circleLossEmptyIsZero() {
   const ParenetConfig c;
   GtNodeCorrespondences none{torch::empty({0, 2}, torch::kLong), torch::empty({0})};
   const torch::Tensor f = t2({{1, 0}, {0, 1}});
-  QCOMPARE(learned::coarseCircleLoss(f, f, none, 2, 2, c).item<double>(), 0.0);  // no positives anywhere
+  QCOMPARE(learned::coarseCircleLoss(f, f, none, 2, 2, c).item<double>(),
+           0.0);  // no positives anywhere
 }
 
 void TestLosses::patchMapsAndPointMatchingLoss() {
@@ -76,7 +78,9 @@ void TestLosses::patchMapsAndPointMatchingLoss() {
   // src slot 1. L = -(log 0.5 + ½ log 0.6 + ½ log 0.7) = 1.126896994.
   const torch::Tensor z = t2({{0.5f, 0.1f}, {0.2f, 0.3f}}).unsqueeze(0);
   const torch::Tensor masks = torch::ones({1, 2}, torch::kBool);
-  const double l = learned::pointMatchingLoss(z, maps, masks, masks, t2({{0.9f, 0.4f}}), t2({{0.8f, 0.3f}})).item<double>();
+  const double l =
+      learned::pointMatchingLoss(z, maps, masks, masks, t2({{0.9f, 0.4f}}), t2({{0.8f, 0.3f}}))
+          .item<double>();
   QVERIFY2(std::abs(l - 1.126896994) < 1e-6, qPrintable(QString::number(l, 'g', 10)));
 }
 
@@ -90,7 +94,8 @@ void TestLosses::rotationLossHandComputed() {
   const torch::Tensor b = t2({{1, 0, 0}, {0, -1, 0}}).view({1, 2, 1, 3});
   const torch::Tensor R = t2({{0, -1, 0}, {1, 0, 0}, {0, 0, 1}});
   const double l = learned::rotationLoss(a, b, maps, R, c).item<double>();
-  QVERIFY2(std::abs(l - (1.314213562 + 0.933333333)) < 1e-6, qPrintable(QString::number(l, 'g', 10)));
+  QVERIFY2(std::abs(l - (1.314213562 + 0.933333333)) < 1e-6,
+           qPrintable(QString::number(l, 'g', 10)));
 }
 
 void TestLosses::gtNodeCorrespondencesMatchFixture() {
@@ -107,15 +112,18 @@ void TestLosses::gtNodeCorrespondencesMatchFixture() {
   const torch::Tensor refIdx = test::fixture("3dmatch/partition/ref_node_knn_indices.npy");
   const torch::Tensor srcIdx = test::fixture("3dmatch/partition/src_node_knn_indices.npy");
   const GtNodeCorrespondences gt = learned::gtNodeCorrespondences(
-      p3.narrow(0, 0, n3), p3.narrow(0, n3, p3.size(0) - n3), knnPoints(p1.narrow(0, 0, n1), refIdx),
-      knnPoints(p1.narrow(0, n1, p1.size(0) - n1), srcIdx), test::fixture("3dmatch/partition/ref_node_knn_masks.npy"),
-      test::fixture("3dmatch/partition/src_node_knn_masks.npy"), test::fixture("3dmatch/partition/ref_node_masks.npy"),
-      test::fixture("3dmatch/partition/src_node_masks.npy"), test::fixture("3dmatch/inputs/transform_gt.npy"),
-      c.gtMatchingRadius);
+      p3.narrow(0, 0, n3), p3.narrow(0, n3, p3.size(0) - n3),
+      knnPoints(p1.narrow(0, 0, n1), refIdx), knnPoints(p1.narrow(0, n1, p1.size(0) - n1), srcIdx),
+      test::fixture("3dmatch/partition/ref_node_knn_masks.npy"),
+      test::fixture("3dmatch/partition/src_node_knn_masks.npy"),
+      test::fixture("3dmatch/partition/ref_node_masks.npy"),
+      test::fixture("3dmatch/partition/src_node_masks.npy"),
+      test::fixture("3dmatch/inputs/transform_gt.npy"), c.gtMatchingRadius);
   const torch::Tensor expected = test::fixture("3dmatch/partition/gt_node_corr_indices.npy");
   QCOMPARE(gt.indices.sizes(), expected.sizes());
   QVERIFY(torch::equal(gt.indices, expected));
-  PARE_EXPECT_TENSOR_NEAR(gt.overlaps, test::fixture("3dmatch/partition/gt_node_corr_overlaps.npy"), 1e-6);
+  PARE_EXPECT_TENSOR_NEAR(gt.overlaps, test::fixture("3dmatch/partition/gt_node_corr_overlaps.npy"),
+                          1e-6);
 }
 
 void TestLosses::gradientsMatchFiniteDifferences() {
@@ -123,7 +131,8 @@ void TestLosses::gradientsMatchFiniteDifferences() {
   torch::manual_seed(3);
   const ParenetConfig c;
   const auto maps = tinyMaps(c);
-  const auto check = [](const std::function<torch::Tensor(const torch::Tensor&)>& f, torch::Tensor x, const char* what) {
+  const auto check = [](const std::function<torch::Tensor(const torch::Tensor&)>& f,
+                        torch::Tensor x, const char* what) {
     x = x.to(torch::kDouble).detach().requires_grad_(true);
     const torch::Tensor y = f(x);
     y.backward();
@@ -138,19 +147,23 @@ void TestLosses::gradientsMatchFiniteDifferences() {
       const double down = f(flat.view(x.sizes())).item<double>();
       flat[i] = v;
       const double fd = (up - down) / (2 * h);
-      QVERIFY2(std::abs(fd - g.view({-1})[i].item<double>()) < 1e-5 * std::max(1.0, std::abs(fd)), what);
+      QVERIFY2(std::abs(fd - g.view({-1})[i].item<double>()) < 1e-5 * std::max(1.0, std::abs(fd)),
+               what);
     }
   };
   // The circle loss is left out on purpose: its pair weights are detached (spec §6.2), so its
   // true gradient differs from central differences by design; circleLossHandComputed pins it.
   const torch::Tensor masks = torch::ones({1, 2}, torch::kBool);
-  check([&](const torch::Tensor& z) {
-    return learned::pointMatchingLoss(torch::sigmoid(z), maps, masks, masks, torch::sigmoid(z[0]), torch::sigmoid(z[0].t()));
-  }, torch::randn({1, 2, 2}), "point matching loss");
+  check(
+      [&](const torch::Tensor& z) {
+        return learned::pointMatchingLoss(torch::sigmoid(z), maps, masks, masks,
+                                          torch::sigmoid(z[0]), torch::sigmoid(z[0].t()));
+      },
+      torch::randn({1, 2, 2}), "point matching loss");
   const torch::Tensor b = torch::randn({1, 2, 3, 3}, torch::kDouble);
   const torch::Tensor R = torch::eye(3, torch::kDouble);
-  check([&](const torch::Tensor& a) { return learned::rotationLoss(a, b, maps, R, c); }, torch::randn({1, 2, 3, 3}),
-        "rotation loss");
+  check([&](const torch::Tensor& a) { return learned::rotationLoss(a, b, maps, R, c); },
+        torch::randn({1, 2, 3, 3}), "rotation loss");
 }
 
 QTEST_APPLESS_MAIN(TestLosses)

@@ -2,9 +2,6 @@
 // inference kernel and differentiable reference ops) against the official code
 // (fixtures/parity/units), their agreement, rotation equivariance and parameter counts.
 
-#include "pare_conv.hpp"
-#include "parity_support.hpp"
-
 #include <pare/error.hpp>
 
 #include <QtTest/QtTest>
@@ -13,6 +10,9 @@
 #include <string>
 #include <tuple>
 #include <vector>
+
+#include "pare_conv.hpp"
+#include "parity_support.hpp"
 
 using namespace pare::learned;
 namespace pt = pare::test;
@@ -25,7 +25,6 @@ namespace {
 constexpr double kUnitTol = 1e-5;
 constexpr double kGeometricUnitTol = 5e-4;
 
-
 using pt::loadFixtureWeights;
 
 struct UnitInputs {
@@ -34,11 +33,13 @@ struct UnitInputs {
 
 UnitInputs unitInputs(const std::string& unit) {
   const std::string d = "units/" + unit + "/";
-  return {pt::fixture(d + "in_q_pts.npy"), pt::fixture(d + "in_s_pts.npy"), pt::fixture(d + "in_s_feats.npy"),
-          pt::fixture(d + "in_neighbor_indices.npy"), pt::fixture(d + "out_y.npy")};
+  return {pt::fixture(d + "in_q_pts.npy"), pt::fixture(d + "in_s_pts.npy"),
+          pt::fixture(d + "in_s_feats.npy"), pt::fixture(d + "in_neighbor_indices.npy"),
+          pt::fixture(d + "out_y.npy")};
 }
 
-const ConvImplementation kImplementations[] = {ConvImplementation::Fused, ConvImplementation::Reference};
+const ConvImplementation kImplementations[] = {ConvImplementation::Fused,
+                                               ConvImplementation::Reference};
 
 const char* implName(ConvImplementation impl) {
   return impl == ConvImplementation::Fused ? "fused" : "reference";
@@ -64,7 +65,8 @@ void checkResBlockUnit(const std::string& unit, int64_t in, int64_t out, bool li
     const torch::Tensor y = block->forward(u.q, u.s, u.sFeats, u.nbr);
     qInfo("%s %s: max |diff| %.3g", unit.c_str(), implName(impl), pt::maxAbsDiff(y, u.expected));
     QVERIFY2(pt::maxAbsDiff(y, u.expected) <= kUnitTol,
-             qPrintable(QString("%1: %2").arg(implName(impl), QString::fromStdString(pt::describeDiff(y, u.expected)))));
+             qPrintable(QString("%1: %2").arg(
+                 implName(impl), QString::fromStdString(pt::describeDiff(y, u.expected)))));
   }
 }
 
@@ -86,13 +88,18 @@ private Q_SLOTS:
       const torch::Tensor y = block->forward(u.q, u.s, u.sFeats, u.nbr);
       qInfo("pare_conv_block %s: max |diff| %.3g", implName(impl), pt::maxAbsDiff(y, u.expected));
       QVERIFY2(pt::maxAbsDiff(y, u.expected) <= kGeometricUnitTol,
-               qPrintable(QString("%1: %2").arg(implName(impl), QString::fromStdString(pt::describeDiff(y, u.expected)))));
+               qPrintable(QString("%1: %2").arg(
+                   implName(impl), QString::fromStdString(pt::describeDiff(y, u.expected)))));
     }
   }
 
-  void resBlockLinearShortcutUnit() { checkResBlockUnit("pare_conv_resblock_linear_shortcut", 32, 64, true); }
+  void resBlockLinearShortcutUnit() {
+    checkResBlockUnit("pare_conv_resblock_linear_shortcut", 32, 64, true);
+  }
 
-  void resBlockIdentityShortcutUnit() { checkResBlockUnit("pare_conv_resblock_identity_shortcut", 64, 64, false); }
+  void resBlockIdentityShortcutUnit() {
+    checkResBlockUnit("pare_conv_resblock_identity_shortcut", 64, 64, false);
+  }
 
   void autoPicksImplementation() {
     PareConvResBlock block(8, 16, true);
@@ -136,9 +143,11 @@ private Q_SLOTS:
     const torch::Tensor queries = support.slice(0, 0, 18);
     const torch::Tensor nbr = torch::randint(0, 40, {18, 9}, torch::kLong);
     torch::Tensor feats = torch::randn({40, 6, 3}, opts).requires_grad_(true);
-    const torch::Tensor wGeo = torch::randn({18, 8, 3}, opts), wRes = torch::randn({18, 8, 3}, opts);
+    const torch::Tensor wGeo = torch::randn({18, 8, 3}, opts),
+                        wRes = torch::randn({18, 8, 3}, opts);
     const auto objective = [&] {
-      return (geo->forward(queries, support, {}, nbr) * wGeo).sum() + (res->forward(queries, support, feats, nbr) * wRes).sum();
+      return (geo->forward(queries, support, {}, nbr) * wGeo).sum() +
+             (res->forward(queries, support, feats, nbr) * wRes).sum();
     };
     std::vector<torch::Tensor> params;
     for (auto& p : geo->parameters()) params.push_back(p);
@@ -153,7 +162,8 @@ private Q_SLOTS:
     }
     const auto ends = [](int64_t n) { return std::vector<int64_t>{0, n / 2, n - 1}; };
     int checked = 0;
-    const std::string mismatch = pt::finiteDifferenceMismatch(objective, params, analytic, ends, 1e-6, 1e-5, checked);
+    const std::string mismatch =
+        pt::finiteDifferenceMismatch(objective, params, analytic, ends, 1e-6, 1e-5, checked);
     QVERIFY2(mismatch.empty(), mismatch.c_str());
     QVERIFY(checked >= 30);
   }
@@ -172,7 +182,8 @@ private Q_SLOTS:
     const torch::Tensor feats = torch::randn({300, 16, 3});
     const torch::Tensor w = torch::randn({120, 32, 3});
     std::vector<torch::Tensor> outs, grads;
-    for (const ConvImplementation impl : {ConvImplementation::Auto, ConvImplementation::Reference}) {
+    for (const ConvImplementation impl :
+         {ConvImplementation::Auto, ConvImplementation::Reference}) {
       geo->setImplementation(impl);
       res->setImplementation(impl);
       for (auto& p : geo->parameters()) p.mutable_grad() = torch::Tensor();
@@ -189,8 +200,10 @@ private Q_SLOTS:
     PARE_EXPECT_TENSOR_NEAR(outs[0], outs[1], 1e-4);  // float32, other summation order
     const double scale = grads[1].abs().max().item<double>();
     QVERIFY(scale > 0.0);
-    QVERIFY2(pt::maxAbsDiff(grads[0], grads[1]) <= 1e-4 * scale,
-             qPrintable(QString("max grad diff %1 of %2").arg(pt::maxAbsDiff(grads[0], grads[1])).arg(scale)));
+    QVERIFY2(
+        pt::maxAbsDiff(grads[0], grads[1]) <= 1e-4 * scale,
+        qPrintable(
+            QString("max grad diff %1 of %2").arg(pt::maxAbsDiff(grads[0], grads[1])).arg(scale)));
   }
 
   void fusedMatchesReferenceOnRandomInputs() {
@@ -221,7 +234,8 @@ private Q_SLOTS:
     const torch::Tensor r = randomRotation(7351);
     const auto rot = [&r](const torch::Tensor& t) { return torch::matmul(t, r.t()); };
     torch::NoGradGuard noGrad;
-    const torch::Tensor f = geo->forward(support, support, {}, torch::randint(0, 300, {300, 20}, torch::kLong));
+    const torch::Tensor f =
+        geo->forward(support, support, {}, torch::randint(0, 300, {300, 20}, torch::kLong));
     for (const ConvImplementation impl : kImplementations) {
       geo->setImplementation(impl);
       res->setImplementation(impl);
@@ -240,15 +254,18 @@ private Q_SLOTS:
     torch::NoGradGuard noGrad;
     const torch::Tensor pts = torch::rand({10, 3});
     const torch::Tensor feats = torch::randn({10, 8, 3});
-    QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                             block->forward(pts, pts, feats, torch::full({10, 4}, 10, torch::kLong)));
-    QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, block->forward(pts, pts, torch::randn({10, 7, 3}),
-                                                                torch::zeros({10, 4}, torch::kLong)));
+    QVERIFY_THROWS_EXCEPTION(
+        pare::InvalidInput,
+        block->forward(pts, pts, feats, torch::full({10, 4}, 10, torch::kLong)));
+    QVERIFY_THROWS_EXCEPTION(
+        pare::InvalidInput,
+        block->forward(pts, pts, torch::randn({10, 7, 3}), torch::zeros({10, 4}, torch::kLong)));
     QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, PareConvResBlock(8, 16, false));
   }
 
   void parameterCounts() {
-    // Spec §9: geometric block 108 + 3·4h + h² + 2hC'; ResBlock 108 + (2D+1)·4h + h² + 2hC' (+ D·C').
+    // Spec §9: geometric block 108 + 3·4h + h² + 2hC'; ResBlock 108 + (2D+1)·4h + h² + 2hC' (+
+    // D·C').
     QCOMPARE(countParameters(*PareConvBlock(32)), int64_t{1580});
     QCOMPARE(countParameters(*PareConvResBlock(32, 64, true)), int64_t{15596});
     QCOMPARE(countParameters(*PareConvResBlock(64, 64, false)), int64_t{21740});

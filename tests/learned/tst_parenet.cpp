@@ -1,9 +1,5 @@
 // The whole PARE-Net engine: parameter counts, weights format (save/load/corruption), reference
 // import, network parity from stored inputs, end-to-end parity from raw points, GT independence.
-#include "parenet_model.hpp"
-#include "parity_support.hpp"
-#include "npy_tensor.hpp"
-
 #include <pare/error.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/transform_io.hpp>
@@ -14,10 +10,15 @@
 #include <QTemporaryDir>
 
 #include <torch/serialize.h>
+
 #include <algorithm>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <tuple>
+
+#include "npy_tensor.hpp"
+#include "parenet_model.hpp"
+#include "parity_support.hpp"
 
 using namespace pare;
 
@@ -32,7 +33,8 @@ constexpr double kRefinedPoseDeg = 0.05;
 std::vector<Eigen::Vector3f> toVec(const torch::Tensor& t) {
   const torch::Tensor c = t.contiguous();
   std::vector<Eigen::Vector3f> v(static_cast<std::size_t>(c.size(0)));
-  std::memcpy(static_cast<void*>(v.data()), c.data_ptr<float>(), v.size() * sizeof(Eigen::Vector3f));
+  std::memcpy(static_cast<void*>(v.data()), c.data_ptr<float>(),
+              v.size() * sizeof(Eigen::Vector3f));
   return v;
 }
 
@@ -40,15 +42,20 @@ learned::PyramidTensors storedInputs(const std::string& cfg) {
   learned::PyramidTensors p;
   const std::string d = cfg + "/inputs/";
   for (int l = 0; l < 4; ++l) {
-    p.points[static_cast<std::size_t>(l)] = test::fixture(d + "points_l" + std::to_string(l) + ".npy");
+    p.points[static_cast<std::size_t>(l)] =
+        test::fixture(d + "points_l" + std::to_string(l) + ".npy");
     const torch::Tensor len = test::fixture(d + "lengths_l" + std::to_string(l) + ".npy");
     p.lengths[static_cast<std::size_t>(l)] = {len[0].item<int64_t>(), len[1].item<int64_t>()};
   }
   for (int l = 0; l < 3; ++l) {
-    p.neighbors[static_cast<std::size_t>(l)] = test::fixture(d + "neighbors_l" + std::to_string(l + 1) + ".npy");
-    p.subsampling[static_cast<std::size_t>(l)] = test::fixture(d + "subsampling_l" + std::to_string(l) + ".npy");
+    p.neighbors[static_cast<std::size_t>(l)] =
+        test::fixture(d + "neighbors_l" + std::to_string(l + 1) + ".npy");
+    p.subsampling[static_cast<std::size_t>(l)] =
+        test::fixture(d + "subsampling_l" + std::to_string(l) + ".npy");
   }
-  for (int l = 0; l < 2; ++l) p.upsampling[static_cast<std::size_t>(l)] = test::fixture(d + "upsampling_l" + std::to_string(l) + ".npy");
+  for (int l = 0; l < 2; ++l)
+    p.upsampling[static_cast<std::size_t>(l)] =
+        test::fixture(d + "upsampling_l" + std::to_string(l) + ".npy");
   return p;
 }
 
@@ -117,7 +124,8 @@ void TestParenet::saveLoadRoundTrip() {
   const auto pa = a->net->named_parameters(true), pb = b->net->named_parameters(true);
   QCOMPARE(pa.size(), pb.size());
   for (const auto& p : pa) QVERIFY2(torch::equal(p.value(), pb[p.key()]), p.key().c_str());
-  for (const auto& buf : a->net->named_buffers(true)) QVERIFY(torch::equal(buf.value(), b->net->named_buffers(true)[buf.key()]));
+  for (const auto& buf : a->net->named_buffers(true))
+    QVERIFY(torch::equal(buf.value(), b->net->named_buffers(true)[buf.key()]));
 }
 
 void TestParenet::corruptOrMismatchedModelIsClearError() {
@@ -139,7 +147,8 @@ void TestParenet::corruptOrMismatchedModelIsClearError() {
   QVERIFY_THROWS_EXCEPTION(ModelLoadError, (void)loadParenetModel(good));
   // Reference weights for one config do not import into the other.
   PARE_REQUIRE_FIXTURES("kitti/weights");
-  QVERIFY_THROWS_EXCEPTION(ModelLoadError, (void)importReferenceWeights(test::parityDir() / "kitti", ParenetConfig{}));
+  QVERIFY_THROWS_EXCEPTION(
+      ModelLoadError, (void)importReferenceWeights(test::parityDir() / "kitti", ParenetConfig{}));
 }
 
 void TestParenet::editedOrNonFiniteModelIsRefused() {
@@ -229,16 +238,20 @@ void TestParenet::networkFromStoredInputsMatchesReference() {
   // max |diff| relative to the tensor's largest entry (the isolated VN-LeakyReLU mask flips).
   // Measured (3dmatch / kitti): relative RMS feats_l1 1.4e-5 / 5.7e-6, feats_l3 1.5e-4 / 7.9e-5,
   // ri_feats_c 1.0e-3 / 4.2e-4, *_feats_c <= 1.3e-3 / 4.3e-4.
-  const auto check = [&](const char* name, const torch::Tensor& actual, const std::string& file, double relRmsTol) {
+  const auto check = [&](const char* name, const torch::Tensor& actual, const std::string& file,
+                         double relRmsTol) {
     const torch::Tensor expected = test::fixture(cfg + "/" + file).to(torch::kDouble);
-    const torch::Tensor a = (actual.size(0) == expected.size(0) ? actual : every(actual, expected)).to(torch::kDouble);
+    const torch::Tensor a =
+        (actual.size(0) == expected.size(0) ? actual : every(actual, expected)).to(torch::kDouble);
     QCOMPARE(a.sizes(), expected.sizes());
     const torch::Tensor diff = (a - expected).abs();
-    const double relRms = (diff.pow(2).mean().sqrt() / expected.pow(2).mean().sqrt()).item<double>();
+    const double relRms =
+        (diff.pow(2).mean().sqrt() / expected.pow(2).mean().sqrt()).item<double>();
     const double relMax = (diff.max() / expected.abs().max()).item<double>();
     qInfo("%s %s: relative rms %.3g, max |diff| / max |x| %.3g", cfg.c_str(), name, relRms, relMax);
     QVERIFY2(relRms <= relRmsTol && relMax <= 0.02,
-             qPrintable(QString::fromStdString(cfg + " " + name + ": " + test::describeDiff(a, expected))));
+             qPrintable(QString::fromStdString(cfg + " " + name + ": " +
+                                               test::describeDiff(a, expected))));
   };
   const std::vector<std::tuple<const char*, torch::Tensor, const char*, double>> stages = {
       {"feats_l1", out.backbone.featsL1, "backbone/feats_l1.npy", 1e-4},
@@ -251,21 +264,24 @@ void TestParenet::networkFromStoredInputsMatchesReference() {
     check(name, tensor, file, tol);
     if (QTest::currentTestFailed()) return;
   }
-  const torch::Tensor refCorr = test::fixture(cfg + "/coarse/ref_node_corr_indices.npy").to(torch::kLong);
-  const torch::Tensor srcCorr = test::fixture(cfg + "/coarse/src_node_corr_indices.npy").to(torch::kLong);
+  const torch::Tensor refCorr =
+      test::fixture(cfg + "/coarse/ref_node_corr_indices.npy").to(torch::kLong);
+  const torch::Tensor srcCorr =
+      test::fixture(cfg + "/coarse/src_node_corr_indices.npy").to(torch::kLong);
   const int64_t n = refCorr.size(0);
   const auto key = [](const torch::Tensor& r, const torch::Tensor& c) { return r * 100000 + c; };
   const torch::Tensor ours = key(out.nodeCorrespondences.refIndices.to(torch::kLong),
                                  out.nodeCorrespondences.srcIndices.to(torch::kLong));
   const int64_t common = torch::isin(ours, key(refCorr, srcCorr)).sum().item<int64_t>();
-  qInfo("%s: %lld of %lld coarse correspondences in common", cfg.c_str(), static_cast<long long>(common),
-        static_cast<long long>(n));
+  qInfo("%s: %lld of %lld coarse correspondences in common", cfg.c_str(),
+        static_cast<long long>(common), static_cast<long long>(n));
   QVERIFY(common >= n * 9 / 10);
   QCOMPARE(out.fine.best, test::fixture(cfg + "/fine/best_hypothesis_index.npy").item<int64_t>());
   // Translation tolerance scales with the scene: 1 mm at 3DMatch's 2.5 cm voxel, 12 mm for the
   // 12x-scaled KITTI pair (measured 0.09 mm / 1.2 mm).
-  PARE_EXPECT_POSE_NEAR(toPose(test::fixture(cfg + "/fine/estimated_transform.npy")), toPose(out.fine.estimatedTransform),
-                        kRefinedPoseDeg, 0.04 * model->net->config.initVoxelSize);
+  PARE_EXPECT_POSE_NEAR(toPose(test::fixture(cfg + "/fine/estimated_transform.npy")),
+                        toPose(out.fine.estimatedTransform), kRefinedPoseDeg,
+                        0.04 * model->net->config.initVoxelSize);
 }
 
 void TestParenet::engineFromRawPointsMatchesReference() {
@@ -287,8 +303,10 @@ void TestParenet::engineFromRawPointsMatchesReference() {
   // Random weights register nothing (the fixture's RE is 111 deg against the ground truth), so
   // this is a chaotic function of every upstream number: the same winner and transform as the
   // reference means the whole chain agrees.
-  QCOMPARE(r.winningHypothesis, test::fixture("3dmatch/fine/best_hypothesis_index.npy").item<int>());
-  PARE_EXPECT_POSE_NEAR(toPose(test::fixture("3dmatch/fine/estimated_transform.npy")), r.T_target_source, kRefinedPoseDeg, 1e-3);
+  QCOMPARE(r.winningHypothesis,
+           test::fixture("3dmatch/fine/best_hypothesis_index.npy").item<int>());
+  PARE_EXPECT_POSE_NEAR(toPose(test::fixture("3dmatch/fine/estimated_transform.npy")),
+                        r.T_target_source, kRefinedPoseDeg, 1e-3);
   QCOMPARE(r.superpointMatches.size(), std::size_t(256));
   QCOMPARE(r.hypotheses.size(), std::size_t(2000));
   QCOMPARE(r.pointMatches.size(), std::size_t(2000));
@@ -324,7 +342,8 @@ void TestParenet::objectTooSmallForTheModelIsAClearError() {
   // points to FPFH, instead of failing inside the geometric embedding.
   auto small = std::make_shared<PointCloud>();
   for (int i = 0; i < 30; ++i)
-    for (int j = 0; j < 30; ++j) small->points.emplace_back(0.005f * i, 0.005f * j, 0.002f * ((i + j) % 7));
+    for (int j = 0; j < 30; ++j)
+      small->points.emplace_back(0.005f * i, 0.005f * j, 0.002f * ((i + j) % 7));
   const ParenetEngine engine(makeParenetModel(parenetConfigByName("3dmatch-5cm")));
   try {
     (void)engine.run({small, small, Eigen::Isometry3d::Identity()});
@@ -348,12 +367,15 @@ void TestParenet::verificationNamesItsRunnerUp() {
   ref->points = toVec(learned::loadNpyTensor(dir / "ref.npy").to(torch::kFloat32));
   ParenetEngineConfig ec;
   ec.gridPlacements = 1;  // one run's verification
-  const RegistrationResult r = ParenetEngine(fixtureModel("3dmatch"), ec).run({src, ref, Eigen::Isometry3d::Identity()});
+  const RegistrationResult r =
+      ParenetEngine(fixtureModel("3dmatch"), ec).run({src, ref, Eigen::Isometry3d::Identity()});
   QVERIFY(r.fitCheck.has_value());
   const PoseFitCheck& f = *r.fitCheck;
-  QVERIFY2(f.runnerUpFitness > 0.0 && f.distinctPoses > 1, "the demo pair has more than one distinct refined pose");
+  QVERIFY2(f.runnerUpFitness > 0.0 && f.distinctPoses > 1,
+           "the demo pair has more than one distinct refined pose");
   QVERIFY(f.runnerUpFitness <= f.fitness);
-  QVERIFY2(f.runnerUpHypothesis >= 0 && static_cast<std::size_t>(f.runnerUpHypothesis) < r.hypotheses.size(),
+  QVERIFY2(f.runnerUpHypothesis >= 0 &&
+               static_cast<std::size_t>(f.runnerUpHypothesis) < r.hypotheses.size(),
            qPrintable(QString::number(f.runnerUpHypothesis)));
   QVERIFY(f.runnerUpHypothesis != r.winningHypothesis);
 }
@@ -367,7 +389,8 @@ void TestParenet::gridConsensusPicksByPooledSupport() {
   const auto src = std::make_shared<PointCloud>(io::readCloud((dir / "src.npy").string()));
   const auto ref = std::make_shared<PointCloud>(io::readCloud((dir / "ref.npy").string()));
   const RegistrationInput input(src, ref);
-  const std::shared_ptr<const ParenetModel> model = makeParenetModel(parenetConfigByName("3dmatch-5cm"));
+  const std::shared_ptr<const ParenetModel> model =
+      makeParenetModel(parenetConfigByName("3dmatch-5cm"));
   ParenetEngineConfig ec;
   ec.gridPlacements = 1;
   std::vector<RegistrationResult> alone;
@@ -383,33 +406,41 @@ void TestParenet::gridConsensusPicksByPooledSupport() {
   ec.gridPlacements = 3;
   ec.earlyExitMargin = 0.0;  // all three, to compare with the three runs alone
   const RegistrationResult r = ParenetEngine(model, ec).run(input);
-  QVERIFY(std::find(r.sizes.begin(), r.sizes.end(), std::pair<std::string, std::size_t>("grid placements run", 3)) !=
+  QVERIFY(std::find(r.sizes.begin(), r.sizes.end(),
+                    std::pair<std::string, std::size_t>("grid placements run", 3)) !=
           r.sizes.end());
   const PooledSupport expected = pooledSupport(alone, ec.consensusRadius);
   QVERIFY(expected.best >= 0);
-  qInfo("pooled support of placements 0-2: %zu %zu %zu of %zu; placement %d wins", expected.support[0], expected.support[1],
-        expected.support[2], expected.pooled, expected.best);
+  qInfo("pooled support of placements 0-2: %zu %zu %zu of %zu; placement %d wins",
+        expected.support[0], expected.support[1], expected.support[2], expected.pooled,
+        expected.best);
   const auto& winner = alone[static_cast<std::size_t>(expected.best)];
   QCOMPARE(r.status, RegistrationStatus::Ok);
   QVERIFY(r.T_target_source.matrix() == winner.T_target_source.matrix());
   QCOMPARE(r.pointMatches.size(), winner.pointMatches.size());
   QVERIFY(r.sourceSuperpoints == winner.sourceSuperpoints);
   const QString note = QStringLiteral("placement %1 (").arg(expected.best);
-  const QString wins = QStringLiteral("wins with %1 of %2 pooled").arg(expected.support[static_cast<std::size_t>(expected.best)]).arg(expected.pooled);
+  const QString wins = QStringLiteral("wins with %1 of %2 pooled")
+                           .arg(expected.support[static_cast<std::size_t>(expected.best)])
+                           .arg(expected.pooled);
   const bool noted = std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) {
     return QString::fromStdString(n).contains(note) && QString::fromStdString(n).contains(wins);
   });
   QVERIFY2(noted, qPrintable(QStringLiteral("expected a note with '%1' and '%2'").arg(note, wins)));
   // Stages are summed over the runs (the total stays the work done), and the pick is a stage.
-  const auto seconds = [](const RegistrationResult& x, const std::string& stage) {  // -1: no such stage
-    for (const StageTiming& t : x.timings) if (t.stage == stage) return t.seconds;
+  const auto seconds = [](const RegistrationResult& x,
+                          const std::string& stage) {  // -1: no such stage
+    for (const StageTiming& t : x.timings)
+      if (t.stage == stage) return t.seconds;
     return -1.0;
   };
   QVERIFY(seconds(r, "grid consensus") >= 0.0);
   double backbone = 0.0;
   for (const RegistrationResult& a : alone) backbone += seconds(a, "backbone");
   QVERIFY2(seconds(r, "backbone") > 0.33 * backbone && seconds(r, "backbone") < 3.0 * backbone,
-           qPrintable(QStringLiteral("consensus backbone %1 s, three runs alone %2 s").arg(seconds(r, "backbone")).arg(backbone)));
+           qPrintable(QStringLiteral("consensus backbone %1 s, three runs alone %2 s")
+                          .arg(seconds(r, "backbone"))
+                          .arg(backbone)));
 }
 
 void TestParenet::gridConsensusStopsOnceTwoAgree() {
@@ -418,26 +449,31 @@ void TestParenet::gridConsensusStopsOnceTwoAgree() {
   const auto file = defaultIndoorModelFile(test::resourcesDir());
   if (file.empty()) QSKIP("no bundled model in resources/models");
   const auto dir = test::resourcesDir() / "sample";
-  const RegistrationInput input(std::make_shared<PointCloud>(io::readCloud((dir / "src.npy").string())),
-                                std::make_shared<PointCloud>(io::readCloud((dir / "ref.npy").string())));
+  const RegistrationInput input(
+      std::make_shared<PointCloud>(io::readCloud((dir / "src.npy").string())),
+      std::make_shared<PointCloud>(io::readCloud((dir / "ref.npy").string())));
   const ParenetEngineConfig ec;
   QCOMPARE(ec.gridPlacements, 8);
   const RegistrationResult r = ParenetEngine(loadParenetModel(file), ec).run(input);
   QCOMPARE(r.status, RegistrationStatus::Ok);
   PARE_EXPECT_POSE_NEAR(io::readTransform(dir / "gt.npy"), r.T_target_source, 3.0, 0.1);
   std::size_t used = 0;
-  for (const auto& [name, n] : r.sizes) if (name == "grid placements run") used = n;
+  for (const auto& [name, n] : r.sizes)
+    if (name == "grid placements run") used = n;
   qInfo("grid placements run: %zu of 8", used);
   QVERIFY2(used >= 2 && used < 8, qPrintable(QString::number(used)));
   const bool noted = std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) {
-    return n.rfind("grid consensus stopped after " + std::to_string(used) + " of 8 placements", 0) == 0;
+    return n.rfind("grid consensus stopped after " + std::to_string(used) + " of 8 placements",
+                   0) == 0;
   });
   QVERIFY(noted);
 }
 
 void TestParenet::gridPlacementsOutOfRangeAreRefused() {
-  const std::shared_ptr<const ParenetModel> model = makeParenetModel(parenetConfigByName("3dmatch-5cm"));
-  for (const auto& [k, first] : {std::pair{0, 0}, std::pair{9, 0}, std::pair{2, 7}, std::pair{1, -1}}) {
+  const std::shared_ptr<const ParenetModel> model =
+      makeParenetModel(parenetConfigByName("3dmatch-5cm"));
+  for (const auto& [k, first] :
+       {std::pair{0, 0}, std::pair{9, 0}, std::pair{2, 7}, std::pair{1, -1}}) {
     ParenetEngineConfig ec;
     ec.gridPlacements = k;
     ec.firstGridPlacement = first;

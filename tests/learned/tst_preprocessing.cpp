@@ -2,13 +2,13 @@
 // reference points exactly (same voxel order); k-NN tables must hold the same neighbours except
 // where distances tie (the reference heap orders ties its own way, fixtures README §5.2); with
 // KnnOrder::ReferenceHeap they must be bit-identical.
-#include "parity_support.hpp"
-#include "preprocessing.hpp"
-
 #include <pare/geometry/voxel_grid.hpp>
 #include <pare/io/cloud_io.hpp>
 #include <pare/learned/parenet.hpp>
 #include <pare/learned/parenet_config.hpp>
+
+#include "parity_support.hpp"
+#include "preprocessing.hpp"
 
 using namespace pare;
 
@@ -26,8 +26,9 @@ std::vector<Eigen::Vector3f> toVec(const torch::Tensor& t) {
 
 /// Rows of @p ours and @p theirs (same shape) that differ as sets, not explained by ties: a
 /// neighbour in one list but not the other must lie at the same distance as the k-th neighbour.
-int unexplainedDifferences(const torch::Tensor& ours, const torch::Tensor& theirs, const torch::Tensor& queries,
-                           const torch::Tensor& support, int* orderDiffs) {
+int unexplainedDifferences(const torch::Tensor& ours, const torch::Tensor& theirs,
+                           const torch::Tensor& queries, const torch::Tensor& support,
+                           int* orderDiffs) {
   int bad = 0;
   *orderDiffs = 0;
   const auto q = queries.accessor<float, 2>();
@@ -45,18 +46,22 @@ int unexplainedDifferences(const torch::Tensor& ours, const torch::Tensor& their
     if (torch::equal(sa, sb)) continue;  // same set, tie order only
     for (int64_t j = 0; j < a.size(0); ++j) {
       const int64_t idx = a[j].item<int64_t>();
-      if (!(b == idx).any().item<bool>() && std::abs(d2(r, idx) - kth) > 1e-6f * std::max(1.0f, kth)) ++bad;
+      if (!(b == idx).any().item<bool>() &&
+          std::abs(d2(r, idx) - kth) > 1e-6f * std::max(1.0f, kth))
+        ++bad;
     }
   }
   return bad;
 }
 
 /// Our pyramid from the fixture's raw (level-0) points of @p config.
-learned::PyramidTensors pyramidFromFixturePoints(const std::string& config, learned::KnnOrder order) {
+learned::PyramidTensors pyramidFromFixturePoints(const std::string& config,
+                                                 learned::KnnOrder order) {
   const std::string dir = config + "/inputs/";
   const torch::Tensor l0 = test::fixture(dir + "points_l0.npy");
   const int64_t nRef = test::fixture(dir + "lengths_l0.npy")[0].item<int64_t>();
-  return learned::buildPyramid(toVec(l0.narrow(0, 0, nRef)), toVec(l0.narrow(0, nRef, l0.size(0) - nRef)),
+  return learned::buildPyramid(toVec(l0.narrow(0, 0, nRef)),
+                               toVec(l0.narrow(0, nRef, l0.size(0) - nRef)),
                                parenetConfigByName(config), order);
 }
 
@@ -95,11 +100,16 @@ void TestPreprocessing::pyramidMatchesReference() {
   for (int l = 1; l < 4; ++l) {
     const torch::Tensor expected = test::fixture(dir + "points_l" + std::to_string(l) + ".npy");
     const torch::Tensor lengths = test::fixture(dir + "lengths_l" + std::to_string(l) + ".npy");
-    QCOMPARE(static_cast<int64_t>(ref[static_cast<std::size_t>(l)].size()), lengths[0].item<int64_t>());
-    QCOMPARE(static_cast<int64_t>(src[static_cast<std::size_t>(l)].size()), lengths[1].item<int64_t>());
+    QCOMPARE(static_cast<int64_t>(ref[static_cast<std::size_t>(l)].size()),
+             lengths[0].item<int64_t>());
+    QCOMPARE(static_cast<int64_t>(src[static_cast<std::size_t>(l)].size()),
+             lengths[1].item<int64_t>());
     std::vector<Eigen::Vector3f> both = ref[static_cast<std::size_t>(l)];
-    both.insert(both.end(), src[static_cast<std::size_t>(l)].begin(), src[static_cast<std::size_t>(l)].end());
-    const torch::Tensor ours = torch::from_blob(both.data(), {static_cast<int64_t>(both.size()), 3}, torch::kFloat32).clone();
+    both.insert(both.end(), src[static_cast<std::size_t>(l)].begin(),
+                src[static_cast<std::size_t>(l)].end());
+    const torch::Tensor ours =
+        torch::from_blob(both.data(), {static_cast<int64_t>(both.size()), 3}, torch::kFloat32)
+            .clone();
     // Bit-exact: same voxel order, same float32 sums, same reciprocal scaling.
     PARE_EXPECT_TENSOR_NEAR(ours, expected, 0.0);
   }
@@ -115,35 +125,45 @@ void TestPreprocessing::tablesMatchReferenceUpToTies() {
   QFETCH(QString, config);
   const std::string dir = config.toStdString() + "/inputs/";
   PARE_REQUIRE_FIXTURES(dir);
-  const learned::PyramidTensors p = pyramidFromFixturePoints(config.toStdString(), learned::KnnOrder::Fast);
-  struct Table { const char* file; torch::Tensor ours; int queryLevel, supportLevel; };
+  const learned::PyramidTensors p =
+      pyramidFromFixturePoints(config.toStdString(), learned::KnnOrder::Fast);
+  struct Table {
+    const char* file;
+    torch::Tensor ours;
+    int queryLevel, supportLevel;
+  };
   const std::vector<Table> tables = {
-      {"neighbors_l1", p.neighbors[0], 1, 1},   {"neighbors_l2", p.neighbors[1], 2, 2},
-      {"neighbors_l3", p.neighbors[2], 3, 3},   {"subsampling_l0", p.subsampling[0], 1, 0},
+      {"neighbors_l1", p.neighbors[0], 1, 1},     {"neighbors_l2", p.neighbors[1], 2, 2},
+      {"neighbors_l3", p.neighbors[2], 3, 3},     {"subsampling_l0", p.subsampling[0], 1, 0},
       {"subsampling_l1", p.subsampling[1], 2, 1}, {"subsampling_l2", p.subsampling[2], 3, 2},
-      {"upsampling_l0", p.upsampling[0], 1, 2}, {"upsampling_l1", p.upsampling[1], 2, 3}};
+      {"upsampling_l0", p.upsampling[0], 1, 2},   {"upsampling_l1", p.upsampling[1], 2, 3}};
   for (const auto& t : tables) {
     const torch::Tensor expected = test::fixture(dir + t.file + ".npy");
     QCOMPARE(t.ours.sizes(), expected.sizes());
     int orderDiffs = 0;
-    const int bad = unexplainedDifferences(t.ours, expected, p.points[static_cast<std::size_t>(t.queryLevel)],
-                                           p.points[static_cast<std::size_t>(t.supportLevel)], &orderDiffs);
-    qInfo("%s %s: %d of %lld rows ordered differently (ties), %d unexplained entries", qPrintable(config), t.file,
-          orderDiffs, static_cast<long long>(expected.size(0)), bad);
+    const int bad =
+        unexplainedDifferences(t.ours, expected, p.points[static_cast<std::size_t>(t.queryLevel)],
+                               p.points[static_cast<std::size_t>(t.supportLevel)], &orderDiffs);
+    qInfo("%s %s: %d of %lld rows ordered differently (ties), %d unexplained entries",
+          qPrintable(config), t.file, orderDiffs, static_cast<long long>(expected.size(0)), bad);
     QVERIFY2(bad == 0, t.file);
   }
 }
 
-void TestPreprocessing::referenceHeapTablesAreIdentical_data() { tablesMatchReferenceUpToTies_data(); }
+void TestPreprocessing::referenceHeapTablesAreIdentical_data() {
+  tablesMatchReferenceUpToTies_data();
+}
 
 void TestPreprocessing::referenceHeapTablesAreIdentical() {
   QFETCH(QString, config);
   const std::string dir = config.toStdString() + "/inputs/";
   PARE_REQUIRE_FIXTURES(dir);
-  const learned::PyramidTensors p = pyramidFromFixturePoints(config.toStdString(), learned::KnnOrder::ReferenceHeap);
+  const learned::PyramidTensors p =
+      pyramidFromFixturePoints(config.toStdString(), learned::KnnOrder::ReferenceHeap);
   const std::vector<std::pair<const char*, torch::Tensor>> tables = {
-      {"neighbors_l1", p.neighbors[0]},     {"neighbors_l2", p.neighbors[1]},     {"neighbors_l3", p.neighbors[2]},
-      {"subsampling_l0", p.subsampling[0]}, {"subsampling_l1", p.subsampling[1]}, {"subsampling_l2", p.subsampling[2]},
+      {"neighbors_l1", p.neighbors[0]},     {"neighbors_l2", p.neighbors[1]},
+      {"neighbors_l3", p.neighbors[2]},     {"subsampling_l0", p.subsampling[0]},
+      {"subsampling_l1", p.subsampling[1]}, {"subsampling_l2", p.subsampling[2]},
       {"upsampling_l0", p.upsampling[0]},   {"upsampling_l1", p.upsampling[1]}};
   for (const auto& [file, ours] : tables) {
     const torch::Tensor expected = test::fixture(dir + file + ".npy").to(torch::kLong);
@@ -176,7 +196,8 @@ void TestPreprocessing::runEstimateMatchesThePyramid() {
   const ParenetConfig c = parenetConfigByName("3dmatch");
   const ParenetRunEstimate e = estimateParenetRun(c, src, ref);
   const auto levelsOf = [&](const PointCloud& cloud) {
-    return learned::buildLevels(voxelDownsample(cloud, static_cast<float>(c.initVoxelSize)).points, c);
+    return learned::buildLevels(voxelDownsample(cloud, static_cast<float>(c.initVoxelSize)).points,
+                                c);
   };
   const auto s = levelsOf(src);
   const auto r = levelsOf(ref);
@@ -187,8 +208,11 @@ void TestPreprocessing::runEstimateMatchesThePyramid() {
            0.05 * static_cast<double>(actual);
   };
   QVERIFY2(near(e.source.superpoints, s[3].size()) && near(e.target.superpoints, r[3].size()),
-           qPrintable(QStringLiteral("estimate %1/%2, pyramid %3/%4").arg(e.source.superpoints)
-                          .arg(e.target.superpoints).arg(s[3].size()).arg(r[3].size())));
+           qPrintable(QStringLiteral("estimate %1/%2, pyramid %3/%4")
+                          .arg(e.source.superpoints)
+                          .arg(e.target.superpoints)
+                          .arg(s[3].size())
+                          .arg(r[3].size())));
   const double mib = e.peakMemoryBytes / (1024.0 * 1024.0);
   QVERIFY2(mib > 340.0 && mib < 420.0, qPrintable(QString::number(mib)));
   const double fixed = estimateParenetRun(c, PointCloud{}, PointCloud{}).peakMemoryBytes;
@@ -211,12 +235,16 @@ void TestPreprocessing::sharedOriginNestsTheGrids() {
     const auto v = static_cast<float>(c.levelVoxel(l));
     const std::size_t single = gridSubsample(l0, v, VoxelOrder::AscendingKey, origin).size();
     QVERIFY2(nested[static_cast<std::size_t>(l)].size() == single,
-             qPrintable(QStringLiteral("level %1: nested cascade %2, single grid %3").arg(l)
-                            .arg(nested[static_cast<std::size_t>(l)].size()).arg(single)));
+             qPrintable(QStringLiteral("level %1: nested cascade %2, single grid %3")
+                            .arg(l)
+                            .arg(nested[static_cast<std::size_t>(l)].size())
+                            .arg(single)));
   }
   const std::size_t singleAtMin = gridSubsample(l0, static_cast<float>(c.levelVoxel(3))).size();
   QVERIFY2(reference[3].size() < singleAtMin,
-           qPrintable(QStringLiteral("reference cascade %1 superpoints, one grid %2").arg(reference[3].size()).arg(singleAtMin)));
+           qPrintable(QStringLiteral("reference cascade %1 superpoints, one grid %2")
+                          .arg(reference[3].size())
+                          .arg(singleAtMin)));
 }
 
 QTEST_APPLESS_MAIN(TestPreprocessing)

@@ -1,10 +1,6 @@
 // Parity and synthetic tests of the hypothesis proposer: correspondence sets H and V,
 // feature-based hypotheses, selection and weighted-Procrustes refinement (spec §5.3-§5.6, §12).
 
-#include "parity_support.hpp"
-
-#include "hypothesis_proposer.hpp"
-
 #include <pare/error.hpp>
 #include <pare/learned/parenet_config.hpp>
 
@@ -12,13 +8,16 @@
 
 #include <cmath>
 
+#include "hypothesis_proposer.hpp"
+#include "parity_support.hpp"
+
 using pare::test::fixture;
 
 namespace {
 
 using pare::test::cloudRows;
-using pare::test::padded;
 using pare::test::gatherPaddedRows;
+using pare::test::padded;
 
 /// Proposer inputs of one fixture config, rebuilt as README §3 describes.
 struct ProposerInputs {
@@ -32,8 +31,10 @@ ProposerInputs loadInputs(const std::string& cfg) {
   in.refMasks = fixture(pm + "ref_knn_masks.npy");
   in.srcMasks = fixture(pm + "src_knn_masks.npy");
   const auto valid = in.refMasks.unsqueeze(2).logical_and(in.srcMasks.unsqueeze(1));
-  in.scores = torch::zeros(valid.sizes(), torch::kFloat).masked_scatter_(valid, fixture(pm + "matching_scores_valid_values.npy"));
-  const auto n1 = fixture(cfg + "/inputs/lengths_l1.npy"), l1 = fixture(cfg + "/inputs/points_l1.npy");
+  in.scores = torch::zeros(valid.sizes(), torch::kFloat)
+                  .masked_scatter_(valid, fixture(pm + "matching_scores_valid_values.npy"));
+  const auto n1 = fixture(cfg + "/inputs/lengths_l1.npy"),
+             l1 = fixture(cfg + "/inputs/points_l1.npy");
   in.refIdx = fixture(cfg + "/partition/ref_node_knn_indices.npy")
                   .index_select(0, fixture(cfg + "/coarse/ref_node_corr_indices.npy"));
   in.srcIdx = fixture(cfg + "/partition/src_node_knn_indices.npy")
@@ -49,13 +50,17 @@ ProposerInputs loadInputs(const std::string& cfg) {
 }
 
 torch::Tensor rotationZ(double a) {
-  return torch::tensor({std::cos(a), -std::sin(a), 0.0, std::sin(a), std::cos(a), 0.0, 0.0, 0.0, 1.0}).reshape({3, 3});
+  return torch::tensor(
+             {std::cos(a), -std::sin(a), 0.0, std::sin(a), std::cos(a), 0.0, 0.0, 0.0, 1.0})
+      .reshape({3, 3});
 }
 
 /// A generic rotation (product of three axis rotations), float32.
 torch::Tensor someRotation(double a, double b, double c) {
   const auto rz = rotationZ(a);
-  const auto rx = torch::tensor({1.0, 0.0, 0.0, 0.0, std::cos(b), -std::sin(b), 0.0, std::sin(b), std::cos(b)}).reshape({3, 3});
+  const auto rx =
+      torch::tensor({1.0, 0.0, 0.0, 0.0, std::cos(b), -std::sin(b), 0.0, std::sin(b), std::cos(b)})
+          .reshape({3, 3});
   return torch::matmul(torch::matmul(rz, rx), rotationZ(c)).to(torch::kFloat);
 }
 
@@ -67,7 +72,8 @@ class TestProposer : public QObject {
   Q_OBJECT
 
 private:
-  void checkSets(const std::string& cfg, const ProposerInputs& in, const pare::ParenetConfig& config);
+  void checkSets(const std::string& cfg, const ProposerInputs& in,
+                 const pare::ParenetConfig& config);
   void checkSelection(const std::string& cfg, const pare::learned::ProposerOutput& out);
 
 private Q_SLOTS:
@@ -84,14 +90,17 @@ private Q_SLOTS:
   void rejectsBadShapes();
 };
 
-void TestProposer::checkSets(const std::string& cfg, const ProposerInputs& in, const pare::ParenetConfig& config) {
-  const auto sets = pare::learned::correspondenceSets(in.scores, in.refMasks, in.srcMasks, config.fineTopK,
-                                                      config.confidenceThreshold, config.numHypotheses);
+void TestProposer::checkSets(const std::string& cfg, const ProposerInputs& in,
+                             const pare::ParenetConfig& config) {
+  const auto sets =
+      pare::learned::correspondenceSets(in.scores, in.refMasks, in.srcMasks, config.fineTopK,
+                                        config.confidenceThreshold, config.numHypotheses);
   PARE_EXPECT_TENSOR_NEAR(sets.dense, fixture(cfg + "/fine/corr_triplets.npy"), 0.0);
   PARE_EXPECT_TENSOR_NEAR(sets.voters, fixture(cfg + "/fine/voter_triplets.npy"), 0.0);
 }
 
-void TestProposer::checkSelection(const std::string& cfg, const pare::learned::ProposerOutput& out) {
+void TestProposer::checkSelection(const std::string& cfg,
+                                  const pare::learned::ProposerOutput& out) {
   const std::string f = cfg + "/fine/";
   PARE_EXPECT_TENSOR_NEAR(out.inlierRatio, fixture(f + "inlier_ratio.npy"), 0.0);
   QCOMPARE(out.best, fixture(f + "best_hypothesis_index.npy")[0].item<int64_t>());
@@ -103,8 +112,9 @@ void TestProposer::checkSelection(const std::string& cfg, const pare::learned::P
     PARE_EXPECT_TENSOR_NEAR(out.refineTransforms[i], fixture(r + "_transform.npy"), 1e-4);
   }
   PARE_EXPECT_TENSOR_NEAR(out.estimatedTransform, fixture(f + "estimated_transform.npy"), 1e-4);
-  qInfo("%s: best %lld, refine weights max |diff| %.3g, estimated transform max |diff| %.3g", cfg.c_str(),
-        static_cast<long long>(out.best), pare::test::maxAbsDiff(out.refineWeights[0], fixture(f + "refine0_weights.npy")),
+  qInfo("%s: best %lld, refine weights max |diff| %.3g, estimated transform max |diff| %.3g",
+        cfg.c_str(), static_cast<long long>(out.best),
+        pare::test::maxAbsDiff(out.refineWeights[0], fixture(f + "refine0_weights.npy")),
         pare::test::maxAbsDiff(out.estimatedTransform, fixture(f + "estimated_transform.npy")));
 }
 
@@ -115,13 +125,15 @@ void TestProposer::fullChain3dmatch() {
   const ProposerInputs in = loadInputs("3dmatch");
   PARE_EXPECT_TENSOR_NEAR(in.refPoints, fixture("3dmatch/point_matching/ref_knn_points.npy"), 0.0);
   PARE_EXPECT_TENSOR_NEAR(in.srcPoints, fixture("3dmatch/point_matching/src_knn_points.npy"), 0.0);
-  const auto refEq = gatherPaddedRows(in.refEquivCloud, in.refIdx), srcEq = gatherPaddedRows(in.srcEquivCloud, in.srcIdx);
+  const auto refEq = gatherPaddedRows(in.refEquivCloud, in.refIdx),
+             srcEq = gatherPaddedRows(in.srcEquivCloud, in.srcIdx);
   checkSets("3dmatch", in, config);
 
   QElapsedTimer t;
   t.start();
-  const auto out = pare::learned::proposeAndRefine(in.scores, in.refPoints, in.srcPoints, in.refMasks, in.srcMasks,
-                                                   in.refIdx, in.srcIdx, refEq, srcEq, config);
+  const auto out =
+      pare::learned::proposeAndRefine(in.scores, in.refPoints, in.srcPoints, in.refMasks,
+                                      in.srcMasks, in.refIdx, in.srcIdx, refEq, srcEq, config);
   const double totalMs = msSince(t);
   const std::string f = "3dmatch/fine/";
   PARE_EXPECT_TENSOR_NEAR(out.corrTriplets, fixture(f + "corr_triplets.npy"), 0.0);
@@ -132,24 +144,30 @@ void TestProposer::fullChain3dmatch() {
   PARE_EXPECT_TENSOR_NEAR(out.srcCorrPoints, fixture(f + "src_corr_points.npy"), 1e-6);
   PARE_EXPECT_TENSOR_NEAR(out.corrScores, fixture(f + "corr_scores.npy"), 1e-6);
   PARE_EXPECT_TENSOR_NEAR(out.hypotheses, fixture(f + "hypotheses.npy"), 1e-4);
-  qInfo("3dmatch hypotheses max |diff| %.3g", pare::test::maxAbsDiff(out.hypotheses, fixture(f + "hypotheses.npy")));
+  qInfo("3dmatch hypotheses max |diff| %.3g",
+        pare::test::maxAbsDiff(out.hypotheses, fixture(f + "hypotheses.npy")));
   checkSelection("3dmatch", out);
 
   // Per-function timings on the fixture (H = 2000, V = 482).
   const auto tri = out.corrTriplets;
   t.restart();
-  const auto sets = pare::learned::correspondenceSets(in.scores, in.refMasks, in.srcMasks, config.fineTopK,
-                                                      config.confidenceThreshold, config.numHypotheses);
+  const auto sets =
+      pare::learned::correspondenceSets(in.scores, in.refMasks, in.srcMasks, config.fineTopK,
+                                        config.confidenceThreshold, config.numHypotheses);
   const double setsMs = msSince(t);
   const auto slot = [](const torch::Tensor& table, const torch::Tensor& p, const torch::Tensor& s) {
     return table.reshape({-1, table.size(2), 3}).index_select(0, p * table.size(1) + s);
   };
-  const auto a = slot(srcEq, tri.select(1, 0), tri.select(1, 2)), b = slot(refEq, tri.select(1, 0), tri.select(1, 1));
+  const auto a = slot(srcEq, tri.select(1, 0), tri.select(1, 2)),
+             b = slot(refEq, tri.select(1, 0), tri.select(1, 1));
   t.restart();
-  const auto hyps = pare::learned::hypothesesFromFeatures(b, a, out.refCorrPoints, out.srcCorrPoints);
+  const auto hyps =
+      pare::learned::hypothesesFromFeatures(b, a, out.refCorrPoints, out.srcCorrPoints);
   const double hypMs = msSince(t);
-  const auto vRef = in.refPoints.reshape({-1, 3}).index_select(0, sets.voters.select(1, 0) * 64 + sets.voters.select(1, 1));
-  const auto vSrc = in.srcPoints.reshape({-1, 3}).index_select(0, sets.voters.select(1, 0) * 64 + sets.voters.select(1, 2));
+  const auto vRef = in.refPoints.reshape({-1, 3}).index_select(
+      0, sets.voters.select(1, 0) * 64 + sets.voters.select(1, 1));
+  const auto vSrc = in.srcPoints.reshape({-1, 3}).index_select(
+      0, sets.voters.select(1, 0) * 64 + sets.voters.select(1, 2));
   t.restart();
   const auto ir = pare::learned::inlierRatios(hyps, vRef, vSrc, config.acceptanceRadius);
   const double irMs = msSince(t);
@@ -158,9 +176,11 @@ void TestProposer::fullChain3dmatch() {
   const double procMs = msSince(t);
   PARE_EXPECT_TENSOR_NEAR(procrustes, out.refineTransforms[0], 0.0);
   PARE_EXPECT_TENSOR_NEAR(ir, out.inlierRatio, 0.0);
-  qInfo("3dmatch proposer timings [ms]: proposeAndRefine total %.1f; correspondenceSets %.1f, "
-        "hypothesesFromFeatures(2000) %.1f, inlierRatios(2000 x %lld) %.1f, one weightedProcrustes %.2f",
-        totalMs, setsMs, hypMs, static_cast<long long>(vRef.size(0)), irMs, procMs);
+  qInfo(
+      "3dmatch proposer timings [ms]: proposeAndRefine total %.1f; correspondenceSets %.1f, "
+      "hypothesesFromFeatures(2000) %.1f, inlierRatios(2000 x %lld) %.1f, one weightedProcrustes "
+      "%.2f",
+      totalMs, setsMs, hypMs, static_cast<long long>(vRef.size(0)), irMs, procMs);
 }
 
 void TestProposer::cloudFeatures3dmatch() {
@@ -169,10 +189,12 @@ void TestProposer::cloudFeatures3dmatch() {
   torch::NoGradGuard noGrad;
   const auto config = pare::parenetConfigByName("3dmatch");
   const ProposerInputs in = loadInputs("3dmatch");
-  const auto out = pare::learned::proposeAndRefine(in.scores, in.refPoints, in.srcPoints, in.refMasks, in.srcMasks,
-                                                   in.refIdx, in.srcIdx, in.refEquivCloud, in.srcEquivCloud, config);
+  const auto out = pare::learned::proposeAndRefine(in.scores, in.refPoints, in.srcPoints,
+                                                   in.refMasks, in.srcMasks, in.refIdx, in.srcIdx,
+                                                   in.refEquivCloud, in.srcEquivCloud, config);
   PARE_EXPECT_TENSOR_NEAR(out.hypotheses, fixture("3dmatch/fine/hypotheses.npy"), 1e-4);
-  PARE_EXPECT_TENSOR_NEAR(out.estimatedTransform, fixture("3dmatch/fine/estimated_transform.npy"), 1e-4);
+  PARE_EXPECT_TENSOR_NEAR(out.estimatedTransform, fixture("3dmatch/fine/estimated_transform.npy"),
+                          1e-4);
 }
 
 void TestProposer::setsAndSelectionKitti() {
@@ -184,9 +206,11 @@ void TestProposer::setsAndSelectionKitti() {
   const ProposerInputs in = loadInputs("kitti");
   checkSets("kitti", in, config);
   const int64_t k = in.scores.size(1);
-  const auto zeros = torch::zeros({in.refIdx.size(0), k, 1, 3});  // features: hypotheses are replaced below
-  auto out = pare::learned::proposeAndRefine(in.scores, in.refPoints, in.srcPoints, in.refMasks, in.srcMasks,
-                                             in.refIdx, in.srcIdx, zeros, zeros, config);
+  const auto zeros =
+      torch::zeros({in.refIdx.size(0), k, 1, 3});  // features: hypotheses are replaced below
+  auto out =
+      pare::learned::proposeAndRefine(in.scores, in.refPoints, in.srcPoints, in.refMasks,
+                                      in.srcMasks, in.refIdx, in.srcIdx, zeros, zeros, config);
   const std::string f = "kitti/fine/";
   PARE_EXPECT_TENSOR_NEAR(out.corrTriplets, fixture(f + "corr_triplets.npy"), 0.0);
   PARE_EXPECT_TENSOR_NEAR(out.voterTriplets, fixture(f + "voter_triplets.npy"), 0.0);
@@ -198,23 +222,29 @@ void TestProposer::setsAndSelectionKitti() {
 
   // Hypotheses of the correspondences whose two L1 rows are among the stored every-16th rows.
   const auto n1 = fixture("kitti/inputs/lengths_l1.npy");
-  const auto refRow = out.refCorrPointIndices, srcRow = out.srcCorrPointIndices + n1[0].item<int64_t>();
-  const auto usable = torch::nonzero(refRow.remainder(16).eq(0).logical_and(srcRow.remainder(16).eq(0))).reshape({-1});
+  const auto refRow = out.refCorrPointIndices,
+             srcRow = out.srcCorrPointIndices + n1[0].item<int64_t>();
+  const auto usable =
+      torch::nonzero(refRow.remainder(16).eq(0).logical_and(srcRow.remainder(16).eq(0)))
+          .reshape({-1});
   if (usable.numel() > 0) {
     const auto feats16 = fixture("kitti/backbone/feats_l1.npy");
     const auto hyp = pare::learned::hypothesesFromFeatures(
         feats16.index_select(0, refRow.index_select(0, usable).div(16, "floor")),
-        feats16.index_select(0, srcRow.index_select(0, usable).div(16, "floor")), out.refCorrPoints.index_select(0, usable),
-        out.srcCorrPoints.index_select(0, usable));
+        feats16.index_select(0, srcRow.index_select(0, usable).div(16, "floor")),
+        out.refCorrPoints.index_select(0, usable), out.srcCorrPoints.index_select(0, usable));
     PARE_EXPECT_TENSOR_NEAR(hyp, fixture(f + "hypotheses.npy").index_select(0, usable), 1e-4);
   }
   qInfo("kitti: %lld of %lld hypotheses checkable from the stored feats_l1 rows",
         static_cast<long long>(usable.numel()), static_cast<long long>(refRow.numel()));
 
   const auto v = out.voterTriplets;
-  const auto vRef = in.refPoints.reshape({-1, 3}).index_select(0, v.select(1, 0) * k + v.select(1, 1));
-  const auto vSrc = in.srcPoints.reshape({-1, 3}).index_select(0, v.select(1, 0) * k + v.select(1, 2));
-  const auto vScores = in.scores.reshape({-1}).index_select(0, (v.select(1, 0) * k + v.select(1, 1)) * k + v.select(1, 2));
+  const auto vRef =
+      in.refPoints.reshape({-1, 3}).index_select(0, v.select(1, 0) * k + v.select(1, 1));
+  const auto vSrc =
+      in.srcPoints.reshape({-1, 3}).index_select(0, v.select(1, 0) * k + v.select(1, 2));
+  const auto vScores = in.scores.reshape({-1}).index_select(
+      0, (v.select(1, 0) * k + v.select(1, 1)) * k + v.select(1, 2));
   pare::learned::selectAndRefine(fixture(f + "hypotheses.npy"), vRef, vSrc, vScores, config, out);
   const auto ir = out.inlierRatio;
   QCOMPARE(ir.eq(ir.max()).sum().item<int64_t>(), int64_t{2});
@@ -246,7 +276,8 @@ void TestProposer::mirroredFeaturesGiveRotation() {
   const auto a = torch::randn({16, 64, 3});
   const auto rot = pare::learned::rotationsFromFeatures(torch::matmul(a, m.t()), a);
   PARE_EXPECT_TENSOR_NEAR(torch::det(rot), torch::ones({16}), 1e-5);
-  PARE_EXPECT_TENSOR_NEAR(torch::matmul(rot, rot.transpose(1, 2)), torch::eye(3).expand({16, 3, 3}), 1e-5);
+  PARE_EXPECT_TENSOR_NEAR(torch::matmul(rot, rot.transpose(1, 2)), torch::eye(3).expand({16, 3, 3}),
+                          1e-5);
 }
 
 void TestProposer::procrustesRecoversTransform() {
@@ -284,15 +315,18 @@ void TestProposer::emptyVoters() {
   const int64_t p = 2, k = 4;
   const auto scores = torch::rand({p, k, k}) * 1e-3, masks = torch::ones({p, k}, torch::kBool);
   const auto pts = torch::randn({p, k, 3}), idx = torch::arange(p * k).reshape({p, k});
-  const auto feats = torch::randn({1, 1, 8, 3}).expand({p, k, 8, 3});  // same features in every slot
-  const auto out = pare::learned::proposeAndRefine(scores, pts, pts, masks, masks, idx, idx, feats, feats, config);
+  const auto feats =
+      torch::randn({1, 1, 8, 3}).expand({p, k, 8, 3});  // same features in every slot
+  const auto out = pare::learned::proposeAndRefine(scores, pts, pts, masks, masks, idx, idx, feats,
+                                                   feats, config);
   QCOMPARE(out.corrTriplets.size(0), int64_t{4});
   QCOMPARE(out.voterTriplets.size(0), int64_t{0});
   QCOMPARE(out.best, int64_t{0});
   QVERIFY(out.refineTransforms.empty());
   PARE_EXPECT_TENSOR_NEAR(out.estimatedTransform, out.hypotheses[0], 0.0);
   // Identical features in every slot: every hypothesis rotation is the identity.
-  PARE_EXPECT_TENSOR_NEAR(out.hypotheses.narrow(1, 0, 3).narrow(2, 0, 3), torch::eye(3).expand({4, 3, 3}), 1e-5);
+  PARE_EXPECT_TENSOR_NEAR(out.hypotheses.narrow(1, 0, 3).narrow(2, 0, 3),
+                          torch::eye(3).expand({4, 3, 3}), 1e-5);
 }
 
 void TestProposer::emptyDenseSet() {
@@ -303,7 +337,8 @@ void TestProposer::emptyDenseSet() {
   const auto scores = torch::zeros({p, k, k}), masks = torch::zeros({p, k}, torch::kBool);
   const auto pts = torch::zeros({p, k, 3}), idx = torch::full({p, k}, 8, torch::kLong);
   const auto feats = torch::zeros({p, k, 5, 3});
-  const auto out = pare::learned::proposeAndRefine(scores, pts, pts, masks, masks, idx, idx, feats, feats, config);
+  const auto out = pare::learned::proposeAndRefine(scores, pts, pts, masks, masks, idx, idx, feats,
+                                                   feats, config);
   QCOMPARE(out.corrTriplets.size(0), int64_t{0});
   QCOMPARE(out.voterTriplets.size(0), int64_t{0});
   QCOMPARE(out.hypotheses.size(0), int64_t{0});
@@ -313,7 +348,8 @@ void TestProposer::emptyDenseSet() {
 
 void TestProposer::unionVoters() {
   // Column top-1 only (reference) vs column OR row top-1 on a hand-made 1x3x3 patch.
-  const auto scores = torch::tensor({0.5f, 0.4f, 0.0f, 0.1f, 0.0f, 0.3f, 0.0f, 0.0f, 0.2f}).reshape({1, 3, 3});
+  const auto scores =
+      torch::tensor({0.5f, 0.4f, 0.0f, 0.1f, 0.0f, 0.3f, 0.0f, 0.0f, 0.2f}).reshape({1, 3, 3});
   const auto masks = torch::ones({1, 3}, torch::kBool);
   const auto col = pare::learned::correspondenceSets(scores, masks, masks, 1, 0.005, 100, false);
   const auto both = pare::learned::correspondenceSets(scores, masks, masks, 1, 0.005, 100, true);
@@ -324,15 +360,19 @@ void TestProposer::unionVoters() {
 }
 
 void TestProposer::rejectsBadShapes() {
-  const auto s = torch::zeros({2, 4, 4}), pts = torch::zeros({2, 4, 3}), m = torch::ones({2, 4}, torch::kBool);
+  const auto s = torch::zeros({2, 4, 4}), pts = torch::zeros({2, 4, 3}),
+             m = torch::ones({2, 4}, torch::kBool);
   const auto idx = torch::zeros({2, 4}, torch::kLong), eq = torch::zeros({2, 4, 8, 3});
   const auto cfg = pare::parenetConfigByName("3dmatch");
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           pare::learned::proposeAndRefine(s.narrow(2, 0, 3), pts, pts, m, m, idx, idx, eq, eq, cfg));
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           pare::learned::proposeAndRefine(s, pts, pts, m.to(torch::kFloat), m, idx, idx, eq, eq, cfg));
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           pare::learned::proposeAndRefine(s, pts, pts, m, m, idx, idx, eq.narrow(3, 0, 2), eq, cfg));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::InvalidInput,
+      pare::learned::proposeAndRefine(s.narrow(2, 0, 3), pts, pts, m, m, idx, idx, eq, eq, cfg));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::InvalidInput,
+      pare::learned::proposeAndRefine(s, pts, pts, m.to(torch::kFloat), m, idx, idx, eq, eq, cfg));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::InvalidInput,
+      pare::learned::proposeAndRefine(s, pts, pts, m, m, idx, idx, eq.narrow(3, 0, 2), eq, cfg));
 }
 
 QTEST_APPLESS_MAIN(TestProposer)

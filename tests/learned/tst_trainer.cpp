@@ -6,8 +6,6 @@
 #include <pare/learned/parenet.hpp>
 #include <pare/learned/trainer.hpp>
 
-#include "parenet_model.hpp"
-
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -16,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+
+#include "parenet_model.hpp"
 
 using namespace pare;
 namespace fs = std::filesystem;
@@ -36,7 +36,7 @@ std::vector<Eigen::Vector3f> roomCorner() {
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j) {
       const float a = 0.8f + static_cast<float>(i) * s, b = 0.6f + static_cast<float>(j) * s;
-      p.emplace_back(a, b, 0.45f);  // box top
+      p.emplace_back(a, b, 0.45f);                                // box top
       p.emplace_back(a, 0.6f, static_cast<float>(j) * s * 0.9f);  // box side
     }
   return p;
@@ -47,7 +47,8 @@ std::vector<Eigen::Vector3f> roomCorner() {
 fs::path writePair(const fs::path& dir) {
   const auto all = roomCorner();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // T_ref_src
-  T.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()).toRotationMatrix();
+  T.linear() =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, 0.5, 0.8).normalized()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(0.2, -0.1, 0.3);
   PointCloud ref, src;
   for (const auto& q : all) {
@@ -162,8 +163,10 @@ void TestTrainer::everyLossTermFallsWhenOverfittingOnePair() {
     for (std::size_t i = a; i < b; ++i) s += rows[i].*field;
     return s / static_cast<double>(b - a);
   };
-  for (const auto& [name, field] : {std::pair{"coarse", &TrainerIteration::coarse}, std::pair{"fine", &TrainerIteration::fine},
-                                    std::pair{"rotation", &TrainerIteration::rotation}, std::pair{"total", &TrainerIteration::loss}}) {
+  for (const auto& [name, field] :
+       {std::pair{"coarse", &TrainerIteration::coarse}, std::pair{"fine", &TrainerIteration::fine},
+        std::pair{"rotation", &TrainerIteration::rotation},
+        std::pair{"total", &TrainerIteration::loss}}) {
     const double first = mean(0, 3, field), last = mean(9, 12, field);
     qInfo("%s loss: first 3 iterations %.4f, last 3 %.4f", name, first, last);
     QVERIFY2(last < first, name);
@@ -204,7 +207,8 @@ void TestTrainer::checkResume(const char* name, int threads, int accumulate, dou
   const fs::path resumedDir = c.outDir;
   const auto a = lossRows(base / "straight" / "log.csv"), b = lossRows(resumedDir / "log.csv");
   QCOMPARE(b.size(), a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) QCOMPARE(QString::fromStdString(b[i]), QString::fromStdString(a[i]));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    QCOMPARE(QString::fromStdString(b[i]), QString::fromStdString(a[i]));
   // The same weights at the end, byte for byte.
   QVERIFY(fileText(base / "straight" / "last.pt") == fileText(resumedDir / "last.pt"));
   if (ema > 0.0) {  // and the weight average, which the checkpoint carries
@@ -237,13 +241,15 @@ void TestTrainer::parallelPairsGiveTheSerialStep() {
     QCOMPARE(parallel[i].refPoints, serial[i].refPoints);
     QCOMPARE(parallel[i].gtNodeCorrespondences, serial[i].gtNodeCorrespondences);
     QCOMPARE(parallel[i].patchPairs, serial[i].patchPairs);
-    for (const auto field : {&TrainerIteration::coarse, &TrainerIteration::fine, &TrainerIteration::rotation}) {
+    for (const auto field :
+         {&TrainerIteration::coarse, &TrainerIteration::fine, &TrainerIteration::rotation}) {
       const double a = serial[i].*field, b = parallel[i].*field;
       qInfo("iteration %zu: serial %.7f parallel %.7f", i + 1, a, b);
       QCOMPARE(b, a);
     }
   }
-  QVERIFY(fileText(fs::path(tmp_.path().toStdString()) / "serial-pairs" / "last.pt") == fileText(c.outDir / "last.pt"));
+  QVERIFY(fileText(fs::path(tmp_.path().toStdString()) / "serial-pairs" / "last.pt") ==
+          fileText(c.outDir / "last.pt"));
 }
 
 void TestTrainer::rejectsBadOptions() {
@@ -267,7 +273,8 @@ void TestTrainer::rejectsBadOptions() {
     (void)trainParenet(c);
     QFAIL("a run without training pairs started");
   } catch (const InvalidInput& e) {
-    QVERIFY2(QString(e.what()).contains("overlap >= 0.7") && QString(e.what()).contains("1 below"), e.what());
+    QVERIFY2(QString(e.what()).contains("overlap >= 0.7") && QString(e.what()).contains("1 below"),
+             e.what());
   }
   c.minOverlap = 1.5;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
@@ -282,10 +289,13 @@ void TestTrainer::backboneCoarseTermIsAddedAndLearns() {
   QCOMPARE(rows.size(), std::size_t(10));
   for (const auto& r : rows) {
     QVERIFY(r.coarseBackbone > 0.0);
-    QVERIFY(std::abs(r.loss - (r.coarse + r.fine + r.rotation + 2.0 * r.coarseBackbone)) < 1e-4 * r.loss);
+    QVERIFY(std::abs(r.loss - (r.coarse + r.fine + r.rotation + 2.0 * r.coarseBackbone)) <
+            1e-4 * r.loss);
   }
-  const double first = (rows[0].coarseBackbone + rows[1].coarseBackbone + rows[2].coarseBackbone) / 3;
-  const double last = (rows[7].coarseBackbone + rows[8].coarseBackbone + rows[9].coarseBackbone) / 3;
+  const double first =
+      (rows[0].coarseBackbone + rows[1].coarseBackbone + rows[2].coarseBackbone) / 3;
+  const double last =
+      (rows[7].coarseBackbone + rows[8].coarseBackbone + rows[9].coarseBackbone) / 3;
   qInfo("backbone coarse loss: first 3 iterations %.4f, last 3 %.4f", first, last);
   QVERIFY(last < first);
   c.backboneCoarseWeight = -1.0;
@@ -397,8 +407,10 @@ void TestTrainer::weightAverageIsValidatedAndResumes() {
   for (const auto& item : best->net->named_parameters(true)) {
     QVERIFY2(torch::equal(item.value(), pa[item.key()]), item.key().c_str());
   }
-  const auto bestBuffers = best->net->named_buffers(true), averageBuffers = average->net->named_buffers(true);
-  for (const auto& item : bestBuffers) QVERIFY2(torch::equal(item.value(), averageBuffers[item.key()]), item.key().c_str());
+  const auto bestBuffers = best->net->named_buffers(true),
+             averageBuffers = average->net->named_buffers(true);
+  for (const auto& item : bestBuffers)
+    QVERIFY2(torch::equal(item.value(), averageBuffers[item.key()]), item.key().c_str());
   QVERIFY(fs::exists(c.outDir / "checkpoint-1.ema.pt"));
   c.emaDecay = 1.0;
   QVERIFY_THROWS_EXCEPTION(InvalidInput, (void)trainParenet(c));
@@ -437,15 +449,18 @@ void TestTrainer::startsOneConfigurationFromAnother() {
   std::vector<std::string> messages;
   const TrainerIteration fromCoarse = firstStep(c, &messages);
   QVERIFY(std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
-    return m.find("trained as '3dmatch-5cm'") != std::string::npos && m.find("'3dmatch' network") != std::string::npos;
+    return m.find("trained as '3dmatch-5cm'") != std::string::npos &&
+           m.find("'3dmatch' network") != std::string::npos;
   }));
   c = overfitConfig("transfer-same", 1);
   c.initWeights = dir / "same.pt";
   const TrainerIteration fromSame = firstStep(c, nullptr);
   c = overfitConfig("transfer-none", 1);
   const TrainerIteration seeded = firstStep(c, nullptr);
-  qInfo("first-step loss: from the 5 cm file %.6f, from the same weights as 3dmatch %.6f, seeded %.6f", fromCoarse.loss,
-        fromSame.loss, seeded.loss);
+  qInfo(
+      "first-step loss: from the 5 cm file %.6f, from the same weights as 3dmatch %.6f, seeded "
+      "%.6f",
+      fromCoarse.loss, fromSame.loss, seeded.loss);
   QCOMPARE(fromCoarse.loss, fromSame.loss);
   QVERIFY(std::abs(seeded.loss - fromSame.loss) > 1e-4);
   c = overfitConfig("transfer-kitti", 1);
@@ -455,7 +470,8 @@ void TestTrainer::startsOneConfigurationFromAnother() {
     (void)firstStep(c, nullptr);
     QFAIL("a kitti network started from 3dmatch-5cm weights");
   } catch (const InvalidInput& e) {
-    QVERIFY2(QString(e.what()).contains("5cm.pt") && QString(e.what()).contains("'kitti'"), e.what());
+    QVERIFY2(QString(e.what()).contains("5cm.pt") && QString(e.what()).contains("'kitti'"),
+             e.what());
   }
 }
 

@@ -1,18 +1,18 @@
 // Geometric Transformer (parenet-spec.md §4.1-§4.4): parameter counts, unit and full-stage parity
 // against the official implementation (fixtures/parity), rigid-motion invariance, timing.
 
-#include "geometric_transformer.hpp"
-#include "parity_support.hpp"
-
 #include <pare/error.hpp>
 #include <pare/learned/parenet_config.hpp>
 
 #include <QtTest/QtTest>
 
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <string>
+
+#include "geometric_transformer.hpp"
+#include "parity_support.hpp"
 
 using pare::learned::GeometricStructureEmbedding;
 using pare::learned::GeometricTransformer;
@@ -35,7 +35,8 @@ PairInputs loadPair(const std::string& cfg) {
   const torch::Tensor points = pt::fixture(cfg + "/inputs/points_l3.npy");
   const torch::Tensor feats = pt::fixture(cfg + "/backbone/ri_feats_c.npy");
   const int64_t nRef = pt::fixture(cfg + "/inputs/lengths_l3.npy")[0].item<int64_t>();
-  return {points.slice(0, 0, nRef), points.slice(0, nRef), feats.slice(0, 0, nRef), feats.slice(0, nRef)};
+  return {points.slice(0, 0, nRef), points.slice(0, nRef), feats.slice(0, 0, nRef),
+          feats.slice(0, nRef)};
 }
 
 GeometricTransformer loadedTransformer(const std::string& cfg) {
@@ -47,15 +48,18 @@ GeometricTransformer loadedTransformer(const std::string& cfg) {
 
 const char* modeName(GseProjection mode) {
   switch (mode) {
-    case GseProjection::kExact: return "exact";
-    case GseProjection::kTabulated: return "tabulated";
-    default: return "auto";
+    case GseProjection::kExact:
+      return "exact";
+    case GseProjection::kTabulated:
+      return "tabulated";
+    default:
+      return "auto";
   }
 }
 
 /// Embedding + one RPE self-attention layer, keyed like units/geometric_self_attention.
 class GseUnitImpl : public torch::nn::Module {
- public:
+public:
   GseUnitImpl() {
     embedding = register_module("embedding", GeometricStructureEmbedding(64, 0.1, 15.0, 3));
     layer = register_module("layer", TransformerLayer(64, 4, true));
@@ -67,9 +71,10 @@ TORCH_MODULE(GseUnit);
 
 /// Random rotation from a seeded normal quaternion.
 torch::Tensor randomRotation() {
-  const torch::Tensor q = torch::nn::functional::normalize(torch::randn({4}, torch::kDouble),
-                                                           torch::nn::functional::NormalizeFuncOptions().dim(0));
-  const double w = q[0].item<double>(), x = q[1].item<double>(), y = q[2].item<double>(), z = q[3].item<double>();
+  const torch::Tensor q = torch::nn::functional::normalize(
+      torch::randn({4}, torch::kDouble), torch::nn::functional::NormalizeFuncOptions().dim(0));
+  const double w = q[0].item<double>(), x = q[1].item<double>(), y = q[2].item<double>(),
+               z = q[3].item<double>();
   return torch::tensor({1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
                         2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
                         2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)},
@@ -82,12 +87,12 @@ torch::Tensor randomRotation() {
 class TstTransformer : public QObject {
   Q_OBJECT
 
- private:
+private:
   void compareStage(const std::string& cfg, GseProjection mode);
   void compareSide(const std::string& cfg, const std::string& side, const TransformerTrace& trace,
                    const torch::Tensor& feats, double featTol);
 
- private Q_SLOTS:
+private Q_SLOTS:
   void parameterCounts();
   void divTermMatchesReference();
   void unitGeometricSelfAttention_data();
@@ -116,9 +121,9 @@ void TstTransformer::parameterCounts() {
     const int64_t h = pare::parenetConfigByName(name).transformerHiddenDim;
     const auto parts = model->parameterBreakdown();
     QCOMPARE(static_cast<int>(parts.size()), 9);
-    QCOMPARE(parts[0].second, 2 * (h * h + h));          // GSE projections
-    QCOMPARE(parts[2].second, 10 * h * h + 13 * h);      // self layer incl. Q'
-    QCOMPARE(parts[3].second, 8 * h * h + 11 * h);       // cross layer
+    QCOMPARE(parts[0].second, 2 * (h * h + h));              // GSE projections
+    QCOMPARE(parts[2].second, 10 * h * h + 13 * h);          // self layer incl. Q'
+    QCOMPARE(parts[3].second, 8 * h * h + 11 * h);           // cross layer
     QCOMPARE(static_cast<int>(model->buffers().size()), 1);  // div_term only
   }
 }
@@ -126,8 +131,9 @@ void TstTransformer::parameterCounts() {
 void TstTransformer::divTermMatchesReference() {
   PARE_REQUIRE_FIXTURES("3dmatch/weights");
   GeometricTransformer model(pare::parenetConfigByName("3dmatch"));
-  PARE_EXPECT_TENSOR_NEAR(model->embedding->embedding->divTerm,
-                          pt::fixture("3dmatch/weights/transformer.embedding.embedding.div_term.npy"), 0.0);
+  PARE_EXPECT_TENSOR_NEAR(
+      model->embedding->embedding->divTerm,
+      pt::fixture("3dmatch/weights/transformer.embedding.embedding.div_term.npy"), 0.0);
 }
 
 void TstTransformer::unitGeometricSelfAttention_data() {
@@ -149,11 +155,12 @@ void TstTransformer::unitGeometricSelfAttention() {
   const torch::Tensor embedding = unit->embedding->forward(points);
   torch::Tensor attention;
   const torch::Tensor y = unit->layer->forward(feats, feats, embedding, &attention);
-  PARE_EXPECT_TENSOR_NEAR(embedding.unsqueeze(0), pt::fixture("units/geometric_self_attention/out_embedding.npy"),
-                          1e-6);
-  PARE_EXPECT_TENSOR_NEAR(y.unsqueeze(0), pt::fixture("units/geometric_self_attention/out_y.npy"), 1e-5);
-  PARE_EXPECT_TENSOR_NEAR(attention.unsqueeze(0), pt::fixture("units/geometric_self_attention/out_attention.npy"),
-                          1e-7);
+  PARE_EXPECT_TENSOR_NEAR(embedding.unsqueeze(0),
+                          pt::fixture("units/geometric_self_attention/out_embedding.npy"), 1e-6);
+  PARE_EXPECT_TENSOR_NEAR(y.unsqueeze(0), pt::fixture("units/geometric_self_attention/out_y.npy"),
+                          1e-5);
+  PARE_EXPECT_TENSOR_NEAR(attention.unsqueeze(0),
+                          pt::fixture("units/geometric_self_attention/out_attention.npy"), 1e-7);
 }
 
 void TstTransformer::unitCrossAttention() {
@@ -167,7 +174,8 @@ void TstTransformer::unitCrossAttention() {
   torch::Tensor attention;
   const torch::Tensor y = layer->forward(feats0, feats1, nullptr, &attention);
   PARE_EXPECT_TENSOR_NEAR(y.unsqueeze(0), pt::fixture("units/cross_attention/out_y.npy"), 1e-5);
-  PARE_EXPECT_TENSOR_NEAR(attention.unsqueeze(0), pt::fixture("units/cross_attention/out_attention.npy"), 1e-7);
+  PARE_EXPECT_TENSOR_NEAR(attention.unsqueeze(0),
+                          pt::fixture("units/cross_attention/out_attention.npy"), 1e-7);
 }
 
 void TstTransformer::tabulatedMatchesExact() {
@@ -196,21 +204,23 @@ void TstTransformer::tabulatedMatchesExact() {
                               truthOf(idx.angle.slice(0, 0, 20), gse->projA);
   const double errExact = pt::maxAbsDiff(exact.to(torch::kDouble), truth);
   const double errTable = pt::maxAbsDiff(tabulated.to(torch::kDouble), truth);
-  qInfo("GSE vs float64: exact (float GEMM) %.3g, tabulated %.3g, between %.3g (absmax %.3g)", errExact, errTable,
-        pt::maxAbsDiff(tabulated, exact), truth.abs().max().item<double>());
+  qInfo("GSE vs float64: exact (float GEMM) %.3g, tabulated %.3g, between %.3g (absmax %.3g)",
+        errExact, errTable, pt::maxAbsDiff(tabulated, exact), truth.abs().max().item<double>());
   QVERIFY(errTable <= std::max(errExact, 1e-6));
   PARE_EXPECT_TENSOR_NEAR(tabulated, exact, 2e-6);
 }
 
-void TstTransformer::compareSide(const std::string& cfg, const std::string& side, const TransformerTrace& trace,
-                                 const torch::Tensor& feats, double featTol) {
+void TstTransformer::compareSide(const std::string& cfg, const std::string& side,
+                                 const TransformerTrace& trace, const torch::Tensor& feats,
+                                 double featTol) {
   const bool ref = side == "ref";
   const std::string dir = cfg + "/transformer/";
   const auto check = [&](const torch::Tensor& actual, const std::string& file, double tol) {
     const torch::Tensor expected = pt::fixture(dir + file + ".npy");
     const double diff = pt::maxAbsDiff(actual, expected);
     qInfo("  %s %-18s max |diff| %.3g", cfg.c_str(), file.c_str(), diff);
-    QVERIFY2(diff <= tol, qPrintable(QString::fromStdString(file + ": " + pt::describeDiff(actual, expected))));
+    QVERIFY2(diff <= tol,
+             qPrintable(QString::fromStdString(file + ": " + pt::describeDiff(actual, expected))));
   };
   const torch::Tensor& embedding = ref ? trace.refEmbedding : trace.srcEmbedding;
   check(embedding.slice(0, 0, 2), "embedding_" + side + "_head", kLayerTol);
@@ -218,7 +228,8 @@ void TstTransformer::compareSide(const std::string& cfg, const std::string& side
   const char* kinds[] = {"self", "cross"};
   for (int i = 0; i < 6; ++i) {
     const auto& layers = ref ? trace.refLayers : trace.srcLayers;
-    check(layers[static_cast<size_t>(i)], "layer" + std::to_string(i) + "_" + kinds[i % 2] + "_" + side, kLayerTol);
+    check(layers[static_cast<size_t>(i)],
+          "layer" + std::to_string(i) + "_" + kinds[i % 2] + "_" + side, kLayerTol);
   }
   check(ref ? trace.refOutProj : trace.srcOutProj, "out_proj_" + side, kLayerTol);
   check(feats, side + "_feats_c", featTol);
@@ -229,13 +240,15 @@ void TstTransformer::compareStage(const std::string& cfg, GseProjection mode) {
   GeometricTransformer model = loadedTransformer(cfg);
   model->setProjectionMode(mode);
   const PairInputs in = loadPair(cfg);
-  for (const auto& [side, points] : {std::pair{std::string("ref"), in.refPoints}, {"src", in.srcPoints}}) {
+  for (const auto& [side, points] :
+       {std::pair{std::string("ref"), in.refPoints}, {"src", in.srcPoints}}) {
     // Same ops as the reference: bit-identical with 1 thread; allow an ulp for other splits.
     const auto idx = model->embedding->indices(points);
     const torch::Tensor d = pt::fixture(cfg + "/transformer/d_indices_" + side + "_head.npy");
     const torch::Tensor a = pt::fixture(cfg + "/transformer/a_indices_" + side + "_head.npy");
     qInfo("  %s d_indices_%s_head max |diff| %.3g, a_indices %.3g", cfg.c_str(), side.c_str(),
-          pt::maxAbsDiff(idx.distance.slice(0, 0, 8), d), pt::maxAbsDiff(idx.angle.slice(0, 0, 8), a));
+          pt::maxAbsDiff(idx.distance.slice(0, 0, 8), d),
+          pt::maxAbsDiff(idx.angle.slice(0, 0, 8), a));
     PARE_EXPECT_TENSOR_NEAR(idx.distance.slice(0, 0, 8), d, 1e-5);
     PARE_EXPECT_TENSOR_NEAR(idx.angle.slice(0, 0, 8), a, 1e-5);
   }
@@ -284,7 +297,8 @@ void TstTransformer::rigidMotionInvariance() {
   };
   const auto moved = model->forward(move(refPoints), move(srcPoints), refFeats, srcFeats);
   qInfo("invariance (%s): ref %.3g src %.3g", modeName(static_cast<GseProjection>(mode)),
-        pt::maxAbsDiff(moved.refFeats, base.refFeats), pt::maxAbsDiff(moved.srcFeats, base.srcFeats));
+        pt::maxAbsDiff(moved.refFeats, base.refFeats),
+        pt::maxAbsDiff(moved.srcFeats, base.srcFeats));
   PARE_EXPECT_TENSOR_NEAR(moved.refFeats, base.refFeats, 1e-4);
   PARE_EXPECT_TENSOR_NEAR(moved.srcFeats, base.srcFeats, 1e-4);
   // Unit rows.
@@ -297,10 +311,10 @@ void TstTransformer::rejectsTooFewNodes() {
   model->eval();
   const torch::Tensor few = torch::rand({3, 3});
   const torch::Tensor many = torch::rand({10, 3});
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           model->forward(few, many, torch::randn({3, 768}), torch::randn({10, 768})));
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           model->forward(many, many, torch::randn({10, 700}), torch::randn({10, 768})));
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, model->forward(few, many, torch::randn({3, 768}),
+                                                              torch::randn({10, 768})));
+  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, model->forward(many, many, torch::randn({10, 700}),
+                                                              torch::randn({10, 768})));
 }
 
 void TstTransformer::gradientsReachEveryParameter() {
@@ -308,11 +322,12 @@ void TstTransformer::gradientsReachEveryParameter() {
   torch::manual_seed(5);
   GeometricTransformer model(pare::parenetConfigByName("kitti"));
   model->train();
-  const auto out = model->forward(torch::rand({12, 3}) * 10.0, torch::rand({9, 3}) * 10.0, torch::randn({12, 768}),
-                                  torch::randn({9, 768}));
+  const auto out = model->forward(torch::rand({12, 3}) * 10.0, torch::rand({9, 3}) * 10.0,
+                                  torch::randn({12, 768}), torch::randn({9, 768}));
   (out.refFeats.mm(out.srcFeats.t()).exp().sum()).backward();
   for (const auto& p : model->named_parameters()) {
-    QVERIFY2(p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0.0, p.key().c_str());
+    QVERIFY2(p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0.0,
+             p.key().c_str());
   }
 }
 
@@ -330,10 +345,15 @@ void TstTransformer::timing3dmatch() {
       const std::clock_t cpuStart = std::clock();
       const auto out = model->forward(in.refPoints, in.srcPoints, in.refFeats, in.srcFeats);
       const double cpuMs = 1e3 * static_cast<double>(std::clock() - cpuStart) / CLOCKS_PER_SEC;
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      qInfo("3DMatch transformer forward (M = %lld/%lld, GSE %s, %d threads) run %d: %.1f ms wall, %.1f ms CPU",
-            static_cast<long long>(in.refPoints.size(0)), static_cast<long long>(in.srcPoints.size(0)),
-            modeName(mode), at::get_num_threads(), run, ms, cpuMs);
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
+      qInfo(
+          "3DMatch transformer forward (M = %lld/%lld, GSE %s, %d threads) run %d: %.1f ms wall, "
+          "%.1f ms CPU",
+          static_cast<long long>(in.refPoints.size(0)),
+          static_cast<long long>(in.srcPoints.size(0)), modeName(mode), at::get_num_threads(), run,
+          ms, cpuMs);
       QCOMPARE(out.refFeats.size(0), in.refPoints.size(0));
     }
   }

@@ -1,16 +1,16 @@
 // Vector-neuron layers and the correlation net (parenet-spec.md §3.1-§3.6): unit parity against
 // the official implementation (fixtures/parity/units) and rotation equivariance / invariance.
 
-#include "correlation_net.hpp"
-#include "pare_conv_kernel.hpp"
-#include "parity_support.hpp"
-#include "vn_layers.hpp"
-
 #include <QtTest/QtTest>
 
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "correlation_net.hpp"
+#include "pare_conv_kernel.hpp"
+#include "parity_support.hpp"
+#include "vn_layers.hpp"
 
 using namespace pare::learned;
 namespace pt = pare::test;
@@ -38,26 +38,31 @@ torch::Tensor randomRotation(uint64_t seed) {
   torch::manual_seed(seed);
   const torch::Tensor q = torch::randn({4}, torch::kDouble);
   const torch::Tensor u = q / q.norm();
-  const double w = u[0].item<double>(), x = u[1].item<double>(), y = u[2].item<double>(), z = u[3].item<double>();
-  const torch::Tensor r = torch::tensor({1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                                         2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                                         2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)},
-                                        torch::kDouble);
+  const double w = u[0].item<double>(), x = u[1].item<double>(), y = u[2].item<double>(),
+               z = u[3].item<double>();
+  const torch::Tensor r =
+      torch::tensor({1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                     2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                     2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)},
+                    torch::kDouble);
   return r.view({3, 3}).to(torch::kFloat);
 }
 
 /// Rotates channel-first VN features [N, C, 3]: F -> F Rᵀ.
-torch::Tensor rotateVn(const torch::Tensor& f, const torch::Tensor& r) { return torch::matmul(f, r.t()); }
+torch::Tensor rotateVn(const torch::Tensor& f, const torch::Tensor& r) {
+  return torch::matmul(f, r.t());
+}
 
 double relativeDiff(const torch::Tensor& a, const torch::Tensor& b) {
   const double scale = std::max(b.abs().max().item<double>(), 1e-12);
   return pt::maxAbsDiff(a, b) / scale;
 }
 
-#define EXPECT_RELATIVE_NEAR(a, b, tol)                                                            \
-  do {                                                                                             \
-    const double rel_ = relativeDiff((a), (b));                                                    \
-    QVERIFY2(rel_ <= (tol), qPrintable(QString("%1 vs %2: relative diff %3").arg(#a, #b).arg(rel_))); \
+#define EXPECT_RELATIVE_NEAR(a, b, tol)                                                \
+  do {                                                                                 \
+    const double rel_ = relativeDiff((a), (b));                                        \
+    QVERIFY2(rel_ <= (tol),                                                            \
+             qPrintable(QString("%1 vs %2: relative diff %3").arg(#a, #b).arg(rel_))); \
   } while (false)
 
 }  // namespace
@@ -71,8 +76,8 @@ private Q_SLOTS:
   void vnLinearUnit() {
     auto m = loadedUnit(VNLinear(16, 32), "vn_linear");
     torch::NoGradGuard noGrad;
-    PARE_EXPECT_TENSOR_NEAR(m->forward(unitTensor("vn_linear", "in_x.npy")), unitTensor("vn_linear", "out_y.npy"),
-                            kUnitTol);
+    PARE_EXPECT_TENSOR_NEAR(m->forward(unitTensor("vn_linear", "in_x.npy")),
+                            unitTensor("vn_linear", "out_y.npy"), kUnitTol);
   }
 
   void vnLeakyReluUnit() {
@@ -113,7 +118,8 @@ private Q_SLOTS:
     // The fused per-edge routine of the conv kernels, on the same descriptors.
     const int64_t n = x.size(0), k = x.size(3);
     const torch::Tensor edges = x.permute({0, 3, 2, 1}).reshape({n * k, 3, 3});
-    const torch::Tensor fused = correlationScoresFused(edges, m->foldedWeights()).view({n, k, 4}).permute({0, 2, 1});
+    const torch::Tensor fused =
+        correlationScoresFused(edges, m->foldedWeights()).view({n, k, 4}).permute({0, 2, 1});
     PARE_EXPECT_TENSOR_NEAR(fused, expected, kUnitTol);
   }
 
@@ -123,7 +129,8 @@ private Q_SLOTS:
     m->eval();
     torch::NoGradGuard noGrad;
     const torch::Tensor x = torch::randn({40, 12, 3});
-    PARE_EXPECT_TENSOR_NEAR(swapChannelLayout(m->forwardCl(swapChannelLayout(x).contiguous())), m->forward(x), 1e-6);
+    PARE_EXPECT_TENSOR_NEAR(swapChannelLayout(m->forwardCl(swapChannelLayout(x).contiguous())),
+                            m->forward(x), 1e-6);
   }
 
   void vnLayersAreEquivariant() {
@@ -140,7 +147,9 @@ private Q_SLOTS:
     EXPECT_RELATIVE_NEAR(block->forward(xr), rotateVn(block->forward(x), r), kEquivRel);
     // 4-D [N, C, 3, K]: rotate the xyz axis (dim 2).
     const torch::Tensor x4 = torch::randn({30, 16, 3, 7});
-    const auto rot4 = [&r](const torch::Tensor& t) { return torch::matmul(t.transpose(2, 3), r.t()).transpose(2, 3); };
+    const auto rot4 = [&r](const torch::Tensor& t) {
+      return torch::matmul(t.transpose(2, 3), r.t()).transpose(2, 3);
+    };
     EXPECT_RELATIVE_NEAR(block->forward(rot4(x4)), rot4(block->forward(x4)), kEquivRel);
   }
 
@@ -165,8 +174,9 @@ private Q_SLOTS:
     const torch::Tensor nbr = torch::randint(0, 300, {60, 12}, torch::kLong);
     const torch::Tensor r = randomRotation(7353);
     const torch::Tensor g = localDescriptorsCl(queries, support, nbr).view({-1, 3, 3});
-    const torch::Tensor gr = localDescriptorsCl(torch::matmul(queries, r.t()), torch::matmul(support, r.t()), nbr)
-                                 .view({-1, 3, 3});
+    const torch::Tensor gr =
+        localDescriptorsCl(torch::matmul(queries, r.t()), torch::matmul(support, r.t()), nbr)
+            .view({-1, 3, 3});
     EXPECT_RELATIVE_NEAR(m->scoresCl(gr), m->scoresCl(g), kEquivRel);
     const CorrelationWeights w = m->foldedWeights();
     EXPECT_RELATIVE_NEAR(correlationScoresFused(gr, w), correlationScoresFused(g, w), kEquivRel);

@@ -1,10 +1,9 @@
 #include "test_support.hpp"
 
-#include <random>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 namespace pare::test {
 
@@ -33,7 +32,8 @@ std::string poseErrorText(const Eigen::Isometry3d& expected, const Eigen::Isomet
 std::vector<Eigen::Vector3f> floorGrid(int n, float spacing) {
   std::vector<Eigen::Vector3f> points;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) points.emplace_back(spacing * static_cast<float>(i), spacing * static_cast<float>(j), 0.0f);
+    for (int j = 0; j < n; ++j)
+      points.emplace_back(spacing * static_cast<float>(i), spacing * static_cast<float>(j), 0.0f);
   return points;
 }
 

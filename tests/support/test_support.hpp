@@ -5,8 +5,8 @@
 
 #include <Eigen/Geometry>
 
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -38,25 +38,25 @@ Eigen::Isometry3d knownTransform();
 }  // namespace pare::test
 
 /// Skips the current test when a file or folder under ../shared/data is missing.
-#define PARE_REQUIRE_SHARED(relpath)                                                          \
-  do {                                                                                        \
-    const auto pare_shared_path_ = ::pare::test::sharedDir() / (relpath);                     \
-    if (!std::filesystem::exists(pare_shared_path_)) {                                        \
-      QSKIP(qPrintable(QString("shared data not found: %1 (needs ../shared beside the "       \
-                               "checkout)")                                                   \
-                           .arg(QString::fromStdString(pare_shared_path_.string()))));        \
-    }                                                                                         \
+#define PARE_REQUIRE_SHARED(relpath)                                                    \
+  do {                                                                                  \
+    const auto pare_shared_path_ = ::pare::test::sharedDir() / (relpath);               \
+    if (!std::filesystem::exists(pare_shared_path_)) {                                  \
+      QSKIP(qPrintable(QString("shared data not found: %1 (needs ../shared beside the " \
+                               "checkout)")                                             \
+                           .arg(QString::fromStdString(pare_shared_path_.string()))));  \
+    }                                                                                   \
   } while (false)
 
 /// The shared registration assertion (style.md rule 14): RE within degTol and TE within mTol.
-#define PARE_EXPECT_POSE_NEAR(expected, actual, degTol, mTol)                                 \
-  do {                                                                                        \
-    const double pare_re_ = ::pare::test::rotationErrorDeg((expected), (actual));             \
-    const double pare_te_ = ::pare::test::translationError((expected), (actual));             \
-    QVERIFY2(pare_re_ <= (degTol) && pare_te_ <= (mTol),                                      \
-             qPrintable(QString("pose error %1 exceeds tolerance %2 deg / %3 m")              \
-                            .arg(QString::fromStdString(                                      \
-                                ::pare::test::poseErrorText((expected), (actual))))           \
-                            .arg(degTol)                                                      \
-                            .arg(mTol)));                                                     \
+#define PARE_EXPECT_POSE_NEAR(expected, actual, degTol, mTol)                       \
+  do {                                                                              \
+    const double pare_re_ = ::pare::test::rotationErrorDeg((expected), (actual));   \
+    const double pare_te_ = ::pare::test::translationError((expected), (actual));   \
+    QVERIFY2(pare_re_ <= (degTol) && pare_te_ <= (mTol),                            \
+             qPrintable(QString("pose error %1 exceeds tolerance %2 deg / %3 m")    \
+                            .arg(QString::fromStdString(                            \
+                                ::pare::test::poseErrorText((expected), (actual)))) \
+                            .arg(degTol)                                            \
+                            .arg(mTol)));                                           \
   } while (false)

@@ -3,13 +3,13 @@
 
 #include <pare/widgets/session.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QSignalSpy>
 #include <QUndoStack>
 
 #include <cstring>
+
+#include "test_support.hpp"
 
 namespace {
 

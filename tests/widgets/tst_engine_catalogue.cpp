@@ -8,14 +8,14 @@
 #include <pare/widgets/engine_settings.hpp>
 #include <pare/widgets/workspace.hpp>
 
-#include "dialogs/engine_settings_dialog.hpp"
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QCheckBox>
 
 #include <map>
 #include <set>
+
+#include "dialogs/engine_settings_dialog.hpp"
+#include "test_support.hpp"
 
 class TestEngineCatalogue : public QObject {
   Q_OBJECT
@@ -35,14 +35,16 @@ using pare::OptionValue;
 /// A valid value other than the default.
 OptionValue otherValue(const OptionSpec& o) {
   switch (o.type) {
-    case OptionType::Bool: return !pare::optionBool(o.defaultValue);
+    case OptionType::Bool:
+      return !pare::optionBool(o.defaultValue);
     case OptionType::Int: {
       const std::int64_t d = pare::optionInt(o.defaultValue);
       return d + 1 <= static_cast<std::int64_t>(o.maximum) ? d + 1 : d - 1;
     }
     case OptionType::Double: {
       const double d = pare::optionDouble(o.defaultValue);
-      const double up = d > 0.0 ? d * 1.5 : (o.maximum > 0.0 ? std::min(o.maximum, 0.5) : o.maximum);
+      const double up =
+          d > 0.0 ? d * 1.5 : (o.maximum > 0.0 ? std::min(o.maximum, 0.5) : o.maximum);
       return up <= o.maximum ? up : (d + o.minimum) / 2.0;
     }
     case OptionType::Choice:
@@ -51,7 +53,8 @@ OptionValue otherValue(const OptionSpec& o) {
       }
       return o.defaultValue;
     case OptionType::Text:
-    case OptionType::File: return std::string("/models/other model.pt");
+    case OptionType::File:
+      return std::string("/models/other model.pt");
   }
   return o.defaultValue;
 }
@@ -62,25 +65,52 @@ std::vector<double> fingerprint(const pare::EngineSettings& s) {
   const pare::FpfhRansacConfig f = pare::ui::fpfhConfig(s);
   const pare::IcpConfig i = pare::ui::icpConfig(s);
   const pare::ParenetEngineConfig p = pare::parenetEngineConfig(s.of("parenet"));
-  std::vector<double> v{f.voxelSize, f.normalRadiusFactor, double(f.normalMaxNeighbors), f.featureRadiusFactor,
-                        double(f.featureMaxNeighbors), double(f.mutualFilter), f.distanceFactor, f.edgeLengthRatio,
-                        double(f.maxIterations), f.confidence, double(f.seed), double(f.numThreads),
-                        double(f.maxRecordedHypotheses), double(f.refineWithIcp), f.icpDistanceFactor,
-                        double(f.adaptVoxel), double(f.adaptMinPoints), double(f.adaptMaxPoints),
-                        double(i.method), i.voxelSize, i.maxCorrespondenceDistance, double(i.maxIterations),
-                        i.translationEpsilon, i.rotationEpsilonDeg, i.normalRadiusFactor, double(i.numThreads),
-                        double(i.adaptVoxel), double(i.distanceFixed),
-                        double(p.voxelizeInput), double(p.referenceKnnOrder), double(p.numThreads),
-                        double(p.verifyWithIcp), double(p.verifyCandidates), double(p.gridPlacements),
-                        double(p.firstGridPlacement), p.consensusRadius, p.earlyExitMargin};
+  std::vector<double> v{f.voxelSize,
+                        f.normalRadiusFactor,
+                        double(f.normalMaxNeighbors),
+                        f.featureRadiusFactor,
+                        double(f.featureMaxNeighbors),
+                        double(f.mutualFilter),
+                        f.distanceFactor,
+                        f.edgeLengthRatio,
+                        double(f.maxIterations),
+                        f.confidence,
+                        double(f.seed),
+                        double(f.numThreads),
+                        double(f.maxRecordedHypotheses),
+                        double(f.refineWithIcp),
+                        f.icpDistanceFactor,
+                        double(f.adaptVoxel),
+                        double(f.adaptMinPoints),
+                        double(f.adaptMaxPoints),
+                        double(i.method),
+                        i.voxelSize,
+                        i.maxCorrespondenceDistance,
+                        double(i.maxIterations),
+                        i.translationEpsilon,
+                        i.rotationEpsilonDeg,
+                        i.normalRadiusFactor,
+                        double(i.numThreads),
+                        double(i.adaptVoxel),
+                        double(i.distanceFixed),
+                        double(p.voxelizeInput),
+                        double(p.referenceKnnOrder),
+                        double(p.numThreads),
+                        double(p.verifyWithIcp),
+                        double(p.verifyCandidates),
+                        double(p.gridPlacements),
+                        double(p.firstGridPlacement),
+                        p.consensusRadius,
+                        p.earlyExitMargin};
   // auto's config, from the engine the catalogue builds (untrained weights: no model file needed).
   pare::EngineSettings withRandom = s;
   withRandom.engine = "auto";
   pare::ui::engineCatalogue().set(withRandom, "parenet", "weights", std::string("random"));
   const auto engine = pare::ui::engineCatalogue().make(withRandom);
   const auto& a = dynamic_cast<const pare::AutoEngine&>(*engine).config();
-  v.insert(v.end(), {double(a.startsPerEngine), double(a.fewestSuperpoints), double(a.mostSuperpoints),
-                     double(a.parenet.gridPlacements), double(a.fpfh.voxelSize), double(a.parenet.numThreads)});
+  v.insert(v.end(), {double(a.startsPerEngine), double(a.fewestSuperpoints),
+                     double(a.mostSuperpoints), double(a.parenet.gridPlacements),
+                     double(a.fpfh.voxelSize), double(a.parenet.numThreads)});
   return v;
 }
 
@@ -96,7 +126,8 @@ pare::EngineSettings everythingChanged() {
   s.engine = "icp";
   for (const pare::EngineSpec& e : c.engines()) {
     for (const OptionSpec& o : e.options) {
-      if (e.name == "parenet" && o.key == "first_grid_placement") continue;  // 8 placements from 1 do not exist
+      if (e.name == "parenet" && o.key == "first_grid_placement")
+        continue;  // 8 placements from 1 do not exist
       c.set(s, e.name, o.key, otherValue(o));
     }
   }
@@ -123,22 +154,26 @@ void TestEngineCatalogue::specsAreConsistent() {
       if (!o.flag.empty()) {
         QVERIFY2(o.flag.rfind("--", 0) == 0, qPrintable(where));
         const auto [it, fresh] = flagTypes.emplace(o.flag, o.type);
-        QVERIFY2(fresh || it->second == o.type, qPrintable(where + " " + QString::fromStdString(o.flag)));
+        QVERIFY2(fresh || it->second == o.type,
+                 qPrintable(where + " " + QString::fromStdString(o.flag)));
       }
       if (!o.enabledBy.empty()) {
-        QVERIFY2(e.option(o.enabledBy) && e.option(o.enabledBy)->type == OptionType::Bool, qPrintable(where));
+        QVERIFY2(e.option(o.enabledBy) && e.option(o.enabledBy)->type == OptionType::Bool,
+                 qPrintable(where));
       }
       // A value parses back from its text (the CLI's way in).
       const OptionValue other = otherValue(o);
       if (o.type != OptionType::Bool) {
         const OptionValue parsed = pare::parseOptionValue(o, pare::toString(other));
-        QVERIFY2(o.type == OptionType::Double ? std::abs(pare::optionDouble(parsed) - pare::optionDouble(other)) < 1e-9
-                                              : parsed == other,
+        QVERIFY2(o.type == OptionType::Double
+                     ? std::abs(pare::optionDouble(parsed) - pare::optionDouble(other)) < 1e-9
+                     : parsed == other,
                  qPrintable(where));
       }
       // Out of range is refused with the range in the message.
       if (o.type == OptionType::Int || o.type == OptionType::Double) {
-        QVERIFY_THROWS_EXCEPTION(pare::InvalidInput, (void)pare::checkedOptionValue(o, o.maximum + 1.0));
+        QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
+                                 (void)pare::checkedOptionValue(o, o.maximum + 1.0));
       }
     }
   }
@@ -157,7 +192,8 @@ void TestEngineCatalogue::everyOptionReachesItsConfig() {
       const std::vector<double> before = fingerprint(s);
       c.set(s, e.name, o.key, otherValue(o));
       QVERIFY2(c.problems(s).empty(), qPrintable(QString::fromStdString(e.name + "." + o.key)));
-      QVERIFY2(fingerprint(s) != before, qPrintable(QString::fromStdString(e.name + "." + o.key + " changes nothing")));
+      QVERIFY2(fingerprint(s) != before,
+               qPrintable(QString::fromStdString(e.name + "." + o.key + " changes nothing")));
     }
   }
   // The model options reach the model lookup.
@@ -173,7 +209,8 @@ void TestEngineCatalogue::dialogEditsEveryOption() {
   for (const pare::EngineSpec& e : c.engines()) {
     for (const OptionSpec& o : e.options) {
       auto* widget = dialog.findChild<QWidget*>(QString::fromStdString(e.name + "." + o.key));
-      QVERIFY2(widget != nullptr, qPrintable(QString::fromStdString("no widget for " + e.name + "." + o.key)));
+      QVERIFY2(widget != nullptr,
+               qPrintable(QString::fromStdString("no widget for " + e.name + "." + o.key)));
       QVERIFY(widget->toolTip().contains(QString::fromStdString(o.help)));
     }
   }
@@ -189,10 +226,12 @@ void TestEngineCatalogue::dialogEditsEveryOption() {
     for (const auto& [key, value] : values) {
       const OptionValue got = c.value(back, engine, key);
       const bool same = std::holds_alternative<double>(value)
-                            ? std::abs(pare::optionDouble(got) - pare::optionDouble(value)) <= 1e-6 * std::max(1.0, std::abs(pare::optionDouble(value)))
+                            ? std::abs(pare::optionDouble(got) - pare::optionDouble(value)) <=
+                                  1e-6 * std::max(1.0, std::abs(pare::optionDouble(value)))
                             : got == value;
-      QVERIFY2(same, qPrintable(QString::fromStdString(engine + "." + key + ": set " + pare::toString(value) +
-                                                       ", dialog gives " + pare::toString(got))));
+      QVERIFY2(same, qPrintable(QString::fromStdString(engine + "." + key + ": set " +
+                                                       pare::toString(value) + ", dialog gives " +
+                                                       pare::toString(got))));
     }
   }
   QCOMPARE(back.engine, std::string("icp"));
@@ -210,7 +249,8 @@ void TestEngineCatalogue::workspaceKeepsEveryOption() {
   w.sourcePath = QStringLiteral("a.ply");
   w.targetPath = QStringLiteral("b.ply");
   w.engineSettings = everythingChanged();
-  const pare::ui::Workspace back = pare::ui::workspaceFromJson(pare::ui::workspaceToJson(w), QStringLiteral("w"));
+  const pare::ui::Workspace back =
+      pare::ui::workspaceFromJson(pare::ui::workspaceToJson(w), QStringLiteral("w"));
   QVERIFY(back.engineSettings == w.engineSettings);
 }
 

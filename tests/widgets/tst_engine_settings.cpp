@@ -5,12 +5,12 @@
 #include <pare/resources.hpp>
 #include <pare/widgets/engine_settings.hpp>
 
-#include "test_support.hpp"
-
 #include <QDir>
 #include <QFile>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include "test_support.hpp"
 
 class TestEngineSettings : public QObject {
   Q_OBJECT
@@ -64,7 +64,8 @@ void TestEngineSettings::modelFileFollowsTheBundledModels() {
   QCOMPARE(parenetModelFile(settingsFor("3dmatch")), models / "parenet-3dmatch.pt");
   QCOMPARE(parenetModelFile(settingsFor("3dmatch-5cm")), models / "parenet-3dmatch-5cm.pt");
 
-  QCOMPARE(parenetModelFile(settingsFor("3dmatch", "/elsewhere/m.pt")), std::filesystem::path("/elsewhere/m.pt"));
+  QCOMPARE(parenetModelFile(settingsFor("3dmatch", "/elsewhere/m.pt")),
+           std::filesystem::path("/elsewhere/m.pt"));
   QVERIFY(parenetModelFile(settingsFor("3dmatch", "random")).empty());
 }
 

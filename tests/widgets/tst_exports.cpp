@@ -10,8 +10,6 @@
 #include <pare/widgets/palette.hpp>
 #include <pare/widgets/session.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QClipboard>
 #include <QDir>
@@ -20,6 +18,8 @@
 
 #include <cstring>
 #include <memory>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -140,8 +140,8 @@ void TestExports::mergedPlyKeepsOwnColours() {
 
 void TestExports::logEntryFormat() {
   const std::string text = pare::ui::formatLogEntry({0, 6, 60}, awkwardPose());
-  const QStringList lines = QString::fromStdString(text).split(QLatin1Char('\n'),
-                                                              Qt::SkipEmptyParts);
+  const QStringList lines =
+      QString::fromStdString(text).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
   QCOMPARE(lines.size(), 5);
   QCOMPARE(lines[0], QStringLiteral("0\t6\t60"));
   for (int r = 1; r <= 4; ++r) {
@@ -177,9 +177,9 @@ void TestExports::logEntryReadsBackWithTheCoreReader() {
 
 void TestExports::resultJsonNeedsAResult() {
   const QString file = dir_->filePath(QStringLiteral("result.json"));
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           pare::ui::exportSession(*session_, ExportKind::ResultJson,
-                                                   file.toStdString()));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::InvalidInput,
+      pare::ui::exportSession(*session_, ExportKind::ResultJson, file.toStdString()));
   QVERIFY(!QFile::exists(file));
   pare::RegistrationResult result;
   result.engine = "fpfh";
@@ -197,9 +197,9 @@ void TestExports::failedWriteLeavesNothingBehind() {
   keep.write("old contents");
   keep.close();
   pare::ui::Session empty;
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           pare::ui::exportSession(empty, ExportKind::MergedPlyDisplayColors,
-                                                   existing.toStdString()));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::InvalidInput,
+      pare::ui::exportSession(empty, ExportKind::MergedPlyDisplayColors, existing.toStdString()));
   QCOMPARE(readAll(existing), QByteArray("old contents"));
   // ...and a write into a missing folder fails with an IoError naming the file.
   const QString missing = dir_->filePath(QStringLiteral("no/such/dir/T.txt"));
@@ -211,10 +211,10 @@ void TestExports::failedWriteLeavesNothingBehind() {
   }
   // A target that is a folder cannot be replaced: the write fails and no temporary remains.
   QVERIFY(QDir(dir_->path()).mkdir(QStringLiteral("folder.txt")));
-  QVERIFY_THROWS_EXCEPTION(pare::IoError,
-                           pare::ui::exportSession(*session_, ExportKind::TransformText,
-                                                   dir_->filePath(QStringLiteral("folder.txt"))
-                                                       .toStdString()));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::IoError,
+      pare::ui::exportSession(*session_, ExportKind::TransformText,
+                              dir_->filePath(QStringLiteral("folder.txt")).toStdString()));
   QCOMPARE(filesIn(*dir_), QStringList{QStringLiteral("keep.ply")});
 }
 

@@ -5,12 +5,12 @@
 #include <pare/widgets/hypothesis_table_model.hpp>
 #include <pare/widgets/session.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QSignalSpy>
 #include <QSortFilterProxyModel>
 #include <QUndoStack>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -94,7 +94,7 @@ void TestHypothesisTableModel::oneRowPerHypothesis() {
   QCOMPARE(cell(*model_, 2, Model::Inliers).toInt(), 120);
   QCOMPARE(cell(*model_, 2, Model::FromMatches).toString(), QStringLiteral("6, 7, 8"));
   QVERIFY(cell(*model_, 1, Model::Id).toString().startsWith(QStringLiteral("1")));
-  QVERIFY(cell(*model_, 1, Model::Id, Qt::FontRole).value<QFont>().bold());   // the winner
+  QVERIFY(cell(*model_, 1, Model::Id, Qt::FontRole).value<QFont>().bold());  // the winner
   QVERIFY(!cell(*model_, 0, Model::Id, Qt::FontRole).value<QFont>().bold());
   // Hypotheses 1 and 2 (0 and 0.5 deg, 5 cm apart) are one candidate pose, the most supported.
   QCOMPARE(cell(*model_, 1, Model::Pose).toString(), QStringLiteral("P1"));

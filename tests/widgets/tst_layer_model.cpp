@@ -4,14 +4,14 @@
 #include <pare/widgets/layer_model.hpp>
 #include <pare/widgets/session.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QColor>
 #include <QSignalSpy>
 #include <QUndoStack>
 
 #include <memory>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -109,8 +109,8 @@ void TestLayerModel::classicalEngineHidesSuperpointLayers() {
   session_->setSource(cloudOf(5), {});
   session_->setTarget(cloudOf(7), {});
   session_->applyEngineResult(classicalResult());
-  const QList<LayerId> expected{LayerId::SourcePoints, LayerId::TargetPoints,
-                                LayerId::PointMatches, LayerId::HypothesisInliers};
+  const QList<LayerId> expected{LayerId::SourcePoints, LayerId::TargetPoints, LayerId::PointMatches,
+                                LayerId::HypothesisInliers};
   QCOMPARE(listed(*model_), expected);
   QVERIFY(!model_->isListed(LayerId::Superpoints));
   QVERIFY(!model_->isListed(LayerId::SuperpointMatches));

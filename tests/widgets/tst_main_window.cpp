@@ -9,8 +9,6 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include "test_support.hpp"
-
 #include <QAction>
 #include <QApplication>
 #include <QElapsedTimer>
@@ -21,6 +19,8 @@
 #include <QTemporaryDir>
 
 #include <memory>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -142,8 +142,8 @@ void TestMainWindow::fpfhThenIcpAlignTheSample() {
   QVERIFY(window_->cloudView().sourcePose().isApprox(fpfh.T_target_source));
   QVERIFY2(window_->resultStatusText().contains(QStringLiteral("RE ")),
            qPrintable(window_->resultStatusText()));
-  const Eigen::Isometry3d T_gt = pare::io::readTransform(pare::test::resourcesDir() / "sample" /
-                                                         "gt.npy");
+  const Eigen::Isometry3d T_gt =
+      pare::io::readTransform(pare::test::resourcesDir() / "sample" / "gt.npy");
   PARE_EXPECT_POSE_NEAR(T_gt, fpfh.T_target_source, 15.0, 0.3);  // 3DMatch success thresholds
 
   action("actionRunIcp")->trigger();  // refines from what is on screen
@@ -188,11 +188,11 @@ void TestMainWindow::dataPanelDescribesThePair() {
   // Counts, the PARE-Net view of the data and the memory prediction (no warnings: real metres).
   // The coarsest level is 8 input voxels: 20 cm for a 2.5 cm model, 40 cm for the 5 cm one (the
   // bundled model, which stands in for the 3dmatch config).
-  const QString coarsest = summary.contains(QStringLiteral("PARE-Net (3dmatch-5cm)")) ? QStringLiteral("superpoints at 40.0 cm")
-                                                                                     : QStringLiteral("superpoints at 20.0 cm");
+  const QString coarsest = summary.contains(QStringLiteral("PARE-Net (3dmatch-5cm)"))
+                               ? QStringLiteral("superpoints at 40.0 cm")
+                               : QStringLiteral("superpoints at 20.0 cm");
   QVERIFY2(summary.contains(QStringLiteral("15,953 points")) &&
-               summary.contains(QStringLiteral("18,977 points")) &&
-               summary.contains(coarsest) &&
+               summary.contains(QStringLiteral("18,977 points")) && summary.contains(coarsest) &&
                summary.contains(QStringLiteral("predicted peak memory")),
            qPrintable(summary));
   QVERIFY2(window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text().isEmpty(),
@@ -205,9 +205,11 @@ void TestMainWindow::dataPanelDescribesThePair() {
   pare::ui::engineCatalogue().set(settings, "fpfh", "adapt_voxel", false);
   window_->session().setEngineSettings(settings);
   const QString coarser = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
-  QVERIFY2(coarser.contains(QStringLiteral("points at 10.0 cm")) && !summary.contains(QStringLiteral("points at 10.0 cm")),
+  QVERIFY2(coarser.contains(QStringLiteral("points at 10.0 cm")) &&
+               !summary.contains(QStringLiteral("points at 10.0 cm")),
            qPrintable(coarser));
-  QCOMPARE(coarser.left(coarser.indexOf(QStringLiteral("FPFH"))), summary.left(summary.indexOf(QStringLiteral("FPFH"))));
+  QCOMPARE(coarser.left(coarser.indexOf(QStringLiteral("FPFH"))),
+           summary.left(summary.indexOf(QStringLiteral("FPFH"))));
 }
 
 void TestMainWindow::millimetreDataIsFlaggedOnLoad() {
@@ -236,12 +238,15 @@ void TestMainWindow::smallObjectRegistersWithAnAdaptedVoxel() {
   window_->loadTarget(QString::fromStdString((dir / "bun000.ply").string()));
   const QString summary = window_->findChild<QLabel*>(QStringLiteral("dataSummary"))->text();
   // The FPFH lines (one per cloud) name the adapted voxel, not the 5 cm default.
-  const QStringList fpfhLines = summary.split(QStringLiteral("<br>")).filter(QStringLiteral("FPFH:"));
-  QVERIFY2(fpfhLines.size() == 2 && !fpfhLines.join(QLatin1Char('|')).contains(QStringLiteral("at 5.0 cm")),
+  const QStringList fpfhLines =
+      summary.split(QStringLiteral("<br>")).filter(QStringLiteral("FPFH:"));
+  QVERIFY2(fpfhLines.size() == 2 &&
+               !fpfhLines.join(QLatin1Char('|')).contains(QStringLiteral("at 5.0 cm")),
            qPrintable(summary));
   // No FPFH warning (its voxel adapted); PARE-Net's 3DMatch pyramid rightly warns: one superpoint.
   const QString warnings = window_->findChild<QLabel*>(QStringLiteral("dataWarnings"))->text();
-  QVERIFY2(!warnings.contains(QStringLiteral("FPFH")) && warnings.contains(QStringLiteral("superpoints")),
+  QVERIFY2(!warnings.contains(QStringLiteral("FPFH")) &&
+               warnings.contains(QStringLiteral("superpoints")),
            qPrintable(warnings));
   QSignalSpy ended(window_.get(), &pare::ui::MainWindow::registrationEnded);
   action("actionRunFpfh")->trigger();
@@ -250,10 +255,24 @@ void TestMainWindow::smallObjectRegistersWithAnAdaptedVoxel() {
   const pare::RegistrationResult r = *window_->lastResult();
   QCOMPARE(r.status, pare::RegistrationStatus::Ok);
   // bun000's pose is the identity: T_bun000_bun045 = T_world_bun045 (poses_world_from_scan.txt).
-  const double T_world_bun045[16] = {0.826350704, -0.0106003691, 0.563055871, -0.0520211,
-                                     0.00413667822, 0.999910111, 0.0127537342, -0.000383981,
-                                     -0.563140453, -0.00820987324, 0.826320274, -0.0109223, 0, 0, 0, 1};
-  PARE_EXPECT_POSE_NEAR(pare::io::transformFromRowMajor(T_world_bun045, "bun045"), r.T_target_source, 1.0, 0.003);
+  const double T_world_bun045[16] = {0.826350704,
+                                     -0.0106003691,
+                                     0.563055871,
+                                     -0.0520211,
+                                     0.00413667822,
+                                     0.999910111,
+                                     0.0127537342,
+                                     -0.000383981,
+                                     -0.563140453,
+                                     -0.00820987324,
+                                     0.826320274,
+                                     -0.0109223,
+                                     0,
+                                     0,
+                                     0,
+                                     1};
+  PARE_EXPECT_POSE_NEAR(pare::io::transformFromRowMajor(T_world_bun045, "bun045"),
+                        r.T_target_source, 1.0, 0.003);
   QVERIFY2(window_->resultStatusText().contains(QStringLiteral("instead of 0.05 m")),
            qPrintable(window_->resultStatusText()));
 }
@@ -281,7 +300,8 @@ void TestMainWindow::parenetWithoutAModelSaysWhereItLooked() {
   loadSample();
   pare::ui::EngineSettings settings = window_->session().engineSettings();
   QTemporaryDir dir;
-  pare::ui::engineCatalogue().set(settings, "parenet", "weights", dir.filePath(QStringLiteral("absent.pt")).toStdString());
+  pare::ui::engineCatalogue().set(settings, "parenet", "weights",
+                                  dir.filePath(QStringLiteral("absent.pt")).toStdString());
   window_->session().setEngineSettings(settings);
   QVERIFY(!window_->runRegistration(QStringLiteral("parenet")));
   QVERIFY2(window_->resultStatusText().contains(QStringLiteral("absent.pt")),

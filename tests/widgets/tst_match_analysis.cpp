@@ -5,12 +5,12 @@
 #include <pare/widgets/model/alignment_metrics.hpp>
 #include <pare/widgets/model/match_analysis.hpp>
 
-#include "test_support.hpp"
-
 #include <QCoreApplication>
 
 #include <cmath>
 #include <limits>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -93,8 +93,8 @@ void TestMatchAnalysis::intensityScalesTheCloudColour() {
   QVERIFY(pare::ui::pointColors(cloud, request)[0] == request.cloudColor);  // no intensity
   cloud.intensity = {0.0f, 10.0f};
   const auto colors = pare::ui::pointColors(cloud, request);
-  QVERIFY(colors[1] == request.cloudColor);               // brightest: the full colour
-  QVERIFY(colors[0] == (pare::Rgb{50, 25, 10}));          // darkest: 25 %
+  QVERIFY(colors[1] == request.cloudColor);       // brightest: the full colour
+  QVERIFY(colors[0] == (pare::Rgb{50, 25, 10}));  // darkest: 25 %
 }
 
 void TestMatchAnalysis::ownColoursNeedRgb() {

@@ -8,8 +8,6 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QDir>
 #include <QImage>
@@ -18,6 +16,8 @@
 #include <cstdlib>
 #include <memory>
 #include <random>
+
+#include "test_support.hpp"
 
 namespace {
 

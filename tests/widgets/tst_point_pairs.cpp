@@ -12,8 +12,6 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QCheckBox>
 #include <QLabel>
@@ -25,6 +23,8 @@
 #include <algorithm>
 #include <memory>
 #include <vector>
+
+#include "test_support.hpp"
 
 using pare::ui::PickedCloud;
 using pare::ui::PickedPoint;
@@ -135,7 +135,8 @@ private Q_SLOTS:
         const auto there = view.projectToWidget(partner.cast<double>());
         if (!there) continue;
         const auto t = view.pick(there->toPoint());
-        if (!t || t->cloud != PickedCloud::Target || (t->position - partner).norm() > 0.03f) continue;
+        if (!t || t->cloud != PickedCloud::Target || (t->position - partner).norm() > 0.03f)
+          continue;
         QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, spot);
         QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, there->toPoint());
         chosen.push_back(s->position);
@@ -166,7 +167,9 @@ private Q_SLOTS:
     fromTruth.target = window_->session().target();
     fromTruth.T_initial = T_gt_;
     const auto icpOptimum =
-        pare::IcpEngine(pare::ui::icpConfig(window_->session().engineSettings())).run(fromTruth).T_target_source;
+        pare::IcpEngine(pare::ui::icpConfig(window_->session().engineSettings()))
+            .run(fromTruth)
+            .T_target_source;
     PARE_EXPECT_POSE_NEAR(icpOptimum, window_->session().alignment(), 0.3, 0.01);
     QCOMPARE(window_->session().undoStack().count(), before + 3);
   }
@@ -177,8 +180,9 @@ private Q_SLOTS:
     pare::ui::CloudView& view = window_->cloudView();
     QVERIFY(!view.pick(QPoint(2, 2)));  // the corner shows background
     QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, QPoint(2, 2));
-    QVERIFY(window_->findChild<QLabel*>(QStringLiteral("pairStatus"))->text().contains(
-        QStringLiteral("No point")));
+    QVERIFY(window_->findChild<QLabel*>(QStringLiteral("pairStatus"))
+                ->text()
+                .contains(QStringLiteral("No point")));
     QVERIFY(!window_->findChild<QPushButton*>(QStringLiteral("alignFromPairs"))->isEnabled());
     // With picking off, clicks do not pick.
     window_->findChild<QCheckBox*>(QStringLiteral("pickPairs"))->setChecked(false);

@@ -8,8 +8,6 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include "test_support.hpp"
-
 #include <QAction>
 #include <QApplication>
 #include <QDropEvent>
@@ -21,6 +19,8 @@
 #include <QUrl>
 
 #include <memory>
+
+#include "test_support.hpp"
 
 using pare::ui::FileRole;
 using pare::ui::RecentFiles;
@@ -136,8 +136,8 @@ private Q_SLOTS:
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     QMimeData mime;
-    mime.setUrls({QUrl::fromLocalFile(samplePath("src.npy")),
-                  QUrl::fromLocalFile(samplePath("ref.npy"))});
+    mime.setUrls(
+        {QUrl::fromLocalFile(samplePath("src.npy")), QUrl::fromLocalFile(samplePath("ref.npy"))});
     const QPointF at(window.width() / 2.0, window.height() / 2.0);
     QDragEnterEvent enter(at.toPoint(), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(&window, &enter);

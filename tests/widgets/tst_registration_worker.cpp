@@ -4,8 +4,6 @@
 #include <pare/widgets/registration_controller.hpp>
 #include <pare/widgets/registration_worker.hpp>
 
-#include "test_support.hpp"
-
 #include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QSignalSpy>
@@ -15,6 +13,8 @@
 #include <chrono>
 #include <memory>
 #include <thread>
+
+#include "test_support.hpp"
 
 namespace {
 

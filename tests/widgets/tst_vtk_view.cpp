@@ -3,18 +3,18 @@
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QImage>
-#include <QRect>
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <QRect>
 #include <QSignalSpy>
 #include <QWheelEvent>
 
 #include <cstdlib>
 #include <memory>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -109,12 +109,12 @@ QRect boxOf(const QImage& image, const Rgb& color) {
 /// A left-button drag from @p start to @p end: press, one move, release.
 struct Drag {
   Drag(QWidget& w, const QPointF& start, const QPointF& end)
-      : press(QEvent::MouseButtonPress, start, w.mapToGlobal(start), Qt::LeftButton,
-              Qt::LeftButton, Qt::NoModifier),
+      : press(QEvent::MouseButtonPress, start, w.mapToGlobal(start), Qt::LeftButton, Qt::LeftButton,
+              Qt::NoModifier),
         move(QEvent::MouseMove, end, w.mapToGlobal(end), Qt::NoButton, Qt::LeftButton,
              Qt::NoModifier),
-        release(QEvent::MouseButtonRelease, end, w.mapToGlobal(end), Qt::LeftButton,
-                Qt::NoButton, Qt::NoModifier) {}
+        release(QEvent::MouseButtonRelease, end, w.mapToGlobal(end), Qt::LeftButton, Qt::NoButton,
+                Qt::NoModifier) {}
   QMouseEvent press;
   QMouseEvent move;
   QMouseEvent release;
@@ -257,8 +257,9 @@ void TestVtkView::panAndZoomChangeTheImage() {
   // Closer: the source's extent on screen grows by about the zoom factor.
   view_->zoom(1.5);
   const QRect zoomed = boxOf(render(), CloudView::kSourceColor);
-  QVERIFY2(zoomed.height() > homeSource.height() * 1.3,
-           qPrintable(QStringLiteral("height %1 -> %2").arg(homeSource.height()).arg(zoomed.height())));
+  QVERIFY2(
+      zoomed.height() > homeSource.height() * 1.3,
+      qPrintable(QStringLiteral("height %1 -> %2").arg(homeSource.height()).arg(zoomed.height())));
 }
 
 void TestVtkView::mouseDragOrbitsAndKeyResets() {

@@ -1,8 +1,6 @@
 // The pare-workbench executable end to end: --screenshot on the bundled sample (with and
 // without --run) and the error path. Needs a display (run under xvfb-run).
 
-#include "test_support.hpp"
-
 #include <pare/resources.hpp>
 
 #include <QDir>
@@ -16,6 +14,8 @@
 #include <array>
 #include <cstdint>
 #include <cstdlib>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -80,9 +80,7 @@ QString describe(const Run& run) {
 }
 
 /// Non-empty lines of @p text.
-QStringList lines(const QString& text) {
-  return text.split(QLatin1Char('\n'), Qt::SkipEmptyParts);
-}
+QStringList lines(const QString& text) { return text.split(QLatin1Char('\n'), Qt::SkipEmptyParts); }
 
 }  // namespace
 
@@ -115,8 +113,9 @@ void TestWorkbenchApp::verifyScreenshot(const QString& png) {
   QCOMPARE(image.size(), QSize(1280, 800));
   const int source = countNear(image, kSourceColor);
   const int target = countNear(image, kTargetColor);
-  QVERIFY2(source > 2000 && target > 2000,
-           qPrintable(QStringLiteral("source pixels %1, target pixels %2").arg(source).arg(target)));
+  QVERIFY2(
+      source > 2000 && target > 2000,
+      qPrintable(QStringLiteral("source pixels %1, target pixels %2").arg(source).arg(target)));
 }
 
 void TestWorkbenchApp::screenshotOfBundledSample() {
@@ -128,13 +127,14 @@ void TestWorkbenchApp::screenshotOfBundledSample() {
 
 void TestWorkbenchApp::screenshotAfterRegistration() {
   const QString png = dir_.filePath(QStringLiteral("registered.png"));
-  const Run run = runWorkbench({QStringLiteral("--run"), QStringLiteral("--screenshot"), png},
-                               600000);
+  const Run run =
+      runWorkbench({QStringLiteral("--run"), QStringLiteral("--screenshot"), png}, 600000);
   QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
   verifyScreenshot(png);
   // stdout carries the status line: "<engine>: ok · N inliers · T s · RE x° TE y m". The engine is
   // the default a user gets: auto (PARE-Net and FPFH) with the bundled model, else FPFH.
-  const QString expected = pare::kBundledModelIsDefault ? QStringLiteral("auto: ok") : QStringLiteral("fpfh: ok");
+  const QString expected =
+      pare::kBundledModelIsDefault ? QStringLiteral("auto: ok") : QStringLiteral("fpfh: ok");
   QVERIFY2(run.out.contains(expected, Qt::CaseInsensitive), qPrintable(describe(run)));
   const QRegularExpression errors(QStringLiteral("RE ([0-9.]+)\u00b0 TE ([0-9.]+) m"));
   const auto match = errors.match(run.out);
@@ -146,8 +146,8 @@ void TestWorkbenchApp::screenshotAfterRegistration() {
 
 void TestWorkbenchApp::missingInputFileFails() {
   const QString missing = dir_.filePath(QStringLiteral("no_such_cloud.ply"));
-  const QString target = QString::fromStdString(
-      (pare::test::resourcesDir() / "sample" / "ref.npy").string());
+  const QString target =
+      QString::fromStdString((pare::test::resourcesDir() / "sample" / "ref.npy").string());
   const QString png = dir_.filePath(QStringLiteral("missing.png"));
   const Run run = runWorkbench({missing, target, QStringLiteral("--screenshot"), png}, 60000);
   QVERIFY2(run.finished && run.exitCode == 2, qPrintable(describe(run)));
@@ -159,8 +159,8 @@ void TestWorkbenchApp::missingInputFileFails() {
 
 void TestWorkbenchApp::wrongArgumentCountFails() {
   const QString png = dir_.filePath(QStringLiteral("args.png"));
-  const Run run = runWorkbench({QStringLiteral("only_one.ply"), QStringLiteral("--screenshot"), png},
-                               60000);
+  const Run run =
+      runWorkbench({QStringLiteral("only_one.ply"), QStringLiteral("--screenshot"), png}, 60000);
   QVERIFY2(run.finished && run.exitCode == 2, qPrintable(describe(run)));
   QCOMPARE(lines(run.err).size(), 1);
   QVERIFY(!QFileInfo::exists(png));
@@ -168,21 +168,22 @@ void TestWorkbenchApp::wrongArgumentCountFails() {
 
 void TestWorkbenchApp::benchRenderPrintsFramesPerSecond() {
   // The figures are a benchmark (README); this only checks the mode runs and reports both.
-  const Run run = runWorkbench({QStringLiteral("--bench-render"), QStringLiteral("--bench-frames"),
-                                QStringLiteral("3")},
-                               120000);
+  const Run run = runWorkbench(
+      {QStringLiteral("--bench-render"), QStringLiteral("--bench-frames"), QStringLiteral("3")},
+      120000);
   QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
   const QRegularExpression full(QStringLiteral("full detail: +([0-9.]+) fps +\\((\\d+) points"));
-  const QRegularExpression lod(QStringLiteral("interacting \\(LOD \\d+\\): +([0-9.]+) fps +\\((\\d+) points"));
+  const QRegularExpression lod(
+      QStringLiteral("interacting \\(LOD \\d+\\): +([0-9.]+) fps +\\((\\d+) points"));
   const auto f = full.match(run.out);
   const auto l = lod.match(run.out);
   QVERIFY2(f.hasMatch() && l.hasMatch(), qPrintable(describe(run)));
   QVERIFY(f.captured(1).toDouble() > 0.0 && l.captured(1).toDouble() > 0.0);
   QCOMPARE(f.captured(2).toInt(), 15953 + 18977);  // the bundled pair, every point
   QVERIFY(l.captured(2).toInt() <= f.captured(2).toInt());
-  const Run bad = runWorkbench({QStringLiteral("--bench-render"), QStringLiteral("--bench-frames"),
-                                QStringLiteral("zero")},
-                               60000);
+  const Run bad = runWorkbench(
+      {QStringLiteral("--bench-render"), QStringLiteral("--bench-frames"), QStringLiteral("zero")},
+      60000);
   QVERIFY2(bad.finished && bad.exitCode == 2 && bad.err.contains(QStringLiteral("--bench-frames")),
            qPrintable(describe(bad)));
 }

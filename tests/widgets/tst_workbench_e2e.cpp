@@ -13,8 +13,6 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include "test_support.hpp"
-
 #include <QAbstractItemModel>
 #include <QAction>
 #include <QApplication>
@@ -32,6 +30,8 @@
 #include <cstring>
 #include <memory>
 #include <vector>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -146,15 +146,15 @@ void TestWorkbenchE2e::previewAndAcceptAHypothesis() {
       fpfh_.hypotheses[static_cast<std::size_t>(accepted_)].T_target_source;
   auto* table = child<QTableView>("hypothesisTable");
   // Find the row of the hypothesis in the (sorted) view and select it as a user would.
-  const QModelIndexList rows = table->model()->match(
-      table->model()->index(0, 0), Qt::UserRole + 1, accepted_, 1, Qt::MatchExactly);
+  const QModelIndexList rows = table->model()->match(table->model()->index(0, 0), Qt::UserRole + 1,
+                                                     accepted_, 1, Qt::MatchExactly);
   QCOMPARE(rows.size(), 1);
-  table->selectionModel()->select(rows.first(), QItemSelectionModel::ClearAndSelect |
-                                                    QItemSelectionModel::Rows);
+  table->selectionModel()->select(rows.first(),
+                                  QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
   auto& session = window_->session();
   QCOMPARE(session.previewHypothesis(), accepted_);
-  QVERIFY(identical(window_->cloudView().sourcePose(), T_h));              // previewed
-  QVERIFY(identical(session.alignment(), fpfh_.T_target_source));          // not yet accepted
+  QVERIFY(identical(window_->cloudView().sourcePose(), T_h));      // previewed
+  QVERIFY(identical(session.alignment(), fpfh_.T_target_source));  // not yet accepted
   QVERIFY(child<QLabel>("metric_pose")->text().contains(QStringLiteral("preview")));
   saveScreenshot(QStringLiteral("e2e_preview.png"));
   auto* accept = child<QPushButton>("acceptHypothesis");
@@ -201,8 +201,7 @@ void TestWorkbenchE2e::exportsEveryFormat() {
   pare::ui::exportSession(session, ExportKind::AlignedSourcePly, path("aligned.ply").toStdString());
   pare::ui::exportSession(session, ExportKind::MergedPlyDisplayColors,
                           path("merged.ply").toStdString());
-  pare::ui::exportSession(session, ExportKind::LogEntry, path("est.log").toStdString(),
-                          {0, 6, 60});
+  pare::ui::exportSession(session, ExportKind::LogEntry, path("est.log").toStdString(), {0, 6, 60});
   QVERIFY(identical(pare::io::readTransform(path("T.txt").toStdString()), fpfh_.T_target_source));
   QVERIFY(identical(pare::io::readTransform(path("T.json").toStdString()), fpfh_.T_target_source));
   QCOMPARE(pare::io::readPly(path("aligned.ply").toStdString()).size(), std::size_t{15953});
@@ -275,7 +274,9 @@ void TestWorkbenchE2e::parenetFillsItsLayers() {
   pare::ui::EngineSettings settings = session.engineSettings();
   const bool bundled = !pare::ui::parenetModelFile(settings).empty();
   if (!bundled) {
-    pare::ui::engineCatalogue().set(settings, "parenet", "weights", std::string("random"));  // the layers do not need a trained model
+    pare::ui::engineCatalogue().set(
+        settings, "parenet", "weights",
+        std::string("random"));  // the layers do not need a trained model
     qInfo("no bundled PARE-Net model: untrained weights, no pose check");
   }
   session.setEngineSettings(settings);

@@ -3,8 +3,6 @@
 
 #include <pare/widgets/palette.hpp>
 
-#include "test_support.hpp"
-
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -13,6 +11,8 @@
 #include <QTemporaryDir>
 
 #include <cstdlib>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -100,8 +100,8 @@ void TestWorkbenchScript::initTestCase() {
 QImage TestWorkbenchScript::screenshot(const QStringList& arguments, const QString& name,
                                        Run* out) {
   const QString png = dir_.filePath(name);
-  const Run run = runWorkbench(arguments + QStringList{QStringLiteral("--screenshot"), png},
-                               600000);
+  const Run run =
+      runWorkbench(arguments + QStringList{QStringLiteral("--screenshot"), png}, 600000);
   if (out != nullptr) {
     *out = run;
   }
@@ -119,9 +119,10 @@ QImage TestWorkbenchScript::screenshot(const QStringList& arguments, const QStri
 void TestWorkbenchScript::sideBySideScreenshotShowsGreenAndRedMatches() {
   Run run;
   // FPFH named: its matches on the bundled pair are the known mix of inliers and outliers.
-  const QImage image = screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run"),
-                                   QStringLiteral("--view"), QStringLiteral("side-by-side")},
-                                  QStringLiteral("side_by_side.png"), &run);
+  const QImage image =
+      screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run"),
+                  QStringLiteral("--view"), QStringLiteral("side-by-side")},
+                 QStringLiteral("side_by_side.png"), &run);
   QVERIFY2(!image.isNull(), qPrintable(describe(run)));
   QCOMPARE(image.size(), QSize(1280, 800));
   const int green = countNear(image, palette::kInlier);
@@ -136,8 +137,9 @@ void TestWorkbenchScript::sideBySideScreenshotShowsGreenAndRedMatches() {
 }
 
 void TestWorkbenchScript::overlayScreenshotShowsMatchLines() {
-  const QImage image = screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run")},
-                                  QStringLiteral("overlay.png"));
+  const QImage image =
+      screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run")},
+                 QStringLiteral("overlay.png"));
   QVERIFY(!image.isNull());
   // Under ground truth most FPFH matches are outliers: red lines dominate, some green remain.
   const int green = countNear(image, palette::kInlier);
@@ -149,9 +151,9 @@ void TestWorkbenchScript::overlayScreenshotShowsMatchLines() {
 
 void TestWorkbenchScript::engineFlagRunsIcp() {
   Run run;
-  const QImage image = screenshot({QStringLiteral("--engine"), QStringLiteral("icp"),
-                                   QStringLiteral("--run")},
-                                  QStringLiteral("icp.png"), &run);
+  const QImage image =
+      screenshot({QStringLiteral("--engine"), QStringLiteral("icp"), QStringLiteral("--run")},
+                 QStringLiteral("icp.png"), &run);
   QVERIFY2(!image.isNull(), qPrintable(describe(run)));
   QVERIFY2(run.out.startsWith(QStringLiteral("icp: ")), qPrintable(describe(run)));
   QVERIFY(run.out.contains(QStringLiteral("T_target_source:")));
@@ -169,10 +171,10 @@ void TestWorkbenchScript::badViewIsRejected() {
 }
 
 void TestWorkbenchScript::badEngineIsRejected() {
-  const Run run = runWorkbench({QStringLiteral("--engine"), QStringLiteral("magic"),
-                                QStringLiteral("--run"), QStringLiteral("--screenshot"),
-                                dir_.filePath(QStringLiteral("y.png"))},
-                               60000);
+  const Run run =
+      runWorkbench({QStringLiteral("--engine"), QStringLiteral("magic"), QStringLiteral("--run"),
+                    QStringLiteral("--screenshot"), dir_.filePath(QStringLiteral("y.png"))},
+                   60000);
   QVERIFY2(run.finished && run.exitCode == 2, qPrintable(describe(run)));
   QVERIFY2(run.err.contains(QStringLiteral("--engine")), qPrintable(describe(run)));
 }

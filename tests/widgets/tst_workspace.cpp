@@ -5,8 +5,6 @@
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/workspace.hpp>
 
-#include "test_support.hpp"
-
 #include <QApplication>
 #include <QDir>
 #include <QFile>
@@ -14,6 +12,8 @@
 #include <QUndoStack>
 
 #include <cstring>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -26,8 +26,8 @@ bool identical(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 /// Awkward doubles: no short decimal form, tiny and large magnitudes.
 Eigen::Isometry3d awkwardPose(int seed) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.rotate(Eigen::AngleAxisd(0.1 + seed / 3.0, Eigen::Vector3d(1.0 / 3.0, std::sqrt(2.0), M_PI)
-                                                   .normalized()));
+  T.rotate(Eigen::AngleAxisd(0.1 + seed / 3.0,
+                             Eigen::Vector3d(1.0 / 3.0, std::sqrt(2.0), M_PI).normalized()));
   T.pretranslate(Eigen::Vector3d(1e-17 * seed, 12345.678901234567 / (seed + 1), -1.0 / 7.0));
   return T;
 }
@@ -88,8 +88,8 @@ private Q_SLOTS:
 
 void TestWorkspace::jsonRoundTripIsExact() {
   const Workspace original = sampleWorkspace();
-  const Workspace back = pare::ui::workspaceFromJson(pare::ui::workspaceToJson(original),
-                                                     QStringLiteral("test"));
+  const Workspace back =
+      pare::ui::workspaceFromJson(pare::ui::workspaceToJson(original), QStringLiteral("test"));
   QCOMPARE(back.sourcePath, original.sourcePath);
   QCOMPARE(back.targetPath, original.targetPath);
   QCOMPARE(back.groundTruthPath, original.groundTruthPath);
@@ -105,7 +105,8 @@ void TestWorkspace::jsonRoundTripIsExact() {
   QVERIFY(back.engineSettings == original.engineSettings);
   const pare::FpfhRansacConfig fpfh = pare::ui::fpfhConfig(back.engineSettings);
   const pare::IcpConfig icp = pare::ui::icpConfig(back.engineSettings);
-  const pare::ParenetEngineConfig parenet = pare::parenetEngineConfig(back.engineSettings.of("parenet"));
+  const pare::ParenetEngineConfig parenet =
+      pare::parenetEngineConfig(back.engineSettings.of("parenet"));
   QCOMPARE(fpfh.voxelSize, 0.0375);
   QCOMPARE(fpfh.adaptVoxel, false);
   QCOMPARE(icp.adaptVoxel, true);
@@ -115,15 +116,18 @@ void TestWorkspace::jsonRoundTripIsExact() {
   QCOMPARE(fpfh.maxIterations, pare::FpfhRansacConfig{}.maxIterations);
   QCOMPARE(icp.method, pare::IcpMethod::Gicp);
   QCOMPARE(icp.maxCorrespondenceDistance, 0.123456789);
-  QCOMPARE(pare::ui::parenetModelFile(back.engineSettings), std::filesystem::path("/models/run 7/best.pt"));
-  QCOMPARE(pare::optionText(c.value(back.engineSettings, "parenet", "config")), std::string("3dmatch-5cm"));
+  QCOMPARE(pare::ui::parenetModelFile(back.engineSettings),
+           std::filesystem::path("/models/run 7/best.pt"));
+  QCOMPARE(pare::optionText(c.value(back.engineSettings, "parenet", "config")),
+           std::string("3dmatch-5cm"));
   QCOMPARE(parenet.referenceKnnOrder, true);
   QCOMPARE(parenet.numThreads, 3);
   QCOMPARE(parenet.verifyWithIcp, false);
   QCOMPARE(parenet.verifyCandidates, 40);
   QCOMPARE(parenet.gridPlacements, 5);
   QCOMPARE(parenet.voxelizeInput, pare::ParenetEngineConfig{}.voxelizeInput);
-  QCOMPARE(pare::optionInt(c.value(back.engineSettings, "auto", "grid_placements")), std::int64_t{2});
+  QCOMPARE(pare::optionInt(c.value(back.engineSettings, "auto", "grid_placements")),
+           std::int64_t{2});
   QVERIFY(back.viewConfig == original.viewConfig);
 }
 
@@ -142,22 +146,23 @@ void TestWorkspace::missingSettingsKeepDefaults() {
 void TestWorkspace::invalidJsonIsRejected() {
   QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
                            pare::ui::workspaceFromJson("{not json", QStringLiteral("x")));
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           pare::ui::workspaceFromJson(R"({"format": "other", "version": 1})",
-                                                       QStringLiteral("x")));
-  QVERIFY_THROWS_EXCEPTION(pare::InvalidInput,
-                           pare::ui::workspaceFromJson(
-                               R"({"format": "pare-workbench-workspace", "version": 99})",
-                               QStringLiteral("x")));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::InvalidInput,
+      pare::ui::workspaceFromJson(R"({"format": "other", "version": 1})", QStringLiteral("x")));
+  QVERIFY_THROWS_EXCEPTION(
+      pare::InvalidInput,
+      pare::ui::workspaceFromJson(R"({"format": "pare-workbench-workspace", "version": 99})",
+                                  QStringLiteral("x")));
   // An engine option of the wrong type or out of range names the file and the option; an
   // option this version does not know (a newer file's) is skipped; a seed written as text (as
   // older versions did) is read.
   const auto engineJson = [](const char* engine) {
-    return QByteArray(R"({"format": "pare-workbench-workspace", "version": 1, "engine": )") + engine + "}";
+    return QByteArray(R"({"format": "pare-workbench-workspace", "version": 1, "engine": )") +
+           engine + "}";
   };
   for (const char* bad : {R"({"fpfh": {"voxel_size": "five"}})", R"({"fpfh": {"voxel_size": -1}})",
-                          R"({"icp": {"method": "magic"}})", R"({"parenet": {"grid_placements": 2.5}})",
-                          R"({"name": "nope"})"}) {
+                          R"({"icp": {"method": "magic"}})",
+                          R"({"parenet": {"grid_placements": 2.5}})", R"({"name": "nope"})"}) {
     try {
       (void)pare::ui::workspaceFromJson(engineJson(bad), QStringLiteral("w.json"));
       QFAIL(bad);
@@ -167,7 +172,8 @@ void TestWorkspace::invalidJsonIsRejected() {
     }
   }
   const Workspace w = pare::ui::workspaceFromJson(
-      engineJson(R"({"fpfh": {"seed": "77", "future_option": 3}, "future_engine": {"x": 1}})"), QStringLiteral("w"));
+      engineJson(R"({"fpfh": {"seed": "77", "future_option": 3}, "future_engine": {"x": 1}})"),
+      QStringLiteral("w"));
   QCOMPARE(pare::ui::fpfhConfig(w.engineSettings).seed, std::uint64_t{77});
 }
 

@@ -4,7 +4,6 @@
 #include <pare/point_cloud.hpp>
 
 #include <Eigen/Geometry>
-
 #include <vtkActor.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPolyData.h>

@@ -1,9 +1,5 @@
 #include <pare/widgets/cloud_view.hpp>
 
-#include "cloud_actor.hpp"
-#include "scene/line_layer.hpp"
-#include "vtk_scene.hpp"
-
 #include <vtkCamera.h>
 #include <vtkMapper.h>
 #include <vtkMatrix4x4.h>
@@ -11,6 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include "cloud_actor.hpp"
+#include "scene/line_layer.hpp"
+#include "vtk_scene.hpp"
 
 namespace pare::ui {
 

@@ -53,7 +53,8 @@ std::shared_ptr<const ParenetModel> loadCachedParenetModel(const std::filesystem
 }
 
 const Catalogue& engineCatalogue() {
-  static const Catalogue catalogue = pare::engineCatalogue({sourceResources(), loadCachedParenetModel});
+  static const Catalogue catalogue =
+      pare::engineCatalogue({sourceResources(), loadCachedParenetModel});
   return catalogue;
 }
 
@@ -71,7 +72,9 @@ std::filesystem::path parenetModelFile(const EngineSettings& settings) {
   return pare::parenetModelFile(settings.of("parenet"), sourceResources());
 }
 
-FpfhRansacConfig fpfhConfig(const EngineSettings& settings) { return pare::fpfhConfig(settings.of("fpfh")); }
+FpfhRansacConfig fpfhConfig(const EngineSettings& settings) {
+  return pare::fpfhConfig(settings.of("fpfh"));
+}
 IcpConfig icpConfig(const EngineSettings& settings) { return pare::icpConfig(settings.of("icp")); }
 
 }  // namespace pare::ui

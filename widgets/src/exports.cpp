@@ -1,11 +1,10 @@
-#include <pare/widgets/exports.hpp>
-
+#include <pare/error.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
-#include <pare/error.hpp>
 #include <pare/io/result_json.hpp>
 #include <pare/io/transform_io.hpp>
+#include <pare/widgets/exports.hpp>
 #include <pare/widgets/palette.hpp>
 #include <pare/widgets/session.hpp>
 

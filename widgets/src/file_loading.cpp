@@ -42,8 +42,10 @@ std::shared_ptr<const PointCloud> loadCloudFile(const QString& path) {
   if (!cloud.origin.isZero(0.0)) {
     char text[300];
     std::snprintf(text, sizeof text,
-                  "coordinates beyond %.0f km (georeferenced, near (%.0f, %.0f, %.0f) m): the workbench does not "
-                  "handle them yet; use `pare register`, which keeps them exact, or shift the cloud near the origin",
+                  "coordinates beyond %.0f km (georeferenced, near (%.0f, %.0f, %.0f) m): the "
+                  "workbench does not "
+                  "handle them yet; use `pare register`, which keeps them exact, or shift the "
+                  "cloud near the origin",
                   kLargeCoordinate / 1000.0, cloud.origin.x(), cloud.origin.y(), cloud.origin.z());
     throw IoError(file, text);
   }

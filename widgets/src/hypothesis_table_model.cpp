@@ -1,6 +1,5 @@
-#include <pare/widgets/hypothesis_table_model.hpp>
-
 #include <pare/eval/metrics.hpp>
+#include <pare/widgets/hypothesis_table_model.hpp>
 #include <pare/widgets/session.hpp>
 
 #include <QFont>
@@ -47,9 +46,9 @@ void HypothesisTableModel::reset() {
   if (const auto& T_gt = session_.groundTruth(); T_gt && n > 0) {
     errors_.reserve(n);
     for (const Hypothesis& h : result->hypotheses) {
-      errors_.push_back({eval::rotationErrorDeg(T_gt->rotation(), h.T_target_source.rotation()),
-                         eval::translationError(T_gt->translation(),
-                                                h.T_target_source.translation())});
+      errors_.push_back(
+          {eval::rotationErrorDeg(T_gt->rotation(), h.T_target_source.rotation()),
+           eval::translationError(T_gt->translation(), h.T_target_source.translation())});
     }
   }
   accepted_ = session_.state().acceptedHypothesis;

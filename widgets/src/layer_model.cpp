@@ -1,5 +1,4 @@
 #include <pare/widgets/layer_model.hpp>
-
 #include <pare/widgets/model/match_analysis.hpp>
 #include <pare/widgets/palette.hpp>
 #include <pare/widgets/session.hpp>
@@ -38,9 +37,9 @@ QColor swatch(LayerId id) {
 
 LayerModel::LayerModel(Session& session, QObject* parent)
     : QAbstractListModel(parent), session_(session) {
-  for (auto signal : {&Session::cloudsChanged, &Session::resultChanged, &Session::alignmentChanged,
-                      &Session::previewChanged, &Session::groundTruthChanged,
-                      &Session::viewConfigChanged}) {
+  for (auto signal :
+       {&Session::cloudsChanged, &Session::resultChanged, &Session::alignmentChanged,
+        &Session::previewChanged, &Session::groundTruthChanged, &Session::viewConfigChanged}) {
     connect(&session, signal, this, &LayerModel::refresh);
   }
   refresh();
@@ -181,8 +180,9 @@ QString LayerModel::legend(LayerId id) const {
                                       : QStringLiteral("the current estimate"))
           .arg(radius, 0, 'f', 3);
     case LayerId::HypothesisInliers:
-      return QStringLiteral("cyan: inliers of hypothesis #%1 (r = %2 m), magenta: the matches "
-                            "it came from")
+      return QStringLiteral(
+                 "cyan: inliers of hypothesis #%1 (r = %2 m), magenta: the matches "
+                 "it came from")
           .arg(session_.focusHypothesis())
           .arg(radius, 0, 'f', 3);
   }

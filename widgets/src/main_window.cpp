@@ -1,12 +1,28 @@
-#include <pare/widgets/main_window.hpp>
-
 #include <pare/error.hpp>
 #include <pare/eval/pair_list.hpp>
 #include <pare/widgets/cloud_view.hpp>
+#include <pare/widgets/main_window.hpp>
 #include <pare/widgets/registration_controller.hpp>
 #include <pare/widgets/scene_binder.hpp>
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/workspace.hpp>
+
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QMenu>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QStatusBar>
+#include <QUrl>
+
+#include <algorithm>
+#include <exception>
+#include <filesystem>
+#include <utility>
 
 #include "actions/workbench_menus.hpp"
 #include "file_loading.hpp"
@@ -14,23 +30,6 @@
 #include "panels/workbench_docks.hpp"
 #include "status_panel.hpp"
 #include "status_text.hpp"
-
-#include <QCloseEvent>
-#include <QDragEnterEvent>
-#include <QDropEvent>
-#include <QMenu>
-#include <QMimeData>
-#include <QUrl>
-#include <QDockWidget>
-#include <QElapsedTimer>
-#include <QFileInfo>
-#include <QMessageBox>
-#include <QStatusBar>
-
-#include <algorithm>
-#include <exception>
-#include <filesystem>
-#include <utility>
 
 namespace pare::ui {
 
@@ -60,9 +59,10 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* dataDock = docks.dataDock;
   connect(docks.data, &detail::DataPanel::checked, this, [this, dataDock](const QStringList& w) {
     if (!w.isEmpty()) {
-      state_->status->setResult(QStringLiteral("\u26a0 %1%2").arg(
-          w.first(), w.size() > 1 ? QStringLiteral(" (+%1 more in Data)").arg(w.size() - 1)
-                                  : QString()));
+      state_->status->setResult(
+          QStringLiteral("\u26a0 %1%2")
+              .arg(w.first(), w.size() > 1 ? QStringLiteral(" (+%1 more in Data)").arg(w.size() - 1)
+                                           : QString()));
       dataDock->raise();
     }
   });
@@ -90,7 +90,8 @@ MainWindow::MainWindow(QWidget* parent)
 MainWindow::~MainWindow() { state_->controller->shutdown(); }
 
 void MainWindow::replaceClouds(std::shared_ptr<const PointCloud> source, const QString& sourcePath,
-                               std::shared_ptr<const PointCloud> target, const QString& targetPath) {
+                               std::shared_ptr<const PointCloud> target,
+                               const QString& targetPath) {
   abandonJob();  // a running job would be about the old pair
   state_->lastResult.reset();
   if (source) {
@@ -168,10 +169,11 @@ bool MainWindow::openPair(const io::PairEntry& pair) {
     auto src = detail::loadCloudFile(source);
     auto tgt = detail::loadCloudFile(target);
     replaceClouds(std::move(src), source, std::move(tgt), target);
-    session_->setGroundTruth(pair.hasGroundTruth ? std::optional(pair.T_target_source) : std::nullopt,
-                             pair.hasGroundTruth ? QStringLiteral("%1 (pair %2)")
-                                                       .arg(source, QString::fromStdString(pair.name()))
-                                                 : QString());
+    session_->setGroundTruth(
+        pair.hasGroundTruth ? std::optional(pair.T_target_source) : std::nullopt,
+        pair.hasGroundTruth
+            ? QStringLiteral("%1 (pair %2)").arg(source, QString::fromStdString(pair.name()))
+            : QString());
   });
 }
 
@@ -191,7 +193,8 @@ bool MainWindow::openFile(const QString& path, FileRole role) {
 
 bool MainWindow::openDroppedFiles(const QStringList& paths) {
   if (paths.isEmpty() || paths.size() > 3) {
-    state_->status->setResult(QStringLiteral("Drop one to three files (source, target, ground truth)."));
+    state_->status->setResult(
+        QStringLiteral("Drop one to three files (source, target, ground truth)."));
     return false;
   }
   if (paths.size() == 1 && paths.first().endsWith(QStringLiteral(".json"), Qt::CaseInsensitive)) {
@@ -219,9 +222,8 @@ bool MainWindow::openDroppedFiles(const QStringList& paths) {
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
   const QList<QUrl> urls = event->mimeData()->urls();
-  const bool local = !urls.isEmpty() && std::all_of(urls.begin(), urls.end(), [](const QUrl& u) {
-    return u.isLocalFile();
-  });
+  const bool local = !urls.isEmpty() && std::all_of(urls.begin(), urls.end(),
+                                                    [](const QUrl& u) { return u.isLocalFile(); });
   if (local) {
     event->acceptProposedAction();
   }
@@ -277,7 +279,8 @@ bool MainWindow::runRegistration(const QString& engineName) {
     state_->status->setResult(QStringLiteral("A registration is already running."));
     return false;
   }
-  const std::string name = pare::ui::engineName(engineName.toStdString(), session_->engineSettings());
+  const std::string name =
+      pare::ui::engineName(engineName.toStdString(), session_->engineSettings());
   if (name == "parenet" && state_->data->check().parenetWouldExhaustMemory()) {
     reportError(QStringLiteral("PARE-Net"),
                 QStringLiteral("PARE-Net not started: predicted peak memory %1 GiB exceeds this "
@@ -307,9 +310,7 @@ void MainWindow::cancelRegistration() {
   state_->status->showCancelling();
 }
 
-bool MainWindow::isRegistrationRunning() const noexcept {
-  return state_->controller->isRunning();
-}
+bool MainWindow::isRegistrationRunning() const noexcept { return state_->controller->isRunning(); }
 
 const std::optional<RegistrationResult>& MainWindow::lastResult() const noexcept {
   return state_->lastResult;
@@ -332,10 +333,9 @@ void MainWindow::onFinished(const pare::RegistrationResult& result) {
   } else {
     session_->clearPartialResult();
   }
-  state_->status->setResult(
-      detail::resultText(result, seconds, session_->groundTruth()) +
-      QStringLiteral("  \u00b7  confidence %1")
-          .arg(QString::fromStdString(session_->confidence().summary)));
+  state_->status->setResult(detail::resultText(result, seconds, session_->groundTruth()) +
+                            QStringLiteral("  \u00b7  confidence %1")
+                                .arg(QString::fromStdString(session_->confidence().summary)));
   Q_EMIT busyChanged(false);
   Q_EMIT registrationEnded(true, QString::fromLatin1(toString(result.status)));
 }

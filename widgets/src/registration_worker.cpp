@@ -1,6 +1,5 @@
-#include <pare/widgets/registration_worker.hpp>
-
 #include <pare/error.hpp>
+#include <pare/widgets/registration_worker.hpp>
 
 #include <algorithm>
 #include <cmath>

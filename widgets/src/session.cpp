@@ -45,7 +45,7 @@ struct Session::Data {
   QString groundTruthPath;
   std::optional<Eigen::Isometry3d> T_gt;
   AlignmentState state;
-  AlignmentState base;  ///< the state before the first command
+  AlignmentState base;                                ///< the state before the first command
   std::shared_ptr<const RegistrationResult> partial;  ///< of the running job, shown over state
   int preview = -1;
   std::vector<eval::PoseCluster> clusters;
@@ -166,7 +166,7 @@ void Session::applyState(const AlignmentState& state) {
   const bool hadPreview = d_->preview >= 0;
   d_->state = state;
   d_->partial.reset();  // the job's partial result gives way to any real state
-  d_->preview = -1;  // a change of the alignment ends any preview: the view shows the result
+  d_->preview = -1;     // a change of the alignment ends any preview: the view shows the result
   if (newResult) {
     recomputeClusters();
     Q_EMIT resultChanged();
@@ -251,8 +251,12 @@ int Session::focusHypothesis() const noexcept {
   return current != nullptr ? current->winningHypothesis : -1;
 }
 
-const std::vector<eval::PoseCluster>& Session::poseClusters() const noexcept { return d_->clusters; }
-const std::optional<eval::PoseAmbiguity>& Session::ambiguity() const noexcept { return d_->ambiguity; }
+const std::vector<eval::PoseCluster>& Session::poseClusters() const noexcept {
+  return d_->clusters;
+}
+const std::optional<eval::PoseAmbiguity>& Session::ambiguity() const noexcept {
+  return d_->ambiguity;
+}
 const eval::PoseClusterConfig& Session::clusterConfig() const noexcept { return d_->clusterConfig; }
 
 int Session::runnerUpHypothesis() const {
@@ -262,7 +266,8 @@ int Session::runnerUpHypothesis() const {
 
 eval::Confidence Session::confidence() const {
   const RegistrationResult* current = result();
-  return current != nullptr ? eval::estimateConfidence(*current, d_->ambiguity) : eval::Confidence{};
+  return current != nullptr ? eval::estimateConfidence(*current, d_->ambiguity)
+                            : eval::Confidence{};
 }
 
 const ViewConfig& Session::viewConfig() const noexcept { return d_->viewConfig; }

@@ -22,8 +22,8 @@ QString cloudText(const char* role, std::size_t count, const QString& name) {
 
 }  // namespace
 
-QString pointCountText(std::size_t sourceCount, const QString& sourceName,
-                       std::size_t targetCount, const QString& targetName, bool hasGroundTruth) {
+QString pointCountText(std::size_t sourceCount, const QString& sourceName, std::size_t targetCount,
+                       const QString& targetName, bool hasGroundTruth) {
   QStringList parts;
   parts << cloudText("source", sourceCount, sourceName)
         << cloudText("target", targetCount, targetName);
@@ -36,8 +36,8 @@ QString pointCountText(std::size_t sourceCount, const QString& sourceName,
 QString resultText(const RegistrationResult& result, double wallSeconds,
                    const std::optional<Eigen::Isometry3d>& T_gt) {
   QStringList parts;
-  parts << QStringLiteral("%1: %2")
-               .arg(QString::fromStdString(result.engine), QLatin1String(toString(result.status)));
+  parts << QStringLiteral("%1: %2").arg(QString::fromStdString(result.engine),
+                                        QLatin1String(toString(result.status)));
   parts << QStringLiteral("%1 inliers").arg(static_cast<qulonglong>(result.numInliers));
   parts << QStringLiteral("%1 s").arg(wallSeconds, 0, 'f', 2);
   if (T_gt && result.status != RegistrationStatus::Cancelled) {

@@ -1,14 +1,11 @@
 #include <pare/widgets/vtk_view.hpp>
 
-#include "camera_control.hpp"
-#include "vtk_scene.hpp"
-
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
-#include <QTimer>
 #include <QSurfaceFormat>
+#include <QTimer>
 #include <QWheelEvent>
 
 #include <vtkCommand.h>
@@ -17,13 +14,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "camera_control.hpp"
+#include "vtk_scene.hpp"
+
 namespace pare::ui {
 
 namespace {
 
 constexpr double kWheelZoomPerStep = 1.1;   // one wheel notch (120 units) dollies by 10 %
 constexpr double kDragZoomPerPixel = 1.01;  // right drag: 1 % per pixel
-constexpr int kClickSlopPixels = 4;            // a press and release closer than this is a click
+constexpr int kClickSlopPixels = 4;         // a press and release closer than this is a click
 constexpr double kBackground[3] = {30.0 / 255.0, 30.0 / 255.0, 36.0 / 255.0};
 
 /// Answers VTK's "make current" and "is current" questions with the widget's context, so VTK
@@ -78,7 +78,8 @@ VtkView::VtkView(QWidget* parent)
   scene.renderer->SetBackgroundAlpha(1.0);  // VTK clears to alpha 0 by default
   scene.window->AddRenderer(scene.renderer);
   auto* observer = &scene.observers->observer;
-  scene.window->AddObserver(vtkCommand::WindowMakeCurrentEvent, observer, &ContextObserver::onEvent);
+  scene.window->AddObserver(vtkCommand::WindowMakeCurrentEvent, observer,
+                            &ContextObserver::onEvent);
   scene.window->AddObserver(vtkCommand::WindowIsCurrentEvent, observer, &ContextObserver::onEvent);
   detail::resetCamera(*scene.renderer, aspectRatio());
 }

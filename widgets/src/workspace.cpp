@@ -1,11 +1,8 @@
-#include <pare/widgets/workspace.hpp>
-
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/engine_settings.hpp>
-
-#include "file_loading.hpp"
+#include <pare/widgets/workspace.hpp>
 
 #include <QDir>
 #include <QFile>
@@ -18,6 +15,8 @@
 #include <string>
 #include <type_traits>
 #include <variant>
+
+#include "file_loading.hpp"
 
 namespace pare::ui {
 
@@ -135,7 +134,10 @@ OptionValue optionFromJson(const OptionSpec& spec, const QJsonValue& value) {
       if (value.isString()) return value.toString().toStdString();
       break;
   }
-  throw InvalidInput(std::string("must be ") + (spec.type == OptionType::Bool ? "true or false" : spec.type == OptionType::Int || spec.type == OptionType::Double ? "a number" : "text"));
+  throw InvalidInput(std::string("must be ") +
+                     (spec.type == OptionType::Bool ? "true or false"
+                      : spec.type == OptionType::Int || spec.type == OptionType::Double ? "a number"
+                                                                                        : "text"));
 }
 
 /// Options of engines or keys this version does not know are skipped (a newer file); a value of
@@ -145,7 +147,8 @@ EngineSettings engineFromJson(const QJsonObject& object, const QString& what) {
   EngineSettings settings;
   settings.engine = object[QStringLiteral("name")].toString().toStdString();
   if (!settings.engine.empty() && catalogue.find(settings.engine) == nullptr) {
-    throw InvalidInput(what.toStdString() + ": engine.name: unknown engine '" + settings.engine + "'");
+    throw InvalidInput(what.toStdString() + ": engine.name: unknown engine '" + settings.engine +
+                       "'");
   }
   for (const EngineSpec& engine : catalogue.engines()) {
     const QJsonObject options = object[QString::fromStdString(engine.name)].toObject();
@@ -155,7 +158,8 @@ EngineSettings engineFromJson(const QJsonObject& object, const QString& what) {
       try {
         catalogue.set(settings, engine.name, spec.key, optionFromJson(spec, value));
       } catch (const InvalidInput& error) {
-        throw InvalidInput(what.toStdString() + ": engine." + engine.name + "." + spec.key + ": " + error.what());
+        throw InvalidInput(what.toStdString() + ": engine." + engine.name + "." + spec.key + ": " +
+                           error.what());
       }
     }
   }
@@ -179,8 +183,7 @@ ViewConfig viewFromJson(const QJsonObject& object) {
   ViewConfig config;
   Reader reader{object};
   bindView(reader, config);
-  viewModeFromString(object[QStringLiteral("mode")].toString().toLatin1().constData(),
-                     config.mode);
+  viewModeFromString(object[QStringLiteral("mode")].toString().toLatin1().constData(), config.mode);
   colorModeFromString(object[QStringLiteral("color_mode")].toString().toLatin1().constData(),
                       config.colorMode);
   const QJsonArray layers = object[QStringLiteral("layers_visible")].toArray();

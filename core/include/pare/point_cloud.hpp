@@ -21,7 +21,7 @@ inline constexpr double kLargeCoordinate = 1e4;
 ///        point (checked by consistencyProblem()).
 /// @note Plain value type; copying copies the data. Not synchronised.
 struct PointCloud {
-  std::vector<Eigen::Vector3f> points;   ///< [m] xyz, relative to origin
+  std::vector<Eigen::Vector3f> points;  ///< [m] xyz, relative to origin
   /// [m] The file's coordinates are points + origin (in double). Zero unless a reader found
   /// coordinates beyond kLargeCoordinate (originFor()); writers add it back. Engines work on
   /// points alone: transforms between clouds with origins go through toFileFrame().

@@ -30,7 +30,11 @@ public:
 private:
   ProgressScope(std::shared_ptr<const ProgressFn> fn, float begin, float end,
                 std::shared_ptr<bool> cancelled, std::shared_ptr<float> last)
-      : fn_(std::move(fn)), begin_(begin), end_(end), cancelled_(std::move(cancelled)), last_(std::move(last)) {}
+      : fn_(std::move(fn)),
+        begin_(begin),
+        end_(end),
+        cancelled_(std::move(cancelled)),
+        last_(std::move(last)) {}
   std::shared_ptr<const ProgressFn> fn_;
   float begin_;
   float end_;

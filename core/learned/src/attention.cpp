@@ -30,7 +30,8 @@ torch::Tensor RelativeEmbedding::contract(const torch::Tensor& queries) const {
   if (chunk >= m) return torch::bmm(queries, fetch(0, m));
   std::vector<torch::Tensor> parts;  // autograd path
   torch::Tensor out;                 // inference path: written block by block, no concatenation
-  if (!torch::GradMode::is_enabled()) out = torch::empty({m, queries.size(1), cols()}, queries.options());
+  if (!torch::GradMode::is_enabled())
+    out = torch::empty({m, queries.size(1), cols()}, queries.options());
   for (int64_t n0 = 0; n0 < m; n0 += chunk) {
     const int64_t n1 = std::min(m, n0 + chunk);
     const torch::Tensor blockT = fetch(n0, n1);
@@ -48,14 +49,15 @@ torch::Tensor MultiHeadAttentionImpl::positionalScores(const torch::Tensor& x,
                                                        const RelativeEmbedding& embedding) {
   const int64_t m = x.size(0);
   const int64_t c = dim_ / numHeads_;
-  TORCH_CHECK(embedding.rows() == m, "attention: embedding has ", embedding.rows(), " rows for ", m, " queries");
+  TORCH_CHECK(embedding.rows() == m, "attention: embedding has ", embedding.rows(), " rows for ", m,
+              " queries");
   const torch::Tensor q1 = projQ1->forward(x).view({m, numHeads_, c}).transpose(0, 1);  // [H,M,c]
   const torch::Tensor wp = projP->weight.view({numHeads_, c, dim_});                    // [H,c,d]
   const torch::Tensor bp = projP->bias.view({numHeads_, c, 1});                         // [H,c,1]
   // Folded query: folded[n, h, :] = W_p,h^T q1_h[n]; constant term q1_h[n] . b_p,h.
   const torch::Tensor folded = torch::bmm(q1, wp).transpose(0, 1).contiguous();  // [M,H,d]
   const torch::Tensor constant = torch::bmm(q1, bp).transpose(0, 1);             // [M,H,1]
-  return embedding.contract(folded).add_(constant).transpose(0, 1);            // [H, M, N]
+  return embedding.contract(folded).add_(constant).transpose(0, 1);              // [H, M, N]
 }
 
 torch::Tensor MultiHeadAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& memory,
@@ -64,10 +66,12 @@ torch::Tensor MultiHeadAttentionImpl::forward(const torch::Tensor& x, const torc
   const int64_t m = x.size(0);
   const int64_t n = memory.size(0);
   const int64_t c = dim_ / numHeads_;
-  const torch::Tensor q = projQ->forward(x).view({m, numHeads_, c}).transpose(0, 1);       // [H,M,c]
-  const torch::Tensor k = projK->forward(memory).view({n, numHeads_, c}).transpose(0, 1);  // [H,N,c]
-  const torch::Tensor v = projV->forward(memory).view({n, numHeads_, c}).transpose(0, 1);  // [H,N,c]
-  torch::Tensor scores = torch::bmm(q, k.transpose(1, 2));                                  // [H,M,N]
+  const torch::Tensor q = projQ->forward(x).view({m, numHeads_, c}).transpose(0, 1);  // [H,M,c]
+  const torch::Tensor k =
+      projK->forward(memory).view({n, numHeads_, c}).transpose(0, 1);  // [H,N,c]
+  const torch::Tensor v =
+      projV->forward(memory).view({n, numHeads_, c}).transpose(0, 1);  // [H,N,c]
+  torch::Tensor scores = torch::bmm(q, k.transpose(1, 2));             // [H,M,N]
   if (relative_) {
     TORCH_CHECK(embedding != nullptr, "attention: relative layer needs the geometric embedding");
     scores.add_(positionalScores(x, *embedding));
@@ -85,8 +89,10 @@ AttentionLayerImpl::AttentionLayerImpl(int64_t dim, int64_t numHeads, bool relat
 }
 
 torch::Tensor AttentionLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& memory,
-                                          const RelativeEmbedding* embedding, torch::Tensor* weightsOut) {
-  const torch::Tensor hidden = linear->forward(attention->forward(x, memory, embedding, weightsOut));
+                                          const RelativeEmbedding* embedding,
+                                          torch::Tensor* weightsOut) {
+  const torch::Tensor hidden =
+      linear->forward(attention->forward(x, memory, embedding, weightsOut));
   return norm->forward(hidden + x);
 }
 
@@ -108,13 +114,16 @@ TransformerLayerImpl::TransformerLayerImpl(int64_t dim, int64_t numHeads, bool r
 }
 
 torch::Tensor TransformerLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& memory,
-                                            const RelativeEmbedding* embedding, torch::Tensor* weightsOut) {
+                                            const RelativeEmbedding* embedding,
+                                            torch::Tensor* weightsOut) {
   return output->forward(attention->forward(x, memory, embedding, weightsOut));
 }
 
 torch::Tensor TransformerLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& memory,
-                                            const torch::Tensor& embedding, torch::Tensor* weightsOut) {
-  if (!embedding.defined()) return forward(x, memory, static_cast<const RelativeEmbedding*>(nullptr), weightsOut);
+                                            const torch::Tensor& embedding,
+                                            torch::Tensor* weightsOut) {
+  if (!embedding.defined())
+    return forward(x, memory, static_cast<const RelativeEmbedding*>(nullptr), weightsOut);
   const MaterialisedEmbedding full(embedding);
   return forward(x, memory, &full, weightsOut);
 }

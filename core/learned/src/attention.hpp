@@ -16,7 +16,7 @@ namespace pare::learned {
 /// Source of the rows of a relative (geometric) embedding R [M, N, d] for RPE attention. Lets
 /// the embedding be evaluated block by block instead of materialising M * N * d floats.
 class RelativeEmbedding {
- public:
+public:
   virtual ~RelativeEmbedding() = default;
   [[nodiscard]] virtual int64_t rows() const = 0;       ///< M
   [[nodiscard]] virtual int64_t cols() const = 0;       ///< N
@@ -30,7 +30,7 @@ class RelativeEmbedding {
 
 /// A relative embedding held as one tensor [M, N, d] (autograd-capable).
 class MaterialisedEmbedding final : public RelativeEmbedding {
- public:
+public:
   explicit MaterialisedEmbedding(torch::Tensor full) : full_(std::move(full)) {}
   [[nodiscard]] int64_t rows() const override { return full_.size(0); }
   [[nodiscard]] int64_t cols() const override { return full_.size(1); }
@@ -39,7 +39,7 @@ class MaterialisedEmbedding final : public RelativeEmbedding {
     return full_.slice(0, begin, end);
   }
 
- private:
+private:
   torch::Tensor full_;
 };
 
@@ -48,7 +48,7 @@ class MaterialisedEmbedding final : public RelativeEmbedding {
 /// The positional projection is folded exactly (spec §4.2 "optional exact speed-up"):
 /// q1_h . (W_p,h r + b_p,h) = (W_p,h^T q1_h) . r + q1_h . b_p,h, so p [M, M, d] is never formed.
 class MultiHeadAttentionImpl : public torch::nn::Module {
- public:
+public:
   MultiHeadAttentionImpl(int64_t dim, int64_t numHeads, bool relative);
 
   /// @param x queries [M, d]; @param memory keys/values [N, d] (x itself for self attention)
@@ -60,7 +60,7 @@ class MultiHeadAttentionImpl : public torch::nn::Module {
 
   torch::nn::Linear projQ{nullptr}, projQ1{nullptr}, projK{nullptr}, projV{nullptr}, projP{nullptr};
 
- private:
+private:
   /// (q1 . p) scores [H, M, N] via the folded projection.
   torch::Tensor positionalScores(const torch::Tensor& x, const RelativeEmbedding& embedding);
 
@@ -72,7 +72,7 @@ TORCH_MODULE(MultiHeadAttention);
 
 /// Attention + output linear + residual + LayerNorm (post-norm).
 class AttentionLayerImpl : public torch::nn::Module {
- public:
+public:
   AttentionLayerImpl(int64_t dim, int64_t numHeads, bool relative);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& memory,
                         const RelativeEmbedding* embedding, torch::Tensor* weightsOut = nullptr);
@@ -85,7 +85,7 @@ TORCH_MODULE(AttentionLayer);
 
 /// Feed-forward block: LayerNorm(x + squeeze(ReLU(expand(x)))), expand d -> 2d.
 class AttentionOutputImpl : public torch::nn::Module {
- public:
+public:
   explicit AttentionOutputImpl(int64_t dim);
   torch::Tensor forward(const torch::Tensor& x);
 
@@ -97,21 +97,22 @@ TORCH_MODULE(AttentionOutput);
 
 /// One transformer layer: `relative` = RPE self-attention layer (§4.2), else vanilla (§4.3).
 class TransformerLayerImpl : public torch::nn::Module {
- public:
+public:
   TransformerLayerImpl(int64_t dim, int64_t numHeads, bool relative);
   /// Self layers: memory = x and the cloud's embedding. Cross layers: memory = other cloud,
   /// no embedding. @param weightsOut optional softmax weights [H, M, N].
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& memory,
-                        const RelativeEmbedding* embedding = nullptr, torch::Tensor* weightsOut = nullptr);
-  /// Same with a materialised embedding [M, M, d] (undefined for cross layers).
-  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& memory, const torch::Tensor& embedding,
+                        const RelativeEmbedding* embedding = nullptr,
                         torch::Tensor* weightsOut = nullptr);
+  /// Same with a materialised embedding [M, M, d] (undefined for cross layers).
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& memory,
+                        const torch::Tensor& embedding, torch::Tensor* weightsOut = nullptr);
   [[nodiscard]] bool relative() const { return relative_; }
 
   AttentionLayer attention{nullptr};
   AttentionOutput output{nullptr};
 
- private:
+private:
   bool relative_;
 };
 TORCH_MODULE(TransformerLayer);

@@ -16,7 +16,8 @@ void require(bool ok, const std::string& what) {
 }
 
 void checkTable(const torch::Tensor& t, int64_t rows, int64_t cols, const std::string& name) {
-  require(t.defined() && t.dim() == 2 && t.size(0) == rows && (cols < 0 ? t.size(1) > 0 : t.size(1) == cols),
+  require(t.defined() && t.dim() == 2 && t.size(0) == rows &&
+              (cols < 0 ? t.size(1) > 0 : t.size(1) == cols),
           name + " has the wrong shape");
 }
 
@@ -26,11 +27,14 @@ void checkPyramid(const PyramidTensors& p) {
             "points[" + std::to_string(l) + "] must be [N, 3]");
   }
   for (int l = 1; l <= 3; ++l) {
-    checkTable(p.neighbors[l - 1], p.points[l].size(0), -1, "neighbors[" + std::to_string(l - 1) + "]");
-    checkTable(p.subsampling[l - 1], p.points[l].size(0), -1, "subsampling[" + std::to_string(l - 1) + "]");
+    checkTable(p.neighbors[l - 1], p.points[l].size(0), -1,
+               "neighbors[" + std::to_string(l - 1) + "]");
+    checkTable(p.subsampling[l - 1], p.points[l].size(0), -1,
+               "subsampling[" + std::to_string(l - 1) + "]");
   }
   for (int l = 0; l < 2; ++l) {
-    checkTable(p.upsampling[l], p.points[l + 1].size(0), 1, "upsampling[" + std::to_string(l) + "]");
+    checkTable(p.upsampling[l], p.points[l + 1].size(0), 1,
+               "upsampling[" + std::to_string(l) + "]");
   }
 }
 
@@ -54,7 +58,8 @@ private:
 
 BackboneImpl::BackboneImpl(const ParenetConfig& config) {
   const int64_t k = config.numKernels;
-  const int64_t c1 = kInitDim / 3, c2 = 2 * kInitDim / 3, c3 = 4 * kInitDim / 3, c4 = 8 * kInitDim / 3;
+  const int64_t c1 = kInitDim / 3, c2 = 2 * kInitDim / 3, c3 = 4 * kInitDim / 3,
+                c4 = 8 * kInitDim / 3;
   const int64_t fine = config.fineChannels();
   encoder2_1 = register_module("encoder2_1", PareConvBlock(c1, k));
   encoder2_2 = register_module("encoder2_2", PareConvResBlock(c1, c2, true, k));
@@ -94,8 +99,8 @@ BackboneOutput BackboneImpl::forward(const PyramidTensors& pyramid, BackboneTaps
   return headsCl(pyramid, f1, f2, f3, taps);
 }
 
-torch::Tensor BackboneImpl::encodeStageCl(int level, const PyramidTensors& pyramid, const torch::Tensor& inputCl,
-                                          BackboneTaps* taps) {
+torch::Tensor BackboneImpl::encodeStageCl(int level, const PyramidTensors& pyramid,
+                                          const torch::Tensor& inputCl, BackboneTaps* taps) {
   require(level >= 1 && level <= 3, "encoder level must be 1, 2 or 3");
   const torch::Tensor& query = pyramid.points[level];
   const torch::Tensor& coarser = pyramid.points[level - 1];
@@ -124,7 +129,8 @@ torch::Tensor BackboneImpl::encodeStageCl(int level, const PyramidTensors& pyram
 }
 
 BackboneOutput BackboneImpl::headsCl(const PyramidTensors& pyramid, const torch::Tensor& f1Cl,
-                                     const torch::Tensor& f2Cl, const torch::Tensor& f3Cl, BackboneTaps* taps) {
+                                     const torch::Tensor& f2Cl, const torch::Tensor& f3Cl,
+                                     BackboneTaps* taps) {
   StageTimer timer(timings_);
   BackboneOutput out;
   out.featsL1 = channelFirst(f1Cl);
@@ -136,8 +142,10 @@ BackboneOutput BackboneImpl::headsCl(const PyramidTensors& pyramid, const torch:
   out.riFeatsC = coarseStd.xStd.reshape({coarseStd.xStd.size(0), -1});
   timer.lap("coarse_head");
   // Decoder: nearest upsampling, concatenation [upsampled ; skip], one VN block per level.
-  const torch::Tensor u2 = decoder3->forwardUpsampledCl(f3Cl, pyramid.upsampling[1].select(1, 0), f2Cl);
-  const torch::Tensor u1 = decoder2->forwardUpsampledCl(u2, pyramid.upsampling[0].select(1, 0), f1Cl);
+  const torch::Tensor u2 =
+      decoder3->forwardUpsampledCl(f3Cl, pyramid.upsampling[1].select(1, 0), f2Cl);
+  const torch::Tensor u1 =
+      decoder2->forwardUpsampledCl(u2, pyramid.upsampling[0].select(1, 0), f1Cl);
   timer.lap("decoder");
   // Fine heads.
   const torch::Tensor ri = RI_head->forwardCl(u1);
@@ -161,7 +169,8 @@ BackboneOutput BackboneImpl::headsCl(const PyramidTensors& pyramid, const torch:
 
 std::vector<std::pair<std::string, int64_t>> BackboneImpl::parameterCounts() const {
   std::vector<std::pair<std::string, int64_t>> rows;
-  for (const auto& child : named_children()) rows.emplace_back(child.key(), countParameters(*child.value()));
+  for (const auto& child : named_children())
+    rows.emplace_back(child.key(), countParameters(*child.value()));
   return rows;
 }
 
@@ -172,14 +181,22 @@ int64_t BackboneImpl::parameterCount(bool includeSaliencyHead) const {
 
 std::string backboneModuleLabel(const std::string& name) {
   static const std::map<std::string, std::string> kLabels = {
-      {"encoder2_1", "S1.1 geometric conv (L0->L1)"}, {"encoder2_2", "S1.2 ResBlock 32->64"},
-      {"encoder2_3", "S1.3 ResBlock 64->64"},         {"encoder3_1", "S2.1 strided ResBlock 64->128"},
-      {"encoder3_2", "S2.2 ResBlock 128->128"},       {"encoder3_3", "S2.3 ResBlock 128->128"},
-      {"encoder4_1", "S3.1 strided ResBlock 128->256"}, {"encoder4_2", "S3.2 ResBlock 256->256"},
-      {"encoder4_3", "S3.3 ResBlock 256->256"},       {"coarse_RI_head", "coarse VN-Linear 256"},
-      {"coarse_std_feature", "coarse invariant layer 256"}, {"decoder3", "decoder 384->128"},
-      {"decoder2", "decoder 192->fine"},             {"RI_head", "RI head (VN-Linear fine)"},
-      {"RE_head", "RE head (VN-Linear fine)"},        {"fine_std_feature", "fine invariant layer"},
+      {"encoder2_1", "S1.1 geometric conv (L0->L1)"},
+      {"encoder2_2", "S1.2 ResBlock 32->64"},
+      {"encoder2_3", "S1.3 ResBlock 64->64"},
+      {"encoder3_1", "S2.1 strided ResBlock 64->128"},
+      {"encoder3_2", "S2.2 ResBlock 128->128"},
+      {"encoder3_3", "S2.3 ResBlock 128->128"},
+      {"encoder4_1", "S3.1 strided ResBlock 128->256"},
+      {"encoder4_2", "S3.2 ResBlock 256->256"},
+      {"encoder4_3", "S3.3 ResBlock 256->256"},
+      {"coarse_RI_head", "coarse VN-Linear 256"},
+      {"coarse_std_feature", "coarse invariant layer 256"},
+      {"decoder3", "decoder 384->128"},
+      {"decoder2", "decoder 192->fine"},
+      {"RI_head", "RI head (VN-Linear fine)"},
+      {"RE_head", "RE head (VN-Linear fine)"},
+      {"fine_std_feature", "fine invariant layer"},
       {"matching_score_proj", "saliency head 3*fine->1"}};
   const auto it = kLabels.find(name);
   return it == kLabels.end() ? name : it->second;

@@ -7,9 +7,6 @@
 // [N, C, 3] (contiguous) like the reference. Inference runs the fused conv kernels (eval mode and
 // torch::NoGradGuard); training / grad mode falls back to the differentiable reference ops.
 
-#include "pare_conv.hpp"
-#include "vn_layers.hpp"
-
 #include <pare/learned/parenet_config.hpp>
 
 #include <torch/torch.h>
@@ -20,19 +17,26 @@
 #include <utility>
 #include <vector>
 
+#include "pare_conv.hpp"
+#include "vn_layers.hpp"
+
 namespace pare::learned {
 
 /// The stacked point pyramid of one pair (ref rows first, then src), as in the fixtures' inputs/.
 struct PyramidTensors {
-  std::array<torch::Tensor, 4> points;             ///< float [N_l, 3], l = 0..3
-  std::array<std::array<int64_t, 2>, 4> lengths;   ///< {n_ref, n_src} per level
-  std::array<torch::Tensor, 3> neighbors;          ///< neighbors[l-1] = self kNN of level l, int64 [N_l, 35]
-  std::array<torch::Tensor, 3> subsampling;        ///< subsampling[l]: level l+1 queries into level l, [N_{l+1}, 35]
-  std::array<torch::Tensor, 2> upsampling;         ///< upsampling[l]: nearest level l+2 point of each level l+1 point, [N_{l+1}, 1]
+  std::array<torch::Tensor, 4> points;            ///< float [N_l, 3], l = 0..3
+  std::array<std::array<int64_t, 2>, 4> lengths;  ///< {n_ref, n_src} per level
+  std::array<torch::Tensor, 3>
+      neighbors;  ///< neighbors[l-1] = self kNN of level l, int64 [N_l, 35]
+  std::array<torch::Tensor, 3>
+      subsampling;  ///< subsampling[l]: level l+1 queries into level l, [N_{l+1}, 35]
+  std::array<torch::Tensor, 2>
+      upsampling;  ///< upsampling[l]: nearest level l+2 point of each level l+1 point, [N_{l+1}, 1]
 };
 
 struct BackboneOutput {
-  torch::Tensor featsL1;   ///< [N1, 64, 3]  encoder output S1.3 (equivariant features for hypotheses)
+  torch::Tensor
+      featsL1;  ///< [N1, 64, 3]  encoder output S1.3 (equivariant features for hypotheses)
   torch::Tensor featsL2;   ///< [N2, 128, 3]
   torch::Tensor featsL3;   ///< [N3, 256, 3]
   torch::Tensor riFeatsC;  ///< [N3, 768]   coarse invariant features
@@ -63,13 +67,14 @@ public:
 
   /// One encoder stage (level 1, 2 or 3; three blocks), channel-last. @p inputCl is the previous
   /// stage's output [N_{l-1}, 3, C] (ignored for level 1).
-  torch::Tensor encodeStageCl(int level, const PyramidTensors& pyramid, const torch::Tensor& inputCl,
-                              BackboneTaps* taps = nullptr);
+  torch::Tensor encodeStageCl(int level, const PyramidTensors& pyramid,
+                              const torch::Tensor& inputCl, BackboneTaps* taps = nullptr);
 
   /// Coarse head, decoder and fine heads from channel-last encoder outputs. The featsL* fields of
   /// the result are filled from the inputs.
-  BackboneOutput headsCl(const PyramidTensors& pyramid, const torch::Tensor& f1Cl, const torch::Tensor& f2Cl,
-                         const torch::Tensor& f3Cl, BackboneTaps* taps = nullptr);
+  BackboneOutput headsCl(const PyramidTensors& pyramid, const torch::Tensor& f1Cl,
+                         const torch::Tensor& f2Cl, const torch::Tensor& f3Cl,
+                         BackboneTaps* taps = nullptr);
 
   /// Trainable parameters per top-level module (reference names, declaration order).
   [[nodiscard]] std::vector<std::pair<std::string, int64_t>> parameterCounts() const;
@@ -79,7 +84,9 @@ public:
   [[nodiscard]] int64_t parameterCount(bool includeSaliencyHead = false) const;
 
   /// Wall time [s] of each block / head group of the last forward(), in execution order.
-  [[nodiscard]] const std::vector<std::pair<std::string, double>>& lastTimings() const { return timings_; }
+  [[nodiscard]] const std::vector<std::pair<std::string, double>>& lastTimings() const {
+    return timings_;
+  }
 
   void setConvImplementation(ConvImplementation impl);
 

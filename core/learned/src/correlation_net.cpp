@@ -9,8 +9,10 @@ namespace pare::learned {
 CorrelationNetImpl::CorrelationNetImpl(int64_t kernels) : kernels_(kernels) {
   vn_layer = register_module("vn_layer", VNLinearLeakyReLU(3, 2 * kernels));
   mlp_convs_hidden = register_module("mlp_convs_hidden", torch::nn::ModuleList());
-  mlp_convs_hidden->push_back(torch::nn::Conv1d(torch::nn::Conv1dOptions(2 * kernels, kernels, 1).bias(false)));
-  mlp_convs_hidden->push_back(torch::nn::Conv1d(torch::nn::Conv1dOptions(kernels, kernels, 1).bias(true)));
+  mlp_convs_hidden->push_back(
+      torch::nn::Conv1d(torch::nn::Conv1dOptions(2 * kernels, kernels, 1).bias(false)));
+  mlp_convs_hidden->push_back(
+      torch::nn::Conv1d(torch::nn::Conv1dOptions(kernels, kernels, 1).bias(true)));
   mlp_bns_hidden = register_module("mlp_bns_hidden", torch::nn::ModuleList());
   mlp_bns_hidden->push_back(torch::nn::BatchNorm1d(kernels));
 }
@@ -43,7 +45,8 @@ CorrelationWeights CorrelationNetImpl::foldedWeights() const {
   const auto f32 = [](const torch::Tensor& t) { return t.detach().to(torch::kFloat).contiguous(); };
   const torch::Tensor feat = f32(vn_layer->map_to_feat->weight);  // [8, 3]
   const torch::Tensor dir = f32(vn_layer->map_to_dir->weight);
-  const torch::Tensor hid = f32(mlp_convs_hidden->at<torch::nn::Conv1dImpl>(0).weight.squeeze(-1));  // [4, 8]
+  const torch::Tensor hid =
+      f32(mlp_convs_hidden->at<torch::nn::Conv1dImpl>(0).weight.squeeze(-1));  // [4, 8]
   const auto& conv1 = mlp_convs_hidden->at<torch::nn::Conv1dImpl>(1);
   const torch::Tensor out = f32(conv1.weight.squeeze(-1));  // [4, 4]
   const torch::Tensor outBias = f32(conv1.bias);
@@ -74,8 +77,8 @@ torch::Tensor localDescriptorsCl(const torch::Tensor& queries, const torch::Tens
                                  const torch::Tensor& neighbors) {
   const int64_t nq = neighbors.size(0);
   const int64_t k = neighbors.size(1);
-  const torch::Tensor rel =
-      support.index_select(0, neighbors.reshape({-1})).view({nq, k, 3}) - queries.unsqueeze(1);  // [Nq, K, 3]
+  const torch::Tensor rel = support.index_select(0, neighbors.reshape({-1})).view({nq, k, 3}) -
+                            queries.unsqueeze(1);  // [Nq, K, 3]
   const torch::Tensor centre = rel.mean(1, /*keepdim=*/true).expand_as(rel);
   const torch::Tensor cross = torch::cross(rel, centre, /*dim=*/2);
   return torch::stack({rel, centre, cross}, 3);  // [Nq, K, xyz, channel]

@@ -3,11 +3,11 @@
 // geometric descriptor G_ij = [p_ij; m_i; p_ij x m_i] of every (query, neighbour) pair to softmax
 // weights over the shadow kernels. Geometry only, never features.
 
-#include "vn_layers.hpp"
-
 #include <torch/torch.h>
 
 #include <cstdint>
+
+#include "vn_layers.hpp"
 
 namespace pare::learned {
 
@@ -17,13 +17,13 @@ inline constexpr int kCorrHidden = 8;   ///< VN channels of the correlation net 
 /// Eval-mode weights of a CorrelationNet with 4 kernels, laid out for the fused CPU kernels
 /// (every matrix transposed to [in][out]; BatchNorm folded into scale and shift).
 struct CorrelationWeights {
-  float feat[3][kCorrHidden];          ///< vn_layer.map_to_feat, [descriptor channel][out]
-  float dir[3][kCorrHidden];           ///< vn_layer.map_to_dir
+  float feat[3][kCorrHidden];               ///< vn_layer.map_to_feat, [descriptor channel][out]
+  float dir[3][kCorrHidden];                ///< vn_layer.map_to_dir
   float hidden[kCorrHidden][kCorrKernels];  ///< mlp_convs_hidden.0 (no bias)
-  float bnScale[kCorrKernels];         ///< weight / sqrt(running_var + eps)
-  float bnShift[kCorrKernels];         ///< bias - running_mean * bnScale
+  float bnScale[kCorrKernels];              ///< weight / sqrt(running_var + eps)
+  float bnShift[kCorrKernels];              ///< bias - running_mean * bnScale
   float out[kCorrKernels][kCorrKernels];    ///< mlp_convs_hidden.1 weight
-  float outBias[kCorrKernels];         ///< mlp_convs_hidden.1 bias
+  float outBias[kCorrKernels];              ///< mlp_convs_hidden.1 bias
 };
 
 /// CorrelationNet(3 -> kernels): children `vn_layer` (VN block 3 -> 2·kernels),

@@ -1,13 +1,13 @@
 #include "geometric_transformer.hpp"
 
-#include "interpolation_kernel.hpp"
-
 #include <pare/error.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
+
+#include "interpolation_kernel.hpp"
 
 namespace pare::learned {
 
@@ -28,7 +28,8 @@ constexpr int64_t kAngleChunkElements = int64_t{1} << 16;
 SinusoidalEmbeddingImpl::SinusoidalEmbeddingImpl(int64_t dim) {
   TORCH_CHECK(dim > 0 && dim % 2 == 0, "sinusoidal embedding: dim must be even, got ", dim);
   const torch::Tensor indices = torch::arange(0, dim, 2, torch::kLong).to(torch::kFloat);
-  divTerm = register_buffer("div_term", torch::exp(indices * (-std::log(10000.0) / static_cast<double>(dim))));
+  divTerm = register_buffer("div_term",
+                            torch::exp(indices * (-std::log(10000.0) / static_cast<double>(dim))));
 }
 
 torch::Tensor SinusoidalEmbeddingImpl::forward(const torch::Tensor& values) const {
@@ -41,41 +42,49 @@ torch::Tensor SinusoidalEmbeddingImpl::forward(const torch::Tensor& values) cons
 
 // ------------------------------------------------------------------------------------------------
 
-GeometricStructureEmbeddingImpl::GeometricStructureEmbeddingImpl(int64_t dim, double sigmaD, double sigmaA,
-                                                                 int64_t angleK)
+GeometricStructureEmbeddingImpl::GeometricStructureEmbeddingImpl(int64_t dim, double sigmaD,
+                                                                 double sigmaA, int64_t angleK)
     : dim_(dim), sigmaD_(sigmaD), factorA_(180.0 / (sigmaA * kPi)), angleK_(angleK) {
-  TORCH_CHECK(sigmaD > 0.0 && sigmaA > 0.0 && angleK > 0, "GSE: sigma_d, sigma_a, angle_k must be positive");
+  TORCH_CHECK(sigmaD > 0.0 && sigmaA > 0.0 && angleK > 0,
+              "GSE: sigma_d, sigma_a, angle_k must be positive");
   embedding = register_module("embedding", SinusoidalEmbedding(dim));
   projD = register_module("proj_d", torch::nn::Linear(dim, dim));
   projA = register_module("proj_a", torch::nn::Linear(dim, dim));
 }
 
 GeometricIndices GeometricStructureEmbeddingImpl::indices(const torch::Tensor& points) const {
-  if (points.dim() != 2 || points.size(1) != 3) throw InvalidInput("geometric embedding: points must be [M, 3]");
+  if (points.dim() != 2 || points.size(1) != 3)
+    throw InvalidInput("geometric embedding: points must be [M, 3]");
   const int64_t m = points.size(0);
   if (m <= angleK_) {
-    throw InvalidInput("geometric embedding: a cloud has " + std::to_string(m) + " coarse nodes, needs at least " +
-                       std::to_string(angleK_ + 1));
+    throw InvalidInput("geometric embedding: a cloud has " + std::to_string(m) +
+                       " coarse nodes, needs at least " + std::to_string(angleK_ + 1));
   }
   torch::NoGradGuard noGrad;
   // Same operations and shapes as the reference (batch of one) so the bits agree.
   const torch::Tensor p = points.to(torch::kFloat).contiguous().unsqueeze(0);  // [1, M, 3]
   const torch::Tensor sq = p.pow(2).sum(-1);
   const torch::Tensor xy = torch::matmul(p, p.transpose(-1, -2));
-  const torch::Tensor dist = (sq.unsqueeze(-1) - 2 * xy + sq.unsqueeze(-2)).clamp_min(0.0).sqrt();  // [1,M,M]
-  const torch::Tensor knn = std::get<1>(dist.topk(angleK_ + 1, 2, false, true)).slice(2, 1)[0];      // [M, k]
+  const torch::Tensor dist =
+      (sq.unsqueeze(-1) - 2 * xy + sq.unsqueeze(-2)).clamp_min(0.0).sqrt();  // [1,M,M]
+  const torch::Tensor knn =
+      std::get<1>(dist.topk(angleK_ + 1, 2, false, true)).slice(2, 1)[0];  // [M, k]
   const torch::Tensor pts = p[0];
-  const torch::Tensor refVectors = pts.index_select(0, knn.reshape(-1)).view({m, angleK_, 3}) - pts.unsqueeze(1);
+  const torch::Tensor refVectors =
+      pts.index_select(0, knn.reshape(-1)).view({m, angleK_, 3}) - pts.unsqueeze(1);
   // Row blocks keep the [rows, M, k, 3] temporaries small; a multiple of 16 rows keeps every
   // element at the same vector-lane position as in the reference's single pass.
   const int64_t chunk = std::max<int64_t>(16, kAngleChunkElements / (m * angleK_) / 16 * 16);
   torch::Tensor angle = torch::empty({m, m, angleK_}, p.options());
   for (int64_t i0 = 0; i0 < m; i0 += chunk) {
     const int64_t rows = std::min(chunk, m - i0);
-    const torch::Tensor anc = pts.unsqueeze(0) - pts.slice(0, i0, i0 + rows).unsqueeze(1);  // [i, j] = p_j - p_i
-    const torch::Tensor r = refVectors.slice(0, i0, i0 + rows).unsqueeze(1).expand({rows, m, angleK_, 3});
+    const torch::Tensor anc =
+        pts.unsqueeze(0) - pts.slice(0, i0, i0 + rows).unsqueeze(1);  // [i, j] = p_j - p_i
+    const torch::Tensor r =
+        refVectors.slice(0, i0, i0 + rows).unsqueeze(1).expand({rows, m, angleK_, 3});
     const torch::Tensor a = anc.unsqueeze(2).expand({rows, m, angleK_, 3});
-    const torch::Tensor sinValues = torch::linalg_vector_norm(torch::cross(r, a, -1), 2, c10::IntArrayRef{-1});
+    const torch::Tensor sinValues =
+        torch::linalg_vector_norm(torch::cross(r, a, -1), 2, c10::IntArrayRef{-1});
     const torch::Tensor cosValues = (r * a).sum(-1);
     angle.slice(0, i0, i0 + rows).copy_(torch::atan2(sinValues, cosValues).mul_(factorA_));
   }
@@ -87,13 +96,16 @@ torch::Tensor GeometricStructureEmbeddingImpl::projectMaxExact(const torch::Tens
   const int64_t m = values.size(0);
   const int64_t n = values.size(1);
   const int64_t k = values.size(2);
-  const int64_t rowsPerChunk = std::max<int64_t>(1, kExactChunkFloats / std::max<int64_t>(1, n * k * dim_));
+  const int64_t rowsPerChunk =
+      std::max<int64_t>(1, kExactChunkFloats / std::max<int64_t>(1, n * k * dim_));
   std::vector<torch::Tensor> parts;
   for (int64_t i0 = 0; i0 < m; i0 += rowsPerChunk) {
     const int64_t rows = std::min(rowsPerChunk, m - i0);
-    const torch::Tensor code = embedding->forward(values.slice(0, i0, i0 + rows));  // [rows, N, k, d]
+    const torch::Tensor code =
+        embedding->forward(values.slice(0, i0, i0 + rows));  // [rows, N, k, d]
     const torch::Tensor projected = torch::mm(code.view({-1, dim_}), proj->weight.t());
-    parts.push_back(k == 1 ? projected.view({rows, n, dim_}) : projected.view({rows, n, k, dim_}).amax(2));
+    parts.push_back(k == 1 ? projected.view({rows, n, dim_})
+                           : projected.view({rows, n, k, dim_}).amax(2));
   }
   // max_x (y_x + b) == max_x (y_x) + b exactly (rounding is monotonic).
   return torch::cat(parts, 0) + proj->bias;
@@ -123,10 +135,12 @@ std::shared_ptr<const GseTables> GeometricStructureEmbeddingImpl::tablesFor(
   const int64_t cellsD = SinusoidTable::cellsFor(maxD, stepD);
   const int64_t cellsA = SinusoidTable::cellsFor(maxA, stepA);
   if (!std::isfinite(maxD) || cellsD >= kMaxTableNodes || cellsA >= kMaxTableNodes) return nullptr;
-  if (cached && cached->distance.cells() >= cellsD && cached->angle.cells() >= cellsA) return cached;
+  if (cached && cached->distance.cells() >= cellsD && cached->angle.cells() >= cellsA)
+    return cached;
   // Building a table costs about as much as projecting 4 scalars per node directly.
   if (mode_ != GseProjection::kTabulated && 4 * (cellsD + cellsA + 2) >= pairs) return nullptr;
-  cachedTables_ = std::make_shared<const GseTables>(projD, projA, div, stepD, cellsD, stepA, cellsA);
+  cachedTables_ =
+      std::make_shared<const GseTables>(projD, projA, div, stepD, cellsD, stepA, cellsA);
   return cachedTables_;
 }
 
@@ -157,19 +171,21 @@ std::vector<std::shared_ptr<const RelativeEmbedding>> GeometricStructureEmbeddin
   return out;
 }
 
-torch::Tensor GeometricStructureEmbeddingImpl::forward(const torch::Tensor& points) { return project(indices(points)); }
+torch::Tensor GeometricStructureEmbeddingImpl::forward(const torch::Tensor& points) {
+  return project(indices(points));
+}
 
 // ------------------------------------------------------------------------------------------------
 
 ConditionalTransformerImpl::ConditionalTransformerImpl(int64_t dim, int64_t numHeads) {
   layers = register_module("layers", torch::nn::ModuleList());
-  for (int i = 0; i < 6; ++i) layers->push_back(TransformerLayer(dim, numHeads, /*relative=*/i % 2 == 0));
+  for (int i = 0; i < 6; ++i)
+    layers->push_back(TransformerLayer(dim, numHeads, /*relative=*/i % 2 == 0));
 }
 
-std::pair<torch::Tensor, torch::Tensor> ConditionalTransformerImpl::forward(torch::Tensor ref, torch::Tensor src,
-                                                                            const RelativeEmbedding& refEmbedding,
-                                                                            const RelativeEmbedding& srcEmbedding,
-                                                                            TransformerTrace* trace) {
+std::pair<torch::Tensor, torch::Tensor> ConditionalTransformerImpl::forward(
+    torch::Tensor ref, torch::Tensor src, const RelativeEmbedding& refEmbedding,
+    const RelativeEmbedding& srcEmbedding, TransformerTrace* trace) {
   for (size_t i = 0; i < layers->size(); ++i) {
     const auto layer = layers->ptr<TransformerLayerImpl>(i);
     if (layer->relative()) {
@@ -192,18 +208,22 @@ std::pair<torch::Tensor, torch::Tensor> ConditionalTransformerImpl::forward(torc
 GeometricTransformerImpl::GeometricTransformerImpl(const ParenetConfig& config)
     : inputDim_(config.transformerInputDim) {
   const int64_t h = config.transformerHiddenDim;
-  embedding = register_module("embedding",
-                              GeometricStructureEmbedding(h, config.sigmaD, config.sigmaA, config.angleK));
+  embedding = register_module(
+      "embedding", GeometricStructureEmbedding(h, config.sigmaD, config.sigmaA, config.angleK));
   inProj = register_module("in_proj", torch::nn::Linear(config.transformerInputDim, h));
   transformer = register_module("transformer", ConditionalTransformer(h, config.numHeads));
   outProj = register_module("out_proj", torch::nn::Linear(h, config.transformerOutputDim));
 }
 
-TransformerOutput GeometricTransformerImpl::forward(const torch::Tensor& refPoints, const torch::Tensor& srcPoints,
-                                                    const torch::Tensor& refFeats, const torch::Tensor& srcFeats,
+TransformerOutput GeometricTransformerImpl::forward(const torch::Tensor& refPoints,
+                                                    const torch::Tensor& srcPoints,
+                                                    const torch::Tensor& refFeats,
+                                                    const torch::Tensor& srcFeats,
                                                     TransformerTrace* trace) {
-  const auto checkFeats = [this](const torch::Tensor& feats, const torch::Tensor& points, const char* which) {
-    if (feats.dim() != 2 || feats.size(1) != inputDim_ || points.dim() != 2 || feats.size(0) != points.size(0)) {
+  const auto checkFeats = [this](const torch::Tensor& feats, const torch::Tensor& points,
+                                 const char* which) {
+    if (feats.dim() != 2 || feats.size(1) != inputDim_ || points.dim() != 2 ||
+        feats.size(0) != points.size(0)) {
       throw InvalidInput(std::string("geometric transformer: ") + which + " features must be [M, " +
                          std::to_string(inputDim_) + "] with one row per node");
     }

@@ -5,8 +5,6 @@
 //   embedding.embedding.div_term (buffer), embedding.proj_{d,a}, in_proj,
 //   transformer.layers.{0..5}.{attention,output}..., out_proj.
 
-#include "attention.hpp"
-
 #include <pare/learned/parenet_config.hpp>
 
 #include <torch/torch.h>
@@ -17,6 +15,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "attention.hpp"
 
 namespace pare::learned {
 
@@ -30,7 +30,7 @@ enum class GseProjection {
 
 /// Interleaved sinusoidal code S(s)[2i] = sin(s w_i), S(s)[2i+1] = cos(s w_i) (spec §4.1.4).
 class SinusoidalEmbeddingImpl : public torch::nn::Module {
- public:
+public:
   explicit SinusoidalEmbeddingImpl(int64_t dim);
   /// values [...] -> [..., dim] (no gradient: the code is fixed).
   torch::Tensor forward(const torch::Tensor& values) const;
@@ -48,7 +48,7 @@ struct GseTables;  // tabulated projections (interpolation_kernel.hpp)
 
 /// Geometric structure embedding R [M, M, d] of one cloud's nodes.
 class GeometricStructureEmbeddingImpl : public torch::nn::Module {
- public:
+public:
   GeometricStructureEmbeddingImpl(int64_t dim, double sigmaD, double sigmaA, int64_t angleK);
   /// points [M, 3] (M > angleK) -> indices. @throws pare::InvalidInput for too few points.
   [[nodiscard]] GeometricIndices indices(const torch::Tensor& points) const;
@@ -60,7 +60,8 @@ class GeometricStructureEmbeddingImpl : public torch::nn::Module {
   /// tables (cached across calls while the weights are unchanged) and are evaluated on demand,
   /// fused with the attention's positional product (no [M, M, d] tensor is kept); exact ones
   /// are materialised.
-  std::vector<std::shared_ptr<const RelativeEmbedding>> embed(const std::vector<torch::Tensor>& pointSets);
+  std::vector<std::shared_ptr<const RelativeEmbedding>> embed(
+      const std::vector<torch::Tensor>& pointSets);
   void setProjectionMode(GseProjection mode) { mode_ = mode; }
   [[nodiscard]] GseProjection projectionMode() const { return mode_; }
 
@@ -68,13 +69,14 @@ class GeometricStructureEmbeddingImpl : public torch::nn::Module {
   torch::nn::Linear projD{nullptr};
   torch::nn::Linear projA{nullptr};
 
- private:
+private:
   /// Exact: max over the last axis of proj(S(values)), values [M, N, k] -> [M, N, d] (+ bias).
   torch::Tensor projectMaxExact(const torch::Tensor& values, const torch::nn::Linear& proj);
   torch::Tensor projectExact(const GeometricIndices& idx);
   /// Shared Hermite tables for these clouds, or null when the exact path is required
   /// (autograd, kExact) or cheaper.
-  [[nodiscard]] std::shared_ptr<const GseTables> tablesFor(const std::vector<GeometricIndices>& clouds) const;
+  [[nodiscard]] std::shared_ptr<const GseTables> tablesFor(
+      const std::vector<GeometricIndices>& clouds) const;
 
   int64_t dim_;
   double sigmaD_;
@@ -82,21 +84,22 @@ class GeometricStructureEmbeddingImpl : public torch::nn::Module {
   int64_t angleK_;
   GseProjection mode_ = GseProjection::kAuto;
   mutable std::mutex cacheMutex_;
-  mutable std::shared_ptr<const GseTables> cachedTables_;  ///< reused while the weights are unchanged
+  mutable std::shared_ptr<const GseTables>
+      cachedTables_;  ///< reused while the weights are unchanged
 };
 TORCH_MODULE(GeometricStructureEmbedding);
 
 /// Intermediate tensors of one forward pass (parity tests); all [M, .] per cloud.
 struct TransformerTrace {
-  torch::Tensor refEmbedding, srcEmbedding;    ///< [M, M, h] (materialised for the trace)
-  torch::Tensor refInProj, srcInProj;          ///< [M, h]
+  torch::Tensor refEmbedding, srcEmbedding;         ///< [M, M, h] (materialised for the trace)
+  torch::Tensor refInProj, srcInProj;               ///< [M, h]
   std::vector<torch::Tensor> refLayers, srcLayers;  ///< output of each of the 6 layers
-  torch::Tensor refOutProj, srcOutProj;        ///< [M, o] before normalisation
+  torch::Tensor refOutProj, srcOutProj;             ///< [M, o] before normalisation
 };
 
 /// The 6 layers (self, cross, self, cross, self, cross) under the key "layers".
 class ConditionalTransformerImpl : public torch::nn::Module {
- public:
+public:
   ConditionalTransformerImpl(int64_t dim, int64_t numHeads);
   /// Self layers update each cloud with its own embedding; cross layers update ref first, then
   /// src attends to the updated ref (spec §4.4).
@@ -115,7 +118,7 @@ struct TransformerOutput {
 
 /// The coarse-matching Geometric Transformer (spec §4.4).
 class GeometricTransformerImpl : public torch::nn::Module {
- public:
+public:
   explicit GeometricTransformerImpl(const ParenetConfig& config);
   /// @param refPoints, srcPoints [M, 3] float L3 nodes of each cloud (M > angleK)
   /// @param refFeats, srcFeats [M, inputDim] rows of ri_feats_c of that cloud
@@ -137,7 +140,7 @@ class GeometricTransformerImpl : public torch::nn::Module {
   ConditionalTransformer transformer{nullptr};
   torch::nn::Linear outProj{nullptr};
 
- private:
+private:
   int64_t inputDim_;
 };
 TORCH_MODULE(GeometricTransformer);

@@ -12,21 +12,24 @@ using torch::indexing::Slice;
 
 /// Entries of @p scores that are among the top-k of their column (dim 1) or row (dim 2) and
 /// above @p threshold (the reference scatters the top-k values into zeros, then thresholds).
-torch::Tensor topkAboveThreshold(const torch::Tensor& scores, int64_t k, int64_t dim, double threshold) {
+torch::Tensor topkAboveThreshold(const torch::Tensor& scores, int64_t k, int64_t dim,
+                                 double threshold) {
   const int64_t kk = std::min<int64_t>(k, scores.size(dim));
   auto [values, indices] = scores.topk(kk, dim);
   return torch::zeros(scores.sizes(), torch::kBool).scatter_(dim, indices, values.gt(threshold));
 }
 
 /// Rows of @p table [P*K, ...] picked by triplet columns (patch, slot).
-torch::Tensor gatherSlots(const torch::Tensor& table, const torch::Tensor& patch, const torch::Tensor& slot,
-                          int64_t k) {
+torch::Tensor gatherSlots(const torch::Tensor& table, const torch::Tensor& patch,
+                          const torch::Tensor& slot, int64_t k) {
   return table.index_select(0, patch * k + slot);
 }
 
 /// [H, 4, 4] from rotations [H, 3, 3] and translations [H, 3].
-torch::Tensor assembleTransforms(const torch::Tensor& rotations, const torch::Tensor& translations) {
-  torch::Tensor t = torch::eye(4, rotations.options()).unsqueeze(0).repeat({rotations.size(0), 1, 1});
+torch::Tensor assembleTransforms(const torch::Tensor& rotations,
+                                 const torch::Tensor& translations) {
+  torch::Tensor t =
+      torch::eye(4, rotations.options()).unsqueeze(0).repeat({rotations.size(0), 1, 1});
   t.index_put_({Slice(), Slice(None, 3), Slice(None, 3)}, rotations);
   t.index_put_({Slice(), Slice(None, 3), 3}, translations);
   return t;
@@ -46,15 +49,16 @@ torch::Tensor batchedInliers(const torch::Tensor& hypotheses, const torch::Tenso
                              const torch::Tensor& srcPoints, double radius) {
   const torch::Tensor rotation = hypotheses.index({Slice(), Slice(None, 3), Slice(None, 3)});
   const torch::Tensor translation = hypotheses.index({Slice(), None, Slice(None, 3), 3});
-  const torch::Tensor aligned = torch::matmul(srcPoints.unsqueeze(0), rotation.transpose(-1, -2)) + translation;
+  const torch::Tensor aligned =
+      torch::matmul(srcPoints.unsqueeze(0), rotation.transpose(-1, -2)) + translation;
   const torch::Tensor residual =
       torch::linalg_vector_norm(refPoints.unsqueeze(0) - aligned, 2, {2}, false, c10::nullopt);
   return residual.lt(radius);
 }
 
 /// Equivariant features [H, De, 3] of the given slots from [P, K, De, 3] or [N + 1, De, 3].
-torch::Tensor gatherEquiv(const torch::Tensor& equiv, const torch::Tensor& knnIndices, const torch::Tensor& patch,
-                          const torch::Tensor& slot) {
+torch::Tensor gatherEquiv(const torch::Tensor& equiv, const torch::Tensor& knnIndices,
+                          const torch::Tensor& patch, const torch::Tensor& slot) {
   const int64_t k = knnIndices.size(1);
   if (equiv.dim() == 4) {
     return gatherSlots(equiv.reshape({-1, equiv.size(2), equiv.size(3)}), patch, slot, k);
@@ -63,24 +67,30 @@ torch::Tensor gatherEquiv(const torch::Tensor& equiv, const torch::Tensor& knnIn
   return equiv.index_select(0, rows);
 }
 
-void checkProposerInputs(const torch::Tensor& scores, const torch::Tensor& refPts, const torch::Tensor& srcPts,
-                         const torch::Tensor& refMasks, const torch::Tensor& srcMasks,
-                         const torch::Tensor& refIdx, const torch::Tensor& srcIdx, const torch::Tensor& refEq,
+void checkProposerInputs(const torch::Tensor& scores, const torch::Tensor& refPts,
+                         const torch::Tensor& srcPts, const torch::Tensor& refMasks,
+                         const torch::Tensor& srcMasks, const torch::Tensor& refIdx,
+                         const torch::Tensor& srcIdx, const torch::Tensor& refEq,
                          const torch::Tensor& srcEq) {
   if (scores.dim() != 3 || scores.size(1) != scores.size(2)) {
     throw InvalidInput("proposeAndRefine: matching scores must be [P, K, K]");
   }
   const int64_t p = scores.size(0), k = scores.size(1);
-  const auto slots = [&](const torch::Tensor& t) { return t.dim() >= 2 && t.size(0) == p && t.size(1) == k; };
-  const bool ok = slots(refPts) && slots(srcPts) && refPts.dim() == 3 && srcPts.dim() == 3 && slots(refMasks) &&
-                  slots(srcMasks) && slots(refIdx) && slots(srcIdx) &&
+  const auto slots = [&](const torch::Tensor& t) {
+    return t.dim() >= 2 && t.size(0) == p && t.size(1) == k;
+  };
+  const bool ok = slots(refPts) && slots(srcPts) && refPts.dim() == 3 && srcPts.dim() == 3 &&
+                  slots(refMasks) && slots(srcMasks) && slots(refIdx) && slots(srcIdx) &&
                   refMasks.scalar_type() == torch::kBool && srcMasks.scalar_type() == torch::kBool;
-  if (!ok) throw InvalidInput("proposeAndRefine: points [P, K, 3], masks (bool) and indices [P, K] expected");
+  if (!ok)
+    throw InvalidInput(
+        "proposeAndRefine: points [P, K, 3], masks (bool) and indices [P, K] expected");
   const auto equivOk = [&](const torch::Tensor& e) {
     return (e.dim() == 4 && slots(e) && e.size(3) == 3) || (e.dim() == 3 && e.size(2) == 3);
   };
   if (!equivOk(refEq) || !equivOk(srcEq) || refEq.size(-2) != srcEq.size(-2)) {
-    throw InvalidInput("proposeAndRefine: equivariant features must be [P, K, De, 3] or [N + 1, De, 3]");
+    throw InvalidInput(
+        "proposeAndRefine: equivariant features must be [P, K, De, 3] or [N + 1, De, 3]");
   }
 }
 
@@ -89,7 +99,8 @@ void checkProposerInputs(const torch::Tensor& scores, const torch::Tensor& refPt
 CorrespondenceSets correspondenceSets(const torch::Tensor& scores, const torch::Tensor& refMasks,
                                       const torch::Tensor& srcMasks, int64_t topK, double threshold,
                                       int64_t numHypotheses, bool unionVoters) {
-  const torch::Tensor valid = refMasks.unsqueeze(2).logical_and(srcMasks.unsqueeze(1));  // [P, K, K]
+  const torch::Tensor valid =
+      refMasks.unsqueeze(2).logical_and(srcMasks.unsqueeze(1));  // [P, K, K]
   torch::Tensor voters = topkAboveThreshold(scores, topK, 1, threshold);
   if (unionVoters) voters.logical_or_(topkAboveThreshold(scores, topK, 2, threshold));
   voters.logical_and_(valid);
@@ -110,7 +121,8 @@ CorrespondenceSets correspondenceSets(const torch::Tensor& scores, const torch::
 torch::Tensor rotationsFromFeatures(const torch::Tensor& refFeats, const torch::Tensor& srcFeats) {
   const int64_t h = srcFeats.size(0);
   // The reference computes Aᵀ·diag(1)·B; Aᵀ·I is exact, so one bmm on a contiguous Aᵀ is equal.
-  const torch::Tensor m = torch::matmul(srcFeats.transpose(1, 2).contiguous(), refFeats);  // [H, 3, 3]
+  const torch::Tensor m =
+      torch::matmul(srcFeats.transpose(1, 2).contiguous(), refFeats);  // [H, 3, 3]
   auto [u, s, v] = torch::svd(m);
   const torch::Tensor ut = u.transpose(1, 2);
   const torch::Tensor det = torch::det(torch::matmul(v, ut));
@@ -120,7 +132,8 @@ torch::Tensor rotationsFromFeatures(const torch::Tensor& refFeats, const torch::
 }
 
 torch::Tensor hypothesesFromFeatures(const torch::Tensor& refFeats, const torch::Tensor& srcFeats,
-                                     const torch::Tensor& refPoints, const torch::Tensor& srcPoints) {
+                                     const torch::Tensor& refPoints,
+                                     const torch::Tensor& srcPoints) {
   const torch::Tensor rotations = rotationsFromFeatures(refFeats, srcFeats);
   const torch::Tensor aligned = torch::einsum("bmn,bn->bm", {rotations, srcPoints});
   return assembleTransforms(rotations, refPoints - aligned);
@@ -130,7 +143,8 @@ torch::Tensor inlierRatios(const torch::Tensor& hypotheses, const torch::Tensor&
                            const torch::Tensor& srcPoints, double radius, int64_t chunk) {
   const int64_t h = hypotheses.size(0), v = srcPoints.size(0);
   if (v == 0) return torch::zeros({h}, hypotheses.options());
-  if (chunk <= 0) chunk = std::clamp<int64_t>((int64_t{1} << 22) / v, 1, 128);  // <= ~50 MB residuals
+  if (chunk <= 0)
+    chunk = std::clamp<int64_t>((int64_t{1} << 22) / v, 1, 128);  // <= ~50 MB residuals
   std::vector<torch::Tensor> parts;
   for (int64_t begin = 0; begin < h; begin += chunk) {
     const torch::Tensor hyp = hypotheses.narrow(0, begin, std::min(chunk, h - begin));
@@ -144,21 +158,25 @@ torch::Tensor weightedProcrustes(const torch::Tensor& srcPoints, const torch::Te
   const torch::Tensor src = srcPoints.unsqueeze(0), ref = refPoints.unsqueeze(0);  // [1, N, 3]
   torch::Tensor w = weights.defined() ? weights.unsqueeze(0) : torch::ones_like(src.select(2, 0));
   w = torch::where(w.lt(0.0), torch::zeros_like(w), w);
-  w = (w / (torch::sum(w, 1, true) + 1e-5)).unsqueeze(2);  // [1, N, 1]
+  w = (w / (torch::sum(w, 1, true) + 1e-5)).unsqueeze(2);          // [1, N, 1]
   const torch::Tensor srcCentroid = torch::sum(src * w, 1, true);  // [1, 1, 3]
   const torch::Tensor refCentroid = torch::sum(ref * w, 1, true);
-  const torch::Tensor m = torch::matmul((src - srcCentroid).permute({0, 2, 1}), w * (ref - refCentroid));
+  const torch::Tensor m =
+      torch::matmul((src - srcCentroid).permute({0, 2, 1}), w * (ref - refCentroid));
   auto [u, s, v] = torch::svd(m);
   const torch::Tensor ut = u.transpose(1, 2);
   torch::Tensor fix = torch::eye(3, m.options()).unsqueeze(0);
   fix.index_put_({Slice(), 2, 2}, torch::sign(torch::det(torch::matmul(v, ut))));
   const torch::Tensor r = torch::matmul(torch::matmul(v, fix), ut);
-  const torch::Tensor t = (refCentroid.permute({0, 2, 1}) - torch::matmul(r, srcCentroid.permute({0, 2, 1}))).squeeze(2);
+  const torch::Tensor t =
+      (refCentroid.permute({0, 2, 1}) - torch::matmul(r, srcCentroid.permute({0, 2, 1})))
+          .squeeze(2);
   return assembleTransforms(r, t).squeeze(0);
 }
 
-void selectAndRefine(const torch::Tensor& hypotheses, const torch::Tensor& refPoints, const torch::Tensor& srcPoints,
-                     const torch::Tensor& scores, const ParenetConfig& config, ProposerOutput& out) {
+void selectAndRefine(const torch::Tensor& hypotheses, const torch::Tensor& refPoints,
+                     const torch::Tensor& srcPoints, const torch::Tensor& scores,
+                     const ParenetConfig& config, ProposerOutput& out) {
   out.refineWeights.clear();
   out.refineTransforms.clear();
   const double radius = config.acceptanceRadius;
@@ -173,9 +191,9 @@ void selectAndRefine(const torch::Tensor& hypotheses, const torch::Tensor& refPo
   if (srcPoints.size(0) > 0) {
     for (int step = 0; step < std::max(1, config.numRefinementSteps); ++step) {
       // Step 0 reuses the batched verification path (as the reference), later steps the 2-D one.
-      const torch::Tensor mask = step == 0
-                                     ? batchedInliers(hypotheses.narrow(0, out.best, 1), refPoints, srcPoints, radius)[0]
-                                     : inlierMask(estimate, refPoints, srcPoints, radius);
+      const torch::Tensor mask = step == 0 ? batchedInliers(hypotheses.narrow(0, out.best, 1),
+                                                            refPoints, srcPoints, radius)[0]
+                                           : inlierMask(estimate, refPoints, srcPoints, radius);
       const torch::Tensor w = scores * mask.to(torch::kFloat);
       estimate = weightedProcrustes(srcPoints, refPoints, w);
       out.refineWeights.push_back(w);
@@ -185,26 +203,32 @@ void selectAndRefine(const torch::Tensor& hypotheses, const torch::Tensor& refPo
   out.estimatedTransform = estimate.clone();
 }
 
-ProposerOutput proposeAndRefine(const torch::Tensor& matchingScores, const torch::Tensor& refKnnPoints,
+ProposerOutput proposeAndRefine(const torch::Tensor& matchingScores,
+                                const torch::Tensor& refKnnPoints,
                                 const torch::Tensor& srcKnnPoints, const torch::Tensor& refKnnMasks,
-                                const torch::Tensor& srcKnnMasks, const torch::Tensor& refKnnIndices,
-                                const torch::Tensor& srcKnnIndices, const torch::Tensor& refKnnEquiv,
-                                const torch::Tensor& srcKnnEquiv, const ParenetConfig& config) {
-  checkProposerInputs(matchingScores, refKnnPoints, srcKnnPoints, refKnnMasks, srcKnnMasks, refKnnIndices,
-                      srcKnnIndices, refKnnEquiv, srcKnnEquiv);
+                                const torch::Tensor& srcKnnMasks,
+                                const torch::Tensor& refKnnIndices,
+                                const torch::Tensor& srcKnnIndices,
+                                const torch::Tensor& refKnnEquiv, const torch::Tensor& srcKnnEquiv,
+                                const ParenetConfig& config) {
+  checkProposerInputs(matchingScores, refKnnPoints, srcKnnPoints, refKnnMasks, srcKnnMasks,
+                      refKnnIndices, srcKnnIndices, refKnnEquiv, srcKnnEquiv);
   const int64_t k = matchingScores.size(1);
-  const CorrespondenceSets sets = correspondenceSets(matchingScores, refKnnMasks, srcKnnMasks, config.fineTopK,
-                                                     config.confidenceThreshold, config.numHypotheses,
-                                                     config.unionVoters);
+  const CorrespondenceSets sets =
+      correspondenceSets(matchingScores, refKnnMasks, srcKnnMasks, config.fineTopK,
+                         config.confidenceThreshold, config.numHypotheses, config.unionVoters);
   ProposerOutput out;
   out.corrTriplets = sets.dense;
   out.voterTriplets = sets.voters;
-  const torch::Tensor refPts = refKnnPoints.reshape({-1, 3}), srcPts = srcKnnPoints.reshape({-1, 3});
+  const torch::Tensor refPts = refKnnPoints.reshape({-1, 3}),
+                      srcPts = srcKnnPoints.reshape({-1, 3});
   const torch::Tensor flatScores = matchingScores.reshape({-1});
   const auto scoreAt = [&](const torch::Tensor& tri) {
-    return flatScores.index_select(0, (tri.select(1, 0) * k + tri.select(1, 1)) * k + tri.select(1, 2));
+    return flatScores.index_select(
+        0, (tri.select(1, 0) * k + tri.select(1, 1)) * k + tri.select(1, 2));
   };
-  const torch::Tensor dp = sets.dense.select(1, 0), dr = sets.dense.select(1, 1), ds = sets.dense.select(1, 2);
+  const torch::Tensor dp = sets.dense.select(1, 0), dr = sets.dense.select(1, 1),
+                      ds = sets.dense.select(1, 2);
   out.refCorrPoints = gatherSlots(refPts, dp, dr, k);
   out.srcCorrPoints = gatherSlots(srcPts, dp, ds, k);
   out.corrScores = scoreAt(sets.dense);

@@ -14,19 +14,19 @@ namespace pare::learned {
 
 /// Everything the proposer produces. H = dense (output) set, V = voter set.
 struct ProposerOutput {
-  torch::Tensor corrTriplets;          ///< [H, 3] long (patch, ref slot, src slot), row-major order
-  torch::Tensor refCorrPoints;         ///< [H, 3]
-  torch::Tensor srcCorrPoints;         ///< [H, 3]
-  torch::Tensor corrScores;            ///< [H]
-  torch::Tensor refCorrPointIndices;   ///< [H] long, local L1 index (from refKnnIndices)
-  torch::Tensor srcCorrPointIndices;   ///< [H] long, local L1 index (from srcKnnIndices)
-  torch::Tensor voterTriplets;         ///< [V, 3] long, row-major order
-  torch::Tensor hypotheses;            ///< [H, 4, 4], one per dense correspondence
-  torch::Tensor inlierRatio;           ///< [H] fraction of voters within the acceptance radius
-  int64_t best = -1;                   ///< first argmax of inlierRatio; -1 when H is empty
+  torch::Tensor corrTriplets;         ///< [H, 3] long (patch, ref slot, src slot), row-major order
+  torch::Tensor refCorrPoints;        ///< [H, 3]
+  torch::Tensor srcCorrPoints;        ///< [H, 3]
+  torch::Tensor corrScores;           ///< [H]
+  torch::Tensor refCorrPointIndices;  ///< [H] long, local L1 index (from refKnnIndices)
+  torch::Tensor srcCorrPointIndices;  ///< [H] long, local L1 index (from srcKnnIndices)
+  torch::Tensor voterTriplets;        ///< [V, 3] long, row-major order
+  torch::Tensor hypotheses;           ///< [H, 4, 4], one per dense correspondence
+  torch::Tensor inlierRatio;          ///< [H] fraction of voters within the acceptance radius
+  int64_t best = -1;                  ///< first argmax of inlierRatio; -1 when H is empty
   std::vector<torch::Tensor> refineWeights;     ///< [V] weights of each Procrustes call
   std::vector<torch::Tensor> refineTransforms;  ///< [4, 4] result of each Procrustes call
-  torch::Tensor estimatedTransform;    ///< [4, 4] T_ref_src (identity when H is empty)
+  torch::Tensor estimatedTransform;             ///< [4, 4] T_ref_src (identity when H is empty)
 };
 
 /// The two correspondence sets (§5.3) as (patch, ref slot, src slot) triplets.
@@ -52,7 +52,8 @@ torch::Tensor rotationsFromFeatures(const torch::Tensor& refFeats, const torch::
 /// [H, 4, 4] hypotheses: R from rotationsFromFeatures, t = q − R p for @p refPoints q and
 /// @p srcPoints p ([H, 3]).
 torch::Tensor hypothesesFromFeatures(const torch::Tensor& refFeats, const torch::Tensor& srcFeats,
-                                     const torch::Tensor& refPoints, const torch::Tensor& srcPoints);
+                                     const torch::Tensor& refPoints,
+                                     const torch::Tensor& srcPoints);
 
 /// Fraction of voters with ‖R p + t − q‖ < @p radius (strict) for each of the [H, 4, 4]
 /// @p hypotheses; processed @p chunk hypotheses at a time (0 = automatic, ≤ 128).
@@ -69,8 +70,9 @@ torch::Tensor weightedProcrustes(const torch::Tensor& srcPoints, const torch::Te
 /// (@p refPoints, @p srcPoints [V, 3], @p scores [V]). Fills out.inlierRatio, best,
 /// refineWeights, refineTransforms and estimatedTransform; does nothing else.
 /// With no voters every ratio is 0, best = 0 and the estimate is hypothesis 0 (no refinement).
-void selectAndRefine(const torch::Tensor& hypotheses, const torch::Tensor& refPoints, const torch::Tensor& srcPoints,
-                     const torch::Tensor& scores, const ParenetConfig& config, ProposerOutput& out);
+void selectAndRefine(const torch::Tensor& hypotheses, const torch::Tensor& refPoints,
+                     const torch::Tensor& srcPoints, const torch::Tensor& scores,
+                     const ParenetConfig& config, ProposerOutput& out);
 
 /// The whole §5.3-§5.6 chain on the gathered patches.
 /// @param matchingScores [P, K, K] dual-matching output
@@ -83,10 +85,13 @@ void selectAndRefine(const torch::Tensor& hypotheses, const torch::Tensor& refPo
 /// @param config fineTopK, confidenceThreshold, numHypotheses, acceptanceRadius,
 ///        numRefinementSteps, unionVoters
 /// @throws pare::InvalidInput on inconsistent shapes.
-ProposerOutput proposeAndRefine(const torch::Tensor& matchingScores, const torch::Tensor& refKnnPoints,
+ProposerOutput proposeAndRefine(const torch::Tensor& matchingScores,
+                                const torch::Tensor& refKnnPoints,
                                 const torch::Tensor& srcKnnPoints, const torch::Tensor& refKnnMasks,
-                                const torch::Tensor& srcKnnMasks, const torch::Tensor& refKnnIndices,
-                                const torch::Tensor& srcKnnIndices, const torch::Tensor& refKnnEquiv,
-                                const torch::Tensor& srcKnnEquiv, const ParenetConfig& config);
+                                const torch::Tensor& srcKnnMasks,
+                                const torch::Tensor& refKnnIndices,
+                                const torch::Tensor& srcKnnIndices,
+                                const torch::Tensor& refKnnEquiv, const torch::Tensor& srcKnnEquiv,
+                                const ParenetConfig& config);
 
 }  // namespace pare::learned

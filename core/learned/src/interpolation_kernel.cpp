@@ -1,10 +1,10 @@
 // The GSE's tabulated projection: the Hermite tables and their SIMD evaluation kernels.
 #include "interpolation_kernel.hpp"
 
+#include <ATen/Parallel.h>
+
 #include "cpu_dispatch.hpp"
 #include "geometric_transformer.hpp"  // GeometricIndices
-
-#include <ATen/Parallel.h>
 
 namespace pare::learned {
 
@@ -18,10 +18,10 @@ constexpr double kTableTolerance = 1e-9;
 struct TabulatedRows {
   const SinusoidTable* tableD;
   const SinusoidTable* tableA;
-  const float* dist;     ///< [rows]
-  const float* angle;    ///< [rows, k]
-  const float* biasD;    ///< [d]
-  const float* biasA;    ///< [d]
+  const float* dist;   ///< [rows]
+  const float* angle;  ///< [rows, k]
+  const float* biasD;  ///< [d]
+  const float* biasA;  ///< [d]
   int64_t k;
   int64_t dim;
   float* out;            ///< tabulatedRows: [rows, d]; contractRows: [M, H, N]
@@ -35,9 +35,11 @@ PARE_ALWAYS_INLINE void embedRow(const TabulatedRows& job, int64_t r, float* e, 
   const int64_t d = job.dim;
   float w[4];
   const float* t = job.tableD->locate(job.dist[r], w);
-  for (int64_t c = 0; c < d; ++c) e[c] = w[0] * t[c] + w[1] * t[d + c] + w[2] * t[2 * d + c] + w[3] * t[3 * d + c];
+  for (int64_t c = 0; c < d; ++c)
+    e[c] = w[0] * t[c] + w[1] * t[d + c] + w[2] * t[2 * d + c] + w[3] * t[3 * d + c];
   t = job.tableA->locate(job.angle[r * job.k], w);
-  for (int64_t c = 0; c < d; ++c) a[c] = w[0] * t[c] + w[1] * t[d + c] + w[2] * t[2 * d + c] + w[3] * t[3 * d + c];
+  for (int64_t c = 0; c < d; ++c)
+    a[c] = w[0] * t[c] + w[1] * t[d + c] + w[2] * t[2 * d + c] + w[3] * t[3 * d + c];
   for (int64_t x = 1; x < job.k; ++x) {
     t = job.tableA->locate(job.angle[r * job.k + x], w);
     for (int64_t c = 0; c < d; ++c) {
@@ -76,13 +78,16 @@ PARE_ALWAYS_INLINE void contractEmbeddedRows(const TabulatedRows& job, int64_t b
     const int64_t i = r / job.cols;
     const int64_t j = r % job.cols;
     const float* q = job.queries + i * job.heads * d;
-    for (int64_t h = 0; h < job.heads; ++h) job.out[(i * job.heads + h) * job.cols + j] = dot(q + h * d, e, d);
+    for (int64_t h = 0; h < job.heads; ++h)
+      job.out[(i * job.heads + h) * job.cols + j] = dot(q + h * d, e, d);
   }
 }
 
 // Two builds picked by cpuHasAvx2(), not GCC's target_clones("arch=haswell"), whose resolver
 // tests the CPU model and so picks the AVX2 clone on Haswell CPUs only.
-void tabulatedRowsDefault(const TabulatedRows& job, int64_t begin, int64_t end) { embedRows(job, begin, end); }
+void tabulatedRowsDefault(const TabulatedRows& job, int64_t begin, int64_t end) {
+  embedRows(job, begin, end);
+}
 void contractRowsDefault(const TabulatedRows& job, int64_t begin, int64_t end) {
   contractEmbeddedRows(job, begin, end);
 }
@@ -113,7 +118,7 @@ void contractRows(const TabulatedRows& job, int64_t begin, int64_t end) {
 /// One cloud's embedding evaluated from the tables on demand: contract() fuses evaluation and
 /// the attention's positional product, so R [M, N, d] is never stored; block() materialises rows.
 class TabulatedEmbedding final : public RelativeEmbedding {
- public:
+public:
   TabulatedEmbedding(std::shared_ptr<const GseTables> tables, const GeometricIndices& idx,
                      const torch::Tensor& biasD, const torch::Tensor& biasA)
       : tables_(std::move(tables)),
@@ -133,7 +138,8 @@ class TabulatedEmbedding final : public RelativeEmbedding {
     job.dist += begin * n;
     job.angle += begin * n * k;
     job.out = out.data_ptr<float>();
-    at::parallel_for(0, (end - begin) * n, 64, [&job](int64_t b, int64_t e) { tabulatedRows(job, b, e); });
+    at::parallel_for(0, (end - begin) * n, 64,
+                     [&job](int64_t b, int64_t e) { tabulatedRows(job, b, e); });
     return out;
   }
 
@@ -148,11 +154,12 @@ class TabulatedEmbedding final : public RelativeEmbedding {
     job.queries = q.data_ptr<float>();
     job.heads = q.size(1);
     job.cols = cols();
-    at::parallel_for(0, rows() * cols(), 64, [&job](int64_t b, int64_t e) { contractRows(job, b, e); });
+    at::parallel_for(0, rows() * cols(), 64,
+                     [&job](int64_t b, int64_t e) { contractRows(job, b, e); });
     return out;
   }
 
- private:
+private:
   std::shared_ptr<const GseTables> tables_;
   torch::Tensor dist_;   ///< [M, N]
   torch::Tensor angle_;  ///< [M, N, k]
@@ -160,8 +167,18 @@ class TabulatedEmbedding final : public RelativeEmbedding {
   int64_t dim_;
 
   [[nodiscard]] TabulatedRows rowsJob() const {
-    return {&tables_->distance, &tables_->angle, dist_.data_ptr<float>(), angle_.data_ptr<float>(),
-            biasD_.data_ptr<float>(), biasA_.data_ptr<float>(), angle_.size(2), dim_, nullptr, nullptr, 0, 0};
+    return {&tables_->distance,
+            &tables_->angle,
+            dist_.data_ptr<float>(),
+            angle_.data_ptr<float>(),
+            biasD_.data_ptr<float>(),
+            biasA_.data_ptr<float>(),
+            angle_.size(2),
+            dim_,
+            nullptr,
+            nullptr,
+            0,
+            0};
   }
 };
 
@@ -170,15 +187,17 @@ class TabulatedEmbedding final : public RelativeEmbedding {
 double SinusoidTable::stepFor(const torch::Tensor& weight, const torch::Tensor& divTerm) {
   const torch::Tensor w = weight.detach().to(torch::kDouble);
   const torch::Tensor omega4 = divTerm.to(torch::kDouble).pow(4);
-  const torch::Tensor amplitude = (w.slice(1, 0, w.size(1), 2).square() +
-                                   w.slice(1, 1, w.size(1), 2).square()).sqrt();  // [d, d/2]
+  const torch::Tensor amplitude =
+      (w.slice(1, 0, w.size(1), 2).square() + w.slice(1, 1, w.size(1), 2).square())
+          .sqrt();  // [d, d/2]
   const double bound = (amplitude * omega4.unsqueeze(0)).sum(1).max().item<double>();
   double step = 0.25;
   while (step > 1.0 / 4096 && std::pow(step, 4) * bound / 384.0 > kTableTolerance) step *= 0.5;
   return step;
 }
 
-SinusoidTable::SinusoidTable(const torch::Tensor& weight, const torch::Tensor& divTerm, double step, int64_t cells)
+SinusoidTable::SinusoidTable(const torch::Tensor& weight, const torch::Tensor& divTerm, double step,
+                             int64_t cells)
     : dim_(weight.size(0)), cells_(cells), invStep_(static_cast<float>(1.0 / step)) {
   torch::NoGradGuard noGrad;
   const auto f64 = torch::TensorOptions().dtype(torch::kDouble);
@@ -186,8 +205,8 @@ SinusoidTable::SinusoidTable(const torch::Tensor& weight, const torch::Tensor& d
   const torch::Tensor nodes = torch::arange(cells + 1, f64) * step;
   const torch::Tensor arg = nodes.unsqueeze(1) * omega.unsqueeze(0);  // [G, d/2]
   const torch::Tensor code = torch::stack({arg.sin(), arg.cos()}, 2).view({cells + 1, -1});
-  const torch::Tensor slope = torch::stack({omega * arg.cos(), -omega * arg.sin()}, 2)
-                                  .view({cells + 1, -1});
+  const torch::Tensor slope =
+      torch::stack({omega * arg.cos(), -omega * arg.sin()}, 2).view({cells + 1, -1});
   const torch::Tensor wt = weight.detach().to(torch::kDouble).t();
   const torch::Tensor table =
       torch::cat({code.mm(wt), slope.mm(wt) * step}, 1).to(torch::kFloat).contiguous();
@@ -195,8 +214,9 @@ SinusoidTable::SinusoidTable(const torch::Tensor& weight, const torch::Tensor& d
 }
 
 std::shared_ptr<const RelativeEmbedding> tabulatedEmbedding(std::shared_ptr<const GseTables> tables,
-                                                             const GeometricIndices& idx, const torch::Tensor& biasD,
-                                                             const torch::Tensor& biasA) {
+                                                            const GeometricIndices& idx,
+                                                            const torch::Tensor& biasD,
+                                                            const torch::Tensor& biasA) {
   return std::make_shared<const TabulatedEmbedding>(std::move(tables), idx, biasD, biasA);
 }
 

@@ -4,8 +4,6 @@
 // only). s -> W S(s) is tabulated once for cubic Hermite interpolation; the kernels evaluate it
 // per node pair, fused with the attention's positional product, so R [M, M, d] is never stored.
 
-#include "attention.hpp"
-
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -15,15 +13,18 @@
 #include <memory>
 #include <vector>
 
+#include "attention.hpp"
+
 namespace pare::learned {
 
 struct GeometricIndices;
 
 /// Table of s -> W S(s) (S = interleaved sinusoid, W = a Linear's weight) at nodes g * step,
-/// g = 0..cells, holding values F_g and step-scaled derivatives D_g for cubic Hermite interpolation.
-/// Error <= step^4 / 384 * max_c sum_i w_i^4 |(W_c,2i, W_c,2i+1)| (bound of the 4th derivative).
+/// g = 0..cells, holding values F_g and step-scaled derivatives D_g for cubic Hermite
+/// interpolation. Error <= step^4 / 384 * max_c sum_i w_i^4 |(W_c,2i, W_c,2i+1)| (bound of the 4th
+/// derivative).
 class SinusoidTable {
- public:
+public:
   /// Power-of-two step meeting kTableTolerance for @p weight [d, d] and @p divTerm [d/2].
   static double stepFor(const torch::Tensor& weight, const torch::Tensor& divTerm);
 
@@ -31,7 +32,8 @@ class SinusoidTable {
     return std::max<int64_t>(1, static_cast<int64_t>(std::ceil(maxValue / step)));
   }
 
-  SinusoidTable(const torch::Tensor& weight, const torch::Tensor& divTerm, double step, int64_t cells);
+  SinusoidTable(const torch::Tensor& weight, const torch::Tensor& divTerm, double step,
+                int64_t cells);
 
   [[nodiscard]] int64_t cells() const { return cells_; }
 
@@ -51,7 +53,7 @@ class SinusoidTable {
     return table_.data() + g * 2 * dim_;
   }
 
- private:
+private:
   std::vector<float> table_;  ///< per node: F_g [d], step * D_g [d]
   int64_t dim_;
   int64_t cells_;
@@ -61,8 +63,9 @@ class SinusoidTable {
 /// Both GSE tables, shared by the clouds of a pair and cached across calls while the weights
 /// (identified by storage and version counter) stay the same.
 struct GseTables {
-  GseTables(const torch::nn::Linear& projD, const torch::nn::Linear& projA, const torch::Tensor& divTerm,
-            double stepD, int64_t cellsD, double stepA, int64_t cellsA)
+  GseTables(const torch::nn::Linear& projD, const torch::nn::Linear& projA,
+            const torch::Tensor& divTerm, double stepD, int64_t cellsD, double stepA,
+            int64_t cellsA)
       : distance(projD->weight, divTerm, stepD, cellsD),
         angle(projA->weight, divTerm, stepA, cellsA),
         stepD(stepD),
@@ -75,13 +78,16 @@ struct GseTables {
     torch::Tensor weightD, weightA, divTerm;
     std::array<int64_t, 3> versions{};
     [[nodiscard]] bool matches(const Key& other) const {
-      return weightD.is_same(other.weightD) && weightA.is_same(other.weightA) && divTerm.is_same(other.divTerm) &&
-             versions == other.versions;
+      return weightD.is_same(other.weightD) && weightA.is_same(other.weightA) &&
+             divTerm.is_same(other.divTerm) && versions == other.versions;
     }
   };
-  static Key keyOf(const torch::nn::Linear& projD, const torch::nn::Linear& projA, const torch::Tensor& divTerm) {
+  static Key keyOf(const torch::nn::Linear& projD, const torch::nn::Linear& projA,
+                   const torch::Tensor& divTerm) {
     const auto version = [](const torch::Tensor& t) { return static_cast<int64_t>(t._version()); };
-    return {projD->weight, projA->weight, divTerm,
+    return {projD->weight,
+            projA->weight,
+            divTerm,
             {version(projD->weight), version(projA->weight), version(divTerm)}};
   }
 
@@ -95,7 +101,8 @@ struct GseTables {
 /// One cloud's embedding (@p idx) evaluated from @p tables on demand; @p biasD, @p biasA [d]
 /// are the projections' biases.
 std::shared_ptr<const RelativeEmbedding> tabulatedEmbedding(std::shared_ptr<const GseTables> tables,
-                                                             const GeometricIndices& idx, const torch::Tensor& biasD,
-                                                             const torch::Tensor& biasA);
+                                                            const GeometricIndices& idx,
+                                                            const torch::Tensor& biasD,
+                                                            const torch::Tensor& biasA);
 
 }  // namespace pare::learned

@@ -18,16 +18,17 @@ torch::Tensor maskedMean(const torch::Tensor& values, const torch::Tensor& mask)
 
 }  // namespace
 
-GtNodeCorrespondences gtNodeCorrespondences(const torch::Tensor& refNodes, const torch::Tensor& srcNodes,
-                                            const torch::Tensor& refKnnPoints, const torch::Tensor& srcKnnPoints,
-                                            const torch::Tensor& refKnnMasks, const torch::Tensor& srcKnnMasks,
-                                            const torch::Tensor& refNodeMasks, const torch::Tensor& srcNodeMasks,
-                                            const torch::Tensor& T_gt, double radius) {
+GtNodeCorrespondences gtNodeCorrespondences(
+    const torch::Tensor& refNodes, const torch::Tensor& srcNodes, const torch::Tensor& refKnnPoints,
+    const torch::Tensor& srcKnnPoints, const torch::Tensor& refKnnMasks,
+    const torch::Tensor& srcKnnMasks, const torch::Tensor& refNodeMasks,
+    const torch::Tensor& srcNodeMasks, const torch::Tensor& T_gt, double radius) {
   torch::NoGradGuard noGrad;
   const torch::Tensor sNodes = applyTransform(srcNodes, T_gt);
   const torch::Tensor sKnn = applyTransform(srcKnnPoints, T_gt);
   // Patch radius = max distance from the node to its valid points (0 if none).
-  const auto patchRadius = [](const torch::Tensor& nodes, const torch::Tensor& knn, const torch::Tensor& masks) {
+  const auto patchRadius = [](const torch::Tensor& nodes, const torch::Tensor& knn,
+                              const torch::Tensor& masks) {
     const torch::Tensor d = (knn - nodes.unsqueeze(1)).norm(2, -1) * masks.to(knn.dtype());
     return std::get<0>(d.max(1));
   };
@@ -44,11 +45,15 @@ GtNodeCorrespondences gtNodeCorrespondences(const torch::Tensor& refNodes, const
     return out;
   }
   const torch::Tensor ri = idx.select(1, 0), si = idx.select(1, 1);
-  const torch::Tensor a = refKnnPoints.index_select(0, ri), b = sKnn.index_select(0, si);       // [C,K,3]
-  const torch::Tensor ma = refKnnMasks.index_select(0, ri), mb = srcKnnMasks.index_select(0, si);  // [C,K]
+  const torch::Tensor a = refKnnPoints.index_select(0, ri),
+                      b = sKnn.index_select(0, si);  // [C,K,3]
+  const torch::Tensor ma = refKnnMasks.index_select(0, ri),
+                      mb = srcKnnMasks.index_select(0, si);  // [C,K]
   const torch::Tensor close = (torch::cdist(a, b) < radius) & ma.unsqueeze(2) & mb.unsqueeze(1);
-  const torch::Tensor refOverlap = close.any(2).sum(1).to(a.dtype()) / ma.sum(1).clamp_min(1).to(a.dtype());
-  const torch::Tensor srcOverlap = close.any(1).sum(1).to(a.dtype()) / mb.sum(1).clamp_min(1).to(a.dtype());
+  const torch::Tensor refOverlap =
+      close.any(2).sum(1).to(a.dtype()) / ma.sum(1).clamp_min(1).to(a.dtype());
+  const torch::Tensor srcOverlap =
+      close.any(1).sum(1).to(a.dtype()) / mb.sum(1).clamp_min(1).to(a.dtype());
   const torch::Tensor overlap = (refOverlap + srcOverlap) / 2;
   const torch::Tensor keep = overlap > 0;
   out.indices = idx.index({keep});
@@ -61,12 +66,14 @@ torch::Tensor coarseCircleLoss(const torch::Tensor& refFeats, const torch::Tenso
                                const ParenetConfig& c) {
   torch::Tensor overlaps = torch::zeros({numRef, numSrc}, refFeats.options());
   if (gt.indices.size(0) > 0) {
-    overlaps.index_put_({gt.indices.select(1, 0), gt.indices.select(1, 1)}, gt.overlaps.to(refFeats.dtype()));
+    overlaps.index_put_({gt.indices.select(1, 0), gt.indices.select(1, 1)},
+                        gt.overlaps.to(refFeats.dtype()));
   }
   const torch::Tensor pos = overlaps > c.gtOverlapThreshold;
   const torch::Tensor neg = overlaps == 0;
   const torch::Tensor posScales = torch::sqrt(overlaps * pos.to(overlaps.dtype()));
-  const torch::Tensor d = torch::sqrt((2.0 - 2.0 * torch::matmul(refFeats, srcFeats.t())).clamp_min(0.0));
+  const torch::Tensor d =
+      torch::sqrt((2.0 - 2.0 * torch::matmul(refFeats, srcFeats.t())).clamp_min(0.0));
   const torch::Tensor rowMask = pos.any(1) & neg.any(1);
   const torch::Tensor colMask = pos.any(0) & neg.any(0);
   torch::Tensor wPos, wNeg;
@@ -78,8 +85,10 @@ torch::Tensor coarseCircleLoss(const torch::Tensor& refFeats, const torch::Tenso
   const double g = c.circleLogScale;
   const torch::Tensor lp = g * (d - c.circlePositiveMargin) * wPos;
   const torch::Tensor ln = g * (c.circleNegativeMargin - d) * wNeg;
-  const torch::Tensor rowLoss = torch::softplus(torch::logsumexp(lp, 1) + torch::logsumexp(ln, 1)) / g;
-  const torch::Tensor colLoss = torch::softplus(torch::logsumexp(lp, 0) + torch::logsumexp(ln, 0)) / g;
+  const torch::Tensor rowLoss =
+      torch::softplus(torch::logsumexp(lp, 1) + torch::logsumexp(ln, 1)) / g;
+  const torch::Tensor colLoss =
+      torch::softplus(torch::logsumexp(lp, 0) + torch::logsumexp(ln, 0)) / g;
   return (maskedMean(rowLoss, rowMask) + maskedMean(colLoss, colMask)) / 2;
 }
 
@@ -110,8 +119,9 @@ torch::Tensor pointMatchingLoss(const torch::Tensor& scores, const PatchPairMaps
   return -(lPos + 0.5 * lRef + 0.5 * lSrc);
 }
 
-torch::Tensor rotationLoss(const torch::Tensor& refEquiv, const torch::Tensor& srcEquiv, const PatchPairMaps& maps,
-                           const torch::Tensor& R_gt, const ParenetConfig& c) {
+torch::Tensor rotationLoss(const torch::Tensor& refEquiv, const torch::Tensor& srcEquiv,
+                           const PatchPairMaps& maps, const torch::Tensor& R_gt,
+                           const ParenetConfig& c) {
   if (!maps.positive.any().item<bool>()) return (refEquiv.sum() + srcEquiv.sum()) * 0.0;
   const torch::Tensor R = R_gt.to(srcEquiv.dtype());
   const torch::Tensor rotSrc = torch::matmul(srcEquiv, R.t());  // b -> R b for row vectors
@@ -121,7 +131,8 @@ torch::Tensor rotationLoss(const torch::Tensor& refEquiv, const torch::Tensor& s
     const torch::Tensor b = rotSrc.index({idx.select(1, 0), idx.select(1, 2)});
     return (b - a).norm(2, -1);  // [n,D]
   };
-  const torch::Tensor lPos = (channelDistances(maps.positive) - c.rotationPositiveMargin).clamp_min(0.0).mean();
+  const torch::Tensor lPos =
+      (channelDistances(maps.positive) - c.rotationPositiveMargin).clamp_min(0.0).mean();
   torch::Tensor lNeg = lPos * 0.0;
   if (maps.negative.any().item<bool>()) {
     lNeg = (c.rotationNegativeMargin - channelDistances(maps.negative)).clamp_min(0.0).mean();

@@ -15,11 +15,11 @@ struct GtNodeCorrespondences {
   torch::Tensor indices;
   torch::Tensor overlaps;
 };
-GtNodeCorrespondences gtNodeCorrespondences(const torch::Tensor& refNodes, const torch::Tensor& srcNodes,
-                                            const torch::Tensor& refKnnPoints, const torch::Tensor& srcKnnPoints,
-                                            const torch::Tensor& refKnnMasks, const torch::Tensor& srcKnnMasks,
-                                            const torch::Tensor& refNodeMasks, const torch::Tensor& srcNodeMasks,
-                                            const torch::Tensor& T_gt, double radius);
+GtNodeCorrespondences gtNodeCorrespondences(
+    const torch::Tensor& refNodes, const torch::Tensor& srcNodes, const torch::Tensor& refKnnPoints,
+    const torch::Tensor& srcKnnPoints, const torch::Tensor& refKnnMasks,
+    const torch::Tensor& srcKnnMasks, const torch::Tensor& refNodeMasks,
+    const torch::Tensor& srcNodeMasks, const torch::Tensor& T_gt, double radius);
 
 /// Overlap-aware circle loss on all node pairs (spec §6.2). Features are L2-normalised
 /// [M_ref, o], [M_src, o]. 0 when no row or column has both a positive and a negative.
@@ -38,14 +38,17 @@ PatchPairMaps patchPairMaps(const torch::Tensor& refKnnPoints, const torch::Tens
 
 /// Point matching loss (spec §6.3): −[mean log Z over positives + ½ mean log(1−σ_ref) over
 /// unmatched valid ref slots + ½ mean log(1−σ_src) over unmatched valid src slots]; empty terms are
-/// skipped and logs are clamped at 1e-12 (documented deviation from the reference, which gives NaN).
+/// skipped and logs are clamped at 1e-12 (documented deviation from the reference, which gives
+/// NaN).
 torch::Tensor pointMatchingLoss(const torch::Tensor& matchingScores, const PatchPairMaps& maps,
                                 const torch::Tensor& refKnnMasks, const torch::Tensor& srcKnnMasks,
-                                const torch::Tensor& refKnnSaliency, const torch::Tensor& srcKnnSaliency);
+                                const torch::Tensor& refKnnSaliency,
+                                const torch::Tensor& srcKnnSaliency);
 
 /// Contrastive rotation loss (spec §6.4) on equivariant patch features [P,K,D,3]: per-channel
 /// distances ‖R_gt b_c − a_c‖ (not squared); hinge at α for positives, β for negatives.
 torch::Tensor rotationLoss(const torch::Tensor& refKnnEquiv, const torch::Tensor& srcKnnEquiv,
-                           const PatchPairMaps& maps, const torch::Tensor& R_gt, const ParenetConfig& config);
+                           const PatchPairMaps& maps, const torch::Tensor& R_gt,
+                           const ParenetConfig& config);
 
 }  // namespace pare::learned

@@ -13,7 +13,9 @@ namespace pare::learned {
 namespace {
 
 torch::Dtype dtypeOf(const io::NpyLayout& h, const std::filesystem::path& file) {
-  const auto is = [&h](char kind, std::size_t size) { return h.kind == kind && h.itemSize == size; };
+  const auto is = [&h](char kind, std::size_t size) {
+    return h.kind == kind && h.itemSize == size;
+  };
   if (is('f', 4)) return torch::kFloat32;
   if (is('f', 8)) return torch::kFloat64;
   if (is('i', 4)) return torch::kInt32;
@@ -35,7 +37,8 @@ torch::Tensor loadNpyTensor(const std::filesystem::path& file) {
   const torch::Dtype dtype = dtypeOf(h, file);
   std::vector<int64_t> shape(h.shape.begin(), h.shape.end());
   torch::Tensor t = torch::empty(shape, torch::TensorOptions().dtype(dtype));
-  std::memcpy(t.data_ptr(), bytes.data() + h.dataOffset, static_cast<std::size_t>(t.numel()) * h.itemSize);
+  std::memcpy(t.data_ptr(), bytes.data() + h.dataOffset,
+              static_cast<std::size_t>(t.numel()) * h.itemSize);
   return t;
 }
 

@@ -9,12 +9,12 @@
 // ConvImplementation::Auto picks fused when the module is in eval mode, grad mode is off and the
 // parameters are float32 on the CPU.
 
-#include "correlation_net.hpp"
-#include "vn_layers.hpp"
-
 #include <torch/torch.h>
 
 #include <cstdint>
+
+#include "correlation_net.hpp"
+#include "vn_layers.hpp"
 
 namespace pare::learned {
 
@@ -31,15 +31,19 @@ protected:
   /// The reference (differentiable) kernel assembly, checkpointed under grad mode: responses
   /// supportProj[neighbors] − queryProj + edge·edgeBank (first term only when supportProj is
   /// defined), weighted by @p scores [Nq, K, kernels], normalised, averaged -> [Nq, 3, h].
-  [[nodiscard]] torch::Tensor pooledResponses(const torch::Tensor& supportProj, const torch::Tensor& queryProj,
-                                              const torch::Tensor& edge, const torch::Tensor& edgeBank,
-                                              const torch::Tensor& scores, const torch::Tensor& neighbors) const;
+  [[nodiscard]] torch::Tensor pooledResponses(const torch::Tensor& supportProj,
+                                              const torch::Tensor& queryProj,
+                                              const torch::Tensor& edge,
+                                              const torch::Tensor& edgeBank,
+                                              const torch::Tensor& scores,
+                                              const torch::Tensor& neighbors) const;
   ConvImplementation impl_ = ConvImplementation::Auto;
   int64_t queryChunk_ = 4096;
 };
 
 /// Geometric PARE-Conv, the first block (L0 -> L1): features are the descriptors G_ij themselves.
-/// Children: `weightbank` [3, 4h], `score_net`, `relu` (VN-LeakyReLU h), `unary` (VN block h -> C').
+/// Children: `weightbank` [3, 4h], `score_net`, `relu` (VN-LeakyReLU h), `unary` (VN block h ->
+/// C').
 class PareConvBlockImpl : public PareConvBase {
 public:
   explicit PareConvBlockImpl(int64_t outChannels, int64_t kernels = kCorrKernels);

@@ -1,16 +1,15 @@
 #include "pare_conv_kernel.hpp"
 
-#include "cpu_dispatch.hpp"
-#include "vn_kernels.hpp"  // sqrtClamp
-
 #include <pare/error.hpp>
 
 #include <ATen/Parallel.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include "cpu_dispatch.hpp"
+#include "vn_kernels.hpp"  // sqrtClamp
 
 namespace pare::learned {
 
@@ -23,8 +22,8 @@ constexpr int64_t kScoreScratch = 13;
 /// First half of the correlation net on n edges, vectorised across the edges (every loop runs
 /// over j): VN block 3 -> 8 (p = W g + EPS, unit-normalised; d = U g; leaky rule), its rotation
 /// invariant norms, and the first 1x1 conv with folded BatchNorm and ReLU -> hid[k][j].
-PARE_ALWAYS_INLINE void correlationHidden(const float* g, int64_t n, const CorrelationWeights& w, float* const* hid,
-                                          float* scratch) {
+PARE_ALWAYS_INLINE void correlationHidden(const float* g, int64_t n, const CorrelationWeights& w,
+                                          float* const* hid, float* scratch) {
   float* pf[3] = {scratch, scratch + n, scratch + 2 * n};
   float* pd[3] = {scratch + 3 * n, scratch + 4 * n, scratch + 5 * n};
   float* n2 = scratch + 6 * n;
@@ -41,7 +40,8 @@ PARE_ALWAYS_INLINE void correlationHidden(const float* g, int64_t n, const Corre
         pd[x][j] = g0[j] * w.dir[0][o] + g1[j] * w.dir[1][o] + g2[j] * w.dir[2][o];
       }
     }
-    for (int64_t j = 0; j < n; ++j) n2[j] = pf[0][j] * pf[0][j] + pf[1][j] * pf[1][j] + pf[2][j] * pf[2][j];
+    for (int64_t j = 0; j < n; ++j)
+      n2[j] = pf[0][j] * pf[0][j] + pf[1][j] * pf[1][j] + pf[2][j] * pf[2][j];
     sqrtClamp(n2, nrm, n, 1e-12f);
     for (int64_t j = 0; j < n; ++j) {
       const float p0 = pf[0][j] / nrm[j], p1 = pf[1][j] / nrm[j], p2 = pf[2][j] / nrm[j];
@@ -73,15 +73,16 @@ PARE_ALWAYS_INLINE void correlationHidden(const float* g, int64_t n, const Corre
 }
 
 /// Second half: logits of the second 1x1 conv and the softmax over the 4 kernels -> gam[k·n + j].
-PARE_ALWAYS_INLINE void correlationSoftmax(const float* const* hid, int64_t n, const CorrelationWeights& w, float* gam,
-                                           float* mx) {
+PARE_ALWAYS_INLINE void correlationSoftmax(const float* const* hid, int64_t n,
+                                           const CorrelationWeights& w, float* gam, float* mx) {
   const float* __restrict h0 = hid[0];
   const float* __restrict h1 = hid[1];
   const float* __restrict h2 = hid[2];
   const float* __restrict h3 = hid[3];
   for (int k = 0; k < kCorrKernels; ++k) {
     float* __restrict lk = gam + k * n;
-    const float b = w.outBias[k], w0 = w.out[0][k], w1 = w.out[1][k], w2 = w.out[2][k], w3 = w.out[3][k];
+    const float b = w.outBias[k], w0 = w.out[0][k], w1 = w.out[1][k], w2 = w.out[2][k],
+                w3 = w.out[3][k];
     for (int64_t j = 0; j < n; ++j) lk[j] = b + h0[j] * w0 + h1[j] * w1 + h2[j] * w2 + h3[j] * w3;
   }
   float* __restrict l0 = gam;
@@ -110,8 +111,8 @@ PARE_ALWAYS_INLINE void correlationSoftmax(const float* const* hid, int64_t n, c
 
 /// Correlation net (spec §3.6) on n edges at once; per edge the arithmetic is the reference's,
 /// in its order. gam[k·n + j] receives the softmax weights.
-PARE_ALWAYS_INLINE void edgeScoresBatch(const float* g, int64_t n, const CorrelationWeights& w, float* gam,
-                                        float* scratch) {
+PARE_ALWAYS_INLINE void edgeScoresBatch(const float* g, int64_t n, const CorrelationWeights& w,
+                                        float* gam, float* scratch) {
   float* hid[kCorrKernels] = {scratch + 8 * n, scratch + 9 * n, scratch + 10 * n, scratch + 11 * n};
   correlationHidden(g, n, w, hid, scratch);
   correlationSoftmax(hid, n, w, gam, scratch + 12 * n);
@@ -133,8 +134,9 @@ struct KernelArgs {
 
 /// z[xyz][o] = Σ_c g_j[xyz][c] beff[c][o] + Σ_k γ_jk (sp[xyz][k][o] - qp[xyz][k][o]) for edge j of
 /// the SoA descriptors g (n edges) and scores gam.
-PARE_ALWAYS_INLINE void edgeResponse(const KernelArgs& a, const float* g, int64_t n, int64_t j, const float* gam,
-                                     const float* beff, const float* sp, const float* qp, float* z) {
+PARE_ALWAYS_INLINE void edgeResponse(const KernelArgs& a, const float* g, int64_t n, int64_t j,
+                                     const float* gam, const float* beff, const float* sp,
+                                     const float* qp, float* z) {
   const int64_t h = a.h;
   const int64_t h4 = 4 * h;
   const float g0 = gam[j], g1 = gam[n + j], g2 = gam[2 * n + j], g3 = gam[3 * n + j];
@@ -150,8 +152,8 @@ PARE_ALWAYS_INLINE void edgeResponse(const KernelArgs& a, const float* g, int64_
     const float* __restrict s = sp + x * h4;
     const float* __restrict q = qp + x * h4;
     for (int64_t o = 0; o < h; ++o) {
-      zx[o] += g0 * (s[o] - q[o]) + g1 * (s[h + o] - q[h + o]) + g2 * (s[2 * h + o] - q[2 * h + o]) +
-               g3 * (s[3 * h + o] - q[3 * h + o]);
+      zx[o] += g0 * (s[o] - q[o]) + g1 * (s[h + o] - q[h + o]) +
+               g2 * (s[2 * h + o] - q[2 * h + o]) + g3 * (s[3 * h + o] - q[3 * h + o]);
     }
   }
 }
@@ -165,7 +167,8 @@ PARE_ALWAYS_INLINE void geometricResponse(const KernelArgs& a, const float* g, i
   const int64_t h4 = 4 * h;
   for (int x = 0; x < 3; ++x) {
     float* __restrict zx = z + x * h;
-    const float gx0 = g[(3 * x) * n + j], gx1 = g[(3 * x + 1) * n + j], gx2 = g[(3 * x + 2) * n + j];
+    const float gx0 = g[(3 * x) * n + j], gx1 = g[(3 * x + 1) * n + j],
+                gx2 = g[(3 * x + 2) * n + j];
     std::fill(zx, zx + h, 0.0f);
     for (int k = 0; k < kCorrKernels; ++k) {
       const float gk = gam[k * n + j];
@@ -209,13 +212,13 @@ PARE_ALWAYS_INLINE void aggregateQueries(const KernelArgs& a, int64_t begin, int
   const int64_t h4 = 4 * h;
   const int64_t kk = a.k;
   std::vector<float> buf(static_cast<size_t>((9 + 4 + kScoreScratch) * kk + (5 + a.nGeo) * h));
-  float* g = buf.data();              // [9][K] descriptors
-  float* gam = g + 9 * kk;            // [4][K] scores
-  float* scratch = gam + 4 * kk;      // score scratch
+  float* g = buf.data();                    // [9][K] descriptors
+  float* gam = g + 9 * kk;                  // [4][K] scores
+  float* scratch = gam + 4 * kk;            // score scratch
   float* z = scratch + kScoreScratch * kk;  // [3][h]
-  float* n2 = z + 3 * h;              // [h]
-  float* nrm = n2 + h;                // [h]
-  float* beff = nrm + h;              // [nGeo][h]
+  float* n2 = z + 3 * h;                    // [h]
+  float* nrm = n2 + h;                      // [h]
+  float* beff = nrm + h;                    // [nGeo][h]
   for (int64_t i = begin; i < end; ++i) {
     queryDescriptors(a, i, g);
     edgeScoresBatch(g, kk, *a.corr, gam, scratch);
@@ -231,12 +234,14 @@ PARE_ALWAYS_INLINE void aggregateQueries(const KernelArgs& a, int64_t begin, int
         for (int64_t c = 0; c < a.nGeo; ++c) {
           const float* __restrict row = a.geo + c * h4;
           float* __restrict be = beff + c * h;
-          for (int64_t o = 0; o < h; ++o) be[o] = g0 * row[o] + g1 * row[h + o] + g2 * row[2 * h + o] + g3 * row[3 * h + o];
+          for (int64_t o = 0; o < h; ++o)
+            be[o] = g0 * row[o] + g1 * row[h + o] + g2 * row[2 * h + o] + g3 * row[3 * h + o];
         }
         const float* sp = a.supportProj != nullptr ? a.supportProj + 3 * h4 * nb[j] : nullptr;
         edgeResponse(a, g, kk, j, gam, beff, sp, qp, z);
       }
-      for (int64_t o = 0; o < h; ++o) n2[o] = z[o] * z[o] + z[h + o] * z[h + o] + z[2 * h + o] * z[2 * h + o];
+      for (int64_t o = 0; o < h; ++o)
+        n2[o] = z[o] * z[o] + z[h + o] * z[h + o] + z[2 * h + o] * z[2 * h + o];
       sqrtClamp(n2, nrm, h, 1e-12f);
       for (int64_t o = 0; o < h; ++o) nrm[o] = 1.0f / nrm[o];  // one division per vector, not three
       for (int x = 0; x < 3; ++x) {
@@ -248,8 +253,8 @@ PARE_ALWAYS_INLINE void aggregateQueries(const KernelArgs& a, int64_t begin, int
 }
 
 /// Scores of AoS descriptors desc [M][3][3] -> out [M][4], in batches of kBatch edges.
-PARE_ALWAYS_INLINE void scoreEdges(const float* desc, const CorrelationWeights& w, float* out, int64_t begin,
-                                   int64_t end) {
+PARE_ALWAYS_INLINE void scoreEdges(const float* desc, const CorrelationWeights& w, float* out,
+                                   int64_t begin, int64_t end) {
   constexpr int64_t kBatch = 64;
   std::vector<float> buf(static_cast<size_t>((9 + 4 + kScoreScratch) * kBatch));
   float* g = buf.data();
@@ -267,12 +272,19 @@ PARE_ALWAYS_INLINE void scoreEdges(const float* desc, const CorrelationWeights& 
   }
 }
 
-void aggregateDefault(const KernelArgs& a, int64_t begin, int64_t end) { aggregateQueries(a, begin, end); }
-void scoreDefault(const float* d, const CorrelationWeights& w, float* o, int64_t b, int64_t e) { scoreEdges(d, w, o, b, e); }
+void aggregateDefault(const KernelArgs& a, int64_t begin, int64_t end) {
+  aggregateQueries(a, begin, end);
+}
+void scoreDefault(const float* d, const CorrelationWeights& w, float* o, int64_t b, int64_t e) {
+  scoreEdges(d, w, o, b, e);
+}
 
 #ifdef PARE_SIMD_X86
-PARE_TARGET_AVX2 void aggregateAvx2(const KernelArgs& a, int64_t begin, int64_t end) { aggregateQueries(a, begin, end); }
-PARE_TARGET_AVX2 void scoreAvx2(const float* d, const CorrelationWeights& w, float* o, int64_t b, int64_t e) {
+PARE_TARGET_AVX2 void aggregateAvx2(const KernelArgs& a, int64_t begin, int64_t end) {
+  aggregateQueries(a, begin, end);
+}
+PARE_TARGET_AVX2 void scoreAvx2(const float* d, const CorrelationWeights& w, float* o, int64_t b,
+                                int64_t e) {
   scoreEdges(d, w, o, b, e);
 }
 #endif
@@ -304,14 +316,17 @@ torch::Tensor fusedPareConvAggregate(const FusedConvInputs& in, const Correlatio
   const torch::Tensor s = floatContiguous(in.support);
   const torch::Tensor nbr = in.neighbors.to(torch::kLong).contiguous();
   const torch::Tensor geo = floatContiguous(in.geoBank);
-  require(q.dim() == 2 && q.size(1) == 3 && s.dim() == 2 && s.size(1) == 3, "points must be [N, 3]");
-  require(nbr.dim() == 2 && nbr.size(0) == q.size(0) && nbr.size(1) > 0, "neighbors must be [Nq, K]");
+  require(q.dim() == 2 && q.size(1) == 3 && s.dim() == 2 && s.size(1) == 3,
+          "points must be [N, 3]");
+  require(nbr.dim() == 2 && nbr.size(0) == q.size(0) && nbr.size(1) > 0,
+          "neighbors must be [Nq, K]");
   require(geo.dim() == 2 && geo.size(1) % 4 == 0 && geo.size(0) >= 1, "geoBank must be [G, 4h]");
   const int64_t nq = q.size(0);
   const int64_t h = geo.size(1) / 4;
   if (nq > 0) {
-    require(s.size(0) > 0 && nbr.min().item<int64_t>() >= 0 && nbr.max().item<int64_t>() < s.size(0),
-            "neighbor index out of range");
+    require(
+        s.size(0) > 0 && nbr.min().item<int64_t>() >= 0 && nbr.max().item<int64_t>() < s.size(0),
+        "neighbor index out of range");
   }
   torch::Tensor sp;
   torch::Tensor qp;
@@ -325,16 +340,24 @@ torch::Tensor fusedPareConvAggregate(const FusedConvInputs& in, const Correlatio
             "queryProj must be [Nq, 3, 4h]");
   }
   torch::Tensor out = torch::empty({nq, 3, h}, torch::kFloat);
-  const KernelArgs args{q.data_ptr<float>(), s.data_ptr<float>(), nbr.data_ptr<int64_t>(), nbr.size(1),
-                        &weights, geo.data_ptr<float>(), geo.size(0),
+  const KernelArgs args{q.data_ptr<float>(),
+                        s.data_ptr<float>(),
+                        nbr.data_ptr<int64_t>(),
+                        nbr.size(1),
+                        &weights,
+                        geo.data_ptr<float>(),
+                        geo.size(0),
                         sp.defined() ? sp.data_ptr<float>() : nullptr,
-                        qp.defined() ? qp.data_ptr<float>() : nullptr, h, out.data_ptr<float>()};
+                        qp.defined() ? qp.data_ptr<float>() : nullptr,
+                        h,
+                        out.data_ptr<float>()};
   const int64_t grain = std::max<int64_t>(1, 4096 / nbr.size(1));
   at::parallel_for(0, nq, grain, [&](int64_t begin, int64_t end) { aggregate(args, begin, end); });
   return out;
 }
 
-torch::Tensor correlationScoresFused(const torch::Tensor& descriptors, const CorrelationWeights& weights) {
+torch::Tensor correlationScoresFused(const torch::Tensor& descriptors,
+                                     const CorrelationWeights& weights) {
   const torch::Tensor d = floatContiguous(descriptors);
   require(d.dim() == 3 && d.size(1) == 3 && d.size(2) == 3, "descriptors must be [M, 3, 3]");
   torch::Tensor out = torch::empty({d.size(0), kCorrKernels}, torch::kFloat);

@@ -10,9 +10,9 @@
 // correlation net (§3.6), Z_ij = Σ_k γ_ijk (rows of the support/query projections + G_ij B_geo),
 // unit normalisation of every vector and the mean over the neighbours (§3.7, §3.8).
 
-#include "correlation_net.hpp"
-
 #include <torch/torch.h>
+
+#include "correlation_net.hpp"
 
 namespace pare::learned {
 
@@ -35,6 +35,7 @@ torch::Tensor fusedPareConvAggregate(const FusedConvInputs& in, const Correlatio
 
 /// The per-edge correlation-net routine of the kernel on channel-last descriptors [M, 3, 3]
 /// -> scores [M, 4] (exposed for tests).
-torch::Tensor correlationScoresFused(const torch::Tensor& descriptors, const CorrelationWeights& weights);
+torch::Tensor correlationScoresFused(const torch::Tensor& descriptors,
+                                     const CorrelationWeights& weights);
 
 }  // namespace pare::learned

@@ -1,14 +1,13 @@
 #include "pare_conv_train_kernel.hpp"
 
-#include "cpu_dispatch.hpp"
-
 #include <pare/error.hpp>
-
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 #include <vector>
+
+#include "cpu_dispatch.hpp"
 
 namespace pare::learned {
 namespace {

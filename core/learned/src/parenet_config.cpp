@@ -61,18 +61,24 @@ std::vector<std::string> validate(const ParenetConfig& c) {
   if (c.numHeads < 1 || c.transformerHiddenDim < 1 || c.transformerHiddenDim % c.numHeads != 0) {
     p.push_back("transformerHiddenDim must be a positive multiple of numHeads");
   }
-  if (c.transformerInputDim < 1 || c.transformerOutputDim < 1) p.push_back("transformer dims must be >= 1");
-  if (!(c.sigmaD > 0.0) || !(c.sigmaA > 0.0) || !std::isfinite(c.sigmaD) || !std::isfinite(c.sigmaA)) {
+  if (c.transformerInputDim < 1 || c.transformerOutputDim < 1)
+    p.push_back("transformer dims must be >= 1");
+  if (!(c.sigmaD > 0.0) || !(c.sigmaA > 0.0) || !std::isfinite(c.sigmaD) ||
+      !std::isfinite(c.sigmaA)) {
     p.push_back("sigmaD and sigmaA must be > 0");
   }
-  if (c.angleK < 1 || c.fineTopK < 1 || c.numRefinementSteps < 0) p.push_back("angleK and fineTopK must be >= 1");
-  if (!(c.confidenceThreshold >= 0.0) || !(c.gtMatchingRadius > 0.0) || !(c.evalInlierRadius > 0.0)) {
+  if (c.angleK < 1 || c.fineTopK < 1 || c.numRefinementSteps < 0)
+    p.push_back("angleK and fineTopK must be >= 1");
+  if (!(c.confidenceThreshold >= 0.0) || !(c.gtMatchingRadius > 0.0) ||
+      !(c.evalInlierRadius > 0.0)) {
     p.push_back("thresholds and radii must be positive numbers");
   }
-  if (!std::isfinite(c.initVoxelSize) || !std::isfinite(c.voxelRatio) || !std::isfinite(c.acceptanceRadius)) {
+  if (!std::isfinite(c.initVoxelSize) || !std::isfinite(c.voxelRatio) ||
+      !std::isfinite(c.acceptanceRadius)) {
     p.push_back("voxel sizes and radii must be finite");
   }
-  if (c.numPointsInPatch < 1 || c.numCorrespondences < 1 || c.numHypotheses < 1) p.push_back("counts must be >= 1");
+  if (c.numPointsInPatch < 1 || c.numCorrespondences < 1 || c.numHypotheses < 1)
+    p.push_back("counts must be >= 1");
   if (!(c.acceptanceRadius > 0.0)) p.push_back("acceptanceRadius must be > 0");
   if (c.queryChunk < 1) p.push_back("queryChunk must be >= 1");
   return p;

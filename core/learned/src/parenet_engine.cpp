@@ -1,7 +1,4 @@
 // ParenetEngine: preprocessing, network inference and the RegistrationResult contract.
-#include "parenet_model.hpp"
-#include "preprocessing.hpp"
-
 #include <pare/error.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
@@ -11,8 +8,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <cstdio>
+#include <optional>
+
+#include "parenet_model.hpp"
+#include "preprocessing.hpp"
 
 namespace pare {
 namespace {
@@ -21,11 +21,14 @@ using Clock = std::chrono::steady_clock;
 
 /// The cloud at the network's input voxel, unless it is already that sparse (>= 95 % kept).
 /// The grid starts at @p origin when one is given, else at the cloud's minimum.
-std::vector<Eigen::Vector3f> networkInput(const PointCloud& cloud, const ParenetConfig& c, bool voxelize,
+std::vector<Eigen::Vector3f> networkInput(const PointCloud& cloud, const ParenetConfig& c,
+                                          bool voxelize,
                                           const std::optional<Eigen::Vector3f>& origin) {
   if (!voxelize) return cloud.points;
-  auto v = gridSubsample(cloud.points, static_cast<float>(c.initVoxelSize), VoxelOrder::AscendingKey, origin);
-  if (static_cast<double>(v.size()) >= 0.95 * static_cast<double>(cloud.size())) return cloud.points;
+  auto v = gridSubsample(cloud.points, static_cast<float>(c.initVoxelSize),
+                         VoxelOrder::AscendingKey, origin);
+  if (static_cast<double>(v.size()) >= 0.95 * static_cast<double>(cloud.size()))
+    return cloud.points;
   return v;
 }
 
@@ -59,7 +62,8 @@ void fillSuperpointMatches(const learned::InferenceOutput& o, RegistrationResult
   const auto& nc = o.nodeCorrespondences;
   for (int64_t i = 0; i < nc.refIndices.size(0); ++i) {
     r.superpointMatches.push_back({static_cast<int>(nc.srcIndices[i].item<int64_t>()),
-                                   static_cast<int>(nc.refIndices[i].item<int64_t>()), nc.scores[i].item<float>()});
+                                   static_cast<int>(nc.refIndices[i].item<int64_t>()),
+                                   nc.scores[i].item<float>()});
   }
 }
 
@@ -72,20 +76,23 @@ void reportPartial(const RegistrationInput& input, const RegistrationResult& r, 
   input.onPartialResult(partial);
 }
 
-void fillMatches(const learned::InferenceOutput& o, const learned::PyramidTensors& p, RegistrationResult& r) {
+void fillMatches(const learned::InferenceOutput& o, const learned::PyramidTensors& p,
+                 RegistrationResult& r) {
   fillSuperpoints(p, r);
   fillSuperpointMatches(o, r);
   const auto src = toPoints(o.fine.srcCorrPoints), tgt = toPoints(o.fine.refCorrPoints);
   const torch::Tensor scores = o.fine.corrScores.to(torch::kFloat32).contiguous();
   const torch::Tensor patch = o.fine.corrTriplets.select(1, 0).contiguous();
   for (std::size_t i = 0; i < src.size(); ++i) {
-    r.pointMatches.push_back({src[i], tgt[i], scores.data_ptr<float>()[i], static_cast<int>(patch.data_ptr<int64_t>()[i])});
+    r.pointMatches.push_back({src[i], tgt[i], scores.data_ptr<float>()[i],
+                              static_cast<int>(patch.data_ptr<int64_t>()[i])});
   }
   const int64_t numVoters = o.fine.voterTriplets.size(0);
   const torch::Tensor ratio = o.fine.inlierRatio.to(torch::kFloat64).contiguous();
   for (int64_t i = 0; i < o.fine.hypotheses.size(0); ++i) {
     r.hypotheses.push_back({toIsometry(o.fine.hypotheses[i]),
-                            static_cast<int>(std::lround(ratio.data_ptr<double>()[i] * static_cast<double>(numVoters))),
+                            static_cast<int>(std::lround(ratio.data_ptr<double>()[i] *
+                                                         static_cast<double>(numVoters))),
                             {static_cast<int>(i)},
                             {}});
   }
@@ -98,7 +105,8 @@ void summarizeFit(const ParenetConfig& c, RegistrationResult& r) {
   double sum = 0.0;
   std::size_t inliers = 0;
   for (const auto& m : r.pointMatches) {
-    const double d2 = (r.T_target_source * m.source.cast<double>() - m.target.cast<double>()).squaredNorm();
+    const double d2 =
+        (r.T_target_source * m.source.cast<double>() - m.target.cast<double>()).squaredNorm();
     if (d2 < tau2) {
       ++inliers;
       sum += d2;
@@ -115,7 +123,8 @@ constexpr double kDistinctVoxels = 4.0;
 /// The hypothesis to show for a refined pose @p T: the hypothesis its start came from when there
 /// is one (@p startHypothesis >= 0), else (the start was the LGR pose) the hypothesis nearest to
 /// @p T among those within the distinct-pose limits; -1 when none is.
-int hypothesisNear(const RegistrationResult& r, int startHypothesis, const Eigen::Isometry3d& T, double v0) {
+int hypothesisNear(const RegistrationResult& r, int startHypothesis, const Eigen::Isometry3d& T,
+                   double v0) {
   if (startHypothesis >= 0) return startHypothesis;
   int nearest = -1;
   double nearestDeg = kDistinctDeg;
@@ -132,8 +141,9 @@ int hypothesisNear(const RegistrationResult& r, int startHypothesis, const Eigen
 }
 
 /// Hypothesis verification (ParenetEngineConfig::verifyWithIcp). Returns false when cancelled.
-bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const ParenetEngineConfig& ec,
-                   const ProgressScope& progress, RegistrationResult& r) {
+bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c,
+                   const ParenetEngineConfig& ec, const ProgressScope& progress,
+                   RegistrationResult& r) {
   const auto t0 = Clock::now();
   const double v0 = c.initVoxelSize;
   // Starts: the LGR pose, then hypotheses by falling LGR support, skipping any as close to one
@@ -143,9 +153,11 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   std::vector<int> order(r.hypotheses.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return r.hypotheses[static_cast<std::size_t>(a)].numInliers > r.hypotheses[static_cast<std::size_t>(b)].numInliers;
+    return r.hypotheses[static_cast<std::size_t>(a)].numInliers >
+           r.hypotheses[static_cast<std::size_t>(b)].numInliers;
   });
-  for (std::size_t k = 0; k < order.size() && static_cast<int>(starts.size()) < ec.verifyCandidates; ++k) {
+  for (std::size_t k = 0; k < order.size() && static_cast<int>(starts.size()) < ec.verifyCandidates;
+       ++k) {
     const Eigen::Isometry3d& T = r.hypotheses[static_cast<std::size_t>(order[k])].T_target_source;
     const bool known = std::any_of(starts.begin(), starts.end(), [&](const Eigen::Isometry3d& x) {
       return posesWithin(x, T, kDistinctDeg, kDistinctVoxels * v0);
@@ -158,9 +170,12 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   PoseVerificationConfig vc;
   vc.voxelSize = v0;
   vc.numThreads = ec.numThreads;
-  const ProgressFn fn = [&progress](float f, const std::string& stage) { return progress.sub(0.0f, 1.0f).report(f, stage); };
+  const ProgressFn fn = [&progress](float f, const std::string& stage) {
+    return progress.sub(0.0f, 1.0f).report(f, stage);
+  };
   const PoseVerification v = verifyPoses(*input.source, *input.target, starts, vc, fn);
-  r.timings.push_back({"icp verification", std::chrono::duration<double>(Clock::now() - t0).count()});
+  r.timings.push_back(
+      {"icp verification", std::chrono::duration<double>(Clock::now() - t0).count()});
   if (v.cancelled) return false;
   if (v.poses.empty() || v.poses.front().fit < 3) {
     r.notes.push_back("ICP verification: no pose has 3 or more source points within " +
@@ -172,27 +187,35 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
   r.fitness = best.fitness;
   // The runner-up: the best-fitting pose clearly different from the chosen one (as far apart as
   // two starts must be), not a neighbour that ICP left a fraction of a degree away.
-  const auto runnerUp = std::find_if(v.poses.begin() + 1, v.poses.end(), [&](const VerifiedPose& x) {
-    return !posesWithin(x.T_target_source, best.T_target_source, kDistinctDeg, kDistinctVoxels * v0);
-  });
-  r.fitCheck = PoseFitCheck{best.fitness, runnerUp == v.poses.end() ? 0.0 : runnerUp->fitness, v.poses.size(),
-                            v.fineDistance, -1};
+  const auto runnerUp =
+      std::find_if(v.poses.begin() + 1, v.poses.end(), [&](const VerifiedPose& x) {
+        return !posesWithin(x.T_target_source, best.T_target_source, kDistinctDeg,
+                            kDistinctVoxels * v0);
+      });
+  r.fitCheck = PoseFitCheck{best.fitness, runnerUp == v.poses.end() ? 0.0 : runnerUp->fitness,
+                            v.poses.size(), v.fineDistance, -1};
   if (runnerUp != v.poses.end()) {
-    r.fitCheck->runnerUpHypothesis = hypothesisNear(r, hypothesisOf[runnerUp->start], runnerUp->T_target_source, v0);
+    r.fitCheck->runnerUpHypothesis =
+        hypothesisNear(r, hypothesisOf[runnerUp->start], runnerUp->T_target_source, v0);
   }
   const int h = hypothesisOf[best.start];
   if (h >= 0) r.winningHypothesis = h;
   char rival[64];
-  if (runnerUp == v.poses.end()) std::snprintf(rival, sizeof rival, "no clearly different pose fits");
-  else std::snprintf(rival, sizeof rival, "the best clearly different pose %.1f %%", 100.0 * runnerUp->fitness);
+  if (runnerUp == v.poses.end())
+    std::snprintf(rival, sizeof rival, "no clearly different pose fits");
+  else
+    std::snprintf(rival, sizeof rival, "the best clearly different pose %.1f %%",
+                  100.0 * runnerUp->fitness);
   char note[320];
   std::snprintf(note, sizeof note,
-                "ICP verification: %zu distinct poses from %zu starts; the best fit (%.1f %% of the source within "
+                "ICP verification: %zu distinct poses from %zu starts; the best fit (%.1f %% of "
+                "the source within "
                 "%.3g m; %s) refines %s",
                 v.poses.size(), starts.size(), 100.0 * best.fitness, v.fineDistance, rival,
                 h < 0 ? "the LGR pose"
-                      : ("hypothesis " + std::to_string(h) + " (rank " + std::to_string(rankOf[best.start] + 1) +
-                         " by LGR inliers)").c_str());
+                      : ("hypothesis " + std::to_string(h) + " (rank " +
+                         std::to_string(rankOf[best.start] + 1) + " by LGR inliers)")
+                            .c_str());
   r.notes.emplace_back(note);
   return true;
 }
@@ -201,7 +224,8 @@ bool verifyWithIcp(const RegistrationInput& input, const ParenetConfig& c, const
 /// corner lowered by the placement's shift on every axis.
 learned::GridOrigins gridOrigins(const RegistrationInput& input, const ParenetConfig& c, int k) {
   if (k == 0) return {};
-  const auto shift = static_cast<float>(ParenetEngineConfig::kGridShiftsInVoxels[k] * c.initVoxelSize);
+  const auto shift =
+      static_cast<float>(ParenetEngineConfig::kGridShiftsInVoxels[k] * c.initVoxelSize);
   const auto lowered = [shift](const PointCloud& cloud) {
     return Eigen::Vector3f(computeBounds(cloud.points).min - Eigen::Vector3f::Constant(shift));
   };
@@ -211,9 +235,12 @@ learned::GridOrigins gridOrigins(const RegistrationInput& input, const ParenetCo
 /// Adds the timings of @p from to @p into stage by stage (stages in the order first met).
 void addTimings(const std::vector<StageTiming>& from, std::vector<StageTiming>& into) {
   for (const StageTiming& t : from) {
-    auto it = std::find_if(into.begin(), into.end(), [&t](const StageTiming& x) { return x.stage == t.stage; });
-    if (it == into.end()) into.push_back(t);
-    else it->seconds += t.seconds;
+    auto it = std::find_if(into.begin(), into.end(),
+                           [&t](const StageTiming& x) { return x.stage == t.stage; });
+    if (it == into.end())
+      into.push_back(t);
+    else
+      it->seconds += t.seconds;
   }
 }
 
@@ -227,10 +254,11 @@ ParenetEngine::ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetE
     throw InvalidInput("grid placements must be between 1 and " + std::to_string(maxK) + ", got " +
                        std::to_string(config_.gridPlacements));
   }
-  if (config_.firstGridPlacement < 0 || config_.firstGridPlacement + config_.gridPlacements > maxK) {
+  if (config_.firstGridPlacement < 0 ||
+      config_.firstGridPlacement + config_.gridPlacements > maxK) {
     throw InvalidInput("grid placements " + std::to_string(config_.firstGridPlacement) + " to " +
-                       std::to_string(config_.firstGridPlacement + config_.gridPlacements - 1) + " do not exist (0 to " +
-                       std::to_string(maxK - 1) + ")");
+                       std::to_string(config_.firstGridPlacement + config_.gridPlacements - 1) +
+                       " do not exist (0 to " + std::to_string(maxK - 1) + ")");
   }
   if (!(config_.consensusRadius > 0.0) || !std::isfinite(config_.consensusRadius)) {
     throw InvalidInput("consensus radius must be a positive number of metres");
@@ -253,11 +281,13 @@ struct Agreement {
 Agreement agreement(const std::vector<RegistrationResult>& runs, double radius, double v0) {
   Agreement a;
   a.pooled = pooledSupport(runs, radius);
-  a.best = static_cast<std::size_t>(std::max(a.pooled.best, 0));  // no pose at all: the first run says why
+  a.best = static_cast<std::size_t>(
+      std::max(a.pooled.best, 0));  // no pose at all: the first run says why
   const Eigen::Isometry3d& T = runs[a.best].T_target_source;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const bool ok = runs[k].status == RegistrationStatus::Ok;
-    a.same.push_back(ok && posesWithin(runs[k].T_target_source, T, kDistinctDeg, kDistinctVoxels * v0));
+    a.same.push_back(ok &&
+                     posesWithin(runs[k].T_target_source, T, kDistinctDeg, kDistinctVoxels * v0));
     a.agreeing += a.same.back();
     if (ok && !a.same.back()) a.rival = std::max(a.rival, a.pooled.support[k]);
   }
@@ -266,7 +296,8 @@ Agreement agreement(const std::vector<RegistrationResult>& runs, double radius, 
 
 }  // namespace
 
-RegistrationResult ParenetEngine::run(const RegistrationInput& input, const ProgressFn& progressFn) const {
+RegistrationResult ParenetEngine::run(const RegistrationInput& input,
+                                      const ProgressFn& progressFn) const {
   validateInput(input);
   const int K = config_.gridPlacements;
   ProgressScope progress(progressFn);
@@ -284,8 +315,10 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   for (int i = 0; i < K; ++i) {
     const int k = first + i;
     RegistrationInput placementInput = input;
-    if (i > 0) placementInput.onPartialResult = nullptr;  // partial results show the first placement only
-    const float a = static_cast<float>(i) / static_cast<float>(K), b = static_cast<float>(i + 1) / static_cast<float>(K);
+    if (i > 0)
+      placementInput.onPartialResult = nullptr;  // partial results show the first placement only
+    const float a = static_cast<float>(i) / static_cast<float>(K),
+                b = static_cast<float>(i + 1) / static_cast<float>(K);
     try {
       runs.push_back(runPlacement(placementInput, progress.sub(a, b), k));
       placementOf.push_back(k);
@@ -298,7 +331,8 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
     if (config_.earlyExitMargin > 0.0 && runs.size() >= 2 && i + 1 < K) {
       Agreement a = agreement(runs, config_.consensusRadius, v0);
       const double lead = static_cast<double>(a.pooled.support[a.best]);
-      if (a.agreeing >= 2 && lead >= config_.earlyExitMargin * static_cast<double>(a.rival) && lead > 0.0) {
+      if (a.agreeing >= 2 && lead >= config_.earlyExitMargin * static_cast<double>(a.rival) &&
+          lead > 0.0) {
         early = std::move(a);
         break;
       }
@@ -323,23 +357,28 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   const int winner = placementOf[best];
   char where[96] = "the reference's grids";
   if (winner > 0) {
-    std::snprintf(where, sizeof where, "grids shared by all levels, %.3g m below the minimum corners",
+    std::snprintf(where, sizeof where,
+                  "grids shared by all levels, %.3g m below the minimum corners",
                   ParenetEngineConfig::kGridShiftsInVoxels[winner] * v0);
   }
   char note[480];
-  std::snprintf(note, sizeof note,
-                "grid consensus over %zu placements: placement %d (%s) wins with %zu of %zu pooled point matches "
-                "within %.3g m; %d of %zu placements reach its pose; the best clearly different pose has %zu",
-                runs.size(), winner, where, support[best], pooled.pooled, config_.consensusRadius, agreeing,
-                runs.size(), rival);
+  std::snprintf(
+      note, sizeof note,
+      "grid consensus over %zu placements: placement %d (%s) wins with %zu of %zu pooled point "
+      "matches "
+      "within %.3g m; %d of %zu placements reach its pose; the best clearly different pose has %zu",
+      runs.size(), winner, where, support[best], pooled.pooled, config_.consensusRadius, agreeing,
+      runs.size(), rival);
   r.notes.emplace_back(note);
   if (early) {
     char lead[96] = "and no clearly different pose";
     if (rival > 0) {
-      std::snprintf(lead, sizeof lead, "with %.3g times the pooled support of any clearly different pose",
+      std::snprintf(lead, sizeof lead,
+                    "with %.3g times the pooled support of any clearly different pose",
                     static_cast<double>(support[best]) / static_cast<double>(rival));
     }
-    std::snprintf(note, sizeof note, "grid consensus stopped after %zu of %d placements: %d agree, %s (%.3g asked)",
+    std::snprintf(note, sizeof note,
+                  "grid consensus stopped after %zu of %d placements: %d agree, %s (%.3g asked)",
                   runs.size(), K, agreeing, lead, config_.earlyExitMargin);
     r.notes.emplace_back(note);
   }
@@ -349,16 +388,19 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input, const Prog
   r.timings.clear();
   for (const RegistrationResult& run : runs) addTimings(run.timings, r.timings);
   // Stages summed over the runs, plus the pick itself: the total stays the wall time.
-  r.timings.push_back({"grid consensus", std::chrono::duration<double>(Clock::now() - tPick).count()});
+  r.timings.push_back(
+      {"grid consensus", std::chrono::duration<double>(Clock::now() - tPick).count()});
   return r;
 }
 
-RegistrationResult ParenetEngine::runPlacement(const RegistrationInput& input, ProgressScope progress, int placement) const {
+RegistrationResult ParenetEngine::runPlacement(const RegistrationInput& input,
+                                               ProgressScope progress, int placement) const {
   const ParenetConfig& c = model_->net->config;
   RegistrationResult r;
   r.engine = name();
-  r.notes.push_back("model " + (model_->file.empty() ? std::string("(not from a file)") : model_->file.string()) +
-                    ", config " + c.name);
+  r.notes.push_back(
+      "model " + (model_->file.empty() ? std::string("(not from a file)") : model_->file.string()) +
+      ", config " + c.name);
   auto t0 = Clock::now();
   const learned::GridOrigins origins = gridOrigins(input, c, placement);
   const auto src = networkInput(*input.source, c, config_.voxelizeInput, origins.src);
@@ -368,7 +410,9 @@ RegistrationResult ParenetEngine::runPlacement(const RegistrationInput& input, P
     return r;
   }
   const learned::PyramidTensors pyramid = learned::buildPyramid(
-      ref, src, c, config_.referenceKnnOrder ? learned::KnnOrder::ReferenceHeap : learned::KnnOrder::Fast, origins);
+      ref, src, c,
+      config_.referenceKnnOrder ? learned::KnnOrder::ReferenceHeap : learned::KnnOrder::Fast,
+      origins);
   r.timings.push_back({"preprocessing", std::chrono::duration<double>(Clock::now() - t0).count()});
   // The geometric embedding needs more superpoints than its angle neighbours (angle_k): say what
   // that means for the data instead of failing deep inside the network.
@@ -383,17 +427,21 @@ RegistrationResult ParenetEngine::runPlacement(const RegistrationInput& input, P
       const CloudStats stats = cloudStats(cloud);
       char text[400];
       std::snprintf(text, sizeof text,
-                    "the %s cloud (%.2f x %.2f x %.2f m) gives only %ld superpoints at PARE-Net's %g m input voxel "
-                    "(model config %s), at least %d are needed: this model is for room-scale scans; for other "
+                    "the %s cloud (%.2f x %.2f x %.2f m) gives only %ld superpoints at PARE-Net's "
+                    "%g m input voxel "
+                    "(model config %s), at least %d are needed: this model is for room-scale "
+                    "scans; for other "
                     "scales use the FPFH engine (--engine fpfh), which adapts its voxel",
-                    which, stats.extent.x(), stats.extent.y(), stats.extent.z(), nodes, c.initVoxelSize,
-                    c.name.c_str(), c.angleK + 1);
+                    which, stats.extent.x(), stats.extent.y(), stats.extent.z(), nodes,
+                    c.initVoxelSize, c.name.c_str(), c.angleK + 1);
       throw InvalidInput(text);
     }
   }
   for (std::size_t l = 0; l < 4; ++l) {
-    r.sizes.push_back({"L" + std::to_string(l) + " source points", static_cast<std::size_t>(pyramid.lengths[l][1])});
-    r.sizes.push_back({"L" + std::to_string(l) + " target points", static_cast<std::size_t>(pyramid.lengths[l][0])});
+    r.sizes.push_back({"L" + std::to_string(l) + " source points",
+                       static_cast<std::size_t>(pyramid.lengths[l][1])});
+    r.sizes.push_back({"L" + std::to_string(l) + " target points",
+                       static_cast<std::size_t>(pyramid.lengths[l][0])});
   }
   fillSuperpoints(pyramid, r);
   reportPartial(input, r, "superpoints");
@@ -428,7 +476,8 @@ RegistrationResult ParenetEngine::runPlacement(const RegistrationInput& input, P
   // As FPFH and ICP: a pose that fewer than 3 of the point matches agree with is no estimate.
   if (r.numInliers < 3) {
     r.status = RegistrationStatus::TooFewMatches;
-    r.message = "only " + std::to_string(r.numInliers) + " of the " + std::to_string(r.pointMatches.size()) +
+    r.message = "only " + std::to_string(r.numInliers) + " of the " +
+                std::to_string(r.pointMatches.size()) +
                 " point matches agree with the pose (3 are needed): no trustworthy transform";
     return r;
   }

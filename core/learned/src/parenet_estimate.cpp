@@ -29,18 +29,20 @@ ParenetRunEstimate estimateParenetRun(const ParenetConfig& config, const PointCl
   return e;
 }
 
-std::string parenetScaleProblem(const ParenetConfig& config, const PointCloud& source, const PointCloud& target,
-                                std::size_t fewestSuperpoints, std::size_t mostSuperpoints) {
+std::string parenetScaleProblem(const ParenetConfig& config, const PointCloud& source,
+                                const PointCloud& target, std::size_t fewestSuperpoints,
+                                std::size_t mostSuperpoints) {
   const ParenetRunEstimate e = estimateParenetRun(config, source, target);
   char text[400];
   for (const auto& [which, cloud, counts] :
        {std::tuple{"source", &source, e.source}, std::tuple{"target", &target, e.target}}) {
     if (counts.superpoints < fewestSuperpoints || counts.superpoints > mostSuperpoints) {
       std::snprintf(text, sizeof text,
-                    "the %s cloud gives about %zu superpoints at the %g m voxel of model config %s (it works with "
+                    "the %s cloud gives about %zu superpoints at the %g m voxel of model config %s "
+                    "(it works with "
                     "%zu-%zu, room-scale scans)",
-                    which, counts.superpoints, counts.superpointVoxel, config.name.c_str(), fewestSuperpoints,
-                    mostSuperpoints);
+                    which, counts.superpoints, counts.superpointVoxel, config.name.c_str(),
+                    fewestSuperpoints, mostSuperpoints);
       return text;
     }
     // Points far apart for the input voxel (an object in millimetres: 150 "m" across, "metres"
@@ -48,7 +50,8 @@ std::string parenetScaleProblem(const ParenetConfig& config, const PointCloud& s
     const double spacing = cloudStats(*cloud, 500).medianSpacing;
     if (spacing > 4.0 * config.initVoxelSize) {
       std::snprintf(text, sizeof text,
-                    "the %s cloud's points are %.3g m apart (median), far coarser than the %g m input voxel of model "
+                    "the %s cloud's points are %.3g m apart (median), far coarser than the %g m "
+                    "input voxel of model "
                     "config %s (wrong units, or a sparse scan?)",
                     which, spacing, config.initVoxelSize, config.name.c_str());
       return text;

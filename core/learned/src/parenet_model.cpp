@@ -1,8 +1,8 @@
 #include "parenet_model.hpp"
 
-#include "losses.hpp"
-
 #include <chrono>
+
+#include "losses.hpp"
 
 namespace pare::learned {
 namespace {
@@ -14,7 +14,9 @@ double secondsSince(Clock::time_point t0) {
 }
 
 /// Rows [begin, begin + n) of a stacked tensor.
-torch::Tensor rows(const torch::Tensor& t, int64_t begin, int64_t n) { return t.narrow(0, begin, n); }
+torch::Tensor rows(const torch::Tensor& t, int64_t begin, int64_t n) {
+  return t.narrow(0, begin, n);
+}
 
 /// Appends one zero row (the sentinel target of padded patch slots, spec §4.5).
 torch::Tensor padded(const torch::Tensor& t) {
@@ -27,7 +29,8 @@ struct CloudView {
   torch::Tensor pointsL1, nodes, riFeatsF, mScores, equivFeats, riFeatsC;
 };
 
-CloudView cloudView(const PyramidTensors& p, const BackboneOutput& b, bool ref, bool encoderFeatures) {
+CloudView cloudView(const PyramidTensors& p, const BackboneOutput& b, bool ref,
+                    bool encoderFeatures) {
   const int64_t n1 = p.lengths[1][ref ? 0 : 1], o1 = ref ? 0 : p.lengths[1][0];
   const int64_t n3 = p.lengths[3][ref ? 0 : 1], o3 = ref ? 0 : p.lengths[3][0];
   CloudView v;
@@ -94,24 +97,27 @@ InferenceOutput ParenetNetImpl::infer(const PyramidTensors& pyramid, ProgressSco
   out.coarse = transformer->forward(ref.nodes, src.nodes, ref.riFeatsC, src.riFeatsC);
   if (!stage("transformer", t0, 0.8f)) return out;
   t0 = Clock::now();
-  out.nodeCorrespondences = superpointMatching(out.coarse.refFeats, out.coarse.srcFeats, out.refPartition.nodeMasks,
-                                               out.srcPartition.nodeMasks, config.numCorrespondences);
+  out.nodeCorrespondences =
+      superpointMatching(out.coarse.refFeats, out.coarse.srcFeats, out.refPartition.nodeMasks,
+                         out.srcPartition.nodeMasks, config.numCorrespondences);
   if (!stage("superpoint matching", t0, 0.82f)) return out;
   if (onCoarse) onCoarse(out);
   t0 = Clock::now();
   const Patches pr = gatherPatches(ref, out.refPartition, out.nodeCorrespondences.refIndices);
   const Patches ps = gatherPatches(src, out.srcPartition, out.nodeCorrespondences.srcIndices);
-  out.matchingScores = point_matching->forward(pr.feats, ps.feats, pr.masks, ps.masks, pr.scores, ps.scores);
+  out.matchingScores =
+      point_matching->forward(pr.feats, ps.feats, pr.masks, ps.masks, pr.scores, ps.scores);
   if (!stage("point matching", t0, 0.88f)) return out;
   t0 = Clock::now();
-  out.fine = proposeAndRefine(out.matchingScores, pr.points, ps.points, pr.masks, ps.masks, pr.indices, ps.indices,
-                              pr.equiv, ps.equiv, config);
+  out.fine = proposeAndRefine(out.matchingScores, pr.points, ps.points, pr.masks, ps.masks,
+                              pr.indices, ps.indices, pr.equiv, ps.equiv, config);
   stage("hypotheses", t0, 1.0f);
   return out;
 }
 
-TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, const torch::Tensor& T_ref_src,
-                                              std::mt19937_64& rng, double backboneCoarseWeight) {
+TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid,
+                                              const torch::Tensor& T_ref_src, std::mt19937_64& rng,
+                                              double backboneCoarseWeight) {
   TrainingLosses L;
   const BackboneOutput b = backbone->forward(pyramid);
   // Training hands the RE-head features (F-tilde) to the rotation loss (spec §3.9, §6.4).
@@ -123,22 +129,28 @@ TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, con
     rp = pointToNodePartition(ref.pointsL1, ref.nodes, config.numPointsInPatch);
     sp = pointToNodePartition(src.pointsL1, src.nodes, config.numPointsInPatch);
   }
-  const TransformerOutput coarse = transformer->forward(ref.nodes, src.nodes, ref.riFeatsC, src.riFeatsC);
+  const TransformerOutput coarse =
+      transformer->forward(ref.nodes, src.nodes, ref.riFeatsC, src.riFeatsC);
   const torch::Tensor T = T_ref_src.to(torch::kFloat32);
   GtNodeCorrespondences gt;
   {
     torch::NoGradGuard noGrad;
-    const auto patchPoints = [](const CloudView& v, const Partition& p) { return gatherPadded(v.pointsL1, p.nodeKnnIndices); };
-    gt = gtNodeCorrespondences(ref.nodes, src.nodes, patchPoints(ref, rp), patchPoints(src, sp), rp.nodeKnnMasks,
-                               sp.nodeKnnMasks, rp.nodeMasks, sp.nodeMasks, T, config.gtMatchingRadius);
+    const auto patchPoints = [](const CloudView& v, const Partition& p) {
+      return gatherPadded(v.pointsL1, p.nodeKnnIndices);
+    };
+    gt = gtNodeCorrespondences(ref.nodes, src.nodes, patchPoints(ref, rp), patchPoints(src, sp),
+                               rp.nodeKnnMasks, sp.nodeKnnMasks, rp.nodeMasks, sp.nodeMasks, T,
+                               config.gtMatchingRadius);
   }
   L.numGtNodeCorrespondences = gt.indices.size(0);
-  L.coarse = coarseCircleLoss(coarse.refFeats, coarse.srcFeats, gt, ref.nodes.size(0), src.nodes.size(0), config);
+  L.coarse = coarseCircleLoss(coarse.refFeats, coarse.srcFeats, gt, ref.nodes.size(0),
+                              src.nodes.size(0), config);
   // Logging only: how many of the inference-mode node matches are GT pairs.
   const auto precision = [&](const torch::Tensor& refFeats, const torch::Tensor& srcFeats) {
     torch::NoGradGuard noGrad;
-    const NodeCorrespondences pred = superpointMatching(refFeats.detach(), srcFeats.detach(), rp.nodeMasks,
-                                                        sp.nodeMasks, config.numCorrespondences);
+    const NodeCorrespondences pred =
+        superpointMatching(refFeats.detach(), srcFeats.detach(), rp.nodeMasks, sp.nodeMasks,
+                           config.numCorrespondences);
     if (pred.refIndices.numel() == 0 || gt.indices.size(0) == 0) return 0.0;
     const int64_t ns = src.nodes.size(0);
     const torch::Tensor gtKey = gt.indices.select(1, 0) * ns + gt.indices.select(1, 1);
@@ -158,7 +170,8 @@ TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, con
   // GT patch pairs for the fine losses: overlap > threshold, at most numTrainingPatchPairs.
   std::vector<int64_t> chosen;
   {
-    const torch::Tensor keep = torch::nonzero(gt.overlaps > config.gtOverlapThreshold).reshape({-1}).contiguous();
+    const torch::Tensor keep =
+        torch::nonzero(gt.overlaps > config.gtOverlapThreshold).reshape({-1}).contiguous();
     const int64_t* k = keep.data_ptr<int64_t>();
     chosen.assign(k, k + keep.numel());
     if (static_cast<int64_t>(chosen.size()) > config.numGtCorrespondences) {
@@ -176,7 +189,8 @@ TrainingLosses ParenetNetImpl::trainingLosses(const PyramidTensors& pyramid, con
     const torch::Tensor pairs = gt.indices.index_select(0, sel);
     const Patches pr = gatherPatches(ref, rp, pairs.select(1, 0).contiguous());
     const Patches ps = gatherPatches(src, sp, pairs.select(1, 1).contiguous());
-    const torch::Tensor scores = point_matching->forward(pr.feats, ps.feats, pr.masks, ps.masks, pr.scores, ps.scores);
+    const torch::Tensor scores =
+        point_matching->forward(pr.feats, ps.feats, pr.masks, ps.masks, pr.scores, ps.scores);
     PatchPairMaps maps;
     {
       torch::NoGradGuard noGrad;

@@ -21,9 +21,9 @@ public:
   /// @return [P, K, K] matching scores, exactly 0 where a slot is invalid.
   /// @note Argument order differs from the reference forward (feats, scores, masks): masks come
   ///       before scores here; passing non-bool masks throws pare::InvalidInput.
-  torch::Tensor forward(const torch::Tensor& refFeats, const torch::Tensor& srcFeats, const torch::Tensor& refMasks,
-                        const torch::Tensor& srcMasks, const torch::Tensor& refScores,
-                        const torch::Tensor& srcScores);
+  torch::Tensor forward(const torch::Tensor& refFeats, const torch::Tensor& srcFeats,
+                        const torch::Tensor& refMasks, const torch::Tensor& srcMasks,
+                        const torch::Tensor& refScores, const torch::Tensor& srcScores);
 
   /// proj1 applied to [..., dim] features. Projecting all N1 fine features once and gathering
   /// the patches afterwards gives the same valid scores as forward() (padded slots never reach a
@@ -34,10 +34,12 @@ public:
   /// @p srcCloudFeats [Ns, dim] once, appends the zero padding row and gathers the patches by
   /// @p refKnnIndices / @p srcKnnIndices [P, K] (sentinel Nr / Ns allowed). About 3.7x fewer
   /// FLOPs than forward() on gathered 3DMatch patches; differs from it only by GEMM rounding.
-  torch::Tensor forwardFromClouds(const torch::Tensor& refCloudFeats, const torch::Tensor& srcCloudFeats,
-                                  const torch::Tensor& refKnnIndices, const torch::Tensor& srcKnnIndices,
-                                  const torch::Tensor& refMasks, const torch::Tensor& srcMasks,
-                                  const torch::Tensor& refScores, const torch::Tensor& srcScores);
+  torch::Tensor forwardFromClouds(const torch::Tensor& refCloudFeats,
+                                  const torch::Tensor& srcCloudFeats,
+                                  const torch::Tensor& refKnnIndices,
+                                  const torch::Tensor& srcKnnIndices, const torch::Tensor& refMasks,
+                                  const torch::Tensor& srcMasks, const torch::Tensor& refScores,
+                                  const torch::Tensor& srcScores);
 
   /// forward() on features already passed through project().
   torch::Tensor matchProjected(const torch::Tensor& refProj, const torch::Tensor& srcProj,

@@ -15,14 +15,16 @@ torch::Tensor pairwiseSquaredDistance(const torch::Tensor& x, const torch::Tenso
   return d.clamp_min_(0.0);
 }
 
-Partition pointToNodePartition(const torch::Tensor& points, const torch::Tensor& nodes, int64_t pointsPerPatch) {
+Partition pointToNodePartition(const torch::Tensor& points, const torch::Tensor& nodes,
+                               int64_t pointsPerPatch) {
   if (points.dim() != 2 || points.size(1) != 3 || nodes.dim() != 2 || nodes.size(1) != 3) {
     throw InvalidInput("pointToNodePartition: points and nodes must be [N, 3] and [M, 3]");
   }
   const int64_t n = points.size(0);
   const int64_t m = nodes.size(0);
   if (n == 0 || m == 0 || pointsPerPatch <= 0) {
-    throw InvalidInput("pointToNodePartition: needs at least one point, one node and a positive patch size");
+    throw InvalidInput(
+        "pointToNodePartition: needs at least one point, one node and a positive patch size");
   }
   const int64_t k = std::min(pointsPerPatch, n);
   const auto longOpts = torch::TensorOptions().dtype(torch::kLong);
@@ -35,7 +37,8 @@ Partition pointToNodePartition(const torch::Tensor& points, const torch::Tensor&
 
   // Points owned by another node are pushed out of reach (the reference's 1e12 fill).
   torch::Tensor foreign = torch::ones({m, n}, torch::kBool);
-  foreign.index_put_({out.pointToNode, torch::arange(n, longOpts)}, torch::zeros({n}, torch::kBool));
+  foreign.index_put_({out.pointToNode, torch::arange(n, longOpts)},
+                     torch::zeros({n}, torch::kBool));
   sqDist.masked_fill_(foreign, 1e12);
 
   torch::Tensor knn = std::get<1>(sqDist.topk(k, 1, /*largest=*/false));  // [M, K]

@@ -8,7 +8,8 @@
 namespace pare::learned {
 namespace {
 
-torch::Tensor pointsTensor(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b) {
+torch::Tensor pointsTensor(const std::vector<Eigen::Vector3f>& a,
+                           const std::vector<Eigen::Vector3f>& b) {
   torch::Tensor t = torch::empty({static_cast<int64_t>(a.size() + b.size()), 3}, torch::kFloat32);
   float* out = t.data_ptr<float>();
   for (const auto* cloud : {&a, &b}) {
@@ -42,8 +43,9 @@ inline float referenceSqDistance(const Eigen::Vector3f& q, const Eigen::Vector3f
   return (xx + yy) + zz;
 }
 
-void referenceHeapKnnInto(const std::vector<Eigen::Vector3f>& queries, const std::vector<Eigen::Vector3f>& support,
-                          int k, int64_t offset, int64_t* out) {
+void referenceHeapKnnInto(const std::vector<Eigen::Vector3f>& queries,
+                          const std::vector<Eigen::Vector3f>& support, int k, int64_t offset,
+                          int64_t* out) {
   const long n = static_cast<long>(queries.size());
   const auto kk = static_cast<std::size_t>(k);
 #pragma omp parallel
@@ -71,8 +73,9 @@ void referenceHeapKnnInto(const std::vector<Eigen::Vector3f>& queries, const std
 }
 
 /// k-NN of @p queries in @p support with ties broken by index, shifted by @p offset.
-void knnInto(const std::vector<Eigen::Vector3f>& queries, const std::vector<Eigen::Vector3f>& support,
-             int k, int64_t offset, int64_t* out, KnnOrder order) {
+void knnInto(const std::vector<Eigen::Vector3f>& queries,
+             const std::vector<Eigen::Vector3f>& support, int k, int64_t offset, int64_t* out,
+             KnnOrder order) {
   if (queries.empty()) return;
   if (order == KnnOrder::ReferenceHeap) {
     referenceHeapKnnInto(queries, support, k, offset, out);
@@ -86,19 +89,23 @@ void knnInto(const std::vector<Eigen::Vector3f>& queries, const std::vector<Eige
   for (long q = 0; q < n; ++q) {
     const std::size_t row = static_cast<std::size_t>(q) * kk;
     std::vector<std::pair<float, int>> entries(kk);
-    for (std::size_t j = 0; j < kk; ++j) entries[j] = {table.sqDistances[row + j], table.indices[row + j]};
+    for (std::size_t j = 0; j < kk; ++j)
+      entries[j] = {table.sqDistances[row + j], table.indices[row + j]};
     std::stable_sort(entries.begin(), entries.end());  // deterministic order on ties
     for (std::size_t j = 0; j < kk; ++j) out[row + j] = entries[j].second + offset;
   }
 }
 
-torch::Tensor stackedKnn(const std::vector<Eigen::Vector3f>& qRef, const std::vector<Eigen::Vector3f>& sRef,
-                         const std::vector<Eigen::Vector3f>& qSrc, const std::vector<Eigen::Vector3f>& sSrc, int k,
-                         KnnOrder order) {
-  torch::Tensor t = torch::empty({static_cast<int64_t>(qRef.size() + qSrc.size()), k}, torch::kInt64);
+torch::Tensor stackedKnn(const std::vector<Eigen::Vector3f>& qRef,
+                         const std::vector<Eigen::Vector3f>& sRef,
+                         const std::vector<Eigen::Vector3f>& qSrc,
+                         const std::vector<Eigen::Vector3f>& sSrc, int k, KnnOrder order) {
+  torch::Tensor t =
+      torch::empty({static_cast<int64_t>(qRef.size() + qSrc.size()), k}, torch::kInt64);
   int64_t* out = t.data_ptr<int64_t>();
   knnInto(qRef, sRef, k, 0, out, order);
-  knnInto(qSrc, sSrc, k, static_cast<int64_t>(sRef.size()), out + qRef.size() * static_cast<std::size_t>(k), order);
+  knnInto(qSrc, sSrc, k, static_cast<int64_t>(sRef.size()),
+          out + qRef.size() * static_cast<std::size_t>(k), order);
   return t;
 }
 
@@ -111,21 +118,23 @@ std::vector<int64_t> referenceHeapKnn(const std::vector<Eigen::Vector3f>& querie
   return out;
 }
 
-std::array<std::vector<Eigen::Vector3f>, 4> buildLevels(const std::vector<Eigen::Vector3f>& cloud,
-                                                        const ParenetConfig& config,
-                                                        const std::optional<Eigen::Vector3f>& origin) {
+std::array<std::vector<Eigen::Vector3f>, 4> buildLevels(
+    const std::vector<Eigen::Vector3f>& cloud, const ParenetConfig& config,
+    const std::optional<Eigen::Vector3f>& origin) {
   std::array<std::vector<Eigen::Vector3f>, 4> levels;
   levels[0] = cloud;
   for (int l = 1; l < 4; ++l) {
     // The voxel is computed in double and handed over as float32, like the reference.
     const auto voxel = static_cast<float>(config.levelVoxel(l));
-    levels[static_cast<std::size_t>(l)] = gridSubsample(levels[static_cast<std::size_t>(l - 1)], voxel, VoxelOrder::ReferenceHash, origin);
+    levels[static_cast<std::size_t>(l)] = gridSubsample(levels[static_cast<std::size_t>(l - 1)],
+                                                        voxel, VoxelOrder::ReferenceHash, origin);
   }
   return levels;
 }
 
-PyramidTensors buildPyramid(const std::vector<Eigen::Vector3f>& ref, const std::vector<Eigen::Vector3f>& src,
-                            const ParenetConfig& config, KnnOrder order, const GridOrigins& origins) {
+PyramidTensors buildPyramid(const std::vector<Eigen::Vector3f>& ref,
+                            const std::vector<Eigen::Vector3f>& src, const ParenetConfig& config,
+                            KnnOrder order, const GridOrigins& origins) {
   const auto r = buildLevels(ref, config, origins.ref);
   const auto s = buildLevels(src, config, origins.src);
   const int k = config.numNeighbors;
@@ -134,9 +143,12 @@ PyramidTensors buildPyramid(const std::vector<Eigen::Vector3f>& ref, const std::
     p.points[l] = pointsTensor(r[l], s[l]);
     p.lengths[l] = {static_cast<int64_t>(r[l].size()), static_cast<int64_t>(s[l].size())};
   }
-  for (std::size_t l = 1; l < 4; ++l) p.neighbors[l - 1] = stackedKnn(r[l], r[l], s[l], s[l], k, order);
-  for (std::size_t l = 0; l < 3; ++l) p.subsampling[l] = stackedKnn(r[l + 1], r[l], s[l + 1], s[l], k, order);
-  for (std::size_t l = 0; l < 2; ++l) p.upsampling[l] = stackedKnn(r[l + 1], r[l + 2], s[l + 1], s[l + 2], 1, order);
+  for (std::size_t l = 1; l < 4; ++l)
+    p.neighbors[l - 1] = stackedKnn(r[l], r[l], s[l], s[l], k, order);
+  for (std::size_t l = 0; l < 3; ++l)
+    p.subsampling[l] = stackedKnn(r[l + 1], r[l], s[l + 1], s[l], k, order);
+  for (std::size_t l = 0; l < 2; ++l)
+    p.upsampling[l] = stackedKnn(r[l + 1], r[l + 2], s[l + 1], s[l + 2], 1, order);
   return p;
 }
 

@@ -4,12 +4,12 @@
 
 #include <pare/learned/parenet_config.hpp>
 
-#include "backbone.hpp"
-
 #include <Eigen/Core>
 
 #include <optional>
 #include <vector>
+
+#include "backbone.hpp"
 
 namespace pare::learned {
 
@@ -17,9 +17,9 @@ namespace pare::learned {
 /// order (VoxelOrder::ReferenceHash). Without @p origin each grid starts at the minimum of the
 /// level below, as in the reference (centroids move inward, so the grids do not nest); with it
 /// every level's grid starts there (nested grids).
-std::array<std::vector<Eigen::Vector3f>, 4> buildLevels(const std::vector<Eigen::Vector3f>& cloud,
-                                                        const ParenetConfig& config,
-                                                        const std::optional<Eigen::Vector3f>& origin = std::nullopt);
+std::array<std::vector<Eigen::Vector3f>, 4> buildLevels(
+    const std::vector<Eigen::Vector3f>& cloud, const ParenetConfig& config,
+    const std::optional<Eigen::Vector3f>& origin = std::nullopt);
 
 /// Where each cloud's pyramid grids start (buildLevels); empty = the reference's placement.
 struct GridOrigins {

@@ -3,11 +3,10 @@
 
 #include <torch/torch.h>
 
-#include <dlfcn.h>
-#include <malloc.h>
-
 #include <algorithm>
 #include <cstdlib>
+#include <dlfcn.h>
+#include <malloc.h>
 #include <mutex>
 #include <thread>
 

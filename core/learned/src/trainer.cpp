@@ -3,12 +3,6 @@
 // set and one pair's step), trainer_steps (a step's pairs in parallel, the weight average),
 // trainer_checkpoints (start, resume, checkpoints), trainer_validation (held-out sets) and
 // trainer_files (run-folder files and CSV logs).
-#include "trainer_checkpoints.hpp"
-#include "trainer_files.hpp"
-#include "trainer_pairs.hpp"
-#include "trainer_steps.hpp"
-#include "trainer_validation.hpp"
-
 #include <pare/error.hpp>
 #include <pare/learned/parenet.hpp>
 #include <pare/learned/trainer.hpp>
@@ -19,6 +13,12 @@
 #include <deque>
 #include <string>
 #include <vector>
+
+#include "trainer_checkpoints.hpp"
+#include "trainer_files.hpp"
+#include "trainer_pairs.hpp"
+#include "trainer_steps.hpp"
+#include "trainer_validation.hpp"
 
 namespace pare {
 namespace {
@@ -31,36 +31,45 @@ namespace fs = std::filesystem;
 void checkRunOptions(const TrainerConfig& config) {
   if (config.outDir.empty()) throw InvalidInput("training needs an output folder (--out)");
   if (config.iterations <= 0) throw InvalidInput("iterations must be positive");
-  if (const auto problems = train::validate(config.augment); !problems.empty()) throw InvalidInput(problems.front());
+  if (const auto problems = train::validate(config.augment); !problems.empty())
+    throw InvalidInput(problems.front());
 }
 
 void checkStepOptions(const TrainerConfig& config) {
-  if (!(config.minOverlap >= 0.0 && config.minOverlap < 1.0)) throw InvalidInput("min overlap must be in [0, 1)");
+  if (!(config.minOverlap >= 0.0 && config.minOverlap < 1.0))
+    throw InvalidInput("min overlap must be in [0, 1)");
   if (config.accumulate < 1) throw InvalidInput("pairs per step (accumulate) must be >= 1");
   if (!(config.backboneCoarseWeight >= 0.0 && std::isfinite(config.backboneCoarseWeight))) {
     throw InvalidInput("backbone coarse loss weight must be >= 0");
   }
-  if (!(config.emaDecay >= 0.0 && config.emaDecay < 1.0)) throw InvalidInput("weight average decay (ema) must be in [0, 1)");
-  if (!(config.randomGrids >= 0.0 && config.randomGrids <= 1.0)) throw InvalidInput("random grid share must be in [0, 1]");
+  if (!(config.emaDecay >= 0.0 && config.emaDecay < 1.0))
+    throw InvalidInput("weight average decay (ema) must be in [0, 1)");
+  if (!(config.randomGrids >= 0.0 && config.randomGrids <= 1.0))
+    throw InvalidInput("random grid share must be in [0, 1]");
 }
 
 /// An epoch is one pass over the training pairs; an iteration takes config.accumulate of them.
 long iterationsPerEpoch(const TrainerConfig& config, std::size_t pairs) {
   return config.iterationsPerEpoch > 0
              ? config.iterationsPerEpoch
-             : std::max<long>(1, (static_cast<long>(pairs) + config.accumulate - 1) / config.accumulate);
+             : std::max<long>(
+                   1, (static_cast<long>(pairs) + config.accumulate - 1) / config.accumulate);
 }
 
 /// The spec's step schedule: the rate decays by lrDecay after every epoch. Returns the rate set.
-double setLearningRate(torch::optim::Adam& optimizer, const TrainerConfig& config, long perEpoch, long it) {
-  const double lr = config.learningRate * std::pow(config.lrDecay, static_cast<double>((it - 1) / perEpoch));
-  for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+double setLearningRate(torch::optim::Adam& optimizer, const TrainerConfig& config, long perEpoch,
+                       long it) {
+  const double lr =
+      config.learningRate * std::pow(config.lrDecay, static_cast<double>((it - 1) / perEpoch));
+  for (auto& group : optimizer.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
   return lr;
 }
 
 /// The step's row from its pairs' outcomes (in pair order): losses and precisions are means,
 /// counts are sums, the time parts are per worker. Returns whether any pair has a gradient.
-bool addOutcomes(TrainerIteration& row, const std::vector<PairOutcome>& outcomes, double share, int workers) {
+bool addOutcomes(TrainerIteration& row, const std::vector<PairOutcome>& outcomes, double share,
+                 int workers) {
   bool anyGradient = false;
   for (const PairOutcome& o : outcomes) {
     anyGradient = anyGradient || o.backpropagated;
@@ -109,7 +118,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
   const int threads = configureTorchThreads(config.numThreads);
   fs::create_directories(config.outDir);
   checkStepOptions(config);
-  PairSource data(readTrainingPairs(config.data, config.minOverlap), netConfig.initVoxelSize, config.augment.overlapRadius);
+  PairSource data(readTrainingPairs(config.data, config.minOverlap), netConfig.initVoxelSize,
+                  config.augment.overlapRadius);
   HeldOutSets heldOut(config);
   const long perEpoch = iterationsPerEpoch(config, data.size());
   const RunLog log(config.outDir);
@@ -158,7 +168,8 @@ TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks
     const bool last = it == config.iterations || !keepGoing;
     // Validation first: it may update the best TR, which the checkpoint state records.
     if ((config.validateEvery > 0 && it % config.validateEvery == 0) || last) {
-      heldOut.validate(it, run.validated(), *run.model, run.state, report);  // no-op without held-out sets
+      heldOut.validate(it, run.validated(), *run.model, run.state,
+                       report);  // no-op without held-out sets
     }
     if (it % config.checkpointEvery == 0 || last) run.saveCheckpoint(it);
     if (!keepGoing) {

@@ -1,14 +1,14 @@
 // The trainer's resumable state: start, resume, checkpoints.
 #include "trainer_checkpoints.hpp"
 
-#include "trainer_steps.hpp"  // copyParameters
-
 #include <pare/error.hpp>
 
 #include <torch/serialize.h>
 
 #include <sstream>
 #include <system_error>
+
+#include "trainer_steps.hpp"  // copyParameters
 
 namespace pare::trainer_detail {
 
@@ -24,39 +24,44 @@ std::shared_ptr<ParenetModel> initialModel(const fs::path& file, const ParenetCo
                                            const std::function<void(const std::string&)>& message) {
   std::shared_ptr<ParenetModel> loaded = loadParenetModel(file);
   const ParenetConfig& own = loaded->net->config;
-  if (own.name == netConfig.name && own.outputDim == netConfig.outputDim && own.initVoxelSize == netConfig.initVoxelSize) {
+  if (own.name == netConfig.name && own.outputDim == netConfig.outputDim &&
+      own.initVoxelSize == netConfig.initVoxelSize) {
     return loaded;
   }
   std::shared_ptr<ParenetModel> model = makeParenetModel(netConfig, 0);
   const auto check = [&](const torch::OrderedDict<std::string, torch::Tensor>& to,
-                         const torch::OrderedDict<std::string, torch::Tensor>& from, const char* what) {
+                         const torch::OrderedDict<std::string, torch::Tensor>& from,
+                         const char* what) {
     const auto shape = [](const torch::Tensor& t) { return c10::str(t.sizes()); };
     if (to.size() != from.size()) {
-      throw InvalidInput(file.string() + ": trained as '" + own.name + "', whose network has " + std::to_string(from.size()) +
-                         " " + what + "s; '" + netConfig.name + "' has " + std::to_string(to.size()));
+      throw InvalidInput(file.string() + ": trained as '" + own.name + "', whose network has " +
+                         std::to_string(from.size()) + " " + what + "s; '" + netConfig.name +
+                         "' has " + std::to_string(to.size()));
     }
     for (const auto& item : from) {
       const torch::Tensor* t = to.find(item.key());
       if (t == nullptr || !t->sizes().equals(item.value().sizes())) {
-        throw InvalidInput(file.string() + ": trained as '" + own.name + "', whose " + what + " " + item.key() + " " +
-                           shape(item.value()) + " does not fit the '" + netConfig.name + "' network" +
-                           (t == nullptr ? std::string(" (no such ") + what + ")" : " (" + shape(*t) + ")"));
+        throw InvalidInput(
+            file.string() + ": trained as '" + own.name + "', whose " + what + " " + item.key() +
+            " " + shape(item.value()) + " does not fit the '" + netConfig.name + "' network" +
+            (t == nullptr ? std::string(" (no such ") + what + ")" : " (" + shape(*t) + ")"));
       }
     }
   };
   check(model->net->named_parameters(true), loaded->net->named_parameters(true), "parameter");
   check(model->net->named_buffers(true), loaded->net->named_buffers(true), "buffer");
   copyParameters(*model, *loaded);
-  message("starting the '" + netConfig.name + "' network (input voxel " + c10::str(netConfig.initVoxelSize) +
-          " m) from the weights of " + file.filename().string() + ", trained as '" + own.name + "' (input voxel " +
+  message("starting the '" + netConfig.name + "' network (input voxel " +
+          c10::str(netConfig.initVoxelSize) + " m) from the weights of " +
+          file.filename().string() + ", trained as '" + own.name + "' (input voxel " +
           c10::str(own.initVoxelSize) + " m)");
   return model;
 }
 
 }  // namespace
 
-TrainingState::TrainingState(const TrainerConfig& config, const ParenetConfig& netConfig, const RunLog& log,
-                             const Say& say)
+TrainingState::TrainingState(const TrainerConfig& config, const ParenetConfig& netConfig,
+                             const RunLog& log, const Say& say)
     : model(config.initWeights.empty() ? makeParenetModel(netConfig, config.seed)
                                        : initialModel(config.initWeights, netConfig, say)),
       optimizer(model->net->parameters(),
@@ -67,7 +72,8 @@ TrainingState::TrainingState(const TrainerConfig& config, const ParenetConfig& n
   state.config = config.configName;
   if (RunState saved; readState(config.outDir, saved)) {
     if (saved.config != config.configName) {
-      throw InvalidInput((config.outDir / "checkpoint.state").string() + ": run was trained with config '" + saved.config + "'");
+      throw InvalidInput((config.outDir / "checkpoint.state").string() +
+                         ": run was trained with config '" + saved.config + "'");
     }
     const auto loaded = loadParenetModel(modelFile(config.outDir, saved.iteration));
     copyParameters(*model, *loaded);
@@ -81,7 +87,8 @@ TrainingState::TrainingState(const TrainerConfig& config, const ParenetConfig& n
     std::istringstream(saved.rng) >> rng;
     state = saved;
     log.truncate(state.iteration);
-    say("resumed from iteration " + std::to_string(state.iteration) + " in " + config.outDir.string());
+    say("resumed from iteration " + std::to_string(state.iteration) + " in " +
+        config.outDir.string());
   }
   if (config.emaDecay > 0.0) {
     average = makeParenetModel(netConfig, config.seed);
@@ -90,7 +97,9 @@ TrainingState::TrainingState(const TrainerConfig& config, const ParenetConfig& n
       copyParameters(*average, *loadParenetModel(saved));
     } else {
       copyParameters(*average, *model);
-      if (state.iteration > 0) say("weight average (ema) starts from the weights of iteration " + std::to_string(state.iteration));
+      if (state.iteration > 0)
+        say("weight average (ema) starts from the weights of iteration " +
+            std::to_string(state.iteration));
     }
   }
 }

@@ -2,9 +2,6 @@
 // The trainer's resumable state: how a run starts or resumes, and its checkpoints. Private to
 // pare_learned.
 
-#include "parenet_model.hpp"
-#include "trainer_files.hpp"
-
 #include <pare/learned/trainer.hpp>
 
 #include <torch/torch.h>
@@ -14,6 +11,9 @@
 #include <memory>
 #include <random>
 #include <string>
+
+#include "parenet_model.hpp"
+#include "trainer_files.hpp"
 
 namespace pare::trainer_detail {
 
@@ -27,7 +27,8 @@ public:
   /// TrainerConfig::outDir resumed from its checkpoint, with @p log cut back to it. The weight
   /// average comes from the checkpoint when it has one, else from the weights the run starts with.
   /// @throws pare::InvalidInput when the checkpoint is of another configuration.
-  TrainingState(const TrainerConfig& config, const ParenetConfig& netConfig, const RunLog& log, const Say& say);
+  TrainingState(const TrainerConfig& config, const ParenetConfig& netConfig, const RunLog& log,
+                const Say& say);
 
   /// checkpoint-it.pt, .optim (and .ema.pt) and checkpoint.state; the previous checkpoint's
   /// files are removed once the state names the new one.
@@ -35,7 +36,9 @@ public:
   /// last.pt, and ema.pt with the weight average.
   void saveFinal() const;
   /// The weights validation measures (and best.pt keeps): the average when there is one.
-  [[nodiscard]] const std::shared_ptr<ParenetModel>& validated() const { return average ? average : model; }
+  [[nodiscard]] const std::shared_ptr<ParenetModel>& validated() const {
+    return average ? average : model;
+  }
 
   std::shared_ptr<ParenetModel> model;
   torch::optim::Adam optimizer;

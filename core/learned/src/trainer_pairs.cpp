@@ -1,8 +1,6 @@
 // The trainer's pairs: reading and caching the training set, and one pair's forward and backward.
 #include "trainer_pairs.hpp"
 
-#include "preprocessing.hpp"
-
 #include <pare/error.hpp>
 #include <pare/geometry/voxel_grid.hpp>
 #include <pare/io/cloud_io.hpp>
@@ -12,6 +10,8 @@
 #include <optional>
 #include <random>
 
+#include "preprocessing.hpp"
+
 namespace pare::trainer_detail {
 
 namespace fs = std::filesystem;
@@ -20,7 +20,8 @@ namespace {
 
 /// Unbiased index in [0, n) from the run's generator (portable: no std distribution).
 std::size_t drawIndex(std::mt19937_64& rng, std::size_t n) {
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t x;
   do x = rng();
   while (x >= limit);
@@ -36,14 +37,15 @@ torch::Tensor toTensor(const Eigen::Isometry3d& T) {
 
 /// Per cloud, with probability @p share, an origin for nested grids up to one superpoint cell
 /// below its minimum corner on each axis (TrainerConfig::randomGrids); draws nothing at 0.
-learned::GridOrigins randomGridOrigins(const train::TrainingSample& sample, const ParenetConfig& c, double share,
-                                       std::mt19937_64& rng) {
+learned::GridOrigins randomGridOrigins(const train::TrainingSample& sample, const ParenetConfig& c,
+                                       double share, std::mt19937_64& rng) {
   learned::GridOrigins origins;
   if (!(share > 0.0)) return origins;
   const auto cell = static_cast<float>(c.levelVoxel(3));
   std::uniform_real_distribution<float> below(0.0f, cell);
   std::bernoulli_distribution pick(share);
-  const auto draw = [&](const std::vector<Eigen::Vector3f>& cloud) -> std::optional<Eigen::Vector3f> {
+  const auto draw =
+      [&](const std::vector<Eigen::Vector3f>& cloud) -> std::optional<Eigen::Vector3f> {
     if (!pick(rng) || cloud.empty()) return std::nullopt;
     const Eigen::Vector3f shift(below(rng), below(rng), below(rng));
     return Eigen::Vector3f(computeBounds(cloud).min - shift);
@@ -62,7 +64,9 @@ std::vector<io::PairEntry> readTrainingPairs(const std::vector<fs::path>& data, 
     const fs::path file = fs::is_directory(d) ? d / "pairs.txt" : d;
     auto pairs = io::readPairsFile(file);
     for (auto& p : pairs) {
-      if (!p.hasGroundTruth) throw InvalidInput(file.string() + ": line " + std::to_string(p.line) + ": training pair without ground truth");
+      if (!p.hasGroundTruth)
+        throw InvalidInput(file.string() + ": line " + std::to_string(p.line) +
+                           ": training pair without ground truth");
       if (p.overlap >= 0.0 && p.overlap < minOverlap) {
         ++dropped;
         continue;
@@ -79,7 +83,10 @@ std::vector<io::PairEntry> readTrainingPairs(const std::vector<fs::path>& data, 
 }
 
 PairSource::PairSource(std::vector<io::PairEntry> entries, double voxel, double overlapRadius)
-    : entries_(std::move(entries)), voxel_(voxel), radius_(overlapRadius), cache_(entries_.size()),
+    : entries_(std::move(entries)),
+      voxel_(voxel),
+      radius_(overlapRadius),
+      cache_(entries_.size()),
       loaded_(std::make_unique<std::once_flag[]>(entries_.size())) {}
 
 const PairSource::Stored& PairSource::get(std::size_t i) {
@@ -103,8 +110,9 @@ std::vector<Eigen::Vector3f> PairSource::load(const fs::path& file) const {
   return v.size() >= cloud.size() * 95 / 100 ? cloud.points : v;
 }
 
-PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t seed, const ParenetConfig& netConfig,
-                         const TrainerConfig& config, double share) {
+PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t seed,
+                         const ParenetConfig& netConfig, const TrainerConfig& config,
+                         double share) {
   PairOutcome o;
   const auto tData = Clock::now();
   std::mt19937_64 rng(seed);
@@ -113,15 +121,18 @@ PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t se
     const PairSource::Stored& stored = data.get(drawIndex(rng, data.size()));
     drawn = train::augmentSample(stored.sample, stored.masks, stored.overlap, config.augment, rng);
   }
-  if (!drawn) throw InvalidInput("100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground truth");
+  if (!drawn)
+    throw InvalidInput(
+        "100 training samples in a row had overlap < 0.1 after cropping: check the pairs' ground "
+        "truth");
   const train::TrainingSample& sample = *drawn;
   const learned::PyramidTensors pyramid =
       learned::buildPyramid(sample.ref, sample.src, netConfig, learned::KnnOrder::Fast,
                             randomGridOrigins(sample, netConfig, config.randomGrids, rng));
   o.dataSeconds = since(tData);
   const auto tForward = Clock::now();
-  learned::TrainingLosses L =
-      model.net->trainingLosses(pyramid, toTensor(sample.T_ref_src), rng, config.backboneCoarseWeight);
+  learned::TrainingLosses L = model.net->trainingLosses(pyramid, toTensor(sample.T_ref_src), rng,
+                                                        config.backboneCoarseWeight);
   o.forwardSeconds = since(tForward);
   o.total = L.total.item<double>();
   o.coarse = L.coarse.item<double>();

@@ -2,8 +2,6 @@
 // The trainer's pairs: the training set read and cached, and one pair's part of a step (sample,
 // augmentation, pyramid, forward, backward). Private to pare_learned.
 
-#include "parenet_model.hpp"
-
 #include <pare/io/pairs_file.hpp>
 #include <pare/learned/trainer.hpp>
 #include <pare/train/augmentation.hpp>
@@ -16,14 +14,19 @@
 #include <string>
 #include <vector>
 
+#include "parenet_model.hpp"
+
 namespace pare::trainer_detail {
 
 using Clock = std::chrono::steady_clock;
-inline double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+inline double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// The pairs files of @p data (a folder stands for its pairs.txt), without the pairs whose
 /// recorded overlap is below @p minOverlap. @throws pare::InvalidInput when none is left.
-std::vector<io::PairEntry> readTrainingPairs(const std::vector<std::filesystem::path>& data, double minOverlap);
+std::vector<io::PairEntry> readTrainingPairs(const std::vector<std::filesystem::path>& data,
+                                             double minOverlap);
 
 /// Training pairs, loaded on first use and kept (voxelised at the network's input voxel).
 class PairSource {
@@ -65,7 +68,7 @@ struct PairOutcome {
 /// generator seeded by @p seed, runs forward and backward, and adds the loss scaled by @p share
 /// to the model's gradients. Runs on a worker thread: touches nothing but the model, its
 /// arguments and the (thread-safe) pair source.
-PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t seed, const ParenetConfig& netConfig,
-                         const TrainerConfig& config, double share);
+PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t seed,
+                         const ParenetConfig& netConfig, const TrainerConfig& config, double share);
 
 }  // namespace pare::trainer_detail

@@ -75,15 +75,18 @@ void updateAverage(ParenetModel& ema, const ParenetModel& model, double decay) {
 }
 
 StepWorkers::StepWorkers(const ParenetConfig& netConfig, const TrainerConfig& config, int threads)
-    : netConfig_(netConfig), config_(config), threads_(threads), workers_(std::max(1, std::min(config.accumulate, threads))) {
+    : netConfig_(netConfig),
+      config_(config),
+      threads_(threads),
+      workers_(std::max(1, std::min(config.accumulate, threads))) {
   for (int w = 1; w < workers_; ++w) {
     replicas_.push_back(makeParenetModel(netConfig, config.seed));
     replicas_.back()->net->train();
   }
 }
 
-std::vector<PairOutcome> StepWorkers::train(ParenetModel& model, PairSource& data, const std::vector<std::uint64_t>& seeds,
-                                            double share) {
+std::vector<PairOutcome> StepWorkers::train(ParenetModel& model, PairSource& data,
+                                            const std::vector<std::uint64_t>& seeds, double share) {
   const auto pairs = static_cast<int>(seeds.size());
   std::vector<PairOutcome> outcomes(seeds.size());
   // The workers take the step's pairs in turn as they become free (pairs differ in size by 2x

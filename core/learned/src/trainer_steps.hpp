@@ -3,14 +3,14 @@
 // pair's gradients and BatchNorm statistics out of its model, combining them, and the moving
 // average of the weights. Private to pare_learned.
 
-#include "parenet_model.hpp"
-#include "trainer_pairs.hpp"
-
 #include <torch/torch.h>
 
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "parenet_model.hpp"
+#include "trainer_pairs.hpp"
 
 namespace pare::trainer_detail {
 
@@ -45,8 +45,8 @@ public:
   [[nodiscard]] int count() const { return workers_; }
   /// Trains one pair per seed (trainOnePair with @p share) and leaves their combined gradients
   /// and BatchNorm statistics in @p model (combineTraces); the outcomes are in seed order.
-  std::vector<PairOutcome> train(ParenetModel& model, PairSource& data, const std::vector<std::uint64_t>& seeds,
-                                 double share);
+  std::vector<PairOutcome> train(ParenetModel& model, PairSource& data,
+                                 const std::vector<std::uint64_t>& seeds, double share);
 
 private:
   const ParenetConfig& netConfig_;

@@ -26,8 +26,9 @@ HeldOutSets::HeldOutSets(const TrainerConfig& config)
       validation_(readHeldOut(config.validation, config.validationLimit)),
       monitor_(readHeldOut(config.monitor, config.validationLimit)) {}
 
-void HeldOutSets::validate(long it, const std::shared_ptr<ParenetModel>& weights, ParenetModel& trained,
-                           RunState& state, const std::function<void(const TrainerValidation&)>& report) {
+void HeldOutSets::validate(long it, const std::shared_ptr<ParenetModel>& weights,
+                           ParenetModel& trained, RunState& state,
+                           const std::function<void(const TrainerValidation&)>& report) {
   if (!validation_.empty()) {
     TrainerValidation v = evaluate(validation_, it, false, weights, trained);
     if (v.tr > state.bestTr || (v.tr == state.bestTr && v.medianRe < state.bestRe)) {
@@ -41,8 +42,10 @@ void HeldOutSets::validate(long it, const std::shared_ptr<ParenetModel>& weights
   if (!monitor_.empty()) report(evaluate(monitor_, it, true, weights, trained));
 }
 
-TrainerValidation HeldOutSets::evaluate(const std::vector<io::PairEntry>& pairs, long it, bool isMonitor,
-                                        const std::shared_ptr<ParenetModel>& weights, ParenetModel& trained) {
+TrainerValidation HeldOutSets::evaluate(const std::vector<io::PairEntry>& pairs, long it,
+                                        bool isMonitor,
+                                        const std::shared_ptr<ParenetModel>& weights,
+                                        ParenetModel& trained) {
   // One run per pair, the reference's grids: validation measures the network itself (and
   // stays comparable across the run); the grid consensus is an inference-time choice.
   ParenetEngineConfig ec;
@@ -55,7 +58,8 @@ TrainerValidation HeldOutSets::evaluate(const std::vector<io::PairEntry>& pairs,
       if (!clouds_.count(f)) clouds_[f] = std::make_shared<PointCloud>(io::readCloud(f));
     }
     const auto& src = clouds_[pair.source];
-    const RegistrationResult r = engine.run({src, clouds_[pair.target], Eigen::Isometry3d::Identity()});
+    const RegistrationResult r =
+        engine.run({src, clouds_[pair.target], Eigen::Isometry3d::Identity()});
     rows.push_back(eval::evaluateResult(r, pair.T_target_source, mc, nullptr, &src->points));
     rows.back().name = pair.name();
   }

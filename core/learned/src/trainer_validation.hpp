@@ -2,9 +2,6 @@
 // The trainer's held-out sets: the validation set (whose best TR picks best.pt) and the monitor
 // set, each registered with the weights being validated. Private to pare_learned.
 
-#include "parenet_model.hpp"
-#include "trainer_files.hpp"
-
 #include <pare/io/pairs_file.hpp>
 #include <pare/learned/trainer.hpp>
 #include <pare/point_cloud.hpp>
@@ -14,6 +11,9 @@
 #include <map>
 #include <memory>
 #include <vector>
+
+#include "parenet_model.hpp"
+#include "trainer_files.hpp"
 
 namespace pare::trainer_detail {
 
@@ -27,8 +27,8 @@ public:
   /// @p weights and passes each pass to @p report as it ends. A validation TR above @p state's
   /// best (ties: a lower median RE) becomes the best, and @p weights are saved as best.pt.
   /// @p trained is put back into training mode after each pass.
-  void validate(long it, const std::shared_ptr<ParenetModel>& weights, ParenetModel& trained, RunState& state,
-                const std::function<void(const TrainerValidation&)>& report);
+  void validate(long it, const std::shared_ptr<ParenetModel>& weights, ParenetModel& trained,
+                RunState& state, const std::function<void(const TrainerValidation&)>& report);
 
 private:
   /// One pass over @p pairs (no best yet).
@@ -37,7 +37,8 @@ private:
 
   std::filesystem::path outDir_;
   std::vector<io::PairEntry> validation_, monitor_;
-  std::map<std::filesystem::path, std::shared_ptr<const PointCloud>> clouds_;  // read once, kept for the run
+  std::map<std::filesystem::path, std::shared_ptr<const PointCloud>>
+      clouds_;  // read once, kept for the run
 };
 
 }  // namespace pare::trainer_detail

@@ -4,7 +4,6 @@
 
 #include <ATen/Dispatch.h>
 #include <ATen/Parallel.h>
-
 #include <algorithm>
 #include <type_traits>
 #include <utility>
@@ -37,8 +36,8 @@ struct LeakyArgs {
 /// t = normalize(p + EPS) over xyz (or p itself), per channel; nrm gets the clamped length and n2
 /// the squared length (normalising rows only).
 template <typename T>
-PARE_ALWAYS_INLINE void prepareRow(bool normalize, const T* p0, const T* p1, const T* p2, int64_t c, T* t0, T* t1,
-                                   T* t2, T* n2, T* nrm) {
+PARE_ALWAYS_INLINE void prepareRow(bool normalize, const T* p0, const T* p1, const T* p2, int64_t c,
+                                   T* t0, T* t1, T* t2, T* n2, T* nrm) {
   constexpr T kEps = T(1e-9);
   if (!normalize) {
     for (int64_t o = 0; o < c; ++o) {
@@ -129,7 +128,8 @@ struct LeakyGrads {
 /// then through the normalisation t = (p + EPS) / n: dL/dp = (dL/dt - t (t·dL/dt)) / n, or
 /// dL/dt / n where the length was clamped (n constant).
 template <typename T>
-PARE_ALWAYS_INLINE void leakyBackwardRows(const LeakyArgs<T>& a, const LeakyGrads<T>& g, int64_t begin, int64_t end) {
+PARE_ALWAYS_INLINE void leakyBackwardRows(const LeakyArgs<T>& a, const LeakyGrads<T>& g,
+                                          int64_t begin, int64_t end) {
   constexpr T kEps = T(1e-9);
   const int64_t c = a.channels;
   std::vector<T> buf(static_cast<size_t>(5 * c));
@@ -182,19 +182,26 @@ PARE_ALWAYS_INLINE void leakyBackwardRows(const LeakyArgs<T>& a, const LeakyGrad
 }
 
 template <typename T>
-void leakyDefault(const LeakyArgs<T>& a, int64_t b, int64_t e) { leakyRows(a, b, e); }
+void leakyDefault(const LeakyArgs<T>& a, int64_t b, int64_t e) {
+  leakyRows(a, b, e);
+}
 template <typename T>
 void leakyBackwardDefault(const LeakyArgs<T>& a, const LeakyGrads<T>& g, int64_t b, int64_t e) {
   leakyBackwardRows(a, g, b, e);
 }
 #ifdef PARE_SIMD_X86
-PARE_TARGET_AVX2 void leakyAvx2(const LeakyArgs<float>& a, int64_t b, int64_t e) { leakyRows(a, b, e); }
-PARE_TARGET_AVX2 void leakyBackwardAvx2(const LeakyArgs<float>& a, const LeakyGrads<float>& g, int64_t b, int64_t e) {
+PARE_TARGET_AVX2 void leakyAvx2(const LeakyArgs<float>& a, int64_t b, int64_t e) {
+  leakyRows(a, b, e);
+}
+PARE_TARGET_AVX2 void leakyBackwardAvx2(const LeakyArgs<float>& a, const LeakyGrads<float>& g,
+                                        int64_t b, int64_t e) {
   leakyBackwardRows(a, g, b, e);
 }
 #endif
 
-int64_t grainRows(int64_t channels) { return std::max<int64_t>(1, 8192 / std::max<int64_t>(1, channels)); }
+int64_t grainRows(int64_t channels) {
+  return std::max<int64_t>(1, 8192 / std::max<int64_t>(1, channels));
+}
 
 /// The forward over all rows, on both cores; float rows use the AVX2 clone where the CPU has it.
 template <typename T>
@@ -223,7 +230,8 @@ void runLeakyBackward(const LeakyArgs<T>& args, const LeakyGrads<T>& grads, int6
 
 /// Contiguous view [M, 3, C'] of a channel-last tensor, in @p dtype.
 torch::Tensor rowsOf(const torch::Tensor& t, torch::ScalarType dtype = torch::kFloat) {
-  if (t.dim() < 2 || t.size(-2) != 3) throw InvalidInput("VN kernel: tensor must be channel-last [..., 3, C]");
+  if (t.dim() < 2 || t.size(-2) != 3)
+    throw InvalidInput("VN kernel: tensor must be channel-last [..., 3, C]");
   return t.to(dtype).contiguous().view({-1, 3, t.size(-1)});
 }
 
@@ -236,14 +244,17 @@ std::vector<int64_t> withChannels(const torch::Tensor& t, int64_t c) {
 /// The leaky rule (features and directions in two tensors) or the block tail (both in one
 /// [M, 3, 2C] tensor: features in channels [0, C), directions in [C, 2C)) of contiguous rows.
 template <typename T>
-LeakyArgs<T> leakyArgs(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope, const torch::Tensor& out) {
+LeakyArgs<T> leakyArgs(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope,
+                       const torch::Tensor& out) {
   const T* x = xOrBoth.data_ptr<T>();
   if (d.defined()) {
     const int64_t c = xOrBoth.size(2);
-    return {{x, 3 * c, c}, {d.data_ptr<T>(), 3 * c, c}, c, false, static_cast<T>(slope), out.data_ptr<T>()};
+    return {{x, 3 * c, c}, {d.data_ptr<T>(), 3 * c, c}, c,
+            false,         static_cast<T>(slope),       out.data_ptr<T>()};
   }
   const int64_t c = xOrBoth.size(2) / 2;
-  return {{x, 6 * c, 2 * c}, {x + c, 6 * c, 2 * c}, c, true, static_cast<T>(slope), out.data_ptr<T>()};
+  return {{x, 6 * c, 2 * c},     {x + c, 6 * c, 2 * c}, c, true,
+          static_cast<T>(slope), out.data_ptr<T>()};
 }
 
 /// The forward on contiguous rows of one dtype (float32 inference, and training in float32 or
@@ -251,13 +262,15 @@ LeakyArgs<T> leakyArgs(const torch::Tensor& xOrBoth, const torch::Tensor& d, dou
 torch::Tensor leakyForward(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope) {
   const int64_t c = d.defined() ? xOrBoth.size(2) : xOrBoth.size(2) / 2;
   torch::Tensor out = torch::empty({xOrBoth.size(0), 3, c}, xOrBoth.options());
-  AT_DISPATCH_FLOATING_TYPES(xOrBoth.scalar_type(), "vn_train_forward",
-                             [&] { runLeaky(leakyArgs<scalar_t>(xOrBoth, d, slope, out), xOrBoth.size(0)); });
+  AT_DISPATCH_FLOATING_TYPES(xOrBoth.scalar_type(), "vn_train_forward", [&] {
+    runLeaky(leakyArgs<scalar_t>(xOrBoth, d, slope, out), xOrBoth.size(0));
+  });
   return out;
 }
 
 /// dL/d(xOrBoth) and dL/dd (block tail: both in one [M, 3, 2C] tensor, the second undefined).
-std::pair<torch::Tensor, torch::Tensor> leakyBackward(const torch::Tensor& xOrBoth, const torch::Tensor& d, double slope,
+std::pair<torch::Tensor, torch::Tensor> leakyBackward(const torch::Tensor& xOrBoth,
+                                                      const torch::Tensor& d, double slope,
                                                       const torch::Tensor& gradOut) {
   const torch::Tensor g = gradOut.to(xOrBoth.scalar_type()).contiguous();
   torch::Tensor gx = torch::empty_like(xOrBoth);
@@ -266,9 +279,10 @@ std::pair<torch::Tensor, torch::Tensor> leakyBackward(const torch::Tensor& xOrBo
     using T = scalar_t;
     const LeakyArgs<T> args = leakyArgs<T>(xOrBoth, d, slope, g);
     const int64_t c = args.channels;
-    const LeakyGrads<T> grads = d.defined() ? LeakyGrads<T>{g.data_ptr<T>(), gx.data_ptr<T>(), gd.data_ptr<T>(), 3 * c, c}
-                                            : LeakyGrads<T>{g.data_ptr<T>(), gx.data_ptr<T>(), gx.data_ptr<T>() + c,
-                                                            6 * c, 2 * c};
+    const LeakyGrads<T> grads =
+        d.defined()
+            ? LeakyGrads<T>{g.data_ptr<T>(), gx.data_ptr<T>(), gd.data_ptr<T>(), 3 * c, c}
+            : LeakyGrads<T>{g.data_ptr<T>(), gx.data_ptr<T>(), gx.data_ptr<T>() + c, 6 * c, 2 * c};
     runLeakyBackward(args, grads, xOrBoth.size(0));
   });
   return {gx, gd};
@@ -280,8 +294,8 @@ torch::ScalarType trainDtype(const torch::Tensor& t) {
 
 class LeakyTrainFunction : public torch::autograd::Function<LeakyTrainFunction> {
 public:
-  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& d,
-                               double slope) {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
+                               const torch::Tensor& d, double slope) {
     const torch::Tensor xr = rowsOf(x, trainDtype(x));
     const torch::Tensor dr = rowsOf(d, xr.scalar_type());
     ctx->save_for_backward({xr, dr});
@@ -292,7 +306,8 @@ public:
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
                                                  torch::autograd::variable_list gradOutputs) {
     const auto s = ctx->get_saved_variables();
-    const auto [gx, gd] = leakyBackward(s[0], s[1], ctx->saved_data["slope"].toDouble(), gradOutputs[0].reshape(s[0].sizes()));
+    const auto [gx, gd] = leakyBackward(s[0], s[1], ctx->saved_data["slope"].toDouble(),
+                                        gradOutputs[0].reshape(s[0].sizes()));
     const auto shape = gradOutputs[0].sizes();
     return {gx.view(shape), gd.view(shape), torch::Tensor()};
   }
@@ -300,7 +315,8 @@ public:
 
 class BlockTailTrainFunction : public torch::autograd::Function<BlockTailTrainFunction> {
 public:
-  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& both, double slope) {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& both,
+                               double slope) {
     const torch::Tensor br = rowsOf(both, trainDtype(both));
     if (br.size(2) % 2 != 0) throw InvalidInput("VN block: stacked GEMM output needs 2C channels");
     ctx->save_for_backward({br});
@@ -321,12 +337,13 @@ public:
 }  // namespace
 
 torch::Tensor vnLeakyFused(const torch::Tensor& x, const torch::Tensor& d, double slope) {
-  if (x.sizes() != d.sizes()) throw InvalidInput("VN leaky: features and directions differ in shape");
+  if (x.sizes() != d.sizes())
+    throw InvalidInput("VN leaky: features and directions differ in shape");
   return leakyForward(rowsOf(x), rowsOf(d), slope).view(x.sizes());
 }
 
-torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const torch::Tensor& addRows,
-                               const torch::Tensor& addIndex) {
+torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope,
+                               const torch::Tensor& addRows, const torch::Tensor& addIndex) {
   const torch::Tensor br = rowsOf(both);
   if (br.size(2) % 2 != 0) throw InvalidInput("VN block: stacked GEMM output needs 2C channels");
   const int64_t c = br.size(2) / 2;
@@ -338,7 +355,8 @@ torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const to
     if (add.size(2) != 2 * c || index.dim() != 1 || index.size(0) != br.size(0)) {
       throw InvalidInput("VN block: added rows / index do not match the stacked GEMM output");
     }
-    if (index.numel() > 0 && (index.min().item<int64_t>() < 0 || index.max().item<int64_t>() >= add.size(0))) {
+    if (index.numel() > 0 &&
+        (index.min().item<int64_t>() < 0 || index.max().item<int64_t>() >= add.size(0))) {
       throw InvalidInput("VN block: added-row index out of range");
     }
   }
@@ -353,7 +371,8 @@ torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const to
 }
 
 torch::Tensor vnLeakyTrain(const torch::Tensor& x, const torch::Tensor& d, double slope) {
-  if (x.sizes() != d.sizes()) throw InvalidInput("VN leaky: features and directions differ in shape");
+  if (x.sizes() != d.sizes())
+    throw InvalidInput("VN leaky: features and directions differ in shape");
   return LeakyTrainFunction::apply(x, d, slope);
 }
 

@@ -1,15 +1,15 @@
 #pragma once
 // Private: fused CPU kernels for the element-wise tails of the VN layers (inference, and
-// differentiable ones for training) and the small SIMD helpers shared with the PARE-Conv kernel. Torch's generic kernels reduce the
-// size-3 xyz axis of [N, 3, C] tensors slowly (strided reductions, one pass per op); these do one
-// pass per row with the channel axis vectorised.
-
-#include "cpu_dispatch.hpp"
+// differentiable ones for training) and the small SIMD helpers shared with the PARE-Conv kernel.
+// Torch's generic kernels reduce the size-3 xyz axis of [N, 3, C] tensors slowly (strided
+// reductions, one pass per op); these do one pass per row with the channel axis vectorised.
 
 #include <torch/torch.h>
 
 #include <cmath>
 #include <cstdint>
+
+#include "cpu_dispatch.hpp"
 
 #ifdef PARE_SIMD_X86
 #include <immintrin.h>
@@ -23,7 +23,8 @@ PARE_ALWAYS_INLINE void sqrtClamp(const float* in, float* out, int64_t n, float 
   int64_t o = 0;
 #ifdef PARE_SIMD_X86
   const __m128 e = _mm_set1_ps(eps);
-  for (; o + 4 <= n; o += 4) _mm_storeu_ps(out + o, _mm_max_ps(e, _mm_sqrt_ps(_mm_loadu_ps(in + o))));
+  for (; o + 4 <= n; o += 4)
+    _mm_storeu_ps(out + o, _mm_max_ps(e, _mm_sqrt_ps(_mm_loadu_ps(in + o))));
 #endif
   for (; o < n; ++o) {
     const float s = std::sqrt(in[o]);
@@ -38,7 +39,8 @@ torch::Tensor vnLeakyFused(const torch::Tensor& x, const torch::Tensor& d, doubl
 /// both [M, 3, 2C] = [W x | U x] -> leaky(normalize(W x + eps), U x) [M, 3, C]. With @p addRows
 /// [R, 3, 2C] and @p addIndex int64 [M], row r of both is first increased by addRows[addIndex[r]]
 /// (the decoder's upsampled part, without materialising the gather).
-torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope, const torch::Tensor& addRows = {},
+torch::Tensor vnBlockTailFused(const torch::Tensor& both, double slope,
+                               const torch::Tensor& addRows = {},
                                const torch::Tensor& addIndex = {});
 
 /// Differentiable versions of the two kernels above for training (float32 or float64 CPU; the

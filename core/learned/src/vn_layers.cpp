@@ -1,10 +1,10 @@
 #include "vn_layers.hpp"
 
-#include "vn_kernels.hpp"
-
 #include <pare/error.hpp>
 
 #include <limits>
+
+#include "vn_kernels.hpp"
 
 namespace pare::learned {
 
@@ -47,7 +47,8 @@ torch::Tensor vnLinearCl(const torch::Tensor& x, const torch::Tensor& weight) {
 
 torch::Tensor vnLeakyCl(const torch::Tensor& x, const torch::Tensor& d, double slope) {
   if (fusedVn(x) && fusedVn(d)) return vnLeakyFused(x, d, slope);
-  if (fusedVnTrain(x) && d.scalar_type() == x.scalar_type() && d.device().is_cpu()) return vnLeakyTrain(x, d, slope);
+  if (fusedVnTrain(x) && d.scalar_type() == x.scalar_type() && d.device().is_cpu())
+    return vnLeakyTrain(x, d, slope);
   return vnLeakyReference(x, d, slope);
 }
 
@@ -59,7 +60,8 @@ torch::Tensor vnLeakyReference(const torch::Tensor& x, const torch::Tensor& d, d
 }
 
 torch::Tensor vnNormCl(const torch::Tensor& x) {
-  const torch::Tensor sq = x.select(-2, 0).square() + x.select(-2, 1).square() + x.select(-2, 2).square();
+  const torch::Tensor sq =
+      x.select(-2, 0).square() + x.select(-2, 1).square() + x.select(-2, 2).square();
   return sq.clamp_min(std::numeric_limits<float>::min()).sqrt();
 }
 
@@ -105,14 +107,16 @@ torch::Tensor VNLinearLeakyReLUImpl::forwardCl(const torch::Tensor& x) {
   return tailCl(vnLinearCl(x, stackedWeight()));
 }
 
-torch::Tensor VNLinearLeakyReLUImpl::forwardUpsampledCl(const torch::Tensor& coarse, const torch::Tensor& index,
+torch::Tensor VNLinearLeakyReLUImpl::forwardUpsampledCl(const torch::Tensor& coarse,
+                                                        const torch::Tensor& index,
                                                         const torch::Tensor& skip) {
   const int64_t ca = coarse.size(-1);
   const int64_t cb = skip.size(-1);
   const torch::Tensor w = stackedWeight();
-  if (ca + cb != w.size(1)) throw InvalidInput("VN block: concatenated widths do not match the weights");
+  if (ca + cb != w.size(1))
+    throw InvalidInput("VN block: concatenated widths do not match the weights");
   const torch::Tensor coarseProj = vnLinearCl(coarse, w.narrow(1, 0, ca));  // [Nc, 3, 2C]
-  const torch::Tensor skipProj = vnLinearCl(skip, w.narrow(1, ca, cb));       // [N, 3, 2C]
+  const torch::Tensor skipProj = vnLinearCl(skip, w.narrow(1, ca, cb));     // [N, 3, 2C]
   if (fusedVn(skipProj)) return vnBlockTailFused(skipProj, kVnSlope, coarseProj, index);
   return tailCl(coarseProj.index_select(0, index) + skipProj);
 }
@@ -144,8 +148,10 @@ VnStdResult VNStdFeatureImpl::forward(const torch::Tensor& x) {
 }
 
 VnStdResult VNStdFeatureImpl::forwardCl(const torch::Tensor& x) {
-  if (x.dim() != 3 || x.size(1) != 3) throw InvalidInput("VNStdFeature expects channel-last [N, 3, C]");
-  const torch::Tensor v = vnLinearCl(vn2->forwardCl(vn1->forwardCl(x)), vn_lin->weight);  // [N, 3, 2]
+  if (x.dim() != 3 || x.size(1) != 3)
+    throw InvalidInput("VNStdFeature expects channel-last [N, 3, C]");
+  const torch::Tensor v =
+      vnLinearCl(vn2->forwardCl(vn1->forwardCl(x)), vn_lin->weight);  // [N, 3, 2]
   // Gram-Schmidt with the reference epsilons (EPS inside the sum per component, then + EPS).
   const torch::Tensor v1 = v.select(2, 0);
   const torch::Tensor u1 = v1 / (torch::sqrt((v1 * v1 + kVnEps).sum(1, true)) + kVnEps);
@@ -154,7 +160,7 @@ VnStdResult VNStdFeatureImpl::forwardCl(const torch::Tensor& x) {
   const torch::Tensor u2 = v2 / (torch::sqrt((v2 * v2 + kVnEps).sum(1, true)) + kVnEps);
   const torch::Tensor u3 = torch::cross(u1, u2, /*dim=*/1);
   VnStdResult r;
-  r.frame = torch::stack({u1, u2, u3}, 2);             // [N, xyz, k]
+  r.frame = torch::stack({u1, u2, u3}, 2);  // [N, xyz, k]
   // xStd[n, c, k] = sum_i x[n, i, c] frame[n, i, k], as three broadcast products: torch's bmm
   // runs a loop over the N tiny 3x3 products (and twice more in its backward).
   torch::Tensor xStd = x.select(1, 0).unsqueeze(2) * r.frame.select(1, 0).unsqueeze(1);

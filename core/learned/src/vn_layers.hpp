@@ -12,8 +12,8 @@
 
 namespace pare::learned {
 
-inline constexpr double kVnEps = 1e-9;        ///< EPS of the reference VN layers
-inline constexpr double kVnSlope = 0.2;       ///< negative slope of every VN leaky ReLU
+inline constexpr double kVnEps = 1e-9;          ///< EPS of the reference VN layers
+inline constexpr double kVnSlope = 0.2;         ///< negative slope of every VN leaky ReLU
 inline constexpr double kNormalizeEps = 1e-12;  ///< eps of F.normalize
 
 /// [N, C, 3] <-> [N, 3, C] and [N, C, 3, K] <-> [N, K, 3, C] (the map is its own inverse).
@@ -27,7 +27,8 @@ torch::Tensor vnLeakyCl(const torch::Tensor& x, const torch::Tensor& d, double s
 
 /// vnLeakyCl() as plain torch ops, whatever the mode: the reference the fused kernels are tested
 /// against.
-torch::Tensor vnLeakyReference(const torch::Tensor& x, const torch::Tensor& d, double slope = kVnSlope);
+torch::Tensor vnLeakyReference(const torch::Tensor& x, const torch::Tensor& d,
+                               double slope = kVnSlope);
 
 /// The VN-block tail (spec §3.3 steps 2-4) as plain torch ops: both = [W x | U x] [..., 3, 2C] ->
 /// leaky(normalize(W x + EPS), U x) [..., 3, C].
@@ -76,8 +77,8 @@ public:
   torch::nn::Linear map_to_dir{nullptr};
 
 private:
-  torch::Tensor stackedWeight() const;               ///< [Wf; Wd], [2C, Cin]
-  torch::Tensor tailCl(const torch::Tensor& both);   ///< normalise + leaky on [.., 3, 2C]
+  torch::Tensor stackedWeight() const;              ///< [Wf; Wd], [2C, Cin]
+  torch::Tensor tailCl(const torch::Tensor& both);  ///< normalise + leaky on [.., 3, 2C]
 };
 TORCH_MODULE(VNLinearLeakyReLU);
 

@@ -1,7 +1,4 @@
 // Model creation, our weights format (save/load), reference-weights import, parameter counts.
-#include "npy_tensor.hpp"
-#include "parenet_model.hpp"
-
 #include <pare/error.hpp>
 
 #include <torch/serialize.h>
@@ -11,6 +8,9 @@
 #include <map>
 #include <regex>
 #include <sstream>
+
+#include "npy_tensor.hpp"
+#include "parenet_model.hpp"
 
 namespace pare {
 namespace {
@@ -32,12 +32,31 @@ std::string messageOf(const std::exception& e) {
 std::string modelChecksum(const std::string& configText, learned::ParenetNetImpl& net);
 
 /// Every config field that changes the network or its behaviour, as "key=value" lines.
-#define PARE_CONFIG_FIELDS(X)                                                                    \
-  X(initVoxelSize) X(voxelRatio) X(numNeighbors) X(numKernels) X(outputDim)                      \
-  X(transformerInputDim) X(transformerHiddenDim) X(transformerOutputDim) X(numHeads) X(sigmaD)   \
-  X(sigmaA) X(angleK) X(numPointsInPatch) X(numCorrespondences) X(fineTopK)                      \
-  X(confidenceThreshold) X(numHypotheses) X(acceptanceRadius) X(numRefinementSteps)              \
-  X(gtMatchingRadius) X(evalInlierRadius)
+// (clang-format 14 reflows this list differently on every run.)
+// clang-format off
+#define PARE_CONFIG_FIELDS(X) \
+  X(initVoxelSize) \
+  X(voxelRatio) \
+  X(numNeighbors) \
+  X(numKernels) \
+  X(outputDim) \
+  X(transformerInputDim) \
+  X(transformerHiddenDim) \
+  X(transformerOutputDim) \
+  X(numHeads) \
+  X(sigmaD) \
+  X(sigmaA) \
+  X(angleK) \
+  X(numPointsInPatch) \
+  X(numCorrespondences) \
+  X(fineTopK) \
+  X(confidenceThreshold) \
+  X(numHypotheses) \
+  X(acceptanceRadius) \
+  X(numRefinementSteps) \
+  X(gtMatchingRadius) \
+  X(evalInlierRadius)
+// clang-format on
 
 std::string serializeConfig(const ParenetConfig& c) {
   std::ostringstream s;
@@ -63,7 +82,8 @@ ParenetConfig parseConfig(const std::string& text, const std::filesystem::path& 
     PARE_CONFIG_FIELDS(X)
 #undef X
   } catch (const std::exception& e) {
-    throw ModelLoadError(file, std::string("model config is incomplete or invalid (") + e.what() + ")");
+    throw ModelLoadError(file,
+                         std::string("model config is incomplete or invalid (") + e.what() + ")");
   }
   return c;
 }
@@ -98,7 +118,8 @@ void assignChecked(const std::string& key, torch::Tensor& target, torch::Tensor 
   if (target.dim() == 0 && value.numel() == 1) value = value.reshape({});
   if (value.sizes() != target.sizes()) {
     std::ostringstream m;
-    m << "tensor '" << key << "' has shape " << value.sizes() << ", the model expects " << target.sizes();
+    m << "tensor '" << key << "' has shape " << value.sizes() << ", the model expects "
+      << target.sizes();
     throw ModelLoadError(file, m.str());
   }
   torch::NoGradGuard g;
@@ -108,7 +129,8 @@ void assignChecked(const std::string& key, torch::Tensor& target, torch::Tensor 
 }  // namespace
 
 std::shared_ptr<ParenetModel> makeParenetModel(const ParenetConfig& config, std::uint64_t seed) {
-  if (const auto p = validate(config); !p.empty()) throw InvalidInput("PARE-Net config: " + p.front());
+  if (const auto p = validate(config); !p.empty())
+    throw InvalidInput("PARE-Net config: " + p.front());
   torch::manual_seed(seed);
   return std::make_shared<ParenetModel>(config);
 }
@@ -143,7 +165,8 @@ bool isParenetModelFile(const std::filesystem::path& file) {
     torch::serialize::InputArchive archive;
     archive.load_from(file.string());
     c10::IValue tag;
-    return archive.try_read("pare.format", tag) && tag.isString() && tag.toStringRef() == kFormatTag;
+    return archive.try_read("pare.format", tag) && tag.isString() &&
+           tag.toStringRef() == kFormatTag;
   } catch (const std::exception&) {
     return false;
   }
@@ -155,17 +178,22 @@ std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file
   c10::IValue tag, version, configText, checksum;
   try {
     archive.load_from(file.string());
-    if (!archive.try_read("pare.format", tag) || !tag.isString() || tag.toStringRef() != kFormatTag) {
-      throw ModelLoadError(file, "not a PARE Workbench PARE-Net model (use `pare convert-weights` for reference checkpoints)");
+    if (!archive.try_read("pare.format", tag) || !tag.isString() ||
+        tag.toStringRef() != kFormatTag) {
+      throw ModelLoadError(file,
+                           "not a PARE Workbench PARE-Net model (use `pare convert-weights` for "
+                           "reference checkpoints)");
     }
     archive.read("pare.version", version);
     archive.read("pare.config", configText);
-    if (!version.isInt() || !configText.isString()) throw ModelLoadError(file, "corrupt model header");
+    if (!version.isInt() || !configText.isString())
+      throw ModelLoadError(file, "corrupt model header");
     if (version.toInt() < 1 || version.toInt() > kFormatVersion) {
-      throw ModelLoadError(file, "model format version " + std::to_string(version.toInt()) + ", this build reads 1 to " +
-                                     std::to_string(kFormatVersion));
+      throw ModelLoadError(file, "model format version " + std::to_string(version.toInt()) +
+                                     ", this build reads 1 to " + std::to_string(kFormatVersion));
     }
-    if (version.toInt() >= 2 && (!archive.try_read("pare.checksum", checksum) || !checksum.isString())) {
+    if (version.toInt() >= 2 &&
+        (!archive.try_read("pare.checksum", checksum) || !checksum.isString())) {
       throw ModelLoadError(file, "model file lacks its checksum: it is damaged");
     }
   } catch (const ModelLoadError&) {
@@ -175,16 +203,19 @@ std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file
   }
   const ParenetConfig config = parseConfig(configText.toStringRef(), file);
   if (const auto problems = validate(config); !problems.empty()) {
-    throw ModelLoadError(file, "the model's stored settings are invalid (" + problems.front() + "): the file is damaged or edited");
+    throw ModelLoadError(file, "the model's stored settings are invalid (" + problems.front() +
+                                   "): the file is damaged or edited");
   }
   auto model = std::make_shared<ParenetModel>(config);
   try {
     forEachTensor(*model->net, [&](const std::string& key, torch::Tensor& t, bool buffer) {
       torch::Tensor value;
-      if (!archive.try_read(key, value, buffer)) throw ModelLoadError(file, "model lacks tensor '" + key + "'");
+      if (!archive.try_read(key, value, buffer))
+        throw ModelLoadError(file, "model lacks tensor '" + key + "'");
       assignChecked(key, t, value, file);
       if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>()) {
-        throw ModelLoadError(file, "tensor '" + key + "' holds NaN or Inf values: the file is damaged");
+        throw ModelLoadError(file,
+                             "tensor '" + key + "' holds NaN or Inf values: the file is damaged");
       }
     });
   } catch (const ModelLoadError&) {
@@ -192,7 +223,8 @@ std::shared_ptr<ParenetModel> loadParenetModel(const std::filesystem::path& file
   } catch (const std::exception& e) {
     throw ModelLoadError(file, "corrupt or unreadable model file (" + messageOf(e) + ")");
   }
-  if (version.toInt() >= 2 && checksum.toStringRef() != modelChecksum(configText.toStringRef(), *model->net)) {
+  if (version.toInt() >= 2 &&
+      checksum.toStringRef() != modelChecksum(configText.toStringRef(), *model->net)) {
     throw ModelLoadError(file, "checksum mismatch: the weights are damaged (copy the file again)");
   }
   model->net->eval();
@@ -211,7 +243,8 @@ std::map<std::string, std::filesystem::path> referenceNpyFiles(const std::filesy
     ss << in.rdbuf();
     const std::string text = ss.str();
     const std::regex entry(R"re("([^"]+)"\s*:\s*\{[^{}]*?"file"\s*:\s*"([^"]+)")re");
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), entry);
+         it != std::sregex_iterator(); ++it) {
       files[(*it)[1].str()] = dir / (*it)[2].str();
     }
     return files;
@@ -234,7 +267,8 @@ std::map<std::string, torch::Tensor> referenceCheckpoint(const std::filesystem::
   if (!value.isGenericDict()) throw ModelLoadError(file, "checkpoint is not a dict");
   for (const char* nested : {"model", "state_dict"}) {
     for (const auto& item : value.toGenericDict()) {
-      if (item.key().isString() && item.key().toStringRef() == nested && item.value().isGenericDict()) {
+      if (item.key().isString() && item.key().toStringRef() == nested &&
+          item.value().isGenericDict()) {
         value = item.value();
       }
     }
@@ -252,7 +286,8 @@ std::map<std::string, torch::Tensor> referenceCheckpoint(const std::filesystem::
 
 }  // namespace
 
-std::shared_ptr<ParenetModel> importReferenceWeights(const std::filesystem::path& source, const ParenetConfig& config) {
+std::shared_ptr<ParenetModel> importReferenceWeights(const std::filesystem::path& source,
+                                                     const ParenetConfig& config) {
   if (!std::filesystem::exists(source)) throw ModelLoadError(source, "not found");
   auto model = std::make_shared<ParenetModel>(config);
   std::size_t used = 0, available = 0;
@@ -276,8 +311,9 @@ std::shared_ptr<ParenetModel> importReferenceWeights(const std::filesystem::path
     });
   }
   if (used != available) {
-    throw ModelLoadError(source, std::to_string(available - used) + " reference tensors have no place in the " +
-                                     config.name + " model (wrong config?)");
+    throw ModelLoadError(source, std::to_string(available - used) +
+                                     " reference tensors have no place in the " + config.name +
+                                     " model (wrong config?)");
   }
   model->net->eval();
   return model;

@@ -1,26 +1,30 @@
 #include <pare/engines/catalogue.hpp>
-
 #include <pare/engines/option_table.hpp>
 #include <pare/error.hpp>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 
 namespace pare {
 
 const char* toString(OptionType type) noexcept {
   switch (type) {
-    case OptionType::Bool: return "bool";
-    case OptionType::Int: return "int";
-    case OptionType::Double: return "double";
-    case OptionType::Choice: return "choice";
-    case OptionType::Text: return "text";
-    case OptionType::File: return "file";
+    case OptionType::Bool:
+      return "bool";
+    case OptionType::Int:
+      return "int";
+    case OptionType::Double:
+      return "double";
+    case OptionType::Choice:
+      return "choice";
+    case OptionType::Text:
+      return "text";
+    case OptionType::File:
+      return "file";
   }
   return "?";
 }
@@ -34,13 +38,15 @@ std::string number(double v) {
 }
 
 std::string rangeText(const OptionSpec& s) {
-  return s.type == OptionType::Int ? std::to_string(static_cast<std::int64_t>(s.minimum)) + " and " +
-                                         std::to_string(static_cast<std::int64_t>(s.maximum))
-                                   : number(s.minimum) + " and " + number(s.maximum);
+  return s.type == OptionType::Int
+             ? std::to_string(static_cast<std::int64_t>(s.minimum)) + " and " +
+                   std::to_string(static_cast<std::int64_t>(s.maximum))
+             : number(s.minimum) + " and " + number(s.maximum);
 }
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
@@ -92,8 +98,8 @@ OptionValue checkedOptionValue(const OptionSpec& s, const OptionValue& value) {
       }
       const double d = optionDouble(value);
       if (!std::isfinite(d) || d < s.minimum || d > s.maximum) {
-        throw InvalidInput("must be between " + rangeText(s) + (s.unit.empty() ? "" : " " + s.unit) + " (got " +
-                           number(d) + ")");
+        throw InvalidInput("must be between " + rangeText(s) +
+                           (s.unit.empty() ? "" : " " + s.unit) + " (got " + number(d) + ")");
       }
       return d;
     }
@@ -126,7 +132,8 @@ OptionValue parseOptionValue(const OptionSpec& s, const std::string& text) {
       std::int64_t n = 0;
       const char* end = text.data() + text.size();
       const auto [ptr, ec] = std::from_chars(text.data(), end, n);
-      if (text.empty() || ec != std::errc{} || ptr != end) throw InvalidInput("must be a whole number (got '" + text + "')");
+      if (text.empty() || ec != std::errc{} || ptr != end)
+        throw InvalidInput("must be a whole number (got '" + text + "')");
       return checkedOptionValue(s, n);
     }
     case OptionType::Double: {
@@ -139,7 +146,8 @@ OptionValue parseOptionValue(const OptionSpec& s, const std::string& text) {
     }
     case OptionType::Choice:
     case OptionType::Text:
-    case OptionType::File: return checkedOptionValue(s, text);
+    case OptionType::File:
+      return checkedOptionValue(s, text);
   }
   return text;
 }
@@ -201,7 +209,8 @@ const OptionSpec* EngineSpec::option(const std::string& key) const {
 
 void Catalogue::add(EngineSpec engine) { engines_.push_back(std::move(engine)); }
 
-void Catalogue::setDefaultRule(std::function<std::string(const EngineSettings&)> rule, std::string description) {
+void Catalogue::setDefaultRule(std::function<std::string(const EngineSettings&)> rule,
+                               std::string description) {
   defaultRule_ = std::move(rule);
   defaultRuleText_ = std::move(description);
 }
@@ -227,7 +236,9 @@ const EngineSpec& Catalogue::engine(const std::string& name) const {
 }
 
 std::string Catalogue::defaultEngine(const EngineSettings& settings) const {
-  return defaultRule_ ? defaultRule_(settings) : engines_.empty() ? std::string() : engines_.front().name;
+  return defaultRule_       ? defaultRule_(settings)
+         : engines_.empty() ? std::string()
+                            : engines_.front().name;
 }
 
 std::string Catalogue::engineName(const EngineSettings& settings) const {
@@ -266,7 +277,8 @@ void Catalogue::set(EngineSettings& settings, const std::string& engineName, con
 
 std::vector<std::string> Catalogue::problems(const EngineSettings& settings) const {
   std::vector<std::string> p;
-  if (!settings.engine.empty() && find(settings.engine) == nullptr) p.push_back("unknown engine '" + settings.engine + "'");
+  if (!settings.engine.empty() && find(settings.engine) == nullptr)
+    p.push_back("unknown engine '" + settings.engine + "'");
   for (const auto& [name, values] : settings.values) {
     const EngineSpec* e = find(name);
     if (e == nullptr) {
@@ -293,7 +305,8 @@ std::vector<std::string> Catalogue::problems(const EngineSettings& settings) con
 
 std::unique_ptr<Engine> Catalogue::make(const EngineSettings& settings) const {
   const EngineSpec& e = engine(engineName(settings));
-  if (const auto p = problems(settings); !p.empty()) throw InvalidInput("engine settings: " + p.front());
+  if (const auto p = problems(settings); !p.empty())
+    throw InvalidInput("engine settings: " + p.front());
   return e.make(*this, settings);
 }
 
@@ -306,7 +319,10 @@ std::string Catalogue::json() const {
   for (const auto& e : engines_) {
     ordered_json options = ordered_json::array();
     for (const auto& o : e.options) {
-      ordered_json j{{"key", o.key}, {"flag", o.flag}, {"type", toString(o.type)}, {"default", valueJson(o.defaultValue)}};
+      ordered_json j{{"key", o.key},
+                     {"flag", o.flag},
+                     {"type", toString(o.type)},
+                     {"default", valueJson(o.defaultValue)}};
       if (!o.unit.empty()) j["unit"] = o.unit;
       if (o.type == OptionType::Int) {
         j["min"] = static_cast<std::int64_t>(o.minimum);
@@ -322,10 +338,15 @@ std::string Catalogue::json() const {
       j["help"] = o.help;
       options.push_back(std::move(j));
     }
-    engines.push_back({{"name", e.name}, {"title", e.title}, {"summary", e.summary}, {"uses", e.uses}, {"options", options}});
+    engines.push_back({{"name", e.name},
+                       {"title", e.title},
+                       {"summary", e.summary},
+                       {"uses", e.uses},
+                       {"options", options}});
   }
-  const ordered_json root{{"default_engine", {{"now", defaultEngine({})}, {"rule", defaultRuleText_}}},
-                          {"engines", engines}};
+  const ordered_json root{
+      {"default_engine", {{"now", defaultEngine({})}, {"rule", defaultRuleText_}}},
+      {"engines", engines}};
   return root.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 
@@ -342,60 +363,68 @@ const OptionTable<FpfhRansacConfig>& fpfhTable() {
                 .in("m")
                 .range(1e-4, 100.0),
             &C::voxelSize);
-    t.field(O::make("adapt_voxel", "--no-adapt-voxel", "Adapt the voxel to the clouds' scale", T::Bool,
-                    "when the smaller cloud would keep fewer than 2 000 or more than 60 000 points at the voxel (a "
-                    "small object, a LiDAR sweep), use the voxel that keeps about that many; a note says so (off "
-                    "when --voxel is given)")
-                .offWhenGiven("--voxel"),
-            &C::adaptVoxel, OptionValue{true});
-    t.field(O::make("normal_radius_factor", "--fpfh-normal-radius", "Normal radius \u00d7 voxel", T::Double,
-                    "normal estimation radius in voxels")
+    t.field(
+        O::make("adapt_voxel", "--no-adapt-voxel", "Adapt the voxel to the clouds' scale", T::Bool,
+                "when the smaller cloud would keep fewer than 2 000 or more than 60 000 points at "
+                "the voxel (a "
+                "small object, a LiDAR sweep), use the voxel that keeps about that many; a note "
+                "says so (off "
+                "when --voxel is given)")
+            .offWhenGiven("--voxel"),
+        &C::adaptVoxel, OptionValue{true});
+    t.field(O::make("normal_radius_factor", "--fpfh-normal-radius", "Normal radius \u00d7 voxel",
+                    T::Double, "normal estimation radius in voxels")
                 .range(0.1, 50.0),
             &C::normalRadiusFactor);
     t.field(O::make("normal_max_neighbors", "--fpfh-normal-neighbors", "Normal neighbours", T::Int,
                     "at most this many neighbours per normal")
                 .range(3, 10000),
             &C::normalMaxNeighbors);
-    t.field(O::make("feature_radius_factor", "--fpfh-feature-radius", "Feature radius \u00d7 voxel", T::Double,
-                    "FPFH radius in voxels")
+    t.field(O::make("feature_radius_factor", "--fpfh-feature-radius", "Feature radius \u00d7 voxel",
+                    T::Double, "FPFH radius in voxels")
                 .range(0.1, 100.0),
             &C::featureRadiusFactor);
-    t.field(O::make("feature_max_neighbors", "--fpfh-feature-neighbors", "Feature neighbours", T::Int,
-                    "at most this many neighbours per feature")
+    t.field(O::make("feature_max_neighbors", "--fpfh-feature-neighbors", "Feature neighbours",
+                    T::Int, "at most this many neighbours per feature")
                 .range(3, 100000),
             &C::featureMaxNeighbors);
     t.field(O::make("mutual_filter", "--no-mutual", "Mutual nearest features only", T::Bool,
                     "keep only mutual nearest feature matches (off: every nearest match)"),
             &C::mutualFilter);
-    t.field(O::make("distance_factor", "--fpfh-inlier-distance", "Inlier distance \u00d7 voxel", T::Double,
-                    "RANSAC counts a match within this many voxels as an inlier")
+    t.field(O::make("distance_factor", "--fpfh-inlier-distance", "Inlier distance \u00d7 voxel",
+                    T::Double, "RANSAC counts a match within this many voxels as an inlier")
                 .range(0.01, 100.0),
             &C::distanceFactor);
-    t.field(O::make("edge_length_ratio", "--fpfh-edge-ratio", "Edge length ratio", T::Double,
-                    "a sample is tried only when its edge lengths agree in both clouds to this ratio")
-                .range(0.01, 1.0),
-            &C::edgeLengthRatio);
-    t.field(O::make("max_iterations", "--iterations", "Max iterations", T::Int, "RANSAC iterations at most")
+    t.field(
+        O::make("edge_length_ratio", "--fpfh-edge-ratio", "Edge length ratio", T::Double,
+                "a sample is tried only when its edge lengths agree in both clouds to this ratio")
+            .range(0.01, 1.0),
+        &C::edgeLengthRatio);
+    t.field(O::make("max_iterations", "--iterations", "Max iterations", T::Int,
+                    "RANSAC iterations at most")
                 .range(1, 100000000),
             &C::maxIterations);
     t.field(O::make("confidence", "--fpfh-confidence", "Confidence", T::Double,
                     "RANSAC stops early once it reaches this confidence")
                 .range(0.5, 0.999999),
             &C::confidence);
-    t.field(O::make("seed", "--seed", "Seed", T::Int, "RANSAC seed: the same seed gives the same result")
+    t.field(O::make("seed", "--seed", "Seed", T::Int,
+                    "RANSAC seed: the same seed gives the same result")
                 .range(0, 2147483647),
             &C::seed);
-    t.field(O::make("num_threads", "--threads", "Threads", T::Int, "worker threads; 0 = all cores").range(0, 1024),
+    t.field(O::make("num_threads", "--threads", "Threads", T::Int, "worker threads; 0 = all cores")
+                .range(0, 1024),
             &C::numThreads);
-    t.field(O::make("max_recorded_hypotheses", "--fpfh-hypotheses", "Hypotheses kept", T::Int,
-                    "best RANSAC hypotheses kept in the result (the workbench's hypothesis browser)")
-                .range(1, 100000),
-            &C::maxRecordedHypotheses);
+    t.field(
+        O::make("max_recorded_hypotheses", "--fpfh-hypotheses", "Hypotheses kept", T::Int,
+                "best RANSAC hypotheses kept in the result (the workbench's hypothesis browser)")
+            .range(1, 100000),
+        &C::maxRecordedHypotheses);
     t.field(O::make("refine_with_icp", "--no-icp", "Refine with ICP", T::Bool,
                     "point-to-plane ICP on the voxelised clouds at the end"),
             &C::refineWithIcp);
-    t.field(O::make("icp_distance_factor", "--fpfh-icp-distance", "ICP distance \u00d7 voxel", T::Double,
-                    "the final ICP's correspondence distance in voxels")
+    t.field(O::make("icp_distance_factor", "--fpfh-icp-distance", "ICP distance \u00d7 voxel",
+                    T::Double, "the final ICP's correspondence distance in voxels")
                 .range(0.01, 100.0)
                 .needs("refine_with_icp"),
             &C::icpDistanceFactor);
@@ -419,27 +448,32 @@ const OptionTable<IcpConfig>& icpTable() {
                 .in("m")
                 .range(0.0, 100.0),
             &C::voxelSize);
-    t.field(O::make("adapt_voxel", "--no-adapt-voxel", "Adapt the voxel to the clouds' scale", T::Bool,
-                    "as fpfh's; the correspondence distance scales with an adapted voxel unless it is kept (off "
-                    "when --voxel is given)")
-                .offWhenGiven("--voxel"),
-            &C::adaptVoxel, OptionValue{true});
-    t.field(O::make("max_correspondence_distance", "--max-distance", "Max correspondence distance", T::Double,
-                    "pairs farther apart are ignored")
+    t.field(
+        O::make("adapt_voxel", "--no-adapt-voxel", "Adapt the voxel to the clouds' scale", T::Bool,
+                "as fpfh's; the correspondence distance scales with an adapted voxel unless it is "
+                "kept (off "
+                "when --voxel is given)")
+            .offWhenGiven("--voxel"),
+        &C::adaptVoxel, OptionValue{true});
+    t.field(O::make("max_correspondence_distance", "--max-distance", "Max correspondence distance",
+                    T::Double, "pairs farther apart are ignored")
                 .in("m")
                 .range(1e-6, 1000.0),
             &C::maxCorrespondenceDistance);
-    t.field(O::make("distance_fixed", "--keep-distance", "Keep the distance when the voxel adapts", T::Bool,
-                    "do not scale the correspondence distance with an adapted voxel (on when --max-distance is "
+    t.field(O::make("distance_fixed", "--keep-distance", "Keep the distance when the voxel adapts",
+                    T::Bool,
+                    "do not scale the correspondence distance with an adapted voxel (on when "
+                    "--max-distance is "
                     "given)")
                 .offWhenGiven("--max-distance")
                 .needs("adapt_voxel"),
             &C::distanceFixed);
-    t.field(O::make("max_iterations", "--iterations", "Max iterations", T::Int, "ICP iterations at most")
+    t.field(O::make("max_iterations", "--iterations", "Max iterations", T::Int,
+                    "ICP iterations at most")
                 .range(1, 100000),
             &C::maxIterations);
-    t.field(O::make("translation_epsilon", "--icp-translation-epsilon", "Translation epsilon", T::Double,
-                    "stop when an update moves less than this ...")
+    t.field(O::make("translation_epsilon", "--icp-translation-epsilon", "Translation epsilon",
+                    T::Double, "stop when an update moves less than this ...")
                 .in("m")
                 .range(0.0, 1.0),
             &C::translationEpsilon);
@@ -448,11 +482,12 @@ const OptionTable<IcpConfig>& icpTable() {
                 .in("deg")
                 .range(0.0, 10.0),
             &C::rotationEpsilonDeg);
-    t.field(O::make("normal_radius_factor", "--icp-normal-radius", "Normal radius \u00d7 voxel", T::Double,
-                    "normal estimation radius in voxels (0.05 m without a voxel)")
+    t.field(O::make("normal_radius_factor", "--icp-normal-radius", "Normal radius \u00d7 voxel",
+                    T::Double, "normal estimation radius in voxels (0.05 m without a voxel)")
                 .range(0.1, 50.0),
             &C::normalRadiusFactor);
-    t.field(O::make("num_threads", "--threads", "Threads", T::Int, "worker threads; 0 = all cores").range(0, 1024),
+    t.field(O::make("num_threads", "--threads", "Threads", T::Int, "worker threads; 0 = all cores")
+                .range(0, 1024),
             &C::numThreads);
     return t;
   }();
@@ -483,7 +518,9 @@ EngineSpec icpEngineSpec() {
   e.title = "ICP";
   e.summary = "local refinement from the current pose (--init): needs a rough alignment";
   e.options = icpTable().specs();
-  e.make = [](const Catalogue&, const EngineSettings& s) { return std::make_unique<IcpEngine>(icpConfig(s.of("icp"))); };
+  e.make = [](const Catalogue&, const EngineSettings& s) {
+    return std::make_unique<IcpEngine>(icpConfig(s.of("icp")));
+  };
   e.problems = [](const OptionValues& v) { return validate(icpConfig(v)); };
   return e;
 }

@@ -2,10 +2,9 @@
 
 #include <pare/geometry/procrustes.hpp>
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 #include <random>
 
 namespace pare::detail {
@@ -64,8 +63,9 @@ void score(const std::vector<Eigen::Vector3f>& s, const std::vector<Eigen::Vecto
 std::vector<Scored> runBlock(const std::vector<Eigen::Vector3f>& s,
                              const std::vector<Eigen::Vector3f>& t, const RansacSettings& cfg,
                              long block, std::size_t keep, std::size_t& scored) {
-  std::seed_seq seq{static_cast<std::uint32_t>(cfg.seed), static_cast<std::uint32_t>(cfg.seed >> 32),
-                    static_cast<std::uint32_t>(block), 0x5eedu};
+  std::seed_seq seq{static_cast<std::uint32_t>(cfg.seed),
+                    static_cast<std::uint32_t>(cfg.seed >> 32), static_cast<std::uint32_t>(block),
+                    0x5eedu};
   std::mt19937 rng(seq);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(s.size()) - 1);
   const double d2max = cfg.inlierDistance * cfg.inlierDistance;
@@ -115,7 +115,8 @@ RansacOutcome runCorrespondenceRansac(const std::vector<Eigen::Vector3f>& s,
   RansacOutcome out;
   if (s.size() < 3) return out;
   const auto keep = static_cast<std::size_t>(std::max(1, cfg.maxRecordedHypotheses));
-  const long maxBlocks = std::max(1L, (static_cast<long>(cfg.maxIterations) + kBlockIterations - 1) / kBlockIterations);
+  const long maxBlocks = std::max(
+      1L, (static_cast<long>(cfg.maxIterations) + kBlockIterations - 1) / kBlockIterations);
   long needed = static_cast<long>(cfg.maxIterations);
   std::vector<Scored> pool;
   const int threads = cfg.numThreads > 0 ? cfg.numThreads : omp_get_max_threads();
@@ -141,7 +142,8 @@ RansacOutcome runCorrespondenceRansac(const std::vector<Eigen::Vector3f>& s,
       const long req = requiredIterations(pool.front().inliers, s.size(), cfg.confidence);
       if (req > 0) needed = std::min<long>(needed, req);
     }
-    const double done = static_cast<double>(block * kBlockIterations) / static_cast<double>(std::max(1L, needed));
+    const double done =
+        static_cast<double>(block * kBlockIterations) / static_cast<double>(std::max(1L, needed));
     if (!progress.report(static_cast<float>(std::min(1.0, done)), "ransac")) {
       out.cancelled = true;
       break;
@@ -149,12 +151,14 @@ RansacOutcome runCorrespondenceRansac(const std::vector<Eigen::Vector3f>& s,
   }
   out.iterations = static_cast<int>(std::min<long>(block * kBlockIterations, cfg.maxIterations));
   for (const auto& h : pool) {
-    out.hypotheses.push_back(Hypothesis{h.T, h.inliers, {h.sample[0], h.sample[1], h.sample[2]}, {}});
+    out.hypotheses.push_back(
+        Hypothesis{h.T, h.inliers, {h.sample[0], h.sample[1], h.sample[2]}, {}});
   }
   if (!pool.empty()) {
     out.T_target_source = pool.front().T;
     out.numInliers = pool.front().inliers;
-    out.inlierRmse = pool.front().inliers > 0 ? std::sqrt(pool.front().sqErrorSum / pool.front().inliers) : 0.0;
+    out.inlierRmse =
+        pool.front().inliers > 0 ? std::sqrt(pool.front().sqErrorSum / pool.front().inliers) : 0.0;
   }
   return out;
 }

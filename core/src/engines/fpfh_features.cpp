@@ -3,14 +3,13 @@
 #include <pare/geometry/kdtree.hpp>
 
 #include <Eigen/Eigenvalues>
-
-#include <omp.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/kdtree/impl/kdtree_flann.hpp>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 
 namespace pare::detail {
 namespace {
@@ -51,11 +50,14 @@ void accumulatePair(const Eigen::Vector3f& p, const Eigen::Vector3f& np, const E
   if (vn <= 1e-12f) return;
   v /= vn;
   const Eigen::Vector3f w = u.cross(v);
-  const float alpha = v.dot(n2);                          // [-1, 1]
-  const float phi = u.dot(d);                             // [-1, 1]
-  const float theta = std::atan2(w.dot(n2), u.dot(n2));   // [-pi, pi]
-  const auto bin = [](float x01) { return std::clamp(static_cast<int>(x01 * kBins), 0, kBins - 1); };
-  hist[static_cast<std::size_t>(bin((theta + static_cast<float>(M_PI)) / (2.0f * static_cast<float>(M_PI))))] += weight;
+  const float alpha = v.dot(n2);                         // [-1, 1]
+  const float phi = u.dot(d);                            // [-1, 1]
+  const float theta = std::atan2(w.dot(n2), u.dot(n2));  // [-pi, pi]
+  const auto bin = [](float x01) {
+    return std::clamp(static_cast<int>(x01 * kBins), 0, kBins - 1);
+  };
+  hist[static_cast<std::size_t>(
+      bin((theta + static_cast<float>(M_PI)) / (2.0f * static_cast<float>(M_PI))))] += weight;
   hist[static_cast<std::size_t>(kBins + bin((alpha + 1.0f) * 0.5f))] += weight;
   hist[static_cast<std::size_t>(2 * kBins + bin((phi + 1.0f) * 0.5f))] += weight;
 }

@@ -1,15 +1,15 @@
 #include <pare/engines/fpfh_ransac.hpp>
-#include <pare/registration/input_check.hpp>
 #include <pare/error.hpp>
 #include <pare/geometry/voxel_grid.hpp>
+#include <pare/registration/input_check.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "engines/correspondence_ransac.hpp"
 #include "engines/fpfh_features.hpp"
 #include "engines/stage_timer.hpp"
-
-#include <algorithm>
-#include <cstdio>
-#include <cmath>
 
 namespace pare {
 namespace {
@@ -51,10 +51,13 @@ void fillMatches(const Putative& m, RegistrationResult& r) {
 std::vector<std::string> validate(const FpfhRansacConfig& c) {
   std::vector<std::string> p;
   if (!(c.voxelSize > 0.0) || !std::isfinite(c.voxelSize)) p.push_back("voxelSize must be > 0");
-  if (!(c.normalRadiusFactor > 0.0) || !(c.featureRadiusFactor > 0.0)) p.push_back("radius factors must be > 0");
-  if (c.normalMaxNeighbors < 0 || c.featureMaxNeighbors < 0) p.push_back("max neighbours must be >= 0");
+  if (!(c.normalRadiusFactor > 0.0) || !(c.featureRadiusFactor > 0.0))
+    p.push_back("radius factors must be > 0");
+  if (c.normalMaxNeighbors < 0 || c.featureMaxNeighbors < 0)
+    p.push_back("max neighbours must be >= 0");
   if (!(c.distanceFactor > 0.0)) p.push_back("distanceFactor must be > 0");
-  if (!(c.edgeLengthRatio > 0.0 && c.edgeLengthRatio <= 1.0)) p.push_back("edgeLengthRatio must be in (0, 1]");
+  if (!(c.edgeLengthRatio > 0.0 && c.edgeLengthRatio <= 1.0))
+    p.push_back("edgeLengthRatio must be in (0, 1]");
   if (c.maxIterations < 1) p.push_back("maxIterations must be >= 1");
   if (!(c.confidence > 0.0 && c.confidence < 1.0)) p.push_back("confidence must be in (0, 1)");
   if (c.maxRecordedHypotheses < 1) p.push_back("maxRecordedHypotheses must be >= 1");
@@ -74,10 +77,12 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
   r.engine = name();
   double voxel = c.voxelSize;
   if (c.adaptVoxel) {
-    voxel = adaptedVoxelSize(*input.source, *input.target, c.voxelSize, c.adaptMinPoints, c.adaptMaxPoints);
+    voxel = adaptedVoxelSize(*input.source, *input.target, c.voxelSize, c.adaptMinPoints,
+                             c.adaptMaxPoints);
     if (voxel != c.voxelSize) {
       char note[200];
-      std::snprintf(note, sizeof note, "voxel %.4g m instead of %.4g m (the clouds' scale); radii scale with it",
+      std::snprintf(note, sizeof note,
+                    "voxel %.4g m instead of %.4g m (the clouds' scale); radii scale with it",
                     voxel, c.voxelSize);
       r.notes.emplace_back(note);
     }
@@ -92,12 +97,16 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
   // Sec. "voxelise": both clouds at the engine's voxel size.
   const auto src = gridSubsample(input.source->points, v);
   const auto tgt = gridSubsample(input.target->points, v);
-  r.sizes = {{"source points", input.source->size()}, {"target points", input.target->size()},
-             {"source points (voxelised)", src.size()}, {"target points (voxelised)", tgt.size()}};
+  r.sizes = {{"source points", input.source->size()},
+             {"target points", input.target->size()},
+             {"source points (voxelised)", src.size()},
+             {"target points (voxelised)", tgt.size()}};
   timer.stop("voxelise");
   if (!progress.report(0.05f, "normals")) return cancelled();
-  const auto ns = detail::estimateNormals(src, v * static_cast<float>(c.normalRadiusFactor), c.normalMaxNeighbors, c.numThreads);
-  const auto nt = detail::estimateNormals(tgt, v * static_cast<float>(c.normalRadiusFactor), c.normalMaxNeighbors, c.numThreads);
+  const auto ns = detail::estimateNormals(src, v * static_cast<float>(c.normalRadiusFactor),
+                                          c.normalMaxNeighbors, c.numThreads);
+  const auto nt = detail::estimateNormals(tgt, v * static_cast<float>(c.normalRadiusFactor),
+                                          c.normalMaxNeighbors, c.numThreads);
   timer.stop("normals");
   if (!progress.report(0.1f, "features")) return cancelled();
   const float fr = v * static_cast<float>(c.featureRadiusFactor);
@@ -121,9 +130,11 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
     return r;
   }
   const double dist = voxel * c.distanceFactor;
-  detail::RansacSettings rs{dist, c.edgeLengthRatio, c.maxIterations, c.confidence, c.seed, c.numThreads, c.maxRecordedHypotheses};
+  detail::RansacSettings rs{dist,   c.edgeLengthRatio, c.maxIterations,        c.confidence,
+                            c.seed, c.numThreads,      c.maxRecordedHypotheses};
   ProgressScope ransacProgress = progress.sub(0.3f, 0.9f);
-  const detail::RansacOutcome ransac = detail::runCorrespondenceRansac(putative.source, putative.target, rs, ransacProgress);
+  const detail::RansacOutcome ransac =
+      detail::runCorrespondenceRansac(putative.source, putative.target, rs, ransacProgress);
   r.hypotheses = ransac.hypotheses;
   r.numHypothesesScored = ransac.numScored;
   r.winningHypothesis = r.hypotheses.empty() ? -1 : 0;
@@ -135,11 +146,13 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
     r.message = "RANSAC found no hypothesis with 3 or more inliers";
     return r;
   }
-  Eigen::Isometry3d T = detail::refineOnInliers(putative.source, putative.target, ransac.T_target_source, dist);
+  Eigen::Isometry3d T =
+      detail::refineOnInliers(putative.source, putative.target, ransac.T_target_source, dist);
   timer.stop("refine");
   // Support of the pose: the putative matches it explains (recounted only if the pose changes).
   double rmse = 0.0;
-  std::size_t inliers = detail::correspondenceInliers(putative.source, putative.target, T, dist, &rmse).size();
+  std::size_t inliers =
+      detail::correspondenceInliers(putative.source, putative.target, T, dist, &rmse).size();
   if (c.refineWithIcp) {
     IcpConfig icpConfig;
     icpConfig.voxelSize = voxel;
@@ -148,14 +161,16 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
     const ProgressFn icpProgress = [&progress](float f, const std::string&) {
       return progress.sub(0.9f, 1.0f).report(f, "icp");
     };
-    const RegistrationResult icp = IcpEngine(icpConfig).run({input.source, input.target, T}, icpProgress);
+    const RegistrationResult icp =
+        IcpEngine(icpConfig).run({input.source, input.target, T}, icpProgress);
     if (icp.status == RegistrationStatus::Cancelled) return cancelled();
     // ICP is a local polish: keep it only when it found pairs and does not lose the RANSAC
     // pose's support (a polish that drops most feature inliers slid into another basin).
     if (icp.status == RegistrationStatus::Ok || icp.status == RegistrationStatus::NotConverged) {
       double rmseAfter = 0.0;
-      const std::size_t after =
-          detail::correspondenceInliers(putative.source, putative.target, icp.T_target_source, dist, &rmseAfter).size();
+      const std::size_t after = detail::correspondenceInliers(putative.source, putative.target,
+                                                              icp.T_target_source, dist, &rmseAfter)
+                                    .size();
       if (2 * after >= inliers && after >= 3) {
         T = icp.T_target_source;
         inliers = after;
@@ -172,7 +187,8 @@ RegistrationResult FpfhRansacEngine::run(const RegistrationInput& input,
   r.inlierRmse = rmse;
   if (inliers < 3) {
     r.status = RegistrationStatus::TooFewMatches;
-    r.message = "only " + std::to_string(inliers) + " feature matches agree with the refined pose (3 are needed)";
+    r.message = "only " + std::to_string(inliers) +
+                " feature matches agree with the refined pose (3 are needed)";
     return r;
   }
   r.status = RegistrationStatus::Ok;

@@ -5,10 +5,6 @@
 #include <pare/geometry/voxel_grid.hpp>
 #include <pare/registration/input_check.hpp>
 
-#include "engines/fpfh_features.hpp"
-#include "engines/stage_timer.hpp"
-#include "process_settings.hpp"
-
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/gicp.h>
@@ -18,6 +14,10 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+
+#include "engines/fpfh_features.hpp"
+#include "engines/stage_timer.hpp"
+#include "process_settings.hpp"
 
 namespace pare {
 namespace {
@@ -46,9 +46,11 @@ std::unique_ptr<pcl::Registration<pcl::PointNormal, pcl::PointNormal>> makeIcp(I
     case IcpMethod::PointToPoint:
       return std::make_unique<pcl::IterativeClosestPoint<pcl::PointNormal, pcl::PointNormal>>();
     case IcpMethod::PointToPlane:
-      return std::make_unique<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>();
+      return std::make_unique<
+          pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>();
     case IcpMethod::Gicp:
-      return std::make_unique<pcl::GeneralizedIterativeClosestPoint<pcl::PointNormal, pcl::PointNormal>>();
+      return std::make_unique<
+          pcl::GeneralizedIterativeClosestPoint<pcl::PointNormal, pcl::PointNormal>>();
   }
   throw InvalidInput("unknown ICP method");
 }
@@ -69,7 +71,8 @@ void describeFit(const std::vector<Eigen::Vector3f>& src, const KdTree& tgt,
   }
   r.numInliers = matches.size();
   r.inlierRmse = matches.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(matches.size()));
-  r.fitness = src.empty() ? 0.0 : static_cast<double>(matches.size()) / static_cast<double>(src.size());
+  r.fitness =
+      src.empty() ? 0.0 : static_cast<double>(matches.size()) / static_cast<double>(src.size());
   constexpr std::size_t kMaxShown = 5000;
   const std::size_t step = std::max<std::size_t>(1, (matches.size() + kMaxShown - 1) / kMaxShown);
   for (std::size_t i = 0; i < matches.size(); i += step) r.pointMatches.push_back(matches[i]);
@@ -86,8 +89,8 @@ struct FitScore {
   }
 };
 
-FitScore scoreFit(const std::vector<Eigen::Vector3f>& src, const KdTree& tgt, const Eigen::Isometry3d& T,
-                  double maxDist) {
+FitScore scoreFit(const std::vector<Eigen::Vector3f>& src, const KdTree& tgt,
+                  const Eigen::Isometry3d& T, double maxDist) {
   constexpr std::size_t kSample = 5000;
   const std::size_t step = std::max<std::size_t>(1, src.size() / kSample);
   const double d2max = maxDist * maxDist;
@@ -105,9 +108,12 @@ FitScore scoreFit(const std::vector<Eigen::Vector3f>& src, const KdTree& tgt, co
 
 const char* toString(IcpMethod method) noexcept {
   switch (method) {
-    case IcpMethod::PointToPoint: return "point-to-point";
-    case IcpMethod::PointToPlane: return "point-to-plane";
-    case IcpMethod::Gicp: return "gicp";
+    case IcpMethod::PointToPoint:
+      return "point-to-point";
+    case IcpMethod::PointToPlane:
+      return "point-to-plane";
+    case IcpMethod::Gicp:
+      return "gicp";
   }
   return "unknown";
 }
@@ -116,15 +122,19 @@ IcpMethod icpMethodFromString(const std::string& name) {
   for (IcpMethod m : {IcpMethod::PointToPoint, IcpMethod::PointToPlane, IcpMethod::Gicp}) {
     if (name == toString(m)) return m;
   }
-  throw InvalidInput("unknown ICP method '" + name + "' (expected point-to-point, point-to-plane or gicp)");
+  throw InvalidInput("unknown ICP method '" + name +
+                     "' (expected point-to-point, point-to-plane or gicp)");
 }
 
 std::vector<std::string> validate(const IcpConfig& c) {
   std::vector<std::string> problems;
-  if (!(c.voxelSize >= 0.0) || !std::isfinite(c.voxelSize)) problems.push_back("voxelSize must be >= 0");
-  if (!(c.maxCorrespondenceDistance > 0.0)) problems.push_back("maxCorrespondenceDistance must be > 0");
+  if (!(c.voxelSize >= 0.0) || !std::isfinite(c.voxelSize))
+    problems.push_back("voxelSize must be >= 0");
+  if (!(c.maxCorrespondenceDistance > 0.0))
+    problems.push_back("maxCorrespondenceDistance must be > 0");
   if (c.maxIterations < 1) problems.push_back("maxIterations must be >= 1");
-  if (!(c.translationEpsilon >= 0.0) || !(c.rotationEpsilonDeg >= 0.0)) problems.push_back("epsilons must be >= 0");
+  if (!(c.translationEpsilon >= 0.0) || !(c.rotationEpsilonDeg >= 0.0))
+    problems.push_back("epsilons must be >= 0");
   if (!(c.normalRadiusFactor > 0.0)) problems.push_back("normalRadiusFactor must be > 0");
   return problems;
 }
@@ -133,7 +143,8 @@ IcpEngine::IcpEngine(IcpConfig config) : config_(config) {
   if (const auto p = validate(config_); !p.empty()) throw InvalidInput("ICP config: " + p.front());
 }
 
-RegistrationResult IcpEngine::run(const RegistrationInput& input, const ProgressFn& progressFn) const {
+RegistrationResult IcpEngine::run(const RegistrationInput& input,
+                                  const ProgressFn& progressFn) const {
   validateInput(input);
   RegistrationResult r;
   r.engine = name();
@@ -141,12 +152,13 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   ProgressScope progress(progressFn);
   double voxel = config_.voxelSize, maxDist = config_.maxCorrespondenceDistance;
   if (config_.adaptVoxel && voxel > 0.0) {
-    const double adapted = adaptedVoxelSize(*input.source, *input.target, voxel, config_.adaptMinPoints,
-                                            config_.adaptMaxPoints);
+    const double adapted = adaptedVoxelSize(*input.source, *input.target, voxel,
+                                            config_.adaptMinPoints, config_.adaptMaxPoints);
     if (adapted != voxel) {
       if (!config_.distanceFixed) maxDist *= adapted / voxel;
       char note[200];
-      std::snprintf(note, sizeof note, "voxel %.4g m instead of %.4g m (the clouds' scale), max distance %.4g m",
+      std::snprintf(note, sizeof note,
+                    "voxel %.4g m instead of %.4g m (the clouds' scale), max distance %.4g m",
                     adapted, voxel, maxDist);
       r.notes.emplace_back(note);
       voxel = adapted;
@@ -155,8 +167,10 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   const auto v = static_cast<float>(voxel);
   const auto src = v > 0.0f ? gridSubsample(input.source->points, v) : input.source->points;
   const auto tgt = v > 0.0f ? gridSubsample(input.target->points, v) : input.target->points;
-  r.sizes = {{"source points", input.source->size()}, {"target points", input.target->size()},
-             {"source points (voxelised)", src.size()}, {"target points (voxelised)", tgt.size()}};
+  r.sizes = {{"source points", input.source->size()},
+             {"target points", input.target->size()},
+             {"source points (voxelised)", src.size()},
+             {"target points (voxelised)", tgt.size()}};
   timer.stop("voxelise");
   // Large clouds spend about a second in the set-up below: a cancel is looked at between its steps.
   const auto cancelledNow = [&] {
@@ -167,9 +181,14 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   if (cancelledNow()) return r;
   const bool needNormals = config_.method == IcpMethod::PointToPlane;
   constexpr int kNormalFallback = 10;  // nearest points for a normal where the radius holds < 3
-  const float normalRadius = static_cast<float>(config_.normalRadiusFactor * (v > 0.0f ? v : 0.025));
-  const auto srcN = needNormals ? detail::estimateNormals(src, normalRadius, 30, config_.numThreads, kNormalFallback) : std::vector<Eigen::Vector3f>{};
-  const auto tgtN = needNormals ? detail::estimateNormals(tgt, normalRadius, 30, config_.numThreads, kNormalFallback) : std::vector<Eigen::Vector3f>{};
+  const float normalRadius =
+      static_cast<float>(config_.normalRadiusFactor * (v > 0.0f ? v : 0.025));
+  const auto srcN = needNormals ? detail::estimateNormals(src, normalRadius, 30, config_.numThreads,
+                                                          kNormalFallback)
+                                : std::vector<Eigen::Vector3f>{};
+  const auto tgtN = needNormals ? detail::estimateNormals(tgt, normalRadius, 30, config_.numThreads,
+                                                          kNormalFallback)
+                                : std::vector<Eigen::Vector3f>{};
   timer.stop("normals");
   if (cancelledNow()) return r;
   detail::silencePclConsole();
@@ -181,7 +200,8 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   PclNormalCloud aligned;
   const KdTree tgtTree(tgt);
   Eigen::Isometry3d T = input.T_initial, best = T;
-  FitScore bestScore = scoreFit(src, tgtTree, T, maxDist), lastScore = bestScore;  // lastScore: of T
+  FitScore bestScore = scoreFit(src, tgtTree, T, maxDist),
+           lastScore = bestScore;  // lastScore: of T
   int bestIteration = 0;
   if (cancelledNow()) return r;
   r.status = RegistrationStatus::NotConverged;
@@ -196,8 +216,9 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
     if (!step.allFinite()) {
       // A singular system (all points on a plane or a line) solves to NaN: keep the start pose.
       r.status = RegistrationStatus::Degenerate;
-      r.message = "ICP's update is not finite: the clouds do not determine the pose (planar or collinear "
-                  "data?); returning the start pose";
+      r.message =
+          "ICP's update is not finite: the clouds do not determine the pose (planar or collinear "
+          "data?); returning the start pose";
       T = input.T_initial;
       break;
     }
@@ -215,7 +236,8 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
       r.status = RegistrationStatus::Ok;
       break;
     }
-    if (!progress.report(static_cast<float>(it + 1) / static_cast<float>(config_.maxIterations), "icp")) {
+    if (!progress.report(static_cast<float>(it + 1) / static_cast<float>(config_.maxIterations),
+                         "icp")) {
       r.status = RegistrationStatus::Cancelled;
       break;
     }
@@ -223,10 +245,12 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   // Only a clear loss counts (> 2 % of the sampled inliers): iterates near an optimum trade a
   // few boundary points back and forth. (When T is the best pose the two scores are equal.)
   if (r.status != RegistrationStatus::Cancelled && r.status != RegistrationStatus::Degenerate &&
-      static_cast<double>(bestScore.inliers) > 1.02 * static_cast<double>(lastScore.inliers) + 2.0) {
+      static_cast<double>(bestScore.inliers) >
+          1.02 * static_cast<double>(lastScore.inliers) + 2.0) {
     char note[200];
-    const std::string where = bestIteration == 0 ? std::string("its starting pose")
-                                                 : "its pose after iteration " + std::to_string(bestIteration);
+    const std::string where = bestIteration == 0
+                                  ? std::string("its starting pose")
+                                  : "its pose after iteration " + std::to_string(bestIteration);
     std::snprintf(note, sizeof note,
                   "ICP moved away from %s (%zu vs %zu of the sampled source points within %.4g m); "
                   "returning that pose",
@@ -238,7 +262,8 @@ RegistrationResult IcpEngine::run(const RegistrationInput& input, const Progress
   timer.stop("icp");
   r.T_target_source = T;
   describeFit(src, tgtTree, T, maxDist, r);
-  if (r.status != RegistrationStatus::Cancelled && r.status != RegistrationStatus::Degenerate && r.numInliers < 3) {
+  if (r.status != RegistrationStatus::Cancelled && r.status != RegistrationStatus::Degenerate &&
+      r.numInliers < 3) {
     r.status = RegistrationStatus::TooFewMatches;
     if (r.message.empty()) r.message = "fewer than 3 correspondences at the final pose";
   }

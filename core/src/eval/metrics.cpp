@@ -196,8 +196,9 @@ MetricsSummary summarize(const std::vector<PairMetrics>& all, const MetricsConfi
   return s;
 }
 
-PairMetrics evaluateResult(const RegistrationResult& r, const Eigen::Isometry3d& T_gt, const MetricsConfig& config,
-                           const InfoMatrix* info, const std::vector<Eigen::Vector3f>* sourcePoints) {
+PairMetrics evaluateResult(const RegistrationResult& r, const Eigen::Isometry3d& T_gt,
+                           const MetricsConfig& config, const InfoMatrix* info,
+                           const std::vector<Eigen::Vector3f>* sourcePoints) {
   PairMetrics m = evaluatePair(T_gt, r.T_target_source, config, info, sourcePoints);
   m.ran = true;
   m.status = toString(r.status);

@@ -1,13 +1,13 @@
-#include <pare/eval/pair_list.hpp>
-
 #include <pare/error.hpp>
+#include <pare/eval/pair_list.hpp>
 
 #include <string>
 #include <system_error>
 
 namespace pare::eval {
 
-PairList readPairList(const std::filesystem::path& path, const std::filesystem::path& fragmentsRoot) {
+PairList readPairList(const std::filesystem::path& path,
+                      const std::filesystem::path& fragmentsRoot) {
   PairList out;
   std::error_code ec;
   const bool folder = std::filesystem::is_directory(path, ec);
@@ -16,9 +16,10 @@ PairList readPairList(const std::filesystem::path& path, const std::filesystem::
     out.scenes = readBenchmark(dir);
     out.pairs = benchmarkPairs(out.scenes, fragmentsRoot, &out.missing);
     if (out.pairs.empty()) {
-      throw IoError(dir, "no pair has its fragments (cloud_bin_N.*) beside gt.log" +
-                             std::string(fragmentsRoot.empty() ? "" : " or under " + fragmentsRoot.string()) + " (" +
-                             std::to_string(out.missing) + " missing)");
+      throw IoError(
+          dir, "no pair has its fragments (cloud_bin_N.*) beside gt.log" +
+                   std::string(fragmentsRoot.empty() ? "" : " or under " + fragmentsRoot.string()) +
+                   " (" + std::to_string(out.missing) + " missing)");
     }
     return out;
   }

@@ -1,6 +1,5 @@
-#include <pare/eval/pose_clusters.hpp>
-
 #include <pare/eval/metrics.hpp>
+#include <pare/eval/pose_clusters.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -123,7 +122,8 @@ bool decisiveSupport(const RegistrationResult& result, const ConfidenceConfig& c
   if (!result.pick) return false;
   const EnginePick& p = *result.pick;
   return p.support >= config.decisiveSupport &&
-         static_cast<double>(p.support) >= config.decisiveSupportRatio * static_cast<double>(p.runnerUpSupport);
+         static_cast<double>(p.support) >=
+             config.decisiveSupportRatio * static_cast<double>(p.runnerUpSupport);
 }
 
 /// A clearly different pose fits (nearly) as well, and no decisive support outvotes it.
@@ -133,7 +133,8 @@ bool ambiguousFit(const RegistrationResult& result, const ConfidenceConfig& conf
 }
 }  // namespace
 
-std::string ambiguityWarning(const RegistrationResult& result, const std::optional<PoseAmbiguity>& ambiguity,
+std::string ambiguityWarning(const RegistrationResult& result,
+                             const std::optional<PoseAmbiguity>& ambiguity,
                              const ConfidenceConfig& config) {
   if (judgedByFits(result)) {
     const double ratio = result.fitCheck->runnerUpFitness / result.fitCheck->fitness;
@@ -144,7 +145,8 @@ std::string ambiguityWarning(const RegistrationResult& result, const std::option
   return ambiguity ? ambiguityWarning(*ambiguity) : std::string();
 }
 
-int runnerUpHypothesis(const RegistrationResult& result, const std::optional<PoseAmbiguity>& ambiguity,
+int runnerUpHypothesis(const RegistrationResult& result,
+                       const std::optional<PoseAmbiguity>& ambiguity,
                        const std::vector<PoseCluster>& clusters) {
   if (judgedByFits(result)) {
     const int h = result.fitCheck->runnerUpHypothesis;
@@ -189,13 +191,13 @@ Confidence estimateConfidence(const RegistrationResult& result,
     out.runnerUpRatio = 0.0;  // a single candidate pose
   }
   if (!result.hypotheses.empty() && !result.pointMatches.empty()) {
-    out.inlierRatio = static_cast<double>(result.numInliers) /
-                      static_cast<double>(result.pointMatches.size());
+    out.inlierRatio =
+        static_cast<double>(result.numInliers) / static_cast<double>(result.pointMatches.size());
   } else if (result.fitness > 0.0) {
     out.inlierRatio = result.fitness;
   }
-  const bool hasTransform = result.status == RegistrationStatus::Ok ||
-                            result.status == RegistrationStatus::NotConverged;
+  const bool hasTransform =
+      result.status == RegistrationStatus::Ok || result.status == RegistrationStatus::NotConverged;
   if (!hasTransform) {
     out.summary = "unknown: no transform";
     return out;
@@ -214,7 +216,8 @@ Confidence estimateConfidence(const RegistrationResult& result,
   }
   out.summary = toString(out.level);
   if (out.runnerUpRatio) {
-    out.summary += (result.fitCheck ? ": runner-up fit " : ": runner-up ") + percent(*out.runnerUpRatio);
+    out.summary +=
+        (result.fitCheck ? ": runner-up fit " : ": runner-up ") + percent(*out.runnerUpRatio);
     if (result.fitCheck && result.pick) {
       out.summary += " \u00b7 support " + std::to_string(result.pick->support) + " vs " +
                      std::to_string(result.pick->runnerUpSupport);

@@ -2,12 +2,12 @@
 #include <pare/eval/threedmatch.hpp>
 #include <pare/io/transform_io.hpp>
 
-#include "io/text_input.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string_view>
+
+#include "io/text_input.hpp"
 
 namespace pare::eval {
 

@@ -34,7 +34,8 @@ const std::vector<Eigen::Vector3f>& KdTree::points() const noexcept { return imp
 
 std::pair<int, float> KdTree::nearest(const Eigen::Vector3f& query) const {
   // FLANN aborts on a NaN/Inf query; such a point has no neighbour.
-  if (impl_->points.empty() || !query.allFinite()) return {-1, std::numeric_limits<float>::infinity()};
+  if (impl_->points.empty() || !query.allFinite())
+    return {-1, std::numeric_limits<float>::infinity()};
   std::vector<int> idx(1);
   std::vector<float> d(1);
   impl_->tree.nearestKSearch(toPcl(query), 1, idx, d);

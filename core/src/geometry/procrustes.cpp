@@ -49,7 +49,8 @@ Eigen::Isometry3d weightedProcrustes(const std::vector<Eigen::Vector3f>& source,
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < source.size(); ++i) {
     const double w = weights.empty() ? 1.0 : std::max(0.0, static_cast<double>(weights[i]));
-    if (w > 0.0) H += w * (source[i].cast<double>() - cs) * (target[i].cast<double>() - ct).transpose();
+    if (w > 0.0)
+      H += w * (source[i].cast<double>() - cs) * (target[i].cast<double>() - ct).transpose();
   }
   return assemble(rotationFromCovariance(H), cs, ct);
 }

@@ -62,7 +62,8 @@ double rotationAngleDeg(const Eigen::Isometry3d& T) {
 
 bool posesWithin(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double maxRotationDeg,
                  double maxTranslation) {
-  return rotationAngleDeg(a.inverse() * b) < maxRotationDeg && (a.translation() - b.translation()).norm() < maxTranslation;
+  return rotationAngleDeg(a.inverse() * b) < maxRotationDeg &&
+         (a.translation() - b.translation()).norm() < maxTranslation;
 }
 
 Eigen::Matrix3d randomRotation(std::uint64_t seed) {

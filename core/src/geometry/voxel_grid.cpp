@@ -13,30 +13,38 @@ namespace pare {
 namespace {
 
 /// Voxel key per point, exactly as the reference grid subsampling computes it (spec §2.2).
-std::vector<std::uint64_t> voxelKeys(const std::vector<Eigen::Vector3f>& points, float voxelSize,
-                                     const std::optional<Eigen::Vector3f>& givenOrigin = std::nullopt) {
+std::vector<std::uint64_t> voxelKeys(
+    const std::vector<Eigen::Vector3f>& points, float voxelSize,
+    const std::optional<Eigen::Vector3f>& givenOrigin = std::nullopt) {
   if (!(voxelSize > 0.0f) || !std::isfinite(voxelSize)) {
     throw InvalidInput("voxel size must be a positive finite number, got " +
                        std::to_string(voxelSize));
   }
   const Bounds bounds = computeBounds(points);
-  if (givenOrigin && (!givenOrigin->allFinite() || (givenOrigin->array() > bounds.min.array()).any())) {
+  if (givenOrigin &&
+      (!givenOrigin->allFinite() || (givenOrigin->array() > bounds.min.array()).any())) {
     char text[200];
-    std::snprintf(text, sizeof text, "grid origin (%g, %g, %g) is not finite or lies above the cloud's minimum (%g, %g, %g)",
-                  givenOrigin->x(), givenOrigin->y(), givenOrigin->z(), bounds.min.x(), bounds.min.y(), bounds.min.z());
+    std::snprintf(
+        text, sizeof text,
+        "grid origin (%g, %g, %g) is not finite or lies above the cloud's minimum (%g, %g, %g)",
+        givenOrigin->x(), givenOrigin->y(), givenOrigin->z(), bounds.min.x(), bounds.min.y(),
+        bounds.min.z());
     throw InvalidInput(text);
   }
   const Eigen::Vector3f origin = givenOrigin.value_or(bounds.min);
   // n_x, n_y as in the reference; n_z only for the overflow check.
-  const Eigen::Vector3d cells = ((bounds.max - origin).cast<double>() / voxelSize).array().floor() + 1.0;
+  const Eigen::Vector3d cells =
+      ((bounds.max - origin).cast<double>() / voxelSize).array().floor() + 1.0;
   if (cells.prod() > 9.0e18) {
     throw InvalidInput("voxel size " + std::to_string(voxelSize) +
                        " m is too small for the cloud's extent (grid would have " +
                        std::to_string(cells.prod()) + " cells)");
   }
   // Grid dimensions in float arithmetic, as the reference computes them.
-  const auto nx = static_cast<std::uint64_t>(std::floor((bounds.max.x() - origin.x()) / voxelSize)) + 1;
-  const auto ny = static_cast<std::uint64_t>(std::floor((bounds.max.y() - origin.y()) / voxelSize)) + 1;
+  const auto nx =
+      static_cast<std::uint64_t>(std::floor((bounds.max.x() - origin.x()) / voxelSize)) + 1;
+  const auto ny =
+      static_cast<std::uint64_t>(std::floor((bounds.max.y() - origin.y()) / voxelSize)) + 1;
   std::vector<std::uint64_t> keys(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3f rel = (points[i] - origin) / voxelSize;
@@ -82,7 +90,8 @@ std::vector<Eigen::Vector3f> gridSubsample(const std::vector<Eigen::Vector3f>& p
     int slot = 0;
     for (auto& entry : firstSeen) entry.second = slot++;
     slotOfPoint.resize(keys.size());
-    for (std::size_t i = 0; i < keys.size(); ++i) slotOfPoint[i] = firstSeen.at(static_cast<std::size_t>(keys[i]));
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      slotOfPoint[i] = firstSeen.at(static_cast<std::size_t>(keys[i]));
     numSlots = firstSeen.size();
   }
   std::vector<Eigen::Vector3f> sums(numSlots, Eigen::Vector3f::Zero());
@@ -96,8 +105,10 @@ std::vector<Eigen::Vector3f> gridSubsample(const std::vector<Eigen::Vector3f>& p
   return sums;
 }
 
-PointCloud voxelDownsample(const PointCloud& cloud, float voxelSize, std::vector<int>* voxelOfPoint) {
-  if (const auto problem = cloud.consistencyProblem(); !problem.empty()) throw InvalidInput(problem);
+PointCloud voxelDownsample(const PointCloud& cloud, float voxelSize,
+                           std::vector<int>* voxelOfPoint) {
+  if (const auto problem = cloud.consistencyProblem(); !problem.empty())
+    throw InvalidInput(problem);
   PointCloud out;
   if (cloud.empty()) return out;
   std::vector<int> slotOfPoint;

@@ -2,6 +2,7 @@
 
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
+
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -9,13 +10,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <regex>
+#include <signal.h>
 #include <string>
 #include <system_error>
-
-#include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 
 namespace pare::io {
@@ -90,7 +90,8 @@ void removeQuietly(const fs::path& path) noexcept {
 /// /proc/PID/fd/N): what they lead to was opened by someone else (the shell's `> f`, a pipe);
 /// replacing it would lose what was written to it before.
 bool isStreamPath(const fs::path& p) {
-  static const std::regex kStream(R"(/dev/(stdout|stderr|fd/[0-9]+)|/proc/(self|[0-9]+)/fd/[0-9]+)");
+  static const std::regex kStream(
+      R"(/dev/(stdout|stderr|fd/[0-9]+)|/proc/(self|[0-9]+)/fd/[0-9]+)");
   return std::regex_match(p.lexically_normal().string(), kStream);
 }
 
@@ -126,11 +127,13 @@ void writeStream(const fs::path& shownName, const fs::path& path, bool truncate,
                  const std::function<void(std::ostream&)>& write) {
   // In place (a device, a stream): append, so that a file behind /dev/stdout keeps what the
   // program printed to it first.
-  std::ofstream out(path, truncate ? std::ios::binary | std::ios::trunc : std::ios::binary | std::ios::app);
+  std::ofstream out(
+      path, truncate ? std::ios::binary | std::ios::trunc : std::ios::binary | std::ios::app);
   if (!out) {
-    throw IoError(shownName, std::string(truncate ? "cannot create temporary file " + path.filename().string()
-                                                  : std::string("cannot open for writing")) +
-                                 ": " + std::strerror(errno));
+    throw IoError(shownName,
+                  std::string(truncate ? "cannot create temporary file " + path.filename().string()
+                                       : std::string("cannot open for writing")) +
+                      ": " + std::strerror(errno));
   }
   write(out);
   out.flush();
@@ -150,7 +153,8 @@ void checkWritable(const fs::path& file) {
   if (fs::is_directory(real, ec)) throw IoError(file, "cannot write: is a directory");
   if (viaStream || isSpecialFile(real)) {
     if (!fs::exists(real, ec)) throw IoError(file, "cannot write: no such device or stream");
-    if (::access(real.c_str(), W_OK) != 0) throw IoError(file, std::string("cannot write: ") + std::strerror(errno));
+    if (::access(real.c_str(), W_OK) != 0)
+      throw IoError(file, std::string("cannot write: ") + std::strerror(errno));
     return;
   }
   if (!fs::is_directory(folder, ec)) {
@@ -200,7 +204,8 @@ void AtomicWriteBatch::add(const fs::path& file, const std::function<void(std::o
   for (const Item& other : items_) {
     if (writeTarget(other.target) == writeTarget(item.target)) {
       discard();
-      throw IoError(file, "is already an output of this command (two outputs cannot share one file)");
+      throw IoError(file,
+                    "is already an output of this command (two outputs cannot share one file)");
     }
   }
   if (viaStream || isSpecialFile(item.target)) {

@@ -1,18 +1,20 @@
 #include "cloud_builder.hpp"
-#include "text_input.hpp"
 
 #include <pare/system_memory.hpp>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <system_error>
+
+#include "text_input.hpp"
 
 namespace pare::io::detail {
 

@@ -59,7 +59,8 @@ private:
 [[nodiscard]] double colorChannel(double value, bool isFloat, std::size_t byteSize) noexcept;
 
 /// Adds "<file>: <text>" to @p notes when given (a reader's ignored rows or bytes).
-void addNote(std::vector<std::string>* notes, const std::filesystem::path& file, const std::string& text);
+void addNote(std::vector<std::string>* notes, const std::filesystem::path& file,
+             const std::string& text);
 
 /// @throws pare::IoError "no points" or "non-finite coordinate (NaN/Inf) at point i".
 void checkCloud(const std::filesystem::path& file, const PointCloud& cloud);

@@ -1,6 +1,7 @@
 // Format dispatch for point-cloud files.
 
 #include <pare/io/cloud_io.hpp>
+
 #include "text_input.hpp"
 
 namespace pare::io {

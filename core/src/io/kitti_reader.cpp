@@ -1,9 +1,10 @@
 // KITTI velodyne scans (.bin): float32 x y z reflectance per point, little-endian, no header.
 
 #include <pare/io/cloud_io.hpp>
-#include "text_input.hpp"
-#include "cloud_builder.hpp"
+
 #include "byte_order.hpp"
+#include "cloud_builder.hpp"
+#include "text_input.hpp"
 
 namespace pare::io {
 

@@ -1,4 +1,5 @@
 #include "lzf.hpp"
+
 #include <cstring>
 
 namespace pare::io::detail {

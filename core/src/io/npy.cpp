@@ -1,12 +1,14 @@
 // NumPy .npy reading (format versions 1, 2 and 3) and N x 3 point clouds stored in it.
 
-#include <cstring>
 #include <pare/io/cloud_io.hpp>
 #include <pare/io/npy.hpp>
+
+#include <cstring>
 #include <limits>
-#include "text_input.hpp"
-#include "cloud_builder.hpp"
+
 #include "byte_order.hpp"
+#include "cloud_builder.hpp"
+#include "text_input.hpp"
 
 namespace pare::io {
 
@@ -41,9 +43,10 @@ void parseDescr(const fs::path& file, std::string_view value, NpyHeader& h) {
                   std::string_view("<>|=").find(descr[0]) != std::string_view::npos &&
                   std::string_view("fiub").find(descr[1]) != std::string_view::npos &&
                   parseUnsigned(descr.substr(2), size);
-  const bool okSize = descr.size() >= 3 && (descr[1] == 'f'   ? (size == 4 || size == 8)
-                                            : descr[1] == 'b' ? size == 1
-                                                              : (size == 1 || size == 2 || size == 4 || size == 8));
+  const bool okSize =
+      descr.size() >= 3 && (descr[1] == 'f'   ? (size == 4 || size == 8)
+                            : descr[1] == 'b' ? size == 1
+                                              : (size == 1 || size == 2 || size == 4 || size == 8));
   if (!ok || !okSize)
     throw IoError(file, "unsupported .npy dtype " + detail::quoted(descr) + " (need <f4 or <f8)");
   h.kind = descr[1];
@@ -163,8 +166,8 @@ NpyArray readNpy(const fs::path& file) {
 }
 
 std::string encodeNpyFloat64(const double* values, std::size_t rows, std::size_t cols) {
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(rows) + ", " +
-                       std::to_string(cols) + "), }";
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
+                       std::to_string(rows) + ", " + std::to_string(cols) + "), }";
   // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64 bytes.
   while ((10 + header.size() + 1) % 64 != 0) header += ' ';
   header += '\n';

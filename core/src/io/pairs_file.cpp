@@ -3,8 +3,6 @@
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 
-#include "io/text_input.hpp"
-
 #include <array>
 #include <charconv>
 #include <cstddef>
@@ -14,6 +12,8 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+
+#include "io/text_input.hpp"
 
 namespace pare::io {
 
@@ -252,7 +252,8 @@ std::vector<std::string> pairNames(const std::vector<PairEntry>& pairs) {
   const std::vector<bool> stillShared = duplicated(names);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (!stillShared[i]) continue;
-    names[i] += pairs[i].line > 0 ? " (line " + std::to_string(pairs[i].line) + ")" : " (#" + std::to_string(i + 1) + ")";
+    names[i] += pairs[i].line > 0 ? " (line " + std::to_string(pairs[i].line) + ")"
+                                  : " (#" + std::to_string(i + 1) + ")";
   }
   return names;
 }

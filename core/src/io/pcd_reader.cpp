@@ -1,12 +1,14 @@
 // PCD (v0.5 to v0.7) reading: DATA ascii, binary and binary_compressed (LZF, column-major).
 
 #include <pare/io/cloud_io.hpp>
+
 #include <cctype>
 #include <limits>
-#include "text_input.hpp"
-#include "cloud_builder.hpp"
+
 #include "byte_order.hpp"
+#include "cloud_builder.hpp"
 #include "lzf.hpp"
+#include "text_input.hpp"
 
 namespace pare::io {
 
@@ -222,8 +224,9 @@ PointCloud readBinary(const fs::path& file, const PcdHeader& h, const PcdLayout&
   for (std::size_t k = 0; k < h.fields.size(); ++k) start[k] = h.fields[k].offset;
   const std::vector<std::size_t> step(h.fields.size(), h.pointBytes);
   if (const std::size_t extra = avail - h.points * h.pointBytes; extra > 0) {
-    addNote(notes, file, std::to_string(extra) + " bytes after the " + std::to_string(h.points) +
-                             " points the header declares (ignored)");
+    addNote(notes, file,
+            std::to_string(extra) + " bytes after the " + std::to_string(h.points) +
+                " points the header declares (ignored)");
   }
   return readBinaryPoints(h, layout, bytes.data() + h.dataOffset, start, step);
 }
@@ -320,8 +323,9 @@ PointCloud readAscii(const fs::path& file, const PcdHeader& h, const PcdLayout& 
   std::size_t extra = 0;
   while (lines.nextContent(line)) ++extra;
   if (extra > 0) {
-    addNote(notes, file, std::to_string(extra) + " rows after the " + std::to_string(h.points) +
-                             " points the header declares (ignored)");
+    addNote(notes, file,
+            std::to_string(extra) + " rows after the " + std::to_string(h.points) +
+                " points the header declares (ignored)");
   }
   return builder.take();
 }

@@ -1,6 +1,6 @@
-#include "text_input.hpp"
 #include "byte_order.hpp"
 #include "ply_format.hpp"
+#include "text_input.hpp"
 
 namespace pare::io::detail {
 

@@ -2,11 +2,13 @@
 // cloud, every other element is skipped (elements after the vertex element are never parsed).
 
 #include <pare/io/cloud_io.hpp>
+
 #include <limits>
-#include "text_input.hpp"
-#include "cloud_builder.hpp"
+
 #include "byte_order.hpp"
+#include "cloud_builder.hpp"
 #include "ply_format.hpp"
+#include "text_input.hpp"
 
 namespace pare::io {
 
@@ -141,7 +143,9 @@ PointCloud readBinaryVertices(const fs::path& file, const PlyHeader& h, std::siz
       for (std::size_t k = vertexIndex + 1; k < h.elements.size(); ++k)
         p = skipBinaryElement(file, h.elements[k], p, end, swap);
       if (p < end) {
-        addNote(notes, file, std::to_string(end - p) + " bytes after the last element the header declares (ignored)");
+        addNote(notes, file,
+                std::to_string(end - p) +
+                    " bytes after the last element the header declares (ignored)");
       }
     } catch (const IoError&) {
       // A truncated element after the vertices: they are all there, and nothing else is read.
@@ -232,14 +236,16 @@ PointCloud readAsciiVertices(const fs::path& file, const PlyHeader& h, std::size
   if (notes) {
     try {
       for (std::size_t k = vertexIndex + 1; k < h.elements.size(); ++k) {
-        for (std::uint64_t i = 0; i < h.elements[k].count; ++i) nextAsciiItem(file, lines, h.elements[k], i);
+        for (std::uint64_t i = 0; i < h.elements[k].count; ++i)
+          nextAsciiItem(file, lines, h.elements[k], i);
       }
       std::size_t extra = 0;
       std::string_view line;
       while (lines.next(line)) extra += trim(line).empty() ? 0 : 1;
       if (extra > 0) {
-        addNote(notes, file, std::to_string(extra) + " rows after the " + std::to_string(vertex.count) +
-                                 " vertices (and other elements) the header declares (ignored)");
+        addNote(notes, file,
+                std::to_string(extra) + " rows after the " + std::to_string(vertex.count) +
+                    " vertices (and other elements) the header declares (ignored)");
       }
     } catch (const IoError&) {
       // A truncated element after the vertices: they are all there, and nothing else is read.

@@ -3,9 +3,11 @@
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/cloud_io.hpp>
+
 #include <algorithm>
 #include <ostream>
 #include <utility>
+
 #include "byte_order.hpp"
 
 namespace pare::io {
@@ -39,7 +41,8 @@ void appendVertex(std::string& out, const PointCloud& cloud, std::size_t i) {
   if (cloud.origin.isZero(0.0)) {
     for (int k = 0; k < 3; ++k) putLittleEndian(out, cloud.points[i][k]);
   } else {
-    for (int k = 0; k < 3; ++k) putLittleEndian(out, static_cast<double>(cloud.points[i][k]) + cloud.origin[k]);
+    for (int k = 0; k < 3; ++k)
+      putLittleEndian(out, static_cast<double>(cloud.points[i][k]) + cloud.origin[k]);
   }
   if (cloud.hasNormals()) {
     for (int k = 0; k < 3; ++k) putLittleEndian(out, cloud.normals[i][k]);
@@ -66,7 +69,8 @@ void writePlyBody(std::ostream& out, const PointCloud& cloud) {
 
 }  // namespace
 
-void addPlyToBatch(AtomicWriteBatch& batch, const std::filesystem::path& file, const PointCloud& cloud) {
+void addPlyToBatch(AtomicWriteBatch& batch, const std::filesystem::path& file,
+                   const PointCloud& cloud) {
   const std::string problem = cloud.consistencyProblem();
   if (!problem.empty()) throw InvalidInput("writePly(" + file.string() + "): " + problem);
   if (cloud.empty()) throw InvalidInput("writePly(" + file.string() + "): the cloud is empty");

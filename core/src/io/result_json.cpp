@@ -1,12 +1,11 @@
-#include <pare/geometry/transform.hpp>
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/pose_clusters.hpp>
+#include <pare/geometry/transform.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/result_json.hpp>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 namespace pare::io {
 namespace {
@@ -33,7 +32,8 @@ Json lists(const RegistrationResult& r, const ResultJsonOptions& opt, Json root)
   if (opt.includeHypotheses) {
     Json hypotheses = Json::array();
     for (const auto& h : r.hypotheses) {
-      hypotheses.push_back({{"inliers", h.numInliers}, {"from_matches", h.fromMatches},
+      hypotheses.push_back({{"inliers", h.numInliers},
+                            {"from_matches", h.fromMatches},
                             {"T_target_source", matrix(h.T_target_source)}});
     }
     root["hypotheses"] = std::move(hypotheses);
@@ -41,7 +41,8 @@ Json lists(const RegistrationResult& r, const ResultJsonOptions& opt, Json root)
   if (opt.includeMatches) {
     Json matches = Json::array();
     for (const auto& m : r.pointMatches) {
-      matches.push_back({{"source", vec3(m.source)}, {"target", vec3(m.target)}, {"score", num(m.score)}});
+      matches.push_back(
+          {{"source", vec3(m.source)}, {"target", vec3(m.target)}, {"score", num(m.score)}});
     }
     root["point_matches"] = std::move(matches);
   }
@@ -63,7 +64,8 @@ std::string layout(const Json& root) {
     out += dumped(Json(key)) + ": ";
     if (value.is_array() && !value.empty() && value.front().is_object()) {
       out += "[";
-      for (std::size_t i = 0; i < value.size(); ++i) out += (i ? ",\n    " : "\n    ") + dumped(value[i]);
+      for (std::size_t i = 0; i < value.size(); ++i)
+        out += (i ? ",\n    " : "\n    ") + dumped(value[i]);
       out += "\n  ]";
     } else {
       out += dumped(value);
@@ -97,7 +99,8 @@ std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& o
   }
   if (r.pick) {
     root["pick"] = {{"engine", r.pick->engine},
-                    {"runner_up_engine", r.pick->runnerUpEngine.empty() ? Json(nullptr) : Json(r.pick->runnerUpEngine)},
+                    {"runner_up_engine",
+                     r.pick->runnerUpEngine.empty() ? Json(nullptr) : Json(r.pick->runnerUpEngine)},
                     {"support", r.pick->support},
                     {"runner_up_support", r.pick->runnerUpSupport}};
   }
@@ -115,11 +118,13 @@ std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& o
   if (opt.T_groundTruth) {
     const auto& gt = *opt.T_groundTruth;
     // TE at the clouds' origins (as `pare register` prints it): see ResultJsonOptions.
-    const Eigen::Isometry3d est = toLocalFrame(r.T_target_source, opt.sourceOrigin, opt.targetOrigin);
+    const Eigen::Isometry3d est =
+        toLocalFrame(r.T_target_source, opt.sourceOrigin, opt.targetOrigin);
     const Eigen::Isometry3d truth = toLocalFrame(gt, opt.sourceOrigin, opt.targetOrigin);
     root["ground_truth"] = matrix(gt);
-    root["errors"] = {{"re_deg", num(eval::rotationErrorDeg(est.linear(), truth.linear()))},
-                      {"te_m", num(eval::translationError(est.translation(), truth.translation()))}};
+    root["errors"] = {
+        {"re_deg", num(eval::rotationErrorDeg(est.linear(), truth.linear()))},
+        {"te_m", num(eval::translationError(est.translation(), truth.translation()))}};
   }
   return layout(lists(r, opt, std::move(root)));
 }

@@ -1,16 +1,17 @@
 #include "text_input.hpp"
 
 #include <pare/system_memory.hpp>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <system_error>
 
 namespace pare::io::detail {
@@ -20,7 +21,8 @@ namespace fs = std::filesystem;
 std::string readFileBytes(const fs::path& file) {
   std::error_code ec;
   const auto status = fs::status(file, ec);
-  if (ec && ec != std::errc::no_such_file_or_directory) throw IoError(file, "cannot access: " + ec.message());
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw IoError(file, "cannot access: " + ec.message());
   if (ec || !fs::exists(status)) throw IoError(file, "file not found");
   if (fs::is_directory(status)) throw IoError(file, "is a directory, not a file");
   // A device (/dev/zero, /dev/urandom) never ends; a pipe is read to its end, within memory.
@@ -28,15 +30,18 @@ std::string readFileBytes(const fs::path& file) {
     throw IoError(file, "is a device or socket, not a file of points");
   }
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw IoError(file, std::string("cannot open file for reading: ") + std::strerror(errno));
+  if (!in)
+    throw IoError(file, std::string("cannot open file for reading: ") + std::strerror(errno));
   const double budget = availableMemoryBytes();
   std::string bytes;
   const auto size = fs::file_size(file, ec);
   try {
     if (!ec && size > 0) {
       if (budget > 0.0 && static_cast<double>(size) > budget) {
-        throw IoError(file, "out of memory: the file has " + std::to_string(size) + " bytes, more than the " +
-                                std::to_string(static_cast<std::uintmax_t>(budget)) + " bytes of memory available");
+        throw IoError(file, "out of memory: the file has " + std::to_string(size) +
+                                " bytes, more than the " +
+                                std::to_string(static_cast<std::uintmax_t>(budget)) +
+                                " bytes of memory available");
       }
       bytes.resize(static_cast<std::size_t>(size));
       in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -48,24 +53,28 @@ std::string readFileBytes(const fs::path& file) {
         bytes.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
         if (budget > 0.0 && static_cast<double>(bytes.size()) > budget) {
           throw IoError(file, "out of memory: the stream goes on past the " +
-                                  std::to_string(static_cast<std::uintmax_t>(budget)) + " bytes of memory available");
+                                  std::to_string(static_cast<std::uintmax_t>(budget)) +
+                                  " bytes of memory available");
         }
       }
     }
   } catch (const std::bad_alloc&) {
-    throw IoError(file, "out of memory (" + std::to_string(!ec ? size : bytes.size()) + " bytes needed to read it)");
+    throw IoError(file, "out of memory (" + std::to_string(!ec ? size : bytes.size()) +
+                            " bytes needed to read it)");
   }
   if (in.bad()) throw IoError(file, "read error");
   if (bytes.empty()) throw IoError(file, "file is empty (0 bytes)");
   return bytes;
 }
 
-
 void refuseWideText(const fs::path& file, std::string_view bytes) {
-  const auto starts = [&bytes](std::string_view mark) { return bytes.substr(0, mark.size()) == mark; };
+  const auto starts = [&bytes](std::string_view mark) {
+    return bytes.substr(0, mark.size()) == mark;
+  };
   if (starts(std::string_view("\xFF\xFE", 2)) || starts(std::string_view("\xFE\xFF", 2)) ||
       starts(std::string_view("\x00\x00\xFE\xFF", 4))) {
-    throw IoError(file, "UTF-16/UTF-32 text (byte-order mark at the start): save it as UTF-8 or ASCII");
+    throw IoError(file,
+                  "UTF-16/UTF-32 text (byte-order mark at the start): save it as UTF-8 or ASCII");
   }
 }
 

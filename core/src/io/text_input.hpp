@@ -26,7 +26,9 @@ class LineReader {
 public:
   /// A UTF-8 byte-order mark at the start of @p text is skipped (spreadsheets write one).
   explicit LineReader(std::string_view text, std::size_t firstLineNumber = 1)
-      : text_(text), pos_(text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0), nextLineNumber_(firstLineNumber) {}
+      : text_(text),
+        pos_(text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0),
+        nextLineNumber_(firstLineNumber) {}
   /// Next line, or false at the end of the buffer.
   bool next(std::string_view& line);
   /// Next line that is neither blank nor a `#` comment, or false at the end.

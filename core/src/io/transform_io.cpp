@@ -3,13 +3,15 @@
 #include <pare/io/atomic_file.hpp>
 #include <pare/io/npy.hpp>
 #include <pare/io/transform_io.hpp>
+
 #include <Eigen/SVD>
+
 #include <charconv>
 #include <cmath>
-#include <ostream>
-#include "text_input.hpp"
-
 #include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "text_input.hpp"
 
 namespace pare::io {
 
@@ -108,12 +110,15 @@ std::vector<double> readJsonNumbers(const fs::path& file) {
       return true;
     });
   } catch (const Json::parse_error& e) {
-    // "[json.exception.parse_error.101] parse error at line 1, column 9: ..." -> from "parse error".
+    // "[json.exception.parse_error.101] parse error at line 1, column 9: ..." -> from "parse
+    // error".
     const std::string what = e.what();
     const auto text = what.find("] ");
-    throw IoError(file, "invalid JSON: " + (text == std::string::npos ? what : what.substr(text + 2)));
+    throw IoError(file,
+                  "invalid JSON: " + (text == std::string::npos ? what : what.substr(text + 2)));
   } catch (const JsonTooDeep&) {
-    throw IoError(file, "invalid JSON: nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    throw IoError(file,
+                  "invalid JSON: nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
   const Json* matrix = &doc;
   if (doc.is_object()) {

@@ -1,10 +1,11 @@
 // Delimited text clouds (.xyz .txt .csv .pts): one point a line, delimiter auto-detected.
 
 #include <pare/io/cloud_io.hpp>
-#include "text_input.hpp"
-#include "cloud_builder.hpp"
 
 #include <optional>
+
+#include "cloud_builder.hpp"
+#include "text_input.hpp"
 
 namespace pare::io {
 
@@ -163,8 +164,9 @@ PointCloud readXyz(const fs::path& file, std::vector<std::string>* notes) {
   PointCloud cloud = builder.take();
   checkCloud(file, cloud);
   if (declared && *declared != cloud.size()) {
-    addNote(notes, file, "the count line says " + std::to_string(*declared) + " points, the file has " +
-                             std::to_string(cloud.size()) + " (all read)");
+    addNote(notes, file,
+            "the count line says " + std::to_string(*declared) + " points, the file has " +
+                std::to_string(cloud.size()) + " (all read)");
   }
   return cloud;
 }

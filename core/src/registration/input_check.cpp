@@ -1,7 +1,6 @@
-#include <pare/registration/input_check.hpp>
-
 #include <pare/geometry/kdtree.hpp>
 #include <pare/geometry/voxel_grid.hpp>
+#include <pare/registration/input_check.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -75,8 +74,8 @@ std::size_t distinctPoints(const PointCloud& cloud) {
   return static_cast<std::size_t>(std::unique(p.begin(), p.end()) - p.begin());
 }
 
-double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferred, std::size_t minPoints,
-                        std::size_t maxPoints) {
+double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferred,
+                        std::size_t minPoints, std::size_t maxPoints) {
   if (a.points.empty() || b.points.empty() || !(preferred > 0.0)) return preferred;
   const auto kept = [&](double v) { return std::min(occupiedVoxels(a, v), occupiedVoxels(b, v)); };
   constexpr double kStep = 1.25;
@@ -98,10 +97,12 @@ double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferr
   // (Only measured where the voxel keeps most points: otherwise it is not finer than the data.)
   const bool keepsMost = 2 * n >= std::min(a.size(), b.size());
   const double spacing =
-      keepsMost ? std::max(cloudStats(a, 500).medianSpacing, cloudStats(b, 500).medianSpacing) : 0.0;
+      keepsMost ? std::max(cloudStats(a, 500).medianSpacing, cloudStats(b, 500).medianSpacing)
+                : 0.0;
   if (spacing > 4.0 * v) {
     // A small cloud (fewer than minPoints) may lose up to half its points on the way.
-    const std::size_t keep = std::min<std::size_t>(minPoints, std::min(distinctPoints(a), distinctPoints(b)) / 2);
+    const std::size_t keep =
+        std::min<std::size_t>(minPoints, std::min(distinctPoints(a), distinctPoints(b)) / 2);
     for (int i = 0; i < kMaxSteps && v < 4.0 * spacing && kept(v * kStep) >= keep; ++i) v *= kStep;
   }
   return v;
@@ -144,7 +145,8 @@ std::vector<std::string> inputWarnings(const std::string& name, const CloudStats
                               size, stats.medianSpacing));
   } else if (size < 0.05) {
     w.push_back(name + format(": extent %.4f m is tiny for a scan; are the numbers in "
-                              "kilometres, or is this a normalised object?", size));
+                              "kilometres, or is this a normalised object?",
+                              size));
   }
   if (pyramid.inputVoxel > 0.0 && stats.medianSpacing > 4.0 * pyramid.inputVoxel) {
     w.push_back(name + format(": point spacing %.3f m is much coarser than the %.3f m input "
@@ -155,14 +157,12 @@ std::vector<std::string> inputWarnings(const std::string& name, const CloudStats
     if (pyramid.superpoints < kFewestSuperpoints) {
       w.push_back(name + format(": only %.0f superpoints at %.2f m; too few to match (wrong "
                                 "units, or a config for larger scenes?)",
-                                static_cast<double>(pyramid.superpoints),
-                                pyramid.superpointVoxel));
+                                static_cast<double>(pyramid.superpoints), pyramid.superpointVoxel));
     } else if (pyramid.superpoints > kMostSuperpoints) {
       w.push_back(name + format(": %.0f superpoints at %.2f m; coarse attention grows with "
                                 "their square (slow, memory-hungry): crop the scan or use a "
                                 "coarser config",
-                                static_cast<double>(pyramid.superpoints),
-                                pyramid.superpointVoxel));
+                                static_cast<double>(pyramid.superpoints), pyramid.superpointVoxel));
     }
   }
   return w;

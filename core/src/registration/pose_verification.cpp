@@ -1,19 +1,18 @@
-#include <pare/registration/pose_verification.hpp>
-
 #include <pare/error.hpp>
 #include <pare/geometry/transform.hpp>
 #include <pare/geometry/voxel_grid.hpp>
-
-#include "engines/fpfh_features.hpp"
+#include <pare/registration/pose_verification.hpp>
 
 #include <Eigen/Cholesky>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <omp.h>
 #include <unordered_map>
+
+#include "engines/fpfh_features.hpp"
 
 namespace pare {
 namespace {
@@ -33,9 +32,12 @@ std::vector<Eigen::Vector3f> evenSample(const std::vector<Eigen::Vector3f>& poin
 class RadiusGrid {
 public:
   RadiusGrid(std::vector<Eigen::Vector3f> points, double radius)
-      : points_(std::move(points)), radius_(static_cast<float>(radius)), inv_(1.0f / (2.0f * radius_)) {
+      : points_(std::move(points)),
+        radius_(static_cast<float>(radius)),
+        inv_(1.0f / (2.0f * radius_)) {
     std::vector<std::pair<std::uint64_t, int>> keyed(points_.size());
-    for (std::size_t i = 0; i < points_.size(); ++i) keyed[i] = {key(cellOf(points_[i])), static_cast<int>(i)};
+    for (std::size_t i = 0; i < points_.size(); ++i)
+      keyed[i] = {key(cellOf(points_[i])), static_cast<int>(i)};
     std::sort(keyed.begin(), keyed.end());
     order_.resize(keyed.size());
     for (std::size_t i = 0; i < keyed.size(); ++i) {
@@ -74,7 +76,9 @@ private:
   }
   [[nodiscard]] static std::uint64_t key(const Eigen::Array3i& c) {
     // 21 bits per axis: cells of 2 cm cover +-20 km.
-    const auto part = [](int v) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) & 0x1FFFFFu); };
+    const auto part = [](int v) {
+      return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v) & 0x1FFFFFu);
+    };
     return part(c.x()) | (part(c.y()) << 21) | (part(c.z()) << 42);
   }
 
@@ -92,13 +96,14 @@ struct Level {
   double maxDistance;
 
   /// @p sourceVoxelised: the source at @p voxel.
-  Level(const std::vector<Eigen::Vector3f>& sourceVoxelised, const PointCloud& tgt, double voxel, std::size_t maxSource,
-        int threads)
+  Level(const std::vector<Eigen::Vector3f>& sourceVoxelised, const PointCloud& tgt, double voxel,
+        std::size_t maxSource, int threads)
       : source(evenSample(sourceVoxelised, maxSource)),
         target(gridSubsample(tgt.points, static_cast<float>(voxel)), voxel),
         maxDistance(voxel) {
     constexpr int kFallbackNeighbors = 10;
-    normals = detail::estimateNormals(target.points(), static_cast<float>(2.0 * voxel), 30, threads, kFallbackNeighbors);
+    normals = detail::estimateNormals(target.points(), static_cast<float>(2.0 * voxel), 30, threads,
+                                      kFallbackNeighbors);
   }
 };
 
@@ -113,7 +118,8 @@ Eigen::Isometry3d pointToPlane(const Level& level, Eigen::Isometry3d T, int iter
       const int idx = level.target.nearest(q.cast<float>()).first;
       if (idx < 0) continue;
       const Eigen::Vector3d n = level.normals[static_cast<std::size_t>(idx)].cast<double>();
-      const double res = n.dot(q - level.target.points()[static_cast<std::size_t>(idx)].cast<double>());
+      const double res =
+          n.dot(q - level.target.points()[static_cast<std::size_t>(idx)].cast<double>());
       Eigen::Matrix<double, 6, 1> J;
       J << q.cross(n), n;
       H.noalias() += J * J.transpose();
@@ -125,7 +131,8 @@ Eigen::Isometry3d pointToPlane(const Level& level, Eigen::Isometry3d T, int iter
     if (!delta.allFinite()) break;
     const double angle = delta.head<3>().norm();
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    if (angle > 0.0) step.linear() = Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix();
+    if (angle > 0.0)
+      step.linear() = Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix();
     step.translation() = delta.tail<3>();
     T = orthonormalized((step * T).matrix());
     if (angle < 1e-6 && delta.tail<3>().norm() < 1e-6 * level.maxDistance) break;
@@ -133,19 +140,18 @@ Eigen::Isometry3d pointToPlane(const Level& level, Eigen::Isometry3d T, int iter
   return T;
 }
 
-
 }  // namespace
 
 PoseVerification verifyPoses(const PointCloud& source, const PointCloud& target,
-                             const std::vector<Eigen::Isometry3d>& starts, const PoseVerificationConfig& c,
-                             const ProgressFn& progressFn) {
+                             const std::vector<Eigen::Isometry3d>& starts,
+                             const PoseVerificationConfig& c, const ProgressFn& progressFn) {
   if (!(c.voxelSize > 0.0) || !(c.fineFactor > 0.0) || !std::isfinite(c.voxelSize))
     throw InvalidInput("pose verification: voxel size and fine factor must be > 0");
   PoseVerification out;
   ProgressScope progress(progressFn);
   const double fineVoxel = c.fineFactor * c.voxelSize;
-  const Level coarse(gridSubsample(source.points, static_cast<float>(c.voxelSize)), target, c.voxelSize,
-                     c.maxSourcePoints, c.numThreads);
+  const Level coarse(gridSubsample(source.points, static_cast<float>(c.voxelSize)), target,
+                     c.voxelSize, c.maxSourcePoints, c.numThreads);
   const auto fineSource = gridSubsample(source.points, static_cast<float>(fineVoxel));
   const Level fine(fineSource, target, fineVoxel, c.maxSourcePoints, c.numThreads);
   const auto fitSample = evenSample(fineSource, c.maxFitPoints);
@@ -158,13 +164,15 @@ PoseVerification verifyPoses(const PointCloud& source, const PointCloud& target,
   bool cancelled = false;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long i = 0; i < n; ++i) {
-    coarsePoses[static_cast<std::size_t>(i)] = pointToPlane(coarse, starts[static_cast<std::size_t>(i)], c.coarseIterations);
+    coarsePoses[static_cast<std::size_t>(i)] =
+        pointToPlane(coarse, starts[static_cast<std::size_t>(i)], c.coarseIterations);
   }
   if (!progress.report(0.7f, "pose verification")) cancelled = true;
   std::vector<std::size_t> distinct;
   for (std::size_t i = 0; i < starts.size() && !cancelled; ++i) {
     const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](std::size_t j) {
-      return posesWithin(coarsePoses[j], coarsePoses[i], c.sameRotationDeg, c.sameTranslationFactor * c.voxelSize);
+      return posesWithin(coarsePoses[j], coarsePoses[i], c.sameRotationDeg,
+                         c.sameTranslationFactor * c.voxelSize);
     });
     if (!seen) distinct.push_back(i);
   }
@@ -176,12 +184,15 @@ PoseVerification verifyPoses(const PointCloud& source, const PointCloud& target,
     v.T_target_source = pointToPlane(fine, coarsePoses[v.start], c.fineIterations);
     double sum = 0.0;
     for (const auto& p : fitSample) {
-      const auto [idx, d2] = fine.target.nearest((v.T_target_source * p.cast<double>()).cast<float>());
+      const auto [idx, d2] =
+          fine.target.nearest((v.T_target_source * p.cast<double>()).cast<float>());
       if (idx < 0) continue;
       ++v.fit;
       sum += d2;
     }
-    v.fitness = fitSample.empty() ? 0.0 : static_cast<double>(v.fit) / static_cast<double>(fitSample.size());
+    v.fitness = fitSample.empty()
+                    ? 0.0
+                    : static_cast<double>(v.fit) / static_cast<double>(fitSample.size());
     v.rmse = v.fit ? std::sqrt(sum / static_cast<double>(v.fit)) : 0.0;
   }
   if (cancelled || !progress.report(1.0f, "pose verification")) {

@@ -1,7 +1,7 @@
 #include <pare/error.hpp>
+#include <pare/geometry/transform.hpp>
 #include <pare/registration/engine.hpp>
 #include <pare/registration/result.hpp>
-#include <pare/geometry/transform.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -11,11 +11,16 @@ namespace pare {
 
 const char* toString(RegistrationStatus status) noexcept {
   switch (status) {
-    case RegistrationStatus::Ok: return "ok";
-    case RegistrationStatus::NotConverged: return "not-converged";
-    case RegistrationStatus::TooFewMatches: return "too-few-matches";
-    case RegistrationStatus::Cancelled: return "cancelled";
-    case RegistrationStatus::Degenerate: return "degenerate";
+    case RegistrationStatus::Ok:
+      return "ok";
+    case RegistrationStatus::NotConverged:
+      return "not-converged";
+    case RegistrationStatus::TooFewMatches:
+      return "too-few-matches";
+    case RegistrationStatus::Cancelled:
+      return "cancelled";
+    case RegistrationStatus::Degenerate:
+      return "degenerate";
   }
   return "unknown";
 }
@@ -48,23 +53,27 @@ void validateInput(const RegistrationInput& input, std::size_t minPoints) {
   validateCloud(input.source, "source", minPoints);
   validateCloud(input.target, "target", minPoints);
   if (!input.T_initial.matrix().allFinite()) throw InvalidInput("initial transform is not finite");
-  if (const std::string problem = initialPoseProblem(*input.source, *input.target, input.T_initial); !problem.empty()) {
+  if (const std::string problem = initialPoseProblem(*input.source, *input.target, input.T_initial);
+      !problem.empty()) {
     throw InvalidInput(problem);
   }
 }
 
-void resultToFileFrame(RegistrationResult& r, const Eigen::Vector3d& so, const Eigen::Vector3d& to) {
+void resultToFileFrame(RegistrationResult& r, const Eigen::Vector3d& so,
+                       const Eigen::Vector3d& to) {
   r.T_target_source = toFileFrame(r.T_target_source, so, to);
   for (Hypothesis& h : r.hypotheses) h.T_target_source = toFileFrame(h.T_target_source, so, to);
 }
 
-std::string initialPoseProblem(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T) {
+std::string initialPoseProblem(const PointCloud& source, const PointCloud& target,
+                               const Eigen::Isometry3d& T) {
   if (source.empty() || target.empty() || T.matrix().isIdentity(0.0)) return {};
   const Bounds s = computeBounds(source.points), t = computeBounds(target.points);
   // The source's box under T (its eight corners), in double: T may be absurd.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d corner((k & 1 ? s.max : s.min).x(), (k & 2 ? s.max : s.min).y(), (k & 4 ? s.max : s.min).z());
+    const Eigen::Vector3d corner((k & 1 ? s.max : s.min).x(), (k & 2 ? s.max : s.min).y(),
+                                 (k & 4 ? s.max : s.min).z());
     const Eigen::Vector3d q = T * corner;
     lo = lo.cwiseMin(q);
     hi = hi.cwiseMax(q);
@@ -76,11 +85,12 @@ std::string initialPoseProblem(const PointCloud& source, const PointCloud& targe
   // there, and at such offsets float coordinates lose the geometry.
   if (!(gap <= 10.0 * std::max(size, 1e-3))) {
     char text[400];
-    std::snprintf(text, sizeof text,
-                  "the initial transform puts the source %.3g m away from the target (the clouds are %.3g m "
-                  "across): it is not an initial alignment of these clouds; check its units and that it is "
-                  "T_target_source (maps source points into the target frame), or leave it out",
-                  gap, size);
+    std::snprintf(
+        text, sizeof text,
+        "the initial transform puts the source %.3g m away from the target (the clouds are %.3g m "
+        "across): it is not an initial alignment of these clouds; check its units and that it is "
+        "T_target_source (maps source points into the target frame), or leave it out",
+        gap, size);
     return text;
   }
   return {};

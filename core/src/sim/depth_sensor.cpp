@@ -19,8 +19,9 @@ struct CleanImage {
   std::vector<int> primitive;
 };
 
-CleanImage castRays(const RayScene& scene, const Eigen::Isometry3d& T_world_camera, const DepthCamera& cam,
-                    const std::vector<Eigen::Vector3f>& rays, float maxDepth) {
+CleanImage castRays(const RayScene& scene, const Eigen::Isometry3d& T_world_camera,
+                    const DepthCamera& cam, const std::vector<Eigen::Vector3f>& rays,
+                    float maxDepth) {
   CleanImage img;
   img.z.assign(rays.size(), 0.0f);
   img.cosIncidence.assign(rays.size(), 0.0f);
@@ -46,7 +47,8 @@ CleanImage castRays(const RayScene& scene, const Eigen::Isometry3d& T_world_came
 /// Pixels the projector (at +baseline along camera x) cannot illuminate: scanning each row from
 /// the projector side, a pixel whose projector column is not left of every column seen so far is
 /// occluded.
-std::vector<unsigned char> projectorShadow(const CleanImage& img, const DepthCamera& cam, float baseline) {
+std::vector<unsigned char> projectorShadow(const CleanImage& img, const DepthCamera& cam,
+                                           float baseline) {
   std::vector<unsigned char> shadow(img.z.size(), 0);
   if (baseline <= 0.0f) return shadow;
   const float fb = static_cast<float>(cam.fx) * baseline;
@@ -56,8 +58,10 @@ std::vector<unsigned char> projectorShadow(const CleanImage& img, const DepthCam
       const auto i = static_cast<std::size_t>(v * cam.width + u);
       if (img.z[i] <= 0.0f) continue;
       const float column = static_cast<float>(u) - fb / img.z[i];
-      if (column > minColumn) shadow[i] = 1;
-      else minColumn = column;
+      if (column > minColumn)
+        shadow[i] = 1;
+      else
+        minColumn = column;
     }
   }
   return shadow;
@@ -85,7 +89,8 @@ bool returns(const CleanImage& img, const std::vector<unsigned char>& shadow, co
   if (c < std::cos(s.maxIncidenceDeg * kDeg)) return false;
   if (c < std::cos(s.grazingStartDeg * kDeg)) {
     const float theta = std::acos(c);
-    const float a = (theta - s.grazingStartDeg * kDeg) / ((s.maxIncidenceDeg - s.grazingStartDeg) * kDeg);
+    const float a =
+        (theta - s.grazingStartDeg * kDeg) / ((s.maxIncidenceDeg - s.grazingStartDeg) * kDeg);
     if (rng.chance(a * a)) return false;
   }
   if (rng.chance(s.dropout)) return false;
@@ -95,7 +100,8 @@ bool returns(const CleanImage& img, const std::vector<unsigned char>& shadow, co
 }
 
 /// Measured depth for a returning pixel: distortion, axial noise, disparity quantisation.
-float measuredDepth(float z, float cosIncidence, float distortion, const SensorConfig& s, SimRng& rng) {
+float measuredDepth(float z, float cosIncidence, float distortion, const SensorConfig& s,
+                    SimRng& rng) {
   float sigma = s.noiseBase + s.noiseQuadratic * (z - s.noiseZ0) * (z - s.noiseZ0);
   if (cosIncidence < 0.77f) {  // theta > 40 deg: the incidence term starts to matter
     const float theta = std::acos(cosIncidence);
@@ -112,23 +118,26 @@ float measuredDepth(float z, float cosIncidence, float distortion, const SensorC
 
 }  // namespace
 
-DepthSensor::DepthSensor(const DepthCamera& camera, const SensorConfig& config, std::uint64_t sensorSeed)
+DepthSensor::DepthSensor(const DepthCamera& camera, const SensorConfig& config,
+                         std::uint64_t sensorSeed)
     : camera_(camera), config_(config) {
   if (camera.width < 2 || camera.height < 2 || !(camera.fx > 0.0) || !(camera.fy > 0.0)) {
-    throw InvalidInput("DepthSensor: the camera needs at least 2 x 2 pixels and positive focal lengths");
+    throw InvalidInput(
+        "DepthSensor: the camera needs at least 2 x 2 pixels and positive focal lengths");
   }
   // The fixed low-frequency relative depth error: four random plane waves over the image,
   // scaled so that the rms is about 0.7 * distortion and peaks near 1.5 * distortion.
   SimRng rng(sensorSeed);
   std::array<std::array<double, 3>, 4> waves{};
   for (auto& w : waves) {
-    w = {rng.uniform(-1.5, 1.5) * 2.0 * M_PI / camera.width, rng.uniform(-1.5, 1.5) * 2.0 * M_PI / camera.height,
-         rng.uniform(0.0, 2.0 * M_PI)};
+    w = {rng.uniform(-1.5, 1.5) * 2.0 * M_PI / camera.width,
+         rng.uniform(-1.5, 1.5) * 2.0 * M_PI / camera.height, rng.uniform(0.0, 2.0 * M_PI)};
   }
   for (int v = 0; v < camera.height; ++v) {
     for (int u = 0; u < camera.width; ++u) {
       rays_.push_back(Eigen::Vector3f(static_cast<float>((u - camera.cx) / camera.fx),
-                                      static_cast<float>((v - camera.cy) / camera.fy), 1.0f).normalized());
+                                      static_cast<float>((v - camera.cy) / camera.fy), 1.0f)
+                          .normalized());
       double s = 0.0;
       for (const auto& w : waves) s += std::sin(w[0] * u + w[1] * v + w[2]);
       distortion_.push_back(static_cast<float>(0.5 * config.distortion * s));
@@ -160,10 +169,12 @@ DepthFrame DepthSensor::render(const RayScene& scene, const Eigen::Isometry3d& T
       frame.depth[i] = zm;
       const double um = u + s.lateralNoisePx * rng.normal();
       const double vm = v + s.lateralNoisePx * rng.normal();
-      rowPoints[static_cast<std::size_t>(v)].emplace_back(static_cast<float>((um - cam.cx) / cam.fx) * zm,
-                                                          static_cast<float>((vm - cam.cy) / cam.fy) * zm, zm);
-      rowTruth[static_cast<std::size_t>(v)].emplace_back(static_cast<float>((u - cam.cx) / cam.fx) * z,
-                                                         static_cast<float>((v - cam.cy) / cam.fy) * z, z);
+      rowPoints[static_cast<std::size_t>(v)].emplace_back(
+          static_cast<float>((um - cam.cx) / cam.fx) * zm,
+          static_cast<float>((vm - cam.cy) / cam.fy) * zm, zm);
+      rowTruth[static_cast<std::size_t>(v)].emplace_back(
+          static_cast<float>((u - cam.cx) / cam.fx) * z,
+          static_cast<float>((v - cam.cy) / cam.fy) * z, z);
     }
   }
   for (std::size_t v = 0; v < rowPoints.size(); ++v) {

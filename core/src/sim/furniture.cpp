@@ -1,9 +1,9 @@
 #include <pare/sim/furniture.hpp>
 
-#include "sim/furniture_parts.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "sim/furniture_parts.hpp"
 
 namespace pare::sim {
 
@@ -39,8 +39,10 @@ void legs(Parts& parts, float w, float d, float h, float thick, float inset, boo
     for (const float sy : {-1.0f, 1.0f}) {
       const float x = sx * (0.5f * w - inset);
       const float y = sy * (0.5f * d - inset);
-      if (round) parts.push_back(makeCylinder(V3(x, y, 0.0f), 0.5f * thick, h));
-      else slab(parts, x, y, 0.0f, thick, thick, h);
+      if (round)
+        parts.push_back(makeCylinder(V3(x, y, 0.0f), 0.5f * thick, h));
+      else
+        slab(parts, x, y, 0.0f, thick, thick, h);
     }
   }
 }
@@ -111,7 +113,6 @@ FurnitureItem chair(SimRng& rng) {
   return it;
 }
 
-
 FurnitureItem shelf(float roomHeight, SimRng& rng) {
   FurnitureItem it;
   const float w = uni(rng, 0.6, 1.6);
@@ -156,7 +157,8 @@ FurnitureItem cabinet(SimRng& rng, bool low) {
     const float hx = x + (i % 2 == 0 ? 0.35f : -0.35f) * dw;
     slab(it.parts, hx, 0.5f * d + 0.015f, 0.08f + 0.6f * (h - 0.1f), 0.02f, 0.03f, 0.12f);
   }
-  if (h < 1.3f) addClutter(it.parts, V2(-0.45f * w, -0.4f * d), V2(0.45f * w, 0.4f * d), h, rng.index(5), rng);
+  if (h < 1.3f)
+    addClutter(it.parts, V2(-0.45f * w, -0.4f * d), V2(0.45f * w, 0.4f * d), h, rng.index(5), rng);
   if (low && rng.chance(0.6)) {  // sideboard with a television
     const float tw = std::min(w * 0.8f, uni(rng, 0.8, 1.4));
     slab(it.parts, 0, -0.1f * d, h, 0.3f, 0.2f, 0.03f);
@@ -216,8 +218,10 @@ FurnitureItem smallItem(FurnitureKind kind, float roomHeight, SimRng& rng) {
   FurnitureItem it;
   if (kind == FurnitureKind::Column) {
     const float r = uni(rng, 0.15, 0.3);
-    if (rng.chance(0.5)) it.parts.push_back(makeCylinder(V3(0, 0, 0), r, roomHeight));
-    else slab(it.parts, 0, 0, 0, 2 * r, 2 * r, roomHeight);
+    if (rng.chance(0.5))
+      it.parts.push_back(makeCylinder(V3(0, 0, 0), r, roomHeight));
+    else
+      slab(it.parts, 0, 0, 0, 2 * r, 2 * r, roomHeight);
     it.halfSize = V2(r, r);
     it.height = roomHeight;
   } else if (kind == FurnitureKind::Lamp) {
@@ -234,7 +238,8 @@ FurnitureItem smallItem(FurnitureKind kind, float roomHeight, SimRng& rng) {
     const float leaves = uni(rng, 0.22, 0.4);
     it.parts.push_back(makeCylinder(V3(0, 0, 0), r, pot));
     it.parts.push_back(makeSphere(V3(0, 0, pot + 0.8f * leaves), leaves));
-    if (rng.chance(0.5)) it.parts.push_back(makeSphere(V3(0.3f * leaves, 0.1f, pot + 1.6f * leaves), 0.6f * leaves));
+    if (rng.chance(0.5))
+      it.parts.push_back(makeSphere(V3(0.3f * leaves, 0.1f, pot + 1.6f * leaves), 0.6f * leaves));
     it.halfSize = V2(leaves, leaves);
     it.height = pot + 2.0f * leaves;
   } else if (kind == FurnitureKind::Bin) {
@@ -248,7 +253,8 @@ FurnitureItem smallItem(FurnitureKind kind, float roomHeight, SimRng& rng) {
     const int n = 1 + rng.index(3);
     for (int i = 0; i < n; ++i) {
       const float h = uni(rng, 0.2, 0.45);
-      slab(it.parts, uni(rng, -0.03, 0.03), uni(rng, -0.03, 0.03), z, w, w * uni(rng, 0.7, 1.0), h, uni(rng, -0.3, 0.3));
+      slab(it.parts, uni(rng, -0.03, 0.03), uni(rng, -0.03, 0.03), z, w, w * uni(rng, 0.7, 1.0), h,
+           uni(rng, -0.3, 0.3));
       z += h;
       w *= uni(rng, 0.7, 0.95);
     }
@@ -277,15 +283,33 @@ bool standsAgainstWall(FurnitureKind kind) {
 FurnitureItem makeFurniture(FurnitureKind kind, float roomHeight, SimRng& rng) {
   FurnitureItem it;
   switch (kind) {
-    case FurnitureKind::Table: it = table(rng); break;
-    case FurnitureKind::Desk: it = desk(rng); break;
-    case FurnitureKind::Chair: it = chair(rng); break;
-    case FurnitureKind::Shelf: it = shelf(roomHeight, rng); break;
-    case FurnitureKind::Cabinet: it = cabinet(rng, false); break;
-    case FurnitureKind::Sideboard: it = cabinet(rng, true); break;
-    case FurnitureKind::Bed: it = bed(rng); break;
-    case FurnitureKind::Sofa: it = sofa(rng); break;
-    default: it = smallItem(kind, roomHeight, rng); break;
+    case FurnitureKind::Table:
+      it = table(rng);
+      break;
+    case FurnitureKind::Desk:
+      it = desk(rng);
+      break;
+    case FurnitureKind::Chair:
+      it = chair(rng);
+      break;
+    case FurnitureKind::Shelf:
+      it = shelf(roomHeight, rng);
+      break;
+    case FurnitureKind::Cabinet:
+      it = cabinet(rng, false);
+      break;
+    case FurnitureKind::Sideboard:
+      it = cabinet(rng, true);
+      break;
+    case FurnitureKind::Bed:
+      it = bed(rng);
+      break;
+    case FurnitureKind::Sofa:
+      it = sofa(rng);
+      break;
+    default:
+      it = smallItem(kind, roomHeight, rng);
+      break;
   }
   it.kind = kind;
   darkenSome(it.parts, rng);
@@ -298,7 +322,8 @@ void addClutter(Parts& parts, const V2& lo, const V2& hi, float z, int count, Si
     const float y = uni(rng, lo.y(), hi.y());
     const double pick = rng.uniform();
     if (pick < 0.45) {  // book, box, laptop
-      slab(parts, x, y, z, uni(rng, 0.08, 0.35), uni(rng, 0.08, 0.3), uni(rng, 0.02, 0.25), uni(rng, -1.6, 1.6));
+      slab(parts, x, y, z, uni(rng, 0.08, 0.35), uni(rng, 0.08, 0.3), uni(rng, 0.02, 0.25),
+           uni(rng, -1.6, 1.6));
     } else if (pick < 0.85) {  // cup, bottle, vase
       parts.push_back(makeCylinder(V3(x, y, z), uni(rng, 0.03, 0.08), uni(rng, 0.08, 0.3)));
     } else {  // ball, fruit

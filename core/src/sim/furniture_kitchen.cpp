@@ -1,10 +1,10 @@
 // Fitted kitchens: base and wall units with fronts and handles, worktop, sink, hob, fridge.
 #include <pare/sim/furniture.hpp>
 
-#include "sim/furniture_parts.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "sim/furniture_parts.hpp"
 
 namespace pare::sim {
 
@@ -12,7 +12,8 @@ using namespace detail;
 
 namespace detail {
 
-void handle(Parts& parts, float x, float z, float face, bool vertical, float maxLength, SimRng& rng) {
+void handle(Parts& parts, float x, float z, float face, bool vertical, float maxLength,
+            SimRng& rng) {
   const double pick = rng.uniform();
   if (pick < 0.15) {
     parts.push_back(makeSphere(V3(x, face + 0.025f, z), uni(rng, 0.012, 0.02)));
@@ -27,8 +28,8 @@ void handle(Parts& parts, float x, float z, float face, bool vertical, float max
   }
 }
 
-void drawerFronts(Parts& parts, float x0, float x1, float z0, float z1, float face, int n, float handleAt,
-                  bool labels, SimRng& rng) {
+void drawerFronts(Parts& parts, float x0, float x1, float z0, float z1, float face, int n,
+                  float handleAt, bool labels, SimRng& rng) {
   const float gap = 0.006f;
   const float w = x1 - x0;
   const float cx = 0.5f * (x0 + x1);
@@ -47,7 +48,8 @@ namespace {
 
 /// The fronts of one base-cabinet module [x0, x1] between heights z0 and z1: doors, a drawer
 /// stack or an oven, each with its handle. Returns true for the oven.
-bool baseModule(Parts& parts, float x0, float x1, float z0, float z1, float face, bool allowOven, SimRng& rng) {
+bool baseModule(Parts& parts, float x0, float x1, float z0, float z1, float face, bool allowOven,
+                SimRng& rng) {
   const float gap = 0.006f;
   const float w = x1 - x0;
   const float cx = 0.5f * (x0 + x1);
@@ -57,8 +59,9 @@ bool baseModule(Parts& parts, float x0, float x1, float z0, float z1, float face
     slab(parts, cx, face - 0.005f, z1 - strip, w - gap, 0.01f, strip - gap);
     const float door = z1 - strip - z0 - 0.08f;
     slab(parts, cx, face, z0 + 0.08f, w - gap, 0.03f, door);
-    slab(parts, cx, face + 0.005f, z0 + 0.08f + 0.12f * door, 0.7f * w, 0.03f, 0.12f * door);  // frame bar
-    slab(parts, cx, face + 0.05f, z0 + 0.08f + 0.9f * door, 0.8f * w, 0.02f, 0.02f);             // handle bar
+    slab(parts, cx, face + 0.005f, z0 + 0.08f + 0.12f * door, 0.7f * w, 0.03f,
+         0.12f * door);                                                               // frame bar
+    slab(parts, cx, face + 0.05f, z0 + 0.08f + 0.9f * door, 0.8f * w, 0.02f, 0.02f);  // handle bar
     slab(parts, cx, face, z0, w - gap, 0.02f, 0.08f - gap);  // drawer under it
     return true;
   }
@@ -77,7 +80,8 @@ bool baseModule(Parts& parts, float x0, float x1, float z0, float z1, float face
   for (int i = 0; i < doors; ++i) {
     const float x = x0 + dw * (static_cast<float>(i) + 0.5f);
     slab(parts, x, face, z0 + 0.5f * gap, dw - gap, 0.02f, z1 - z0 - dz - gap);
-    const float hx = x + (doors == 1 ? (rng.chance(0.5) ? 0.4f : -0.4f) : (i == 0 ? 0.4f : -0.4f)) * dw;
+    const float hx =
+        x + (doors == 1 ? (rng.chance(0.5) ? 0.4f : -0.4f) : (i == 0 ? 0.4f : -0.4f)) * dw;
     handle(parts, hx, z1 - dz - 0.12f, face + 0.01f, true, 0.5f * (z1 - z0 - dz), rng);
   }
   return false;
@@ -111,8 +115,8 @@ void fridge(Parts& parts, float x0, float x1, float back, float depth, float h, 
 FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng& rng) {
   FurnitureItem it;
   it.kind = FurnitureKind::Cabinet;
-  const float d = uni(rng, 0.58, 0.64);            // carcass depth, back at the wall
-  const float counterZ = uni(rng, 0.86, 0.92);     // worktop surface
+  const float d = uni(rng, 0.58, 0.64);         // carcass depth, back at the wall
+  const float counterZ = uni(rng, 0.86, 0.92);  // worktop surface
   const float plinth = uni(rng, 0.08, 0.15);
   const float overhang = uni(rng, 0.02, 0.04);
   const float top = uni(rng, 0.03, 0.05);
@@ -132,15 +136,18 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
     }
   }
   const float face = back + d;  // front face of the carcass; fronts stand proud of it
-  slab(it.parts, 0.5f * (x0 + x1), back + 0.5f * (d - 0.06f), 0.0f, x1 - x0, d - 0.06f, plinth);  // recessed plinth
+  slab(it.parts, 0.5f * (x0 + x1), back + 0.5f * (d - 0.06f), 0.0f, x1 - x0, d - 0.06f,
+       plinth);  // recessed plinth
   slab(it.parts, 0.5f * (x0 + x1), back + 0.5f * d, plinth, x1 - x0, d, counterZ - top - plinth);
-  slab(it.parts, 0.5f * (x0 + x1), back + 0.5f * (d + overhang + 0.02f), counterZ - top, x1 - x0 + 0.02f,
-       d + overhang + 0.02f, top);
+  slab(it.parts, 0.5f * (x0 + x1), back + 0.5f * (d + overhang + 0.02f), counterZ - top,
+       x1 - x0 + 0.02f, d + overhang + 0.02f, top);
   // Base modules of 0.3-0.9 m.
   const std::vector<float> cuts = moduleCuts(x0, x1, 0.3, rng);
   bool oven = false;
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-    oven = baseModule(it.parts, cuts[i], cuts[i + 1], plinth + 0.005f, counterZ - top - 0.005f, face + 0.01f, !oven, rng) || oven;
+    oven = baseModule(it.parts, cuts[i], cuts[i + 1], plinth + 0.005f, counterZ - top - 0.005f,
+                      face + 0.01f, !oven, rng) ||
+           oven;
   }
   // On the worktop: sink rim and tap, hob, appliances, small things along the back.
   const float cz = counterZ;
@@ -151,8 +158,9 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
     hobX = uni(rng, x0 + 0.35f, x1 - 0.35f);
     slab(it.parts, hobX, back + 0.5f * d, cz, 0.58f, 0.5f, 0.008f);
     for (int k = 0, pots = rng.index(3); k < pots; ++k) {
-      it.parts.push_back(makeCylinder(V3(hobX + (k == 0 ? -0.14f : 0.14f), back + 0.5f * d + uni(rng, -0.1, 0.1), cz + 0.008f),
-                                      uni(rng, 0.08, 0.13), uni(rng, 0.06, 0.2)));
+      it.parts.push_back(makeCylinder(
+          V3(hobX + (k == 0 ? -0.14f : 0.14f), back + 0.5f * d + uni(rng, -0.1, 0.1), cz + 0.008f),
+          uni(rng, 0.08, 0.13), uni(rng, 0.06, 0.2)));
     }
   }
   if (usable > 1.0f && rng.chance(0.85)) {
@@ -172,10 +180,14 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
   const int appliances = rng.index(4);
   for (int k = 0; k < appliances; ++k) {
     const double pick = rng.uniform();
-    const V3 size = pick < 0.35  ? V3(uni(rng, 0.44, 0.52), uni(rng, 0.32, 0.4), uni(rng, 0.26, 0.31))  // microwave
-                    : pick < 0.6 ? V3(uni(rng, 0.2, 0.3), uni(rng, 0.3, 0.38), uni(rng, 0.3, 0.4))    // coffee machine
-                    : pick < 0.8 ? V3(0.18f, 0.18f, uni(rng, 0.2, 0.26))                             // kettle
-                                 : V3(uni(rng, 0.25, 0.4), uni(rng, 0.15, 0.25), uni(rng, 0.18, 0.22));  // toaster
+    const V3 size =
+        pick < 0.35
+            ? V3(uni(rng, 0.44, 0.52), uni(rng, 0.32, 0.4), uni(rng, 0.26, 0.31))  // microwave
+        : pick < 0.6
+            ? V3(uni(rng, 0.2, 0.3), uni(rng, 0.3, 0.38), uni(rng, 0.3, 0.4))  // coffee machine
+        : pick < 0.8
+            ? V3(0.18f, 0.18f, uni(rng, 0.2, 0.26))                                 // kettle
+            : V3(uni(rng, 0.25, 0.4), uni(rng, 0.15, 0.25), uni(rng, 0.18, 0.22));  // toaster
     const float margin = 0.5f * size.x() + 0.02f;
     if (usable < 2.0f * margin) continue;
     const float x = uni(rng, x0 + margin, x1 - margin);
@@ -187,10 +199,13 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
     } else {
       slab(it.parts, x, y, cz, size.x(), size.y(), size.z());
     }
-    if (pick >= 0.35 && pick < 0.6) it.parts.push_back(makeCylinder(V3(x, y + 0.5f * size.y() + 0.05f, cz), 0.04f, 0.1f));
+    if (pick >= 0.35 && pick < 0.6)
+      it.parts.push_back(makeCylinder(V3(x, y + 0.5f * size.y() + 0.05f, cz), 0.04f, 0.1f));
   }
   // Small things along the back of the worktop (clutter objects reach 0.23 m from their centre).
-  if (usable > 0.6f) addClutter(it.parts, V2(x0 + 0.25f, back + 0.24f), V2(x1 - 0.25f, back + 0.3f), cz, 2 + rng.index(7), rng);
+  if (usable > 0.6f)
+    addClutter(it.parts, V2(x0 + 0.25f, back + 0.24f), V2(x1 - 0.25f, back + 0.3f), cz,
+               2 + rng.index(7), rng);
   // Wall units with doors and handles, an open shelf now and then; a hood over the hob.
   if (wallUnits) {
     const float wz = cz + uni(rng, 0.5, 0.62);
@@ -211,8 +226,9 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
           slab(it.parts, cx, back + 0.5f * wd, wz + 0.5f * wh, b - a, wd, 0.02f);
           for (int j = 0, n = 1 + rng.index(5); j < n; ++j) {  // jars, tins, mugs
             const float r = uni(rng, 0.03, 0.06);
-            it.parts.push_back(makeCylinder(V3(uni(rng, a + r + 0.01f, b - r - 0.01f), back + 0.5f * wd, wz + 0.02f), r,
-                                            uni(rng, 0.06, std::min(0.2f, 0.5f * wh - 0.05f))));
+            it.parts.push_back(makeCylinder(
+                V3(uni(rng, a + r + 0.01f, b - r - 0.01f), back + 0.5f * wd, wz + 0.02f), r,
+                uni(rng, 0.06, std::min(0.2f, 0.5f * wh - 0.05f))));
           }
           continue;
         }
@@ -222,7 +238,8 @@ FurnitureItem kitchenRun(float length, float roomHeight, bool wallUnits, SimRng&
         for (int k = 0; k < doors; ++k) {
           const float x = a + dw * (static_cast<float>(k) + 0.5f);
           slab(it.parts, x, wface - 0.01f, wz + 0.003f, dw - 0.006f, 0.02f, wh - 0.006f);
-          handle(it.parts, x + (k == 0 ? 0.4f : -0.4f) * dw, wz + 0.1f, wface, true, 0.5f * wh, rng);
+          handle(it.parts, x + (k == 0 ? 0.4f : -0.4f) * dw, wz + 0.1f, wface, true, 0.5f * wh,
+                 rng);
         }
       }
     }

@@ -2,10 +2,10 @@
 // beds with duvets, nightstands, upholstered sofas (tilted boxes and ellipsoids).
 #include <pare/sim/furniture.hpp>
 
-#include "sim/furniture_parts.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "sim/furniture_parts.hpp"
 
 namespace pare::sim {
 
@@ -43,7 +43,8 @@ void monitor(Parts& parts, float x, float y, float z, float yaw, float maxWidth,
   }
   slab(parts, x, y - 0.03f, z, 0.05f, 0.03f, lift + 0.5f * h, yaw);
   const float thick = uni(rng, 0.015, 0.05);
-  Primitive screen = tiltedBox(V3(x, y, z + lift + 0.5f * h), V3(w, thick, h), yaw, uni(rng, 0.0, 0.2));
+  Primitive screen =
+      tiltedBox(V3(x, y, z + lift + 0.5f * h), V3(w, thick, h), yaw, uni(rng, 0.0, 0.2));
   if (rng.chance(0.4)) screen.dropout = uni(rng, 0.3, 0.8);  // glossy black panels return little
   parts.push_back(screen);
 }
@@ -67,20 +68,25 @@ FurnitureItem workstation(SimRng& rng) {
     }
     slab(it.parts, 0, -0.2f * d, h - top - 0.1f, w - 0.2f, 0.05f, 0.06f);
   } else {  // panel ends
-    for (const float s : {-1.0f, 1.0f}) slab(it.parts, s * (0.5f * w - 0.015f), 0, 0, 0.03f, d - 0.04f, h - top);
+    for (const float s : {-1.0f, 1.0f})
+      slab(it.parts, s * (0.5f * w - 0.015f), 0, 0, 0.03f, d - 0.04f, h - top);
   }
-  if (rng.chance(0.6)) slab(it.parts, 0, -0.5f * d + 0.05f, h - top - uni(rng, 0.3, 0.45), w - 0.12f, 0.02f, 0.3f);  // modesty panel
+  if (rng.chance(0.6))
+    slab(it.parts, 0, -0.5f * d + 0.05f, h - top - uni(rng, 0.3, 0.45), w - 0.12f, 0.02f,
+         0.3f);                                       // modesty panel
   const float side = rng.chance(0.5) ? 1.0f : -1.0f;  // where the pedestal and the tower go
-  if (rng.chance(0.6)) {  // drawer pedestal on castors under one end
+  if (rng.chance(0.6)) {                              // drawer pedestal on castors under one end
     const float pw = uni(rng, 0.38, 0.43), pd = uni(rng, 0.5, 0.6), ph = uni(rng, 0.55, 0.62);
     const float px = side * (0.5f * w - 0.5f * pw - 0.1f), py = 0.5f * d - 0.5f * pd - 0.05f;
     slab(it.parts, px, py, 0.04f, pw, pd, ph - 0.04f);
     for (const float sx : {-1.0f, 1.0f}) {
-      for (const float sy : {-1.0f, 1.0f}) it.parts.push_back(makeSphere(V3(px + sx * 0.4f * pw, py + sy * 0.4f * pd, 0.02f), 0.02f));
+      for (const float sy : {-1.0f, 1.0f})
+        it.parts.push_back(makeSphere(V3(px + sx * 0.4f * pw, py + sy * 0.4f * pd, 0.02f), 0.02f));
     }
     const int n = 2 + rng.index(2);
     const bool labels = rng.chance(0.3);
-    drawerFronts(it.parts, px - 0.5f * pw, px + 0.5f * pw, 0.05f, ph, py + 0.5f * pd + 0.01f, n, 0.7f, labels, rng);
+    drawerFronts(it.parts, px - 0.5f * pw, px + 0.5f * pw, 0.05f, ph, py + 0.5f * pd + 0.01f, n,
+                 0.7f, labels, rng);
   }
   if (rng.chance(0.6)) {  // computer tower on the floor beside the desk's middle
     const float ty = uni(rng, -0.1, 0.1) * d, tw = uni(rng, 0.18, 0.22), td = uni(rng, 0.4, 0.48);
@@ -93,7 +99,8 @@ FurnitureItem workstation(SimRng& rng) {
   for (int k = 0; k < screens; ++k) {
     const float off = screens == 1 ? 0.0f : (k == 0 ? -spread : spread);
     const float my = -0.5f * d + uni(rng, 0.12, 0.2);
-    monitor(it.parts, mx + off, my, h, -off * uni(rng, 0.5, 1.0), screens == 1 ? 0.62f : 2.0f * spread - 0.02f, rng);
+    monitor(it.parts, mx + off, my, h, -off * uni(rng, 0.5, 1.0),
+            screens == 1 ? 0.62f : 2.0f * spread - 0.02f, rng);
   }
   {
     const float ky = uni(rng, 0.05, 0.2) * d, kw = uni(rng, 0.36, 0.46), kd = uni(rng, 0.12, 0.16);
@@ -104,17 +111,21 @@ FurnitureItem workstation(SimRng& rng) {
   if (rng.chance(0.3)) {  // an open laptop at the other end
     const float lx = -side * (0.5f * w - 0.25f), ly = uni(rng, -0.1, 0.1) * d;
     slab(it.parts, lx, ly, h, 0.33f, 0.23f, 0.02f);
-    it.parts.push_back(tiltedBox(V3(lx, ly - 0.115f - 0.04f, h + 0.02f + 0.1f), V3(0.33f, 0.01f, 0.22f), 0.0f, uni(rng, 0.15, 0.4)));
+    it.parts.push_back(tiltedBox(V3(lx, ly - 0.115f - 0.04f, h + 0.02f + 0.1f),
+                                 V3(0.33f, 0.01f, 0.22f), 0.0f, uni(rng, 0.15, 0.4)));
   }
   if (rng.chance(0.4)) {  // desk lamp: foot, two arm segments, head
     const float lx = side * (0.5f * w - 0.12f), ly = -0.5f * d + 0.12f;
     it.parts.push_back(makeCylinder(V3(lx, ly, h), 0.08f, 0.025f));
-    it.parts.push_back(tiltedBox(V3(lx, ly + 0.08f, h + 0.2f), V3(0.025f, 0.025f, 0.42f), 0.0f, -0.4f));
-    it.parts.push_back(tiltedBox(V3(lx, ly + 0.27f, h + 0.38f), V3(0.025f, 0.3f, 0.025f), 0.0f, -0.3f));
+    it.parts.push_back(
+        tiltedBox(V3(lx, ly + 0.08f, h + 0.2f), V3(0.025f, 0.025f, 0.42f), 0.0f, -0.4f));
+    it.parts.push_back(
+        tiltedBox(V3(lx, ly + 0.27f, h + 0.38f), V3(0.025f, 0.3f, 0.025f), 0.0f, -0.3f));
     it.parts.push_back(makeCylinder(V3(lx, ly + 0.4f, h + 0.26f), 0.07f, 0.1f));
   }
   // Papers and mugs at the other end (clutter objects reach 0.23 m from their centre).
-  addClutter(it.parts, V2(0.25f - 0.5f * w, 0.25f - 0.5f * d), V2(-0.15f * w, 0.5f * d - 0.25f), h, rng.index(5), rng);
+  addClutter(it.parts, V2(0.25f - 0.5f * w, 0.25f - 0.5f * d), V2(-0.15f * w, 0.5f * d - 0.25f), h,
+             rng.index(5), rng);
   it.halfSize = V2(0.5f * w, 0.5f * d);
   it.height = h + 0.45f;
   return it;
@@ -129,18 +140,21 @@ FurnitureItem swivelChair(SimRng& rng) {
   for (int k = 0; k < 5; ++k) {
     const float a = spin + 1.2566371f * static_cast<float>(k);
     const V2 dir(std::cos(a), std::sin(a));
-    it.parts.push_back(makeBox(V3(0.15f * dir.x(), 0.15f * dir.y(), 0.07f), V3(0.3f, 0.04f, 0.035f), a));
+    it.parts.push_back(
+        makeBox(V3(0.15f * dir.x(), 0.15f * dir.y(), 0.07f), V3(0.3f, 0.04f, 0.035f), a));
     it.parts.push_back(makeSphere(V3(0.29f * dir.x(), 0.29f * dir.y(), 0.025f), 0.025f));
   }
   it.parts.push_back(makeCylinder(V3(0, 0, 0.06f), 0.03f, seat - 0.15f));
   it.parts.push_back(makeCylinder(V3(0, 0, seat - 0.25f), 0.04f, 0.14f));
   slab(it.parts, 0, 0, seat - 0.11f, 0.5f * s, 0.5f * s, 0.03f);  // mechanism plate
-  it.parts.push_back(tiltedBox(V3(0, 0, seat - 0.04f), V3(s, s, 0.08f), 0.0f, uni(rng, -0.08, 0.02)));
+  it.parts.push_back(
+      tiltedBox(V3(0, 0, seat - 0.04f), V3(s, s, 0.08f), 0.0f, uni(rng, -0.08, 0.02)));
   const float recline = uni(rng, 0.08, 0.3);
   const float bh = uni(rng, 0.4, 0.62);
   slab(it.parts, 0, -0.5f * s + 0.02f, seat - 0.1f, 0.06f, 0.03f, 0.22f);  // back support bar
   const float by = -0.5f * s - 0.02f - 0.5f * bh * std::sin(recline);
-  it.parts.push_back(tiltedBox(V3(0, by, seat + 0.1f + 0.5f * bh * std::cos(recline)), V3(0.9f * s, 0.06f, bh), 0.0f, recline));
+  it.parts.push_back(tiltedBox(V3(0, by, seat + 0.1f + 0.5f * bh * std::cos(recline)),
+                               V3(0.9f * s, 0.06f, bh), 0.0f, recline));
   if (rng.chance(0.6)) {  // armrests: post and pad
     for (const float sx : {-1.0f, 1.0f}) {
       slab(it.parts, sx * (0.5f * s + 0.02f), -0.05f, seat - 0.06f, 0.03f, 0.05f, 0.24f);
@@ -162,7 +176,8 @@ FurnitureItem filingCabinet(SimRng& rng) {
   const float h = 0.33f * static_cast<float>(n) + uni(rng, 0.0, 0.05);
   slab(it.parts, 0, -0.01f, 0, w, d - 0.02f, h);
   const bool labels = rng.chance(0.5);
-  drawerFronts(it.parts, -0.5f * w, 0.5f * w, 0.01f, h - 0.01f, 0.5f * d - 0.01f, n, 0.7f, labels, rng);
+  drawerFronts(it.parts, -0.5f * w, 0.5f * w, 0.01f, h - 0.01f, 0.5f * d - 0.01f, n, 0.7f, labels,
+               rng);
   if (h < 1.2f) {
     const V2 room = (V2(0.5f * w, 0.5f * d) - V2::Constant(0.23f)).cwiseMax(0.0f);
     addClutter(it.parts, -room, room, h, rng.index(4), rng);
@@ -201,7 +216,8 @@ FurnitureItem binderShelf(float roomHeight, SimRng& rng) {
       for (int k = 0, m = 1 + rng.index(3); k < m && x + reach < 0.5f * w - 0.03f; ++k) {
         const float bw = uni(rng, 0.04, 0.08);
         // Tipped about y towards the row: the binder's top rests against the last one standing.
-        const Eigen::Isometry3f T(Eigen::Translation3f(x + 0.5f * bw + 0.5f * bh * std::sin(lean), 0.0f, z + 0.5f * bh * std::cos(lean)) *
+        const Eigen::Isometry3f T(Eigen::Translation3f(x + 0.5f * bw + 0.5f * bh * std::sin(lean),
+                                                       0.0f, z + 0.5f * bh * std::cos(lean)) *
                                   Eigen::AngleAxisf(-lean, V3::UnitY()));
         it.parts.push_back(placed(makeBox(V3::Zero(), V3(bw, bd, bh)), T));
         x += bw / std::cos(lean) + 0.01f;
@@ -226,7 +242,9 @@ FurnitureItem softBed(SimRng& rng) {
   slab(it.parts, 0, 0.02f, frame, w - 0.04f, l - 0.06f, mattress);
   const float hb = uni(rng, 0.9, 1.25);
   slab(it.parts, 0, -0.5f * l + 0.03f, 0, w + 0.04f, 0.06f, hb);  // headboard
-  if (rng.chance(0.5)) it.parts.push_back(makeEllipsoid(V3(0, -0.5f * l + 0.07f, top + 0.5f * (hb - top)), V3(0.5f * w, 0.05f, 0.3f * (hb - top))));
+  if (rng.chance(0.5))
+    it.parts.push_back(makeEllipsoid(V3(0, -0.5f * l + 0.07f, top + 0.5f * (hb - top)),
+                                     V3(0.5f * w, 0.05f, 0.3f * (hb - top))));
   // A rumpled duvet: a sheet over the mattress and overlapping flattened lumps on it.
   const float y0 = -0.5f * l + uni(rng, 0.4, 0.6);
   slab(it.parts, 0, 0.5f * (y0 + 0.5f * l), top - 0.1f, w + 0.05f, 0.5f * l - y0 + 0.02f, 0.12f);
@@ -245,14 +263,18 @@ FurnitureItem softBed(SimRng& rng) {
   // Pillows against the headboard, leaning back.
   const int pillows = twin ? 1 + rng.index(2) : 2 + rng.index(3);
   for (int k = 0; k < pillows; ++k) {
-    const float x = (static_cast<float>(k % 2) - 0.5f) * (twin ? 0.1f : 0.5f) * w + uni(rng, -0.05, 0.05);
-    const float hx = std::min(uni(rng, 0.25, 0.35), 0.45f * w), hy = uni(rng, 0.06, 0.1), hz = uni(rng, 0.15, 0.22);
+    const float x =
+        (static_cast<float>(k % 2) - 0.5f) * (twin ? 0.1f : 0.5f) * w + uni(rng, -0.05, 0.05);
+    const float hx = std::min(uni(rng, 0.25, 0.35), 0.45f * w), hy = uni(rng, 0.06, 0.1),
+                hz = uni(rng, 0.15, 0.22);
     const float y = -0.5f * l + 0.09f + hy + 0.06f * static_cast<float>(k / 2);
     const float yaw = uni(rng, -0.15, 0.15);
-    it.parts.push_back(tiltedEllipsoid(V3(x, y, top + hz * 0.8f), V3(hx, hy, hz), yaw, uni(rng, 0.2, 0.7)));
+    it.parts.push_back(
+        tiltedEllipsoid(V3(x, y, top + hz * 0.8f), V3(hx, hy, hz), yaw, uni(rng, 0.2, 0.7)));
   }
   if (rng.chance(0.4)) {  // a folded throw across the foot
-    it.parts.push_back(makeEllipsoid(V3(0, 0.5f * l - 0.3f, top + 0.06f), V3(0.5f * w + 0.02f, 0.2f, 0.05f)));
+    it.parts.push_back(
+        makeEllipsoid(V3(0, 0.5f * l - 0.3f, top + 0.06f), V3(0.5f * w + 0.02f, 0.2f, 0.05f)));
   }
   it.halfSize = V2(0.5f * w + 0.03f, 0.5f * l);
   it.height = std::max(1.0f, hb);
@@ -265,14 +287,18 @@ FurnitureItem nightstand(SimRng& rng) {
   const float w = uni(rng, 0.4, 0.55), d = uni(rng, 0.35, 0.45), h = uni(rng, 0.45, 0.62);
   slab(it.parts, 0, -0.01f, 0, w, d - 0.02f, h);
   const int n = 1 + rng.index(2);
-  drawerFronts(it.parts, -0.5f * w, 0.5f * w, 0.05f, h - 0.02f, 0.5f * d - 0.01f, n, 0.6f, false, rng);
+  drawerFronts(it.parts, -0.5f * w, 0.5f * w, 0.05f, h - 0.02f, 0.5f * d - 0.01f, n, 0.6f, false,
+               rng);
   if (rng.chance(0.75)) {  // a bedside lamp: foot, stem, shade
     const float x = uni(rng, -0.1, 0.1) * w, y = -0.1f * d;
     const float stem = uni(rng, 0.2, 0.35), shade = uni(rng, 0.1, 0.16);
     it.parts.push_back(makeCylinder(V3(x, y, h), uni(rng, 0.05, 0.08), 0.03f));
     it.parts.push_back(makeCylinder(V3(x, y, h + 0.03f), 0.012f, stem));
-    if (rng.chance(0.6)) it.parts.push_back(makeCylinder(V3(x, y, h + stem), shade, uni(rng, 0.15, 0.24)));
-    else it.parts.push_back(makeEllipsoid(V3(x, y, h + stem + 0.08f), V3(shade, shade, uni(rng, 0.08, 0.14))));
+    if (rng.chance(0.6))
+      it.parts.push_back(makeCylinder(V3(x, y, h + stem), shade, uni(rng, 0.15, 0.24)));
+    else
+      it.parts.push_back(
+          makeEllipsoid(V3(x, y, h + stem + 0.08f), V3(shade, shade, uni(rng, 0.08, 0.14))));
   }
   const V2 free = (V2(0.5f * w, 0.5f * d) - V2::Constant(0.23f)).cwiseMax(0.0f);
   addClutter(it.parts, -free, free, h, rng.index(3), rng);
@@ -291,14 +317,16 @@ FurnitureItem softSofa(SimRng& rng, bool armchairOnly) {
   const float legs = uni(rng, 0.04, 0.12);
   for (const float sx : {-1.0f, 1.0f}) {
     for (const float sy : {-1.0f, 1.0f}) {
-      it.parts.push_back(makeCylinder(V3(sx * (0.5f * w - 0.06f), sy * (0.5f * d - 0.06f), 0.0f), 0.025f, legs));
+      it.parts.push_back(
+          makeCylinder(V3(sx * (0.5f * w - 0.06f), sy * (0.5f * d - 0.06f), 0.0f), 0.025f, legs));
     }
   }
   slab(it.parts, 0, 0, legs, w, d, base - legs);
   const float armTop = uni(rng, 0.55, 0.68);
   for (const float sx : {-1.0f, 1.0f}) {  // arms with a rolled top
     slab(it.parts, sx * (0.5f * w - 0.5f * arm), 0, legs, arm, d, armTop - legs - 0.06f);
-    it.parts.push_back(makeEllipsoid(V3(sx * (0.5f * w - 0.5f * arm), 0.0f, armTop - 0.06f), V3(0.5f * arm + 0.01f, 0.5f * d, 0.07f)));
+    it.parts.push_back(makeEllipsoid(V3(sx * (0.5f * w - 0.5f * arm), 0.0f, armTop - 0.06f),
+                                     V3(0.5f * arm + 0.01f, 0.5f * d, 0.07f)));
   }
   const float backH = uni(rng, 0.4, 0.5);
   slab(it.parts, 0, -0.5f * d + 0.08f, base, w - 2 * arm, 0.16f, backH * 0.8f);  // back frame
@@ -308,16 +336,19 @@ FurnitureItem softSofa(SimRng& rng, bool armchairOnly) {
   for (int i = 0; i < seats; ++i) {
     const float x = -0.5f * w + arm + cw * (static_cast<float>(i) + 0.5f);
     const float sh = uni(rng, 0.07, 0.11);
-    it.parts.push_back(makeEllipsoid(V3(x, 0.08f, base + 0.5f * sh), V3(0.5f * cw, 0.5f * (d - 0.22f), sh)));
+    it.parts.push_back(
+        makeEllipsoid(V3(x, 0.08f, base + 0.5f * sh), V3(0.5f * cw, 0.5f * (d - 0.22f), sh)));
     const float bt = uni(rng, 0.09, 0.14);
-    it.parts.push_back(tiltedEllipsoid(V3(x, -0.5f * d + 0.16f + bt, base + 0.1f + 0.5f * backH), V3(0.48f * cw, bt, 0.5f * backH),
-                                       0.0f, recline));
+    it.parts.push_back(tiltedEllipsoid(V3(x, -0.5f * d + 0.16f + bt, base + 0.1f + 0.5f * backH),
+                                       V3(0.48f * cw, bt, 0.5f * backH), 0.0f, recline));
   }
-  for (int k = 0, n = rng.index(armchairOnly ? 2 : 4); k < n; ++k) {  // throw pillows in the corners
+  for (int k = 0, n = rng.index(armchairOnly ? 2 : 4); k < n;
+       ++k) {  // throw pillows in the corners
     const float sx = k % 2 == 0 ? -1.0f : 1.0f;
     const float x = sx * (0.5f * w - arm - 0.17f) * (k < 2 ? 1.0f : 0.4f);
     const float yaw = -sx * uni(rng, 0.2, 0.6);
-    it.parts.push_back(tiltedEllipsoid(V3(x, -0.5f * d + 0.33f, base + 0.24f), V3(0.18f, 0.06f, 0.18f), yaw, uni(rng, 0.3, 0.6)));
+    it.parts.push_back(tiltedEllipsoid(V3(x, -0.5f * d + 0.33f, base + 0.24f),
+                                       V3(0.18f, 0.06f, 0.18f), yaw, uni(rng, 0.3, 0.6)));
   }
   it.halfSize = V2(0.5f * w, 0.5f * d);
   it.height = base + 0.1f + backH;

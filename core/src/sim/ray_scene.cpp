@@ -74,8 +74,8 @@ bool hitCylinder(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float r, fl
   return found;
 }
 
-bool hitSphere(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float r, float tMin,
-               float tMax, float& t, Eigen::Vector3f& n) {
+bool hitSphere(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float r, float tMin, float tMax,
+               float& t, Eigen::Vector3f& n) {
   const float b = o.dot(d);
   const float c = o.squaredNorm() - r * r;
   const float disc = b * b - c;
@@ -89,8 +89,8 @@ bool hitSphere(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float r, floa
 
 /// Ray (local frame) against the ellipsoid with semi-axes @p h: the unit sphere in coordinates
 /// scaled by 1 / h, where t keeps its meaning because the direction is scaled, not renormalised.
-bool hitEllipsoid(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Eigen::Vector3f& h, float tMin,
-                  float tMax, float& t, Eigen::Vector3f& n) {
+bool hitEllipsoid(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Eigen::Vector3f& h,
+                  float tMin, float tMax, float& t, Eigen::Vector3f& n) {
   const Eigen::Vector3f os = o.cwiseQuotient(h);
   const Eigen::Vector3f ds = d.cwiseQuotient(h);
   const float a = ds.squaredNorm();
@@ -106,8 +106,8 @@ bool hitEllipsoid(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Eige
 }
 
 /// Slab test of a ray against an AABB; true when it overlaps (tMin, tMax).
-inline bool hitAabb(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
-                    const Eigen::Vector3f& o, const Eigen::Vector3f& inv, float tMin, float tMax) {
+inline bool hitAabb(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Eigen::Vector3f& o,
+                    const Eigen::Vector3f& inv, float tMin, float tMax) {
   for (int i = 0; i < 3; ++i) {
     float t1 = (lo[i] - o[i]) * inv[i];
     float t2 = (hi[i] - o[i]) * inv[i];
@@ -141,7 +141,8 @@ Primitive makeCylinder(const Eigen::Vector3f& base, float radius, float height) 
 Primitive makeSphere(const Eigen::Vector3f& center, float radius) {
   Primitive p;
   p.shape = Shape::Sphere;
-  p.T_world_local = Eigen::Translation3f(center) * Eigen::AngleAxisf(0.0f, Eigen::Vector3f::UnitZ());
+  p.T_world_local =
+      Eigen::Translation3f(center) * Eigen::AngleAxisf(0.0f, Eigen::Vector3f::UnitZ());
   p.halfExtents = Eigen::Vector3f::Constant(radius);
   return p;
 }
@@ -209,7 +210,8 @@ float halfArea(const Eigen::AlignedBox3f& b) {
 /// Binned surface-area-heuristic split of items [begin, end) of @p order: returns the axis and
 /// the centroid coordinate to split at, or axis -1 when a leaf is cheaper.
 std::pair<int, float> sahSplit(const std::vector<int>& order, int begin, int end,
-                               const std::vector<Eigen::AlignedBox3f>& boxes, const Eigen::AlignedBox3f& centers) {
+                               const std::vector<Eigen::AlignedBox3f>& boxes,
+                               const Eigen::AlignedBox3f& centers) {
   constexpr int kBins = 12;
   float bestCost = static_cast<float>(end - begin);  // leaf: one test per primitive
   std::pair<int, float> best{-1, 0.0f};
@@ -223,15 +225,26 @@ std::pair<int, float> sahSplit(const std::vector<int>& order, int begin, int end
     std::array<Eigen::AlignedBox3f, kBins> bin;
     std::array<int, kBins> count{};
     for (int i = begin; i < end; ++i) {
-      const int b = std::min(kBins - 1, static_cast<int>(kBins * (boxes[order[i]].center()[axis] - lo) / extent));
+      const int b = std::min(
+          kBins - 1, static_cast<int>(kBins * (boxes[order[i]].center()[axis] - lo) / extent));
       bin[b].extend(boxes[order[i]]);
       ++count[b];
     }
     for (int split = 1; split < kBins; ++split) {
       Eigen::AlignedBox3f left, right;
       int nl = 0, nr = 0;
-      for (int b = 0; b < split; ++b) { if (count[b]) { left.extend(bin[b]); nl += count[b]; } }
-      for (int b = split; b < kBins; ++b) { if (count[b]) { right.extend(bin[b]); nr += count[b]; } }
+      for (int b = 0; b < split; ++b) {
+        if (count[b]) {
+          left.extend(bin[b]);
+          nl += count[b];
+        }
+      }
+      for (int b = split; b < kBins; ++b) {
+        if (count[b]) {
+          right.extend(bin[b]);
+          nr += count[b];
+        }
+      }
       if (nl == 0 || nr == 0) continue;
       const float cost = 0.5f + (halfArea(left) * nl + halfArea(right) * nr) * invParent;
       if (cost < bestCost) {
@@ -259,17 +272,19 @@ int RayScene::build(int begin, int end, const std::vector<Eigen::AlignedBox3f>& 
   int mid = begin;
   if (axis >= 0) {
     mid = static_cast<int>(std::partition(order_.begin() + begin, order_.begin() + end,
-                                          [&](int i) { return boxes[i].center()[axis] < at; }) - order_.begin());
+                                          [&](int i) { return boxes[i].center()[axis] < at; }) -
+                           order_.begin());
   }
   if (axis < 0 || mid == begin || mid == end) {
     if (end - begin <= kLeafSize) return index;
     centers.sizes().maxCoeff(&axis);  // no useful SAH split: median split
     mid = (begin + end) / 2;
-    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int a, int b) {
-      const float ca = boxes[a].center()[axis];
-      const float cb = boxes[b].center()[axis];
-      return ca < cb || (ca == cb && a < b);
-    });
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                     [&](int a, int b) {
+                       const float ca = boxes[a].center()[axis];
+                       const float cb = boxes[b].center()[axis];
+                       return ca < cb || (ca == cb && a < b);
+                     });
   }
   build(begin, mid, boxes, depth + 1);  // the left child is always index + 1
   const int right = build(mid, end, boxes, depth + 1);
@@ -290,10 +305,18 @@ void RayScene::intersectLeaf(const Node& node, const Eigen::Vector3f& origin,
     Eigen::Vector3f n;
     bool hit = false;
     switch (s.shape) {
-      case Shape::Box: hit = hitBox(o, d, s.half, tMin, best.t, t, n); break;
-      case Shape::Cylinder: hit = hitCylinder(o, d, s.half.x(), s.half.z(), tMin, best.t, t, n); break;
-      case Shape::Sphere: hit = hitSphere(o, d, s.half.x(), tMin, best.t, t, n); break;
-      case Shape::Ellipsoid: hit = hitEllipsoid(o, d, s.half, tMin, best.t, t, n); break;
+      case Shape::Box:
+        hit = hitBox(o, d, s.half, tMin, best.t, t, n);
+        break;
+      case Shape::Cylinder:
+        hit = hitCylinder(o, d, s.half.x(), s.half.z(), tMin, best.t, t, n);
+        break;
+      case Shape::Sphere:
+        hit = hitSphere(o, d, s.half.x(), tMin, best.t, t, n);
+        break;
+      case Shape::Ellipsoid:
+        hit = hitEllipsoid(o, d, s.half, tMin, best.t, t, n);
+        break;
     }
     if (hit && t < best.t) {
       best.t = t;

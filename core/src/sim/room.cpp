@@ -74,7 +74,8 @@ bool addOpening(Room& room, WallOpening o, float width, SimRng& rng) {
   o.begin = uni(rng, 0.3, w.length - 0.3 - width);
   o.end = o.begin + width;
   for (const WallOpening& other : room.openings) {
-    if (other.wall == o.wall && o.begin < other.end + 0.3f && other.begin < o.end + 0.3f) return false;
+    if (other.wall == o.wall && o.begin < other.end + 0.3f && other.begin < o.end + 0.3f)
+      return false;
   }
   room.openings.push_back(o);
   return true;
@@ -84,11 +85,13 @@ void chooseOpenings(Room& room, const RoomConfig& cfg, SimRng& rng) {
   const int walls = static_cast<int>(room.outline.size());
   const int doors = rng.chance(0.9) ? (rng.chance(0.2) ? 2 : 1) : 0;
   for (int i = 0, tries = 0; i < doors && tries < 20; ++tries) {
-    WallOpening door{rng.index(walls), 0, 0, 0, std::min(uni(rng, 2.0, 2.15), room.height - 0.1f), true};
+    WallOpening door{
+        rng.index(walls), 0, 0, 0, std::min(uni(rng, 2.0, 2.15), room.height - 0.1f), true};
     if (addOpening(room, door, uni(rng, 0.8, 1.0), rng)) ++i;
   }
   for (int wall = 0; wall < walls; ++wall) {
-    const int windows = static_cast<int>(cfg.windowsPerWall * 2.0 * rng.uniform() + 0.5 * rng.uniform());
+    const int windows =
+        static_cast<int>(cfg.windowsPerWall * 2.0 * rng.uniform() + 0.5 * rng.uniform());
     for (int i = 0; i < windows; ++i) {
       const float sill = uni(rng, 0.7, 1.0);
       const float top = std::min(sill + uni(rng, 1.0, 1.5), room.height - 0.2f);
@@ -111,7 +114,8 @@ void addWalls(Room& room, float thickness) {
     float cursor = w.convexStart ? -thickness : 0.0f;
     for (const WallOpening& o : holes) {
       room.primitives.push_back(wallPiece(w, cursor, o.begin, 0.0f, room.height, thickness));
-      if (o.bottom > 0.0f) room.primitives.push_back(wallPiece(w, o.begin, o.end, 0.0f, o.bottom, thickness));
+      if (o.bottom > 0.0f)
+        room.primitives.push_back(wallPiece(w, o.begin, o.end, 0.0f, o.bottom, thickness));
       room.primitives.push_back(wallPiece(w, o.begin, o.end, o.top, room.height, thickness));
       cursor = o.end;
     }
@@ -130,18 +134,22 @@ void addDoorSurroundings(Room& room, const WallOpening& o, float thickness, SimR
   const float yaw = std::atan2(w.dir.y(), w.dir.x());
   const V2 base = w.start + w.dir * mid;
   const V2 floorC = base + w.out * (thickness + 0.5f * depth);
-  room.primitives.push_back(makeBox(V3(floorC.x(), floorC.y(), -0.05f), V3(width + 3.0f, depth + 0.2f, 0.1f), yaw));
+  room.primitives.push_back(
+      makeBox(V3(floorC.x(), floorC.y(), -0.05f), V3(width + 3.0f, depth + 0.2f, 0.1f), yaw));
   if (room.hasCeiling) {
-    room.primitives.push_back(makeBox(V3(floorC.x(), floorC.y(), room.height + 0.05f), V3(width + 3.0f, depth + 0.2f, 0.1f), yaw));
+    room.primitives.push_back(makeBox(V3(floorC.x(), floorC.y(), room.height + 0.05f),
+                                      V3(width + 3.0f, depth + 0.2f, 0.1f), yaw));
   }
   const V2 farC = base + w.out * (2.0f * thickness + depth);
-  room.primitives.push_back(makeBox(V3(farC.x(), farC.y(), 0.5f * room.height), V3(width + 3.0f, 0.1f, room.height), yaw));
+  room.primitives.push_back(makeBox(V3(farC.x(), farC.y(), 0.5f * room.height),
+                                    V3(width + 3.0f, 0.1f, room.height), yaw));
   // Door leaf hinged at the opening's start, swung into the room.
   const float angle = uni(rng, 1.0, 1.75);
   const V2 leafDir = w.dir * std::cos(angle) - w.out * std::sin(angle);
   const V2 leafC = w.start + w.dir * o.begin + leafDir * (0.5f * width - 0.02f);
   if (rng.chance(0.7)) {
-    room.primitives.push_back(makeBox(V3(leafC.x(), leafC.y(), 0.5f * o.top), V3(width - 0.04f, 0.04f, o.top - 0.01f),
+    room.primitives.push_back(makeBox(V3(leafC.x(), leafC.y(), 0.5f * o.top),
+                                      V3(width - 0.04f, 0.04f, o.top - 0.01f),
                                       std::atan2(leafDir.y(), leafDir.x())));
   }
   Footprint keepClear{base - w.out * 0.6f, V2(0.5f * width + 0.3f, 0.6f), yaw};
@@ -229,7 +237,8 @@ Room generateRoom(const RoomConfig& config, SimRng& rng) {
   const V2 size = hi - lo + V2::Constant(2.0f * config.wallThickness + 0.2f);
   room.primitives.push_back(makeBox(V3(c.x(), c.y(), -0.05f), V3(size.x(), size.y(), 0.1f)));
   if (room.hasCeiling) {
-    room.primitives.push_back(makeBox(V3(c.x(), c.y(), room.height + 0.05f), V3(size.x(), size.y(), 0.1f)));
+    room.primitives.push_back(
+        makeBox(V3(c.x(), c.y(), room.height + 0.05f), V3(size.x(), size.y(), 0.1f)));
   }
   for (const WallOpening& o : std::vector<WallOpening>(room.openings)) {
     if (o.door) addDoorSurroundings(room, o, config.wallThickness, rng);

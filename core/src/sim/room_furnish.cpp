@@ -19,7 +19,7 @@ float uni(SimRng& rng, double lo, double hi) { return static_cast<float>(rng.uni
 struct Wall {
   V2 start, dir, in;  // in = unit normal pointing into the room
   float length = 0.0f;
-  float yaw = 0.0f;   // yaw that turns an item's +y (front) to `in`
+  float yaw = 0.0f;  // yaw that turns an item's +y (front) to `in`
 };
 
 Wall wall(const Room& room, int i) {
@@ -38,7 +38,8 @@ Wall wall(const Room& room, int i) {
 bool fits(const Room& room, const Footprint& f, float margin, int ignore = -1) {
   if (!room.containsFootprint(f)) return false;
   for (std::size_t i = 0; i < room.obstacles.size(); ++i) {
-    if (static_cast<int>(i) != ignore && footprintsOverlap(f, room.obstacles[i], margin)) return false;
+    if (static_cast<int>(i) != ignore && footprintsOverlap(f, room.obstacles[i], margin))
+      return false;
   }
   return true;
 }
@@ -65,7 +66,8 @@ Eigen::AlignedBox2f floorBox(const Room& room) {
 void commit(Room& room, const FurnitureItem& item, const Footprint& f) {
   addStanding(room, item.parts, f);
   room.obstacles.push_back(f);
-  room.lookTargets.emplace_back(f.center.x(), f.center.y(), std::clamp(0.6f * item.height, 0.3f, 1.4f));
+  room.lookTargets.emplace_back(f.center.x(), f.center.y(),
+                                std::clamp(0.6f * item.height, 0.3f, 1.4f));
   ++room.numFurniture;
 }
 
@@ -101,13 +103,15 @@ bool placeAgainstWall(Room& room, const FurnitureItem& item, SimRng& rng, Footpr
   return false;
 }
 
-bool placeFreeStanding(Room& room, const FurnitureItem& item, SimRng& rng, float margin, Footprint& out) {
+bool placeFreeStanding(Room& room, const FurnitureItem& item, SimRng& rng, float margin,
+                       Footprint& out) {
   const Eigen::AlignedBox2f box = floorBox(room);
   const V2 lo = box.min(), hi = box.max();
   for (int attempt = 0; attempt < 20; ++attempt) {
     const V2 c(uni(rng, lo.x(), hi.x()), uni(rng, lo.y(), hi.y()));
-    const float yaw = rng.chance(0.7) ? static_cast<float>(rng.index(4)) * 1.5707963f + uni(rng, -0.08, 0.08)
-                                      : uni(rng, -3.14159, 3.14159);
+    const float yaw = rng.chance(0.7)
+                          ? static_cast<float>(rng.index(4)) * 1.5707963f + uni(rng, -0.08, 0.08)
+                          : uni(rng, -3.14159, 3.14159);
     const Footprint f{c, item.halfSize, yaw};
     if (!fits(room, f, margin)) continue;
     out = f;
@@ -124,11 +128,13 @@ void addChairs(Room& room, const Footprint& table, bool desk, SimRng& rng, bool 
   const V2 ax(std::cos(table.yaw), std::sin(table.yaw));
   const V2 ay(-ax.y(), ax.x());
   std::array<V2, 4> sides = {ay, -ay, ax, -ax};
-  std::array<float, 4> reach = {table.halfSize.y(), table.halfSize.y(), table.halfSize.x(), table.halfSize.x()};
+  std::array<float, 4> reach = {table.halfSize.y(), table.halfSize.y(), table.halfSize.x(),
+                                table.halfSize.x()};
   const double p = desk ? 0.9 : 0.6;
   for (int k = 0; k < (desk ? 1 : 4); ++k) {
     if (!rng.chance(p)) continue;
-    FurnitureItem chair = swivel ? swivelChair(rng) : makeFurniture(FurnitureKind::Chair, room.height, rng);
+    FurnitureItem chair =
+        swivel ? swivelChair(rng) : makeFurniture(FurnitureKind::Chair, room.height, rng);
     const V2 n = sides[static_cast<std::size_t>(k)];
     const V2 c = table.center + n * (reach[static_cast<std::size_t>(k)] + uni(rng, 0.05, 0.3)) +
                  V2(-n.y(), n.x()) * uni(rng, -0.15, 0.15);
@@ -157,7 +163,8 @@ struct WallSpot {
   Wall w;
   float width = 0.0f, s = 0.0f;
 };
-bool drawWallSpot(const Room& room, double lo, double hi, double margin, SimRng& rng, WallSpot& out) {
+bool drawWallSpot(const Room& room, double lo, double hi, double margin, SimRng& rng,
+                  WallSpot& out) {
   out.wall = rng.index(static_cast<int>(room.outline.size()));
   out.w = wall(room, out.wall);
   out.width = uni(rng, lo, hi);
@@ -185,16 +192,19 @@ void addFittings(Room& room, SimRng& rng) {
     const float s = 0.5f * (o.begin + o.end);
     const float rw = 0.8f * (o.end - o.begin);
     const V2 c = w.start + w.dir * s + w.in * 0.07f;
-    room.primitives.push_back(makeBox(V3(c.x(), c.y(), 0.12f + 0.5f * (o.bottom - 0.25f)), V3(rw, 0.08f, o.bottom - 0.25f), w.yaw));
+    room.primitives.push_back(makeBox(V3(c.x(), c.y(), 0.12f + 0.5f * (o.bottom - 0.25f)),
+                                      V3(rw, 0.08f, o.bottom - 0.25f), w.yaw));
     room.obstacles.push_back(Footprint{c, V2(0.5f * rw, 0.06f), w.yaw});
   }
   if (!room.hasCeiling || room.obstacles.empty()) return;
   const int lamps = 1 + rng.index(3);
   for (int k = 0; k < lamps; ++k) {
-    const Footprint& anchor = room.obstacles[static_cast<std::size_t>(rng.index(static_cast<int>(room.obstacles.size())))];
+    const Footprint& anchor = room.obstacles[static_cast<std::size_t>(
+        rng.index(static_cast<int>(room.obstacles.size())))];
     const float r = uni(rng, 0.12, 0.3);
     const float h = uni(rng, 0.05, 0.12);
-    room.primitives.push_back(makeCylinder(V3(anchor.center.x(), anchor.center.y(), room.height - h), r, h));
+    room.primitives.push_back(
+        makeCylinder(V3(anchor.center.x(), anchor.center.y(), room.height - h), r, h));
   }
 }
 
@@ -209,9 +219,12 @@ bool hasUsableTop(FurnitureKind kind, float height) {
     case FurnitureKind::Table:
     case FurnitureKind::Desk:
     case FurnitureKind::Cabinet:
-    case FurnitureKind::Sideboard: return true;
-    case FurnitureKind::Shelf: return height < 1.6f;
-    default: return false;
+    case FurnitureKind::Sideboard:
+      return true;
+    case FurnitureKind::Shelf:
+      return height < 1.6f;
+    default:
+      return false;
   }
 }
 
@@ -222,7 +235,8 @@ void addPile(std::vector<Primitive>& out, const V2& c, float z, float spread, Si
   for (int i = 0; i < n; ++i) {
     const float r = uni(rng, 0.25, 0.6) * spread;
     const V2 d(uni(rng, -spread, spread), uni(rng, -spread, spread));
-    out.push_back(makeSphere(V3(c.x() + 0.6f * d.x(), c.y() + 0.6f * d.y(), z + r * uni(rng, 0.6, 1.6)), r));
+    out.push_back(
+        makeSphere(V3(c.x() + 0.6f * d.x(), c.y() + 0.6f * d.y(), z + r * uni(rng, 0.6, 1.6)), r));
   }
 }
 
@@ -230,17 +244,20 @@ void addPile(std::vector<Primitive>& out, const V2& c, float z, float spread, Si
 void addExtraClutter(Room& room, const std::vector<Top>& tops, float density, SimRng& rng) {
   for (const Top& t : tops) {
     const V2 h = t.f.halfSize;
-    const int n = static_cast<int>(std::lround(density * 4.0f * h.x() * h.y() * uni(rng, 0.5, 1.5)));
+    const int n =
+        static_cast<int>(std::lround(density * 4.0f * h.x() * h.y() * uni(rng, 0.5, 1.5)));
     std::vector<Primitive> parts;
     addClutter(parts, -0.9f * h, 0.9f * h, t.z, n, rng);
-    if (rng.chance(0.3)) addPile(parts, V2(uni(rng, -0.5, 0.5) * h.x(), uni(rng, -0.5, 0.5) * h.y()), t.z, 0.1f, rng);
+    if (rng.chance(0.3))
+      addPile(parts, V2(uni(rng, -0.5, 0.5) * h.x(), uni(rng, -0.5, 0.5) * h.y()), t.z, 0.1f, rng);
     addStanding(room, parts, t.f);
   }
   const Eigen::AlignedBox2f box = floorBox(room);
   const V2 lo = box.min(), hi = box.max();
   // Floor: boxes and stacks, bins and buckets, piles; wherever no furniture stands.
   const float floorArea = (hi - lo).prod();
-  const int floorItems = static_cast<int>(std::lround(0.12f * density * floorArea * uni(rng, 0.5, 1.5)));
+  const int floorItems =
+      static_cast<int>(std::lround(0.12f * density * floorArea * uni(rng, 0.5, 1.5)));
   for (int k = 0; k < floorItems; ++k) {
     const float r = uni(rng, 0.08, 0.3);
     V2 c(uni(rng, lo.x(), hi.x()), uni(rng, lo.y(), hi.y()));
@@ -261,14 +278,16 @@ void addExtraClutter(Room& room, const std::vector<Top>& tops, float density, Si
         z += sz;
       }
     } else if (pick < 0.75) {
-      room.primitives.push_back(makeCylinder(V3(c.x(), c.y(), 0.0f), r * uni(rng, 0.5, 0.9), uni(rng, 0.15, 0.6)));
+      room.primitives.push_back(
+          makeCylinder(V3(c.x(), c.y(), 0.0f), r * uni(rng, 0.5, 0.9), uni(rng, 0.15, 0.6)));
     } else {
       addPile(room.primitives, c, 0.0f, r, rng);
     }
   }
   // Wall shelves and wall cabinets (kitchens, offices) with objects on them.
   const int walls = static_cast<int>(room.outline.size());
-  for (int k = 0, units = rng.index(1 + static_cast<int>(std::ceil(0.5f * density))); k < units; ++k) {
+  for (int k = 0, units = rng.index(1 + static_cast<int>(std::ceil(0.5f * density))); k < units;
+       ++k) {
     const int i = rng.index(walls);
     const Wall w = wall(room, i);
     const float width = uni(rng, 0.5, std::min(2.4f, 0.8f * w.length));
@@ -279,7 +298,8 @@ void addExtraClutter(Room& room, const std::vector<Top>& tops, float density, Si
     const bool cabinet = rng.chance(0.5);
     const float height = cabinet ? uni(rng, 0.5, 0.8) : 0.03f;
     const float bottom = cabinet ? uni(rng, 1.3, 1.7) : uni(rng, 0.8, 1.7);
-    const Footprint f{w.start + w.dir * s + w.in * (0.5f * depth + 0.01f), V2(0.5f * width, 0.5f * depth), w.yaw};
+    const Footprint f{w.start + w.dir * s + w.in * (0.5f * depth + 0.01f),
+                      V2(0.5f * width, 0.5f * depth), w.yaw};
     addStanding(room, {makeBox(V3(0, 0, bottom + 0.5f * height), V3(width, depth, height))}, f);
     if (rng.chance(0.3)) {  // something hanging below it: coats, towels, a bag
       const V2 c = f.center + w.dir * uni(rng, -0.4, 0.4) * width - w.in * (0.5f * depth - 0.12f);
@@ -307,7 +327,8 @@ void addKitchen(Room& room, SimRng& rng) {
     const float length = uni(rng, 1.2, std::min(4.5f, w.length - 0.1f));
     const float s = uni(rng, 0.05 + 0.5 * length, w.length - 0.05 - 0.5 * length);
     if (blockedByOpening(room, i, s - 0.5f * length, s + 0.5f * length, 0.95f)) continue;
-    const bool wallUnits = !blockedByOpening(room, i, s - 0.5f * length, s + 0.5f * length, 3.0f) && rng.chance(0.8);
+    const bool wallUnits =
+        !blockedByOpening(room, i, s - 0.5f * length, s + 0.5f * length, 3.0f) && rng.chance(0.8);
     const FurnitureItem item = kitchenRun(length, room.height, wallUnits, rng);
     const Footprint f = wallFootprint(w, s, item.halfSize);
     if (!fits(room, f, 0.05f)) continue;
@@ -329,8 +350,10 @@ void addWhiteboard(Room& room, SimRng& rng) {
     const Footprint f = wallFootprint(p.w, p.s, V2(0.5f * bw, 0.04f));
     std::vector<Primitive> parts;
     parts.push_back(makeBox(V3(0, -0.03f, bottom + 0.5f * bh), V3(bw, 0.015f, bh)));
-    for (const float z : {bottom, bottom + bh}) parts.push_back(makeBox(V3(0, -0.025f, z), V3(bw + 0.03f, 0.03f, 0.03f)));
-    for (const float x : {-0.5f * bw, 0.5f * bw}) parts.push_back(makeBox(V3(x, -0.025f, bottom + 0.5f * bh), V3(0.03f, 0.03f, bh)));
+    for (const float z : {bottom, bottom + bh})
+      parts.push_back(makeBox(V3(0, -0.025f, z), V3(bw + 0.03f, 0.03f, 0.03f)));
+    for (const float x : {-0.5f * bw, 0.5f * bw})
+      parts.push_back(makeBox(V3(x, -0.025f, bottom + 0.5f * bh), V3(0.03f, 0.03f, bh)));
     parts.push_back(makeBox(V3(0, 0.0f, bottom - 0.02f), V3(0.6f * bw, 0.07f, 0.02f)));  // pen tray
     addStanding(room, parts, f);
     room.lookTargets.emplace_back(f.center.x(), f.center.y(), bottom + 0.5f * bh);
@@ -348,10 +371,11 @@ void addOffice(Room& room, SimRng& rng) {
     bool ok = false;
     if (rng.chance(0.55)) {
       ok = placeAgainstWall(room, desk, rng, f);
-    } else {  // free-standing, with a screen along its back edge
-      const float zb = 0.45f;                                        // [m] screen bottom
-      const float zt = desk.height - 0.45f + uni(rng, 0.3, 0.5);     // desk top + 30-50 cm
-      desk.parts.push_back(makeBox(V3(0, 0.02f - desk.halfSize.y(), 0.5f * (zb + zt)), V3(2.0f * desk.halfSize.x(), 0.04f, zt - zb)));
+    } else {                   // free-standing, with a screen along its back edge
+      const float zb = 0.45f;  // [m] screen bottom
+      const float zt = desk.height - 0.45f + uni(rng, 0.3, 0.5);  // desk top + 30-50 cm
+      desk.parts.push_back(makeBox(V3(0, 0.02f - desk.halfSize.y(), 0.5f * (zb + zt)),
+                                   V3(2.0f * desk.halfSize.x(), 0.04f, zt - zb)));
       ok = placeFreeStanding(room, desk, rng, 0.6f, f);
     }
     if (!ok) {
@@ -364,7 +388,8 @@ void addOffice(Room& room, SimRng& rng) {
   }
   for (int k = 0, n = 1 + rng.index(4); k < n; ++k) {
     Footprint f;
-    const FurnitureItem item = rng.chance(0.55) ? filingCabinet(rng) : binderShelf(room.height, rng);
+    const FurnitureItem item =
+        rng.chance(0.55) ? filingCabinet(rng) : binderShelf(room.height, rng);
     (void)placeAgainstWall(room, item, rng, f);
   }
   if (rng.chance(0.6)) addWhiteboard(room, rng);
@@ -397,9 +422,11 @@ void addCurtains(Room& room, const WallOpening& o, SimRng& rng) {
       room.primitives.push_back(makeCylinder(V3(c.x(), c.y(), bottom), r, top - bottom));
     }
     const V2 m = w.start + w.dir * (0.5f * (s0 + s1)) + w.in * off;
-    room.primitives.push_back(makeBox(V3(m.x(), m.y(), top + 0.02f), V3(s1 - s0 + 0.1f, 0.025f, 0.025f), w.yaw));  // rod
-    room.obstacles.push_back(Footprint{w.start + w.dir * (0.5f * (s0 + s1)) + w.in * (0.5f * (off + 2.0f * r)),
-                                       V2(0.5f * (s1 - s0) + r, 0.5f * (off + 2.0f * r)), w.yaw});
+    room.primitives.push_back(
+        makeBox(V3(m.x(), m.y(), top + 0.02f), V3(s1 - s0 + 0.1f, 0.025f, 0.025f), w.yaw));  // rod
+    room.obstacles.push_back(
+        Footprint{w.start + w.dir * (0.5f * (s0 + s1)) + w.in * (0.5f * (off + 2.0f * r)),
+                  V2(0.5f * (s1 - s0) + r, 0.5f * (off + 2.0f * r)), w.yaw});
   }
 }
 
@@ -448,19 +475,22 @@ void addSoftFurnishings(Room& room, SimRng& rng) {
     const Footprint g{c, V2(rx, ry), w.yaw};
     if (!fits(room, g, 0.02f)) continue;
     if (rng.chance(0.5)) {
-      room.primitives.push_back(makeEllipsoid(V3(c.x(), c.y(), rz), V3(rx, ry, rz), w.yaw + uni(rng, -0.5, 0.5)));
+      room.primitives.push_back(
+          makeEllipsoid(V3(c.x(), c.y(), rz), V3(rx, ry, rz), w.yaw + uni(rng, -0.5, 0.5)));
     } else {  // a heap: flattened lumps
       for (int j = 0, m = 3 + rng.index(4); j < m; ++j) {
-        const float dx = uni(rng, -0.6, 0.6) * rx, dy = uni(rng, -0.6, 0.6) * ry, hz = uni(rng, 0.03, 0.08);
-        room.primitives.push_back(makeEllipsoid(V3(c.x() + dx, c.y() + dy, hz), V3(0.6f * rx, 0.6f * ry, hz), uni(rng, -3.1, 3.1)));
+        const float dx = uni(rng, -0.6, 0.6) * rx, dy = uni(rng, -0.6, 0.6) * ry,
+                    hz = uni(rng, 0.03, 0.08);
+        room.primitives.push_back(makeEllipsoid(V3(c.x() + dx, c.y() + dy, hz),
+                                                V3(0.6f * rx, 0.6f * ry, hz), uni(rng, -3.1, 3.1)));
       }
     }
     room.obstacles.push_back(g);
   }
 }
 
-/// A random stream of its own for an optional part of the room, seeded from a copy of @p rng: @p rng
-/// (and the furniture and camera path drawn from it) is the same with or without that part.
+/// A random stream of its own for an optional part of the room, seeded from a copy of @p rng: @p
+/// rng (and the furniture and camera path drawn from it) is the same with or without that part.
 SimRng sideStream(const SimRng& rng, std::uint64_t salt) {
   SimRng peek = rng;
   return SimRng(mixSeed(peek.next(), salt));
@@ -477,9 +507,12 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
   }
   // Per-room weights (Table, Desk, Chair, Shelf, Cabinet, Sideboard, Bed, Sofa, Column, Lamp,
   // Plant, Boxes, Bin): a random mix, so rooms differ in character.
-  std::array<float, 13> weights = {2.0f, 1.5f, 0.7f, 2.5f, 1.5f, 1.0f, 0.6f, 0.8f, 0.25f, 0.6f, 0.9f, 1.0f, 0.6f};
+  std::array<float, 13> weights = {2.0f, 1.5f,  0.7f, 2.5f, 1.5f, 1.0f, 0.6f,
+                                   0.8f, 0.25f, 0.6f, 0.9f, 1.0f, 0.6f};
   for (float& w : weights) w *= uni(rng, 0.2, 1.8);
-  const int target = std::min(config.maxItems, std::max(3, static_cast<int>(area * config.itemsPerSquareMetre * uni(rng, 0.6, 1.3))));
+  const int target = std::min(
+      config.maxItems,
+      std::max(3, static_cast<int>(area * config.itemsPerSquareMetre * uni(rng, 0.6, 1.3))));
   // Kitchen, office and soft furnishings each draw from their own stream, so rooms without them
   // are as before.
   if (config.kitchenProbability > 0.0) {
@@ -508,7 +541,8 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
     Footprint f;
     const bool wallItem = standsAgainstWall(kind);
     const float margin = kind == FurnitureKind::Table ? 0.7f : 0.15f;
-    const bool ok = wallItem ? placeAgainstWall(room, item, rng, f) : placeFreeStanding(room, item, rng, margin, f);
+    const bool ok = wallItem ? placeAgainstWall(room, item, rng, f)
+                             : placeFreeStanding(room, item, rng, margin, f);
     if (!ok) {
       ++misses;
       continue;
@@ -516,7 +550,8 @@ void furnishRoom(Room& room, const RoomConfig& config, SimRng& rng) {
     if (hasUsableTop(kind, item.height)) tops.push_back(Top{f, item.height});
     beds += kind == FurnitureKind::Bed;
     sofas += kind == FurnitureKind::Sofa;
-    if (kind == FurnitureKind::Table || kind == FurnitureKind::Desk) addChairs(room, f, kind == FurnitureKind::Desk, rng);
+    if (kind == FurnitureKind::Table || kind == FurnitureKind::Desk)
+      addChairs(room, f, kind == FurnitureKind::Desk, rng);
   }
   addFittings(room, rng);
   for (int i = 0; i < static_cast<int>(room.outline.size()); ++i) {

@@ -20,15 +20,18 @@ Eigen::Vector3d randomUnit(SimRng& rng) {
 }
 
 /// Camera pose T_scan_view (z forward) at a random viewpoint aimed near @p centroid.
-Eigen::Isometry3d randomView(const Eigen::Vector3d& centroid, const SelfSupervisedConfig& cfg, SimRng& rng) {
-  const Eigen::Vector3d eye = cfg.scanOrigin + randomUnit(rng) * cfg.viewpointRadius * std::cbrt(rng.uniform());
+Eigen::Isometry3d randomView(const Eigen::Vector3d& centroid, const SelfSupervisedConfig& cfg,
+                             SimRng& rng) {
+  const Eigen::Vector3d eye =
+      cfg.scanOrigin + randomUnit(rng) * cfg.viewpointRadius * std::cbrt(rng.uniform());
   Eigen::Vector3d f = centroid - eye;
   f = f.norm() > 1e-9 ? Eigen::Vector3d(f.normalized()) : Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d axis = f.cross(randomUnit(rng)).normalized();
   // Uniform direction within the cone: cos(angle) uniform in [cos(cone), 1].
   const double c = 1.0 - rng.uniform() * (1.0 - std::cos(cfg.viewConeDeg * kDeg));
   f = Eigen::AngleAxisd(std::acos(c), axis) * f;
-  const Eigen::Vector3d helper = std::abs(f.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d helper =
+      std::abs(f.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d x = helper.cross(f).normalized();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear().col(0) = x;
@@ -39,7 +42,8 @@ Eigen::Isometry3d randomView(const Eigen::Vector3d& centroid, const SelfSupervis
 }
 
 /// Indices of the points of @p scan a camera at T_scan_view sees (frustum + z-buffer).
-std::vector<std::size_t> visiblePoints(const std::vector<Eigen::Vector3f>& scan, const Eigen::Isometry3d& T_scan_view,
+std::vector<std::size_t> visiblePoints(const std::vector<Eigen::Vector3f>& scan,
+                                       const Eigen::Isometry3d& T_scan_view,
                                        const SelfSupervisedConfig& cfg) {
   const double tx = std::tan(0.5 * cfg.fovHorizontalDeg * kDeg);
   const double ty = std::tan(0.5 * cfg.fovVerticalDeg * kDeg);
@@ -95,38 +99,47 @@ PointCloud makeView(const std::vector<Eigen::Vector3f>& scan, const Eigen::Isome
 }
 
 void validate(const PointCloud& scan, int count, const SelfSupervisedConfig& cfg) {
-  if (scan.size() < 100) throw InvalidInput("makeSelfSupervisedPairs: the scan needs at least 100 points");
+  if (scan.size() < 100)
+    throw InvalidInput("makeSelfSupervisedPairs: the scan needs at least 100 points");
   if (count < 0) throw InvalidInput("makeSelfSupervisedPairs: negative pair count");
   if (!(cfg.voxelSize > 0.0f) || !(cfg.overlapRadius > 0.0f) || !(cfg.maxDepth > cfg.minDepth) ||
       !(cfg.fovHorizontalDeg > 0.0f && cfg.fovHorizontalDeg < 180.0f) ||
       !(cfg.fovVerticalDeg > 0.0f && cfg.fovVerticalDeg < 180.0f)) {
-    throw InvalidInput("makeSelfSupervisedPairs: bad settings (voxel size, radius, depth range or field of view)");
+    throw InvalidInput(
+        "makeSelfSupervisedPairs: bad settings (voxel size, radius, depth range or field of view)");
   }
 }
 
 }  // namespace
 
 std::vector<SelfSupervisedPair> makeSelfSupervisedPairs(const PointCloud& scan, int count,
-                                                        const SelfSupervisedConfig& cfg, std::uint64_t seed) {
+                                                        const SelfSupervisedConfig& cfg,
+                                                        std::uint64_t seed) {
   validate(scan, count, cfg);
   SimRng rng(seed);
   const Eigen::Vector3d center = centroid(scan.points);
   std::vector<SelfSupervisedPair> pairs;
-  for (int attempt = 0; static_cast<int>(pairs.size()) < count && attempt < count * cfg.maxAttempts; ++attempt) {
+  for (int attempt = 0; static_cast<int>(pairs.size()) < count && attempt < count * cfg.maxAttempts;
+       ++attempt) {
     const Eigen::Isometry3d T_scan_target = randomView(center, cfg, rng);
     const Eigen::Isometry3d T_scan_view = randomView(center, cfg, rng);
     SelfSupervisedPair pair;
     pair.target = makeView(scan.points, T_scan_target, cfg, rng);
     PointCloud source = makeView(scan.points, T_scan_view, cfg, rng);
-    if (static_cast<int>(pair.target.size()) < cfg.minPoints || static_cast<int>(source.size()) < cfg.minPoints) continue;
+    if (static_cast<int>(pair.target.size()) < cfg.minPoints ||
+        static_cast<int>(source.size()) < cfg.minPoints)
+      continue;
     // Extra motion M of the source: p_source = M * p_view.
     Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-    M.linear() = Eigen::AngleAxisd(rng.uniform() * cfg.maxRotationDeg * kDeg, randomUnit(rng)).toRotationMatrix();
+    M.linear() = Eigen::AngleAxisd(rng.uniform() * cfg.maxRotationDeg * kDeg, randomUnit(rng))
+                     .toRotationMatrix();
     M.translation() = randomUnit(rng) * cfg.maxTranslation * rng.uniform();
     pair.source = transformed(source, M);
     pair.T_target_source = T_scan_target.inverse() * T_scan_view * M.inverse();
-    pair.overlap = overlapRatio(pair.source.points, pair.target.points, pair.T_target_source, cfg.overlapRadius);
-    if (pair.overlap >= cfg.minOverlap && pair.overlap <= cfg.maxOverlap) pairs.push_back(std::move(pair));
+    pair.overlap = overlapRatio(pair.source.points, pair.target.points, pair.T_target_source,
+                                cfg.overlapRadius);
+    if (pair.overlap >= cfg.minOverlap && pair.overlap <= cfg.maxOverlap)
+      pairs.push_back(std::move(pair));
   }
   return pairs;
 }

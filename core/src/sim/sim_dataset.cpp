@@ -15,7 +15,8 @@ std::string sceneName(int index) {
   return name;
 }
 
-std::vector<io::PairEntry> writeSimSceneFiles(const std::filesystem::path& dir, int index, const SimScene& scene) {
+std::vector<io::PairEntry> writeSimSceneFiles(const std::filesystem::path& dir, int index,
+                                              const SimScene& scene) {
   const std::filesystem::path folder = dir / sceneName(index);
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
@@ -40,7 +41,8 @@ std::vector<io::PairEntry> writeSimSceneFiles(const std::filesystem::path& dir, 
   return entries;
 }
 
-void writeSimDataset(const std::filesystem::path& dir, const std::vector<SimScene>& scenes, int firstIndex) {
+void writeSimDataset(const std::filesystem::path& dir, const std::vector<SimScene>& scenes,
+                     int firstIndex) {
   std::vector<io::PairEntry> all;
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     const auto entries = writeSimSceneFiles(dir, firstIndex + static_cast<int>(i), scenes[i]);

@@ -28,7 +28,8 @@ public:
         const V2 p = cellCenter(i, j);
         bool ok = room.contains(p) && room.wallDistance(p) >= wallMargin;
         for (std::size_t k = 0; ok && k < room.obstacles.size(); ++k) {
-          ok = !footprintsOverlap(Footprint{p, V2::Zero(), 0.0f}, room.obstacles[k], obstacleMargin);
+          ok =
+              !footprintsOverlap(Footprint{p, V2::Zero(), 0.0f}, room.obstacles[k], obstacleMargin);
         }
         if (ok) {
           free_[static_cast<std::size_t>(j * nx_ + i)] = 1;
@@ -70,8 +71,8 @@ private:
   std::vector<int> cells_;
 };
 
-std::vector<V2> FreeSpace::route(const V2& from, float minDist, float maxDist, const std::vector<V2>& visited,
-                                 SimRng& rng) const {
+std::vector<V2> FreeSpace::route(const V2& from, float minDist, float maxDist,
+                                 const std::vector<V2>& visited, SimRng& rng) const {
   const int start = cellOf(from);
   std::vector<float> dist(free_.size(), -1.0f);
   std::vector<int> parent(free_.size(), -1);
@@ -85,8 +86,10 @@ std::vector<V2> FreeSpace::route(const V2& from, float minDist, float maxDist, c
         const int j = c / nx_ + dj;
         if ((di == 0 && dj == 0) || i < 0 || j < 0 || i >= nx_ || j >= ny_) continue;
         const int n = j * nx_ + i;
-        if (!free_[static_cast<std::size_t>(n)] || dist[static_cast<std::size_t>(n)] >= 0.0f) continue;
-        dist[static_cast<std::size_t>(n)] = dist[static_cast<std::size_t>(c)] + kCell * ((di != 0 && dj != 0) ? 1.414f : 1.0f);
+        if (!free_[static_cast<std::size_t>(n)] || dist[static_cast<std::size_t>(n)] >= 0.0f)
+          continue;
+        dist[static_cast<std::size_t>(n)] =
+            dist[static_cast<std::size_t>(c)] + kCell * ((di != 0 && dj != 0) ? 1.414f : 1.0f);
         parent[static_cast<std::size_t>(n)] = c;
         queue.push_back(n);
       }
@@ -115,7 +118,8 @@ std::vector<V2> FreeSpace::route(const V2& from, float minDist, float maxDist, c
   std::reverse(cells.begin(), cells.end());
   std::vector<V2> out;
   for (std::size_t k = 0; k < cells.size(); ++k) {
-    if (k % 3 == 2 || k + 1 == cells.size()) out.push_back(cellCenter(cells[k] % nx_, cells[k] / nx_));
+    if (k % 3 == 2 || k + 1 == cells.size())
+      out.push_back(cellCenter(cells[k] % nx_, cells[k] / nx_));
   }
   return out;
 }
@@ -127,12 +131,14 @@ struct Waypoint {
 
 /// Aims at a random look target at least minLookDistance away: the first of up to 12 random
 /// targets needing a turn below ~100 degrees, else the one needing the smallest turn.
-void chooseGaze(const Room& room, const TrajectoryConfig& cfg, double previousYaw, Waypoint& w, SimRng& rng) {
+void chooseGaze(const Room& room, const TrajectoryConfig& cfg, double previousYaw, Waypoint& w,
+                SimRng& rng) {
   double bestYaw = previousYaw + rng.uniform(-0.8, 0.8);
   double bestPitch = 0.0;
   double bestTurn = 1e9;
   for (int attempt = 0; attempt < 12 && !room.lookTargets.empty() && bestTurn > 1.75; ++attempt) {
-    const Eigen::Vector3f& t = room.lookTargets[static_cast<std::size_t>(rng.index(static_cast<int>(room.lookTargets.size())))];
+    const Eigen::Vector3f& t = room.lookTargets[static_cast<std::size_t>(
+        rng.index(static_cast<int>(room.lookTargets.size())))];
     const V2 d = t.head<2>() - w.position;
     if (d.norm() < cfg.minLookDistance) continue;
     double yaw = std::atan2(d.y(), d.x());
@@ -143,14 +149,16 @@ void chooseGaze(const Room& room, const TrajectoryConfig& cfg, double previousYa
     bestPitch = std::atan2(t.z() - w.height, d.norm());
   }
   w.yaw = bestYaw;
-  w.pitch = std::clamp(bestPitch + rng.uniform(-0.1, 0.1), cfg.minPitchDeg * kDeg, cfg.maxPitchDeg * kDeg);
+  w.pitch = std::clamp(bestPitch + rng.uniform(-0.1, 0.1), cfg.minPitchDeg * kDeg,
+                       cfg.maxPitchDeg * kDeg);
 }
 
 /// Legs between random reachable goals (1-4 m of walking), with the gaze turning from one
 /// aim to the next along each leg; sometimes a pause to look around.
 std::vector<Waypoint> walk(const Room& room, const FreeSpace& space, double length,
                            const TrajectoryConfig& cfg, SimRng& rng) {
-  const double baseHeight = rng.uniform(std::max(cfg.minHeight, 1.15f), std::min(cfg.maxHeight, 1.65f));
+  const double baseHeight =
+      rng.uniform(std::max(cfg.minHeight, 1.15f), std::min(cfg.maxHeight, 1.65f));
   std::vector<Waypoint> path;
   Waypoint w;
   w.position = space.randomFree(rng);
@@ -166,7 +174,8 @@ std::vector<Waypoint> walk(const Room& room, const FreeSpace& space, double leng
     visited.insert(visited.end(), route.begin(), route.end());
     Waypoint to = from;
     if (!route.empty()) to.position = route.back();
-    to.height = std::clamp(baseHeight + rng.uniform(-0.2, 0.2), double(cfg.minHeight), double(cfg.maxHeight));
+    to.height = std::clamp(baseHeight + rng.uniform(-0.2, 0.2), double(cfg.minHeight),
+                           double(cfg.maxHeight));
     chooseGaze(room, cfg, from.yaw, to, rng);
     if (route.empty()) {  // pause and turn: takes the time of a short walk
       path.push_back(to);
@@ -174,7 +183,8 @@ std::vector<Waypoint> walk(const Room& room, const FreeSpace& space, double leng
       continue;
     }
     double leg = 0.0;
-    for (std::size_t k = 0; k < route.size(); ++k) leg += (route[k] - (k ? route[k - 1] : from.position)).norm();
+    for (std::size_t k = 0; k < route.size(); ++k)
+      leg += (route[k] - (k ? route[k - 1] : from.position)).norm();
     double s = 0.0;
     for (std::size_t k = 0; k < route.size(); ++k) {
       s += (route[k] - (k ? route[k - 1] : from.position)).norm();
@@ -213,7 +223,9 @@ std::vector<double> smooth(const std::vector<double>& x, double sigma) {
 class Shake {
 public:
   Shake(double amplitude, SimRng& rng) {
-    for (auto& c : comps_) c = {amplitude / 2.0 * rng.uniform(0.5, 1.0), 2.0 * M_PI / rng.uniform(15.0, 90.0), rng.uniform(0.0, 2.0 * M_PI)};
+    for (auto& c : comps_)
+      c = {amplitude / 2.0 * rng.uniform(0.5, 1.0), 2.0 * M_PI / rng.uniform(15.0, 90.0),
+           rng.uniform(0.0, 2.0 * M_PI)};
   }
   [[nodiscard]] double at(double t) const {
     double v = 0.0;
@@ -227,8 +239,10 @@ private:
 
 }  // namespace
 
-Eigen::Isometry3d cameraPose(const Eigen::Vector3d& position, double yaw, double pitch, double roll) {
-  const Eigen::Vector3d f(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+Eigen::Isometry3d cameraPose(const Eigen::Vector3d& position, double yaw, double pitch,
+                             double roll) {
+  const Eigen::Vector3d f(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
+                          std::sin(pitch));
   const Eigen::Vector3d r0 = f.cross(Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d d0 = f.cross(r0);
   const Eigen::Vector3d r = std::cos(roll) * r0 + std::sin(roll) * d0;
@@ -276,16 +290,23 @@ Channels sampleChannels(const std::vector<Waypoint>& path, int numFrames) {
 }
 
 /// Smoothed channels plus handheld shake, as camera poses.
-std::vector<Eigen::Isometry3d> composePoses(const Channels& ch, const TrajectoryConfig& cfg, SimRng& rng) {
+std::vector<Eigen::Isometry3d> composePoses(const Channels& ch, const TrajectoryConfig& cfg,
+                                            SimRng& rng) {
   const double tr = cfg.jitterTranslation;
   const double rot = cfg.jitterDeg * kDeg;
-  const std::array<Shake, 7> shake = {Shake(tr, rng),  Shake(tr, rng),  Shake(tr, rng), Shake(rot, rng),
-                                      Shake(rot, rng), Shake(rot, rng), Shake(2.0 * cfg.maxRollDeg * kDeg, rng)};
+  const std::array<Shake, 7> shake = {Shake(tr, rng),
+                                      Shake(tr, rng),
+                                      Shake(tr, rng),
+                                      Shake(rot, rng),
+                                      Shake(rot, rng),
+                                      Shake(rot, rng),
+                                      Shake(2.0 * cfg.maxRollDeg * kDeg, rng)};
   std::vector<Eigen::Isometry3d> poses;
   poses.reserve(ch[0].size());
   for (std::size_t i = 0; i < ch[0].size(); ++i) {
     const double t = static_cast<double>(i);
-    const Eigen::Vector3d pos(ch[0][i] + shake[0].at(t), ch[1][i] + shake[1].at(t), ch[2][i] + shake[2].at(t));
+    const Eigen::Vector3d pos(ch[0][i] + shake[0].at(t), ch[1][i] + shake[1].at(t),
+                              ch[2][i] + shake[2].at(t));
     const double roll = shake[6].at(0.2 * t) + shake[5].at(t);
     poses.push_back(cameraPose(pos, ch[3][i] + shake[3].at(t), ch[4][i] + shake[4].at(t), roll));
   }
@@ -294,7 +315,8 @@ std::vector<Eigen::Isometry3d> composePoses(const Channels& ch, const Trajectory
 
 }  // namespace
 
-std::vector<Eigen::Isometry3d> generateTrajectory(const Room& room, int numFrames, const TrajectoryConfig& cfg, SimRng& rng) {
+std::vector<Eigen::Isometry3d> generateTrajectory(const Room& room, int numFrames,
+                                                  const TrajectoryConfig& cfg, SimRng& rng) {
   if (numFrames <= 0) return {};
   float wallMargin = cfg.wallMargin;
   float obstacleMargin = cfg.obstacleMargin;

@@ -109,8 +109,9 @@ void checkInputs(const TrainingSample& stored, const OverlapMasks& masks, bool w
   }
   const bool haveMasks = !masks.ref.empty() || !masks.src.empty();
   if (willCrop && !haveMasks) {
-    throw InvalidInput("augmentSample: this pair will be cropped (crop on, stored overlap above "
-                       "cropMinStoredOverlap) but no overlap masks were given");
+    throw InvalidInput(
+        "augmentSample: this pair will be cropped (crop on, stored overlap above "
+        "cropMinStoredOverlap) but no overlap masks were given");
   }
   if (haveMasks) {
     checkMaskSize(masks.ref.size(), stored.ref.size(), "ref");
@@ -201,8 +202,7 @@ Eigen::Vector3d randomUnitVector(std::mt19937_64& rng) {
   return {sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta};
 }
 
-std::vector<std::size_t> pointLimitIndices(std::size_t n, std::size_t limit,
-                                           std::mt19937_64& rng) {
+std::vector<std::size_t> pointLimitIndices(std::size_t n, std::size_t limit, std::mt19937_64& rng) {
   std::vector<std::size_t> perm(n);
   std::iota(perm.begin(), perm.end(), std::size_t{0});
   if (limit == 0 || n <= limit) return perm;
@@ -282,9 +282,9 @@ double overlapRatio(const TrainingSample& s, double radius) {
   return overlapUnchecked(s, radius);
 }
 
-std::optional<TrainingSample> augmentSample(const TrainingSample& stored,
-                                            const OverlapMasks& masks, double storedOverlap,
-                                            const AugmentConfig& config, std::mt19937_64& rng) {
+std::optional<TrainingSample> augmentSample(const TrainingSample& stored, const OverlapMasks& masks,
+                                            double storedOverlap, const AugmentConfig& config,
+                                            std::mt19937_64& rng) {
   const bool willCrop = config.crop && storedOverlap > config.cropMinStoredOverlap;
   checkInputs(stored, masks, willCrop, config);
 

@@ -3,10 +3,6 @@
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 
-#include "../dialogs/transform_dialog.hpp"
-#include "../file_loading.hpp"
-#include "../panels/hypothesis_panel.hpp"
-
 #include <QAction>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -16,6 +12,10 @@
 
 #include <exception>
 
+#include "../dialogs/transform_dialog.hpp"
+#include "../file_loading.hpp"
+#include "../panels/hypothesis_panel.hpp"
+
 namespace pare::ui::detail {
 
 AcceptHypothesisAction::AcceptHypothesisAction(QAction& action, MainWindow& window,
@@ -24,20 +24,17 @@ AcceptHypothesisAction::AcceptHypothesisAction(QAction& action, MainWindow& wind
   Session& session = window.session();
   action.setEnabled(false);
   connect(&action, &QAction::triggered, &panel, &HypothesisPanel::acceptSelected);
-  connect(&session, &Session::previewChanged, &action, [&action, &session] {
-    action.setEnabled(session.previewHypothesis() >= 0);
-  });
+  connect(&session, &Session::previewChanged, &action,
+          [&action, &session] { action.setEnabled(session.previewHypothesis() >= 0); });
 }
 
-ShowRunnerUpAction::ShowRunnerUpAction(QAction& action, MainWindow& window,
-                                       HypothesisPanel& panel)
+ShowRunnerUpAction::ShowRunnerUpAction(QAction& action, MainWindow& window, HypothesisPanel& panel)
     : QObject(&action) {
   Session& session = window.session();
   action.setEnabled(false);
   connect(&action, &QAction::triggered, &panel, &HypothesisPanel::showRunnerUp);
-  connect(&session, &Session::resultChanged, &action, [&action, &session] {
-    action.setEnabled(session.runnerUpHypothesis() >= 0);
-  });
+  connect(&session, &Session::resultChanged, &action,
+          [&action, &session] { action.setEnabled(session.runnerUpHypothesis() >= 0); });
 }
 
 ManualAlignmentAction::ManualAlignmentAction(QAction& action, MainWindow& window, Kind kind)

@@ -3,14 +3,14 @@
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 
-#include "../dialogs/log_entry_dialog.hpp"
-
 #include <QAction>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QStatusBar>
 
 #include <exception>
+
+#include "../dialogs/log_entry_dialog.hpp"
 
 namespace pare::ui::detail {
 
@@ -59,8 +59,8 @@ void ExportAction::onTriggered() {
     logEntry = dialog.config();
   }
   const QString folder = QFileInfo(window_.session().sourcePath()).absolutePath();
-  const QString path = QFileDialog::getSaveFileName(&window_, QStringLiteral("Export"), folder,
-                                                    filterOf(kind_));
+  const QString path =
+      QFileDialog::getSaveFileName(&window_, QStringLiteral("Export"), folder, filterOf(kind_));
   if (!path.isEmpty()) {
     exportTo(path, logEntry);
   }

@@ -3,8 +3,6 @@
 #include <pare/io/pairs_file.hpp>
 #include <pare/widgets/main_window.hpp>
 
-#include "../file_loading.hpp"
-
 #include <QAction>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -14,6 +12,8 @@
 #include <exception>
 #include <string>
 #include <vector>
+
+#include "../file_loading.hpp"
 
 namespace pare::ui::detail {
 
@@ -57,9 +57,8 @@ QString filterOf(OpenCloudAction::Role role) {
 OpenCloudAction::OpenCloudAction(QAction& action, MainWindow& window, Role role)
     : QObject(&action), window_(window), role_(role) {
   connect(&action, &QAction::triggered, this, &OpenCloudAction::onTriggered);
-  connect(&window, &MainWindow::busyChanged, &action, [&action](bool busy) {
-    action.setEnabled(!busy);
-  });
+  connect(&window, &MainWindow::busyChanged, &action,
+          [&action](bool busy) { action.setEnabled(!busy); });
 }
 
 void OpenCloudAction::onTriggered() {
@@ -89,8 +88,8 @@ OpenPairAction::OpenPairAction(QAction& action, MainWindow& window)
     : QObject(&action), window_(window) {
   connect(&action, &QAction::triggered, this, [this] {
     const QString path = QFileDialog::getOpenFileName(
-        &window_, QStringLiteral("Open a pair from a pairs file or a 3DMatch gt.log"),
-        lastFolder(), QStringLiteral("Pair lists (*.txt gt.log);;All files (*)"));
+        &window_, QStringLiteral("Open a pair from a pairs file or a 3DMatch gt.log"), lastFolder(),
+        QStringLiteral("Pair lists (*.txt gt.log);;All files (*)"));
     if (path.isEmpty()) {
       return;
     }
@@ -99,7 +98,8 @@ OpenPairAction::OpenPairAction(QAction& action, MainWindow& window)
     try {
       pairs = MainWindow::readPairList(path);
     } catch (const std::exception& error) {
-      window_.reportError(QStringLiteral("Cannot read the pair list"), QString::fromUtf8(error.what()));
+      window_.reportError(QStringLiteral("Cannot read the pair list"),
+                          QString::fromUtf8(error.what()));
       return;
     }
     // Distinct names: the chosen text is mapped back to its pair by its place in the list.
@@ -109,31 +109,30 @@ OpenPairAction::OpenPairAction(QAction& action, MainWindow& window)
       const io::PairEntry& p = pairs[i];
       QString item = QString::fromStdString(names[i]);
       if (!p.scene.empty()) item += QStringLiteral("  [%1]").arg(QString::fromStdString(p.scene));
-      for (const std::string& label : p.labels) item += QStringLiteral("  %1").arg(QString::fromStdString(label));
+      for (const std::string& label : p.labels)
+        item += QStringLiteral("  %1").arg(QString::fromStdString(label));
       if (p.overlap >= 0.0) item += QStringLiteral("  overlap %1").arg(p.overlap, 0, 'f', 2);
       if (!p.hasGroundTruth) item += QStringLiteral("  (no ground truth)");
       items << item;
     }
     bool ok = false;
-    const QString chosen = QInputDialog::getItem(&window_, QStringLiteral("Open pair"),
-                                                 QStringLiteral("%1 pairs in %2")
-                                                     .arg(pairs.size())
-                                                     .arg(QFileInfo(path).fileName()),
-                                                 items, 0, false, &ok);
+    const QString chosen = QInputDialog::getItem(
+        &window_, QStringLiteral("Open pair"),
+        QStringLiteral("%1 pairs in %2").arg(pairs.size()).arg(QFileInfo(path).fileName()), items,
+        0, false, &ok);
     if (ok) {
       window_.openPair(pairs[static_cast<std::size_t>(items.indexOf(chosen))]);
     }
   });
-  connect(&window, &MainWindow::busyChanged, &action, [&action](bool busy) {
-    action.setEnabled(!busy);
-  });
+  connect(&window, &MainWindow::busyChanged, &action,
+          [&action](bool busy) { action.setEnabled(!busy); });
 }
 
 SaveWorkspaceAction::SaveWorkspaceAction(QAction& action, MainWindow& window)
     : QObject(&action), window_(window) {
   connect(&action, &QAction::triggered, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(
-        &window_, QStringLiteral("Save workspace"), lastFolder(), kWorkspaceFilter);
+    const QString path = QFileDialog::getSaveFileName(&window_, QStringLiteral("Save workspace"),
+                                                      lastFolder(), kWorkspaceFilter);
     if (!path.isEmpty()) {
       lastFolder() = QFileInfo(path).absolutePath();
       window_.saveWorkspace(path);

@@ -12,9 +12,8 @@ RunRegistrationAction::RunRegistrationAction(QAction& action, MainWindow& window
                                              QString engineName)
     : QObject(&action), window_(window), engineName_(std::move(engineName)) {
   connect(&action, &QAction::triggered, this, [this] { window_.runRegistration(engineName_); });
-  connect(&window, &MainWindow::busyChanged, &action, [&action](bool busy) {
-    action.setEnabled(!busy);
-  });
+  connect(&window, &MainWindow::busyChanged, &action,
+          [&action](bool busy) { action.setEnabled(!busy); });
 }
 
 CancelRegistrationAction::CancelRegistrationAction(QAction& action, MainWindow& window)

@@ -3,9 +3,9 @@
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 
-#include "../dialogs/engine_settings_dialog.hpp"
-
 #include <QAction>
+
+#include "../dialogs/engine_settings_dialog.hpp"
 
 namespace pare::ui::detail {
 
@@ -18,13 +18,11 @@ ViewModeAction::ViewModeAction(QAction& action, Session& session, ViewMode mode)
     config.mode = mode;
     session.setViewConfig(config);
   });
-  connect(&session, &Session::viewConfigChanged, &action, [&action, &session, mode] {
-    action.setChecked(session.viewConfig().mode == mode);
-  });
+  connect(&session, &Session::viewConfigChanged, &action,
+          [&action, &session, mode] { action.setChecked(session.viewConfig().mode == mode); });
 }
 
-EngineSettingsAction::EngineSettingsAction(QAction& action, MainWindow& window)
-    : QObject(&action) {
+EngineSettingsAction::EngineSettingsAction(QAction& action, MainWindow& window) : QObject(&action) {
   connect(&action, &QAction::triggered, &window, [&window] {
     EngineSettingsDialog dialog(&window);
     dialog.setConfig(window.session().engineSettings());

@@ -4,6 +4,15 @@
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/recent_files.hpp>
 
+#include <QAction>
+#include <QActionGroup>
+#include <QCheckBox>
+#include <QDockWidget>
+#include <QFileInfo>
+#include <QKeySequence>
+#include <QMenu>
+#include <QMenuBar>
+
 #include "../panels/point_pairs_panel.hpp"
 #include "../panels/workbench_docks.hpp"
 #include "alignment_actions.hpp"
@@ -11,15 +20,6 @@
 #include "open_cloud_action.hpp"
 #include "run_registration_action.hpp"
 #include "view_actions.hpp"
-
-#include <QAction>
-#include <QActionGroup>
-#include <QCheckBox>
-#include <QFileInfo>
-#include <QDockWidget>
-#include <QKeySequence>
-#include <QMenu>
-#include <QMenuBar>
 
 namespace pare::ui::detail {
 
@@ -55,10 +55,10 @@ void buildExportMenu(QMenu& file, MainWindow& window) {
                      window, item.kind);
   }
   menu.addSeparator();
-  new CopyMatrixAction(*addAction(menu, QStringLiteral("&Copy matrix to clipboard"),
-                                  QStringLiteral("actionCopyMatrix"),
-                                  QKeySequence(QStringLiteral("Ctrl+Shift+C"))),
-                       window);
+  new CopyMatrixAction(
+      *addAction(menu, QStringLiteral("&Copy matrix to clipboard"),
+                 QStringLiteral("actionCopyMatrix"), QKeySequence(QStringLiteral("Ctrl+Shift+C"))),
+      window);
 }
 
 /// File > Open recent: one action per entry ("[source] name  folder"), then Clear.
@@ -67,9 +67,9 @@ void fillRecentMenu(QMenu& menu, MainWindow& window) {
   const std::vector<RecentFile> entries = RecentFiles::list();
   for (const RecentFile& entry : entries) {
     const QFileInfo info(entry.path);
-    QAction* action = menu.addAction(QStringLiteral("[%1] %2   %3")
-                                         .arg(QLatin1String(toString(entry.role)), info.fileName(),
-                                              info.absolutePath()));
+    QAction* action = menu.addAction(
+        QStringLiteral("[%1] %2   %3")
+            .arg(QLatin1String(toString(entry.role)), info.fileName(), info.absolutePath()));
     action->setData(entry.path);
     const FileRole role = entry.role;
     const QString path = entry.path;
@@ -91,63 +91,62 @@ void buildFileMenu(MainWindow& window) {
   new OpenCloudAction(*addAction(menu, QStringLiteral("Open &source..."),
                                  QStringLiteral("actionOpenSource"), QKeySequence::Open),
                       window, Role::Source);
-  new OpenCloudAction(*addAction(menu, QStringLiteral("Open &target..."),
-                                 QStringLiteral("actionOpenTarget"),
-                                 QKeySequence(QStringLiteral("Ctrl+Shift+O"))),
-                      window, Role::Target);
+  new OpenCloudAction(
+      *addAction(menu, QStringLiteral("Open &target..."), QStringLiteral("actionOpenTarget"),
+                 QKeySequence(QStringLiteral("Ctrl+Shift+O"))),
+      window, Role::Target);
   new OpenCloudAction(*addAction(menu, QStringLiteral("Open &ground truth..."),
                                  QStringLiteral("actionOpenGroundTruth")),
                       window, Role::GroundTruth);
-  new OpenPairAction(*addAction(menu, QStringLiteral("Open &pair from list..."),
-                                QStringLiteral("actionOpenPair")),
-                     window);
+  new OpenPairAction(
+      *addAction(menu, QStringLiteral("Open &pair from list..."), QStringLiteral("actionOpenPair")),
+      window);
   QMenu* recent = menu.addMenu(QStringLiteral("Open &recent"));
   recent->setObjectName(QStringLiteral("menuRecent"));
-  QObject::connect(recent, &QMenu::aboutToShow, recent, [recent, &window] {
-    fillRecentMenu(*recent, window);
-  });
+  QObject::connect(recent, &QMenu::aboutToShow, recent,
+                   [recent, &window] { fillRecentMenu(*recent, window); });
   fillRecentMenu(*recent, window);
   menu.addSeparator();
-  new OpenCloudAction(*addAction(menu, QStringLiteral("Open &workspace..."),
-                                 QStringLiteral("actionOpenWorkspace")),
-                      window, Role::Workspace);
+  new OpenCloudAction(
+      *addAction(menu, QStringLiteral("Open &workspace..."), QStringLiteral("actionOpenWorkspace")),
+      window, Role::Workspace);
   new SaveWorkspaceAction(*addAction(menu, QStringLiteral("Save w&orkspace..."),
                                      QStringLiteral("actionSaveWorkspace"), QKeySequence::Save),
                           window);
   menu.addSeparator();
   buildExportMenu(menu, window);
   menu.addSeparator();
-  QAction* quit = addAction(menu, QStringLiteral("&Quit"), QStringLiteral("actionQuit"),
-                            QKeySequence::Quit);
+  QAction* quit =
+      addAction(menu, QStringLiteral("&Quit"), QStringLiteral("actionQuit"), QKeySequence::Quit);
   QObject::connect(quit, &QAction::triggered, &window, &MainWindow::close);
 }
 
 void buildRegistrationMenu(MainWindow& window) {
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&Registration"));
-  new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &auto (PARE-Net + FPFH)"),
-                                       QStringLiteral("actionRunAuto"),
-                                       QKeySequence(QStringLiteral("Ctrl+R"))),
-                            window, QStringLiteral("auto"));
-  new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &PARE-Net"),
-                                       QStringLiteral("actionRunParenet"),
-                                       QKeySequence(QStringLiteral("Ctrl+Shift+R"))),
-                            window, QStringLiteral("parenet"));
-  new RunRegistrationAction(*addAction(menu, QStringLiteral("Run &FPFH + RANSAC"),
-                                       QStringLiteral("actionRunFpfh"),
-                                       QKeySequence(QStringLiteral("Ctrl+Shift+F"))),
-                            window, QStringLiteral("fpfh"));
-  new RunRegistrationAction(*addAction(menu, QStringLiteral("Refine with &ICP"),
-                                       QStringLiteral("actionRunIcp"),
-                                       QKeySequence(QStringLiteral("Ctrl+I"))),
-                            window, QStringLiteral("icp"));
+  new RunRegistrationAction(
+      *addAction(menu, QStringLiteral("Run &auto (PARE-Net + FPFH)"),
+                 QStringLiteral("actionRunAuto"), QKeySequence(QStringLiteral("Ctrl+R"))),
+      window, QStringLiteral("auto"));
+  new RunRegistrationAction(
+      *addAction(menu, QStringLiteral("Run &PARE-Net"), QStringLiteral("actionRunParenet"),
+                 QKeySequence(QStringLiteral("Ctrl+Shift+R"))),
+      window, QStringLiteral("parenet"));
+  new RunRegistrationAction(
+      *addAction(menu, QStringLiteral("Run &FPFH + RANSAC"), QStringLiteral("actionRunFpfh"),
+                 QKeySequence(QStringLiteral("Ctrl+Shift+F"))),
+      window, QStringLiteral("fpfh"));
+  new RunRegistrationAction(
+      *addAction(menu, QStringLiteral("Refine with &ICP"), QStringLiteral("actionRunIcp"),
+                 QKeySequence(QStringLiteral("Ctrl+I"))),
+      window, QStringLiteral("icp"));
   new EngineSettingsAction(*addAction(menu, QStringLiteral("Engine &settings..."),
                                       QStringLiteral("actionEngineSettings")),
                            window);
   menu.addSeparator();
-  new CancelRegistrationAction(*addAction(menu, QStringLiteral("&Cancel"),
-                                          QStringLiteral("actionCancel"),
-                                          QKeySequence(Qt::Key_Escape)),
-                               window);
+  new CancelRegistrationAction(
+      *addAction(menu, QStringLiteral("&Cancel"), QStringLiteral("actionCancel"),
+                 QKeySequence(Qt::Key_Escape)),
+      window);
 }
 
 void buildAlignmentMenu(MainWindow& window, const WorkbenchDocks& docks) {
@@ -161,8 +160,9 @@ void buildAlignmentMenu(MainWindow& window, const WorkbenchDocks& docks) {
                                     QStringLiteral("actionShowRunnerUp")),
                          window, *docks.hypotheses);
   menu.addSeparator();
-  QAction* pick = addAction(menu, QStringLiteral("&Pick point pairs"),
-                            QStringLiteral("actionPickPairs"), QKeySequence(QStringLiteral("Ctrl+K")));
+  QAction* pick =
+      addAction(menu, QStringLiteral("&Pick point pairs"), QStringLiteral("actionPickPairs"),
+                QKeySequence(QStringLiteral("Ctrl+K")));
   pick->setCheckable(true);
   PointPairsPanel* pairs = docks.pairs;
   QDockWidget* pairsDock = docks.pairsDock;
@@ -172,9 +172,9 @@ void buildAlignmentMenu(MainWindow& window, const WorkbenchDocks& docks) {
   });
   QObject::connect(pairs->findChild<QCheckBox*>(QStringLiteral("pickPairs")), &QCheckBox::toggled,
                    pick, &QAction::setChecked);
-  new ManualAlignmentAction(*addAction(menu, QStringLiteral("&Set transform..."),
-                                       QStringLiteral("actionSetTransform")),
-                            window, Kind::Edit);
+  new ManualAlignmentAction(
+      *addAction(menu, QStringLiteral("&Set transform..."), QStringLiteral("actionSetTransform")),
+      window, Kind::Edit);
   new ManualAlignmentAction(*addAction(menu, QStringLiteral("&Load transform file..."),
                                        QStringLiteral("actionLoadTransform")),
                             window, Kind::LoadFile);
@@ -188,22 +188,21 @@ void buildViewMenu(MainWindow& window, const WorkbenchDocks& docks) {
   auto* modes = new QActionGroup(&menu);
   QAction* overlay = addAction(menu, QStringLiteral("&Overlay"), QStringLiteral("actionOverlay"),
                                QKeySequence(QStringLiteral("Ctrl+1")));
-  QAction* sideBySide = addAction(menu, QStringLiteral("&Side by side"),
-                                  QStringLiteral("actionSideBySide"),
-                                  QKeySequence(QStringLiteral("Ctrl+2")));
+  QAction* sideBySide =
+      addAction(menu, QStringLiteral("&Side by side"), QStringLiteral("actionSideBySide"),
+                QKeySequence(QStringLiteral("Ctrl+2")));
   modes->addAction(overlay);
   modes->addAction(sideBySide);
   new ViewModeAction(*overlay, window.session(), ViewMode::Overlay);
   new ViewModeAction(*sideBySide, window.session(), ViewMode::SideBySide);
   menu.addSeparator();
-  QAction* reset = addAction(menu, QStringLiteral("&Reset view"),
-                             QStringLiteral("actionResetView"));
+  QAction* reset =
+      addAction(menu, QStringLiteral("&Reset view"), QStringLiteral("actionResetView"));
   CloudView* view = &window.cloudView();
   QObject::connect(reset, &QAction::triggered, view, &CloudView::resetView);
   menu.addSeparator();
-  for (QDockWidget* dock :
-       {docks.layersDock, docks.pairsDock, docks.hypothesesDock, docks.metricsDock,
-        docks.historyDock, docks.dataDock}) {
+  for (QDockWidget* dock : {docks.layersDock, docks.pairsDock, docks.hypothesesDock,
+                            docks.metricsDock, docks.historyDock, docks.dataDock}) {
     menu.addAction(dock->toggleViewAction());
   }
 }

@@ -30,14 +30,18 @@ QString tooltip(const OptionSpec& spec) {
   QString tip = QString::fromStdString(spec.help);
   if (spec.type != OptionType::Bool) {
     const std::string value = toString(spec.defaultValue);
-    tip += QStringLiteral("\nDefault: %1%2").arg(value.empty() ? QStringLiteral("none") : QString::fromStdString(value),
-                                                  spec.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(spec.unit));
+    tip += QStringLiteral("\nDefault: %1%2")
+               .arg(value.empty() ? QStringLiteral("none") : QString::fromStdString(value),
+                    spec.unit.empty() ? QString()
+                                      : QStringLiteral(" ") + QString::fromStdString(spec.unit));
   }
-  if (!spec.flag.empty()) tip += QStringLiteral("\npare: %1").arg(QString::fromStdString(spec.flag));
+  if (!spec.flag.empty())
+    tip += QStringLiteral("\npare: %1").arg(QString::fromStdString(spec.flag));
   return tip;
 }
 
-/// The default's magnitude sets the digits and the step: 0.05 m shows as 0.05000 and steps by 0.005.
+/// The default's magnitude sets the digits and the step: 0.05 m shows as 0.05000 and steps by
+/// 0.005.
 double magnitude(const OptionSpec& spec) {
   const double d = std::abs(optionDouble(spec.defaultValue));
   return d > 0.0 ? d : 1.0;
@@ -80,7 +84,8 @@ QWidget* EngineSettingsDialog::makeField(const EngineSpec& engine, const OptionS
       spin->setDecimals(decimalsFor(spec));
       spin->setRange(spec.minimum, spec.maximum);
       spin->setSingleStep(magnitude(spec) / 10.0);
-      if (!spec.unit.empty()) spin->setSuffix(QStringLiteral(" ") + QString::fromStdString(spec.unit));
+      if (!spec.unit.empty())
+        spin->setSuffix(QStringLiteral(" ") + QString::fromStdString(spec.unit));
       f.widget = row = spin;
       f.read = [spin] { return OptionValue{spin->value()}; };
       f.write = [spin](const OptionValue& v) { spin->setValue(optionDouble(v)); };
@@ -92,7 +97,9 @@ QWidget* EngineSettingsDialog::makeField(const EngineSpec& engine, const OptionS
       for (const std::string& c : spec.choices) combo->addItem(QString::fromStdString(c));
       f.widget = row = combo;
       f.read = [combo] { return OptionValue{combo->currentText().toStdString()}; };
-      f.write = [combo](const OptionValue& v) { combo->setCurrentText(QString::fromStdString(optionText(v))); };
+      f.write = [combo](const OptionValue& v) {
+        combo->setCurrentText(QString::fromStdString(optionText(v)));
+      };
       connect(combo, &QComboBox::currentTextChanged, this, &EngineSettingsDialog::validateFields);
       break;
     }
@@ -101,7 +108,9 @@ QWidget* EngineSettingsDialog::makeField(const EngineSpec& engine, const OptionS
       auto* edit = new QLineEdit(this);
       f.widget = edit;
       f.read = [edit] { return OptionValue{edit->text().trimmed().toStdString()}; };
-      f.write = [edit](const OptionValue& v) { edit->setText(QString::fromStdString(optionText(v))); };
+      f.write = [edit](const OptionValue& v) {
+        edit->setText(QString::fromStdString(optionText(v)));
+      };
       connect(edit, &QLineEdit::textChanged, this, &EngineSettingsDialog::validateFields);
       row = edit;
       if (spec.type == OptionType::File) {
@@ -113,8 +122,9 @@ QWidget* EngineSettingsDialog::makeField(const EngineSpec& engine, const OptionS
         layout->addWidget(edit);
         layout->addWidget(browse);
         connect(browse, &QPushButton::clicked, this, [this, edit] {
-          const QString file = QFileDialog::getOpenFileName(this, QStringLiteral("Choose a file"), edit->text(),
-                                                            QStringLiteral("PARE Workbench models (*.pt);;All files (*)"));
+          const QString file = QFileDialog::getOpenFileName(
+              this, QStringLiteral("Choose a file"), edit->text(),
+              QStringLiteral("PARE Workbench models (*.pt);;All files (*)"));
           if (!file.isEmpty()) edit->setText(file);
         });
         row = box;
@@ -129,14 +139,18 @@ QWidget* EngineSettingsDialog::makeField(const EngineSpec& engine, const OptionS
 }
 
 EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
-    : QDialog(parent), engine_(new QComboBox(this)), parenetModel_(new QLabel(this)), problems_(new QLabel(this)) {
+    : QDialog(parent),
+      engine_(new QComboBox(this)),
+      parenetModel_(new QLabel(this)),
+      problems_(new QLabel(this)) {
   setWindowTitle(QStringLiteral("Engine settings"));
   const Catalogue& catalogue = engineCatalogue();
   engine_->setObjectName(QStringLiteral("engine"));
   auto* tabs = new QTabWidget(this);
   for (const EngineSpec& engine : catalogue.engines()) {
     engine_->addItem(QString::fromStdString(engine.name));
-    engine_->setItemData(engine_->count() - 1, QString::fromStdString(engine.summary), Qt::ToolTipRole);
+    engine_->setItemData(engine_->count() - 1, QString::fromStdString(engine.summary),
+                         Qt::ToolTipRole);
     auto* page = new QWidget(tabs);
     auto* form = new QFormLayout(page);
     auto* summary = new QLabel(QString::fromStdString(engine.summary), page);
@@ -145,7 +159,9 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
     if (!engine.uses.empty()) {
       QStringList uses;
       for (const auto& u : engine.uses) uses << QString::fromStdString(catalogue.engine(u).title);
-      form->addRow(new QLabel(QStringLiteral("Also uses the settings of: %1").arg(uses.join(QStringLiteral(", "))), page));
+      form->addRow(new QLabel(
+          QStringLiteral("Also uses the settings of: %1").arg(uses.join(QStringLiteral(", "))),
+          page));
     }
     for (const OptionSpec& spec : engine.options) {
       QWidget* row = makeField(engine, spec);
@@ -232,17 +248,21 @@ void EngineSettingsDialog::validateFields() {
   const std::filesystem::path model = parenetModelFile(s);
   QString modelProblem;
   if (weights == "random") {
-    parenetModel_->setText(QStringLiteral("untrained weights of %1: for speed tests only").arg(QString::fromStdString(config)));
+    parenetModel_->setText(QStringLiteral("untrained weights of %1: for speed tests only")
+                               .arg(QString::fromStdString(config)));
   } else if (model.empty()) {
-    modelProblem = QStringLiteral("no bundled model for config %1; choose a model file").arg(QString::fromStdString(config));
+    modelProblem = QStringLiteral("no bundled model for config %1; choose a model file")
+                       .arg(QString::fromStdString(config));
   } else if (!QFileInfo(QString::fromStdString(model.string())).isFile()) {
-    modelProblem = QStringLiteral("model file %1 does not exist").arg(QString::fromStdString(model.string()));
+    modelProblem =
+        QStringLiteral("model file %1 does not exist").arg(QString::fromStdString(model.string()));
   } else {
     parenetModel_->setText(QStringLiteral("loads %1").arg(QString::fromStdString(model.string())));
   }
   if (!modelProblem.isEmpty()) {
     parenetModel_->setText(modelProblem);
-    if (s.engine == "parenet" || s.engine == "auto") problems << QStringLiteral("PARE-Net: %1").arg(modelProblem);
+    if (s.engine == "parenet" || s.engine == "auto")
+      problems << QStringLiteral("PARE-Net: %1").arg(modelProblem);
   }
   problems_->setText(problems.join(QLatin1Char('\n')));
   if (auto* buttons = findChild<QDialogButtonBox*>()) {

@@ -1,6 +1,5 @@
-#include <pare/widgets/model/alignment_metrics.hpp>
-
 #include <pare/eval/metrics.hpp>
+#include <pare/widgets/model/alignment_metrics.hpp>
 
 namespace pare::ui {
 

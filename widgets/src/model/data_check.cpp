@@ -1,6 +1,5 @@
-#include <pare/widgets/model/data_check.hpp>
-
 #include <pare/error.hpp>
+#include <pare/widgets/model/data_check.hpp>
 
 #include <unistd.h>
 
@@ -46,14 +45,16 @@ DataCheck checkData(const PointCloud* source, const PointCloud* target,
   const FpfhRansacConfig fpfh = fpfhConfig(settings);
   check.fpfhVoxel = fpfh.voxelSize;
   if (fpfh.adaptVoxel && source != nullptr && target != nullptr) {
-    check.fpfhVoxel = adaptedVoxelSize(*source, *target, fpfh.voxelSize, fpfh.adaptMinPoints, fpfh.adaptMaxPoints);
+    check.fpfhVoxel = adaptedVoxelSize(*source, *target, fpfh.voxelSize, fpfh.adaptMinPoints,
+                                       fpfh.adaptMaxPoints);
   }
   struct Slot {
     const char* role;
     const PointCloud* cloud;
     const CloudStats* stats;
   };
-  for (const auto& [role, cloud, stats] : {Slot{"source", source, known.source}, Slot{"target", target, known.target}}) {
+  for (const auto& [role, cloud, stats] :
+       {Slot{"source", source, known.source}, Slot{"target", target, known.target}}) {
     if (cloud == nullptr) {
       continue;
     }
@@ -77,8 +78,8 @@ DataCheck checkData(const PointCloud* source, const PointCloud* target,
     check.parenetPeakMemoryBytes = estimateParenetRun(config, *source, *target).peakMemoryBytes;
     if (check.parenetWouldExhaustMemory()) {
       check.warnings.push_back("PARE-Net would need about " +
-                               std::to_string(static_cast<long long>(
-                                   *check.parenetPeakMemoryBytes / (1024.0 * 1024.0 * 1024.0))) +
+                               std::to_string(static_cast<long long>(*check.parenetPeakMemoryBytes /
+                                                                     (1024.0 * 1024.0 * 1024.0))) +
                                " GiB, more than this machine has: crop or subsample the scans");
     }
   }

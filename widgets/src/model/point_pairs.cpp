@@ -1,6 +1,5 @@
-#include <pare/widgets/model/point_pairs.hpp>
-
 #include <pare/geometry/procrustes.hpp>
+#include <pare/widgets/model/point_pairs.hpp>
 
 #include <Eigen/SVD>
 

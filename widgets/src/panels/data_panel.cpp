@@ -22,11 +22,14 @@ QString metres(double v) {
 
 QString cloudText(const CloudCheck& c, const QString& config, double fpfhVoxel) {
   const auto& e = c.stats.extent;
-  return QStringLiteral("<b>%1</b>: %2 points, extent %3 \u00d7 %4 \u00d7 %5 m, spacing %6<br>"
-                        "&nbsp;&nbsp;PARE-Net (%7): %8 points at %9, \u2248%10 superpoints at %11"
-                        "<br>&nbsp;&nbsp;FPFH: %12 points at %13")
+  return QStringLiteral(
+             "<b>%1</b>: %2 points, extent %3 \u00d7 %4 \u00d7 %5 m, spacing %6<br>"
+             "&nbsp;&nbsp;PARE-Net (%7): %8 points at %9, \u2248%10 superpoints at %11"
+             "<br>&nbsp;&nbsp;FPFH: %12 points at %13")
       .arg(QString::fromStdString(c.role), count(c.stats.points))
-      .arg(e.x(), 0, 'f', 2).arg(e.y(), 0, 'f', 2).arg(e.z(), 0, 'f', 2)
+      .arg(e.x(), 0, 'f', 2)
+      .arg(e.y(), 0, 'f', 2)
+      .arg(e.z(), 0, 'f', 2)
       .arg(metres(c.stats.medianSpacing), config, count(c.parenet.inputPoints),
            metres(c.parenet.inputVoxel), count(c.parenet.superpoints),
            metres(c.parenet.superpointVoxel), count(c.fpfhPoints), metres(fpfhVoxel));
@@ -85,9 +88,9 @@ void DataPanel::refresh() {
   }
   summary_->setText(parts.isEmpty() ? QStringLiteral("No cloud loaded.")
                                     : parts.join(QStringLiteral("<br><br>")));
-  warnings_->setText(warnings.isEmpty() ? QString()
-                                        : QStringLiteral("\u26a0 ") +
-                                              warnings.join(QStringLiteral("\n\u26a0 ")));
+  warnings_->setText(warnings.isEmpty()
+                         ? QString()
+                         : QStringLiteral("\u26a0 ") + warnings.join(QStringLiteral("\n\u26a0 ")));
   Q_EMIT checked(warnings);
 }
 

@@ -90,8 +90,8 @@ void HypothesisPanel::selectHypothesis(int index) {
     return;
   }
   const QModelIndex row = proxy_->mapFromSource(model_->index(index, 0));
-  table_->selectionModel()->select(
-      row, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+  table_->selectionModel()->select(row,
+                                   QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
   table_->scrollTo(row);
 }
 
@@ -100,9 +100,7 @@ int HypothesisPanel::selectedHypothesis() const {
   return rows.isEmpty() ? -1 : rows.first().data(HypothesisTableModel::kHypothesisRole).toInt();
 }
 
-bool HypothesisPanel::acceptSelected() {
-  return session_.acceptHypothesis(selectedHypothesis());
-}
+bool HypothesisPanel::acceptSelected() { return session_.acceptHypothesis(selectedHypothesis()); }
 
 bool HypothesisPanel::showRunnerUp() {
   const int h = session_.runnerUpHypothesis();
@@ -139,14 +137,15 @@ void HypothesisPanel::onResultChanged() {
 
 void HypothesisPanel::refreshSummary() {
   const eval::Confidence confidence = session_.confidence();
-  confidence_->setText(QStringLiteral("Confidence: %1")
-                           .arg(QString::fromStdString(confidence.summary.empty()
-                                                           ? std::string("no result")
-                                                           : confidence.summary)));
+  confidence_->setText(
+      QStringLiteral("Confidence: %1")
+          .arg(QString::fromStdString(confidence.summary.empty() ? std::string("no result")
+                                                                 : confidence.summary)));
   const auto& ambiguity = session_.ambiguity();
   const RegistrationResult* result = session_.result();
-  const QString warning =
-      result != nullptr ? QString::fromStdString(eval::ambiguityWarning(*result, ambiguity)) : QString();
+  const QString warning = result != nullptr
+                              ? QString::fromStdString(eval::ambiguityWarning(*result, ambiguity))
+                              : QString();
   warning_->setText(warning);
   warning_->setVisible(!warning.isEmpty());
   const bool haveRunnerUp = session_.runnerUpHypothesis() >= 0;

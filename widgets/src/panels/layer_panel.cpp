@@ -40,8 +40,8 @@ LayerPanel::LayerPanel(Session& session, QWidget* parent)
       model_(new LayerModel(session, this)),
       list_(new QListView(this)),
       legend_(new QLabel(this)),
-      mode_(makeCombo({QStringLiteral("Overlay"), QStringLiteral("Side by side")}, "viewMode",
-                      this)),
+      mode_(
+          makeCombo({QStringLiteral("Overlay"), QStringLiteral("Side by side")}, "viewMode", this)),
       colors_(makeCombo({QStringLiteral("Cloud"), QStringLiteral("Height"),
                          QStringLiteral("Intensity"), QStringLiteral("Own RGB")},
                         "colorMode", this)),

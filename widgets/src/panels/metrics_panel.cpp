@@ -33,8 +33,7 @@ QString timingsText(const AlignmentMetrics& m) {
 
 }  // namespace
 
-MetricsPanel::MetricsPanel(Session& session, QWidget* parent)
-    : QWidget(parent), session_(session) {
+MetricsPanel::MetricsPanel(Session& session, QWidget* parent) : QWidget(parent), session_(session) {
   setLayout(new QFormLayout);
   pose_ = addRow(QStringLiteral("Showing"), "pose");
   re_ = addRow(QStringLiteral("RE"), "re");
@@ -44,9 +43,9 @@ MetricsPanel::MetricsPanel(Session& session, QWidget* parent)
   inliers_ = addRow(QStringLiteral("Engine inliers"), "inliers");
   confidence_ = addRow(QStringLiteral("Confidence"), "confidence");
   timings_ = addRow(QStringLiteral("Timings"), "timings");
-  for (auto signal : {&Session::cloudsChanged, &Session::resultChanged, &Session::alignmentChanged,
-                      &Session::previewChanged, &Session::groundTruthChanged,
-                      &Session::viewConfigChanged}) {
+  for (auto signal :
+       {&Session::cloudsChanged, &Session::resultChanged, &Session::alignmentChanged,
+        &Session::previewChanged, &Session::groundTruthChanged, &Session::viewConfigChanged}) {
     connect(&session, signal, this, &MetricsPanel::refresh);
   }
   refresh();
@@ -79,9 +78,9 @@ void MetricsPanel::refresh() {
                        .arg(QString::fromStdString(input.result->engine),
                             QString::fromStdString(input.result->message)));
   } else {
-    pose_->setText(preview >= 0 ? QStringLiteral("preview of hypothesis #%1").arg(preview)
-                                : QStringLiteral("current alignment (%1)")
-                                      .arg(session_.state().label));
+    pose_->setText(preview >= 0
+                       ? QStringLiteral("preview of hypothesis #%1").arg(preview)
+                       : QStringLiteral("current alignment (%1)").arg(session_.state().label));
   }
   re_->setText(orDash(m.re, 3, QStringLiteral("\u00b0")));
   te_->setText(orDash(m.te, 4, QStringLiteral(" m")));

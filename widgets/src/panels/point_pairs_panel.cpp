@@ -17,7 +17,10 @@ namespace pare::ui::detail {
 namespace {
 
 QString xyz(const Eigen::Vector3f& p) {
-  return QStringLiteral("%1, %2, %3").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3);
+  return QStringLiteral("%1, %2, %3")
+      .arg(p.x(), 0, 'f', 3)
+      .arg(p.y(), 0, 'f', 3)
+      .arg(p.z(), 0, 'f', 3);
 }
 
 QPushButton* button(const QString& text, const char* name, QWidget* parent) {
@@ -138,9 +141,10 @@ void PointPairsPanel::refresh() {
     table_->setItem(row, 0, new QTableWidgetItem(QString::number(row + 1)));
     table_->setItem(row, 1, new QTableWidgetItem(xyz(pairs[i].source.position)));
     table_->setItem(row, 2, new QTableWidgetItem(xyz(pairs[i].target.position)));
-    table_->setItem(row, 3, new QTableWidgetItem(
-                                a.T_target_source ? QStringLiteral("%1 m").arg(a.residuals[i], 0, 'f', 4)
-                                                  : QStringLiteral("\u2014")));
+    table_->setItem(row, 3,
+                    new QTableWidgetItem(a.T_target_source
+                                             ? QStringLiteral("%1 m").arg(a.residuals[i], 0, 'f', 4)
+                                             : QStringLiteral("\u2014")));
   }
   QString text;
   if (const auto& p = pairs_.pending()) {
@@ -157,8 +161,9 @@ void PointPairsPanel::refresh() {
   } else if (picking_->isChecked() || !pairs.empty()) {
     text = QString::fromStdString(a.problem);
   } else {
-    text = QStringLiteral("Turn on picking, then click a point on one cloud and its partner on "
-                          "the other.");
+    text = QStringLiteral(
+        "Turn on picking, then click a point on one cloud and its partner on "
+        "the other.");
   }
   status_->setText(text);
   const bool can = a.T_target_source.has_value() && !window_.isRegistrationRunning();

@@ -3,14 +3,14 @@
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 
+#include <QDockWidget>
+#include <QUndoView>
+
 #include "data_panel.hpp"
 #include "hypothesis_panel.hpp"
 #include "layer_panel.hpp"
 #include "metrics_panel.hpp"
 #include "point_pairs_panel.hpp"
-
-#include <QDockWidget>
-#include <QUndoView>
 
 namespace pare::ui::detail {
 
@@ -37,8 +37,8 @@ WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
   auto* history = new QUndoView(&session.undoStack());
   history->setObjectName(QStringLiteral("historyView"));
   history->setEmptyLabel(QStringLiteral("initial"));
-  docks.layersDock = addDock(window, docks.layers, QStringLiteral("Layers"), "layersDock",
-                             Qt::LeftDockWidgetArea);
+  docks.layersDock =
+      addDock(window, docks.layers, QStringLiteral("Layers"), "layersDock", Qt::LeftDockWidgetArea);
   docks.pairsDock = addDock(window, docks.pairs, QStringLiteral("Point pairs"), "pairsDock",
                             Qt::LeftDockWidgetArea);
   window.tabifyDockWidget(docks.layersDock, docks.pairsDock);
@@ -47,10 +47,10 @@ WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
                                  "hypothesesDock", Qt::RightDockWidgetArea);
   docks.metricsDock = addDock(window, docks.metrics, QStringLiteral("Metrics"), "metricsDock",
                               Qt::RightDockWidgetArea);
-  docks.historyDock = addDock(window, history, QStringLiteral("History"), "historyDock",
-                              Qt::RightDockWidgetArea);
-  docks.dataDock = addDock(window, docks.data, QStringLiteral("Data"), "dataDock",
-                           Qt::RightDockWidgetArea);
+  docks.historyDock =
+      addDock(window, history, QStringLiteral("History"), "historyDock", Qt::RightDockWidgetArea);
+  docks.dataDock =
+      addDock(window, docks.data, QStringLiteral("Data"), "dataDock", Qt::RightDockWidgetArea);
   window.tabifyDockWidget(docks.metricsDock, docks.historyDock);
   window.tabifyDockWidget(docks.historyDock, docks.dataDock);
   docks.metricsDock->raise();

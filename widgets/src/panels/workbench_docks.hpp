@@ -30,8 +30,8 @@ struct WorkbenchDocks {
   QDockWidget* pairsDock = nullptr;
 };
 
-/// Adds the docks to @p window: Layers and Point pairs (tabbed) on the left; Hypotheses, then Metrics, History and Data
-/// (tabbed) on the right.
+/// Adds the docks to @p window: Layers and Point pairs (tabbed) on the left; Hypotheses, then
+/// Metrics, History and Data (tabbed) on the right.
 WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session);
 
 }  // namespace pare::ui::detail

@@ -1,8 +1,7 @@
-#include <pare/widgets/scene_binder.hpp>
-
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/model/match_analysis.hpp>
 #include <pare/widgets/palette.hpp>
+#include <pare/widgets/scene_binder.hpp>
 #include <pare/widgets/session.hpp>
 
 #include <algorithm>
@@ -86,8 +85,8 @@ void SceneBinder::onResultChanged() {
   const RegistrationResult* r = session_.result();
   view_.setSuperpoints(r ? r->sourceSuperpoints : std::vector<Eigen::Vector3f>{},
                        r ? r->targetSuperpoints : std::vector<Eigen::Vector3f>{});
-  view_.setMatchLines(LayerId::SuperpointMatches, r ? superpointLines(*r)
-                                                    : std::vector<MatchLine>{});
+  view_.setMatchLines(LayerId::SuperpointMatches,
+                      r ? superpointLines(*r) : std::vector<MatchLine>{});
   onPoseChanged();
 }
 
@@ -105,8 +104,8 @@ void SceneBinder::onPoseChanged() {
 void SceneBinder::onViewConfigChanged() {
   const ViewConfig& config = session_.viewConfig();
   view_.setPointSize(config.pointSize);
-  const bool layoutChanged = static_cast<int>(config.mode) != lastMode_ ||
-                             config.sideBySideAxis != lastAxis_;
+  const bool layoutChanged =
+      static_cast<int>(config.mode) != lastMode_ || config.sideBySideAxis != lastAxis_;
   lastMode_ = static_cast<int>(config.mode);
   lastAxis_ = config.sideBySideAxis;
   view_.setViewMode(config.mode, config.sideBySideAxis);
@@ -135,11 +134,11 @@ void SceneBinder::refreshColors() {
     heights.include(sourceHeights.min);
     heights.include(sourceHeights.max);
   }
-  view_.setSourceColors(pointColors(
-      source, {config.colorMode, palette::kSource, T, config.heightAxis, heights}));
-  view_.setTargetColors(pointColors(target, {config.colorMode, palette::kTarget,
-                                             Eigen::Isometry3d::Identity(), config.heightAxis,
-                                             heights}));
+  view_.setSourceColors(
+      pointColors(source, {config.colorMode, palette::kSource, T, config.heightAxis, heights}));
+  view_.setTargetColors(
+      pointColors(target, {config.colorMode, palette::kTarget, Eigen::Isometry3d::Identity(),
+                           config.heightAxis, heights}));
 }
 
 std::vector<MatchLine> SceneBinder::pointMatchLines() const {
@@ -162,10 +161,10 @@ std::vector<MatchLine> SceneBinder::pointMatchLines() const {
 void SceneBinder::refreshMatchLines() {
   view_.setMatchLines(LayerId::PointMatches, pointMatchLines());
   const RegistrationResult* r = session_.result();
-  view_.setMatchLines(LayerId::HypothesisInliers,
-                      r ? hypothesisLines(*r, session_.focusHypothesis(),
-                                          session_.viewConfig().inlierRadius)
-                        : std::vector<MatchLine>{});
+  view_.setMatchLines(
+      LayerId::HypothesisInliers,
+      r ? hypothesisLines(*r, session_.focusHypothesis(), session_.viewConfig().inlierRadius)
+        : std::vector<MatchLine>{});
 }
 
 void SceneBinder::refreshVisibility() {

@@ -27,15 +27,15 @@ using OptionValue = std::variant<bool, std::int64_t, double, std::string>;
 
 /// @brief One engine setting.
 struct OptionSpec {
-  std::string key;    ///< unique within its engine; the workspace file's key: "voxel_size"
+  std::string key;  ///< unique within its engine; the workspace file's key: "voxel_size"
   /// CLI flag ("--voxel"); several engines may share one (it sets each). For a Bool, the switch
   /// that sets the non-default value ("--no-mutual"). Empty: not on the command line.
   std::string flag;
   std::string label;  ///< the settings dialog's label
   OptionType type = OptionType::Double;
   OptionValue defaultValue;
-  std::string unit;                  ///< "m" or empty
-  double minimum = 0.0;              ///< Int and Double, inclusive
+  std::string unit;      ///< "m" or empty
+  double minimum = 0.0;  ///< Int and Double, inclusive
   double maximum = 0.0;
   std::vector<std::string> choices;  ///< Choice
   std::string help;
@@ -47,9 +47,10 @@ struct OptionSpec {
   std::string enabledBy;
 
   /// @brief The spec of an option; the setters below add the rest, e.g.
-  ///        `OptionSpec::make("voxel_size", "--voxel", "Voxel size", OptionType::Double, "...").in("m").range(1e-4, 100)`.
-  [[nodiscard]] static OptionSpec make(std::string key, std::string flag, std::string label, OptionType type,
-                                       std::string help);
+  ///        `OptionSpec::make("voxel_size", "--voxel", "Voxel size", OptionType::Double,
+  ///        "...").in("m").range(1e-4, 100)`.
+  [[nodiscard]] static OptionSpec make(std::string key, std::string flag, std::string label,
+                                       OptionType type, std::string help);
   OptionSpec& in(std::string unitName);
   OptionSpec& range(double lo, double hi);
   OptionSpec& oneOf(std::vector<std::string> names);
@@ -102,7 +103,8 @@ class Catalogue {
 public:
   void add(EngineSpec engine);
   /// @brief The rule for the default engine (it may look at the settings, e.g. a model file).
-  void setDefaultRule(std::function<std::string(const EngineSettings&)> rule, std::string description);
+  void setDefaultRule(std::function<std::string(const EngineSettings&)> rule,
+                      std::string description);
 
   [[nodiscard]] const std::vector<EngineSpec>& engines() const noexcept { return engines_; }
   [[nodiscard]] std::vector<std::string> names() const;
@@ -110,7 +112,9 @@ public:
   [[nodiscard]] const EngineSpec& engine(const std::string& name) const;
   [[nodiscard]] const EngineSpec* find(const std::string& name) const;
   [[nodiscard]] std::string defaultEngine(const EngineSettings& settings) const;
-  [[nodiscard]] const std::string& defaultRuleDescription() const noexcept { return defaultRuleText_; }
+  [[nodiscard]] const std::string& defaultRuleDescription() const noexcept {
+    return defaultRuleText_;
+  }
   /// @brief settings.engine, or the default engine when it is empty.
   [[nodiscard]] std::string engineName(const EngineSettings& settings) const;
 

@@ -37,9 +37,9 @@ struct IcpConfig {
 
 /// @brief Refines input.T_initial. Status NotConverged when maxIterations is reached first,
 ///        TooFewMatches when fewer than 3 correspondences are found. Never returns a pose that
-///        its own measure rates clearly worse than one it passed through: each iterate is scored by the
-///        source points with a target point within maxCorrespondenceDistance (ties: lower RMSE),
-///        and if the last is not the best (ICP drifting away from a good start, e.g.
+///        its own measure rates clearly worse than one it passed through: each iterate is scored by
+///        the source points with a target point within maxCorrespondenceDistance (ties: lower
+///        RMSE), and if the last is not the best (ICP drifting away from a good start, e.g.
 ///        point-to-plane on a degenerate LiDAR scene) the best is returned, with a note.
 /// @note Deterministic. The point matches of the result are the final correspondences (capped at
 ///       5000, evenly sampled), so the GUI can show them.

@@ -23,9 +23,11 @@ public:
   /// @brief An option bound to @p member; its default is the member's value in Config{} unless
   ///        @p defaultValue is given (a front-end default that differs from the config's).
   template <class Field>
-  OptionTable& field(OptionSpec spec, Field Config::*member, std::optional<OptionValue> defaultValue = {}) {
+  OptionTable& field(OptionSpec spec, Field Config::*member,
+                     std::optional<OptionValue> defaultValue = {}) {
     spec.defaultValue = defaultValue ? *defaultValue : asValue(Config{}.*member);
-    return custom(std::move(spec), [member](Config& c, const OptionValue& v) { assign(c.*member, v); });
+    return custom(std::move(spec),
+                  [member](Config& c, const OptionValue& v) { assign(c.*member, v); });
   }
 
   /// @brief An option with its own way into the config (spec.defaultValue must be set).

@@ -65,7 +65,7 @@ struct PairMetrics {
   bool countsForRecall = true;  ///< 3DMatch rule: only pairs with id1 > id0 + 1
   double seconds = 0.0;         ///< engine wall time
   int numInliers = 0;
-  std::string confidence;       ///< the result's confidence level (estimateConfidence), "" if none
+  std::string confidence;  ///< the result's confidence level (estimateConfidence), "" if none
   /// False for a pair without ground truth (describeResult()): reported, counted in no rate.
   bool hasGroundTruth = true;
 };
@@ -82,11 +82,12 @@ struct PairMetrics {
                                        const std::vector<Eigen::Vector3f>* sourcePoints);
 
 /// @brief evaluatePair() for an engine result, plus what the result itself tells: ran = true,
-///        status, seconds, numInliers, confidence, and IR of its point matches under @p T_gt (when it has
-///        any). A result that is TooFewMatches, Cancelled or Degenerate counts as a failure (TR
-///        and RR false).
-[[nodiscard]] PairMetrics evaluateResult(const RegistrationResult& result, const Eigen::Isometry3d& T_gt,
-                                         const MetricsConfig& config, const InfoMatrix* info,
+///        status, seconds, numInliers, confidence, and IR of its point matches under @p T_gt (when
+///        it has any). A result that is TooFewMatches, Cancelled or Degenerate counts as a failure
+///        (TR and RR false).
+[[nodiscard]] PairMetrics evaluateResult(const RegistrationResult& result,
+                                         const Eigen::Isometry3d& T_gt, const MetricsConfig& config,
+                                         const InfoMatrix* info,
                                          const std::vector<Eigen::Vector3f>* sourcePoints);
 
 /// @brief What a result tells without ground truth (status, seconds, inliers, confidence);

@@ -13,8 +13,9 @@ namespace pare::eval {
 
 struct PairList {
   std::vector<io::PairEntry> pairs;
-  std::vector<BenchmarkScene> scenes;  ///< the benchmark's scenes (gt.info included); empty for a pairs file
-  int missing = 0;                     ///< benchmark pairs skipped because a fragment was not found
+  std::vector<BenchmarkScene>
+      scenes;       ///< the benchmark's scenes (gt.info included); empty for a pairs file
+  int missing = 0;  ///< benchmark pairs skipped because a fragment was not found
 };
 
 /// @brief Reads @p path: a folder, or a file named gt.log, is a benchmark (readBenchmark() of the
@@ -22,6 +23,7 @@ struct PairList {
 ///        @p fragmentsRoot); anything else is a pairs file (io::readPairsFile()).
 /// @throws IoError naming @p path when it cannot be read or lists no usable pair (a benchmark
 ///         whose fragments are all missing says how many).
-[[nodiscard]] PairList readPairList(const std::filesystem::path& path, const std::filesystem::path& fragmentsRoot = {});
+[[nodiscard]] PairList readPairList(const std::filesystem::path& path,
+                                    const std::filesystem::path& fragmentsRoot = {});
 
 }  // namespace pare::eval

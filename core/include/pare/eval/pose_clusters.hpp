@@ -65,11 +65,11 @@ enum class ConfidenceLevel { Unknown, Low, Medium, High };
 
 /// @brief Thresholds of the ground-truth-free confidence.
 struct ConfidenceConfig {
-  int minInliers = 10;              ///< below: Low
-  int goodInliers = 30;             ///< High needs at least this many
-  double minInlierRatio = 0.02;     ///< below: Low
-  double goodInlierRatio = 0.05;    ///< High needs at least this
-  double separatedRatio = 0.5;      ///< High needs runner-up / winner below this
+  int minInliers = 10;            ///< below: Low
+  int goodInliers = 30;           ///< High needs at least this many
+  double minInlierRatio = 0.02;   ///< below: Low
+  double goodInlierRatio = 0.05;  ///< High needs at least this
+  double separatedRatio = 0.5;    ///< High needs runner-up / winner below this
   /// With a fit check (RegistrationResult::fitCheck) the runner-up ratio is that of the fits,
   /// and at or above this it is Low: a clearly different pose fits the clouds nearly as well.
   double ambiguousFitRatio = 0.8;
@@ -102,7 +102,7 @@ struct Confidence {
   std::optional<double> runnerUpRatio;  ///< from PoseAmbiguity, when there are hypotheses
   std::optional<double> inlierRatio;    ///< numInliers / pointMatches (fitness without hypotheses)
   std::size_t numInliers = 0;
-  std::string summary;                  ///< "high: runner-up 12% · inliers 23% (310)"
+  std::string summary;  ///< "high: runner-up 12% · inliers 23% (310)"
 };
 
 /// @brief Low when the inliers are few or a second pose is nearly as supported (ambiguity);

@@ -13,11 +13,17 @@ namespace pare {
 ///        increasing distance (see KdTree::knnBatch for supports smaller than k).
 struct KnnTable {
   int k = 0;
-  std::vector<int> indices;       ///< numQueries * k
-  std::vector<float> sqDistances; ///< numQueries * k, squared Euclidean [m²]
-  [[nodiscard]] std::size_t numQueries() const noexcept { return k > 0 ? indices.size() / static_cast<std::size_t>(k) : 0; }
-  [[nodiscard]] int index(std::size_t query, int j) const { return indices[query * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)]; }
-  [[nodiscard]] float sqDistance(std::size_t query, int j) const { return sqDistances[query * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)]; }
+  std::vector<int> indices;        ///< numQueries * k
+  std::vector<float> sqDistances;  ///< numQueries * k, squared Euclidean [m²]
+  [[nodiscard]] std::size_t numQueries() const noexcept {
+    return k > 0 ? indices.size() / static_cast<std::size_t>(k) : 0;
+  }
+  [[nodiscard]] int index(std::size_t query, int j) const {
+    return indices[query * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)];
+  }
+  [[nodiscard]] float sqDistance(std::size_t query, int j) const {
+    return sqDistances[query * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)];
+  }
 };
 
 /// @brief A kd-tree over a fixed set of points (copied in). Build once, query many times.

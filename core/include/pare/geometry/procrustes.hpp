@@ -19,6 +19,7 @@ namespace pare {
                                                    const std::vector<float>& weights = {});
 
 /// @brief Kabsch on 3×N matrices (double), for small fixed sets (RANSAC samples).
-[[nodiscard]] Eigen::Isometry3d kabsch(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target);
+[[nodiscard]] Eigen::Isometry3d kabsch(const Eigen::Matrix3Xd& source,
+                                       const Eigen::Matrix3Xd& target);
 
 }  // namespace pare

@@ -23,21 +23,23 @@ void transformInPlace(std::vector<Eigen::Vector3f>& points, const Eigen::Isometr
 [[nodiscard]] Eigen::Isometry3d orthonormalized(const Eigen::Matrix4d& M);
 
 /// @brief T between two clouds' file coordinates (PointCloud::origin added) from @p T_local
-///        between their stored points: translate(targetOrigin) * T_local * translate(-sourceOrigin),
-///        in double. Both origins zero: @p T_local itself.
-[[nodiscard]] Eigen::Isometry3d toFileFrame(const Eigen::Isometry3d& T_local, const Eigen::Vector3d& sourceOrigin,
+///        between their stored points: translate(targetOrigin) * T_local *
+///        translate(-sourceOrigin), in double. Both origins zero: @p T_local itself.
+[[nodiscard]] Eigen::Isometry3d toFileFrame(const Eigen::Isometry3d& T_local,
+                                            const Eigen::Vector3d& sourceOrigin,
                                             const Eigen::Vector3d& targetOrigin);
 /// @brief The inverse of toFileFrame(): a transform between file coordinates (an --init or a
 ///        ground truth) as one between the stored points.
-[[nodiscard]] Eigen::Isometry3d toLocalFrame(const Eigen::Isometry3d& T_file, const Eigen::Vector3d& sourceOrigin,
+[[nodiscard]] Eigen::Isometry3d toLocalFrame(const Eigen::Isometry3d& T_file,
+                                             const Eigen::Vector3d& sourceOrigin,
                                              const Eigen::Vector3d& targetOrigin);
 
 /// @brief Rotation angle of T in degrees.
 [[nodiscard]] double rotationAngleDeg(const Eigen::Isometry3d& T);
 /// @brief True if @p a and @p b differ by less than @p maxRotationDeg (angle of a⁻¹ b) and
 ///        their translations by less than @p maxTranslation [m].
-[[nodiscard]] bool posesWithin(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double maxRotationDeg,
-                               double maxTranslation);
+[[nodiscard]] bool posesWithin(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                               double maxRotationDeg, double maxTranslation);
 
 /// @brief A uniformly random rotation (quaternion method), deterministic from @p seed.
 [[nodiscard]] Eigen::Matrix3d randomRotation(std::uint64_t seed);

@@ -22,13 +22,14 @@ enum class VoxelOrder {
 ///        per-axis minimum of the cloud; voxel index i_a = floor((p_a - min_a) / v) in float32;
 ///        key = i_x + n_x (i_y + n_y i_z) with n_a = floor((max_a - min_a) / v) + 1.
 ///        A given @p origin replaces min in all of these (a grid placed elsewhere, e.g. the same
-///        grid for every level of a pyramid); it must not lie above the cloud's minimum on any axis.
+///        grid for every level of a pyramid); it must not lie above the cloud's minimum on any
+///        axis.
 /// @throws pare::InvalidInput for voxelSize <= 0 / non-finite, a grid too fine for 64-bit keys,
 ///         or an origin that is not finite or lies above a point on some axis.
-[[nodiscard]] std::vector<Eigen::Vector3f> gridSubsample(const std::vector<Eigen::Vector3f>& points,
-                                                         float voxelSize,
-                                                         VoxelOrder order = VoxelOrder::AscendingKey,
-                                                         const std::optional<Eigen::Vector3f>& origin = std::nullopt);
+[[nodiscard]] std::vector<Eigen::Vector3f> gridSubsample(
+    const std::vector<Eigen::Vector3f>& points, float voxelSize,
+    VoxelOrder order = VoxelOrder::AscendingKey,
+    const std::optional<Eigen::Vector3f>& origin = std::nullopt);
 
 /// @brief Same for a whole cloud: normals (renormalised), colours and intensity are averaged too.
 ///        When @p voxelOfPoint is given it receives, per input point, its output index.

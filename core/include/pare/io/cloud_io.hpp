@@ -30,12 +30,16 @@ enum class CloudFormat { Ply, Pcd, Xyz, Npy, KittiBin };
 /// @p notes, when given, receives what was read but not used, one sentence each naming the
 /// file: rows beyond a declared count (ASCII PLY / PCD, a PTS count line), bytes after the last
 /// declared element (binary PLY / PCD).
-[[nodiscard]] PointCloud readCloud(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
+[[nodiscard]] PointCloud readCloud(const std::filesystem::path& file,
+                                   std::vector<std::string>* notes = nullptr);
 
 /// @brief Per-format readers (same contract as readCloud()).
-[[nodiscard]] PointCloud readPly(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
-[[nodiscard]] PointCloud readPcd(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
-[[nodiscard]] PointCloud readXyz(const std::filesystem::path& file, std::vector<std::string>* notes = nullptr);
+[[nodiscard]] PointCloud readPly(const std::filesystem::path& file,
+                                 std::vector<std::string>* notes = nullptr);
+[[nodiscard]] PointCloud readPcd(const std::filesystem::path& file,
+                                 std::vector<std::string>* notes = nullptr);
+[[nodiscard]] PointCloud readXyz(const std::filesystem::path& file,
+                                 std::vector<std::string>* notes = nullptr);
 [[nodiscard]] PointCloud readNpyCloud(const std::filesystem::path& file);
 [[nodiscard]] PointCloud readKittiBin(const std::filesystem::path& file);
 
@@ -45,6 +49,7 @@ enum class CloudFormat { Ply, Pcd, Xyz, Npy, KittiBin };
 ///         cloud.
 void writePly(const std::filesystem::path& file, const PointCloud& cloud);
 /// @brief writePly() as one file of a batch: the PLY is staged now, visible at batch.commit().
-void addPlyToBatch(AtomicWriteBatch& batch, const std::filesystem::path& file, const PointCloud& cloud);
+void addPlyToBatch(AtomicWriteBatch& batch, const std::filesystem::path& file,
+                   const PointCloud& cloud);
 
 }  // namespace pare::io

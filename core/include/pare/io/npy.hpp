@@ -35,7 +35,8 @@ struct NpyLayout {
 
 /// @brief The bytes of an .npy v1.0 file holding @p rows x @p cols little-endian float64 values
 ///        (row-major), as numpy.save writes them.
-[[nodiscard]] std::string encodeNpyFloat64(const double* values, std::size_t rows, std::size_t cols);
+[[nodiscard]] std::string encodeNpyFloat64(const double* values, std::size_t rows,
+                                           std::size_t cols);
 
 /// @throws pare::IoError naming the file: bad magic, unsupported dtype, Fortran order, ndim > 2,
 ///         truncated data.

@@ -12,8 +12,8 @@
 namespace pare::io {
 
 struct ResultJsonOptions {
-  bool includeHypotheses = true;   ///< every recorded hypothesis (transform + inliers)
-  bool includeMatches = false;     ///< point matches (can be large)
+  bool includeHypotheses = true;  ///< every recorded hypothesis (transform + inliers)
+  bool includeMatches = false;    ///< point matches (can be large)
   /// Ground truth, when known: adds "ground_truth" and "errors" {re_deg, te_m}.
   std::optional<Eigen::Isometry3d> T_groundTruth;
   /// The clouds' PointCloud::origin. When either is not zero the transforms are between file

@@ -19,7 +19,8 @@ namespace pare::io {
 
 /// @brief Parses 16 row-major numbers into a validated rigid transform.
 /// @throws pare::InvalidInput with @p what in the message when the matrix is not rigid.
-[[nodiscard]] Eigen::Isometry3d transformFromRowMajor(const double* values16, const std::string& what);
+[[nodiscard]] Eigen::Isometry3d transformFromRowMajor(const double* values16,
+                                                      const std::string& what);
 
 /// @brief Writes 4 lines of 4 numbers at full precision (`%.17g`), atomically.
 void writeTransformText(const std::filesystem::path& file, const Eigen::Isometry3d& T);
@@ -28,7 +29,8 @@ void writeTransformJson(const std::filesystem::path& file, const Eigen::Isometry
 /// @brief The file contents for @p T in the format @p file's extension names, the formats
 ///        readTransform() reads: `.json` as writeTransformJson(), `.npy` a 4x4 float64 array
 ///        (numpy.load gives the matrix), anything else the 4 text lines of writeTransformText().
-[[nodiscard]] std::string encodeTransform(const std::filesystem::path& file, const Eigen::Isometry3d& T);
+[[nodiscard]] std::string encodeTransform(const std::filesystem::path& file,
+                                          const Eigen::Isometry3d& T);
 /// @brief Writes encodeTransform(file, T) atomically.
 void writeTransform(const std::filesystem::path& file, const Eigen::Isometry3d& T);
 /// @brief The 4 text lines writeTransformText() writes (for clipboards and logs).

@@ -16,13 +16,14 @@ struct PooledSupport {
   /// within the radius; 0 for a run without a pose (status not Ok).
   std::vector<std::size_t> support;
   std::size_t pooled = 0;  ///< matches in the pool
-  int best = -1;           ///< the run with the most support (the first on ties); -1 when no run has a pose
+  int best = -1;  ///< the run with the most support (the first on ties); -1 when no run has a pose
 };
 
 /// @brief Scores every run's T_target_source by the matches of all @p runs it fits: a match
 ///        (s, t) supports T when |T s - t| < @p radius. A pose that several runs reach gathers
 ///        their matches; a slide that one run's matches favour does not.
 /// @throws pare::InvalidInput for a radius that is not a positive finite number.
-[[nodiscard]] PooledSupport pooledSupport(const std::vector<RegistrationResult>& runs, double radius);
+[[nodiscard]] PooledSupport pooledSupport(const std::vector<RegistrationResult>& runs,
+                                          double radius);
 
 }  // namespace pare

@@ -40,9 +40,9 @@ struct CloudStats {
 ///        voxel grid keeps ~all distinct points of the sparser cloud (finer cannot help;
 ///        duplicates do not count). When the points lie more than 4 voxels apart (median
 ///        spacing of the sparser cloud), the voxel then grows towards 4 spacings while
-///        @p minPoints (half the points of a smaller cloud) remain: a voxel far finer than the data (an object in millimetres)
-///        leaves every neighbourhood empty. For clouds far
-///        from the scale a default was tuned for: a 15 cm bunny at a 5 cm voxel keeps ~30 points.
+///        @p minPoints (half the points of a smaller cloud) remain: a voxel far finer than the data
+///        (an object in millimetres) leaves every neighbourhood empty. For clouds far from the
+///        scale a default was tuned for: a 15 cm bunny at a 5 cm voxel keeps ~30 points.
 [[nodiscard]] double adaptedVoxelSize(const PointCloud& a, const PointCloud& b, double preferred,
                                       std::size_t minPoints, std::size_t maxPoints);
 

@@ -62,13 +62,13 @@ struct StageTiming {
 ///        each candidate refined by ICP and scored by the fraction of the source that then lies
 ///        within @p distance of the target.
 struct PoseFitCheck {
-  double fitness = 0.0;          ///< of the chosen pose
-  double runnerUpFitness = 0.0;  ///< of the best clearly different pose (PARE-Net: > 5 deg or 4 input
-                                 ///< voxels away); 0 when there is none
-  std::size_t distinctPoses = 0; ///< distinct refined poses, the chosen one included
-  double distance = 0.0;         ///< [m]
-  int runnerUpHypothesis = -1;   ///< index into hypotheses of the start refined into the runner-up
-                                 ///< pose (else the hypothesis nearest to it); -1 when there is none
+  double fitness = 0.0;           ///< of the chosen pose
+  double runnerUpFitness = 0.0;   ///< of the best clearly different pose (PARE-Net: > 5 deg or 4
+                                  ///< input voxels away); 0 when there is none
+  std::size_t distinctPoses = 0;  ///< distinct refined poses, the chosen one included
+  double distance = 0.0;          ///< [m]
+  int runnerUpHypothesis = -1;    ///< index into hypotheses of the start refined into the runner-up
+                                ///< pose (else the hypothesis nearest to it); -1 when there is none
 };
 
 /// @brief How the auto engine chose between its engines' candidates: whose won, and by what margin.
@@ -87,7 +87,8 @@ struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::Ok;
   std::string engine;   ///< engine name
   std::string message;  ///< human-readable detail (why TooFewMatches, ...)
-  std::vector<std::string> notes;  ///< what the engine decided that the user should know (one sentence each)
+  std::vector<std::string>
+      notes;  ///< what the engine decided that the user should know (one sentence each)
 
   std::size_t numInliers = 0;  ///< inliers of the final transform among pointMatches
   double inlierRmse = 0.0;     ///< [m] RMSE of those inliers (ICP: of the final correspondences)
@@ -97,14 +98,14 @@ struct RegistrationResult {
   std::vector<Eigen::Vector3f> targetSuperpoints;
   std::vector<SuperpointMatch> superpointMatches;
   std::vector<PointMatch> pointMatches;
-  std::vector<Hypothesis> hypotheses;  ///< as recorded (may be capped; see engine config)
-  std::size_t numHypothesesScored = 0; ///< how many the engine scored in total
-  int winningHypothesis = -1;          ///< index into hypotheses, or -1
+  std::vector<Hypothesis> hypotheses;    ///< as recorded (may be capped; see engine config)
+  std::size_t numHypothesesScored = 0;   ///< how many the engine scored in total
+  int winningHypothesis = -1;            ///< index into hypotheses, or -1
   std::optional<PoseFitCheck> fitCheck;  ///< set when the engine verified poses on the clouds
   std::optional<EnginePick> pick;        ///< set when the auto engine chose between engines
 
-  std::vector<StageTiming> timings;                          ///< in execution order
-  std::vector<std::pair<std::string, std::size_t>> sizes;    ///< e.g. {"source points", 15953}
+  std::vector<StageTiming> timings;                        ///< in execution order
+  std::vector<std::pair<std::string, std::size_t>> sizes;  ///< e.g. {"source points", 15953}
 
   [[nodiscard]] double totalSeconds() const;
   [[nodiscard]] bool succeeded() const noexcept { return status == RegistrationStatus::Ok; }

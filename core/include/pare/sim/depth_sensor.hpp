@@ -45,21 +45,21 @@ struct DepthCamera {
 
 /// @brief Sensor error model settings (see the file comment for the provenance of defaults).
 struct SensorConfig {
-  float minDepth = 0.4f;          ///< [m] Kinect v1 near limit
-  float maxDepth = 4.5f;          ///< [m] usable far limit
-  float noiseBase = 0.0012f;      ///< [m] Nguyen et al. 2012
-  float noiseQuadratic = 0.0019f; ///< [m^-1] Nguyen et al. 2012
-  float noiseZ0 = 0.4f;           ///< [m] Nguyen et al. 2012
-  float lateralNoisePx = 0.2f;    ///< [px] of DepthCamera (0.8 px at 640 x 480 in Nguyen et al.)
-  float disparityStep = 0.0029f;  ///< [m^-1] 0 disables quantisation
-  float dropout = 0.02f;          ///< probability of a random missing pixel
-  float grazingStartDeg = 60.0f;  ///< [deg] incidence where returns start to fail
-  float maxIncidenceDeg = 75.0f;  ///< [deg] no return beyond this incidence
-  float edgeJumpBase = 0.02f;     ///< [m] depth jump that makes a pixel an edge pixel ...
-  float edgeJumpRel = 0.04f;      ///< ... plus this fraction of z
-  float edgeDropout = 0.7f;       ///< probability that an edge pixel has no return
+  float minDepth = 0.4f;             ///< [m] Kinect v1 near limit
+  float maxDepth = 4.5f;             ///< [m] usable far limit
+  float noiseBase = 0.0012f;         ///< [m] Nguyen et al. 2012
+  float noiseQuadratic = 0.0019f;    ///< [m^-1] Nguyen et al. 2012
+  float noiseZ0 = 0.4f;              ///< [m] Nguyen et al. 2012
+  float lateralNoisePx = 0.2f;       ///< [px] of DepthCamera (0.8 px at 640 x 480 in Nguyen et al.)
+  float disparityStep = 0.0029f;     ///< [m^-1] 0 disables quantisation
+  float dropout = 0.02f;             ///< probability of a random missing pixel
+  float grazingStartDeg = 60.0f;     ///< [deg] incidence where returns start to fail
+  float maxIncidenceDeg = 75.0f;     ///< [deg] no return beyond this incidence
+  float edgeJumpBase = 0.02f;        ///< [m] depth jump that makes a pixel an edge pixel ...
+  float edgeJumpRel = 0.04f;         ///< ... plus this fraction of z
+  float edgeDropout = 0.7f;          ///< probability that an edge pixel has no return
   float projectorBaseline = 0.075f;  ///< [m] IR projector offset along camera +x; 0 = no shadows
-  float distortion = 0.002f;      ///< relative amplitude of the fixed low-frequency distortion
+  float distortion = 0.002f;         ///< relative amplitude of the fixed low-frequency distortion
 };
 
 /// @brief One simulated depth frame.

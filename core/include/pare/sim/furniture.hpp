@@ -15,7 +15,19 @@
 namespace pare::sim {
 
 enum class FurnitureKind {
-  Table, Desk, Chair, Shelf, Cabinet, Sideboard, Bed, Sofa, Column, Lamp, Plant, Boxes, Bin,
+  Table,
+  Desk,
+  Chair,
+  Shelf,
+  Cabinet,
+  Sideboard,
+  Bed,
+  Sofa,
+  Column,
+  Lamp,
+  Plant,
+  Boxes,
+  Bin,
 };
 
 /// @brief A piece of furniture in its own frame: origin at the floor centre of its footprint,

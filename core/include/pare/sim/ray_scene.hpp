@@ -1,6 +1,7 @@
 #pragma once
 /// @file ray_scene.hpp
-/// @brief Analytic solids (oriented boxes, cylinders, spheres, ellipsoids) and a BVH ray caster over them:
+/// @brief Analytic solids (oriented boxes, cylinders, spheres, ellipsoids) and a BVH ray caster
+/// over them:
 ///        the geometry the scan simulator renders depth images from.
 
 #include <Eigen/Core>
@@ -12,10 +13,10 @@
 namespace pare::sim {
 
 enum class Shape : unsigned char {
-  Box,       ///< local |x| <= h.x, |y| <= h.y, |z| <= h.z
-  Cylinder,  ///< local x² + y² <= h.x², |z| <= h.z (axis = local z)
-  Sphere,    ///< local |p| <= h.x
-  Ellipsoid, ///< local (x/h.x)² + (y/h.y)² + (z/h.z)² <= 1
+  Box,        ///< local |x| <= h.x, |y| <= h.y, |z| <= h.z
+  Cylinder,   ///< local x² + y² <= h.x², |z| <= h.z (axis = local z)
+  Sphere,     ///< local |p| <= h.x
+  Ellipsoid,  ///< local (x/h.x)² + (y/h.y)² + (z/h.z)² <= 1
 };
 
 /// @brief One solid of a scene. The world units are metres, world z points up.
@@ -36,8 +37,8 @@ struct Primitive {
 [[nodiscard]] Primitive makeSphere(const Eigen::Vector3f& center, float radius);
 /// @brief Ellipsoid with semi-axes @p halfAxes [m] centred at @p center, turned by @p yaw [rad]
 ///        about z (cushions, pillows, duvets, bags: soft rounded shapes).
-[[nodiscard]] Primitive makeEllipsoid(const Eigen::Vector3f& center, const Eigen::Vector3f& halfAxes,
-                                      float yaw = 0.0f);
+[[nodiscard]] Primitive makeEllipsoid(const Eigen::Vector3f& center,
+                                      const Eigen::Vector3f& halfAxes, float yaw = 0.0f);
 /// @brief @p p moved by @p T (T_world_local := T * T_world_local).
 [[nodiscard]] Primitive placed(const Primitive& p, const Eigen::Isometry3f& T);
 
@@ -45,7 +46,7 @@ struct Primitive {
 struct RayHit {
   float t = std::numeric_limits<float>::infinity();  ///< [m] distance along the unit direction
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit outward world normal at the hit
-  int primitive = -1;                                ///< index into RayScene::primitives(), -1 = miss
+  int primitive = -1;  ///< index into RayScene::primitives(), -1 = miss
   [[nodiscard]] bool hit() const noexcept { return primitive >= 0; }
 };
 
@@ -66,9 +67,9 @@ public:
   [[nodiscard]] bool inside(const Eigen::Vector3f& point) const;
 
 private:
-  struct Solid {                 // a primitive prepared for intersection
+  struct Solid {  // a primitive prepared for intersection
     Eigen::Matrix3f R_local_world;
-    Eigen::Vector3f origin;      // world position of the local origin
+    Eigen::Vector3f origin;  // world position of the local origin
     Eigen::Vector3f half;
     Shape shape;
   };

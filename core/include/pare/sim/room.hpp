@@ -22,7 +22,7 @@ struct RoomConfig {
   float maxHeight = 3.2f;          ///< [m]
   double lShapeProbability = 0.3;  ///< share of L-shaped rooms
   double ceilingProbability = 0.85;
-  double windowsPerWall = 0.35;    ///< mean number of windows per wall
+  double windowsPerWall = 0.35;       ///< mean number of windows per wall
   float itemsPerSquareMetre = 0.45f;  ///< furniture density (before chairs around tables)
   int maxItems = 30;
   /// Extra small objects per m² of furniture top (tables, desks, cabinets, sideboards, low
@@ -48,7 +48,7 @@ struct RoomConfig {
   /// surfaces the boxes of the other furniture lack). Placed after kitchen and office. 0 (default):
   /// none, the rooms as before.
   double softProbability = 0.0;
-  float wallThickness = 0.15f;     ///< [m]
+  float wallThickness = 0.15f;  ///< [m]
 };
 
 /// @brief A 2-D oriented rectangle on the floor.
@@ -74,15 +74,16 @@ struct WallOpening {
 
 /// @brief A generated room.
 struct Room {
-  std::vector<Eigen::Vector2f> outline;  ///< [m] floor polygon, counter-clockwise, axis-aligned edges
-  float height = 2.6f;                   ///< [m]
+  std::vector<Eigen::Vector2f>
+      outline;          ///< [m] floor polygon, counter-clockwise, axis-aligned edges
+  float height = 2.6f;  ///< [m]
   bool hasCeiling = true;
   std::vector<WallOpening> openings;
-  std::vector<Primitive> primitives;     ///< everything a sensor can see
-  std::vector<Footprint> obstacles;      ///< furniture and door keep-clear areas, for walking
+  std::vector<Primitive> primitives;         ///< everything a sensor can see
+  std::vector<Footprint> obstacles;          ///< furniture and door keep-clear areas, for walking
   std::vector<Eigen::Vector3f> lookTargets;  ///< [m] points an operator would aim the camera at
   int numFurniture = 0;
-  int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability), in numFurniture
+  int numKitchenRuns = 0;   ///< fitted kitchens (RoomConfig::kitchenProbability), in numFurniture
   int numWorkstations = 0;  ///< office desks (RoomConfig::officeProbability), in numFurniture
   int numSoftItems = 0;  ///< beds, bedside tables, sofas, armchairs (RoomConfig::softProbability)
 

@@ -42,26 +42,27 @@ struct ScanSimConfig {
   TrajectoryConfig trajectory;
   DepthCamera camera;
   SensorConfig sensor;
-  int numFragments = 10;         ///< fragments per scene
-  int framesPerFragment = 50;    ///< 3DMatch: 50 depth frames per fragment
-  int frameStride = 1;           ///< fuse every n-th frame of a segment (n x faster, sparser)
-  int framesBetweenFragments = 0;///< frames skipped between consecutive segments
-  float fusionCell = 0.01f;      ///< [m] cell of the fusion average (about a TSDF voxel)
+  int numFragments = 10;           ///< fragments per scene
+  int framesPerFragment = 50;      ///< 3DMatch: 50 depth frames per fragment
+  int frameStride = 1;             ///< fuse every n-th frame of a segment (n x faster, sparser)
+  int framesBetweenFragments = 0;  ///< frames skipped between consecutive segments
+  float fusionCell = 0.01f;        ///< [m] cell of the fusion average (about a TSDF voxel)
   /// [m] fusion volume in the fragment frame; measurements outside are dropped (empty box: keep
   /// all). Default: 3DMatch's TSDF volume, 512^3 voxels of 6 mm in front of the first camera,
   /// as the extents of the real redkitchen fragments show (x in [-1.49, 1.50], z <= 3.49 m).
-  Eigen::AlignedBox3f fusionVolume{Eigen::Vector3f(-1.5f, -1.5f, 0.5f), Eigen::Vector3f(1.5f, 1.5f, 3.57f)};
+  Eigen::AlignedBox3f fusionVolume{Eigen::Vector3f(-1.5f, -1.5f, 0.5f),
+                                   Eigen::Vector3f(1.5f, 1.5f, 3.57f)};
   bool averageObservations = true;  ///< false: voxelise the raw noisy points (thicker surfaces)
-  float voxelSize = 0.025f;      ///< [m] 3DMatch / PARE-Net voxel size
-  float overlapRadius = 0.0375f; ///< [m] 1.5 voxels, the 3DMatch / Predator overlap threshold
-  int overlapSamples = 5000;     ///< overlap measured on about this many evenly spread source
-                                 ///< points (0 = all): standard error < 0.0071, 40 x faster than
-                                 ///< all points of a 50k-point fragment
-  double minOverlap = 0.1;       ///< pairs below are dropped (3DLoMatch starts at 0.1)
-  double maxOverlap = 0.9;       ///< pairs above are dropped (nearly identical views)
-  int minFragmentPoints = 2000;  ///< smaller fragments (camera facing a wall) get no pairs
+  float voxelSize = 0.025f;         ///< [m] 3DMatch / PARE-Net voxel size
+  float overlapRadius = 0.0375f;    ///< [m] 1.5 voxels, the 3DMatch / Predator overlap threshold
+  int overlapSamples = 5000;        ///< overlap measured on about this many evenly spread source
+                                    ///< points (0 = all): standard error < 0.0071, 40 x faster than
+                                    ///< all points of a 50k-point fragment
+  double minOverlap = 0.1;          ///< pairs below are dropped (3DLoMatch starts at 0.1)
+  double maxOverlap = 0.9;          ///< pairs above are dropped (nearly identical views)
+  int minFragmentPoints = 2000;     ///< smaller fragments (camera facing a wall) get no pairs
   float driftRotationDeg = 0.01f;   ///< [deg/frame] odometry error random walk of the fusion
-  float driftTranslation = 0.0005f; ///< [m/frame]
+  float driftTranslation = 0.0005f;  ///< [m/frame]
 };
 
 /// @brief One fused fragment.
@@ -88,9 +89,9 @@ struct SimSceneInfo {
   int numPrimitives = 0;
   int numFurniture = 0;
   int numOpenings = 0;
-  int numKitchenRuns = 0;  ///< fitted kitchens (RoomConfig::kitchenProbability)
+  int numKitchenRuns = 0;   ///< fitted kitchens (RoomConfig::kitchenProbability)
   int numWorkstations = 0;  ///< office desks (RoomConfig::officeProbability)
-  int numSoftItems = 0;  ///< soft furniture (RoomConfig::softProbability)
+  int numSoftItems = 0;     ///< soft furniture (RoomConfig::softProbability)
 };
 
 struct SimScene {
@@ -113,8 +114,9 @@ struct SimScene {
 ///        @p sensor into a fragment, as simulateScene() does. @p seed drives noise and drift.
 /// @throws pare::InvalidInput when the range is outside @p T_world_camera.
 [[nodiscard]] SimFragment fuseFragment(const RayScene& scene, const DepthSensor& sensor,
-                                       const std::vector<Eigen::Isometry3d>& T_world_camera, int first,
-                                       int count, const ScanSimConfig& config, std::uint64_t seed);
+                                       const std::vector<Eigen::Isometry3d>& T_world_camera,
+                                       int first, int count, const ScanSimConfig& config,
+                                       std::uint64_t seed);
 
 /// @brief All pairs (later fragment as source) with overlap in [minOverlap, maxOverlap].
 [[nodiscard]] std::vector<SimPair> findPairs(const std::vector<SimFragment>& fragments,
@@ -126,11 +128,13 @@ struct SimScene {
 /// @brief Writes @p dir/scene_XXXX/fragment_YYY.ply for every fragment of @p scene.
 /// @return one pairs-file entry per pair (absolute paths; labels {"sim"}, overlap set).
 /// @throws pare::IoError when a file cannot be written.
-std::vector<io::PairEntry> writeSimSceneFiles(const std::filesystem::path& dir, int index, const SimScene& scene);
+std::vector<io::PairEntry> writeSimSceneFiles(const std::filesystem::path& dir, int index,
+                                              const SimScene& scene);
 
 /// @brief Writes every scene (scene i as scene_XXXX with XXXX = firstIndex + i) and
 ///        @p dir/pairs.txt (`SRC TGT sim <overlap> T00..T33`, paths relative to @p dir).
 /// @throws pare::IoError when a file cannot be written.
-void writeSimDataset(const std::filesystem::path& dir, const std::vector<SimScene>& scenes, int firstIndex = 0);
+void writeSimDataset(const std::filesystem::path& dir, const std::vector<SimScene>& scenes,
+                     int firstIndex = 0);
 
 }  // namespace pare::sim

@@ -32,16 +32,16 @@ struct SelfSupervisedConfig {
   float maxDepth = 5.0f;           ///< [m]
   int zBufferWidth = 200;          ///< [px] visibility image width (about 1 cm pixels at 2 m)
   float visibilityTolerance = 0.03f;  ///< [m] plus 1 % of the depth: slack of the z-test
-  float keepFraction = 0.8f;       ///< share of visible points each view keeps (random)
-  float noise = 0.002f;            ///< [m] sigma of the per-point jitter
-  float voxelSize = 0.025f;        ///< [m] as the ScanSim fragments
-  float overlapRadius = 0.0375f;   ///< [m]
-  double minOverlap = 0.1;         ///< accepted overlap range (fraction of source points)
+  float keepFraction = 0.8f;          ///< share of visible points each view keeps (random)
+  float noise = 0.002f;               ///< [m] sigma of the per-point jitter
+  float voxelSize = 0.025f;           ///< [m] as the ScanSim fragments
+  float overlapRadius = 0.0375f;      ///< [m]
+  double minOverlap = 0.1;            ///< accepted overlap range (fraction of source points)
   double maxOverlap = 0.9;
-  double maxRotationDeg = 45.0;    ///< [deg] extra random rotation of the source (180: any)
-  double maxTranslation = 0.5;     ///< [m] extra random translation of the source
-  int minPoints = 1000;            ///< views with fewer voxelised points are rejected
-  int maxAttempts = 40;            ///< per requested pair
+  double maxRotationDeg = 45.0;  ///< [deg] extra random rotation of the source (180: any)
+  double maxTranslation = 0.5;   ///< [m] extra random translation of the source
+  int minPoints = 1000;          ///< views with fewer voxelised points are rejected
+  int maxAttempts = 40;          ///< per requested pair
 };
 
 /// @brief A pair with exact ground truth: p_target = T_target_source * p_source.
@@ -55,8 +55,7 @@ struct SelfSupervisedPair {
 /// @brief Up to @p count pairs from @p scan (fewer when the attempts run out), deterministic
 ///        from @p seed.
 /// @throws pare::InvalidInput for a scan with fewer than 100 points, count < 0 or bad settings.
-[[nodiscard]] std::vector<SelfSupervisedPair> makeSelfSupervisedPairs(const PointCloud& scan, int count,
-                                                                      const SelfSupervisedConfig& config,
-                                                                      std::uint64_t seed);
+[[nodiscard]] std::vector<SelfSupervisedPair> makeSelfSupervisedPairs(
+    const PointCloud& scan, int count, const SelfSupervisedConfig& config, std::uint64_t seed);
 
 }  // namespace pare::sim

@@ -40,11 +40,11 @@ struct OverlapMasks {
 /// @brief Settings of augmentSample(); defaults are the 3DMatch training values of the reference
 ///        implementation (experiments/3DMatch/config.py and the 3DMatch dataset class).
 struct AugmentConfig {
-  std::size_t pointLimit = 30000;     ///< [points] per cloud, spec §2.1 (0 = no limit)
-  double noiseWidth = 0.005;          ///< [m] full width of the uniform noise, U(-w/2, w/2), §7.2.3
-  bool rotate = true;                 ///<     rotate one cloud at random, §7.2.2 / §7.5
-  bool crop = true;                   ///<     RandomCrop, §7.4
-  double cropKeepRatio = 0.7;         ///<     fraction kept by each crop candidate, §7.4.3
+  std::size_t pointLimit = 30000;  ///< [points] per cloud, spec §2.1 (0 = no limit)
+  double noiseWidth = 0.005;       ///< [m] full width of the uniform noise, U(-w/2, w/2), §7.2.3
+  bool rotate = true;              ///<     rotate one cloud at random, §7.2.2 / §7.5
+  bool crop = true;                ///<     RandomCrop, §7.4
+  double cropKeepRatio = 0.7;      ///<     fraction kept by each crop candidate, §7.4.3
   double cropMinStoredOverlap = 0.3;  ///<     crop only pairs whose stored overlap is > this
   double overlapRadius = 0.1;         ///< [m] radius of the recomputed overlap, §7.2.4
   double minOverlapAfterCrop = 0.1;   ///<     below this the sample is rejected, §7.2.4

@@ -10,9 +10,9 @@
 #include <pare/widgets/view_config.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
-#include <Eigen/Geometry>
-
 #include <QPointF>
+
+#include <Eigen/Geometry>
 
 #include <memory>
 #include <optional>
@@ -86,7 +86,8 @@ public:
   /// @brief The source-to-view transform: the pose and the side-by-side offset.
   [[nodiscard]] Eigen::Isometry3d viewFromSource() const;
   /// @brief Markers of manual picks: large dots on both clouds and a line per completed pair.
-  void setPickMarkers(const std::vector<PointPair>& pairs, const std::optional<PickedPoint>& pending);
+  void setPickMarkers(const std::vector<PointPair>& pairs,
+                      const std::optional<PickedPoint>& pending);
   [[nodiscard]] std::size_t pickMarkerCount() const;
 
   /// @brief While the camera moves (see VtkView::isInteracting()), each cloud draws at most

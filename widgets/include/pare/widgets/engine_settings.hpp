@@ -24,14 +24,16 @@ using pare::EngineSettings;
 /// @throws pare::InvalidInput for an unknown name or invalid settings, pare::ModelLoadError
 ///         (naming the file) when the PARE-Net model cannot be loaded, and an InvalidInput
 ///         saying where it looked when no model exists.
-[[nodiscard]] std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineSettings& settings);
+[[nodiscard]] std::unique_ptr<Engine> makeEngine(const std::string& name,
+                                                 const EngineSettings& settings);
 
 /// @brief The engine makeEngine(name, settings) builds, by name.
 [[nodiscard]] std::string engineName(const std::string& name, const EngineSettings& settings);
 
 /// @brief Loads @p file, or returns the model loaded last when the file is unchanged since.
 /// @throws pare::ModelLoadError naming the file.
-[[nodiscard]] std::shared_ptr<const ParenetModel> loadCachedParenetModel(const std::filesystem::path& file);
+[[nodiscard]] std::shared_ptr<const ParenetModel> loadCachedParenetModel(
+    const std::filesystem::path& file);
 
 /// @brief The model file PARE-Net would load under @p settings (empty for "random" and when
 ///        no bundled model exists).

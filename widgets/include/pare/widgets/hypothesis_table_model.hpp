@@ -20,8 +20,17 @@ class HypothesisTableModel final : public QAbstractTableModel {
 
 public:
   /// Engine: which engine proposed the hypothesis (the auto engine pools PARE-Net's and FPFH's).
-  enum Column { Id, Pose, FromMatches, Inliers, RotationError, TranslationError, Engine, ColumnCount };
-  static constexpr int kSortRole = Qt::UserRole;        ///< numbers for sorting
+  enum Column {
+    Id,
+    Pose,
+    FromMatches,
+    Inliers,
+    RotationError,
+    TranslationError,
+    Engine,
+    ColumnCount
+  };
+  static constexpr int kSortRole = Qt::UserRole;            ///< numbers for sorting
   static constexpr int kHypothesisRole = Qt::UserRole + 1;  ///< the hypothesis index (int)
 
   explicit HypothesisTableModel(Session& session, QObject* parent = nullptr);

@@ -3,10 +3,10 @@
 /// @brief The workbench document: the pair, ground truth, the current alignment with its
 ///        undo history, the hypothesis preview, and the view / engine settings.
 
+#include <pare/eval/pose_clusters.hpp>
 #include <pare/point_cloud.hpp>
 #include <pare/registration/result.hpp>
 #include <pare/widgets/engine_settings.hpp>
-#include <pare/eval/pose_clusters.hpp>
 #include <pare/widgets/view_config.hpp>
 
 #include <QObject>

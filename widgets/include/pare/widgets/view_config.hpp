@@ -54,8 +54,8 @@ struct ViewConfig {
   friend bool operator!=(const ViewConfig& a, const ViewConfig& b) { return !(a == b); }
 };
 
-[[nodiscard]] const char* toString(ViewMode mode) noexcept;     ///< "overlay", "side-by-side"
-[[nodiscard]] const char* toString(ColorMode mode) noexcept;    ///< "cloud", "height", ...
+[[nodiscard]] const char* toString(ViewMode mode) noexcept;   ///< "overlay", "side-by-side"
+[[nodiscard]] const char* toString(ColorMode mode) noexcept;  ///< "cloud", "height", ...
 /// @brief Inverse of toString(); false (and @p mode untouched) for an unknown name.
 bool viewModeFromString(const char* name, ViewMode& mode) noexcept;
 bool colorModeFromString(const char* name, ColorMode& mode) noexcept;

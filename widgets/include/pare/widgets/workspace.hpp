@@ -20,9 +20,9 @@ struct Workspace {
   static constexpr int kFormatVersion = 1;
   QString sourcePath;
   QString targetPath;
-  QString groundTruthPath;           ///< empty without ground truth
-  std::vector<HistoryEntry> history; ///< Session::history()
-  int historyIndex = 0;              ///< Session::historyIndex()
+  QString groundTruthPath;            ///< empty without ground truth
+  std::vector<HistoryEntry> history;  ///< Session::history()
+  int historyIndex = 0;               ///< Session::historyIndex()
   EngineSettings engineSettings;
   ViewConfig viewConfig;
 };

@@ -38,8 +38,8 @@ void saveParenetModel(const ParenetModel& model, const std::filesystem::path& fi
 ///        folder of `<key>.npy` files, or a PyTorch checkpoint (`.pth`/`.pth.tar`/`.pt`, a state
 ///        dict or a dict holding one under "model"/"state_dict").
 /// @throws pare::ModelLoadError on a missing key, an unexpected key, or a shape mismatch.
-[[nodiscard]] std::shared_ptr<ParenetModel> importReferenceWeights(const std::filesystem::path& source,
-                                                                   const ParenetConfig& config);
+[[nodiscard]] std::shared_ptr<ParenetModel> importReferenceWeights(
+    const std::filesystem::path& source, const ParenetConfig& config);
 
 [[nodiscard]] const ParenetConfig& modelConfig(const ParenetModel& model);
 
@@ -75,7 +75,8 @@ struct ParenetRunEstimate {
 ///        @p fewestSuperpoints or more than @p mostSuperpoints superpoints, or its points lie
 ///        more than 4 input voxels apart (median). The default engines then run FPFH instead.
 [[nodiscard]] std::string parenetScaleProblem(const ParenetConfig& config, const PointCloud& source,
-                                              const PointCloud& target, std::size_t fewestSuperpoints,
+                                              const PointCloud& target,
+                                              std::size_t fewestSuperpoints,
                                               std::size_t mostSuperpoints);
 
 /// @brief Settings of the learned engine around the network.
@@ -85,7 +86,7 @@ struct ParenetEngineConfig {
   /// to the official preprocessing, ties included; O(n²), parity checks and small clouds) instead
   /// of the kd-tree (same neighbours up to the order of equally distant points).
   bool referenceKnnOrder = false;
-  int numThreads = 0;         ///< 0 = all cores
+  int numThreads = 0;  ///< 0 = all cores
   /// Hypothesis verification (ours, not in the paper): the LGR pose and the best distinct
   /// hypotheses (by LGR inliers) are each refined by point-to-plane ICP at the input voxel v0,
   /// the distinct results again at 0.4 v0, and the pose that then fits most source points
@@ -116,7 +117,8 @@ struct ParenetEngineConfig {
   static constexpr int kMaxGridPlacements = 8;
   /// Shift of placement k (k >= 1), in input voxels; the first four are spread over the
   /// coarsest cell (8 voxels), the rest fill in between.
-  static constexpr double kGridShiftsInVoxels[kMaxGridPlacements] = {0.0, 2.6, 4.6, 7.0, 2.2, 3.4, 5.8, 8.2};
+  static constexpr double kGridShiftsInVoxels[kMaxGridPlacements] = {0.0, 2.6, 4.6, 7.0,
+                                                                     2.2, 3.4, 5.8, 8.2};
 };
 
 /// @brief PARE-Net registration on the Engine interface. Fills superpoints, superpoint matches,
@@ -125,7 +127,8 @@ struct ParenetEngineConfig {
 /// @note Runs under NoGradGuard in eval mode. Ground truth is never an input.
 class ParenetEngine final : public Engine {
 public:
-  explicit ParenetEngine(std::shared_ptr<const ParenetModel> model, ParenetEngineConfig config = {});
+  explicit ParenetEngine(std::shared_ptr<const ParenetModel> model,
+                         ParenetEngineConfig config = {});
   [[nodiscard]] std::string name() const override { return "parenet"; }
   /// The network's configuration (the model file's).
   [[nodiscard]] const ParenetConfig& networkConfig() const { return modelConfig(*model_); }
@@ -134,8 +137,8 @@ public:
 
 private:
   /// One run of the network (and the verification) with the grids of placement @p placement.
-  [[nodiscard]] RegistrationResult runPlacement(const RegistrationInput& input, ProgressScope progress,
-                                                int placement) const;
+  [[nodiscard]] RegistrationResult runPlacement(const RegistrationInput& input,
+                                                ProgressScope progress, int placement) const;
   std::shared_ptr<const ParenetModel> model_;
   ParenetEngineConfig config_;
 };

@@ -15,30 +15,30 @@
 namespace pare {
 
 struct TrainerConfig {
-  std::string configName = "3dmatch";              ///< network configuration (3dmatch | kitti)
-  std::vector<std::filesystem::path> data;         ///< training pairs files (`pare sim` writes them)
-  std::filesystem::path validation;                ///< pairs file of held-out real pairs ("" = none)
+  std::string configName = "3dmatch";       ///< network configuration (3dmatch | kitti)
+  std::vector<std::filesystem::path> data;  ///< training pairs files (`pare sim` writes them)
+  std::filesystem::path validation;         ///< pairs file of held-out real pairs ("" = none)
   /// Held-out pairs of the training domain (e.g. `pare sim` scenes not in `data`), evaluated
   /// together with `validation` into monitor.csv and never used to pick best.pt. A model that
   /// registers its training pairs but not these is memorising scenes, not learning features.
   std::filesystem::path monitor;
-  std::filesystem::path outDir;                    ///< run folder: checkpoint, logs, best model
-  std::filesystem::path initWeights;               ///< start from this model ("" = seeded init)
-  long iterations = 1000;                          ///< total iterations of the run (resume continues)
-  long validateEvery = 500;                        ///< 0 = only at the end
+  std::filesystem::path outDir;       ///< run folder: checkpoint, logs, best model
+  std::filesystem::path initWeights;  ///< start from this model ("" = seeded init)
+  long iterations = 1000;             ///< total iterations of the run (resume continues)
+  long validateEvery = 500;           ///< 0 = only at the end
   long checkpointEvery = 50;
-  long iterationsPerEpoch = 0;                     ///< LR decay step; 0 = one pass (pairs / accumulate)
-  double learningRate = 1e-4;                      ///< Adam, spec §7.1
-  double weightDecay = 1e-6;                       ///< coupled L2 (torch Adam), spec §7.1
-  double lrDecay = 0.95;                           ///< per epoch
+  long iterationsPerEpoch = 0;  ///< LR decay step; 0 = one pass (pairs / accumulate)
+  double learningRate = 1e-4;   ///< Adam, spec §7.1
+  double weightDecay = 1e-6;    ///< coupled L2 (torch Adam), spec §7.1
+  double lrDecay = 0.95;        ///< per epoch
   std::uint64_t seed = 7351;
-  train::AugmentConfig augment;                    ///< §7.2 (point limit, rotation, noise, crop)
-  std::size_t validationLimit = 0;                 ///< first N validation pairs (0 = all)
+  train::AugmentConfig augment;     ///< §7.2 (point limit, rotation, noise, crop)
+  std::size_t validationLimit = 0;  ///< first N validation pairs (0 = all)
   /// Train only on pairs whose overlap (as the pairs file records it; `pare sim` writes it) is
   /// at least this (a curriculum: more GT superpoint pairs per step). Pairs without a recorded
   /// overlap are kept. 0 = all pairs.
   double minOverlap = 0.0;
-  int numThreads = 0;                              ///< 0 = all cores
+  int numThreads = 0;  ///< 0 = all cores
   /// Weight of an extra circle loss on the backbone's coarse features (before the transformer).
   /// Not in the spec (0 = the reference's losses). Why it exists: from a random start the
   /// transformer output collapses within ~15 iterations to one vector per cloud (all node
@@ -71,12 +71,14 @@ struct TrainerIteration {
   long total = 0;
   double learningRate = 0.0;
   double coarse = 0.0, fine = 0.0, rotation = 0.0, loss = 0.0;
-  double coarseBackbone = 0.0;  ///< TrainerConfig::backboneCoarseWeight's term (unweighted; 0 when off)
-  double coarseBackbonePrecision = 0.0;  ///< like coarsePrecision, matching the backbone's coarse features
+  double coarseBackbone =
+      0.0;  ///< TrainerConfig::backboneCoarseWeight's term (unweighted; 0 when off)
+  double coarseBackbonePrecision =
+      0.0;  ///< like coarsePrecision, matching the backbone's coarse features
   long gtNodeCorrespondences = 0, patchPairs = 0;  ///< summed over the step's pairs
   double coarsePrecision = 0.0;
   long refPoints = 0, srcPoints = 0;
-  double seconds = 0.0;     ///< this iteration (data, forward, backward, step)
+  double seconds = 0.0;  ///< this iteration (data, forward, backward, step)
   /// Parts of seconds; with pairs in parallel, per worker (summed over pairs / workers).
   double dataSeconds = 0.0, forwardSeconds = 0.0, backwardSeconds = 0.0;
   double etaSeconds = 0.0;  ///< for the rest of the run at the recent rate
@@ -87,7 +89,8 @@ struct TrainerValidation {
   bool monitor = false;  ///< the TrainerConfig::monitor set (false: the validation set)
   long iteration = 0;
   int pairs = 0, transformOk = 0;
-  double tr = 0.0, rr = 0.0, ir = 0.0, fmr = 0.0, medianRe = 0.0, medianTe = 0.0, medianSeconds = 0.0;
+  double tr = 0.0, rr = 0.0, ir = 0.0, fmr = 0.0, medianRe = 0.0, medianTe = 0.0,
+         medianSeconds = 0.0;
   bool best = false;  ///< best validation TR so far (ties: lower median RE); saved as best.pt
 };
 
@@ -101,14 +104,15 @@ struct TrainerCallbacks {
 struct TrainingSummary {
   long firstIteration = 0;  ///< > 1 when resumed
   long lastIteration = 0;
-  bool stopped = false;     ///< stopped by the callback before the end
+  bool stopped = false;  ///< stopped by the callback before the end
   std::vector<TrainerValidation> validations;
 };
 
 /// @brief Trains (or resumes, when outDir holds a checkpoint of the same configuration).
 ///        Files in outDir: checkpoint-N.pt (+ .optim, .ema.pt with emaDecay), checkpoint.state,
-///        log.csv, validation.csv, monitor.csv, best.pt, last.pt, ema.pt (with emaDecay). Every write is atomic; a run interrupted at any point resumes from the last
-///        checkpoint and gives the same numbers as an uninterrupted one (same thread count).
+///        log.csv, validation.csv, monitor.csv, best.pt, last.pt, ema.pt (with emaDecay). Every
+///        write is atomic; a run interrupted at any point resumes from the last checkpoint and
+///        gives the same numbers as an uninterrupted one (same thread count).
 /// @throws pare::InvalidInput / pare::IoError naming the file on bad data or options.
 TrainingSummary trainParenet(const TrainerConfig& config, const TrainerCallbacks& callbacks = {});
 

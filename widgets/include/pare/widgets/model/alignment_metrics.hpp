@@ -16,10 +16,10 @@ namespace pare::ui {
 /// @brief What the metrics are computed from (pointers may be null).
 struct MetricsInput {
   const RegistrationResult* result = nullptr;
-  const PointCloud* source = nullptr;                ///< for the RMSE
+  const PointCloud* source = nullptr;                            ///< for the RMSE
   Eigen::Isometry3d T_estimate = Eigen::Isometry3d::Identity();  ///< the displayed alignment
   std::optional<Eigen::Isometry3d> T_groundTruth;
-  double inlierRadius = 0.1;                         ///< [m] for the inlier ratio
+  double inlierRadius = 0.1;  ///< [m] for the inlier ratio
 };
 
 /// @brief Ground-truth values are empty without ground truth; the rest is always filled.

@@ -18,17 +18,17 @@ namespace pare::ui {
 struct CloudCheck {
   std::string role;  ///< "source" or "target"
   CloudStats stats;
-  PyramidCounts parenet;  ///< at the PARE-Net config's voxels
+  PyramidCounts parenet;       ///< at the PARE-Net config's voxels
   std::size_t fpfhPoints = 0;  ///< points FPFH keeps at its voxel (DataCheck::fpfhVoxel)
 };
 
 struct DataCheck {
-  std::vector<CloudCheck> clouds;     ///< the clouds loaded so far
-  std::string parenetConfig;          ///< the config the PARE-Net figures are for
-  double fpfhVoxel = 0.0;             ///< [m] FPFH's voxel for these clouds (adapted if enabled)
+  std::vector<CloudCheck> clouds;  ///< the clouds loaded so far
+  std::string parenetConfig;       ///< the config the PARE-Net figures are for
+  double fpfhVoxel = 0.0;          ///< [m] FPFH's voxel for these clouds (adapted if enabled)
   std::optional<double> parenetPeakMemoryBytes;  ///< with both clouds
-  double physicalMemoryBytes = 0.0;   ///< of this machine (0 when unknown)
-  std::vector<std::string> warnings;  ///< one sentence each
+  double physicalMemoryBytes = 0.0;              ///< of this machine (0 when unknown)
+  std::vector<std::string> warnings;             ///< one sentence each
   /// True when the predicted PARE-Net peak exceeds 90 % of the physical memory.
   [[nodiscard]] bool parenetWouldExhaustMemory() const noexcept;
 };
