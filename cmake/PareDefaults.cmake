@@ -5,7 +5,7 @@ function(pare_set_target_defaults target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF
                                              CXX_VISIBILITY_PRESET hidden
                                              VISIBILITY_INLINES_HIDDEN ON)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
   # Qt's `slots`/`signals`/`emit` macros break torch headers; we use Q_SLOTS etc. everywhere.
   target_compile_definitions(${target} PUBLIC QT_NO_KEYWORDS)
 endfunction()

@@ -18,6 +18,9 @@ target_link_libraries(pare_core PUBLIC Eigen3::Eigen
 target_include_directories(pare_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pare_core PRIVATE ${PCL_DEFINITIONS})
 set_target_properties(pare_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# GCC 12's -Warray-bounds flags Eigen 3.4's SSE packet loads of 3-vectors inlined into PCL's ICP
+# estimators (not our code; a false positive GCC 12 is known for with Eigen).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/engines/icp.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 
 # pare_sim: simulated rooms, depth scans and partial views for training data (`pare sim`).
 add_library(pare_sim STATIC ${pare_sim_sources} ${pare_sim_headers})

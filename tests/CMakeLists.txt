@@ -55,14 +55,17 @@ foreach(name tst_cli tst_hostile_inputs)
 endforeach()
 
 # The simulator is its own library.
-if(TARGET tst_scan_sim)
-  target_link_libraries(tst_scan_sim PRIVATE pare_sim)
-endif()
+foreach(name tst_scan_sim tst_scan_sim_sensor)
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE pare_sim)
+  endif()
+endforeach()
 
 # The ICP test compares our wrapper with PCL's ICP called directly.
 if(TARGET tst_icp)
   target_link_libraries(tst_icp PRIVATE ${PCL_LIBRARIES})
   target_include_directories(tst_icp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_options(tst_icp PRIVATE -Wno-array-bounds)  # as icp.cpp: GCC 12 on Eigen in PCL
 endif()
 
 # Learned-engine tests see pare_learned's private headers and LibTorch: they test modules directly.
@@ -77,7 +80,9 @@ if(PARE_WITH_TORCH)
   endforeach()
 endif()
 
-# The engine-catalogue test opens the (private) settings dialog.
-if(TARGET tst_engine_catalogue)
-  target_include_directories(tst_engine_catalogue PRIVATE ${PROJECT_SOURCE_DIR}/widgets/src)
-endif()
+# These widget tests reach private parts: the settings dialog, the length formatting.
+foreach(name tst_engine_catalogue tst_inspection)
+  if(TARGET ${name})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/widgets/src)
+  endif()
+endforeach()

@@ -17,22 +17,13 @@
 #include <limits>
 #include <string>
 
+#include "io_error.hpp"
+
 namespace cloud_io_samples {
 
 namespace fs = std::filesystem;
 using pare::PointCloud;
-
-/// The IoError message of @p f, "NO EXCEPTION", or "WRONG EXCEPTION: ...".
-inline std::string ioErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const pare::IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("WRONG EXCEPTION: ") + e.what();
-  }
-  return "NO EXCEPTION";
-}
+using pare::test::ioErrorOf;
 
 inline void writeBytes(const fs::path& file, const std::string& bytes) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);

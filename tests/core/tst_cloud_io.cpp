@@ -16,17 +16,11 @@
 
 using namespace cloud_io_samples;
 
-class TestCloudIo : public QObject {
+class TestCloudIo : public pare::test::TempFileTest {
   Q_OBJECT
 
-private:
-  QTemporaryDir dir_;
-  fs::path tempPath(const QString& name) const {
-    return fs::path(dir_.filePath(name).toStdString());
-  }
-
 private Q_SLOTS:
-  void initTestCase() { QVERIFY(dir_.isValid()); }
+  void initTestCase() { QVERIFY(tempDirValid()); }
 
   void formatFromExtension_data() {
     QTest::addColumn<QString>("name");

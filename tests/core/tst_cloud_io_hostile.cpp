@@ -14,28 +14,19 @@
 
 using namespace cloud_io_samples;
 
-class TestCloudIoHostile : public QObject {
+class TestCloudIoHostile : public pare::test::TempFileTest {
   Q_OBJECT
 
-private:
-  QTemporaryDir dir_;
-  fs::path tempPath(const QString& name) const {
-    return fs::path(dir_.filePath(name).toStdString());
-  }
-
 private Q_SLOTS:
-  void initTestCase() { QVERIFY(dir_.isValid()); }
+  void initTestCase() { QVERIFY(tempDirValid()); }
 
   void rejectsMalformedFiles_data();
   void rejectsMalformedFiles() {
     QFETCH(QString, name);
     QFETCH(QByteArray, content);
     QFETCH(QString, keyword);
-    const fs::path file = tempPath(name);
-    if (!content.isNull()) writeBytes(file, content.toStdString());
-    const std::string error = ioErrorOf([&] { (void)pare::io::readCloud(file); });
-    QVERIFY2(error.rfind(file.string() + ": ", 0) == 0, error.c_str());
-    QVERIFY2(QString::fromStdString(error).contains(keyword, Qt::CaseInsensitive), error.c_str());
+    pare::test::verifyFileError(tempPath(name), content, keyword,
+                                [](const fs::path& f) { (void)pare::io::readCloud(f); });
   }
 
   void directoryIsNamedAsSuch() {

@@ -12,9 +12,12 @@
 #include <random>
 #include <string>
 
+#include "io_error.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
+
+using pare::test::ioErrorOf;
 
 namespace {
 
@@ -26,17 +29,6 @@ void writeBytes(const fs::path& file, const std::string& bytes) {
 std::string readAll(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string ioErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const pare::IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("WRONG EXCEPTION: ") + e.what();
-  }
-  return "NO EXCEPTION";
 }
 
 /// A rigid transform with awkward numbers: rotation about (1, 2, 3) by 0.7 rad.
@@ -81,17 +73,11 @@ bool bitIdentical(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b) {
 
 }  // namespace
 
-class TestTransformIo : public QObject {
+class TestTransformIo : public pare::test::TempFileTest {
   Q_OBJECT
 
-private:
-  QTemporaryDir dir_;
-  fs::path tempPath(const QString& name) const {
-    return fs::path(dir_.filePath(name).toStdString());
-  }
-
 private Q_SLOTS:
-  void initTestCase() { QVERIFY(dir_.isValid()); }
+  void initTestCase() { QVERIFY(tempDirValid()); }
 
   void readsFormats_data() {
     QTest::addColumn<QString>("name");
@@ -224,11 +210,8 @@ private Q_SLOTS:
     QFETCH(QString, name);
     QFETCH(QByteArray, content);
     QFETCH(QString, keyword);
-    const fs::path file = tempPath(name);
-    if (!content.isNull()) writeBytes(file, content.toStdString());
-    const std::string error = ioErrorOf([&] { (void)pare::io::readTransform(file); });
-    QVERIFY2(error.rfind(file.string() + ": ", 0) == 0, error.c_str());
-    QVERIFY2(QString::fromStdString(error).contains(keyword, Qt::CaseInsensitive), error.c_str());
+    pare::test::verifyFileError(tempPath(name), content, keyword,
+                                [](const fs::path& f) { (void)pare::io::readTransform(f); });
   }
 
   void rowMajorRejectsNonRigid() {

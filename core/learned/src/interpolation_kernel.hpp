@@ -64,12 +64,12 @@ private:
 /// (identified by storage and version counter) stay the same.
 struct GseTables {
   GseTables(const torch::nn::Linear& projD, const torch::nn::Linear& projA,
-            const torch::Tensor& divTerm, double stepD, int64_t cellsD, double stepA,
+            const torch::Tensor& divTerm, double distanceStep, int64_t cellsD, double angleStep,
             int64_t cellsA)
-      : distance(projD->weight, divTerm, stepD, cellsD),
-        angle(projA->weight, divTerm, stepA, cellsA),
-        stepD(stepD),
-        stepA(stepA),
+      : distance(projD->weight, divTerm, distanceStep, cellsD),
+        angle(projA->weight, divTerm, angleStep, cellsA),
+        stepD(distanceStep),
+        stepA(angleStep),
         key(keyOf(projD, projA, divTerm)) {}
 
   /// The tensors the tables were built from (held, so their identity cannot be reused) and

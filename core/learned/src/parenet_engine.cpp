@@ -317,10 +317,10 @@ RegistrationResult ParenetEngine::run(const RegistrationInput& input,
     RegistrationInput placementInput = input;
     if (i > 0)
       placementInput.onPartialResult = nullptr;  // partial results show the first placement only
-    const float a = static_cast<float>(i) / static_cast<float>(K),
-                b = static_cast<float>(i + 1) / static_cast<float>(K);
+    const float from = static_cast<float>(i) / static_cast<float>(K),
+                to = static_cast<float>(i + 1) / static_cast<float>(K);
     try {
-      runs.push_back(runPlacement(placementInput, progress.sub(a, b), k));
+      runs.push_back(runPlacement(placementInput, progress.sub(from, to), k));
       placementOf.push_back(k);
     } catch (const InvalidInput& e) {
       if (i == 0) throw;  // the first placement's verdict on the input stands

@@ -2,6 +2,8 @@
 // statistics combined, weights averaged.
 #include "trainer_steps.hpp"
 
+#include <pare/learned/parenet.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -109,13 +111,13 @@ std::vector<PairOutcome> StepWorkers::train(ParenetModel& model, PairSource& dat
   if (workers_ == 1) {
     work(0);
   } else {
-    torch::set_num_threads(1);
+    configureTorchThreads(1);
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers_));
     std::vector<std::thread> pool;
     for (int w = 0; w < workers_; ++w) {
       pool.emplace_back([&, w] {
         try {
-          torch::set_num_threads(1);  // OpenMP's thread count is per calling thread
+          configureTorchThreads(1);  // OpenMP's thread count is per calling thread
           work(w);
         } catch (...) {
           errors[static_cast<std::size_t>(w)] = std::current_exception();
