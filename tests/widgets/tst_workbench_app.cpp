@@ -131,16 +131,20 @@ void TestWorkbenchApp::screenshotAfterRegistration() {
       runWorkbench({QStringLiteral("--run"), QStringLiteral("--screenshot"), png}, 600000);
   QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
   verifyScreenshot(png);
-  // stdout carries the status line: "<engine>: ok · N inliers · T s · RE x° TE y m". The engine is
-  // the default a user gets: auto (PARE-Net and FPFH) with the bundled model, else FPFH.
+  // stdout carries the status line: "<engine>: ok · N inliers · T s · RE x° TE y cm" (a unit that
+  // fits). The engine is the default a user gets: auto (PARE-Net and FPFH) with the bundled model,
+  // else FPFH.
   const QString expected =
       pare::kBundledModelIsDefault ? QStringLiteral("auto: ok") : QStringLiteral("fpfh: ok");
   QVERIFY2(run.out.contains(expected, Qt::CaseInsensitive), qPrintable(describe(run)));
-  const QRegularExpression errors(QStringLiteral("RE ([0-9.]+)\u00b0 TE ([0-9.]+) m"));
+  const QRegularExpression errors(QStringLiteral("RE ([0-9.]+)\u00b0 TE ([0-9.]+) (mm|cm|m)\\b"));
   const auto match = errors.match(run.out);
   QVERIFY2(match.hasMatch(), qPrintable(describe(run)));
+  const double unit = match.captured(3) == QLatin1String("mm")   ? 0.001
+                      : match.captured(3) == QLatin1String("cm") ? 0.01
+                                                                 : 1.0;
   // 3DMatch success thresholds (RE < 15 deg, TE < 0.3 m) on the bundled, well-overlapping pair.
-  QVERIFY2(match.captured(1).toDouble() < 15.0 && match.captured(2).toDouble() < 0.3,
+  QVERIFY2(match.captured(1).toDouble() < 15.0 && match.captured(2).toDouble() * unit < 0.3,
            qPrintable(describe(run)));
 }
 

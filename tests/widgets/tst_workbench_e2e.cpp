@@ -134,7 +134,9 @@ void TestWorkbenchE2e::panelsShowTheResult() {
            qPrintable(names.join(QLatin1Char('|'))));
   QVERIFY(!names.join(QLatin1Char('|')).contains(QStringLiteral("Superpoint")));  // FPFH has none
   QVERIFY(child<QLabel>("metric_re")->text().endsWith(QStringLiteral("\u00b0")));
-  QVERIFY(child<QLabel>("metric_rmse")->text().endsWith(QStringLiteral(" m")));
+  QVERIFY(QRegularExpression(QStringLiteral("^[0-9.]+ (mm|cm|m)$"))
+              .match(child<QLabel>("metric_rmse")->text())
+              .hasMatch());
   QVERIFY(child<QLabel>("metric_inlierRatio")->text().contains(QStringLiteral("%")));
   QVERIFY(child<QLabel>("metric_timings")->text().contains(QStringLiteral("ransac")));
   QVERIFY(child<QLabel>("confidenceLabel")->text().startsWith(QStringLiteral("Confidence: ")));

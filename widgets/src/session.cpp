@@ -1,3 +1,5 @@
+#include <pare/registration/input_check.hpp>
+#include <pare/widgets/engine_settings.hpp>
 #include <pare/widgets/session.hpp>
 
 #include <QUndoCommand>
@@ -68,6 +70,7 @@ void Session::setSource(std::shared_ptr<const PointCloud> cloud, const QString& 
   d_->source = std::move(cloud);
   d_->sourcePath = path;
   resetHistory();
+  followDataScale();
   Q_EMIT cloudsChanged();
 }
 
@@ -75,7 +78,35 @@ void Session::setTarget(std::shared_ptr<const PointCloud> cloud, const QString& 
   d_->target = std::move(cloud);
   d_->targetPath = path;
   resetHistory();
+  followDataScale();
   Q_EMIT cloudsChanged();
+}
+
+void Session::followDataScale() {
+  // A new cloud is a new data set: a radius the user chose for the last one does not carry over.
+  ViewConfig view = d_->viewConfig;
+  view.inlierRadiusByUser = false;
+  setViewConfig(view);
+  fitRadiusToData();
+}
+
+void Session::fitRadiusToData() {
+  ViewConfig view = d_->viewConfig;
+  if (!view.inlierRadiusByUser && d_->source && d_->target && !d_->source->empty() &&
+      !d_->target->empty()) {
+    const FpfhRansacConfig fpfh = fpfhConfig(d_->engineSettings);
+    double voxel = fpfh.voxelSize;
+    try {
+      if (fpfh.adaptVoxel) {
+        voxel = adaptedVoxelSize(*d_->source, *d_->target, fpfh.voxelSize, fpfh.adaptMinPoints,
+                                 fpfh.adaptMaxPoints);
+      }
+    } catch (const std::exception&) {
+      // A cloud no voxel grid can hold (the Data tab says why): keep the configured voxel.
+    }
+    view.inlierRadius = 2.0 * voxel;
+  }
+  setViewConfig(view);
 }
 
 void Session::setGroundTruth(const std::optional<Eigen::Isometry3d>& T_gt, const QString& path) {
@@ -284,6 +315,7 @@ const EngineSettings& Session::engineSettings() const noexcept { return d_->engi
 
 void Session::setEngineSettings(const EngineSettings& settings) {
   d_->engineSettings = settings;
+  fitRadiusToData();  // FPFH's voxel may have changed
   Q_EMIT engineSettingsChanged();
 }
 

@@ -4,6 +4,8 @@
 
 #include <QStringList>
 
+#include "length_text.hpp"
+
 namespace pare::ui::detail {
 
 namespace {
@@ -44,7 +46,7 @@ QString resultText(const RegistrationResult& result, double wallSeconds,
     const double re = eval::rotationErrorDeg(T_gt->rotation(), result.T_target_source.rotation());
     const double te =
         eval::translationError(T_gt->translation(), result.T_target_source.translation());
-    parts << QStringLiteral("RE %1\u00b0 TE %2 m").arg(re, 0, 'f', 2).arg(te, 0, 'f', 3);
+    parts << QStringLiteral("RE %1\u00b0 TE %2").arg(re, 0, 'f', 2).arg(lengthText(te));
   }
   if (!result.message.empty()) {
     parts << QString::fromStdString(result.message);

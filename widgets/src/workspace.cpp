@@ -63,6 +63,7 @@ template <typename Visitor, typename Config>
 void bindView(Visitor& v, Config& c) {
   v("point_size", c.pointSize);
   v("inlier_radius", c.inlierRadius);
+  v("inlier_radius_by_user", c.inlierRadiusByUser);
   v("side_by_side_axis", c.sideBySideAxis);
   v("height_axis", c.heightAxis);
 }

@@ -10,6 +10,15 @@ AlignmentMetrics computeAlignmentMetrics(const MetricsInput& input) {
     out.numMatches = input.result->pointMatches.size();
     out.timings = input.result->timings;
     out.totalSeconds = input.result->totalSeconds();
+    const double r2 = input.inlierRadius * input.inlierRadius;
+    for (const PointMatch& m : input.result->pointMatches) {
+      const Eigen::Vector3d moved = input.T_estimate * m.source.cast<double>();
+      out.matchesWithin += (moved - m.target.cast<double>()).squaredNorm() <= r2 ? 1 : 0;
+    }
+    out.reFromResult = eval::rotationErrorDeg(input.result->T_target_source.rotation(),
+                                              input.T_estimate.rotation());
+    out.teFromResult = eval::translationError(input.result->T_target_source.translation(),
+                                              input.T_estimate.translation());
   }
   if (!input.T_groundTruth) {
     return out;

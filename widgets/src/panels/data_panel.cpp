@@ -9,16 +9,15 @@
 
 #include <exception>
 
+#include "../length_text.hpp"
+
 namespace pare::ui::detail {
 
 namespace {
 
 QString count(std::size_t n) { return QLocale(QLocale::English).toString(qulonglong(n)); }
 
-QString metres(double v) {
-  return v >= 1.0 ? QStringLiteral("%1 m").arg(v, 0, 'f', 2)
-                  : QStringLiteral("%1 cm").arg(100.0 * v, 0, 'f', v >= 0.01 ? 1 : 2);
-}
+QString metres(double v) { return lengthText(v); }
 
 QString cloudText(const CloudCheck& c, const QString& config, double fpfhVoxel) {
   const auto& e = c.stats.extent;

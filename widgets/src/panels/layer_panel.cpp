@@ -12,6 +12,8 @@
 #include <QStringList>
 #include <QVBoxLayout>
 
+#include <cmath>
+
 namespace pare::ui::detail {
 
 namespace {
@@ -46,7 +48,7 @@ LayerPanel::LayerPanel(Session& session, QWidget* parent)
                          QStringLiteral("Intensity"), QStringLiteral("Own RGB")},
                         "colorMode", this)),
       pointSize_(makeSpin(1.0, 20.0, 1.0, 1, "pointSize")),
-      radius_(makeSpin(0.001, 10.0, 0.01, 3, "inlierRadius")) {
+      radius_(makeSpin(0.0001, 100.0, 0.005, 4, "inlierRadius")) {
   list_->setObjectName(QStringLiteral("layerList"));
   list_->setModel(model_);
   legend_->setObjectName(QStringLiteral("layerLegend"));
@@ -79,7 +81,12 @@ ViewConfig LayerPanel::config() const {
   config.mode = static_cast<ViewMode>(mode_->currentIndex());
   config.colorMode = static_cast<ColorMode>(colors_->currentIndex());
   config.pointSize = static_cast<float>(pointSize_->value());
-  config.inlierRadius = radius_->value();
+  // More than the spin box's rounding: the user changed it.
+  if (std::abs(radius_->value() - config.inlierRadius) >
+      0.6 * std::pow(10.0, -radius_->decimals())) {
+    config.inlierRadius = radius_->value();
+    config.inlierRadiusByUser = true;  // kept until another pair is loaded
+  }
   return config;
 }
 

@@ -9,14 +9,26 @@
 
 #include <optional>
 
+#include "../length_text.hpp"
+
 namespace pare::ui::detail {
 
 namespace {
 
-QString orDash(const std::optional<double>& value, int decimals, const QString& unit) {
-  return value ? QStringLiteral("%1%2").arg(*value, 0, 'f', decimals).arg(unit)
-               : QStringLiteral("\u2014 (no ground truth)");
+const QString kNoGroundTruth = QStringLiteral("\u2014 (no ground truth)");
+
+QString degrees(const std::optional<double>& value) {
+  return value ? QStringLiteral("%1\u00b0").arg(*value, 0, 'f', *value < 0.1 ? 4 : 3)
+               : kNoGroundTruth;
 }
+
+QString length(const std::optional<double>& value) {
+  return value ? lengthText(*value) : kNoGroundTruth;
+}
+
+/// The pose shown is the result's own when it is this close (a rounding away).
+constexpr double kSamePoseDeg = 0.05;
+constexpr double kSamePoseMetres = 1e-4;
 
 QString timingsText(const AlignmentMetrics& m) {
   if (m.timings.empty()) {
@@ -40,7 +52,16 @@ MetricsPanel::MetricsPanel(Session& session, QWidget* parent) : QWidget(parent),
   te_ = addRow(QStringLiteral("TE"), "te");
   rmse_ = addRow(QStringLiteral("RMSE"), "rmse");
   inlierRatio_ = addRow(QStringLiteral("Inlier ratio"), "inlierRatio");
+  within_ = addRow(QStringLiteral("Matches within r"), "within");
+  within_->setToolTip(QStringLiteral(
+      "The workbench's inlier: a recorded point match whose source point, moved by the pose shown, "
+      "lands within the inlier radius r of its target point (r: Layers panel). Recomputed whenever "
+      "the pose shown changes."));
   inliers_ = addRow(QStringLiteral("Engine inliers"), "inliers");
+  inliers_->setToolTip(QStringLiteral(
+      "The engine's own count over its own correspondences (FPFH: RANSAC matches within its "
+      "distance; ICP: source points within its correspondence distance; PARE-Net: LGR inliers). "
+      "It can exceed the recorded matches, which are a sample kept for display."));
   confidence_ = addRow(QStringLiteral("Confidence"), "confidence");
   timings_ = addRow(QStringLiteral("Timings"), "timings");
   for (auto signal :
@@ -82,20 +103,47 @@ void MetricsPanel::refresh() {
                        ? QStringLiteral("preview of hypothesis #%1").arg(preview)
                        : QStringLiteral("current alignment (%1)").arg(session_.state().label));
   }
-  re_->setText(orDash(m.re, 3, QStringLiteral("\u00b0")));
-  te_->setText(orDash(m.te, 4, QStringLiteral(" m")));
-  rmse_->setText(orDash(m.rmse, 4, QStringLiteral(" m")));
-  inlierRatio_->setText(m.inlierRatio ? QStringLiteral("%1 % (r = %2 m)")
-                                            .arg(100.0 * *m.inlierRatio, 0, 'f', 1)
-                                            .arg(input.inlierRadius, 0, 'f', 3)
-                                      : orDash(std::nullopt, 0, {}));
-  inliers_->setText(input.result != nullptr ? QStringLiteral("%1 of %2 matches")
+  re_->setText(degrees(m.re));
+  te_->setText(length(m.te));
+  rmse_->setText(length(m.rmse));
+  if (m.inlierRatio) {
+    inlierRatio_->setText(QStringLiteral("%1 % (r = %2)")
+                              .arg(100.0 * *m.inlierRatio, 0, 'f', 1)
+                              .arg(lengthText(input.inlierRadius)));
+  } else {
+    inlierRatio_->setText(!input.T_groundTruth
+                              ? kNoGroundTruth
+                              : QStringLiteral("\u2014 (no point matches recorded)"));
+  }
+  const QString dash = QStringLiteral("\u2014");
+  within_->setText(input.result != nullptr && m.numMatches > 0
+                       ? QStringLiteral("%1 of %2 (r = %3)")
+                             .arg(static_cast<qulonglong>(m.matchesWithin))
+                             .arg(static_cast<qulonglong>(m.numMatches))
+                             .arg(lengthText(input.inlierRadius))
+                       : dash);
+  inliers_->setText(input.result != nullptr ? QStringLiteral("%1 (%2)")
                                                   .arg(static_cast<qulonglong>(m.numInliers))
-                                                  .arg(static_cast<qulonglong>(m.numMatches))
-                                            : QStringLiteral("\u2014"));
+                                                  .arg(QString::fromStdString(input.result->engine))
+                                            : dash);
+  // The result's confidence is about the result's pose: for any other pose shown (a hypothesis
+  // accepted or previewed, a manual or loaded pose) it says so instead of carrying it over.
   const std::string confidence = session_.confidence().summary;
-  confidence_->setText(confidence.empty() ? QStringLiteral("\u2014")
-                                          : QString::fromStdString(confidence));
+  const bool samePose =
+      m.reFromResult && *m.reFromResult <= kSamePoseDeg && *m.teFromResult <= kSamePoseMetres;
+  if (confidence.empty()) {
+    confidence_->setText(dash);
+  } else if (samePose) {
+    confidence_->setText(QString::fromStdString(confidence));
+  } else {
+    confidence_->setText(
+        QStringLiteral("\u2014 for the pose shown (the %1 result's pose, %2\u00b0 and %3 "
+                       "away, is %4)")
+            .arg(QString::fromStdString(input.result->engine))
+            .arg(*m.reFromResult, 0, 'f', 2)
+            .arg(lengthText(*m.teFromResult))
+            .arg(QString::fromStdString(confidence.substr(0, confidence.find(':')))));
+  }
   timings_->setText(timingsText(m));
 }
 

@@ -32,6 +32,7 @@ private:
   QLabel* te_ = nullptr;
   QLabel* rmse_ = nullptr;
   QLabel* inlierRatio_ = nullptr;
+  QLabel* within_ = nullptr;
   QLabel* inliers_ = nullptr;
   QLabel* confidence_ = nullptr;
   QLabel* timings_ = nullptr;

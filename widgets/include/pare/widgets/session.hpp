@@ -114,6 +114,9 @@ public:
   [[nodiscard]] const ViewConfig& viewConfig() const noexcept;
   void setViewConfig(const ViewConfig& config);
   [[nodiscard]] const EngineSettings& engineSettings() const noexcept;
+  /// @brief Sets the scale-dependent view defaults for the pair loaded (the inlier radius:
+  ///        twice FPFH's voxel on these clouds) and forgets the user's radius of the last pair.
+  void followDataScale();
   void setEngineSettings(const EngineSettings& settings);
 
 Q_SIGNALS:
@@ -133,6 +136,8 @@ private:
   void push(AlignmentState after);
   void applyState(const AlignmentState& state);
   void resetHistory();
+  /// The inlier radius from the pair's scale, unless the user set it.
+  void fitRadiusToData();
   void recomputeClusters();
 
   std::unique_ptr<Data> d_;

@@ -38,18 +38,23 @@ enum class ColorMode {
 struct ViewConfig {
   ViewMode mode = ViewMode::Overlay;
   ColorMode colorMode = ColorMode::Cloud;
-  float pointSize = 2.0f;     ///< [px]
-  double inlierRadius = 0.1;  ///< [m] match inlier threshold (3DMatch inlier-ratio radius)
-  int sideBySideAxis = 0;     ///< 0 = x, 1 = y, 2 = z (target frame)
-  int heightAxis = 2;         ///< axis of ColorMode::Height
+  float pointSize = 2.0f;  ///< [px]
+  /// [m] match inlier threshold. Follows the data: twice the voxel FPFH uses on the pair
+  /// (0.1 m, the 3DMatch inlier-ratio radius, on room scans at 5 cm), set anew for every pair,
+  /// unless inlierRadiusByUser.
+  double inlierRadius = 0.1;
+  bool inlierRadiusByUser = false;  ///< the user set inlierRadius; kept until the next pair
+  int sideBySideAxis = 0;           ///< 0 = x, 1 = y, 2 = z (target frame)
+  int heightAxis = 2;               ///< axis of ColorMode::Height
   /// Wanted visibility per LayerId; an empty layer is hidden whatever this says.
   std::array<bool, kLayerCount> layerVisible{true, true, true, false, true, false};
 
   [[nodiscard]] bool visible(LayerId id) const noexcept { return layerVisible[layerIndex(id)]; }
   friend bool operator==(const ViewConfig& a, const ViewConfig& b) {
     return a.mode == b.mode && a.colorMode == b.colorMode && a.pointSize == b.pointSize &&
-           a.inlierRadius == b.inlierRadius && a.sideBySideAxis == b.sideBySideAxis &&
-           a.heightAxis == b.heightAxis && a.layerVisible == b.layerVisible;
+           a.inlierRadius == b.inlierRadius && a.inlierRadiusByUser == b.inlierRadiusByUser &&
+           a.sideBySideAxis == b.sideBySideAxis && a.heightAxis == b.heightAxis &&
+           a.layerVisible == b.layerVisible;
   }
   friend bool operator!=(const ViewConfig& a, const ViewConfig& b) { return !(a == b); }
 };

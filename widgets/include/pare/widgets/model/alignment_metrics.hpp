@@ -28,9 +28,17 @@ struct AlignmentMetrics {
   std::optional<double> te;           ///< [m] eval::translationError
   std::optional<double> rmse;         ///< [m] eval::transformRmse over the source points
   std::optional<double> inlierRatio;  ///< eval::inlierRatio of the point matches under T_gt
-  std::size_t numInliers = 0;         ///< the engine's inlier count of its result
-  std::size_t numMatches = 0;         ///< point matches of the result
-  std::vector<StageTiming> timings;   ///< the engine's stages, in order
+  std::size_t numInliers = 0;         ///< the engine's inlier count, over its own correspondences
+  std::size_t numMatches = 0;         ///< point matches recorded in the result
+  /// Recorded point matches whose source point, moved by the pose shown (T_estimate), lands
+  /// within inlierRadius of its target point: the one definition of an inlier the workbench
+  /// shows, always at most numMatches.
+  std::size_t matchesWithin = 0;
+  /// Rotation [deg] and translation [m] between the pose shown and the result's pose; the
+  /// result's confidence describes the pose shown only when these are small.
+  std::optional<double> reFromResult;
+  std::optional<double> teFromResult;
+  std::vector<StageTiming> timings;  ///< the engine's stages, in order
   double totalSeconds = 0.0;
 };
 

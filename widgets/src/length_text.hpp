@@ -1,0 +1,12 @@
+#pragma once
+// Private: lengths in the unit that fits them, so a millimetre error does not read "0.000 m".
+
+#include <QString>
+
+namespace pare::ui::detail {
+
+/// "0.42 mm", "3.1 mm", "4.5 cm", "85.2 cm", "1.250 m", "2.40 km";
+/// "NaN m" / "inf m" for non-finite values.
+[[nodiscard]] QString lengthText(double metres);
+
+}  // namespace pare::ui::detail
