@@ -26,6 +26,7 @@ private Q_SLOTS:
   void inliersNeverExceedTheMatches();
   void confidenceBelongsToItsPose();
   void inlierRadiusFollowsTheData();
+  void legendFollowsTheColourMode();
 
 private:
   void loadSample();
@@ -161,6 +162,23 @@ void TestInspection::inlierRadiusFollowsTheData() {
   loadSample();
   QVERIFY(!session.viewConfig().inlierRadiusByUser);
   QCOMPARE(session.viewConfig().inlierRadius, 2.0 * voxel);
+}
+
+void TestInspection::legendFollowsTheColourMode() {
+  // Each colour mode has its own legend: colour by height must not say "orange: source".
+  loadSample();
+  auto* legend = window_->findChild<QLabel*>(QStringLiteral("layerLegend"));
+  QVERIFY(legend != nullptr);
+  QVERIFY2(legend->text().contains(QStringLiteral("orange: source")), qPrintable(legend->text()));
+  pare::ui::ViewConfig view = window_->session().viewConfig();
+  view.colorMode = pare::ui::ColorMode::Height;
+  window_->session().setViewConfig(view);
+  QVERIFY2(!legend->text().contains(QStringLiteral("orange")) &&
+               legend->text().contains(QStringLiteral("height along z")),
+           qPrintable(legend->text()));
+  view.colorMode = pare::ui::ColorMode::Own;
+  window_->session().setViewConfig(view);
+  QVERIFY2(legend->text().contains(QStringLiteral("own colours")), qPrintable(legend->text()));
 }
 
 int main(int argc, char** argv) {

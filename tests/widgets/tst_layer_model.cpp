@@ -161,7 +161,7 @@ void TestLayerModel::legendNamesTheReferenceTransform() {
   pare::ui::ViewConfig config = session_->viewConfig();
   config.inlierRadius = 0.25;
   session_->setViewConfig(config);
-  QVERIFY2(model_->legend(LayerId::PointMatches).contains(QStringLiteral("0.250 m")),
+  QVERIFY2(model_->legend(LayerId::PointMatches).contains(QStringLiteral("r = 25.0 cm")),
            qPrintable(model_->legend(LayerId::PointMatches)));
 }
 

@@ -5,6 +5,10 @@
 
 #include <QColor>
 
+#include <algorithm>
+
+#include "length_text.hpp"
+
 namespace pare::ui {
 
 namespace {
@@ -163,28 +167,56 @@ QString LayerModel::name(LayerId id) {
   return {};
 }
 
+namespace {
+
+/// What the points' colours mean in @p mode (the legend of a colour mode, not of the clouds).
+QString pointsLegend(const ViewConfig& view, bool source) {
+  const QString role = source ? QStringLiteral("source, drawn under the current alignment")
+                              : QStringLiteral("target");
+  const QString cloudColour = source ? QStringLiteral("orange") : QStringLiteral("blue");
+  switch (view.colorMode) {
+    case ColorMode::Cloud:
+      return QStringLiteral("%1: %2").arg(cloudColour, role);
+    case ColorMode::Height:
+      return QStringLiteral(
+                 "%1: height along %2, blue low \u2192 green \u2192 yellow high (one scale "
+                 "for both clouds)")
+          .arg(role,
+               QString(QLatin1Char(static_cast<char>('x' + std::clamp(view.heightAxis, 0, 2)))));
+    case ColorMode::Intensity:
+      return QStringLiteral("%1: %2, darker = lower intensity (plain %2 without intensity)")
+          .arg(role, cloudColour);
+    case ColorMode::Own:
+      return QStringLiteral("%1: the cloud's own colours (plain %2 without them)")
+          .arg(role, cloudColour);
+  }
+  return role;
+}
+
+}  // namespace
+
 QString LayerModel::legend(LayerId id) const {
   const double radius = session_.viewConfig().inlierRadius;
   switch (id) {
     case LayerId::SourcePoints:
-      return QStringLiteral("orange: source, drawn under the current alignment");
+      return pointsLegend(session_.viewConfig(), true);
     case LayerId::TargetPoints:
-      return QStringLiteral("blue: target");
+      return pointsLegend(session_.viewConfig(), false);
     case LayerId::Superpoints:
       return QStringLiteral("large dots: superpoints (source light orange, target light blue)");
     case LayerId::SuperpointMatches:
       return QStringLiteral("lines coloured by score: blue low \u2192 yellow high");
     case LayerId::PointMatches:
-      return QStringLiteral("green: inlier, red: outlier under %1 (r = %2 m)")
+      return QStringLiteral("green: inlier, red: outlier under %1 (r = %2)")
           .arg(session_.groundTruth() ? QStringLiteral("the ground truth")
                                       : QStringLiteral("the current estimate"))
-          .arg(radius, 0, 'f', 3);
+          .arg(detail::lengthText(radius));
     case LayerId::HypothesisInliers:
       return QStringLiteral(
-                 "cyan: inliers of hypothesis #%1 (r = %2 m), magenta: the matches "
+                 "cyan: inliers of hypothesis #%1 (r = %2), magenta: the matches "
                  "it came from")
           .arg(session_.focusHypothesis())
-          .arg(radius, 0, 'f', 3);
+          .arg(detail::lengthText(radius));
   }
   return {};
 }
