@@ -139,7 +139,7 @@ pare::EngineSettings everythingChanged() {
 void TestEngineCatalogue::specsAreConsistent() {
   const pare::Catalogue& c = pare::ui::engineCatalogue();
   QCOMPARE(c.names(), (std::vector<std::string>{"auto", "parenet", "fpfh", "icp"}));
-  std::map<std::string, OptionType> flagTypes;
+  std::map<std::string, const OptionSpec*> flags;
   for (const pare::EngineSpec& e : c.engines()) {
     QVERIFY(e.make);
     for (const std::string& used : e.uses) QVERIFY(c.find(used) != nullptr);
@@ -150,11 +150,13 @@ void TestEngineCatalogue::specsAreConsistent() {
       QVERIFY2(!o.help.empty() && !o.label.empty(), qPrintable(where));
       QVERIFY2(pare::checkedOptionValue(o, o.defaultValue) == o.defaultValue, qPrintable(where));
       QVERIFY2(otherValue(o) != o.defaultValue, qPrintable(where));
-      // A flag several engines share means one thing: the same type everywhere.
+      // A flag several engines share means one thing: the same type and range everywhere (else
+      // one engine's range would refuse a value the other needs).
       if (!o.flag.empty()) {
         QVERIFY2(o.flag.rfind("--", 0) == 0, qPrintable(where));
-        const auto [it, fresh] = flagTypes.emplace(o.flag, o.type);
-        QVERIFY2(fresh || it->second == o.type,
+        const auto [it, fresh] = flags.emplace(o.flag, &o);
+        QVERIFY2(fresh || (it->second->type == o.type && it->second->maximum == o.maximum &&
+                           (o.type != OptionType::Int || it->second->minimum == o.minimum)),
                  qPrintable(where + " " + QString::fromStdString(o.flag)));
       }
       if (!o.enabledBy.empty()) {

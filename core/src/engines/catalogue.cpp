@@ -470,7 +470,7 @@ const OptionTable<IcpConfig>& icpTable() {
             &C::distanceFixed);
     t.field(O::make("max_iterations", "--iterations", "Max iterations", T::Int,
                     "ICP iterations at most")
-                .range(1, 100000),
+                .range(1, 100000000),  // as RANSAC's: one --iterations sets both
             &C::maxIterations);
     t.field(O::make("translation_epsilon", "--icp-translation-epsilon", "Translation epsilon",
                     T::Double, "stop when an update moves less than this ...")
