@@ -17,7 +17,7 @@ class RunRegistrationAction final : public QObject {
   Q_OBJECT
 
 public:
-  /// Attaches to @p action (which owns this object); @p engineName as for makeClassicalEngine.
+  /// Attaches to @p action (which owns this object); @p engineName: a name of the engine catalogue.
   RunRegistrationAction(QAction& action, MainWindow& window, QString engineName);
 
 private:
