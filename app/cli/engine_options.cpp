@@ -11,11 +11,7 @@ namespace pare::cli {
 
 const Catalogue& engineCatalogue() {
 #ifdef PARE_WITH_TORCH
-  static const Catalogue catalogue = pare::engineCatalogue(
-      {PARE_SOURCE_RESOURCES_DIR,
-       [](const std::filesystem::path& file) -> std::shared_ptr<const ParenetModel> {
-         return loadParenetModel(file);
-       }});
+  static const Catalogue catalogue = pare::engineCatalogue({PARE_SOURCE_RESOURCES_DIR});
 #else
   static const Catalogue catalogue = classicalCatalogue();
 #endif

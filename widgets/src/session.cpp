@@ -84,9 +84,7 @@ void Session::setTarget(std::shared_ptr<const PointCloud> cloud, const QString& 
 
 void Session::followDataScale() {
   // A new cloud is a new data set: a radius the user chose for the last one does not carry over.
-  ViewConfig view = d_->viewConfig;
-  view.inlierRadiusByUser = false;
-  setViewConfig(view);
+  d_->viewConfig.inlierRadiusByUser = false;  // one viewConfigChanged below, for the radius
   fitRadiusToData();
 }
 

@@ -24,19 +24,13 @@ namespace {
 
 const QString kFormatName = QStringLiteral("pare-workbench-workspace");
 
-/// Writes fields into a JSON object (one visitor for every Config, see bindFields).
+/// Writes the view's fields into a JSON object (the visitor of bindView).
 struct Writer {
   QJsonObject object;
   void operator()(const char* key, const double& v) { object[QLatin1String(key)] = v; }
   void operator()(const char* key, const float& v) { object[QLatin1String(key)] = double(v); }
   void operator()(const char* key, const int& v) { object[QLatin1String(key)] = v; }
   void operator()(const char* key, const bool& v) { object[QLatin1String(key)] = v; }
-  void operator()(const char* key, const std::uint64_t& v) {
-    object[QLatin1String(key)] = QString::number(v);  // exact beyond 2^53
-  }
-  void operator()(const char* key, const std::string& v) {
-    object[QLatin1String(key)] = QString::fromStdString(v);
-  }
 };
 
 /// Reads fields that are present; absent or mistyped ones keep their value.
@@ -48,15 +42,6 @@ struct Reader {
   }
   void operator()(const char* key, int& v) { v = object[QLatin1String(key)].toInt(v); }
   void operator()(const char* key, bool& v) { v = object[QLatin1String(key)].toBool(v); }
-  void operator()(const char* key, std::uint64_t& v) {
-    bool ok = false;
-    const auto parsed = object[QLatin1String(key)].toString().toULongLong(&ok);
-    v = ok ? parsed : v;
-  }
-  void operator()(const char* key, std::string& v) {
-    const QJsonValue value = object[QLatin1String(key)];
-    v = value.isString() ? value.toString().toStdString() : v;
-  }
 };
 
 template <typename Visitor, typename Config>

@@ -174,8 +174,7 @@ std::shared_ptr<const ParenetModel> parenetModel(const OptionValues& values,
              : (resources / "models" / ("parenet-" + config + ".pt")).string() + " is absent") +
         "; give a model file (pare: --weights FILE; workbench: Registration > Engine settings)");
   }
-  auto model =
-      models.load ? models.load(file) : std::shared_ptr<const ParenetModel>(loadParenetModel(file));
+  auto model = models.load(file);
   if (values.count("config") != 0 && modelConfig(*model).name != config) {
     throw InvalidInput(file.string() + ": model is for config " + modelConfig(*model).name +
                        ", not " + config);

@@ -19,7 +19,8 @@ struct ModelSource {
   /// one exists (findResourcesDir()).
   std::filesystem::path sourceResources;
   /// Loads a model file (the workbench keeps the last one loaded).
-  std::function<std::shared_ptr<const ParenetModel>(const std::filesystem::path&)> load;
+  std::function<std::shared_ptr<const ParenetModel>(const std::filesystem::path&)> load =
+      loadParenetModel;
 };
 
 /// @brief auto, parenet, fpfh, icp. Default engine: auto when a PARE-Net model is given (its
