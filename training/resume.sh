@@ -141,6 +141,19 @@ for chunk in "${views[@]}"; do
     for ((k = 0; k < views_weight; ++k)); do data+=("$d"); done
   fi
 done
+# Low overlap, oversampled (session 22 on): every chunk's pairs with a recorded overlap of 10-30 %
+# (3DLoMatch's range; about 22 % of the draws otherwise) go in LOW_OVERLAP_WEIGHT more times
+# (default 1: about 36 % of the draws), through a pairs file low-overlap.txt beside the chunk's.
+low_weight=${LOW_OVERLAP_WEIGHT:-1}
+[[ $low_weight =~ ^[0-9]+$ ]] || { echo "resume.sh: LOW_OVERLAP_WEIGHT must be a whole number >= 0, not '$low_weight'" >&2; exit 2; }
+low=()
+for d in "${data[@]}"; do
+  [[ -f $d/low-overlap.txt ]] ||
+    awk '/^#/ || (NF > 4 && $4 >= 0.1 && $4 < 0.3)' "$d/pairs.txt" > "$d/low-overlap.tmp" &&
+    mv "$d/low-overlap.tmp" "$d/low-overlap.txt"
+  for ((k = 0; k < low_weight; ++k)); do low+=("$d/low-overlap.txt"); done
+done
+data+=("${low[@]}")
 echo "resume.sh: training on ${data[*]}"
 init=()
 if [[ ! -f $run/checkpoint.state ]]; then
