@@ -1,5 +1,6 @@
 // pare-workbench [SRC TGT] [--gt T.txt] [--engine auto|parenet|fpfh|icp] [--weights FILE] [--run]
-// [--view overlay|side-by-side] [--screenshot FILE]: wiring only.
+// [--view overlay|side-by-side] [--transform T.txt] [--colour MODE] [--screenshot FILE]: wiring
+// only.
 
 #include <pare/io/atomic_file.hpp>
 #include <pare/resources.hpp>
@@ -25,6 +26,10 @@ void applyOptions(pare::ui::MainWindow& window, pare::app::WorkbenchOptions& opt
   pare::ui::Session& session = window.session();
   pare::ui::ViewConfig view = session.viewConfig();
   pare::ui::viewModeFromString(options.view.toLatin1().constData(), view.mode);
+  if (!options.colour.isEmpty() &&
+      pare::ui::colorModeFromString(options.colour.toLatin1().constData(), view.colorMode)) {
+    view.colorModeByUser = true;  // a run keeps it
+  }
   session.setViewConfig(view);
   pare::ui::EngineSettings engine = session.engineSettings();
   if (!options.weights.isEmpty()) {
@@ -47,6 +52,13 @@ int runInteractive(QApplication& app, pare::ui::MainWindow& window,
   if (!options.groundTruth.isEmpty()) {
     window.openGroundTruth(options.groundTruth);
   }
+  if (sourceLoaded && targetLoaded && !options.transform.isEmpty()) {
+    try {
+      window.loadAlignment(options.transform);
+    } catch (const std::exception& error) {
+      window.reportError(QStringLiteral("Cannot load transform"), QString::fromUtf8(error.what()));
+    }
+  }
   if (sourceLoaded && targetLoaded && options.run) {
     window.runRegistration(options.engine);
   }
@@ -62,6 +74,9 @@ bool loadForBatch(pare::ui::MainWindow& window, const pare::app::WorkbenchOption
     window.loadTarget(options.target);
     if (!options.groundTruth.isEmpty()) {
       window.loadGroundTruth(options.groundTruth);
+    }
+    if (!options.transform.isEmpty()) {
+      window.loadAlignment(options.transform);
     }
   } catch (const std::exception& error) {
     QString line = QString::fromUtf8(error.what());

@@ -1,6 +1,7 @@
 #include "workbench_options.hpp"
 
 #include <pare/widgets/engine_settings.hpp>
+#include <pare/widgets/view_config.hpp>
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
@@ -82,6 +83,17 @@ struct OptionSet {
   QCommandLineOption view{QStringLiteral("view"),
                           QStringLiteral("3D view mode: overlay (default) or side-by-side"),
                           QStringLiteral("overlay|side-by-side"), QStringLiteral("overlay")};
+  QCommandLineOption transform{
+      QStringLiteral("transform"),
+      QStringLiteral("show the source under this T_target_source (text, JSON or NPY) after "
+                     "loading, as File > Alignment > Load transform does"),
+      QStringLiteral("T.txt")};
+  QCommandLineOption colour{
+      QStringLiteral("colour"),
+      QStringLiteral("colour the points by distance (to the other cloud, under the pose shown), "
+                     "cloud (source orange, target blue), height, rgb (their own colours) or "
+                     "intensity; default: cloud, and distance once a run has a pose"),
+      QStringLiteral("distance|cloud|height|rgb|intensity")};
   QCommandLineOption screenshot{QStringLiteral("screenshot"),
                                 QStringLiteral("save the window as PNG FILE and exit"),
                                 QStringLiteral("FILE")};
@@ -103,8 +115,8 @@ void describe(QCommandLineParser& parser, const OptionSet& set) {
                                QStringLiteral("[SRC"));
   parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"),
                                QStringLiteral("TGT]"));
-  parser.addOptions({set.gt, set.engine, set.weights, set.run, set.view, set.screenshot,
-                     set.benchRender, set.benchFrames});
+  parser.addOptions({set.gt, set.engine, set.weights, set.run, set.view, set.transform, set.colour,
+                     set.screenshot, set.benchRender, set.benchFrames});
 }
 
 /// The option values; false after printing an error for an invalid one.
@@ -115,6 +127,16 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set, Workbenc
   options.weights = parser.value(set.weights);
   options.view = parser.value(set.view);
   options.screenshot = parser.value(set.screenshot);
+  options.transform = parser.value(set.transform);
+  options.colour = parser.value(set.colour);
+  pare::ui::ColorMode mode{};
+  if (!options.colour.isEmpty() &&
+      !pare::ui::colorModeFromString(options.colour.toLatin1().constData(), mode)) {
+    printError(
+        QStringLiteral("--colour: expected distance, cloud, height, rgb or intensity, got %1")
+            .arg(options.colour));
+    return false;
+  }
   options.benchRender = parser.isSet(set.benchRender);
   bool framesOk = false;
   options.benchFrames = parser.value(set.benchFrames).toInt(&framesOk);

@@ -1,6 +1,7 @@
 #pragma once
 // pare-workbench command line: [SRC TGT] [--gt T.txt] [--engine parenet|fpfh|icp]
-// [--weights FILE] [--run] [--view overlay|side-by-side] [--screenshot FILE] [--bench-render].
+// [--weights FILE] [--run] [--view overlay|side-by-side] [--transform T.txt]
+// [--colour distance|cloud|height|rgb|intensity] [--screenshot FILE] [--bench-render].
 
 #include <QString>
 #include <QStringList>
@@ -19,9 +20,11 @@ struct WorkbenchOptions {
   QString weights;   ///< PARE-Net model file (or "random"); empty = the bundled one
   bool run = false;  ///< start the engine right after loading
   QString view = QStringLiteral("overlay");  ///< "overlay" or "side-by-side"
-  QString screenshot;                        ///< non-empty: render, save this PNG, exit
-  bool benchRender = false;                  ///< print the view's frames per second and exit
-  int benchFrames = 60;                      ///< frames per mode of --bench-render
+  QString transform;         ///< T_target_source file shown as the alignment after loading
+  QString colour;            ///< colour mode name (ui::colorModeFromString); empty = the default
+  QString screenshot;        ///< non-empty: render, save this PNG, exit
+  bool benchRender = false;  ///< print the view's frames per second and exit
+  int benchFrames = 60;      ///< frames per mode of --bench-render
 };
 
 /// Parses @p arguments (argv as a list); handles --help / --version itself (prints, exits 0).

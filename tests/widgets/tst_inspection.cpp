@@ -3,15 +3,20 @@
 // pose, the inlier radius follows the data's scale, and lengths come in a unit that fits them.
 
 #include <pare/registration/input_check.hpp>
+#include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
+#include <pare/widgets/palette.hpp>
+#include <pare/widgets/scene_binder.hpp>
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
+#include <QAction>
 #include <QApplication>
 #include <QLabel>
 #include <QRegularExpression>
 #include <QUndoStack>
 
+#include <algorithm>
 #include <memory>
 
 #include "length_text.hpp"
@@ -27,6 +32,9 @@ private Q_SLOTS:
   void confidenceBelongsToItsPose();
   void inlierRadiusFollowsTheData();
   void legendFollowsTheColourMode();
+  void distanceColoursFollowThePose();
+  void aRunSwitchesToDistanceColours();
+  void matchLinesAreFilteredAndLimited();
 
 private:
   void loadSample();
@@ -47,6 +55,13 @@ std::pair<long, long> counts(const QString& text) {
   const auto m = QRegularExpression(QStringLiteral("^(\\d+) of (\\d+)")).match(text);
   return m.hasMatch() ? std::pair{m.captured(1).toLong(), m.captured(2).toLong()}
                       : std::pair{-1L, -1L};
+}
+
+double shareWithin(const std::vector<float>& distances, double radius) {
+  if (distances.empty()) return -1.0;
+  const auto n =
+      std::count_if(distances.begin(), distances.end(), [radius](float d) { return d < radius; });
+  return static_cast<double>(n) / static_cast<double>(distances.size());
 }
 
 }  // namespace
@@ -179,6 +194,119 @@ void TestInspection::legendFollowsTheColourMode() {
   view.colorMode = pare::ui::ColorMode::Own;
   window_->session().setViewConfig(view);
   QVERIFY2(legend->text().contains(QStringLiteral("own colours")), qPrintable(legend->text()));
+}
+
+void TestInspection::distanceColoursFollowThePose() {
+  loadSample();
+  pare::ui::Session& session = window_->session();
+  auto* binder = window_->findChild<pare::ui::SceneBinder*>();
+  QVERIFY(binder != nullptr);
+  pare::ui::CloudView& view = window_->cloudView();
+  QVERIFY(!view.colorBar());  // cloud colours: no bar
+  session.setManualAlignment(*session.groundTruth(), QStringLiteral("truth"));
+  pare::ui::ViewConfig config = session.viewConfig();
+  config.colorMode = pare::ui::ColorMode::Distance;
+  session.setViewConfig(config);
+  const double r = config.inlierRadius;
+  QCOMPARE(binder->sourceDistances().size(), session.source()->size());
+  QCOMPARE(binder->targetDistances().size(), session.target()->size());
+  const double rightSource = shareWithin(binder->sourceDistances(), r);
+  const double rightTarget = shareWithin(binder->targetDistances(), r);
+  QVERIFY(view.colorBar().has_value());
+  QVERIFY2(view.colorBar()->title.contains(QStringLiteral("cm")),
+           qPrintable(view.colorBar()->title));
+  QCOMPARE(view.colorBar()->max, r / 0.01);
+  // 25 deg and 0.6 m off: the distances follow the pose shown.
+  Eigen::Isometry3d wrong = *session.groundTruth();
+  wrong.prerotate(Eigen::AngleAxisd(25.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  wrong.pretranslate(Eigen::Vector3d(0.6, 0.3, 0.0));
+  session.setManualAlignment(wrong, QStringLiteral("wrong"));
+  const double wrongSource = shareWithin(binder->sourceDistances(), r);
+  const double wrongTarget = shareWithin(binder->targetDistances(), r);
+  qInfo("share within r: right %.3f / %.3f, wrong %.3f / %.3f", rightSource, rightTarget,
+        wrongSource, wrongTarget);
+  QVERIFY(rightSource > 0.3 && rightTarget > 0.3);
+  QVERIFY(wrongSource < rightSource / 3 && wrongTarget < rightTarget / 3);
+  // Overlap only draws just the points within r.
+  const std::size_t all = view.drawnPointCount();
+  config.overlapOnly = true;
+  session.setViewConfig(config);
+  const auto within = static_cast<std::size_t>(
+      std::llround(wrongSource * static_cast<double>(session.source()->size())) +
+      std::llround(wrongTarget * static_cast<double>(session.target()->size())));
+  QCOMPARE(view.drawnPointCount(), within);
+  QVERIFY(view.drawnPointCount() < all / 3);
+  config.colorMode = pare::ui::ColorMode::Cloud;
+  session.setViewConfig(config);
+  QCOMPARE(view.drawnPointCount(), all);
+  QVERIFY(!view.colorBar());
+  QVERIFY(binder->sourceDistances().empty());
+}
+
+void TestInspection::aRunSwitchesToDistanceColours() {
+  loadSample();
+  pare::ui::Session& session = window_->session();
+  QCOMPARE(session.viewConfig().colorMode, pare::ui::ColorMode::Cloud);
+  runAndWait("fpfh");
+  QCOMPARE(session.viewConfig().colorMode, pare::ui::ColorMode::Distance);
+  auto* legend = window_->findChild<QLabel*>(QStringLiteral("layerLegend"));
+  QVERIFY2(legend->text().contains(QStringLiteral("distance to the nearest target point")),
+           qPrintable(legend->text()));
+  // The user's choice (View > Colour by cloud) survives the next run.
+  auto* cloud = window_->findChild<QAction*>(QStringLiteral("actionColorCloud"));
+  QVERIFY(cloud != nullptr);
+  cloud->trigger();
+  QCOMPARE(session.viewConfig().colorMode, pare::ui::ColorMode::Cloud);
+  runAndWait("icp");
+  QCOMPARE(session.viewConfig().colorMode, pare::ui::ColorMode::Cloud);
+}
+
+void TestInspection::matchLinesAreFilteredAndLimited() {
+  loadSample();
+  runAndWait("fpfh");
+  pare::ui::Session& session = window_->session();
+  auto* binder = window_->findChild<pare::ui::SceneBinder*>();
+  const std::size_t matches = session.result()->pointMatches.size();
+  QVERIFY(matches > 200);
+  // Default: the 200 best by score, and the legend says so.
+  pare::ui::ViewConfig config = session.viewConfig();
+  QCOMPARE(config.matchLimit, 200);
+  const std::vector<pare::ui::MatchLine> best = binder->pointMatchLines();
+  QCOMPARE(best.size(), std::size_t{200});
+  auto* legend = window_->findChild<QLabel*>(QStringLiteral("layerLegend"));
+  QVERIFY2(legend->text().contains(QStringLiteral("200 of %1 drawn").arg(matches)),
+           qPrintable(legend->text()));
+  // Inliers are drawn last (on top).
+  const auto firstInlier = std::find_if(best.begin(), best.end(), [](const auto& l) {
+    return l.color == pare::ui::palette::kInlier;
+  });
+  QVERIFY(std::all_of(firstInlier, best.end(),
+                      [](const auto& l) { return l.color == pare::ui::palette::kInlier; }));
+  // Filters.
+  config.matchLimit = 0;
+  config.matchFilter = pare::ui::MatchFilter::InliersOnly;
+  session.setViewConfig(config);
+  const auto inliers = binder->pointMatchLines();
+  QVERIFY(!inliers.empty());
+  QVERIFY(std::all_of(inliers.begin(), inliers.end(),
+                      [](const auto& l) { return l.color == pare::ui::palette::kInlier; }));
+  config.matchFilter = pare::ui::MatchFilter::OutliersOnly;
+  session.setViewConfig(config);
+  const auto outliers = binder->pointMatchLines();
+  QVERIFY(std::all_of(outliers.begin(), outliers.end(),
+                      [](const auto& l) { return l.color == pare::ui::palette::kOutlier; }));
+  QCOMPARE(inliers.size() + outliers.size(), matches);
+  // A score threshold: only the matches scoring at least it.
+  std::vector<float> scores;
+  for (const auto& m : session.result()->pointMatches) scores.push_back(m.score);
+  std::sort(scores.begin(), scores.end());
+  const float median = scores[scores.size() / 2];
+  config.matchFilter = pare::ui::MatchFilter::All;
+  config.minMatchScore = median;
+  session.setViewConfig(config);
+  const auto expected = static_cast<std::size_t>(
+      scores.end() - std::lower_bound(scores.begin(), scores.end(), median));
+  QCOMPARE(binder->pointMatchLines().size(), expected);
 }
 
 int main(int argc, char** argv) {

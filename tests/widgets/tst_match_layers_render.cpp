@@ -134,6 +134,12 @@ void TestMatchLayersRender::init() {
   auto cloud = grid();
   session_->setSource(cloud, QStringLiteral("src"));
   session_->setTarget(cloud, QStringLiteral("tgt"));
+  // These tests read match lines over the cloud colours, every match drawn.
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.colorMode = pare::ui::ColorMode::Cloud;
+  config.colorModeByUser = true;
+  config.matchLimit = 0;
+  session_->setViewConfig(config);
   session_->applyEngineResult(matchesResult(*cloud));
 }
 
@@ -173,8 +179,12 @@ void TestMatchLayersRender::overlayClassifiesUnderGroundTruth() {
                countNear(image, palette::kOutlier) > 5 * countNear(image, palette::kInlier),
            qPrintable(counts(image)));
   session_->setGroundTruth(Eigen::Isometry3d::Identity());
-  for (int k = 0; k < kInliers; ++k) {
-    QVERIFY(binder_->pointMatchLines()[static_cast<std::size_t>(k)].color == palette::kInlier);
+  const std::vector<pare::ui::MatchLine> underIdentity = binder_->pointMatchLines();
+  QCOMPARE(underIdentity.size(), std::size_t{kInliers + kOutliers});
+  // Inliers come last, so they are drawn on top.
+  for (std::size_t k = 0; k < underIdentity.size(); ++k) {
+    QVERIFY(underIdentity[k].color ==
+            (k < std::size_t{kOutliers} ? palette::kOutlier : palette::kInlier));
   }
 }
 

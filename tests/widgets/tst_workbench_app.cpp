@@ -130,7 +130,20 @@ void TestWorkbenchApp::screenshotAfterRegistration() {
   const Run run =
       runWorkbench({QStringLiteral("--run"), QStringLiteral("--screenshot"), png}, 600000);
   QVERIFY2(run.finished && run.exitCode == 0, qPrintable(describe(run)));
-  verifyScreenshot(png);
+  // After a run with a pose the points are coloured by their distance to the other cloud: the
+  // overlap green (within a quarter of the radius), the rest grey; no cloud colour is left.
+  const QImage image = QImage(png).convertToFormat(QImage::Format_RGB32);
+  QVERIFY(!image.isNull());
+  int green = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb p = image.pixel(x, y);
+      green += (qGreen(p) > 170 && qRed(p) < 150 && qBlue(p) < 110) ? 1 : 0;
+    }
+  }
+  const int grey = countNear(image, {105, 105, 115});
+  qInfo("after the run: %d close-green pixels, %d grey", green, grey);
+  QVERIFY2(green > 5000 && grey > 5000, qPrintable(QStringLiteral("%1 / %2").arg(green).arg(grey)));
   // stdout carries the status line: "<engine>: ok · N inliers · T s · RE x° TE y cm" (a unit that
   // fits). The engine is the default a user gets: auto (PARE-Net and FPFH) with the bundled model,
   // else FPFH.

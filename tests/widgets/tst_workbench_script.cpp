@@ -1,6 +1,9 @@
-// The scriptable pare-workbench flags (--engine, --view, --run, --screenshot), checked on the
-// saved screenshots: match lines in green and red. Needs a display (run under xvfb-run).
+// The scriptable pare-workbench flags (--engine, --view, --run, --transform, --colour,
+// --screenshot), checked on the saved screenshots: match lines in green and red, distance colours
+// that tell the right pose from a wrong one, the colour bar. Needs a display (run under xvfb-run).
 
+#include <pare/io/transform_io.hpp>
+#include <pare/widgets/model/match_analysis.hpp>
 #include <pare/widgets/palette.hpp>
 
 #include <QDir>
@@ -10,7 +13,9 @@
 #include <QProcess>
 #include <QTemporaryDir>
 
+#include <cmath>
 #include <cstdlib>
+#include <fstream>
 
 #include "test_support.hpp"
 
@@ -66,6 +71,50 @@ int countNear(const QImage& image, const pare::Rgb& color, int tolerance = 10) {
   return count;
 }
 
+/// Pixels in columns [x0, x1) near @p color.
+int countNearIn(const QImage& image, const pare::Rgb& color, int x0, int x1, int tolerance = 12) {
+  return countNear(image.copy(x0, 0, x1 - x0, image.height()), color, tolerance);
+}
+
+/// The first and last column of the 3D view. Its top rows are bare background: from the
+/// window's centre column there, walk left and right to the view's edges.
+std::pair<int, int> viewColumns(const QImage& image) {
+  const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+  const auto isBackground = [&rgb](int x, int y) {
+    const QRgb p = rgb.pixel(x, y);
+    return std::abs(qRed(p) - palette::kBackground[0]) < 4 &&
+           std::abs(qGreen(p) - palette::kBackground[1]) < 4 &&
+           std::abs(qBlue(p) - palette::kBackground[2]) < 4;
+  };
+  const int centre = rgb.width() / 2;
+  int top = 0;
+  while (top < rgb.height() / 4 && !isBackground(centre, top)) ++top;
+  int left = centre;
+  int right = centre;
+  while (left > 0 && isBackground(left - 1, top + 2)) --left;
+  while (right + 1 < rgb.width() && isBackground(right + 1, top + 2)) ++right;
+  return {left, right};
+}
+
+/// The 3D view's part of a screenshot.
+QImage viewPart(const QImage& image) {
+  const auto [left, right] = viewColumns(image);
+  return image.copy(left, 0, right - left + 1, image.height());
+}
+
+/// Pixels of the distance ramp's near half (green to yellow-green, distance < r / 4).
+int countCloseGreen(const QImage& image) {
+  const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+  int count = 0;
+  for (int y = 0; y < rgb.height(); ++y) {
+    for (int x = 0; x < rgb.width(); ++x) {
+      const QRgb p = rgb.pixel(x, y);
+      count += (qGreen(p) > 170 && qRed(p) < 150 && qBlue(p) < 110) ? 1 : 0;
+    }
+  }
+  return count;
+}
+
 QString describe(const Run& run) {
   return QStringLiteral("exit %1 (finished %2)\nstdout: %3\nstderr: %4")
       .arg(run.exitCode)
@@ -85,8 +134,16 @@ private Q_SLOTS:
   void engineFlagRunsIcp();
   void badViewIsRejected();
   void badEngineIsRejected();
+  void distanceColoursTellRightFromWrong();
+  void colourBarFollowsTheColourMode();
+  void colourModesRender();
+  void badColourAndTransformAreRejected();
 
 private:
+  /// Writes the ground truth of the bundled pair turned 25 deg about z and moved 0.6 m: a wrong
+  /// pose of the kind an engine returns.
+  QString wrongPoseFile();
+
   QImage screenshot(const QStringList& arguments, const QString& name, Run* run = nullptr);
 
   QTemporaryDir dir_;
@@ -121,7 +178,8 @@ void TestWorkbenchScript::sideBySideScreenshotShowsGreenAndRedMatches() {
   // FPFH named: its matches on the bundled pair are the known mix of inliers and outliers.
   const QImage image =
       screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run"),
-                  QStringLiteral("--view"), QStringLiteral("side-by-side")},
+                  QStringLiteral("--view"), QStringLiteral("side-by-side"),
+                  QStringLiteral("--colour"), QStringLiteral("cloud")},
                  QStringLiteral("side_by_side.png"), &run);
   QVERIFY2(!image.isNull(), qPrintable(describe(run)));
   QCOMPARE(image.size(), QSize(1280, 800));
@@ -138,7 +196,8 @@ void TestWorkbenchScript::sideBySideScreenshotShowsGreenAndRedMatches() {
 
 void TestWorkbenchScript::overlayScreenshotShowsMatchLines() {
   const QImage image =
-      screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run")},
+      screenshot({QStringLiteral("--engine"), QStringLiteral("fpfh"), QStringLiteral("--run"),
+                  QStringLiteral("--colour"), QStringLiteral("cloud")},
                  QStringLiteral("overlay.png"));
   QVERIFY(!image.isNull());
   // Under ground truth most FPFH matches are outliers: red lines dominate, some green remain.
@@ -177,6 +236,97 @@ void TestWorkbenchScript::badEngineIsRejected() {
                    60000);
   QVERIFY2(run.finished && run.exitCode == 2, qPrintable(describe(run)));
   QVERIFY2(run.err.contains(QStringLiteral("--engine")), qPrintable(describe(run)));
+}
+
+QString TestWorkbenchScript::wrongPoseFile() {
+  const QString path = dir_.filePath(QStringLiteral("wrong.txt"));
+  const Eigen::Isometry3d gt =
+      pare::io::readTransform(QStringLiteral(PARE_RESOURCES_DIR "/sample/gt.npy").toStdString());
+  Eigen::Isometry3d wrong = gt;
+  wrong.prerotate(Eigen::AngleAxisd(25.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  wrong.pretranslate(Eigen::Vector3d(0.6, 0.3, 0.0));
+  std::ofstream(path.toStdString()) << pare::io::formatTransform(wrong);
+  return path;
+}
+
+void TestWorkbenchScript::distanceColoursTellRightFromWrong() {
+  const QString gt = QStringLiteral(PARE_RESOURCES_DIR "/sample/gt.npy");
+  const QImage right = screenshot(
+      {QStringLiteral("--transform"), gt, QStringLiteral("--colour"), QStringLiteral("distance")},
+      QStringLiteral("distance_right.png"));
+  const QImage wrong = screenshot({QStringLiteral("--transform"), wrongPoseFile(),
+                                   QStringLiteral("--colour"), QStringLiteral("distance")},
+                                  QStringLiteral("distance_wrong.png"));
+  QVERIFY(!right.isNull() && !wrong.isNull());
+  // The same pair, the same camera: under the right pose the overlap is green, under the wrong
+  // one almost every point is grey (no point of the other cloud within r).
+  const QImage rightView = viewPart(right);
+  const QImage wrongView = viewPart(wrong);
+  const int greenRight = countCloseGreen(rightView);
+  const int greenWrong = countCloseGreen(wrongView);
+  const int greyRight = countNear(rightView, palette::kBeyondRadius, 6);
+  const int greyWrong = countNear(wrongView, palette::kBeyondRadius, 6);
+  qInfo("close green: right %d wrong %d; grey: right %d wrong %d", greenRight, greenWrong,
+        greyRight, greyWrong);
+  QVERIFY2(greenRight > 5000 && greenRight > 4 * greenWrong,
+           qPrintable(QStringLiteral("green right %1 wrong %2").arg(greenRight).arg(greenWrong)));
+  QVERIFY2(greyWrong > greyRight + 5000,
+           qPrintable(QStringLiteral("grey right %1 wrong %2").arg(greyRight).arg(greyWrong)));
+  // Neither cloud colour is left.
+  QCOMPARE(countNear(rightView, palette::kSource, 6), 0);
+  QCOMPARE(countNear(rightView, palette::kTarget, 6), 0);
+}
+
+void TestWorkbenchScript::colourBarFollowsTheColourMode() {
+  const QImage distance = screenshot({QStringLiteral("--colour"), QStringLiteral("distance")},
+                                     QStringLiteral("bar_distance.png"));
+  const QImage cloud = screenshot({QStringLiteral("--colour"), QStringLiteral("cloud")},
+                                  QStringLiteral("bar_cloud.png"));
+  QVERIFY(!distance.isNull() && !cloud.isNull());
+  // The bar sits at the right edge of the 3D view.
+  const auto [viewLeft, viewRight] = viewColumns(distance);
+  qInfo("view columns %d-%d", viewLeft, viewRight);
+  QVERIFY2(viewRight > viewLeft + 200, "no 3D view background found");
+  const int x0 = viewRight - 120;
+  const int x1 = viewRight + 1;
+  for (const double t : {0.0, 0.5, 1.0}) {
+    const pare::Rgb c = pare::ui::distanceRampColor(t);
+    const int withBar = countNearIn(distance, c, x0, x1, 14);
+    const int without = countNearIn(cloud, c, x0, x1, 14);
+    qInfo("ramp %.1f: %d pixels with the bar, %d without", t, withBar, without);
+    QVERIFY2(withBar > 150 && without < 20,
+             qPrintable(QStringLiteral("t %1: %2 / %3").arg(t).arg(withBar).arg(without)));
+  }
+  QVERIFY(countNearIn(distance, palette::kBeyondRadius, x0, x1, 6) > 40);  // the beyond swatch
+}
+
+void TestWorkbenchScript::colourModesRender() {
+  const QImage height = screenshot({QStringLiteral("--colour"), QStringLiteral("height")},
+                                   QStringLiteral("height.png"));
+  const QImage rgb =
+      screenshot({QStringLiteral("--colour"), QStringLiteral("rgb")}, QStringLiteral("rgb.png"));
+  QVERIFY(!height.isNull() && !rgb.isNull());
+  // Height: the blue-green-yellow ramp, no cloud colours. The bundled pair has no RGB, so rgb
+  // draws the plain cloud colours.
+  QVERIFY(countNear(viewPart(height), pare::ui::rampColor(0.5), 14) > 500);
+  QCOMPARE(countNear(viewPart(height), palette::kSource, 6), 0);
+  QVERIFY(countNear(rgb, palette::kSource, 6) > 2000);
+  QVERIFY(countNear(rgb, palette::kTarget, 6) > 2000);
+}
+
+void TestWorkbenchScript::badColourAndTransformAreRejected() {
+  Run run = runWorkbench({QStringLiteral("--colour"), QStringLiteral("rainbow"),
+                          QStringLiteral("--screenshot"), dir_.filePath(QStringLiteral("z.png"))},
+                         60000);
+  QVERIFY2(run.finished && run.exitCode == 2, qPrintable(describe(run)));
+  QVERIFY2(run.err.contains(QStringLiteral("--colour")), qPrintable(describe(run)));
+  const QString missing = dir_.filePath(QStringLiteral("no-such-transform.txt"));
+  run = runWorkbench({QStringLiteral("--transform"), missing, QStringLiteral("--screenshot"),
+                      dir_.filePath(QStringLiteral("z.png"))},
+                     60000);
+  QVERIFY2(run.finished && run.exitCode == 2, qPrintable(describe(run)));
+  QVERIFY2(run.err.contains(QStringLiteral("no-such-transform.txt")), qPrintable(describe(run)));
+  QVERIFY(!QFileInfo::exists(dir_.filePath(QStringLiteral("z.png"))));
 }
 
 QTEST_GUILESS_MAIN(TestWorkbenchScript)

@@ -24,23 +24,31 @@ vtkSmartPointer<vtkPolyData> makePointPolyData(const std::vector<Eigen::Vector3f
   auto vtkPointsData = vtkSmartPointer<vtkPoints>::New();
   vtkPointsData->SetData(coordinates);
 
-  // One vertex cell per point: offsets 0..n, connectivity 0..n-1.
-  auto offsets = vtkSmartPointer<vtkIdTypeArray>::New();
-  auto connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
-  offsets->SetNumberOfValues(count + 1);
-  connectivity->SetNumberOfValues(count);
-  for (vtkIdType i = 0; i < count; ++i) {
-    offsets->SetValue(i, i);
-    connectivity->SetValue(i, i);
-  }
-  offsets->SetValue(count, count);
-  auto vertices = vtkSmartPointer<vtkCellArray>::New();
-  vertices->SetData(offsets, connectivity);
-
   auto data = vtkSmartPointer<vtkPolyData>::New();
   data->SetPoints(vtkPointsData);
-  data->SetVerts(vertices);
+  setDrawnPoints(*data, {});
   return data;
+}
+
+void setDrawnPoints(vtkPolyData& data, const std::vector<bool>& keep) {
+  const vtkIdType count = data.GetNumberOfPoints();
+  const bool all = keep.size() != static_cast<std::size_t>(count);
+  // One vertex cell per drawn point: offsets 0..n, connectivity the point ids.
+  auto offsets = vtkSmartPointer<vtkIdTypeArray>::New();
+  auto connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
+  connectivity->Allocate(count);
+  for (vtkIdType i = 0; i < count; ++i) {
+    if (all || keep[static_cast<std::size_t>(i)]) connectivity->InsertNextValue(i);
+  }
+  const vtkIdType drawn = connectivity->GetNumberOfValues();
+  offsets->SetNumberOfValues(drawn + 1);
+  for (vtkIdType i = 0; i <= drawn; ++i) {
+    offsets->SetValue(i, i);
+  }
+  auto vertices = vtkSmartPointer<vtkCellArray>::New();
+  vertices->SetData(offsets, connectivity);
+  data.SetVerts(vertices);
+  data.Modified();
 }
 
 vtkSmartPointer<vtkActor> makePointActor(vtkPolyData* data, const Rgb& color, float pointSize) {

@@ -17,6 +17,10 @@ namespace pare::ui::detail {
 [[nodiscard]] vtkSmartPointer<vtkPolyData> makePointPolyData(
     const std::vector<Eigen::Vector3f>& points);
 
+/// Draws only the points i with keep[i] (all of them for an empty @p keep): the vertex cells
+/// change, the points and their indices stay.
+void setDrawnPoints(vtkPolyData& data, const std::vector<bool>& keep);
+
 /// An unlit actor drawing @p data as square points of one colour.
 [[nodiscard]] vtkSmartPointer<vtkActor> makePointActor(vtkPolyData* data, const Rgb& color,
                                                        float pointSize);

@@ -1,9 +1,12 @@
 #include <pare/widgets/cloud_view.hpp>
 
 #include <vtkCamera.h>
+#include <vtkLookupTable.h>
 #include <vtkMapper.h>
 #include <vtkMatrix4x4.h>
 #include <vtkProperty.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
 
 #include <algorithm>
 #include <cmath>
@@ -34,12 +37,30 @@ struct PointLayer {
   Eigen::Vector3f extent = Eigen::Vector3f::Zero();
   std::vector<Eigen::Vector3f> points;  ///< what the layer draws (for picking)
   std::vector<Rgb> colors;              ///< per-point colours, or empty
+  std::vector<bool> mask;               ///< points drawn (and pickable), or empty for all
   vtkSmartPointer<vtkPolyData> lod;     ///< every k-th point, built on first use
   bool showingLod = false;
 
   void setColors(const std::vector<Rgb>& newColors) {
     colors = newColors;
     detail::setPointColors(*actor, *data, colors);
+    rebuildLod();
+  }
+
+  void setMask(const std::vector<bool>& newMask) {
+    mask = newMask.size() == count ? newMask : std::vector<bool>{};
+    detail::setDrawnPoints(*data, mask);
+    rebuildLod();
+  }
+
+  [[nodiscard]] bool drawn(std::size_t i) const { return mask.empty() || mask[i]; }
+
+  [[nodiscard]] std::size_t drawnCount() const {
+    return mask.empty() ? count
+                        : static_cast<std::size_t>(std::count(mask.begin(), mask.end(), true));
+  }
+
+  void rebuildLod() {
     lod = nullptr;
     if (showingLod) {
       showingLod = false;
@@ -64,6 +85,7 @@ struct PointLayer {
       std::vector<Eigen::Vector3f> subset;
       std::vector<Rgb> subsetColors;
       for (std::size_t i = 0; i < count; i += stride) {
+        if (!drawn(i)) continue;
         subset.push_back(points[i]);
         if (colors.size() == count) subsetColors.push_back(colors[i]);
       }
@@ -84,6 +106,7 @@ struct PointLayer {
   void setPoints(const std::vector<Eigen::Vector3f>& newPoints) {
     points = newPoints;
     colors.clear();
+    mask.clear();
     lod = nullptr;
     showingLod = false;
     data = detail::makePointPolyData(points);
@@ -113,8 +136,31 @@ struct CloudView::Layers {
         hypothesisInliers(renderer, 2.0f),
         pickedSource(renderer, palette::kPicked, kPickMarkerSize),
         pickedTarget(renderer, palette::kPicked, kPickMarkerSize),
-        pickedPairs(renderer, 2.0f) {
+        pickedPairs(renderer, 2.0f),
+        colorBar(vtkSmartPointer<vtkScalarBarActor>::New()) {
     pickedPairs.setVisible(true);
+    // Round dots, so superpoints read as something other than (square) points.
+    sourceSuperpoints.actor->GetProperty()->RenderPointsAsSpheresOn();
+    targetSuperpoints.actor->GetProperty()->RenderPointsAsSpheresOn();
+    colorBar->SetOrientationToVertical();
+    colorBar->SetPosition(0.86, 0.12);
+    colorBar->SetWidth(0.13);
+    colorBar->SetHeight(0.76);
+    colorBar->SetNumberOfLabels(3);
+    colorBar->SetLabelFormat("%-#.3g");
+    colorBar->SetBarRatio(0.35);
+    colorBar->UnconstrainedFontSizeOn();
+    for (vtkTextProperty* text :
+         {colorBar->GetTitleTextProperty(), colorBar->GetLabelTextProperty(),
+          colorBar->GetAnnotationTextProperty()}) {
+      text->SetColor(0.92, 0.92, 0.92);
+      text->SetFontSize(13);
+      text->ShadowOff();
+      text->BoldOff();
+      text->ItalicOff();
+    }
+    colorBar->VisibilityOff();
+    renderer.AddViewProp(colorBar);
   }
 
   detail::LineLayer* lines(LayerId id) {
@@ -140,6 +186,8 @@ struct CloudView::Layers {
   PointLayer pickedSource;  ///< source frame, follows the source transform
   PointLayer pickedTarget;
   detail::LineLayer pickedPairs;
+  vtkSmartPointer<vtkScalarBarActor> colorBar;
+  std::optional<ColorBar> colorBarShown;
 };
 
 CloudView::CloudView(QWidget* parent)
@@ -170,6 +218,50 @@ void CloudView::setTargetColors(const std::vector<Rgb>& colors) {
   update();
 }
 
+void CloudView::setSourceMask(const std::vector<bool>& drawn) {
+  layers_->source.setMask(drawn);
+  update();
+}
+
+void CloudView::setTargetMask(const std::vector<bool>& drawn) {
+  layers_->target.setMask(drawn);
+  update();
+}
+
+void CloudView::setColorBar(const std::optional<ColorBar>& bar) {
+  layers_->colorBarShown = bar;
+  vtkScalarBarActor& actor = *layers_->colorBar;
+  if (!bar || bar->ramp.empty()) {
+    layers_->colorBarShown.reset();
+    actor.VisibilityOff();
+    update();
+    return;
+  }
+  auto table = vtkSmartPointer<vtkLookupTable>::New();
+  table->SetNumberOfTableValues(static_cast<vtkIdType>(bar->ramp.size()));
+  for (std::size_t i = 0; i < bar->ramp.size(); ++i) {
+    const Rgb& c = bar->ramp[i];
+    table->SetTableValue(static_cast<vtkIdType>(i), c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+  }
+  table->SetTableRange(bar->min, bar->max > bar->min ? bar->max : bar->min + 1.0);
+  if (bar->beyond) {
+    const Rgb& c = *bar->beyond;
+    table->SetAboveRangeColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+    table->UseAboveRangeColorOn();
+  }
+  table->Build();
+  actor.SetLookupTable(table);
+  actor.SetDrawAboveRangeSwatch(bar->beyond ? 1 : 0);
+  actor.SetAboveRangeAnnotation(bar->beyondLabel.toUtf8().constData());
+  actor.SetTitle(bar->title.toUtf8().constData());
+  actor.VisibilityOn();
+  update();
+}
+
+const std::optional<ColorBar>& CloudView::colorBar() const noexcept {
+  return layers_->colorBarShown;
+}
+
 void CloudView::setLevelOfDetailBudget(std::size_t pointsPerCloud) {
   lodBudget_ = pointsPerCloud;
   interactionChanged(isInteracting());
@@ -178,7 +270,7 @@ void CloudView::setLevelOfDetailBudget(std::size_t pointsPerCloud) {
 std::size_t CloudView::drawnPointCount() const {
   const auto drawn = [](const PointLayer& l) {
     if (l.actor->GetVisibility() == 0) return std::size_t{0};
-    return l.showingLod ? static_cast<std::size_t>(l.lod->GetNumberOfPoints()) : l.count;
+    return l.showingLod ? static_cast<std::size_t>(l.lod->GetNumberOfPoints()) : l.drawnCount();
   };
   return drawn(layers_->source) + drawn(layers_->target);
 }
@@ -328,6 +420,7 @@ std::optional<PickedPoint> CloudView::pick(const QPoint& position, double radius
     }
     const Eigen::Matrix4f Pf = P.cast<float>();
     for (std::size_t i = 0; i < layer.points.size(); ++i) {
+      if (!layer.drawn(i)) continue;
       const Eigen::Vector4f h = Pf * layer.points[i].homogeneous();
       if (h.w() <= 0.0f) continue;
       const float invW = 1.0f / h.w();

@@ -51,6 +51,7 @@ LayerModel::LayerModel(Session& session, QObject* parent)
 
 void LayerModel::refresh() {
   std::array<std::size_t, kLayerCount> counts{};
+  shownPointMatches_ = 0;
   counts[layerIndex(LayerId::SourcePoints)] = session_.source() ? session_.source()->size() : 0;
   counts[layerIndex(LayerId::TargetPoints)] = session_.target() ? session_.target()->size() : 0;
   if (const RegistrationResult* r = session_.result()) {
@@ -58,6 +59,12 @@ void LayerModel::refresh() {
         r->sourceSuperpoints.size() + r->targetSuperpoints.size();
     counts[layerIndex(LayerId::SuperpointMatches)] = r->superpointMatches.size();
     counts[layerIndex(LayerId::PointMatches)] = r->pointMatches.size();
+    const Eigen::Isometry3d T = session_.groundTruth().value_or(session_.displayedPose());
+    shownPointMatches_ =
+        shownMatches(r->pointMatches,
+                     classifyMatches(r->pointMatches, T, session_.viewConfig().inlierRadius),
+                     session_.viewConfig())
+            .size();
     const int focus = session_.focusHypothesis();
     if (focus >= 0 && static_cast<std::size_t>(focus) < r->hypotheses.size()) {
       const Hypothesis& h = r->hypotheses[static_cast<std::size_t>(focus)];
@@ -189,6 +196,13 @@ QString pointsLegend(const ViewConfig& view, bool source) {
     case ColorMode::Own:
       return QStringLiteral("%1: the cloud's own colours (plain %2 without them)")
           .arg(role, cloudColour);
+    case ColorMode::Distance:
+      return QStringLiteral(
+                 "%1: distance to the nearest %2 point under the pose shown, green 0 \u2192 "
+                 "yellow \u2192 red %3, grey beyond%4")
+          .arg(role, source ? QStringLiteral("target") : QStringLiteral("source"),
+               detail::lengthText(view.inlierRadius),
+               view.overlapOnly ? QStringLiteral(" (hidden: overlap only)") : QString());
   }
   return role;
 }
@@ -206,11 +220,28 @@ QString LayerModel::legend(LayerId id) const {
       return QStringLiteral("large dots: superpoints (source light orange, target light blue)");
     case LayerId::SuperpointMatches:
       return QStringLiteral("lines coloured by score: blue low \u2192 yellow high");
-    case LayerId::PointMatches:
-      return QStringLiteral("green: inlier, red: outlier under %1 (r = %2)")
+    case LayerId::PointMatches: {
+      const ViewConfig& view = session_.viewConfig();
+      QString which;
+      if (view.matchFilter != MatchFilter::All) {
+        which = view.matchFilter == MatchFilter::InliersOnly ? QStringLiteral(" inliers")
+                                                             : QStringLiteral(" outliers");
+      }
+      if (view.minMatchScore > 0.0) {
+        which += QStringLiteral(" with score \u2265 %1").arg(view.minMatchScore);
+      }
+      const std::size_t all = counts_[layerIndex(LayerId::PointMatches)];
+      const QString drawn = shownPointMatches_ == all && which.isEmpty()
+                                ? QStringLiteral("all %1 drawn").arg(static_cast<qulonglong>(all))
+                                : QStringLiteral("%1 of %2 drawn: the best by score of the%3")
+                                      .arg(static_cast<qulonglong>(shownPointMatches_))
+                                      .arg(static_cast<qulonglong>(all))
+                                      .arg(which.isEmpty() ? QStringLiteral(" matches") : which);
+      return QStringLiteral("green: inlier, red: outlier under %1 (r = %2); %3")
           .arg(session_.groundTruth() ? QStringLiteral("the ground truth")
                                       : QStringLiteral("the current estimate"))
-          .arg(detail::lengthText(radius));
+          .arg(detail::lengthText(radius), drawn);
+    }
     case LayerId::HypothesisInliers:
       return QStringLiteral(
                  "cyan: inliers of hypothesis #%1 (r = %2), magenta: the matches "

@@ -4,6 +4,15 @@
 
 namespace pare::ui::detail {
 
+LengthUnit lengthUnit(double metres) noexcept {
+  const double a = std::abs(metres);
+  if (!std::isfinite(a) || a == 0.0) return {"m", 1.0};
+  if (a < 0.01) return {"mm", 0.001};
+  if (a < 1.0) return {"cm", 0.01};
+  if (a < 1000.0) return {"m", 1.0};
+  return {"km", 1000.0};
+}
+
 QString lengthText(double metres) {
   if (!std::isfinite(metres)) {
     return QStringLiteral("%1 m").arg(metres);

@@ -9,4 +9,11 @@ namespace pare::ui::detail {
 /// "NaN m" / "inf m" for non-finite values.
 [[nodiscard]] QString lengthText(double metres);
 
+/// The unit lengthText() uses for @p metres: its name ("mm", "cm", "m", "km") and size [m].
+struct LengthUnit {
+  const char* name;
+  double metres;
+};
+[[nodiscard]] LengthUnit lengthUnit(double metres) noexcept;
+
 }  // namespace pare::ui::detail

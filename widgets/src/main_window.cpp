@@ -117,6 +117,11 @@ void MainWindow::loadGroundTruth(const QString& path) {
   RecentFiles::add(FileRole::GroundTruth, path);
 }
 
+void MainWindow::loadAlignment(const QString& path) {
+  session_->setManualAlignment(detail::loadTransformFile(path),
+                               QStringLiteral("load %1").arg(QFileInfo(path).fileName()));
+}
+
 void MainWindow::loadWorkspace(const QString& path) {
   const Workspace workspace = loadWorkspaceFile(path);
   abandonJob();

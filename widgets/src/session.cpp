@@ -127,8 +127,14 @@ void Session::applyEngineResult(RegistrationResult result) {
                                              QLatin1String(toString(result.status)));
   after.T_target_source =
       hasTransform(result.status) ? result.T_target_source : d_->state.T_target_source;
+  const bool posed = hasTransform(result.status);
   after.result = std::make_shared<const RegistrationResult>(std::move(result));
   push(std::move(after));
+  if (posed && !d_->viewConfig.colorModeByUser && d_->viewConfig.colorMode != ColorMode::Distance) {
+    ViewConfig view = d_->viewConfig;
+    view.colorMode = ColorMode::Distance;  // the picture that tells a right pose from a wrong one
+    setViewConfig(view);
+  }
 }
 
 bool Session::acceptHypothesis(int index) {

@@ -1,13 +1,16 @@
 #include <pare/widgets/view_config.hpp>
 
 #include <cstring>
+#include <iterator>
 
 namespace pare::ui {
 
 namespace {
 
 constexpr const char* kViewModeNames[] = {"overlay", "side-by-side"};
-constexpr const char* kColorModeNames[] = {"cloud", "height", "intensity", "own"};
+constexpr const char* kColorModeNames[] = {"cloud", "height", "intensity", "own", "distance"};
+static_assert(std::size(kColorModeNames) == kColorModeCount);
+constexpr const char* kMatchFilterNames[] = {"all", "inliers", "outliers"};
 
 template <typename Enum, std::size_t N>
 bool fromName(const char* name, const char* const (&names)[N], Enum& out) noexcept {
@@ -30,7 +33,11 @@ const char* toString(ViewMode mode) noexcept {
 }
 
 const char* toString(ColorMode mode) noexcept {
-  return kColorModeNames[static_cast<std::size_t>(mode) % 4];
+  return kColorModeNames[static_cast<std::size_t>(mode) % kColorModeCount];
+}
+
+const char* toString(MatchFilter filter) noexcept {
+  return kMatchFilterNames[static_cast<std::size_t>(filter) % 3];
 }
 
 bool viewModeFromString(const char* name, ViewMode& mode) noexcept {
@@ -38,7 +45,15 @@ bool viewModeFromString(const char* name, ViewMode& mode) noexcept {
 }
 
 bool colorModeFromString(const char* name, ColorMode& mode) noexcept {
+  if (name != nullptr && std::strcmp(name, "rgb") == 0) {
+    mode = ColorMode::Own;
+    return true;
+  }
   return fromName(name, kColorModeNames, mode);
+}
+
+bool matchFilterFromString(const char* name, MatchFilter& filter) noexcept {
+  return fromName(name, kMatchFilterNames, filter);
 }
 
 }  // namespace pare::ui

@@ -51,6 +51,10 @@ void bindView(Visitor& v, Config& c) {
   v("inlier_radius_by_user", c.inlierRadiusByUser);
   v("side_by_side_axis", c.sideBySideAxis);
   v("height_axis", c.heightAxis);
+  v("color_mode_by_user", c.colorModeByUser);
+  v("overlap_only", c.overlapOnly);
+  v("match_limit", c.matchLimit);
+  v("min_match_score", c.minMatchScore);
 }
 
 QJsonArray matrixJson(const Eigen::Isometry3d& T) {
@@ -157,6 +161,7 @@ QJsonObject viewJson(const ViewConfig& config) {
   bindView(writer, config);
   writer.object[QStringLiteral("mode")] = QLatin1String(toString(config.mode));
   writer.object[QStringLiteral("color_mode")] = QLatin1String(toString(config.colorMode));
+  writer.object[QStringLiteral("match_filter")] = QLatin1String(toString(config.matchFilter));
   QJsonArray layers;
   for (const bool visible : config.layerVisible) {
     layers.append(visible);
@@ -172,6 +177,8 @@ ViewConfig viewFromJson(const QJsonObject& object) {
   viewModeFromString(object[QStringLiteral("mode")].toString().toLatin1().constData(), config.mode);
   colorModeFromString(object[QStringLiteral("color_mode")].toString().toLatin1().constData(),
                       config.colorMode);
+  matchFilterFromString(object[QStringLiteral("match_filter")].toString().toLatin1().constData(),
+                        config.matchFilter);
   const QJsonArray layers = object[QStringLiteral("layers_visible")].toArray();
   for (qsizetype i = 0; i < layers.size() && i < qsizetype(kLayerCount); ++i) {
     config.layerVisible[static_cast<std::size_t>(i)] = layers[i].toBool(true);

@@ -63,8 +63,7 @@ void ManualAlignmentAction::onTriggered() {
     return;
   }
   try {
-    session.setManualAlignment(loadTransformFile(path),
-                               QStringLiteral("load %1").arg(QFileInfo(path).fileName()));
+    window_.loadAlignment(path);
   } catch (const std::exception& error) {
     window_.reportError(QStringLiteral("Cannot load transform"), QString::fromUtf8(error.what()));
   }

@@ -22,6 +22,36 @@ ViewModeAction::ViewModeAction(QAction& action, Session& session, ViewMode mode)
           [&action, &session, mode] { action.setChecked(session.viewConfig().mode == mode); });
 }
 
+ColorModeAction::ColorModeAction(QAction& action, Session& session, ColorMode mode)
+    : QObject(&action) {
+  action.setCheckable(true);
+  action.setChecked(session.viewConfig().colorMode == mode);
+  connect(&action, &QAction::triggered, &session, [&session, mode] {
+    ViewConfig config = session.viewConfig();
+    config.colorMode = mode;
+    config.colorModeByUser = true;
+    session.setViewConfig(config);
+  });
+  connect(&session, &Session::viewConfigChanged, &action,
+          [&action, &session, mode] { action.setChecked(session.viewConfig().colorMode == mode); });
+}
+
+OverlapOnlyAction::OverlapOnlyAction(QAction& action, Session& session) : QObject(&action) {
+  action.setCheckable(true);
+  action.setChecked(session.viewConfig().overlapOnly);
+  connect(&action, &QAction::triggered, &session, [&session](bool on) {
+    ViewConfig config = session.viewConfig();
+    config.overlapOnly = on;
+    if (on && config.colorMode != ColorMode::Distance) {
+      config.colorMode = ColorMode::Distance;
+      config.colorModeByUser = true;
+    }
+    session.setViewConfig(config);
+  });
+  connect(&session, &Session::viewConfigChanged, &action,
+          [&action, &session] { action.setChecked(session.viewConfig().overlapOnly); });
+}
+
 EngineSettingsAction::EngineSettingsAction(QAction& action, MainWindow& window) : QObject(&action) {
   connect(&action, &QAction::triggered, &window, [&window] {
     EngineSettingsDialog dialog(&window);

@@ -1,5 +1,6 @@
 #pragma once
-// Private: View > Overlay / Side by side, and Registration > Engine settings...
+// Private: View > Overlay / Side by side / colour modes / Overlap only, and Registration > Engine
+// settings...
 
 #include <pare/widgets/view_config.hpp>
 
@@ -20,6 +21,23 @@ class ViewModeAction final : public QObject {
 
 public:
   ViewModeAction(QAction& action, Session& session, ViewMode mode);
+};
+
+/// A checkable action that sets ViewConfig::colorMode (as the user's choice) and follows it.
+class ColorModeAction final : public QObject {
+  Q_OBJECT
+
+public:
+  ColorModeAction(QAction& action, Session& session, ColorMode mode);
+};
+
+/// A checkable action that sets ViewConfig::overlapOnly (switching to distance colours, where
+/// it applies) and follows it.
+class OverlapOnlyAction final : public QObject {
+  Q_OBJECT
+
+public:
+  OverlapOnlyAction(QAction& action, Session& session);
 };
 
 /// Opens the EngineSettingsDialog on the session's EngineSettings.

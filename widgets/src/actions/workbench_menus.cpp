@@ -196,6 +196,31 @@ void buildViewMenu(MainWindow& window, const WorkbenchDocks& docks) {
   new ViewModeAction(*overlay, window.session(), ViewMode::Overlay);
   new ViewModeAction(*sideBySide, window.session(), ViewMode::SideBySide);
   menu.addSeparator();
+  auto* colours = new QActionGroup(&menu);
+  colours->setExclusionPolicy(
+      QActionGroup::ExclusionPolicy::ExclusiveOptional);  // Intensity has no item
+  const struct {
+    const char* text;
+    const char* name;
+    ColorMode mode;
+    const char* shortcut;
+  } colourItems[] = {
+      {"Colour by &distance", "actionColorDistance", ColorMode::Distance, "Ctrl+3"},
+      {"Colour by &cloud", "actionColorCloud", ColorMode::Cloud, "Ctrl+4"},
+      {"Colour by &height", "actionColorHeight", ColorMode::Height, "Ctrl+5"},
+      {"Colour by own &RGB", "actionColorOwn", ColorMode::Own, "Ctrl+6"},
+  };
+  for (const auto& item : colourItems) {
+    QAction* action = addAction(menu, QLatin1String(item.text), QLatin1String(item.name),
+                                QKeySequence(QLatin1String(item.shortcut)));
+    colours->addAction(action);
+    new ColorModeAction(*action, window.session(), item.mode);
+  }
+  new OverlapOnlyAction(
+      *addAction(menu, QStringLiteral("O&verlap only"), QStringLiteral("actionOverlapOnly"),
+                 QKeySequence(QStringLiteral("Ctrl+7"))),
+      window.session());
+  menu.addSeparator();
   QAction* reset =
       addAction(menu, QStringLiteral("&Reset view"), QStringLiteral("actionResetView"));
   CloudView* view = &window.cloudView();

@@ -1,7 +1,10 @@
+#include <pare/geometry/kdtree.hpp>
 #include <pare/widgets/model/match_analysis.hpp>
+#include <pare/widgets/palette.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pare::ui {
 
@@ -39,6 +42,78 @@ Rgb rampColor(double t) noexcept {
   constexpr Rgb kHigh{250, 230, 40};
   const double u = std::isnan(t) ? 0.0 : std::clamp(t, 0.0, 1.0);
   return u < 0.5 ? mix(kLow, kMid, 2.0 * u) : mix(kMid, kHigh, 2.0 * u - 1.0);
+}
+
+std::vector<float> nearestDistances(const std::vector<Eigen::Vector3f>& points,
+                                    const Eigen::Isometry3d& T_other_points, const KdTree& other) {
+  if (other.size() == 0) {
+    return std::vector<float>(points.size(), std::numeric_limits<float>::infinity());
+  }
+  const Eigen::Isometry3f T = T_other_points.cast<float>();
+  std::vector<Eigen::Vector3f> mapped(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    mapped[i] = T * points[i];
+  }
+  const KnnTable nearest = other.knnBatch(mapped, 1);
+  std::vector<float> distances(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    distances[i] = std::sqrt(nearest.sqDistance(i, 0));
+  }
+  return distances;
+}
+
+Rgb distanceRampColor(double t) noexcept {
+  constexpr Rgb kNear{30, 200, 70};
+  constexpr Rgb kMid{245, 225, 40};
+  constexpr Rgb kFar{215, 70, 20};  // not the outlier lines' red
+  const double u = std::isnan(t) ? 1.0 : std::clamp(t, 0.0, 1.0);
+  return u < 0.5 ? mix(kNear, kMid, 2.0 * u) : mix(kMid, kFar, 2.0 * u - 1.0);
+}
+
+Rgb distanceColor(float distance, double radius) noexcept {
+  if (!(static_cast<double>(distance) < radius)) {
+    return palette::kBeyondRadius;
+  }
+  return distanceRampColor(radius > 0.0 ? distance / radius : 1.0);
+}
+
+std::vector<Rgb> distanceColors(const std::vector<float>& distances, double radius) {
+  std::vector<Rgb> colors(distances.size());
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    colors[i] = distanceColor(distances[i], radius);
+  }
+  return colors;
+}
+
+std::vector<bool> withinRadius(const std::vector<float>& distances, double radius) {
+  std::vector<bool> within(distances.size());
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    within[i] = static_cast<double>(distances[i]) < radius;
+  }
+  return within;
+}
+
+std::vector<std::size_t> shownMatches(const std::vector<PointMatch>& matches,
+                                      const std::vector<bool>& inlier, const ViewConfig& config) {
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (config.matchFilter == MatchFilter::InliersOnly && !inlier[i]) continue;
+    if (config.matchFilter == MatchFilter::OutliersOnly && inlier[i]) continue;
+    if (static_cast<double>(matches[i].score) < config.minMatchScore) continue;
+    kept.push_back(i);
+  }
+  const auto byScore = [&matches](std::size_t a, std::size_t b) {
+    return matches[a].score > matches[b].score || (matches[a].score == matches[b].score && a < b);
+  };
+  if (config.matchLimit > 0 && kept.size() > static_cast<std::size_t>(config.matchLimit)) {
+    const auto limit = static_cast<std::ptrdiff_t>(config.matchLimit);
+    std::nth_element(kept.begin(), kept.begin() + limit - 1, kept.end(), byScore);
+    kept.resize(static_cast<std::size_t>(limit));
+  }
+  std::sort(kept.begin(), kept.end(), [&](std::size_t a, std::size_t b) {
+    return inlier[a] != inlier[b] ? inlier[b] : byScore(a, b);
+  });
+  return kept;
 }
 
 void Range::include(double v) noexcept {

@@ -3,12 +3,14 @@
 #include <pare/widgets/layer_model.hpp>
 #include <pare/widgets/session.hpp>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
 #include <QListView>
 #include <QSignalBlocker>
+#include <QSpinBox>
 #include <QStringList>
 #include <QVBoxLayout>
 
@@ -34,6 +36,37 @@ QDoubleSpinBox* makeSpin(double lo, double hi, double step, int decimals, const 
   return spin;
 }
 
+/// The colour modes in menu order: the one that tells right from wrong first.
+constexpr ColorMode kColorOrder[] = {ColorMode::Distance, ColorMode::Cloud, ColorMode::Height,
+                                     ColorMode::Intensity, ColorMode::Own};
+
+QComboBox* makeColorCombo(QWidget* parent) {
+  auto* combo = new QComboBox(parent);
+  combo->setObjectName(QStringLiteral("colorMode"));
+  for (const ColorMode mode : kColorOrder) {
+    const char* text = "";
+    switch (mode) {
+      case ColorMode::Distance:
+        text = "Distance to the other cloud";
+        break;
+      case ColorMode::Cloud:
+        text = "Cloud (source / target)";
+        break;
+      case ColorMode::Height:
+        text = "Height";
+        break;
+      case ColorMode::Intensity:
+        text = "Intensity";
+        break;
+      case ColorMode::Own:
+        text = "Own RGB";
+        break;
+    }
+    combo->addItem(QLatin1String(text), static_cast<int>(mode));
+  }
+  return combo;
+}
+
 }  // namespace
 
 LayerPanel::LayerPanel(Session& session, QWidget* parent)
@@ -44,11 +77,25 @@ LayerPanel::LayerPanel(Session& session, QWidget* parent)
       legend_(new QLabel(this)),
       mode_(
           makeCombo({QStringLiteral("Overlay"), QStringLiteral("Side by side")}, "viewMode", this)),
-      colors_(makeCombo({QStringLiteral("Cloud"), QStringLiteral("Height"),
-                         QStringLiteral("Intensity"), QStringLiteral("Own RGB")},
-                        "colorMode", this)),
+      colors_(makeColorCombo(this)),
       pointSize_(makeSpin(1.0, 20.0, 1.0, 1, "pointSize")),
-      radius_(makeSpin(0.0001, 100.0, 0.005, 4, "inlierRadius")) {
+      radius_(makeSpin(0.0001, 100.0, 0.005, 4, "inlierRadius")),
+      overlapOnly_(new QCheckBox(QStringLiteral("Overlap only"), this)),
+      matchFilter_(makeCombo(
+          {QStringLiteral("All"), QStringLiteral("Inliers only"), QStringLiteral("Outliers only")},
+          "matchFilter", this)),
+      matchLimit_(new QSpinBox(this)),
+      minScore_(makeSpin(0.0, 1e9, 0.05, 3, "minMatchScore")) {
+  overlapOnly_->setObjectName(QStringLiteral("overlapOnly"));
+  overlapOnly_->setToolTip(QStringLiteral(
+      "With distance colours: draw only the points that have a point of the other cloud within "
+      "the inlier radius"));
+  matchLimit_->setObjectName(QStringLiteral("matchLimit"));
+  matchLimit_->setRange(0, 10000000);
+  matchLimit_->setSingleStep(50);
+  matchLimit_->setSpecialValueText(QStringLiteral("all"));
+  matchLimit_->setToolTip(QStringLiteral("Point matches drawn: the best by score (0 = all)"));
+  minScore_->setToolTip(QStringLiteral("Point matches drawn: only those scoring at least this"));
   list_->setObjectName(QStringLiteral("layerList"));
   list_->setModel(model_);
   legend_->setObjectName(QStringLiteral("layerLegend"));
@@ -60,6 +107,10 @@ LayerPanel::LayerPanel(Session& session, QWidget* parent)
   form->addRow(QStringLiteral("Colour by"), colors_);
   form->addRow(QStringLiteral("Point size"), pointSize_);
   form->addRow(QStringLiteral("Inlier radius"), radius_);
+  form->addRow(QString(), overlapOnly_);
+  form->addRow(QStringLiteral("Matches"), matchFilter_);
+  form->addRow(QStringLiteral("Best by score"), matchLimit_);
+  form->addRow(QStringLiteral("Min. score"), minScore_);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(list_, 1);
   layout->addWidget(legend_);
@@ -69,6 +120,10 @@ LayerPanel::LayerPanel(Session& session, QWidget* parent)
   connect(colors_, &QComboBox::currentIndexChanged, this, &LayerPanel::onEdited);
   connect(pointSize_, &QDoubleSpinBox::valueChanged, this, &LayerPanel::onEdited);
   connect(radius_, &QDoubleSpinBox::valueChanged, this, &LayerPanel::onEdited);
+  connect(overlapOnly_, &QCheckBox::toggled, this, &LayerPanel::onEdited);
+  connect(matchFilter_, &QComboBox::currentIndexChanged, this, &LayerPanel::onEdited);
+  connect(matchLimit_, &QSpinBox::valueChanged, this, &LayerPanel::onEdited);
+  connect(minScore_, &QDoubleSpinBox::valueChanged, this, &LayerPanel::onEdited);
   connect(&session, &Session::viewConfigChanged, this,
           [this] { setConfig(session_.viewConfig()); });
   connect(model_, &QAbstractItemModel::modelReset, this, &LayerPanel::refreshLegend);
@@ -79,7 +134,15 @@ LayerPanel::LayerPanel(Session& session, QWidget* parent)
 ViewConfig LayerPanel::config() const {
   ViewConfig config = session_.viewConfig();  // layer visibility lives in the list
   config.mode = static_cast<ViewMode>(mode_->currentIndex());
-  config.colorMode = static_cast<ColorMode>(colors_->currentIndex());
+  const auto colors = static_cast<ColorMode>(colors_->currentData().toInt());
+  if (colors != config.colorMode) {
+    config.colorMode = colors;
+    config.colorModeByUser = true;
+  }
+  config.overlapOnly = overlapOnly_->isChecked();
+  config.matchFilter = static_cast<MatchFilter>(matchFilter_->currentIndex());
+  config.matchLimit = matchLimit_->value();
+  config.minMatchScore = minScore_->value();
   config.pointSize = static_cast<float>(pointSize_->value());
   // More than the spin box's rounding: the user changed it.
   if (std::abs(radius_->value() - config.inlierRadius) >
@@ -93,7 +156,12 @@ ViewConfig LayerPanel::config() const {
 void LayerPanel::setConfig(const ViewConfig& config) {
   updating_ = true;
   mode_->setCurrentIndex(static_cast<int>(config.mode));
-  colors_->setCurrentIndex(static_cast<int>(config.colorMode));
+  colors_->setCurrentIndex(colors_->findData(static_cast<int>(config.colorMode)));
+  overlapOnly_->setChecked(config.overlapOnly);
+  overlapOnly_->setEnabled(config.colorMode == ColorMode::Distance);
+  matchFilter_->setCurrentIndex(static_cast<int>(config.matchFilter));
+  matchLimit_->setValue(config.matchLimit);
+  minScore_->setValue(config.minMatchScore);
   pointSize_->setValue(config.pointSize);
   radius_->setValue(config.inlierRadius);
   updating_ = false;

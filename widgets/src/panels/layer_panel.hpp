@@ -5,7 +5,9 @@
 
 #include <QWidget>
 
+class QCheckBox;
 class QComboBox;
+class QSpinBox;
 class QDoubleSpinBox;
 class QLabel;
 class QListView;
@@ -40,6 +42,10 @@ private:
   QComboBox* colors_;
   QDoubleSpinBox* pointSize_;
   QDoubleSpinBox* radius_;
+  QCheckBox* overlapOnly_;
+  QComboBox* matchFilter_;
+  QSpinBox* matchLimit_;
+  QDoubleSpinBox* minScore_;
   bool updating_ = false;
 };
 

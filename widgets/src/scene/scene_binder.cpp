@@ -1,3 +1,4 @@
+#include <pare/geometry/kdtree.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/model/match_analysis.hpp>
 #include <pare/widgets/palette.hpp>
@@ -5,6 +6,8 @@
 #include <pare/widgets/session.hpp>
 
 #include <algorithm>
+
+#include "../length_text.hpp"
 
 namespace pare::ui {
 
@@ -60,6 +63,37 @@ std::vector<MatchLine> hypothesisLines(const RegistrationResult& r, int focus, d
   return lines;
 }
 
+constexpr int kColorBarSteps = 64;
+
+template <typename Ramp>
+std::vector<Rgb> sampleRamp(Ramp ramp) {
+  std::vector<Rgb> colors;
+  for (int i = 0; i < kColorBarSteps; ++i) {
+    colors.push_back(ramp(static_cast<double>(i) / (kColorBarSteps - 1)));
+  }
+  return colors;
+}
+
+ColorBar distanceBar(double radius) {
+  const detail::LengthUnit unit = detail::lengthUnit(radius);
+  ColorBar bar;
+  bar.title = QStringLiteral("distance\n[%1]").arg(QLatin1String(unit.name));
+  bar.max = radius / unit.metres;
+  bar.ramp = sampleRamp(distanceRampColor);
+  bar.beyond = palette::kBeyondRadius;
+  bar.beyondLabel = QStringLiteral("beyond");
+  return bar;
+}
+
+ColorBar heightBar(const Range& heights, int axis) {
+  ColorBar bar;
+  bar.title = QStringLiteral("height\n%1 [m]").arg(QLatin1Char(static_cast<char>('x' + axis)));
+  bar.min = heights.empty() ? 0.0 : heights.min;
+  bar.max = heights.empty() ? 1.0 : heights.max;
+  bar.ramp = sampleRamp(rampColor);
+  return bar;
+}
+
 }  // namespace
 
 SceneBinder::SceneBinder(Session& session, CloudView& view)
@@ -75,6 +109,8 @@ SceneBinder::SceneBinder(Session& session, CloudView& view)
 }
 
 void SceneBinder::onCloudsChanged() {
+  sourceTree_ = {};
+  targetTree_ = {};
   view_.setSourceCloud(session_.source() ? *session_.source() : PointCloud{});
   view_.setTargetCloud(session_.target() ? *session_.target() : PointCloud{});
   onResultChanged();
@@ -93,8 +129,9 @@ void SceneBinder::onResultChanged() {
 void SceneBinder::onPoseChanged() {
   view_.setSourcePose(session_.displayedPose());
   refreshMatchLines();
-  if (session_.viewConfig().colorMode == ColorMode::Height) {
-    refreshColors();  // the source's heights follow its pose
+  const ColorMode colors = session_.viewConfig().colorMode;
+  if (colors == ColorMode::Height || colors == ColorMode::Distance) {
+    refreshColors();  // heights and distances follow the source's pose
   }
   if (view_.fitsAutomatically()) {
     view_.resetView();  // the camera was not moved by hand: keep both clouds in view
@@ -119,9 +156,18 @@ void SceneBinder::onViewConfigChanged() {
 
 void SceneBinder::refreshColors() {
   const ViewConfig& config = session_.viewConfig();
+  sourceDistances_.clear();
+  targetDistances_.clear();
+  view_.setSourceMask({});
+  view_.setTargetMask({});
+  if (config.colorMode == ColorMode::Distance) {
+    refreshDistanceColors();
+    return;
+  }
   if (config.colorMode == ColorMode::Cloud) {
     view_.setSourceColors({});
     view_.setTargetColors({});
+    view_.setColorBar(std::nullopt);
     return;
   }
   const PointCloud empty;
@@ -139,6 +185,39 @@ void SceneBinder::refreshColors() {
   view_.setTargetColors(
       pointColors(target, {config.colorMode, palette::kTarget, Eigen::Isometry3d::Identity(),
                            config.heightAxis, heights}));
+  view_.setColorBar(
+      config.colorMode == ColorMode::Height
+          ? std::optional<ColorBar>(heightBar(heights, std::clamp(config.heightAxis, 0, 2)))
+          : std::nullopt);
+}
+
+const KdTree& SceneBinder::treeOf(const std::shared_ptr<const PointCloud>& cloud, bool source) {
+  CachedTree& cached = source ? sourceTree_ : targetTree_;
+  if (!cached.tree || cached.cloud != cloud) {
+    cached.cloud = cloud;
+    cached.tree =
+        std::make_shared<const KdTree>(cloud ? cloud->points : std::vector<Eigen::Vector3f>{});
+  }
+  return *cached.tree;
+}
+
+void SceneBinder::refreshDistanceColors() {
+  const ViewConfig& config = session_.viewConfig();
+  const auto& source = session_.source();
+  const auto& target = session_.target();
+  const double radius = config.inlierRadius;
+  const Eigen::Isometry3d T = session_.displayedPose();
+  if (source && target) {
+    sourceDistances_ = nearestDistances(source->points, T, treeOf(target, false));
+    targetDistances_ = nearestDistances(target->points, T.inverse(), treeOf(source, true));
+  }
+  view_.setSourceColors(distanceColors(sourceDistances_, radius));
+  view_.setTargetColors(distanceColors(targetDistances_, radius));
+  view_.setSourceMask(config.overlapOnly ? withinRadius(sourceDistances_, radius)
+                                         : std::vector<bool>{});
+  view_.setTargetMask(config.overlapOnly ? withinRadius(targetDistances_, radius)
+                                         : std::vector<bool>{});
+  view_.setColorBar(distanceBar(radius));
 }
 
 std::vector<MatchLine> SceneBinder::pointMatchLines() const {
@@ -147,11 +226,12 @@ std::vector<MatchLine> SceneBinder::pointMatchLines() const {
   if (r == nullptr) {
     return lines;
   }
+  const ViewConfig& config = session_.viewConfig();
   const Eigen::Isometry3d T = session_.groundTruth().value_or(session_.displayedPose());
-  const std::vector<bool> inlier =
-      classifyMatches(r->pointMatches, T, session_.viewConfig().inlierRadius);
-  lines.reserve(inlier.size());
-  for (std::size_t i = 0; i < inlier.size(); ++i) {
+  const std::vector<bool> inlier = classifyMatches(r->pointMatches, T, config.inlierRadius);
+  const std::vector<std::size_t> shown = shownMatches(r->pointMatches, inlier, config);
+  lines.reserve(shown.size());
+  for (const std::size_t i : shown) {
     lines.push_back({r->pointMatches[i].source, r->pointMatches[i].target,
                      inlier[i] ? palette::kInlier : palette::kOutlier});
   }

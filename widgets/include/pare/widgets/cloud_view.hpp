@@ -11,6 +11,7 @@
 #include <pare/widgets/vtk_view.hpp>
 
 #include <QPointF>
+#include <QString>
 
 #include <Eigen/Geometry>
 
@@ -25,6 +26,16 @@ struct MatchLine {
   Eigen::Vector3f source = Eigen::Vector3f::Zero();  ///< source frame (drawn under the pose)
   Eigen::Vector3f target = Eigen::Vector3f::Zero();  ///< target frame
   Rgb color{255, 255, 255};
+};
+
+/// @brief A colour bar at the right edge of the view: what a per-point colour ramp means.
+struct ColorBar {
+  QString title;              ///< with the unit: "distance to the other cloud [cm]"
+  double min = 0.0;           ///< value of ramp.front(), in the title's unit
+  double max = 1.0;           ///< value of ramp.back()
+  std::vector<Rgb> ramp;      ///< the colours from min to max
+  std::optional<Rgb> beyond;  ///< a swatch above the bar for values beyond max
+  QString beyondLabel;        ///< its label
 };
 
 /// @brief Shows a source cloud (orange) and a target cloud (blue) in the target frame.
@@ -49,6 +60,13 @@ public:
   /// @brief Per-point colours (one per point), or empty for the cloud colour.
   void setSourceColors(const std::vector<Rgb>& colors);
   void setTargetColors(const std::vector<Rgb>& colors);
+  /// @brief Which points are drawn (one flag per point; empty = all). Hidden points are not
+  ///        picked either.
+  void setSourceMask(const std::vector<bool>& drawn);
+  void setTargetMask(const std::vector<bool>& drawn);
+  /// @brief Shows @p bar, or hides the colour bar (nullopt).
+  void setColorBar(const std::optional<ColorBar>& bar);
+  [[nodiscard]] const std::optional<ColorBar>& colorBar() const noexcept;
   /// @brief Draws the source under @p T_target_source (maps source points into the target frame).
   void setSourcePose(const Eigen::Isometry3d& T_target_source);
   [[nodiscard]] const Eigen::Isometry3d& sourcePose() const noexcept { return T_target_source_; }

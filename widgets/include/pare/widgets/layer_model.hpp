@@ -50,6 +50,7 @@ private:
 
   Session& session_;
   std::array<std::size_t, kLayerCount> counts_{};
+  std::size_t shownPointMatches_ = 0;  ///< point matches drawn (ViewConfig's filter and limit)
   std::vector<LayerId> rows_;
 };
 

@@ -41,6 +41,10 @@ public:
   /// @brief Reads T_target_source ground truth (text, JSON or NPY) for the metrics.
   /// @throws pare::IoError naming the file and the problem; nothing changes then.
   void loadGroundTruth(const QString& path);
+  /// @brief Reads a T_target_source file (text, JSON or NPY) and makes it the alignment (one
+  ///        history entry, "load NAME").
+  /// @throws pare::IoError naming the file and the problem; nothing changes then.
+  void loadAlignment(const QString& path);
   /// @brief Restores a workspace file (clouds, ground truth, settings, history).
   /// @throws pare::IoError naming the file and the problem; nothing changes then.
   void loadWorkspace(const QString& path);

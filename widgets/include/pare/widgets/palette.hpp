@@ -14,5 +14,6 @@ inline constexpr Rgb kOutlier{235, 40, 40};           ///< point match outside i
 inline constexpr Rgb kHypothesisInlier{0, 230, 230};  ///< inliers of the focused hypothesis
 inline constexpr Rgb kHypothesisSeed{255, 0, 255};    ///< the matches a hypothesis came from
 inline constexpr Rgb kPicked{255, 255, 255};          ///< manually picked points and their pairs
+inline constexpr Rgb kBeyondRadius{105, 105, 115};    ///< distance colouring: beyond the radius
 
 }  // namespace pare::ui::palette

@@ -4,7 +4,13 @@
 
 #include <QObject>
 
+#include <memory>
 #include <vector>
+
+namespace pare {
+class KdTree;
+struct PointCloud;
+}  // namespace pare
 
 namespace pare::ui {
 
@@ -14,8 +20,11 @@ struct MatchLine;
 
 /// @brief Listens to the session and updates the view. Point matches are green (inlier) or red
 ///        (outlier) under the ground truth when loaded, else under the displayed pose, with
-///        ViewConfig::inlierRadius; superpoint matches use a score ramp; the hypothesis layer
-///        shows the inliers of Session::focusHypothesis() in cyan and its seed matches in magenta.
+///        ViewConfig::inlierRadius, filtered and limited as the ViewConfig says (the best by
+///        score, inliers drawn last so they are on top); superpoint matches use a score ramp; the
+///        hypothesis layer shows the inliers of Session::focusHypothesis() in cyan and its seed
+///        matches in magenta. ColorMode::Distance colours each point by its distance to the
+///        other cloud under the pose shown, with a colour bar (as Height has one).
 /// @note GUI thread only. Owned by (a child of) the view.
 class SceneBinder final : public QObject {
   Q_OBJECT
@@ -25,6 +34,14 @@ public:
 
   /// @brief The point-match lines as they are drawn now (for tests and exports).
   [[nodiscard]] std::vector<MatchLine> pointMatchLines() const;
+  /// @brief Per point, its distance [m] to the other cloud under the pose shown, as last
+  ///        computed for ColorMode::Distance (empty in the other modes).
+  [[nodiscard]] const std::vector<float>& sourceDistances() const noexcept {
+    return sourceDistances_;
+  }
+  [[nodiscard]] const std::vector<float>& targetDistances() const noexcept {
+    return targetDistances_;
+  }
 
 private:
   void onCloudsChanged();
@@ -34,11 +51,22 @@ private:
   void refreshColors();
   void refreshMatchLines();
   void refreshVisibility();
+  void refreshDistanceColors();
+  /// A kd-tree of @p cloud, built once per cloud.
+  const KdTree& treeOf(const std::shared_ptr<const PointCloud>& cloud, bool source);
 
   Session& session_;
   CloudView& view_;
   int lastMode_ = -1;
   int lastAxis_ = -1;
+  struct CachedTree {
+    std::shared_ptr<const PointCloud> cloud;
+    std::shared_ptr<const KdTree> tree;
+  };
+  CachedTree sourceTree_;
+  CachedTree targetTree_;
+  std::vector<float> sourceDistances_;
+  std::vector<float> targetDistances_;
 };
 
 }  // namespace pare::ui

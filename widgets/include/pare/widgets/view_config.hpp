@@ -32,12 +32,25 @@ enum class ColorMode {
   Height,     ///< a colour ramp along the height axis of the target frame
   Intensity,  ///< the cloud's intensity as brightness of its colour (cloud colour without it)
   Own,        ///< the cloud's own RGB (cloud colour without it)
+  /// Each point's distance to the nearest point of the other cloud under the pose shown:
+  /// green (0) -> yellow -> red (the inlier radius), grey beyond it. The default after a run.
+  Distance,
+};
+inline constexpr std::size_t kColorModeCount = 5;
+
+/// @brief Which point matches the match layer draws.
+enum class MatchFilter {
+  All,
+  InliersOnly,   ///< within the inlier radius
+  OutliersOnly,  ///< beyond it
 };
 
 /// @brief Display settings; the defaults are what a new window shows.
 struct ViewConfig {
   ViewMode mode = ViewMode::Overlay;
   ColorMode colorMode = ColorMode::Cloud;
+  /// The user chose colorMode; else a run switches it to ColorMode::Distance.
+  bool colorModeByUser = false;
   float pointSize = 2.0f;  ///< [px]
   /// [m] match inlier threshold. Follows the data: twice the voxel FPFH uses on the pair
   /// (0.1 m, the 3DMatch inlier-ratio radius, on room scans at 5 cm), set anew for every pair,
@@ -46,23 +59,35 @@ struct ViewConfig {
   bool inlierRadiusByUser = false;  ///< the user set inlierRadius; kept until the next pair
   int sideBySideAxis = 0;           ///< 0 = x, 1 = y, 2 = z (target frame)
   int heightAxis = 2;               ///< axis of ColorMode::Height
+  /// With ColorMode::Distance: draw only the points within the inlier radius of the other cloud.
+  bool overlapOnly = false;
+  /// The match layer draws at most this many point matches, the best by score (0 = all) ...
+  int matchLimit = 200;
+  MatchFilter matchFilter = MatchFilter::All;  ///< ... of those that pass this filter ...
+  double minMatchScore = 0.0;                  ///< ... and score at least this
   /// Wanted visibility per LayerId; an empty layer is hidden whatever this says.
   std::array<bool, kLayerCount> layerVisible{true, true, true, false, true, false};
 
   [[nodiscard]] bool visible(LayerId id) const noexcept { return layerVisible[layerIndex(id)]; }
   friend bool operator==(const ViewConfig& a, const ViewConfig& b) {
-    return a.mode == b.mode && a.colorMode == b.colorMode && a.pointSize == b.pointSize &&
+    return a.mode == b.mode && a.colorMode == b.colorMode &&
+           a.colorModeByUser == b.colorModeByUser && a.pointSize == b.pointSize &&
            a.inlierRadius == b.inlierRadius && a.inlierRadiusByUser == b.inlierRadiusByUser &&
            a.sideBySideAxis == b.sideBySideAxis && a.heightAxis == b.heightAxis &&
+           a.overlapOnly == b.overlapOnly && a.matchLimit == b.matchLimit &&
+           a.matchFilter == b.matchFilter && a.minMatchScore == b.minMatchScore &&
            a.layerVisible == b.layerVisible;
   }
   friend bool operator!=(const ViewConfig& a, const ViewConfig& b) { return !(a == b); }
 };
 
-[[nodiscard]] const char* toString(ViewMode mode) noexcept;   ///< "overlay", "side-by-side"
-[[nodiscard]] const char* toString(ColorMode mode) noexcept;  ///< "cloud", "height", ...
+[[nodiscard]] const char* toString(ViewMode mode) noexcept;       ///< "overlay", "side-by-side"
+[[nodiscard]] const char* toString(ColorMode mode) noexcept;      ///< "cloud", "height", ...
+[[nodiscard]] const char* toString(MatchFilter filter) noexcept;  ///< "all", "inliers", "outliers"
 /// @brief Inverse of toString(); false (and @p mode untouched) for an unknown name.
 bool viewModeFromString(const char* name, ViewMode& mode) noexcept;
+/// Also takes "rgb" for ColorMode::Own (the command line's name).
 bool colorModeFromString(const char* name, ColorMode& mode) noexcept;
+bool matchFilterFromString(const char* name, MatchFilter& filter) noexcept;
 
 }  // namespace pare::ui

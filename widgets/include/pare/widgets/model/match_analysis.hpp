@@ -12,12 +12,23 @@
 #include <cstddef>
 #include <vector>
 
+namespace pare {
+class KdTree;
+}
+
 namespace pare::ui {
 
 /// @brief Per match: ||T_target_source * source - target|| < radius (strict, as eval::inlierRatio).
 [[nodiscard]] std::vector<bool> classifyMatches(const std::vector<PointMatch>& matches,
                                                 const Eigen::Isometry3d& T_target_source,
                                                 double radius);
+
+/// @brief The matches the match layer draws under @p config: those that pass its filter (by
+///        @p inlier, one flag per match) and score threshold, then the best matchLimit of them
+///        by score (ties: the lower index). Outliers come first, so inliers are drawn on top.
+[[nodiscard]] std::vector<std::size_t> shownMatches(const std::vector<PointMatch>& matches,
+                                                    const std::vector<bool>& inlier,
+                                                    const ViewConfig& config);
 
 /// @brief Number of true entries.
 [[nodiscard]] std::size_t countTrue(const std::vector<bool>& flags) noexcept;
@@ -35,6 +46,22 @@ struct Range {
 };
 [[nodiscard]] Range axisRange(const std::vector<Eigen::Vector3f>& points,
                               const Eigen::Isometry3d& T, int axis);
+
+/// @brief Per point of @p points (mapped by @p T_other_points): the distance [m] to the nearest
+///        point of the cloud in @p other; +inf when @p other is empty.
+[[nodiscard]] std::vector<float> nearestDistances(const std::vector<Eigen::Vector3f>& points,
+                                                  const Eigen::Isometry3d& T_other_points,
+                                                  const KdTree& other);
+
+/// @brief The distance ramp for t = distance / radius in [0, 1]: green -> yellow -> red.
+[[nodiscard]] Rgb distanceRampColor(double t) noexcept;
+/// @brief A point at @p distance: distanceRampColor(distance / radius) within @p radius, else
+///        palette::kBeyondRadius (no point of the other cloud that close: no overlap, or wrong).
+[[nodiscard]] Rgb distanceColor(float distance, double radius) noexcept;
+/// @brief distanceColor() of each distance.
+[[nodiscard]] std::vector<Rgb> distanceColors(const std::vector<float>& distances, double radius);
+/// @brief Per distance: within @p radius (strictly, as classifyMatches()).
+[[nodiscard]] std::vector<bool> withinRadius(const std::vector<float>& distances, double radius);
 
 /// @brief How to colour one cloud.
 struct ColorRequest {
