@@ -218,7 +218,23 @@ void TestMatchLayersRender::sideBySideShiftsTheSource() {
   QCOMPARE(view_->sourceOffset().norm(), 0.0);
   setMode(pare::ui::ViewMode::SideBySide);
   QCOMPARE(view_->viewMode(), pare::ui::ViewMode::SideBySide);
-  QCOMPARE(view_->sourceOffset().x(), 1.15 * 1.0);  // 1.15 x the 1 m extent along x
+  // Source and target are the same 1 m grid under identity: shifted by its extent and a gap of
+  // 0.15 x 1 m.
+  QVERIFY(std::abs(view_->sourceOffset().x() - 1.15) < 1e-6);
+  // Whatever the pose, the source's box starts past the target's.
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(-5.0, 0.0, 0.0);
+  far.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  session_->setManualAlignment(far, QStringLiteral("far"));
+  double low = 1e30;
+  for (const Eigen::Vector3f& p : session_->source()->points) {
+    low = std::min(low, (view_->viewFromSource() * p.cast<double>()).x());
+  }
+  double targetHigh = -1e30;
+  for (const Eigen::Vector3f& p : session_->target()->points)
+    targetHigh = std::max(targetHigh, double(p.x()));
+  QVERIFY2(low > targetHigh + 0.1, qPrintable(QStringLiteral("%1 vs %2").arg(low).arg(targetHigh)));
+  session_->undoStack().undo();
   // Overlay: source on top of the identical target, so the target is mostly hidden.
   setMode(pare::ui::ViewMode::Overlay);
   const int hiddenTarget = countNear(render(), palette::kTarget);

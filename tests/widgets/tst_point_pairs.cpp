@@ -147,6 +147,12 @@ private Q_SLOTS:
     QVERIFY2(made >= 4, qPrintable(QStringLiteral("only %1 visible pairs").arg(made)));
     QCOMPARE(table->rowCount(), made);
     QCOMPARE(window_->cloudView().pickMarkerCount(), std::size_t(2 * made));
+    // Each marker carries its pair's number: 1 1 2 2 3 3 ...
+    const std::vector<QString> labels = window_->cloudView().pickLabels();
+    QCOMPARE(labels.size(), std::size_t(2 * made));
+    for (int k = 0; k < 2 * made; ++k) {
+      QCOMPARE(labels[static_cast<std::size_t>(k)], QString::number(k / 2 + 1));
+    }
     auto* align = window_->findChild<QPushButton*>(QStringLiteral("alignFromPairs"));
     QVERIFY(align->isEnabled());
     const int before = window_->session().undoStack().count();

@@ -1,5 +1,6 @@
 #include <pare/widgets/cloud_view.hpp>
 
+#include <vtkBillboardTextActor3D.h>
 #include <vtkCamera.h>
 #include <vtkLookupTable.h>
 #include <vtkMapper.h>
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cloud_actor.hpp"
 #include "scene/line_layer.hpp"
@@ -21,7 +23,7 @@ namespace {
 
 constexpr float kSuperpointScale = 3.0f;
 constexpr float kPickMarkerSize = 11.0f;
-constexpr double kSideBySideGap = 1.15;
+constexpr double kSideBySideGap = 0.15;  // of the larger extent along the axis
 
 Rgb lighter(const Rgb& c) {
   const auto up = [](std::uint8_t v) { return static_cast<std::uint8_t>(v + (255 - v) / 2); };
@@ -35,6 +37,7 @@ struct PointLayer {
   std::size_t count = 0;
   bool wanted = true;
   Eigen::Vector3f extent = Eigen::Vector3f::Zero();
+  Bounds box;                           ///< of the points, in their own frame
   std::vector<Eigen::Vector3f> points;  ///< what the layer draws (for picking)
   std::vector<Rgb> colors;              ///< per-point colours, or empty
   std::vector<bool> mask;               ///< points drawn (and pickable), or empty for all
@@ -113,7 +116,8 @@ struct PointLayer {
     actor->GetMapper()->SetInputDataObject(data);
     actor->GetMapper()->ScalarVisibilityOff();
     count = points.size();
-    extent = points.empty() ? Eigen::Vector3f::Zero() : computeBounds(points).extent();
+    box = points.empty() ? Bounds{} : computeBounds(points);
+    extent = points.empty() ? Eigen::Vector3f::Zero() : box.extent();
     setVisible(wanted);
   }
 
@@ -188,6 +192,13 @@ struct CloudView::Layers {
   detail::LineLayer pickedPairs;
   vtkSmartPointer<vtkScalarBarActor> colorBar;
   std::optional<ColorBar> colorBarShown;
+  /// The number beside each pick marker; source ones follow the source transform.
+  struct PickLabel {
+    vtkSmartPointer<vtkBillboardTextActor3D> actor;
+    Eigen::Vector3f position;
+    bool source = false;
+  };
+  std::vector<PickLabel> pickLabels;
 };
 
 CloudView::CloudView(QWidget* parent)
@@ -369,10 +380,26 @@ void CloudView::setViewMode(ViewMode mode, int axis) {
 
 Eigen::Vector3d CloudView::sourceOffset() const {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  if (mode_ == ViewMode::SideBySide) {
-    const float extent = std::max(layers_->source.extent[axis_], layers_->target.extent[axis_]);
-    offset[axis_] = kSideBySideGap * static_cast<double>(extent);
+  const PointLayer& source = layers_->source;
+  const PointLayer& target = layers_->target;
+  if (mode_ != ViewMode::SideBySide || source.count == 0 || target.count == 0) {
+    return offset;
   }
+  // The source's box under the pose (its eight corners), moved past the target's box along the
+  // axis with a gap, so the two never overlap whatever the pose.
+  double sourceLow = std::numeric_limits<double>::infinity();
+  double sourceHigh = -sourceLow;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p((corner & 1) ? source.box.max.x() : source.box.min.x(),
+                            (corner & 2) ? source.box.max.y() : source.box.min.y(),
+                            (corner & 4) ? source.box.max.z() : source.box.min.z());
+    const double v = (T_target_source_ * p)[axis_];
+    sourceLow = std::min(sourceLow, v);
+    sourceHigh = std::max(sourceHigh, v);
+  }
+  const double largest =
+      std::max(sourceHigh - sourceLow, static_cast<double>(target.extent[axis_]));
+  offset[axis_] = static_cast<double>(target.box.max[axis_]) - sourceLow + kSideBySideGap * largest;
   return offset;
 }
 
@@ -449,18 +476,51 @@ void CloudView::setPickMarkers(const std::vector<PointPair>& pairs,
   std::vector<Eigen::Vector3f> source;
   std::vector<Eigen::Vector3f> target;
   std::vector<detail::ColoredSegment> segments;
+  for (Layers::PickLabel& label : layers_->pickLabels) {
+    scene().renderer->RemoveViewProp(label.actor);
+  }
+  layers_->pickLabels.clear();
+  const auto addLabel = [this](int number, const Eigen::Vector3f& position, bool inSource) {
+    auto actor = vtkSmartPointer<vtkBillboardTextActor3D>::New();
+    actor->SetInput(std::to_string(number).c_str());
+    vtkTextProperty* text = actor->GetTextProperty();
+    text->SetFontSize(16);
+    text->BoldOn();
+    text->SetColor(1.0, 1.0, 1.0);
+    text->SetBackgroundColor(0.1, 0.1, 0.1);
+    text->SetBackgroundOpacity(0.7);
+    text->SetJustificationToLeft();
+    text->SetVerticalJustificationToBottom();
+    actor->SetDisplayOffset(8, 6);  // beside the marker, not on it
+    scene().renderer->AddViewProp(actor);
+    layers_->pickLabels.push_back({actor, position, inSource});
+  };
+  int number = 0;
   for (const PointPair& p : pairs) {
+    ++number;
     source.push_back(p.source.position);
     target.push_back(p.target.position);
     segments.push_back({p.source.position, p.target.position, palette::kPicked});
+    addLabel(number, p.source.position, true);
+    addLabel(number, p.target.position, false);
   }
   if (pending) {
-    (pending->cloud == PickedCloud::Source ? source : target).push_back(pending->position);
+    const bool inSource = pending->cloud == PickedCloud::Source;
+    (inSource ? source : target).push_back(pending->position);
+    addLabel(number + 1, pending->position, inSource);
   }
   layers_->pickedSource.setPoints(source);
   layers_->pickedTarget.setPoints(target);
   layers_->pickedPairs.setSegments(std::move(segments));
   applySourceTransform();
+}
+
+std::vector<QString> CloudView::pickLabels() const {
+  std::vector<QString> labels;
+  for (const Layers::PickLabel& label : layers_->pickLabels) {
+    labels.push_back(QString::fromUtf8(label.actor->GetInput()));
+  }
+  return labels;
 }
 
 std::size_t CloudView::pickMarkerCount() const {
@@ -474,6 +534,11 @@ void CloudView::applySourceTransform() {
   layers_->sourceSuperpoints.actor->SetUserMatrix(matrix);
   layers_->pickedSource.actor->SetUserMatrix(matrix);
   layers_->pickedPairs.setSourceTransform(T_view_source);
+  for (Layers::PickLabel& label : layers_->pickLabels) {
+    const Eigen::Vector3d p = label.source ? T_view_source * label.position.cast<double>()
+                                           : label.position.cast<double>();
+    label.actor->SetPosition(p.x(), p.y(), p.z());
+  }
   for (const LayerId id :
        {LayerId::SuperpointMatches, LayerId::PointMatches, LayerId::HypothesisInliers}) {
     layers_->lines(id)->setSourceTransform(T_view_source);

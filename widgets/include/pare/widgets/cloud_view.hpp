@@ -86,8 +86,9 @@ public:
   /// @brief Number of points (clouds, superpoints) or lines in a layer.
   [[nodiscard]] std::size_t layerSize(LayerId layer) const;
 
-  /// @brief Overlay, or side by side: the source shifted along @p axis (0 x, 1 y, 2 z) of the
-  ///        target frame by 1.15 × the larger extent of the two clouds along it.
+  /// @brief Overlay, or side by side: the source, under its pose, shifted along @p axis (0 x,
+  ///        1 y, 2 z) of the target frame until its box starts past the target's box, with a gap
+  ///        of 0.15 × the larger extent of the two along it: the boxes never overlap.
   void setViewMode(ViewMode mode, int axis = 0);
   [[nodiscard]] ViewMode viewMode() const noexcept { return mode_; }
   /// @brief The translation added to the source in side-by-side mode (zero in overlay).
@@ -103,10 +104,14 @@ public:
   [[nodiscard]] std::optional<QPointF> projectToWidget(const Eigen::Vector3d& viewPoint);
   /// @brief The source-to-view transform: the pose and the side-by-side offset.
   [[nodiscard]] Eigen::Isometry3d viewFromSource() const;
-  /// @brief Markers of manual picks: large dots on both clouds and a line per completed pair.
+  /// @brief Markers of manual picks: large dots on both clouds, each with its pair's number
+  ///        beside it, and a line per completed pair.
   void setPickMarkers(const std::vector<PointPair>& pairs,
                       const std::optional<PickedPoint>& pending);
   [[nodiscard]] std::size_t pickMarkerCount() const;
+  /// @brief The numbers drawn beside the markers (pair k's two markers both read "k"; a pending
+  ///        pick the next number), in marker order: source then target of each pair.
+  [[nodiscard]] std::vector<QString> pickLabels() const;
 
   /// @brief While the camera moves (see VtkView::isInteracting()), each cloud draws at most
   ///        this many points, a regular subsample, so orbiting stays smooth on software OpenGL;
