@@ -63,6 +63,9 @@ private Q_SLOTS:
   void acceptMakesHypothesisTheAlignment();
   void invalidAcceptIsRejected();
   void previewDoesNotChangeAlignment();
+  void chosenPoseIsPinnedOnTop();
+  void groupsFollowTheDataScale();
+  void abTogglesBetweenChosenAndPreview();
 
 private:
   std::unique_ptr<pare::ui::Session> session_;
@@ -92,14 +95,21 @@ void TestHypothesisTableModel::oneRowPerHypothesis() {
   QCOMPARE(reset.count(), 1);
   QCOMPARE(model_->rowCount(), 4);
   QCOMPARE(cell(*model_, 2, Model::Inliers).toInt(), 120);
-  QCOMPARE(cell(*model_, 2, Model::FromMatches).toString(), QStringLiteral("6, 7, 8"));
+  // The seed matches themselves: score and residual under the hypothesis, one per match.
+  QCOMPARE(cell(*model_, 2, Model::FromMatches).toString().count(QStringLiteral("score ")), 3);
   QVERIFY(cell(*model_, 1, Model::Id).toString().startsWith(QStringLiteral("1")));
   QVERIFY(cell(*model_, 1, Model::Id, Qt::FontRole).value<QFont>().bold());  // the winner
   QVERIFY(!cell(*model_, 0, Model::Id, Qt::FontRole).value<QFont>().bold());
-  // Hypotheses 1 and 2 (0 and 0.5 deg, 5 cm apart) are one candidate pose, the most supported.
-  QCOMPARE(cell(*model_, 1, Model::Pose).toString(), QStringLiteral("P1"));
-  QCOMPARE(cell(*model_, 2, Model::Pose).toString(), QStringLiteral("P1"));
-  QVERIFY(cell(*model_, 3, Model::Pose).toString() != QStringLiteral("P1"));
+  // Hypotheses 0, 1 and 2 (10, 0 and 0.5 deg, 5-10 cm apart) are one group (15 deg, 3x the
+  // 0.1 m radius), the most supported; 3 (90 deg) is another.
+  QCOMPARE(cell(*model_, 1, Model::Pose).toString(), QStringLiteral("G1"));
+  QCOMPARE(cell(*model_, 2, Model::Pose).toString(), QStringLiteral("G1"));
+  QCOMPARE(cell(*model_, 0, Model::Pose).toString(), QStringLiteral("G1"));
+  QCOMPARE(cell(*model_, 3, Model::Pose).toString(), QStringLiteral("G2"));
+  QCOMPARE(cell(*model_, 1, Model::Support).toLongLong(), 370LL);
+  // The chosen pose (the winner's) is 0 from itself.
+  QCOMPARE(cell(*model_, 1, Model::FromChosenDeg).toString(), QStringLiteral("0.00"));
+  QVERIFY(cell(*model_, 1, Model::Id).toString().contains(QStringLiteral("chosen")));
   QCOMPARE(cell(*model_, 3, Model::Id, Model::kHypothesisRole).toInt(), 3);
 }
 
@@ -159,8 +169,11 @@ void TestHypothesisTableModel::acceptMakesHypothesisTheAlignment() {
   QCOMPARE(session_->alignment().matrix(),
            session_->result()->hypotheses[2].T_target_source.matrix());
   QCOMPARE(session_->state().acceptedHypothesis, 2);
-  QCOMPARE(cell(*model_, 2, Model::Id, Qt::CheckStateRole).toInt(), int(Qt::Checked));
-  QCOMPARE(cell(*model_, 1, Model::Id, Qt::CheckStateRole).toInt(), int(Qt::Unchecked));
+  QVERIFY(cell(*model_, 2, Model::Id, Model::kChosenRole).toBool());
+  QVERIFY(!cell(*model_, 1, Model::Id, Model::kChosenRole).toBool());
+  QVERIFY(cell(*model_, 2, Model::Id, Qt::FontRole).value<QFont>().bold());
+  QVERIFY(!cell(*model_, 1, Model::Id, Qt::FontRole).value<QFont>().bold());
+  QVERIFY(!cell(*model_, 2, Model::Id, Qt::CheckStateRole).isValid());  // no check column
   QVERIFY(changed.count() >= 1);
   QCOMPARE(session_->undoStack().count(), 2);  // engine result, accept
   QCOMPARE(session_->undoStack().undoText(), QStringLiteral("accept hypothesis #2"));
@@ -187,6 +200,54 @@ void TestHypothesisTableModel::previewDoesNotChangeAlignment() {
   session_->setPreviewHypothesis(-1);
   QCOMPARE(session_->displayedPose().matrix(), before);
   QCOMPARE(session_->focusHypothesis(), 1);  // the winner
+}
+
+void TestHypothesisTableModel::chosenPoseIsPinnedOnTop() {
+  session_->applyEngineResult(fourHypotheses());
+  QVERIFY(session_->acceptHypothesis(3));  // the least supported
+  pare::ui::HypothesisSortProxy proxy;
+  proxy.setSourceModel(model_.get());
+  proxy.setSortRole(Model::kSortRole);
+  for (const Qt::SortOrder order : {Qt::DescendingOrder, Qt::AscendingOrder}) {
+    for (const int column : {int(Model::Support), int(Model::Inliers), int(Model::Id)}) {
+      proxy.sort(column, order);
+      QCOMPARE(cell(proxy, 0, Model::Id, Model::kHypothesisRole).toInt(), 3);
+    }
+  }
+  proxy.sort(Model::Support, Qt::DescendingOrder);
+  QList<int> order;
+  for (int row = 0; row < proxy.rowCount(); ++row) {
+    order << cell(proxy, row, Model::Id, Model::kHypothesisRole).toInt();
+  }
+  QCOMPARE(order, (QList<int>{3, 1, 2, 0}));  // then by group support, then own inliers
+  // Back to the result: the winner is chosen and pinned.
+  session_->undoStack().undo();
+  QCOMPARE(cell(proxy, 0, Model::Id, Model::kHypothesisRole).toInt(), 1);
+}
+
+void TestHypothesisTableModel::groupsFollowTheDataScale() {
+  session_->applyEngineResult(fourHypotheses());
+  QCOMPARE(session_->poseGroups().size(), std::size_t{2});
+  // A 1 cm radius (an object): 3 cm of translation apart is no longer the same answer.
+  pare::ui::ViewConfig view = session_->viewConfig();
+  view.inlierRadius = 0.01;
+  QSignalSpy groups(session_.get(), &pare::ui::Session::groupsChanged);
+  session_->setViewConfig(view);
+  QCOMPARE(groups.count(), 1);
+  QCOMPARE(session_->poseGroups().size(), std::size_t{4});
+  QCOMPARE(cell(*model_, 2, Model::Pose).toString(), QStringLiteral("G2"));
+}
+
+void TestHypothesisTableModel::abTogglesBetweenChosenAndPreview() {
+  session_->applyEngineResult(fourHypotheses());
+  QVERIFY(!session_->togglePreview());  // nothing previewed yet
+  session_->setPreviewHypothesis(3);
+  QVERIFY(session_->togglePreview());
+  QCOMPARE(session_->previewHypothesis(), -1);
+  QCOMPARE(session_->displayedPose().matrix(), session_->alignment().matrix());
+  QVERIFY(session_->togglePreview());
+  QCOMPARE(session_->previewHypothesis(), 3);
+  QCOMPARE(session_->undoStack().count(), 1);  // never touches the history
 }
 
 int main(int argc, char** argv) {

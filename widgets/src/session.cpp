@@ -53,6 +53,9 @@ struct Session::Data {
   std::vector<eval::PoseCluster> clusters;
   std::optional<eval::PoseAmbiguity> ambiguity;
   eval::PoseClusterConfig clusterConfig;
+  std::vector<eval::PoseCluster> groups;
+  double groupedAtRadius = -1.0;
+  int lastPreview = -1;
   ViewConfig viewConfig;
   EngineSettings engineSettings;
   QUndoStack* undo = nullptr;
@@ -171,6 +174,20 @@ void Session::recomputeClusters() {
   if (shown != nullptr && !shown->hypotheses.empty()) {
     d_->clusters = eval::clusterHypotheses(shown->hypotheses, d_->clusterConfig);
     d_->ambiguity = eval::findAmbiguity(d_->clusters, shown->winningHypothesis, d_->clusterConfig);
+  }
+  regroup();
+}
+
+void Session::regroup() {
+  d_->groups.clear();
+  d_->lastPreview = -1;
+  d_->groupedAtRadius = d_->viewConfig.inlierRadius;
+  const RegistrationResult* shown = result();
+  if (shown != nullptr && !shown->hypotheses.empty()) {
+    eval::PoseClusterConfig config;
+    config.maxRotationDeg = 15.0;
+    config.maxTranslation = 3.0 * d_->viewConfig.inlierRadius;
+    d_->groups = eval::clusterHypotheses(shown->hypotheses, config);
   }
 }
 
@@ -294,6 +311,43 @@ const std::optional<eval::PoseAmbiguity>& Session::ambiguity() const noexcept {
 }
 const eval::PoseClusterConfig& Session::clusterConfig() const noexcept { return d_->clusterConfig; }
 
+const std::vector<eval::PoseCluster>& Session::poseGroups() const noexcept { return d_->groups; }
+
+int Session::chosenHypothesis() const noexcept {
+  if (d_->state.acceptedHypothesis >= 0) {
+    return d_->state.acceptedHypothesis;
+  }
+  const RegistrationResult* current = result();
+  if (current == nullptr || current->winningHypothesis < 0 ||
+      static_cast<std::size_t>(current->winningHypothesis) >= current->hypotheses.size()) {
+    return -1;
+  }
+  // The winner only while the alignment is its pose (a manual change or ICP moves it away).
+  const Hypothesis& winner =
+      current->hypotheses[static_cast<std::size_t>(current->winningHypothesis)];
+  return winner.T_target_source.isApprox(d_->state.T_target_source, 1e-9)
+             ? current->winningHypothesis
+             : -1;
+}
+
+bool Session::togglePreview() {
+  if (d_->preview >= 0) {
+    d_->lastPreview = d_->preview;
+    d_->preview = -1;
+    Q_EMIT previewChanged();
+    return true;
+  }
+  const int back = d_->lastPreview;
+  const RegistrationResult* current = result();
+  if (current == nullptr || back < 0 ||
+      static_cast<std::size_t>(back) >= current->hypotheses.size()) {
+    return false;
+  }
+  d_->preview = back;
+  Q_EMIT previewChanged();
+  return true;
+}
+
 int Session::runnerUpHypothesis() const {
   const RegistrationResult* current = result();
   return current != nullptr ? eval::runnerUpHypothesis(*current, d_->ambiguity, d_->clusters) : -1;
@@ -313,6 +367,10 @@ void Session::setViewConfig(const ViewConfig& config) {
   }
   d_->viewConfig = config;
   Q_EMIT viewConfigChanged();
+  if (config.inlierRadius != d_->groupedAtRadius) {
+    regroup();  // the groups' translation threshold follows the radius
+    Q_EMIT groupsChanged();
+  }
 }
 
 const EngineSettings& Session::engineSettings() const noexcept { return d_->engineSettings; }

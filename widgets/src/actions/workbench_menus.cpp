@@ -3,6 +3,7 @@
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/recent_files.hpp>
+#include <pare/widgets/session.hpp>
 
 #include <QAction>
 #include <QActionGroup>
@@ -159,6 +160,10 @@ void buildAlignmentMenu(MainWindow& window, const WorkbenchDocks& docks) {
   new ShowRunnerUpAction(*addAction(menu, QStringLiteral("Show &runner-up pose"),
                                     QStringLiteral("actionShowRunnerUp")),
                          window, *docks.hypotheses);
+  QAction* toggle = addAction(menu, QStringLiteral("&Flip chosen / previewed pose (A/B)"),
+                              QStringLiteral("actionToggleChosenPreview"), QKeySequence(Qt::Key_B));
+  Session* session = &window.session();
+  QObject::connect(toggle, &QAction::triggered, session, [session] { session->togglePreview(); });
   menu.addSeparator();
   QAction* pick =
       addAction(menu, QStringLiteral("&Pick point pairs"), QStringLiteral("actionPickPairs"),

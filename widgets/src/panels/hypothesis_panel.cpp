@@ -1,5 +1,6 @@
 #include "hypothesis_panel.hpp"
 
+#include <pare/eval/metrics.hpp>
 #include <pare/widgets/hypothesis_table_model.hpp>
 #include <pare/widgets/session.hpp>
 
@@ -12,6 +13,8 @@
 #include <QStringList>
 #include <QTableView>
 #include <QVBoxLayout>
+
+#include "../length_text.hpp"
 
 namespace pare::ui::detail {
 
@@ -29,6 +32,7 @@ QLabel* makeLabel(const char* name, QWidget* parent) {
   auto* label = new QLabel(parent);
   label->setObjectName(QLatin1String(name));
   label->setWordWrap(true);
+  label->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // wraps, never widens
   return label;
 }
 
@@ -38,20 +42,26 @@ HypothesisPanel::HypothesisPanel(Session& session, QWidget* parent)
     : QWidget(parent),
       session_(session),
       model_(new HypothesisTableModel(session, this)),
-      proxy_(new QSortFilterProxyModel(this)),
+      proxy_(new HypothesisSortProxy(this)),
       confidence_(makeLabel("confidenceLabel", this)),
       warning_(makeLabel("ambiguityWarning", this)),
       poses_(makeLabel("poseSummary", this)),
       table_(new QTableView(this)),
       runnerUp_(makeButton(QStringLiteral("Show runner-up"), "showRunnerUp", this)),
       accept_(makeButton(QStringLiteral("Accept"), "acceptHypothesis", this)),
-      clear_(makeButton(QStringLiteral("Clear preview"), "clearPreview", this)) {
+      clear_(makeButton(QStringLiteral("Clear preview"), "clearPreview", this)),
+      toggle_(makeButton(QStringLiteral("A/B"), "toggleChosenPreview", this)) {
+  toggle_->setToolTip(QStringLiteral(
+      "Flip between the chosen pose and the previewed one (B); Up / Down step through the "
+      "hypotheses with the camera held"));
   proxy_->setSourceModel(model_);
   proxy_->setSortRole(HypothesisTableModel::kSortRole);
   table_->setObjectName(QStringLiteral("hypothesisTable"));
   table_->setModel(proxy_);
   table_->setSortingEnabled(true);
-  table_->sortByColumn(HypothesisTableModel::Id, Qt::AscendingOrder);
+  // By support, the chosen pose pinned on top (the proxy keeps it there); a new run keeps the
+  // sort the user picked.
+  table_->sortByColumn(HypothesisTableModel::Support, Qt::DescendingOrder);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->verticalHeader()->hide();
@@ -66,6 +76,7 @@ HypothesisPanel::HypothesisPanel(Session& session, QWidget* parent)
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(accept_);
   buttons->addWidget(clear_);
+  buttons->addWidget(toggle_);
   buttons->addStretch(1);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(confidence_);
@@ -79,7 +90,10 @@ HypothesisPanel::HypothesisPanel(Session& session, QWidget* parent)
   connect(accept_, &QPushButton::clicked, this, &HypothesisPanel::acceptSelected);
   connect(clear_, &QPushButton::clicked, this, [this] { selectHypothesis(-1); });
   connect(runnerUp_, &QPushButton::clicked, this, &HypothesisPanel::showRunnerUp);
+  connect(toggle_, &QPushButton::clicked, this, [this] { session_.togglePreview(); });
   connect(&session, &Session::previewChanged, this, &HypothesisPanel::onPreviewChanged);
+  connect(&session, &Session::alignmentChanged, this, &HypothesisPanel::refreshSummary);
+  connect(&session, &Session::groupsChanged, this, &HypothesisPanel::refreshSummary);
   onResultChanged();
 }
 
@@ -112,11 +126,17 @@ bool HypothesisPanel::showRunnerUp() {
 }
 
 void HypothesisPanel::onPreviewChanged() {
-  if (session_.previewHypothesis() < 0 && selectedHypothesis() >= 0) {
-    syncing_ = true;  // the session ended the preview (accept, undo): follow it
+  const int preview = session_.previewHypothesis();
+  if (preview < 0 && selectedHypothesis() >= 0) {
+    syncing_ = true;  // the session ended the preview (accept, undo, A/B): follow it
     table_->clearSelection();
     syncing_ = false;
     accept_->setEnabled(false);
+  } else if (preview >= 0 && selectedHypothesis() != preview) {
+    syncing_ = true;  // A/B brought a preview back
+    selectHypothesis(preview);
+    syncing_ = false;
+    accept_->setEnabled(true);
   }
 }
 
@@ -152,20 +172,35 @@ void HypothesisPanel::refreshSummary() {
   runnerUp_->setVisible(haveRunnerUp);
   runnerUp_->setEnabled(haveRunnerUp);
   QStringList parts;
-  const auto& clusters = session_.poseClusters();
-  for (std::size_t c = 0; c < clusters.size() && c < kPosesInSummary; ++c) {
-    parts << QStringLiteral("P%1: %2 hyp., %3 inliers")
-                 .arg(c + 1)
-                 .arg(clusters[c].members.size())
-                 .arg(clusters[c].inlierSum);
+  const auto& groups = session_.poseGroups();
+  // Most of a learned engine's hypotheses come from wrong matches, one group each: count the
+  // groups with a real share of the support.
+  const double best = groups.empty() ? 0.0 : static_cast<double>(groups.front().inlierSum);
+  std::size_t strong = 0;
+  for (const eval::PoseCluster& g : groups) {
+    if (static_cast<double>(g.inlierSum) >= 0.1 * best) ++strong;
   }
-  if (clusters.size() > kPosesInSummary) {
-    parts << QStringLiteral("%1 more").arg(clusters.size() - kPosesInSummary);
+  const Eigen::Isometry3d& chosen = session_.alignment();
+  for (std::size_t g = 0; g < groups.size() && g < kPosesInSummary; ++g) {
+    const Hypothesis& h =
+        session_.result()->hypotheses[static_cast<std::size_t>(groups[g].representative)];
+    parts << QStringLiteral("G%1: %2 hyp., %3 inliers, %4\u00b0 / %5 from chosen")
+                 .arg(g + 1)
+                 .arg(groups[g].members.size())
+                 .arg(groups[g].inlierSum)
+                 .arg(eval::rotationErrorDeg(chosen.rotation(), h.T_target_source.rotation()), 0,
+                      'f', 1)
+                 .arg(lengthText(eval::translationError(chosen.translation(),
+                                                        h.T_target_source.translation())));
   }
-  poses_->setText(parts.isEmpty() ? QStringLiteral("No hypotheses")
-                                  : QStringLiteral("%1 candidate poses: %2")
-                                        .arg(clusters.size())
-                                        .arg(parts.join(QStringLiteral(" \u00b7 "))));
+  poses_->setText(parts.isEmpty()
+                      ? QStringLiteral("No hypotheses")
+                      : QStringLiteral("%1 candidate pose%2 with at least 10 % of the best "
+                                       "support (%3 groups in all): %4")
+                            .arg(strong)
+                            .arg(strong == 1 ? QString() : QStringLiteral("s"))
+                            .arg(groups.size())
+                            .arg(parts.join(QStringLiteral(" \u00b7 "))));
 }
 
 }  // namespace pare::ui::detail

@@ -6,10 +6,10 @@
 
 class QLabel;
 class QPushButton;
-class QSortFilterProxyModel;
 class QTableView;
 
 namespace pare::ui {
+class HypothesisSortProxy;
 class HypothesisTableModel;
 class Session;
 }  // namespace pare::ui
@@ -39,7 +39,7 @@ private:
 
   Session& session_;
   HypothesisTableModel* model_;
-  QSortFilterProxyModel* proxy_;
+  HypothesisSortProxy* proxy_;
   QLabel* confidence_;
   QLabel* warning_;
   QLabel* poses_;
@@ -47,6 +47,7 @@ private:
   QPushButton* runnerUp_;
   QPushButton* accept_;
   QPushButton* clear_;
+  QPushButton* toggle_;
   bool syncing_ = false;
 };
 

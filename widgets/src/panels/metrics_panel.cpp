@@ -76,6 +76,9 @@ QLabel* MetricsPanel::addRow(const QString& title, const char* key) {
   auto* label = new QLabel(this);
   label->setObjectName(QStringLiteral("metric_%1").arg(QLatin1String(key)));
   label->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  // Long values wrap instead of widening the dock (the 3D view keeps its size after a run).
+  label->setWordWrap(true);
+  label->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   static_cast<QFormLayout*>(layout())->addRow(title, label);
   return label;
 }

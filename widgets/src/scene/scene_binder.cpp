@@ -100,8 +100,9 @@ SceneBinder::SceneBinder(Session& session, CloudView& view)
     : QObject(&view), session_(session), view_(view) {
   connect(&session, &Session::cloudsChanged, this, &SceneBinder::onCloudsChanged);
   connect(&session, &Session::resultChanged, this, &SceneBinder::onResultChanged);
-  connect(&session, &Session::alignmentChanged, this, &SceneBinder::onPoseChanged);
-  connect(&session, &Session::previewChanged, this, &SceneBinder::onPoseChanged);
+  connect(&session, &Session::alignmentChanged, this, [this] { onPoseChanged(true); });
+  // Stepping through previews holds the camera, so two poses compare in the same view.
+  connect(&session, &Session::previewChanged, this, [this] { onPoseChanged(false); });
   connect(&session, &Session::groundTruthChanged, this, &SceneBinder::refreshMatchLines);
   connect(&session, &Session::viewConfigChanged, this, &SceneBinder::onViewConfigChanged);
   onViewConfigChanged();
@@ -123,17 +124,17 @@ void SceneBinder::onResultChanged() {
                        r ? r->targetSuperpoints : std::vector<Eigen::Vector3f>{});
   view_.setMatchLines(LayerId::SuperpointMatches,
                       r ? superpointLines(*r) : std::vector<MatchLine>{});
-  onPoseChanged();
+  onPoseChanged(true);
 }
 
-void SceneBinder::onPoseChanged() {
+void SceneBinder::onPoseChanged(bool refit) {
   view_.setSourcePose(session_.displayedPose());
   refreshMatchLines();
   const ColorMode colors = session_.viewConfig().colorMode;
   if (colors == ColorMode::Height || colors == ColorMode::Distance) {
     refreshColors();  // heights and distances follow the source's pose
   }
-  if (view_.fitsAutomatically()) {
+  if (refit && view_.fitsAutomatically()) {
     view_.resetView();  // the camera was not moved by hand: keep both clouds in view
   }
 }

@@ -4,6 +4,7 @@
 ///        QSortFilterProxyModel with sortRole() = kSortRole).
 
 #include <QAbstractTableModel>
+#include <QSortFilterProxyModel>
 
 #include <vector>
 
@@ -11,10 +12,13 @@ namespace pare::ui {
 
 class Session;
 
-/// @brief Rows are the hypotheses of Session::result() in engine order. Columns: id, candidate
-///        pose (cluster), the point matches it came from, inlier count, and RE / TE to the
-///        ground truth (blank without one). The winner is bold, the accepted one checked.
-/// @note Follows the session (result, ground truth, accepted hypothesis) by itself.
+/// @brief Rows are the hypotheses of Session::result() in engine order. Columns: id (the winner
+///        starred), its group (Session::poseGroups(): the same answer) and the group's support,
+///        its inliers, its difference from the chosen pose (deg, m), RE / TE to the ground truth
+///        (blank without one), the engine, and the point matches it came from (score and
+///        residual under the hypothesis). The chosen pose's row is bold and reads "chosen"; sort
+///        with HypothesisSortProxy to keep it on top.
+/// @note Follows the session (result, ground truth, alignment, groups) by itself.
 class HypothesisTableModel final : public QAbstractTableModel {
   Q_OBJECT
 
@@ -23,15 +27,19 @@ public:
   enum Column {
     Id,
     Pose,
-    FromMatches,
+    Support,
     Inliers,
+    FromChosenDeg,
+    FromChosenM,
     RotationError,
     TranslationError,
     Engine,
+    FromMatches,
     ColumnCount
   };
   static constexpr int kSortRole = Qt::UserRole;            ///< numbers for sorting
   static constexpr int kHypothesisRole = Qt::UserRole + 1;  ///< the hypothesis index (int)
+  static constexpr int kChosenRole = Qt::UserRole + 2;      ///< true on the chosen pose's row
 
   explicit HypothesisTableModel(Session& session, QObject* parent = nullptr);
 
@@ -51,14 +59,28 @@ private:
   };
 
   void reset();
-  void refreshAccepted();
+  void refreshChosen();
+  void refreshDistances();
   [[nodiscard]] QVariant display(int row, int column) const;
   [[nodiscard]] QVariant sortValue(int row, int column) const;
 
   Session& session_;
   std::vector<int> clusterOfRow_;
   std::vector<Errors> errors_;
-  int accepted_ = -1;
+  std::vector<Errors> fromChosen_;  ///< per row: rotation / translation from the alignment
+  int chosen_ = -1;
+};
+
+/// @brief Sorts a HypothesisTableModel by its kSortRole, with the chosen pose's row first
+///        whichever the column and order.
+class HypothesisSortProxy final : public QSortFilterProxyModel {
+  Q_OBJECT
+
+public:
+  using QSortFilterProxyModel::QSortFilterProxyModel;
+
+protected:
+  [[nodiscard]] bool lessThan(const QModelIndex& left, const QModelIndex& right) const override;
 };
 
 }  // namespace pare::ui

@@ -46,7 +46,8 @@ public:
 private:
   void onCloudsChanged();
   void onResultChanged();
-  void onPoseChanged();
+  /// @p refit: fit the camera to the clouds again (unless the user moved it).
+  void onPoseChanged(bool refit);
   void onViewConfigChanged();
   void refreshColors();
   void refreshMatchLines();

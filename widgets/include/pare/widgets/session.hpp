@@ -110,6 +110,16 @@ public:
   /// @brief Ground-truth-free confidence of the result; Unknown without one.
   [[nodiscard]] eval::Confidence confidence() const;
   [[nodiscard]] const eval::PoseClusterConfig& clusterConfig() const noexcept;
+  /// @brief The hypothesis browser's groups: the result's hypotheses clustered as "the same
+  ///        answer" by the registration criterion, scaled to the data (15 deg, 3x the inlier
+  ///        radius: 0.3 m on room scans), by decreasing inlier sum.
+  [[nodiscard]] const std::vector<eval::PoseCluster>& poseGroups() const noexcept;
+  /// @brief The pose the user has chosen: the alignment (engine result, accepted hypothesis,
+  ///        manual). The index of the result's hypothesis it is, or -1.
+  [[nodiscard]] int chosenHypothesis() const noexcept;
+  /// @brief A/B: ends the preview (showing the chosen pose), or brings the last one back.
+  ///        False when there is nothing to toggle.
+  bool togglePreview();
 
   [[nodiscard]] const ViewConfig& viewConfig() const noexcept;
   void setViewConfig(const ViewConfig& config);
@@ -128,6 +138,8 @@ Q_SIGNALS:
   void alignmentChanged();
   void previewChanged();
   void viewConfigChanged();
+  /// @brief poseGroups() changed without a new result (the inlier radius changed).
+  void groupsChanged();
   void engineSettingsChanged();
 
 private:
@@ -139,6 +151,7 @@ private:
   /// The inlier radius from the pair's scale, unless the user set it.
   void fitRadiusToData();
   void recomputeClusters();
+  void regroup();
 
   std::unique_ptr<Data> d_;
 };
