@@ -53,7 +53,7 @@ private Q_SLOTS:
   void engineAcceptUndoRedoAreExact();
   void failedRunKeepsTheAlignment();
   void manualAlignmentKeepsTheResult();
-  void newChangeAfterUndoDropsRedo();
+  void newChangeAfterUndoKeepsTheLaterEntries();
   void undoEndsThePreview();
   void loadingACloudClearsHistory();
   void historyListsEveryTransform();
@@ -130,13 +130,19 @@ void TestAlignmentHistory::manualAlignmentKeepsTheResult() {
   QCOMPARE(session_->state().acceptedHypothesis, 1);
 }
 
-void TestAlignmentHistory::newChangeAfterUndoDropsRedo() {
+void TestAlignmentHistory::newChangeAfterUndoKeepsTheLaterEntries() {
   session_->applyEngineResult(engineResult());
   QVERIFY(session_->acceptHypothesis(1));
   session_->undoStack().undo();
   QVERIFY(session_->acceptHypothesis(2));
-  QCOMPARE(session_->undoStack().count(), 2);
+  // The undone step stays in the history: result, accept #1, back to the result, accept #2.
+  QCOMPARE(session_->undoStack().count(), 4);
   QVERIFY(!session_->undoStack().canRedo());
+  QCOMPARE(session_->undoStack().text(1), QStringLiteral("accept hypothesis #1"));
+  QVERIFY(session_->undoStack().text(2).startsWith(QStringLiteral("back to: ")));
+  QCOMPARE(session_->state().acceptedHypothesis, 2);
+  session_->undoStack().setIndex(2);
+  QCOMPARE(session_->state().acceptedHypothesis, 1);
 }
 
 void TestAlignmentHistory::undoEndsThePreview() {

@@ -266,7 +266,12 @@ void TestWorkbenchE2e::icpRefinesTheCurrentAlignment() {
   QVERIFY(ended.wait(300000));
   QCOMPARE(ended.takeFirst().at(0).toBool(), true);
   QCOMPARE(window_->lastResult()->engine, std::string("icp"));
-  QCOMPARE(session.undoStack().index(), before + 1);
+  // One step on top (after a step back in History, the later entries stay: a "back to" step
+  // comes first).
+  QVERIFY(session.undoStack().index() > before);
+  QCOMPARE(session.undoStack().index(), session.undoStack().count());
+  QVERIFY(
+      session.undoStack().text(session.undoStack().count() - 1).startsWith(QStringLiteral("icp")));
   // ICP starts from the FPFH alignment on screen and stays at (or moves closer to) the truth.
   PARE_EXPECT_POSE_NEAR(T_gt, session.alignment(), std::max(reBefore, 5.0), 0.2);
 }

@@ -12,11 +12,13 @@
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QElapsedTimer>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
 #include <QMessageBox>
 #include <QMimeData>
 #include <QStatusBar>
+#include <QUndoStack>
 #include <QUrl>
 
 #include <algorithm>
@@ -126,6 +128,7 @@ void MainWindow::loadWorkspace(const QString& path) {
   const Workspace workspace = loadWorkspaceFile(path);
   abandonJob();
   applyWorkspace(*session_, workspace);  // reads every file before changing the session
+  session_->undoStack().setClean();
   state_->lastResult.reset();
   state_->status->setResult(
       QStringLiteral("workspace %1 restored").arg(QFileInfo(path).fileName()));
@@ -134,6 +137,9 @@ void MainWindow::loadWorkspace(const QString& path) {
 
 template <typename Load>
 bool MainWindow::reportingErrors(const QString& path, Load&& load) {
+  if (!mayStopTheRun(path)) {
+    return false;
+  }
   try {
     std::forward<Load>(load)();
     return true;
@@ -260,6 +266,7 @@ void MainWindow::dropEvent(QDropEvent* event) {
 bool MainWindow::saveWorkspace(const QString& path) {
   try {
     saveWorkspaceFile(path, captureWorkspace(*session_));
+    session_->undoStack().setClean();
     state_->status->setResult(QStringLiteral("workspace saved to %1").arg(path));
     return true;
   } catch (const std::exception& error) {
@@ -378,7 +385,52 @@ void MainWindow::abandonJob() {
 
 void MainWindow::setErrorDialogsEnabled(bool enabled) { state_->errorDialogs = enabled; }
 
+bool MainWindow::mayStopTheRun(const QString& opening) {
+  if (!isRegistrationRunning()) {
+    return true;
+  }
+  const QString name = QFileInfo(opening).fileName();
+  if (state_->errorDialogs &&
+      QMessageBox::question(
+          this, QStringLiteral("Registration running"),
+          QStringLiteral("A registration is running on the pair loaded. Stop it and open %1?")
+              .arg(name),
+          QMessageBox::Yes | QMessageBox::No, QMessageBox::No) == QMessageBox::Yes) {
+    abandonJob();
+    return true;
+  }
+  state_->status->setResult(
+      QStringLiteral("Not opened: a registration is running (cancel it with Esc, then open %1).")
+          .arg(name));
+  return false;
+}
+
+bool MainWindow::hasUnsavedChanges() const { return !session_->undoStack().isClean(); }
+
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (state_->errorDialogs && (hasUnsavedChanges() || isRegistrationRunning())) {
+    const auto answer = QMessageBox::question(
+        this, QStringLiteral("Quit PARE Workbench"),
+        isRegistrationRunning()
+            ? QStringLiteral("A registration is running and the alignment history is not saved. "
+                             "Save a workspace before quitting?")
+            : QStringLiteral("The alignment history has changes that are not saved. Save a "
+                             "workspace before quitting?"),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Cancel) {
+      event->ignore();
+      return;
+    }
+    if (answer == QMessageBox::Save) {
+      const QString path = QFileDialog::getSaveFileName(this, QStringLiteral("Save workspace"),
+                                                        QStringLiteral("workspace.json"),
+                                                        QStringLiteral("Workspaces (*.json)"));
+      if (path.isEmpty() || !saveWorkspace(path)) {
+        event->ignore();
+        return;
+      }
+    }
+  }
   abandonJob();  // no job outlives the window
   QMainWindow::closeEvent(event);
 }

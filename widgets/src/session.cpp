@@ -75,6 +75,7 @@ void Session::setSource(std::shared_ptr<const PointCloud> cloud, const QString& 
   resetHistory();
   followDataScale();
   Q_EMIT cloudsChanged();
+  forgetGroundTruth();
 }
 
 void Session::setTarget(std::shared_ptr<const PointCloud> cloud, const QString& path) {
@@ -83,6 +84,14 @@ void Session::setTarget(std::shared_ptr<const PointCloud> cloud, const QString& 
   resetHistory();
   followDataScale();
   Q_EMIT cloudsChanged();
+  forgetGroundTruth();
+}
+
+void Session::forgetGroundTruth() {
+  // Ground truth belongs to a pair: with another cloud it would grade an unrelated pose.
+  if (d_->T_gt) {
+    setGroundTruth(std::nullopt);
+  }
 }
 
 void Session::followDataScale() {
@@ -163,6 +172,17 @@ void Session::setManualAlignment(const Eigen::Isometry3d& T_target_source, const
 }
 
 void Session::push(AlignmentState after) {
+  QUndoStack& undo = *d_->undo;
+  if (undo.index() < undo.count()) {
+    // A change after going back: the later entries stay reachable. The history goes on from its
+    // newest entry with a step back to the state being changed, then the change.
+    const AlignmentState current = d_->state;
+    undo.setIndex(undo.count());  // pushing here would delete the later entries
+    AlignmentState back = current;
+    back.label = QStringLiteral("back to: %1").arg(current.label);
+    undo.push(new AlignmentCommand(d_->state, std::move(back),
+                                   [this](const AlignmentState& s) { applyState(s); }));
+  }
   d_->undo->push(new AlignmentCommand(d_->state, std::move(after),
                                       [this](const AlignmentState& s) { applyState(s); }));
 }

@@ -50,6 +50,8 @@ public:
   void loadWorkspace(const QString& path);
 
   /// @brief Like the load functions, but report an error in a message box; false on error.
+  ///        During a run they ask before stopping it (without dialogs: refuse, with the reason
+  ///        in the status bar).
   bool openSource(const QString& path);
   bool openTarget(const QString& path);
   bool openGroundTruth(const QString& path);
@@ -80,6 +82,9 @@ public:
   void cancelRegistration();
   [[nodiscard]] bool isRegistrationRunning() const noexcept;
 
+  /// @brief The alignment history changed since the pair was loaded or the workspace saved or
+  ///        opened; quitting then asks (with dialogs enabled).
+  [[nodiscard]] bool hasUnsavedChanges() const;
   /// @brief With false, errors go to the status bar only (batch / screenshot mode, tests).
   void setErrorDialogsEnabled(bool enabled);
   /// @brief Shows @p text in the status bar and, when dialogs are enabled, in a message box.
@@ -114,6 +119,8 @@ private:
   void onFailed(const QString& message);
   void refreshCounts();
   void abandonJob();
+  /// True when nothing runs, or the user agreed to stop the run to open @p opening.
+  bool mayStopTheRun(const QString& opening);
   /// Abandons any job, forgets the last result and installs the given clouds (null = keep that
   /// slot), recording them as recent files. Callers read the files first.
   void replaceClouds(std::shared_ptr<const PointCloud> source, const QString& sourcePath,

@@ -46,7 +46,8 @@ public:
   explicit Session(QObject* parent = nullptr);
   ~Session() override;
 
-  /// @brief Replaces a cloud; resets alignment (identity), result, preview and history.
+  /// @brief Replaces a cloud; resets alignment (identity), result, preview and history, and
+  ///        forgets the ground truth (it belonged to the old pair).
   void setSource(std::shared_ptr<const PointCloud> cloud, const QString& path);
   void setTarget(std::shared_ptr<const PointCloud> cloud, const QString& path);
   /// @brief Sets (or, with nullopt, clears) the ground truth T_target_source.
@@ -152,6 +153,7 @@ private:
   void fitRadiusToData();
   void recomputeClusters();
   void regroup();
+  void forgetGroundTruth();
 
   std::unique_ptr<Data> d_;
 };
