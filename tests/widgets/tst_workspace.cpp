@@ -84,6 +84,7 @@ private Q_SLOTS:
   void missingFileNamesIt();
   void sessionSaveAndRestore();
   void restoreFailureLeavesSessionUnchanged();
+  void engineResultsSurviveTheWorkspace();
 };
 
 void TestWorkspace::jsonRoundTripIsExact() {
@@ -265,6 +266,73 @@ void TestWorkspace::restoreFailureLeavesSessionUnchanged() {
   }
   QVERIFY(!session.source());
   QVERIFY(session.sourcePath().isEmpty());
+}
+
+void TestWorkspace::engineResultsSurviveTheWorkspace() {
+  // A saved failure case reopens as it was: the engine result (matches, hypotheses, confidence,
+  // timings) and the hypothesis accepted from it, not only the transforms.
+  pare::ui::Session original;
+  Workspace input;
+  input.sourcePath = samplePath("src.npy");
+  input.targetPath = samplePath("ref.npy");
+  pare::ui::applyWorkspace(original, input);
+  pare::RegistrationResult result;
+  result.engine = "fpfh";
+  result.T_target_source = awkwardPose(3);
+  result.numInliers = 42;
+  result.timings = {{"fpfh features", 0.123}, {"fpfh ransac", 0.0456}};
+  for (int i = 0; i < 5; ++i) {
+    result.pointMatches.push_back({Eigen::Vector3f(0.1f * i, 0.2f, 0.3f),
+                                   Eigen::Vector3f(0.4f, 0.5f * i, 0.6f), 0.9f - 0.1f * i, -1});
+    pare::Hypothesis h;
+    h.T_target_source = awkwardPose(i);
+    h.numInliers = 40 - i;
+    h.fromMatches = {i};
+    result.hypotheses.push_back(h);
+  }
+  result.winningHypothesis = 0;
+  original.applyEngineResult(result);
+  QVERIFY(original.acceptHypothesis(2));
+  const std::string confidence = original.confidence().summary;
+
+  QTemporaryDir dir;
+  const QString file = dir.filePath(QStringLiteral("ws.json"));
+  pare::ui::saveWorkspaceFile(file, pare::ui::captureWorkspace(original));
+  pare::ui::Session restored;
+  pare::ui::applyWorkspace(restored, pare::ui::loadWorkspaceFile(file));
+  QCOMPARE(restored.undoStack().count(), 2);
+  QCOMPARE(restored.state().acceptedHypothesis, 2);
+  QVERIFY(identical(restored.alignment(), awkwardPose(2)));
+  const pare::RegistrationResult* back = restored.result();
+  QVERIFY(back != nullptr);
+  QCOMPARE(back->engine, std::string("fpfh"));
+  QCOMPARE(back->pointMatches.size(), std::size_t{5});
+  QCOMPARE(back->hypotheses.size(), std::size_t{5});
+  QVERIFY(identical(back->hypotheses[4].T_target_source, awkwardPose(4)));
+  QCOMPARE(back->pointMatches[3].score, 0.9f - 0.3f);
+  QCOMPARE(back->timings.size(), std::size_t{2});
+  QCOMPARE(back->timings[1].seconds, 0.0456);
+  QCOMPARE(restored.confidence().summary, confidence);
+  // Both entries show the one result (stored once in the file).
+  const auto history = restored.history();
+  QVERIFY(history[1].result && history[1].result == history[2].result);
+  restored.undoStack().undo();
+  QCOMPARE(restored.state().acceptedHypothesis, -1);
+  QVERIFY(restored.result() != nullptr);
+  QVERIFY(identical(restored.alignment(), awkwardPose(3)));
+  // A damaged result names the file and the entry.
+  QFile f(file);
+  QVERIFY(f.open(QIODevice::ReadOnly));
+  QByteArray text = f.readAll();
+  f.close();
+  text.replace("\"status\": \"ok\"", "\"status\": \"sideways\"");
+  try {
+    (void)pare::ui::workspaceFromJson(text, QStringLiteral("ws.json"));
+    QFAIL("a damaged result was accepted");
+  } catch (const pare::InvalidInput& error) {
+    QVERIFY2(QString::fromUtf8(error.what()).startsWith(QStringLiteral("ws.json: result 0")),
+             error.what());
+  }
 }
 
 int main(int argc, char** argv) {

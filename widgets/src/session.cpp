@@ -265,11 +265,14 @@ QUndoStack& Session::undoStack() noexcept { return *d_->undo; }
 const QUndoStack& Session::undoStack() const noexcept { return *d_->undo; }
 
 std::vector<HistoryEntry> Session::history() const {
-  std::vector<HistoryEntry> entries{{d_->base.label, d_->base.T_target_source}};
+  const auto entry = [](const AlignmentState& s) {
+    return HistoryEntry{s.label, s.T_target_source, s.result, s.acceptedHypothesis};
+  };
+  std::vector<HistoryEntry> entries{entry(d_->base)};
   for (int i = 0; i < d_->undo->count(); ++i) {
     const auto* command = dynamic_cast<const AlignmentCommand*>(d_->undo->command(i));
     if (command != nullptr) {
-      entries.push_back({command->after().label, command->after().T_target_source});
+      entries.push_back(entry(command->after()));
     }
   }
   return entries;
@@ -280,13 +283,18 @@ int Session::historyIndex() const { return d_->undo->index(); }
 void Session::restoreHistory(const std::vector<HistoryEntry>& entries, int index) {
   d_->undo->clear();
   d_->base = AlignmentState{};
-  d_->base.label = entries.empty() ? QStringLiteral("initial") : entries.front().label;
+  const auto state = [](const HistoryEntry& e) {
+    const bool valid = e.result && e.acceptedHypothesis >= 0 &&
+                       static_cast<std::size_t>(e.acceptedHypothesis) < e.result->hypotheses.size();
+    return AlignmentState{e.T_target_source, e.result, valid ? e.acceptedHypothesis : -1, e.label};
+  };
+  d_->base.label = QStringLiteral("initial");
   if (!entries.empty()) {
-    d_->base.T_target_source = entries.front().T_target_source;
+    d_->base = state(entries.front());
   }
   applyState(d_->base);
   for (std::size_t i = 1; i < entries.size(); ++i) {
-    setManualAlignment(entries[i].T_target_source, entries[i].label);
+    push(state(entries[i]));
   }
   d_->undo->setIndex(std::clamp(index, 0, d_->undo->count()));
 }

@@ -1,5 +1,6 @@
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
+#include <pare/io/result_json.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/engine_settings.hpp>
 #include <pare/widgets/workspace.hpp>
@@ -11,6 +12,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 
+#include <algorithm>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <type_traits>
@@ -186,25 +189,60 @@ ViewConfig viewFromJson(const QJsonObject& object) {
   return config;
 }
 
+/// The history, and each distinct engine result once (entries refer to them by index): a saved
+/// failure case reopens with its matches, hypotheses, confidence and timings.
 QJsonObject historyJson(const Workspace& workspace) {
   QJsonArray entries;
+  QJsonArray results;
+  std::vector<const RegistrationResult*> seen;
+  io::ResultJsonOptions everything;
+  everything.includeMatches = true;
+  everything.includeLayers = true;
   for (const HistoryEntry& entry : workspace.history) {
-    entries.append(
-        QJsonObject{{QStringLiteral("label"), entry.label},
-                    {QStringLiteral("T_target_source"), matrixJson(entry.T_target_source)}});
+    QJsonObject object{{QStringLiteral("label"), entry.label},
+                       {QStringLiteral("T_target_source"), matrixJson(entry.T_target_source)}};
+    if (entry.result) {
+      auto at = std::find(seen.begin(), seen.end(), entry.result.get());
+      if (at == seen.end()) {
+        const std::string text = io::resultToJson(*entry.result, everything);
+        results.append(QJsonDocument::fromJson(QByteArray::fromStdString(text)).object());
+        seen.push_back(entry.result.get());
+        at = seen.end() - 1;
+      }
+      object[QStringLiteral("result")] = static_cast<int>(at - seen.begin());
+      object[QStringLiteral("accepted_hypothesis")] = entry.acceptedHypothesis;
+    }
+    entries.append(object);
   }
-  return {{QStringLiteral("index"), workspace.historyIndex}, {QStringLiteral("entries"), entries}};
+  return {{QStringLiteral("index"), workspace.historyIndex},
+          {QStringLiteral("entries"), entries},
+          {QStringLiteral("results"), results}};
 }
 
 void historyFromJson(const QJsonObject& object, Workspace& workspace, const QString& what) {
   workspace.historyIndex = object[QStringLiteral("index")].toInt(0);
+  std::vector<std::shared_ptr<const RegistrationResult>> results;
+  const QJsonArray stored = object[QStringLiteral("results")].toArray();
+  for (qsizetype i = 0; i < stored.size(); ++i) {
+    const QByteArray text = QJsonDocument(stored[i].toObject()).toJson(QJsonDocument::Compact);
+    results.push_back(std::make_shared<const RegistrationResult>(io::resultFromJson(
+        text.toStdString(), QStringLiteral("%1: result %2").arg(what).arg(i).toStdString())));
+  }
   const QJsonArray entries = object[QStringLiteral("entries")].toArray();
   for (qsizetype i = 0; i < entries.size(); ++i) {
     const QJsonObject entry = entries[i].toObject();
-    workspace.history.push_back(
-        {entry[QStringLiteral("label")].toString(),
-         matrixFromJson(entry[QStringLiteral("T_target_source")],
-                        QStringLiteral("%1: history entry %2").arg(what).arg(i))});
+    const QString where = QStringLiteral("%1: history entry %2").arg(what).arg(i);
+    HistoryEntry e{entry[QStringLiteral("label")].toString(),
+                   matrixFromJson(entry[QStringLiteral("T_target_source")], where), nullptr, -1};
+    if (entry.contains(QStringLiteral("result"))) {
+      const int r = entry[QStringLiteral("result")].toInt(-1);
+      if (r < 0 || static_cast<std::size_t>(r) >= results.size()) {
+        throw InvalidInput(where.toStdString() + ": no result " + std::to_string(r));
+      }
+      e.result = results[static_cast<std::size_t>(r)];
+      e.acceptedHypothesis = entry[QStringLiteral("accepted_hypothesis")].toInt(-1);
+    }
+    workspace.history.push_back(std::move(e));
   }
 }
 

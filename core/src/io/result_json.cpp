@@ -1,3 +1,4 @@
+#include <pare/error.hpp>
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/pose_clusters.hpp>
 #include <pare/geometry/transform.hpp>
@@ -5,7 +6,9 @@
 #include <pare/io/result_json.hpp>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 namespace pare::io {
 namespace {
@@ -32,19 +35,38 @@ Json lists(const RegistrationResult& r, const ResultJsonOptions& opt, Json root)
   if (opt.includeHypotheses) {
     Json hypotheses = Json::array();
     for (const auto& h : r.hypotheses) {
-      hypotheses.push_back({{"inliers", h.numInliers},
-                            {"from_matches", h.fromMatches},
-                            {"T_target_source", matrix(h.T_target_source)}});
+      Json entry{{"inliers", h.numInliers},
+                 {"from_matches", h.fromMatches},
+                 {"T_target_source", matrix(h.T_target_source)}};
+      if (opt.includeLayers && !h.engine.empty()) entry["engine"] = h.engine;
+      hypotheses.push_back(std::move(entry));
     }
     root["hypotheses"] = std::move(hypotheses);
   }
   if (opt.includeMatches) {
     Json matches = Json::array();
     for (const auto& m : r.pointMatches) {
-      matches.push_back(
-          {{"source", vec3(m.source)}, {"target", vec3(m.target)}, {"score", num(m.score)}});
+      Json entry{{"source", vec3(m.source)}, {"target", vec3(m.target)}, {"score", num(m.score)}};
+      if (opt.includeLayers && m.superpointMatch >= 0)
+        entry["superpoint_match"] = m.superpointMatch;
+      matches.push_back(std::move(entry));
     }
     root["point_matches"] = std::move(matches);
+  }
+  if (opt.includeLayers) {
+    const auto points = [](const std::vector<Eigen::Vector3f>& list) {
+      Json out = Json::array();
+      for (const auto& p : list) out.push_back(vec3(p));
+      return out;
+    };
+    root["source_superpoints"] = points(r.sourceSuperpoints);
+    root["target_superpoints"] = points(r.targetSuperpoints);
+    Json matches = Json::array();
+    for (const auto& m : r.superpointMatches) {
+      matches.push_back(
+          {{"source", m.sourceIndex}, {"target", m.targetIndex}, {"score", num(m.score)}});
+    }
+    root["superpoint_matches"] = std::move(matches);
   }
   return root;
 }
@@ -74,7 +96,188 @@ std::string layout(const Json& root) {
   return out + "\n}\n";
 }
 
+/// Reads members of a parsed result; every problem names the text and the member.
+class Reader {
+public:
+  explicit Reader(std::string what) : what_(std::move(what)) {}
+
+  [[noreturn]] void fail(const std::string& member, const std::string& problem) const {
+    throw InvalidInput(what_ + ": result member '" + member + "': " + problem);
+  }
+
+  double number(const Json& j, const std::string& member) const {
+    if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!j.is_number()) fail(member, "expected a number");
+    return j.get<double>();
+  }
+
+  template <typename Int>
+  Int integer(const Json& j, const std::string& member) const {
+    if (!j.is_number_integer()) fail(member, "expected a whole number");
+    return j.get<Int>();
+  }
+
+  std::string text(const Json& j, const std::string& member) const {
+    if (!j.is_string()) fail(member, "expected a string");
+    return j.get<std::string>();
+  }
+
+  /// The list at @p key of @p object (empty when absent); a copy, so no temporary dangles.
+  Json list(const Json& object, const char* key, const std::string& member) const {
+    if (!object.contains(key)) return Json::array();
+    const Json& j = object[key];
+    if (!j.is_array()) fail(member, "expected a list");
+    return j;
+  }
+
+  /// The object at @p key of @p object (empty when absent).
+  Json members(const Json& object, const char* key) const {
+    if (!object.contains(key)) return Json::object();
+    const Json& j = object[key];
+    if (!j.is_object()) fail(key, "expected an object");
+    return j;
+  }
+
+  Eigen::Vector3d point(const Json& j, const std::string& member) const {
+    if (!j.is_array() || j.size() != 3) fail(member, "expected 3 numbers");
+    return {number(j[0], member), number(j[1], member), number(j[2], member)};
+  }
+
+  Eigen::Isometry3d transform(const Json& j, const std::string& member) const {
+    if (!j.is_array() || j.size() != 4) fail(member, "expected a 4x4 matrix");
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r) {
+      const Json& row = j[static_cast<std::size_t>(r)];
+      if (!row.is_array() || row.size() != 4) fail(member, "expected a 4x4 matrix");
+      for (int c = 0; c < 4; ++c) m(r, c) = number(row[static_cast<std::size_t>(c)], member);
+    }
+    Eigen::Isometry3d T;
+    T.matrix() = m;
+    return T;
+  }
+
+private:
+  std::string what_;
+};
+
+RegistrationStatus statusFromName(const std::string& name, const Reader& read) {
+  for (const RegistrationStatus s :
+       {RegistrationStatus::Ok, RegistrationStatus::NotConverged, RegistrationStatus::TooFewMatches,
+        RegistrationStatus::Cancelled, RegistrationStatus::Degenerate}) {
+    if (name == toString(s)) return s;
+  }
+  read.fail("status", "unknown status '" + name + "'");
+}
+
+void readLists(const Json& root, const Reader& read, RegistrationResult& r) {
+  if (root.contains("hypotheses")) {
+    for (const Json& h : read.list(root, "hypotheses", "hypotheses")) {
+      Hypothesis out;
+      out.numInliers = read.integer<int>(h.value("inliers", Json()), "hypotheses.inliers");
+      for (const Json& m : read.list(h, "from_matches", "hypotheses.from_matches"))
+        out.fromMatches.push_back(read.integer<int>(m, "hypotheses.from_matches"));
+      out.T_target_source =
+          read.transform(h.value("T_target_source", Json()), "hypotheses.T_target_source");
+      if (h.contains("engine")) out.engine = read.text(h["engine"], "hypotheses.engine");
+      r.hypotheses.push_back(std::move(out));
+    }
+  }
+  if (root.contains("point_matches")) {
+    for (const Json& m : read.list(root, "point_matches", "point_matches")) {
+      PointMatch out;
+      out.source = read.point(m.value("source", Json()), "point_matches.source").cast<float>();
+      out.target = read.point(m.value("target", Json()), "point_matches.target").cast<float>();
+      out.score = static_cast<float>(read.number(m.value("score", Json()), "point_matches.score"));
+      if (m.contains("superpoint_match"))
+        out.superpointMatch =
+            read.integer<int>(m["superpoint_match"], "point_matches.superpoint_match");
+      r.pointMatches.push_back(out);
+    }
+  }
+  for (const auto& [member, list] : {std::pair{"source_superpoints", &r.sourceSuperpoints},
+                                     std::pair{"target_superpoints", &r.targetSuperpoints}}) {
+    if (!root.contains(member)) continue;
+    for (const Json& p : read.list(root, member, member))
+      list->push_back(read.point(p, member).cast<float>());
+  }
+  if (root.contains("superpoint_matches")) {
+    for (const Json& m : read.list(root, "superpoint_matches", "superpoint_matches")) {
+      SuperpointMatch out;
+      out.sourceIndex = read.integer<int>(m.value("source", Json()), "superpoint_matches.source");
+      out.targetIndex = read.integer<int>(m.value("target", Json()), "superpoint_matches.target");
+      out.score =
+          static_cast<float>(read.number(m.value("score", Json()), "superpoint_matches.score"));
+      r.superpointMatches.push_back(out);
+    }
+  }
+}
+
 }  // namespace
+
+RegistrationResult resultFromJson(const std::string& text, const std::string& what) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::parse_error& error) {
+    throw InvalidInput(what + ": not JSON (" + error.what() + ")");
+  }
+  if (!root.is_object()) throw InvalidInput(what + ": a result is a JSON object");
+  const Reader read(what);
+  try {
+    RegistrationResult r;
+    r.engine = read.text(root.value("engine", Json("")), "engine");
+    r.status = statusFromName(read.text(root.value("status", Json("ok")), "status"), read);
+    r.message = read.text(root.value("message", Json("")), "message");
+    for (const Json& note : read.list(root, "notes", "notes"))
+      r.notes.push_back(read.text(note, "notes"));
+    r.T_target_source = read.transform(root.value("T_target_source", Json()), "T_target_source");
+    r.numInliers = read.integer<std::size_t>(root.value("num_inliers", Json(0)), "num_inliers");
+    r.inlierRmse = read.number(root.value("inlier_rmse", Json(0.0)), "inlier_rmse");
+    r.fitness = read.number(root.value("fitness", Json(0.0)), "fitness");
+    r.numHypothesesScored = read.integer<std::size_t>(root.value("num_hypotheses_scored", Json(0)),
+                                                      "num_hypotheses_scored");
+    r.winningHypothesis =
+        read.integer<int>(root.value("winning_hypothesis", Json(-1)), "winning_hypothesis");
+    if (root.contains("fit_check")) {
+      const Json& f = root["fit_check"];
+      PoseFitCheck check;
+      check.fitness = read.number(f.value("fitness", Json()), "fit_check.fitness");
+      check.runnerUpFitness =
+          read.number(f.value("runner_up_fitness", Json()), "fit_check.runner_up_fitness");
+      check.distinctPoses =
+          read.integer<std::size_t>(f.value("distinct_poses", Json()), "fit_check.distinct_poses");
+      check.distance = read.number(f.value("distance_m", Json()), "fit_check.distance_m");
+      check.runnerUpHypothesis = read.integer<int>(f.value("runner_up_hypothesis", Json(-1)),
+                                                   "fit_check.runner_up_hypothesis");
+      r.fitCheck = check;
+    }
+    if (root.contains("pick")) {
+      const Json& p = root["pick"];
+      EnginePick pick;
+      pick.engine = read.text(p.value("engine", Json("")), "pick.engine");
+      const Json runnerUp = p.value("runner_up_engine", Json(nullptr));
+      pick.runnerUpEngine =
+          runnerUp.is_null() ? std::string() : read.text(runnerUp, "pick.runner_up_engine");
+      pick.support = read.integer<std::size_t>(p.value("support", Json(0)), "pick.support");
+      pick.runnerUpSupport = read.integer<std::size_t>(p.value("runner_up_support", Json(0)),
+                                                       "pick.runner_up_support");
+      r.pick = pick;
+    }
+    const Json timings = read.members(root, "timings");
+    for (const auto& [stage, seconds] : timings.items())
+      r.timings.push_back({stage, read.number(seconds, "timings." + stage)});
+    const Json sizes = read.members(root, "sizes");
+    for (const auto& [name, count] : sizes.items())
+      r.sizes.emplace_back(name, read.integer<std::size_t>(count, "sizes." + name));
+    readLists(root, read, r);
+    const auto n = static_cast<int>(r.hypotheses.size());
+    if (r.winningHypothesis >= n || r.winningHypothesis < -1)
+      read.fail("winning_hypothesis", "no such hypothesis");
+    return r;
+  } catch (const Json::exception& error) {
+    throw InvalidInput(what + ": " + error.what());
+  }
+}
 
 std::string resultToJson(const RegistrationResult& r, const ResultJsonOptions& opt) {
   Json root{{"engine", r.engine},

@@ -30,10 +30,13 @@ struct AlignmentState {
   QString label;                                     ///< "fpfh: ok", "accept hypothesis #3"...
 };
 
-/// @brief A history entry as stored in a workspace file (the transform and its label).
+/// @brief A history entry as stored in a workspace file: the transform, its label, and the
+///        engine result on display with the hypothesis accepted from it.
 struct HistoryEntry {
   QString label;
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const RegistrationResult> result;  ///< may be null
+  int acceptedHypothesis = -1;
 };
 
 /// @brief Owns everything the panels and the view show. Every change of the alignment goes
@@ -88,8 +91,8 @@ public:
   ///        per undo command. historyIndex() is the undo stack's index.
   [[nodiscard]] std::vector<HistoryEntry> history() const;
   [[nodiscard]] int historyIndex() const;
-  /// @brief Rebuilds the undo stack from @p entries (results are not part of a workspace) and
-  ///        moves to @p index (clamped). An empty list resets to identity.
+  /// @brief Rebuilds the undo stack from @p entries (transforms, results, accepted hypotheses)
+  ///        and moves to @p index (clamped). An empty list resets to identity.
   void restoreHistory(const std::vector<HistoryEntry>& entries, int index);
 
   /// @brief Shows hypothesis @p index of the result without changing the alignment (-1 = none).
