@@ -80,8 +80,9 @@ if(PARE_WITH_TORCH)
   endforeach()
 endif()
 
-# These widget tests reach private parts: the settings dialog, the length formatting.
-foreach(name tst_engine_catalogue tst_inspection)
+# These widget tests reach private parts: the settings dialog, the length formatting, the
+# shortcut list.
+foreach(name tst_engine_catalogue tst_inspection tst_workbench_extras)
   if(TARGET ${name})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/widgets/src)
   endif()

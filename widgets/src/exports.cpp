@@ -131,4 +131,54 @@ void copyMatrixToClipboard(const Eigen::Isometry3d& T_target_source) {
       QString::fromStdString(io::formatTransform(T_target_source)));
 }
 
+QString exportExtension(ExportKind kind) {
+  switch (kind) {
+    case ExportKind::TransformText:
+      return QStringLiteral(".txt");
+    case ExportKind::TransformJson:
+    case ExportKind::ResultJson:
+      return QStringLiteral(".json");
+    case ExportKind::LogEntry:
+      return QStringLiteral(".log");
+    default:
+      return QStringLiteral(".ply");
+  }
+}
+
+QString suggestedExportName(ExportKind kind, const QString& sourcePath, const QString& targetPath) {
+  const QString source =
+      sourcePath.isEmpty() ? QStringLiteral("source") : QFileInfo(sourcePath).completeBaseName();
+  const QString target =
+      targetPath.isEmpty() ? QStringLiteral("target") : QFileInfo(targetPath).completeBaseName();
+  const QString pair = QStringLiteral("%1_to_%2").arg(source, target);
+  QString stem;
+  switch (kind) {
+    case ExportKind::AlignedSourcePly:
+      stem = source + QStringLiteral("_aligned");
+      break;
+    case ExportKind::MergedPlyDisplayColors:
+      stem = pair + QStringLiteral("_merged_display");
+      break;
+    case ExportKind::MergedPlyOwnColors:
+      stem = pair + QStringLiteral("_merged");
+      break;
+    case ExportKind::TransformText:
+    case ExportKind::TransformJson:
+      stem = pair + QStringLiteral("_T");
+      break;
+    case ExportKind::ResultJson:
+      stem = pair + QStringLiteral("_result");
+      break;
+    case ExportKind::LogEntry:
+      stem = pair;
+      break;
+  }
+  return stem + exportExtension(kind);
+}
+
+QString withExportExtension(const QString& path, ExportKind kind) {
+  const QString extension = exportExtension(kind);
+  return path.endsWith(extension, Qt::CaseInsensitive) ? path : path + extension;
+}
+
 }  // namespace pare::ui

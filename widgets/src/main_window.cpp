@@ -17,6 +17,7 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QPushButton>
 #include <QStatusBar>
 #include <QUndoStack>
 #include <QUrl>
@@ -42,6 +43,8 @@ struct MainWindow::State {
   detail::DataPanel* data = nullptr;
   QElapsedTimer clock;
   bool errorDialogs = true;
+  QDockWidget* leftDock = nullptr;
+  QDockWidget* rightDock = nullptr;
 };
 
 MainWindow::MainWindow(QWidget* parent)
@@ -57,6 +60,8 @@ MainWindow::MainWindow(QWidget* parent)
   const detail::WorkbenchDocks docks = detail::buildWorkbenchDocks(*this, *session_);
   detail::buildWorkbenchMenus(*this, docks);
   state_->data = docks.data;
+  state_->leftDock = docks.layersDock;
+  state_->rightDock = docks.hypothesesDock;
   // Data warnings (units, voxel fit, memory) go to the status bar and bring the Data tab up.
   QDockWidget* dataDock = docks.dataDock;
   connect(docks.data, &detail::DataPanel::checked, this, [this, dataDock](const QStringList& w) {
@@ -358,8 +363,22 @@ void MainWindow::onFailed(const QString& message) {
   state_->status->setResult(QStringLiteral("registration failed: %1").arg(message));
   Q_EMIT busyChanged(false);
   Q_EMIT registrationEnded(false, message);
-  if (state_->errorDialogs) {
-    QMessageBox::warning(this, QStringLiteral("Registration failed"), message);
+  if (!state_->errorDialogs) {
+    return;
+  }
+  QMessageBox box(QMessageBox::Warning, QStringLiteral("Registration failed"), message,
+                  QMessageBox::Close, this);
+  box.setObjectName(QStringLiteral("registrationFailedBox"));
+  // A cloud outside the learned model's scale: offer the engine that adapts to it.
+  QPushButton* fpfh = nullptr;
+  if (message.contains(QStringLiteral("use the FPFH engine"))) {
+    fpfh = box.addButton(QStringLiteral("Run FPFH + RANSAC"), QMessageBox::AcceptRole);
+    fpfh->setObjectName(QStringLiteral("runFpfhInstead"));
+    box.setDefaultButton(fpfh);
+  }
+  box.exec();
+  if (fpfh != nullptr && box.clickedButton() == fpfh) {
+    runRegistration(QStringLiteral("fpfh"));
   }
 }
 
@@ -406,6 +425,16 @@ bool MainWindow::mayStopTheRun(const QString& opening) {
 }
 
 bool MainWindow::hasUnsavedChanges() const { return !session_->undoStack().isClean(); }
+
+void MainWindow::resizeEvent(QResizeEvent* event) {
+  QMainWindow::resizeEvent(event);
+  // On a small screen the docks give way, so the 3D view keeps at least about half the width.
+  const int w = width();
+  if (view_->width() < w * 45 / 100) {
+    resizeDocks({state_->leftDock, state_->rightDock}, {w * 22 / 100, w * 28 / 100},
+                Qt::Horizontal);
+  }
+}
 
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (state_->errorDialogs && (hasUnsavedChanges() || isRegistrationRunning())) {

@@ -25,12 +25,22 @@ public:
 
   void redo() override { apply_(after_); }
   void undo() override { apply_(before_); }
+  /// Consecutive nudges are one history entry.
+  [[nodiscard]] int id() const override { return nudge_ ? kNudgeId : -1; }
+  bool mergeWith(const QUndoCommand* other) override {
+    const auto* next = static_cast<const AlignmentCommand*>(other);
+    after_ = next->after_;
+    return true;
+  }
+  void setNudge() { nudge_ = true; }
+  static constexpr int kNudgeId = 0x6e75;
   [[nodiscard]] const AlignmentState& after() const noexcept { return after_; }
 
 private:
   AlignmentState before_;
   AlignmentState after_;
   Apply apply_;
+  bool nudge_ = false;
 };
 
 bool hasTransform(RegistrationStatus status) {
@@ -171,7 +181,15 @@ void Session::setManualAlignment(const Eigen::Isometry3d& T_target_source, const
   push(std::move(after));
 }
 
-void Session::push(AlignmentState after) {
+void Session::nudgeAlignment(const Eigen::Isometry3d& delta) {
+  AlignmentState after = d_->state;
+  after.T_target_source = delta * displayedPose();
+  after.acceptedHypothesis = -1;
+  after.label = QStringLiteral("nudge");
+  push(std::move(after), true);
+}
+
+void Session::push(AlignmentState after, bool nudge) {
   QUndoStack& undo = *d_->undo;
   if (undo.index() < undo.count()) {
     // A change after going back: the later entries stay reachable. The history goes on from its
@@ -183,8 +201,10 @@ void Session::push(AlignmentState after) {
     undo.push(new AlignmentCommand(d_->state, std::move(back),
                                    [this](const AlignmentState& s) { applyState(s); }));
   }
-  d_->undo->push(new AlignmentCommand(d_->state, std::move(after),
-                                      [this](const AlignmentState& s) { applyState(s); }));
+  auto* command = new AlignmentCommand(d_->state, std::move(after),
+                                       [this](const AlignmentState& s) { applyState(s); });
+  if (nudge) command->setNudge();
+  d_->undo->push(command);
 }
 
 void Session::recomputeClusters() {

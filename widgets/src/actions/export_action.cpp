@@ -4,6 +4,7 @@
 #include <pare/widgets/session.hpp>
 
 #include <QAction>
+#include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QStatusBar>
@@ -58,11 +59,14 @@ void ExportAction::onTriggered() {
     }
     logEntry = dialog.config();
   }
-  const QString folder = QFileInfo(window_.session().sourcePath()).absolutePath();
+  const Session& session = window_.session();
+  const QDir folder = QFileInfo(session.sourcePath()).absoluteDir();
+  const QString suggested =
+      folder.filePath(suggestedExportName(kind_, session.sourcePath(), session.targetPath()));
   const QString path =
-      QFileDialog::getSaveFileName(&window_, QStringLiteral("Export"), folder, filterOf(kind_));
+      QFileDialog::getSaveFileName(&window_, QStringLiteral("Export"), suggested, filterOf(kind_));
   if (!path.isEmpty()) {
-    exportTo(path, logEntry);
+    exportTo(withExportExtension(path, kind_), logEntry);  // "aligned" becomes "aligned.ply"
   }
 }
 

@@ -18,6 +18,7 @@
 #include "../panels/workbench_docks.hpp"
 #include "alignment_actions.hpp"
 #include "export_action.hpp"
+#include "help_menu.hpp"
 #include "open_cloud_action.hpp"
 #include "run_registration_action.hpp"
 #include "view_actions.hpp"
@@ -231,8 +232,9 @@ void buildViewMenu(MainWindow& window, const WorkbenchDocks& docks) {
   CloudView* view = &window.cloudView();
   QObject::connect(reset, &QAction::triggered, view, &CloudView::resetView);
   menu.addSeparator();
-  for (QDockWidget* dock : {docks.layersDock, docks.pairsDock, docks.hypothesesDock,
-                            docks.metricsDock, docks.historyDock, docks.dataDock}) {
+  for (QDockWidget* dock :
+       {docks.layersDock, docks.pairsDock, docks.nudgeDock, docks.hypothesesDock, docks.metricsDock,
+        docks.historyDock, docks.dataDock}) {
     menu.addAction(dock->toggleViewAction());
   }
 }
@@ -245,6 +247,7 @@ void buildWorkbenchMenus(MainWindow& window, const WorkbenchDocks& docks) {
   buildRegistrationMenu(window);
   buildAlignmentMenu(window, docks);
   buildViewMenu(window, docks);
+  buildHelpMenu(window);  // last: it lists the shortcuts of the menus above
 }
 
 }  // namespace pare::ui::detail

@@ -25,6 +25,9 @@ constexpr int kPosesInSummary = 3;
 QPushButton* makeButton(const QString& text, const char* name, QWidget* parent) {
   auto* button = new QPushButton(text, parent);
   button->setObjectName(QLatin1String(name));
+  // Buttons share a narrow dock rather than setting its minimum width.
+  button->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  button->setMinimumWidth(56);
   return button;
 }
 
@@ -77,7 +80,6 @@ HypothesisPanel::HypothesisPanel(Session& session, QWidget* parent)
   buttons->addWidget(accept_);
   buttons->addWidget(clear_);
   buttons->addWidget(toggle_);
-  buttons->addStretch(1);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(confidence_);
   layout->addLayout(warningRow);

@@ -20,8 +20,16 @@ namespace pare::ui::detail {
 
 namespace {
 
-QComboBox* makeCombo(const QStringList& items, const char* name, QWidget* parent) {
+QComboBox* narrowCombo(QWidget* parent) {
   auto* combo = new QComboBox(parent);
+  // A long entry does not set the dock's minimum width (it still shows in the popup).
+  combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  combo->setMinimumContentsLength(8);
+  return combo;
+}
+
+QComboBox* makeCombo(const QStringList& items, const char* name, QWidget* parent) {
+  auto* combo = narrowCombo(parent);
   combo->addItems(items);
   combo->setObjectName(QLatin1String(name));
   return combo;
@@ -41,7 +49,7 @@ constexpr ColorMode kColorOrder[] = {ColorMode::Distance, ColorMode::Cloud, Colo
                                      ColorMode::Intensity, ColorMode::Own};
 
 QComboBox* makeColorCombo(QWidget* parent) {
-  auto* combo = new QComboBox(parent);
+  auto* combo = narrowCombo(parent);
   combo->setObjectName(QStringLiteral("colorMode"));
   for (const ColorMode mode : kColorOrder) {
     const char* text = "";

@@ -10,6 +10,7 @@
 #include "hypothesis_panel.hpp"
 #include "layer_panel.hpp"
 #include "metrics_panel.hpp"
+#include "nudge_panel.hpp"
 #include "point_pairs_panel.hpp"
 
 namespace pare::ui::detail {
@@ -41,7 +42,10 @@ WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
       addDock(window, docks.layers, QStringLiteral("Layers"), "layersDock", Qt::LeftDockWidgetArea);
   docks.pairsDock = addDock(window, docks.pairs, QStringLiteral("Point pairs"), "pairsDock",
                             Qt::LeftDockWidgetArea);
+  docks.nudgeDock = addDock(window, new NudgePanel(window), QStringLiteral("Nudge"), "nudgeDock",
+                            Qt::LeftDockWidgetArea);
   window.tabifyDockWidget(docks.layersDock, docks.pairsDock);
+  window.tabifyDockWidget(docks.pairsDock, docks.nudgeDock);
   docks.layersDock->raise();
   docks.hypothesesDock = addDock(window, docks.hypotheses, QStringLiteral("Hypotheses"),
                                  "hypothesesDock", Qt::RightDockWidgetArea);

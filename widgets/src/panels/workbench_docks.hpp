@@ -1,5 +1,6 @@
 #pragma once
-// Private: the docks of the main window (Layers, Point pairs, Hypotheses, Metrics, History, Data).
+// Private: the docks of the main window (Layers, Point pairs, Nudge, Hypotheses, Metrics,
+// History, Data).
 
 class QDockWidget;
 
@@ -28,10 +29,11 @@ struct WorkbenchDocks {
   QDockWidget* historyDock = nullptr;
   QDockWidget* dataDock = nullptr;
   QDockWidget* pairsDock = nullptr;
+  QDockWidget* nudgeDock = nullptr;
 };
 
-/// Adds the docks to @p window: Layers and Point pairs (tabbed) on the left; Hypotheses, then
-/// Metrics, History and Data (tabbed) on the right.
+/// Adds the docks to @p window: Layers, Point pairs and Nudge (tabbed) on the left; Hypotheses,
+/// then Metrics, History and Data (tabbed) on the right.
 WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session);
 
 }  // namespace pare::ui::detail

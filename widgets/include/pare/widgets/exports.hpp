@@ -67,6 +67,15 @@ enum class ExportKind {
   LogEntry,                ///< writeLogEntry()
 };
 
+/// @brief The extension @p kind is written with (".ply", ".txt", ".json", ".log").
+[[nodiscard]] QString exportExtension(ExportKind kind);
+/// @brief The file name the export dialog suggests: from the clouds' names, e.g.
+///        "cloud_bin_6_aligned.ply", "cloud_bin_6_to_cloud_bin_0_T.txt", "..._result.json".
+[[nodiscard]] QString suggestedExportName(ExportKind kind, const QString& sourcePath,
+                                          const QString& targetPath);
+/// @brief @p path with the extension of @p kind appended when it has another one (or none).
+[[nodiscard]] QString withExportExtension(const QString& path, ExportKind kind);
+
 /// @brief Writes @p kind for the session's current alignment (not the preview).
 /// @throws pare::InvalidInput when the session lacks what @p kind needs (a cloud, a result);
 ///         pare::IoError when the file cannot be written (nothing is left behind).

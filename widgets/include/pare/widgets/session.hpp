@@ -73,6 +73,10 @@ public:
   /// @brief Pushes a hand-made alignment (typed, loaded or reset), keeping the result.
   void setManualAlignment(const Eigen::Isometry3d& T_target_source, const QString& label);
 
+  /// @brief Moves the pose on screen by @p delta (in the target frame: p' = delta * T * p) and
+  ///        makes it the alignment; consecutive nudges are one history entry ("nudge").
+  void nudgeAlignment(const Eigen::Isometry3d& delta);
+
   /// @brief Shows what a running job has so far (superpoints, matches) without touching the
   ///        alignment or the history: result() returns it until the state changes (the final
   ///        result arrives, undo, ...) or clearPartialResult().
@@ -149,7 +153,7 @@ Q_SIGNALS:
 private:
   struct Data;
 
-  void push(AlignmentState after);
+  void push(AlignmentState after, bool nudge = false);
   void applyState(const AlignmentState& state);
   void resetHistory();
   /// The inlier radius from the pair's scale, unless the user set it.
