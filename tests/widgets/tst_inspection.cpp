@@ -4,6 +4,7 @@
 
 #include <pare/registration/input_check.hpp>
 #include <pare/widgets/cloud_view.hpp>
+#include <pare/widgets/hypothesis_table_model.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/palette.hpp>
 #include <pare/widgets/scene_binder.hpp>
@@ -14,6 +15,7 @@
 #include <QApplication>
 #include <QLabel>
 #include <QRegularExpression>
+#include <QTableView>
 #include <QUndoStack>
 
 #include <algorithm>
@@ -35,6 +37,7 @@ private Q_SLOTS:
   void distanceColoursFollowThePose();
   void aRunSwitchesToDistanceColours();
   void matchLinesAreFilteredAndLimited();
+  void chosenPoseIsPinnedOnScreen();
 
 private:
   void loadSample();
@@ -307,6 +310,50 @@ void TestInspection::matchLinesAreFilteredAndLimited() {
   const auto expected = static_cast<std::size_t>(
       scores.end() - std::lower_bound(scores.begin(), scores.end(), median));
   QCOMPARE(binder->pointMatchLines().size(), expected);
+}
+
+void TestInspection::chosenPoseIsPinnedOnScreen() {
+  loadSample();
+  runAndWait("fpfh");
+  pare::ui::Session& session = window_->session();
+  const int count = static_cast<int>(session.result()->hypotheses.size());
+  QVERIFY(count > 5);
+  // Accept the hypothesis with the fewest inliers: sorted by support it would be last.
+  int weakest = 0;
+  for (int i = 1; i < count; ++i) {
+    if (session.result()->hypotheses[static_cast<std::size_t>(i)].numInliers <
+        session.result()->hypotheses[static_cast<std::size_t>(weakest)].numInliers)
+      weakest = i;
+  }
+  QVERIFY(session.acceptHypothesis(weakest));
+  auto* table = window_->findChild<QTableView*>(QStringLiteral("hypothesisTable"));
+  QVERIFY(table != nullptr);
+  QCOMPARE(
+      table->model()->index(0, 0).data(pare::ui::HypothesisTableModel::kHypothesisRole).toInt(),
+      weakest);
+  // On screen: the first row has the chosen background, the second does not.
+  QTest::qWait(50);
+  const QImage shot = table->viewport()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  const int rowHeight = table->rowHeight(0);
+  const auto chosenPixels = [&shot](int y0, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1 && y < shot.height(); ++y) {
+      for (int x = 0; x < shot.width(); ++x) {
+        const QRgb p = shot.pixel(x, y);
+        const auto* c = pare::ui::HypothesisTableModel::kChosenBackground;
+        n += (std::abs(qRed(p) - c[0]) < 6 && std::abs(qGreen(p) - c[1]) < 6 &&
+              std::abs(qBlue(p) - c[2]) < 6)
+                 ? 1
+                 : 0;
+      }
+    }
+    return n;
+  };
+  const int first = chosenPixels(0, rowHeight);
+  const int second = chosenPixels(rowHeight + 1, 2 * rowHeight);
+  qInfo("chosen background: %d px in row 1, %d px in row 2", first, second);
+  QVERIFY(first > 10 * rowHeight);
+  QCOMPARE(second, 0);
 }
 
 int main(int argc, char** argv) {

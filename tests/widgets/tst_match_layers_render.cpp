@@ -97,6 +97,7 @@ private Q_SLOTS:
   void overlayClassifiesUnderGroundTruth();
   void withoutGroundTruthUsesTheEstimate();
   void togglingHidesTheLines();
+  void filtersChangeTheLinesDrawn();
   void sideBySideShiftsTheSource();
   void hypothesisLayerShowsInliersAndSeeds();
   void emptyLayersStayHidden();
@@ -199,6 +200,36 @@ void TestMatchLayersRender::withoutGroundTruthUsesTheEstimate() {
   const QImage moved = render();
   QCOMPARE(countNear(moved, palette::kInlier), 0);
   QVERIFY2(countNear(moved, palette::kOutlier) > 300, qPrintable(counts(moved)));
+}
+
+void TestMatchLayersRender::filtersChangeTheLinesDrawn() {
+  // Pixels, not only the line list: inliers only leaves no red, outliers only no green, and a
+  // limit of 10 lines draws far fewer pixels than all 65.
+  session_->setGroundTruth(Eigen::Isometry3d::Identity());
+  setMode(pare::ui::ViewMode::SideBySide);
+  const QImage all = render();
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.matchFilter = pare::ui::MatchFilter::InliersOnly;
+  session_->setViewConfig(config);
+  const QImage inliers = render();
+  config.matchFilter = pare::ui::MatchFilter::OutliersOnly;
+  session_->setViewConfig(config);
+  const QImage outliers = render();
+  config.matchFilter = pare::ui::MatchFilter::All;
+  config.matchLimit = 10;
+  session_->setViewConfig(config);
+  const QImage ten = render();
+  qInfo("all: %s; inliers only: %s; outliers only: %s; best 10: %s", qPrintable(counts(all)),
+        qPrintable(counts(inliers)), qPrintable(counts(outliers)), qPrintable(counts(ten)));
+  QVERIFY(countNear(all, palette::kInlier) > 300 && countNear(all, palette::kOutlier) > 300);
+  QCOMPARE(countNear(inliers, palette::kOutlier), 0);
+  QVERIFY(countNear(inliers, palette::kInlier) > 300);
+  QCOMPARE(countNear(outliers, palette::kInlier), 0);
+  QVERIFY(countNear(outliers, palette::kOutlier) > 300);
+  const int allLines = countNear(all, palette::kInlier) + countNear(all, palette::kOutlier);
+  const int tenLines = countNear(ten, palette::kInlier) + countNear(ten, palette::kOutlier);
+  QVERIFY2(tenLines < allLines / 3,
+           qPrintable(QStringLiteral("%1 vs %2").arg(tenLines).arg(allLines)));
 }
 
 void TestMatchLayersRender::togglingHidesTheLines() {

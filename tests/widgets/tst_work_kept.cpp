@@ -131,6 +131,8 @@ void TestWorkKept::aChangeAfterGoingBackKeepsTheLaterEntries() {
                         QStringLiteral("C"), QStringLiteral("back to: A"), QStringLiteral("D")}));
   session.undoStack().setIndex(3);  // C is reachable
   QCOMPARE(session.alignment().translation().x(), 3.0);
+  // The status bar names what is shown, not an older run.
+  QCOMPARE(window_->resultStatusText(), QStringLiteral("showing: C"));
   session.undoStack().setIndex(4);
   QCOMPARE(session.alignment().translation().x(), 1.0);
 }

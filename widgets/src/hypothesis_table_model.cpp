@@ -2,6 +2,7 @@
 #include <pare/widgets/hypothesis_table_model.hpp>
 #include <pare/widgets/session.hpp>
 
+#include <QColor>
 #include <QFont>
 #include <QStringList>
 
@@ -113,6 +114,10 @@ QVariant HypothesisTableModel::data(const QModelIndex& index, int role) const {
       return row;
     case kChosenRole:
       return row == chosen_;
+    case Qt::BackgroundRole:  // the chosen pose's row stands out wherever it is sorted
+      return row == chosen_ ? QVariant(QColor(kChosenBackground[0], kChosenBackground[1],
+                                              kChosenBackground[2]))
+                            : QVariant();
     case Qt::FontRole: {
       QFont font;
       font.setBold(row == chosen_);

@@ -87,6 +87,12 @@ MainWindow::MainWindow(QWidget* parent)
   connect(controller, &RegistrationController::failed, this, &MainWindow::onFailed);
   connect(state_->status, &detail::StatusPanel::cancelClicked, this,
           &MainWindow::cancelRegistration);
+  // The status bar's result line describes what is shown: after an undo, a jump in History or an
+  // accepted hypothesis it names that state rather than keep an older run's line (a finished run
+  // writes its own line right after).
+  connect(session_, &Session::alignmentChanged, this, [this] {
+    state_->status->setResult(QStringLiteral("showing: %1").arg(session_->state().label));
+  });
   connect(session_, &Session::cloudsChanged, this, &MainWindow::refreshCounts);
   connect(session_, &Session::groundTruthChanged, this, &MainWindow::refreshCounts);
   refreshCounts();

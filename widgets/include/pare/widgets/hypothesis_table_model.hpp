@@ -37,9 +37,10 @@ public:
     FromMatches,
     ColumnCount
   };
-  static constexpr int kSortRole = Qt::UserRole;            ///< numbers for sorting
-  static constexpr int kHypothesisRole = Qt::UserRole + 1;  ///< the hypothesis index (int)
-  static constexpr int kChosenRole = Qt::UserRole + 2;      ///< true on the chosen pose's row
+  static constexpr int kSortRole = Qt::UserRole;                ///< numbers for sorting
+  static constexpr int kHypothesisRole = Qt::UserRole + 1;      ///< the hypothesis index (int)
+  static constexpr int kChosenRole = Qt::UserRole + 2;          ///< true on the chosen pose's row
+  static constexpr int kChosenBackground[3] = {255, 228, 150};  ///< that row's background
 
   explicit HypothesisTableModel(Session& session, QObject* parent = nullptr);
 
