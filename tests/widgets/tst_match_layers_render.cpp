@@ -98,6 +98,7 @@ private Q_SLOTS:
   void withoutGroundTruthUsesTheEstimate();
   void togglingHidesTheLines();
   void filtersChangeTheLinesDrawn();
+  void hoveringALineNamesItsMatch();
   void sideBySideShiftsTheSource();
   void hypothesisLayerShowsInliersAndSeeds();
   void emptyLayersStayHidden();
@@ -230,6 +231,33 @@ void TestMatchLayersRender::filtersChangeTheLinesDrawn() {
   const int tenLines = countNear(ten, palette::kInlier) + countNear(ten, palette::kOutlier);
   QVERIFY2(tenLines < allLines / 3,
            qPrintable(QStringLiteral("%1 vs %2").arg(tenLines).arg(allLines)));
+}
+
+void TestMatchLayersRender::hoveringALineNamesItsMatch() {
+  session_->setGroundTruth(Eigen::Isometry3d::Identity());
+  setMode(pare::ui::ViewMode::SideBySide);
+  render();
+  // The middle of match 0's line (an exact match: an inlier under the truth).
+  const pare::PointMatch& m = session_->result()->pointMatches[0];
+  const Eigen::Vector3d a = view_->viewFromSource() * m.source.cast<double>();
+  const auto mid = view_->projectToWidget(0.5 * (a + m.target.cast<double>()));
+  QVERIFY(mid.has_value());
+  const auto found = binder_->matchLineAt(mid->toPoint());
+  QVERIFY(found.has_value());
+  const QString text = binder_->matchLineText(*found);
+  const QString score =
+      QString::number(double(session_->result()->pointMatches[*found].score), 'g', 3);
+  QVERIFY2(text.startsWith(QStringLiteral("match #%1: score %2,").arg(*found).arg(score)),
+           qPrintable(text));
+  QVERIFY2(text.contains(QStringLiteral("under the ground truth")), qPrintable(text));
+  if (*found < std::size_t{kInliers}) {
+    QVERIFY2(text.contains(QStringLiteral("(inlier, r = ")), qPrintable(text));
+  }
+  QVERIFY(!binder_->matchLineAt(QPoint(1, 1)).has_value());  // a corner: no line
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.layerVisible[pare::ui::layerIndex(LayerId::PointMatches)] = false;
+  session_->setViewConfig(config);
+  QVERIFY(!binder_->matchLineAt(mid->toPoint()).has_value());  // hidden lines say nothing
 }
 
 void TestMatchLayersRender::togglingHidesTheLines() {

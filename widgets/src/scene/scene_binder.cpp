@@ -5,6 +5,9 @@
 #include <pare/widgets/scene_binder.hpp>
 #include <pare/widgets/session.hpp>
 
+#include <QHelpEvent>
+#include <QToolTip>
+
 #include <algorithm>
 
 #include "../length_text.hpp"
@@ -107,6 +110,67 @@ SceneBinder::SceneBinder(Session& session, CloudView& view)
   connect(&session, &Session::viewConfigChanged, this, &SceneBinder::onViewConfigChanged);
   onViewConfigChanged();
   onCloudsChanged();
+  view.installEventFilter(this);  // tooltips on match lines
+}
+
+bool SceneBinder::eventFilter(QObject* watched, QEvent* event) {
+  if (watched != &view_ || event->type() != QEvent::ToolTip) {
+    return QObject::eventFilter(watched, event);
+  }
+  const auto* help = static_cast<QHelpEvent*>(event);
+  if (const auto match = matchLineAt(help->pos())) {
+    QToolTip::showText(help->globalPos(), matchLineText(*match), &view_);
+  } else {
+    QToolTip::hideText();
+  }
+  return true;
+}
+
+std::optional<std::size_t> SceneBinder::matchLineAt(const QPoint& position, double pixels) const {
+  const RegistrationResult* r = session_.result();
+  if (r == nullptr || !view_.isLayerShown(LayerId::PointMatches)) {
+    return std::nullopt;
+  }
+  const Eigen::Isometry3d T_view_source = view_.viewFromSource();
+  const Eigen::Vector2d at(position.x(), position.y());
+  std::optional<std::size_t> best;
+  double bestDistance = pixels;
+  for (const std::size_t i : shownMatches_) {
+    const PointMatch& m = r->pointMatches[i];
+    const auto a = view_.projectToWidget(T_view_source * m.source.cast<double>());
+    const auto b = view_.projectToWidget(m.target.cast<double>());
+    if (!a || !b) continue;
+    const Eigen::Vector2d p(a->x(), a->y());
+    const Eigen::Vector2d q(b->x(), b->y());
+    const Eigen::Vector2d d = q - p;
+    const double t =
+        d.squaredNorm() > 0.0 ? std::clamp((at - p).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double distance = (p + t * d - at).norm();
+    if (distance <= bestDistance) {
+      bestDistance = distance;
+      best = i;
+    }
+  }
+  return best;
+}
+
+QString SceneBinder::matchLineText(std::size_t match) const {
+  const RegistrationResult* r = session_.result();
+  if (r == nullptr || match >= r->pointMatches.size()) {
+    return {};
+  }
+  const PointMatch& m = r->pointMatches[match];
+  const bool truth = session_.groundTruth().has_value();
+  const Eigen::Isometry3d T = session_.groundTruth().value_or(session_.displayedPose());
+  const double residual = (T * m.source.cast<double>() - m.target.cast<double>()).norm();
+  const double radius = session_.viewConfig().inlierRadius;
+  return QStringLiteral("match #%1: score %2, %3 off under %4 (%5, r = %6)")
+      .arg(match)
+      .arg(static_cast<double>(m.score), 0, 'g', 3)
+      .arg(detail::lengthText(residual),
+           truth ? QStringLiteral("the ground truth") : QStringLiteral("the pose shown"),
+           residual < radius ? QStringLiteral("inlier") : QStringLiteral("outlier"),
+           detail::lengthText(radius));
 }
 
 void SceneBinder::onCloudsChanged() {
@@ -224,6 +288,7 @@ void SceneBinder::refreshDistanceColors() {
 std::vector<MatchLine> SceneBinder::pointMatchLines() const {
   std::vector<MatchLine> lines;
   const RegistrationResult* r = session_.result();
+  shownMatches_.clear();
   if (r == nullptr) {
     return lines;
   }
@@ -231,6 +296,7 @@ std::vector<MatchLine> SceneBinder::pointMatchLines() const {
   const Eigen::Isometry3d T = session_.groundTruth().value_or(session_.displayedPose());
   const std::vector<bool> inlier = classifyMatches(r->pointMatches, T, config.inlierRadius);
   const std::vector<std::size_t> shown = shownMatches(r->pointMatches, inlier, config);
+  shownMatches_ = shown;
   lines.reserve(shown.size());
   for (const std::size_t i : shown) {
     lines.push_back({r->pointMatches[i].source, r->pointMatches[i].target,

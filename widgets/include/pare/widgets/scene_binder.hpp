@@ -3,8 +3,11 @@
 /// @brief Keeps a CloudView showing a Session: clouds, pose, colours, superpoints, match lines.
 
 #include <QObject>
+#include <QPoint>
+#include <QString>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace pare {
@@ -34,6 +37,14 @@ public:
 
   /// @brief The point-match lines as they are drawn now (for tests and exports).
   [[nodiscard]] std::vector<MatchLine> pointMatchLines() const;
+  /// @brief The drawn point match nearest to widget position @p position (within @p pixels of
+  ///        its line): its index into the result's point matches. Empty when none is that close
+  ///        or the layer is hidden.
+  [[nodiscard]] std::optional<std::size_t> matchLineAt(const QPoint& position,
+                                                       double pixels = 5.0) const;
+  /// @brief What hovering a match line says: "match #12: score 0.53, 4.1 cm off under the
+  ///        ground truth (inlier, r = 10.0 cm)".
+  [[nodiscard]] QString matchLineText(std::size_t match) const;
   /// @brief Per point, its distance [m] to the other cloud under the pose shown, as last
   ///        computed for ColorMode::Distance (empty in the other modes).
   [[nodiscard]] const std::vector<float>& sourceDistances() const noexcept {
@@ -42,6 +53,9 @@ public:
   [[nodiscard]] const std::vector<float>& targetDistances() const noexcept {
     return targetDistances_;
   }
+
+protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
   void onCloudsChanged();
@@ -66,6 +80,7 @@ private:
   };
   CachedTree sourceTree_;
   CachedTree targetTree_;
+  mutable std::vector<std::size_t> shownMatches_;  ///< point matches drawn (pointMatchLines())
   std::vector<float> sourceDistances_;
   std::vector<float> targetDistances_;
 };
