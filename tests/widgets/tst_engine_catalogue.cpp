@@ -10,6 +10,9 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QGuiApplication>
+#include <QLabel>
+#include <QScreen>
 
 #include <map>
 #include <set>
@@ -24,6 +27,7 @@ private Q_SLOTS:
   void everyOptionReachesItsConfig();
   void dialogEditsEveryOption();
   void workspaceKeepsEveryOption();
+  void dialogNamesTheModelsConfigAndFitsTheScreen();
 };
 
 namespace {
@@ -244,6 +248,19 @@ void TestEngineCatalogue::dialogEditsEveryOption() {
   QVERIFY(starts->isEnabled());
   verify->setChecked(false);
   QVERIFY(!starts->isEnabled());
+}
+
+void TestEngineCatalogue::dialogNamesTheModelsConfigAndFitsTheScreen() {
+  const std::filesystem::path model = pare::ui::parenetModelFile(pare::ui::EngineSettings{});
+  if (model.empty()) QSKIP("no bundled PARE-Net model in resources/models");
+  pare::ui::detail::EngineSettingsDialog dialog;
+  const auto* label = dialog.findChild<QLabel*>(QStringLiteral("parenetModel"));
+  QVERIFY(label != nullptr);
+  // The bundled model is the 5 cm one: the label says what the file holds, not only its name.
+  QVERIFY2(label->text().contains(QStringLiteral("config 3dmatch-5cm, input voxel 0.05 m")),
+           qPrintable(label->text()));
+  const QRect screen = QGuiApplication::primaryScreen()->availableGeometry();
+  QVERIFY(dialog.height() <= screen.height() && dialog.width() <= screen.width());
 }
 
 void TestEngineCatalogue::workspaceKeepsEveryOption() {

@@ -1,6 +1,8 @@
 #include "engine_settings_dialog.hpp"
 
 #include <pare/error.hpp>
+#include <pare/learned/parenet.hpp>
+#include <pare/learned/parenet_config.hpp>
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -9,10 +11,14 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QFrame>
+#include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QStringList>
 #include <QTabWidget>
@@ -176,7 +182,12 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
       parenetModel_->setWordWrap(true);
       form->addRow(parenetModel_);
     }
-    tabs->addTab(page, QString::fromStdString(engine.title));
+    // A tab scrolls rather than grow the dialog past a small screen.
+    auto* scroll = new QScrollArea(tabs);
+    scroll->setWidget(page);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    tabs->addTab(scroll, QString::fromStdString(engine.title));
   }
   // An option that needs a switch is greyed out while the switch is off.
   for (const Field& f : fields_) {
@@ -209,6 +220,12 @@ EngineSettingsDialog::EngineSettingsDialog(QWidget* parent)
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
   connect(engine_, &QComboBox::currentTextChanged, this, &EngineSettingsDialog::validateFields);
   setConfig(EngineSettings{});
+  if (const QScreen* screen = QGuiApplication::primaryScreen()) {
+    const QRect available = screen->availableGeometry();
+    setMaximumSize(available.size());
+    resize(std::min(sizeHint().width(), available.width()),
+           std::min(sizeHint().height(), available.height() * 85 / 100));
+  }
 }
 
 EngineSettings EngineSettingsDialog::config() const {
@@ -257,7 +274,22 @@ void EngineSettingsDialog::validateFields() {
     modelProblem =
         QStringLiteral("model file %1 does not exist").arg(QString::fromStdString(model.string()));
   } else {
-    parenetModel_->setText(QStringLiteral("loads %1").arg(QString::fromStdString(model.string())));
+    const QString file = QString::fromStdString(model.string());
+    if (file != describedModel_) {
+      describedModel_ = file;
+      try {
+        // The file brings its configuration; say which, so the settings are read against it.
+        const auto loaded = loadParenetModel(model);
+        const ParenetConfig& c = modelConfig(*loaded);
+        modelDescription_ = QStringLiteral("config %1, input voxel %2 m")
+                                .arg(QString::fromStdString(c.name))
+                                .arg(c.initVoxelSize);
+      } catch (const std::exception& error) {
+        modelDescription_ =
+            QStringLiteral("cannot be read: %1").arg(QString::fromUtf8(error.what()));
+      }
+    }
+    parenetModel_->setText(QStringLiteral("loads %1: %2").arg(file, modelDescription_));
   }
   if (!modelProblem.isEmpty()) {
     parenetModel_->setText(modelProblem);

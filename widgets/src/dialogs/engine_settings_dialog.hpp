@@ -42,6 +42,8 @@ private:
   std::vector<Field> fields_;
   QComboBox* engine_;
   QLabel* parenetModel_;
+  QString describedModel_;    ///< the model file last described ...
+  QString modelDescription_;  ///< ... and what it holds (read once per file)
   QLabel* problems_;
 };
 
