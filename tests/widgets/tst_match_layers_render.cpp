@@ -99,6 +99,7 @@ private Q_SLOTS:
   void togglingHidesTheLines();
   void filtersChangeTheLinesDrawn();
   void hoveringALineNamesItsMatch();
+  void overlayDrawsExactInliersAsTicks();
   void sideBySideShiftsTheSource();
   void hypothesisLayerShowsInliersAndSeeds();
   void emptyLayersStayHidden();
@@ -231,6 +232,22 @@ void TestMatchLayersRender::filtersChangeTheLinesDrawn() {
   const int tenLines = countNear(ten, palette::kInlier) + countNear(ten, palette::kOutlier);
   QVERIFY2(tenLines < allLines / 3,
            qPrintable(QStringLiteral("%1 vs %2").arg(tenLines).arg(allLines)));
+}
+
+void TestMatchLayersRender::overlayDrawsExactInliersAsTicks() {
+  // Overlay, the truth identity: the 40 exact matches have no length, yet they show (as ticks).
+  session_->setGroundTruth(Eigen::Isometry3d::Identity());
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.matchFilter = pare::ui::MatchFilter::InliersOnly;
+  config.layerVisible[pare::ui::layerIndex(LayerId::SourcePoints)] = false;
+  config.layerVisible[pare::ui::layerIndex(LayerId::TargetPoints)] = false;
+  session_->setViewConfig(config);
+  const int green = countNear(render(), palette::kInlier);
+  view_->setMinimumLineLength(LayerId::PointMatches, 0.0);  // as they are: zero length
+  const int bare = countNear(render(), palette::kInlier);
+  qInfo("overlay, inliers only: %d green pixels as ticks, %d without", green, bare);
+  QVERIFY2(green > 5 * kInliers && green > 4 * bare,
+           qPrintable(QStringLiteral("%1 vs %2").arg(green).arg(bare)));
 }
 
 void TestMatchLayersRender::hoveringALineNamesItsMatch() {

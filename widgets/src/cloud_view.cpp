@@ -326,6 +326,13 @@ void CloudView::setMatchLines(LayerId layer, const std::vector<MatchLine>& lines
   applySourceTransform();
 }
 
+void CloudView::setMinimumLineLength(LayerId layer, double metres) {
+  if (detail::LineLayer* lines = layers_->lines(layer)) {
+    lines->setMinimumLength(metres);
+    sceneChanged();
+  }
+}
+
 void CloudView::setLayerVisible(LayerId layer, bool visible) {
   switch (layer) {
     case LayerId::SourcePoints:

@@ -51,6 +51,12 @@ void LineLayer::setSourceTransform(const Eigen::Isometry3d& T_view_source) {
   rebuild();
 }
 
+void LineLayer::setMinimumLength(double metres) {
+  if (metres == minimumLength_) return;
+  minimumLength_ = metres;
+  rebuild();
+}
+
 void LineLayer::setVisible(bool visible) {
   wanted_ = visible;
   actor_->SetVisibility(wanted_ && size() > 0 ? 1 : 0);
@@ -70,9 +76,17 @@ void LineLayer::rebuild() {
   auto colors = colorArray(segments_.size());
   for (vtkIdType i = 0; i < count; ++i) {
     const ColoredSegment& s = segments_[static_cast<std::size_t>(i)];
-    const Eigen::Vector3d a = T_view_source_ * s.source.cast<double>();
+    Eigen::Vector3d a = T_view_source_ * s.source.cast<double>();
+    Eigen::Vector3d b = s.target.cast<double>();
+    if (const double length = (a - b).norm(); length < minimumLength_) {
+      const Eigen::Vector3d along =
+          length > 0.0 ? Eigen::Vector3d((a - b) / length) : Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d centre = b;
+      a = centre + 0.5 * minimumLength_ * along;
+      b = centre - 0.5 * minimumLength_ * along;
+    }
     points->SetPoint(2 * i, a.x(), a.y(), a.z());
-    points->SetPoint(2 * i + 1, s.target.x(), s.target.y(), s.target.z());
+    points->SetPoint(2 * i + 1, b.x(), b.y(), b.z());
     offsets->SetValue(i, 2 * i);
     connectivity->SetValue(2 * i, 2 * i);
     connectivity->SetValue(2 * i + 1, 2 * i + 1);

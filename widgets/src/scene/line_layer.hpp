@@ -31,6 +31,9 @@ public:
   void setSegments(std::vector<ColoredSegment> segments);
   /// Rebuilds the geometry with the source ends mapped by @p T_view_source.
   void setSourceTransform(const Eigen::Isometry3d& T_view_source);
+  /// Segments shorter than @p metres are drawn as a tick of that length through their target end
+  /// (along the segment, else along x), so a near-exact match stays visible. 0 = as they are.
+  void setMinimumLength(double metres);
   void setVisible(bool visible);
   [[nodiscard]] bool isVisible() const;
   [[nodiscard]] std::size_t size() const noexcept { return segments_.size(); }
@@ -42,6 +45,7 @@ private:
   std::vector<ColoredSegment> segments_;
   Eigen::Isometry3d T_view_source_ = Eigen::Isometry3d::Identity();
   bool wanted_ = false;
+  double minimumLength_ = 0.0;
 };
 
 /// Sets per-point RGB colours on @p data (drawn by @p actor's mapper); empty clears them so the

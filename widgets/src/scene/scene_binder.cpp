@@ -306,6 +306,11 @@ std::vector<MatchLine> SceneBinder::pointMatchLines() const {
 }
 
 void SceneBinder::refreshMatchLines() {
+  // In overlay a right match has no length: inliers show as ticks half the radius long.
+  const ViewConfig& config = session_.viewConfig();
+  const double tick = config.mode == ViewMode::Overlay ? 0.5 * config.inlierRadius : 0.0;
+  view_.setMinimumLineLength(LayerId::PointMatches, tick);
+  view_.setMinimumLineLength(LayerId::HypothesisInliers, tick);
   view_.setMatchLines(LayerId::PointMatches, pointMatchLines());
   const RegistrationResult* r = session_.result();
   view_.setMatchLines(

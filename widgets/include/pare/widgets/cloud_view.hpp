@@ -79,6 +79,9 @@ public:
   /// @brief The lines of LayerId::SuperpointMatches, PointMatches or HypothesisInliers (other
   ///        ids are ignored).
   void setMatchLines(LayerId layer, const std::vector<MatchLine>& lines);
+  /// @brief Lines of @p layer shorter than @p metres are drawn as ticks of that length (an exact
+  ///        match in overlay has no length); 0 draws them as they are.
+  void setMinimumLineLength(LayerId layer, double metres);
   /// @brief Wanted visibility of a layer; a layer with nothing to draw stays hidden.
   void setLayerVisible(LayerId layer, bool visible);
   /// @brief True when the layer is drawn (wanted and not empty).
