@@ -1,5 +1,6 @@
 // pare eval PAIRS_FILE|3DMATCH_DIR ...: runs an engine over many pairs and reports metrics.
 #include <pare/error.hpp>
+#include <pare/eval/batch.hpp>
 #include <pare/eval/metrics.hpp>
 #include <pare/eval/pair_list.hpp>
 #include <pare/eval/threedmatch.hpp>
@@ -45,87 +46,24 @@ const char* kHelp =
     "Exit code 0 when the evaluation ran (failed pairs are results, not errors), 2 when it\n"
     "could not run.\n\n";
 
-struct Job {
-  std::vector<io::PairEntry> pairs;
-  std::map<std::pair<std::string, eval::PairKey>, eval::InfoMatrix> info;  // (scene, ids)
-};
-
-Job loadJob(const fs::path& input, const Args& args) {
-  Job job;
-  const eval::PairList list = eval::readPairList(input, args.value("--fragments", ""));
-  job.pairs = list.pairs;
-  for (const auto& s : list.scenes) {
-    for (const auto& [key, m] : s.gtInfo) job.info[{s.name, key}] = m;
-  }
-  if (list.missing > 0)
-    std::fprintf(stderr, "pare eval: %d pairs skipped: fragments not found\n", list.missing);
-  return job;
+eval::PairSet loadSet(const fs::path& input, const Args& args) {
+  eval::PairSet set = eval::readPairSet(input, args.value("--fragments", ""));
+  if (set.missing > 0)
+    std::fprintf(stderr, "pare eval: %d pairs skipped: fragments not found\n", set.missing);
+  return set;
 }
 
-std::shared_ptr<const PointCloud> cachedCloud(
-    std::map<fs::path, std::shared_ptr<const PointCloud>>& cache, const fs::path& file) {
-  auto it = cache.find(file);
-  if (it == cache.end()) {
-    std::vector<std::string> notes;
-    it = cache.emplace(file, std::make_shared<PointCloud>(io::readCloud(file, &notes))).first;
-    for (const std::string& note : notes)
-      std::fprintf(stderr, "pare eval: note: %s\n", note.c_str());
-  }
-  return it->second;
-}
-
-/// A result on the rotated source (p' = R p) expressed for the original source: T·R, and the
-/// matches' source points turned back, so every metric (gt.info RMSE included) uses the pair's
-/// own ground truth and frame.
-void unrotateResult(RegistrationResult& r, const Eigen::Matrix3d& R) {
-  Eigen::Isometry3d rot = Eigen::Isometry3d::Identity();
-  rot.linear() = R;
-  r.T_target_source = r.T_target_source * rot;
-  const Eigen::Matrix3f Rt = R.transpose().cast<float>();
-  for (auto& m : r.pointMatches) m.source = Rt * m.source;
-}
-
-std::shared_ptr<const PointCloud> rotatedCloud(const PointCloud& cloud, const Eigen::Matrix3d& R) {
-  auto out = std::make_shared<PointCloud>(cloud);
-  const Eigen::Matrix3f Rf = R.cast<float>();
-  for (auto& p : out->points) p = Rf * p;
-  for (auto& n : out->normals) n = Rf * n;
-  return out;
-}
-
-eval::PairMetrics runPair(const Engine& engine, const io::PairEntry& pair, const std::string& name,
-                          const Job& job,
-                          std::map<fs::path, std::shared_ptr<const PointCloud>>& cache,
-                          const eval::MetricsConfig& mc, const ProgressFn& progress,
-                          const std::optional<Eigen::Matrix3d>& rotation) {
-  eval::PairMetrics m;
-  try {
-    const auto src = cachedCloud(cache, pair.source);
-    const auto tgt = cachedCloud(cache, pair.target);
-    checkMemoryBudget(engine, *src, *tgt);
-    // The engine works on the stored points (PointCloud::origin); the ground truth is between the
-    // files' coordinates.
-    const Eigen::Isometry3d start =
-        toLocalFrame(Eigen::Isometry3d::Identity(), src->origin, tgt->origin);
-    RegistrationResult r =
-        runNamingFiles(engine, {rotation ? rotatedCloud(*src, *rotation) : src, tgt, start},
-                       pair.source, pair.target, progress);
-    if (rotation) unrotateResult(r, *rotation);
-    if (!pair.hasGroundTruth) {
-      m = eval::describeResult(r);
-    } else {
-      const auto info = job.info.find({pair.scene, {pair.targetId, pair.sourceId}});
-      m = eval::evaluateResult(r, toLocalFrame(pair.T_target_source, src->origin, tgt->origin), mc,
-                               info == job.info.end() ? nullptr : &info->second, &src->points);
-    }
-  } catch (const Error& e) {
-    m.ran = false;
-    m.status = e.what();
-  }
-  m.name = name;
-  m.scene = pair.scene;
-  m.countsForRecall = pair.sourceId < 0 || pair.targetId < 0 || pair.sourceId > pair.targetId + 1;
-  return m;
+/// The memory budget before the run, and a rejected cloud named by its file.
+eval::PairRunHooks cliHooks() {
+  eval::PairRunHooks hooks;
+  hooks.check = [](const Engine& engine, const PointCloud& source, const PointCloud& target) {
+    checkMemoryBudget(engine, source, target);
+  };
+  hooks.run = [](const Engine& engine, const RegistrationInput& input, const io::PairEntry& pair,
+                 const ProgressFn& progress) {
+    return runNamingFiles(engine, input, pair.source, pair.target, progress);
+  };
+  return hooks;
 }
 
 std::string opt(const std::optional<double>& v, const char* fmt) {
@@ -238,30 +176,31 @@ int runEval(const std::vector<std::string>& argv) {
     throw UsageError{"eval needs one PAIRS_FILE or 3DMATCH_DIR (see pare eval --help)"};
   const auto engine = makeEngine(args);
   checkOutputs({{"--csv", args.value("--csv")}});
-  Job job = loadJob(args.positional()[0], args);
+  eval::PairSet set = loadSet(args.positional()[0], args);
   if (const auto limit = args.integer("--limit");
-      limit && *limit >= 0 && static_cast<std::size_t>(*limit) < job.pairs.size()) {
-    job.pairs.resize(static_cast<std::size_t>(*limit));
+      limit && *limit >= 0 && static_cast<std::size_t>(*limit) < set.pairs.size()) {
+    set.pairs.resize(static_cast<std::size_t>(*limit));
+    set.names.resize(set.pairs.size());
   }
   const auto rotateSeed = args.integer("--rotate-source");
   if (rotateSeed && *rotateSeed < 0) throw UsageError{"--rotate-source needs a seed >= 0"};
   const eval::MetricsConfig mc;
   const bool showProgress = !args.flag("--quiet");
-  std::map<fs::path, std::shared_ptr<const PointCloud>> cache;
+  eval::CloudCache clouds;
+  const eval::PairRunHooks hooks = cliHooks();
   std::vector<eval::PairMetrics> rows;
-  const std::vector<std::string> names = io::pairNames(job.pairs);
-  for (std::size_t i = 0; i < job.pairs.size(); ++i) {
+  for (std::size_t i = 0; i < set.pairs.size(); ++i) {
     const std::string prefix =
-        "[" + std::to_string(i + 1) + "/" + std::to_string(job.pairs.size()) + "] " + names[i];
+        "[" + std::to_string(i + 1) + "/" + std::to_string(set.pairs.size()) + "] " + set.names[i];
     std::optional<Eigen::Matrix3d> rotation;
-    if (rotateSeed) {
-      std::mt19937_64 rng(static_cast<std::uint64_t>(*rotateSeed) + i);
-      rotation = train::rotatedBenchmarkRotation(rng);
-    }
-    rows.push_back(runPair(*engine, job.pairs[i], names[i], job, cache, mc,
-                           stderrProgress(prefix, showProgress), rotation));
+    if (rotateSeed) rotation = eval::benchmarkRotation(static_cast<std::uint64_t>(*rotateSeed), i);
+    rows.push_back(eval::runSetPair(*engine, set, i, clouds, mc,
+                                    stderrProgress(prefix, showProgress), rotation, hooks)
+                       .metrics);
+    for (const std::string& note : clouds.takeNotes())
+      std::fprintf(stderr, "pare eval: note: %s\n", note.c_str());
     endProgressLine(showProgress);
-    printRow(i + 1, job.pairs.size(), rows.back());
+    printRow(i + 1, set.pairs.size(), rows.back());
     std::fflush(stdout);
   }
   printSummary(eval::summarize(rows, mc), mc, engineLabel(args));
