@@ -80,6 +80,12 @@ if(PARE_WITH_TORCH)
   endforeach()
 endif()
 
+# The batch report is checked against pare eval.
+if(TARGET tst_batch_report)
+  add_dependencies(tst_batch_report pare)
+  target_compile_definitions(tst_batch_report PRIVATE PARE_CLI="$<TARGET_FILE:pare>")
+endif()
+
 # These widget tests reach private parts: the settings dialog, the length formatting, the
 # shortcut list.
 foreach(name tst_engine_catalogue tst_inspection tst_workbench_extras)

@@ -1,6 +1,6 @@
 // pare-workbench [SRC TGT] [--gt T.txt] [--engine auto|parenet|fpfh|icp] [--weights FILE] [--run]
-// [--view overlay|side-by-side] [--transform T.txt] [--colour MODE] [--screenshot FILE]: wiring
-// only.
+// [--view overlay|side-by-side] [--transform T.txt] [--colour MODE] [--screenshot FILE]
+// [--batch SET --run --report DIR]: wiring only.
 
 #include <pare/io/atomic_file.hpp>
 #include <pare/resources.hpp>
@@ -12,8 +12,10 @@
 #include <QTimer>
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
+#include "batch_report.hpp"
 #include "render_bench.hpp"
 #include "screenshot_job.hpp"
 #include "workbench_options.hpp"
@@ -114,9 +116,22 @@ int runBench(QApplication& app, pare::ui::MainWindow& window,
   return code;
 }
 
+/// True when the arguments ask for the windowless batch report (it needs no display).
+bool batchReportAsked(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--batch") == 0 || std::strncmp(argv[i], "--batch=", 8) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (batchReportAsked(argc, argv) && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
+    qputenv("QT_QPA_PLATFORM", "offscreen");  // no window is opened: a server has no display
+  }
   pare::ui::VtkView::setDefaultSurfaceFormat();  // before QApplication
   QApplication app(argc, argv);
   pare::io::removeTemporariesOnSignal();
@@ -127,6 +142,15 @@ int main(int argc, char** argv) {
   auto options = pare::app::parseWorkbenchOptions(QApplication::arguments());
   if (!options) {
     return 2;
+  }
+  if (!options->batch.isEmpty()) {
+    pare::EngineSettings settings;
+    if (!options->weights.isEmpty()) {
+      pare::ui::engineCatalogue().set(settings, "parenet", "weights",
+                                      options->weights.toStdString());
+    }
+    return pare::app::runBatchReport(options->batch, options->engine.toStdString(), settings,
+                                     options->report);
   }
   pare::ui::MainWindow window;
   applyOptions(window, *options);

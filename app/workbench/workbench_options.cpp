@@ -94,6 +94,14 @@ struct OptionSet {
                      "cloud (source orange, target blue), height, rgb (their own colours) or "
                      "intensity; default: cloud, and distance once a run has a pose"),
       QStringLiteral("distance|cloud|height|rgb|intensity")};
+  QCommandLineOption batch{
+      QStringLiteral("batch"),
+      QStringLiteral("a set of pairs (a pairs file or a 3DMatch folder, as pare eval reads); "
+                     "with --run --report DIR: run the engine over every pair without a window "
+                     "and write DIR/report.csv and DIR/report.html"),
+      QStringLiteral("PAIRS_FILE|3DMATCH_DIR")};
+  QCommandLineOption report{QStringLiteral("report"),
+                            QStringLiteral("folder of the --batch report"), QStringLiteral("DIR")};
   QCommandLineOption screenshot{QStringLiteral("screenshot"),
                                 QStringLiteral("save the window as PNG FILE and exit"),
                                 QStringLiteral("FILE")};
@@ -116,7 +124,7 @@ void describe(QCommandLineParser& parser, const OptionSet& set) {
   parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"),
                                QStringLiteral("TGT]"));
   parser.addOptions({set.gt, set.engine, set.weights, set.run, set.view, set.transform, set.colour,
-                     set.screenshot, set.benchRender, set.benchFrames});
+                     set.batch, set.report, set.screenshot, set.benchRender, set.benchFrames});
 }
 
 /// The option values; false after printing an error for an invalid one.
@@ -128,6 +136,19 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set, Workbenc
   options.view = parser.value(set.view);
   options.screenshot = parser.value(set.screenshot);
   options.transform = parser.value(set.transform);
+  options.batch = parser.value(set.batch);
+  options.report = parser.value(set.report);
+  if (!options.batch.isEmpty() && (!options.run || options.report.isEmpty())) {
+    // The batch view (table, plots) is not there yet: say so rather than open an empty window.
+    printError(
+        QStringLiteral("--batch needs --run --report DIR (the interactive batch view is "
+                       "not built yet)"));
+    return false;
+  }
+  if (options.batch.isEmpty() && !options.report.isEmpty()) {
+    printError(QStringLiteral("--report needs --batch"));
+    return false;
+  }
   options.colour = parser.value(set.colour);
   pare::ui::ColorMode mode{};
   if (!options.colour.isEmpty() &&
@@ -182,6 +203,13 @@ std::optional<WorkbenchOptions> parseWorkbenchOptions(const QStringList& argumen
     return std::nullopt;
   }
   const QStringList positional = parser.positionalArguments();
+  if (!options.batch.isEmpty()) {
+    if (!positional.isEmpty()) {
+      printError(QStringLiteral("--batch takes its pairs from the set, not SRC TGT"));
+      return std::nullopt;
+    }
+    return options;
+  }
   if (positional.size() == 2) {
     options.source = positional.at(0);
     options.target = positional.at(1);

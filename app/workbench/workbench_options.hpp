@@ -23,6 +23,8 @@ struct WorkbenchOptions {
   QString transform;         ///< T_target_source file shown as the alignment after loading
   QString colour;            ///< colour mode name (ui::colorModeFromString); empty = the default
   QString screenshot;        ///< non-empty: render, save this PNG, exit
+  QString batch;             ///< a pairs file or 3DMatch folder: the batch mode
+  QString report;            ///< with --batch --run: write the report here and exit
   bool benchRender = false;  ///< print the view's frames per second and exit
   int benchFrames = 60;      ///< frames per mode of --bench-render
 };
