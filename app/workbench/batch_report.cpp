@@ -2,6 +2,7 @@
 
 #include <pare/error.hpp>
 #include <pare/eval/batch.hpp>
+#include <pare/eval/batch_cache.hpp>
 #include <pare/io/atomic_file.hpp>
 #include <pare/widgets/engine_settings.hpp>
 
@@ -146,7 +147,7 @@ void writeHtml(const std::filesystem::path& file, const std::vector<Row>& rows,
 }  // namespace
 
 int runBatchReport(const QString& set, const std::string& engineName,
-                   const EngineSettings& settings, const QString& reportDir) {
+                   const EngineSettings& settings, const QString& reportDir, bool rerun) {
   try {
     const std::string name = ui::engineName(engineName, settings);
     const auto engine = ui::makeEngine(name, settings);
@@ -159,10 +160,24 @@ int runBatchReport(const QString& set, const std::string& engineName,
     const std::filesystem::path dir = reportDir.toStdString();
     const eval::MetricsConfig mc;
     eval::CloudCache clouds;
+    const eval::BatchCache cache(eval::BatchCache::folderFor(set.toStdString()), name, settings);
+    bool storing = true;
     std::vector<Row> rows;
     for (std::size_t i = 0; i < pairs.pairs.size(); ++i) {
-      std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, pairs.pairs.size(), pairs.names[i].c_str());
-      eval::PairRun run = eval::runSetPair(*engine, pairs, i, clouds, mc, {});
+      std::optional<eval::PairRun> stored = rerun ? std::nullopt : cache.load(pairs, i);
+      std::fprintf(stderr, "[%zu/%zu] %s%s\n", i + 1, pairs.pairs.size(), pairs.names[i].c_str(),
+                   stored ? " (stored result)" : "");
+      eval::PairRun run =
+          stored ? std::move(*stored) : eval::runSetPair(*engine, pairs, i, clouds, mc, {});
+      if (!stored && storing && run.metrics.ran) {
+        try {
+          cache.store(pairs, i, run);
+        } catch (const IoError& error) {
+          // A read-only set: the report is still written, but a stopped run cannot resume.
+          std::fprintf(stderr, "pare-workbench: note: results are not stored (%s)\n", error.what());
+          storing = false;
+        }
+      }
       for (const std::string& note : clouds.takeNotes())
         std::fprintf(stderr, "pare-workbench: note: %s\n", note.c_str());
       if (!run.metrics.ran)

@@ -13,9 +13,11 @@ namespace pare::app {
 
 /// Runs engine @p engineName (with @p settings) over @p set (a pairs file or a 3DMatch folder),
 /// progress on stderr, and writes the report into @p reportDir (made when absent; each file
-/// written whole or not at all). Returns the exit code: 0 when the set ran (failed pairs are
-/// results), 2 with a one-line error when it could not.
+/// written whole or not at all). Each pair's result is stored beside the set
+/// (eval::BatchCache) as it comes, and a stored result of the same files and setup is used
+/// instead of running again (unless @p rerun): a stopped run resumes. Returns the exit code: 0
+/// when the set ran (failed pairs are results), 2 with a one-line error when it could not.
 int runBatchReport(const QString& set, const std::string& engineName,
-                   const EngineSettings& settings, const QString& reportDir);
+                   const EngineSettings& settings, const QString& reportDir, bool rerun);
 
 }  // namespace pare::app

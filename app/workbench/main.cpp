@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
                                       options->weights.toStdString());
     }
     return pare::app::runBatchReport(options->batch, options->engine.toStdString(), settings,
-                                     options->report);
+                                     options->report, options->rerun);
   }
   pare::ui::MainWindow window;
   applyOptions(window, *options);

@@ -102,6 +102,9 @@ struct OptionSet {
       QStringLiteral("PAIRS_FILE|3DMATCH_DIR")};
   QCommandLineOption report{QStringLiteral("report"),
                             QStringLiteral("folder of the --batch report"), QStringLiteral("DIR")};
+  QCommandLineOption rerun{QStringLiteral("rerun"),
+                           QStringLiteral("with --batch: run every pair again instead of using "
+                                          "the results stored beside the set")};
   QCommandLineOption screenshot{QStringLiteral("screenshot"),
                                 QStringLiteral("save the window as PNG FILE and exit"),
                                 QStringLiteral("FILE")};
@@ -124,7 +127,8 @@ void describe(QCommandLineParser& parser, const OptionSet& set) {
   parser.addPositionalArgument(QStringLiteral("TGT"), QStringLiteral("target cloud file"),
                                QStringLiteral("TGT]"));
   parser.addOptions({set.gt, set.engine, set.weights, set.run, set.view, set.transform, set.colour,
-                     set.batch, set.report, set.screenshot, set.benchRender, set.benchFrames});
+                     set.batch, set.report, set.rerun, set.screenshot, set.benchRender,
+                     set.benchFrames});
 }
 
 /// The option values; false after printing an error for an invalid one.
@@ -138,6 +142,7 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set, Workbenc
   options.transform = parser.value(set.transform);
   options.batch = parser.value(set.batch);
   options.report = parser.value(set.report);
+  options.rerun = parser.isSet(set.rerun);
   if (!options.batch.isEmpty() && (!options.run || options.report.isEmpty())) {
     // The batch view (table, plots) is not there yet: say so rather than open an empty window.
     printError(

@@ -25,6 +25,7 @@ struct WorkbenchOptions {
   QString screenshot;        ///< non-empty: render, save this PNG, exit
   QString batch;             ///< a pairs file or 3DMatch folder: the batch mode
   QString report;            ///< with --batch --run: write the report here and exit
+  bool rerun = false;        ///< with --batch: run every pair again, not using stored results
   bool benchRender = false;  ///< print the view's frames per second and exit
   int benchFrames = 60;      ///< frames per mode of --bench-render
 };

@@ -59,6 +59,7 @@ class TestBatchReport : public QObject {
 private Q_SLOTS:
   void initTestCase();
   void reportMatchesPareEval();
+  void storedResultsResumeTheRun();
   void badUsageIsRefused();
 
 private:
@@ -125,6 +126,32 @@ void TestBatchReport::reportMatchesPareEval() {
   QVERIFY2(page.contains(QStringLiteral("TR (RE &lt; 15&deg;, TE &lt; 0.3 m): 2/3")),
            qPrintable(page.left(2000)));
   QVERIFY(page.contains(QStringLiteral("error: ")));
+}
+
+void TestBatchReport::storedResultsResumeTheRun() {
+  // reportMatchesPareEval ran first: the two pairs that ran are stored beside the set.
+  const QDir cache(pairs_ + QStringLiteral(".pare-results"));
+  QVERIFY2(cache.exists(), qPrintable(cache.path()));
+  const QString report = dir_.filePath(QStringLiteral("again"));
+  const QStringList arguments{QStringLiteral("--batch"),
+                              pairs_,
+                              QStringLiteral("--engine"),
+                              QStringLiteral("fpfh"),
+                              QStringLiteral("--run"),
+                              QStringLiteral("--report"),
+                              report};
+  const Run again = run(QStringLiteral(PARE_WORKBENCH), arguments);
+  QVERIFY2(again.exitCode == 0, qPrintable(again.err));
+  QCOMPARE(again.err.count(QStringLiteral("(stored result)")), 2);  // the absent file is retried
+  // The stored rows are the first run's, seconds included.
+  const QList<QStringList> first = csvRows(dir_.filePath(QStringLiteral("report/report.csv")));
+  const QList<QStringList> second = csvRows(QDir(report).filePath(QStringLiteral("report.csv")));
+  QCOMPARE(second, first);
+  // --rerun runs every pair again (another setup is tst_batch_cache's).
+  const Run other =
+      run(QStringLiteral(PARE_WORKBENCH), arguments + QStringList{QStringLiteral("--rerun")});
+  QVERIFY2(other.exitCode == 0, qPrintable(other.err));
+  QCOMPARE(other.err.count(QStringLiteral("(stored result)")), 0);
 }
 
 void TestBatchReport::badUsageIsRefused() {
