@@ -88,7 +88,7 @@ endif()
 
 # These widget tests reach private parts: the settings dialog, the length formatting, the
 # shortcut list.
-foreach(name tst_engine_catalogue tst_inspection tst_workbench_extras)
+foreach(name tst_engine_catalogue tst_inspection tst_workbench_extras tst_batch_view)
   if(TARGET ${name})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/widgets/src)
   endif()

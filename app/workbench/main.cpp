@@ -4,6 +4,7 @@
 
 #include <pare/io/atomic_file.hpp>
 #include <pare/resources.hpp>
+#include <pare/widgets/batch_session.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
@@ -116,14 +117,51 @@ int runBench(QApplication& app, pare::ui::MainWindow& window,
   return code;
 }
 
-/// True when the arguments ask for the windowless batch report (it needs no display).
-bool batchReportAsked(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--batch") == 0 || std::strncmp(argv[i], "--batch=", 8) == 0) {
-      return true;
-    }
+/// --batch SET [--run] [--screenshot FILE]: the set in the Batch dock (run, then captured).
+int runBatchView(QApplication& app, pare::ui::MainWindow& window,
+                 const pare::app::WorkbenchOptions& options) {
+  const bool capture = !options.screenshot.isEmpty();
+  if (capture) {
+    window.setErrorDialogsEnabled(false);
+    window.setFixedSize(kScreenshotWidth, kScreenshotHeight);
   }
-  return false;
+  window.show();
+  if (!window.openBatch(options.batch)) {
+    if (capture) {
+      std::fprintf(stderr, "pare-workbench: %s\n",
+                   window.resultStatusText().toLocal8Bit().constData());
+      return 2;
+    }
+    return app.exec();
+  }
+  auto* job =
+      capture ? new pare::app::ScreenshotJob(window, options.screenshot, QString()) : nullptr;
+  if (options.run) {
+    if (job != nullptr) {
+      QObject::connect(&window.batch(), &pare::ui::BatchSession::finished, job,
+                       &pare::app::ScreenshotJob::start);
+    }
+    window.runBatch();
+  } else if (job != nullptr) {
+    QTimer::singleShot(0, job, &pare::app::ScreenshotJob::start);
+  }
+  return app.exec();
+}
+
+/// True when the arguments ask for the windowless batch report (--batch with --report: it needs
+/// no display).
+bool batchReportAsked(int argc, char** argv) {
+  const auto given = [argc, argv](const char* option) {
+    const std::size_t n = std::strlen(option);
+    for (int i = 1; i < argc; ++i) {
+      if (std::strcmp(argv[i], option) == 0 ||
+          (std::strncmp(argv[i], option, n) == 0 && argv[i][n] == '=')) {
+        return true;
+      }
+    }
+    return false;
+  };
+  return given("--batch") && given("--report");
 }
 
 }  // namespace
@@ -143,7 +181,7 @@ int main(int argc, char** argv) {
   if (!options) {
     return 2;
   }
-  if (!options->batch.isEmpty()) {
+  if (!options->batch.isEmpty() && !options->report.isEmpty()) {
     pare::EngineSettings settings;
     if (!options->weights.isEmpty()) {
       pare::ui::engineCatalogue().set(settings, "parenet", "weights",
@@ -154,6 +192,9 @@ int main(int argc, char** argv) {
   }
   pare::ui::MainWindow window;
   applyOptions(window, *options);
+  if (!options->batch.isEmpty()) {
+    return runBatchView(app, window, *options);
+  }
   if (options->benchRender) {
     return runBench(app, window, *options);
   }

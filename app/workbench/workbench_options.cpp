@@ -97,8 +97,9 @@ struct OptionSet {
   QCommandLineOption batch{
       QStringLiteral("batch"),
       QStringLiteral("a set of pairs (a pairs file or a 3DMatch folder, as pare eval reads); "
-                     "with --run --report DIR: run the engine over every pair without a window "
-                     "and write DIR/report.csv and DIR/report.html"),
+                     "opened in the Batch dock with the results stored beside it; --run runs the "
+                     "pairs without one; with --run --report DIR: without a window, and write "
+                     "DIR/report.csv and DIR/report.html"),
       QStringLiteral("PAIRS_FILE|3DMATCH_DIR")};
   QCommandLineOption report{QStringLiteral("report"),
                             QStringLiteral("folder of the --batch report"), QStringLiteral("DIR")};
@@ -143,11 +144,8 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set, Workbenc
   options.batch = parser.value(set.batch);
   options.report = parser.value(set.report);
   options.rerun = parser.isSet(set.rerun);
-  if (!options.batch.isEmpty() && (!options.run || options.report.isEmpty())) {
-    // The batch view (table, plots) is not there yet: say so rather than open an empty window.
-    printError(
-        QStringLiteral("--batch needs --run --report DIR (the interactive batch view is "
-                       "not built yet)"));
+  if (!options.report.isEmpty() && !options.run) {
+    printError(QStringLiteral("--report needs --run (the report is of a run)"));
     return false;
   }
   if (options.batch.isEmpty() && !options.report.isEmpty()) {

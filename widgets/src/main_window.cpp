@@ -1,5 +1,6 @@
 #include <pare/error.hpp>
 #include <pare/eval/pair_list.hpp>
+#include <pare/widgets/batch_session.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/registration_controller.hpp>
@@ -28,6 +29,7 @@
 #include <utility>
 
 #include "actions/workbench_menus.hpp"
+#include "batch/batch_panel.hpp"
 #include "file_loading.hpp"
 #include "panels/data_panel.hpp"
 #include "panels/workbench_docks.hpp"
@@ -44,6 +46,8 @@ struct MainWindow::State {
   QElapsedTimer clock;
   bool errorDialogs = true;
   QDockWidget* leftDock = nullptr;
+  QDockWidget* batchDock = nullptr;
+  detail::BatchPanel* batchPanel = nullptr;
   QDockWidget* rightDock = nullptr;
 };
 
@@ -51,6 +55,7 @@ MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent),
       state_(std::make_unique<State>()),
       session_(new Session(this)),
+      batch_(new BatchSession(this)),
       view_(new CloudView(this)) {
   setWindowTitle(QStringLiteral("PARE Workbench"));
   setCentralWidget(view_);
@@ -61,6 +66,13 @@ MainWindow::MainWindow(QWidget* parent)
   detail::buildWorkbenchMenus(*this, docks);
   state_->data = docks.data;
   state_->leftDock = docks.layersDock;
+  state_->batchDock = docks.batchDock;
+  state_->batchPanel = docks.batch;
+  // The Batch dock shows the stored results of the engine setup in use.
+  connect(session_, &Session::engineSettingsChanged, this, [this] {
+    const EngineSettings& s = session_->engineSettings();
+    batch_->setEngine(pare::ui::engineName(s.engine, s), s);
+  });
   state_->rightDock = docks.hypothesesDock;
   // Data warnings (units, voxel fit, memory) go to the status bar and bring the Data tab up.
   QDockWidget* dataDock = docks.dataDock;
@@ -197,6 +209,61 @@ bool MainWindow::openPair(const io::PairEntry& pair) {
             ? QStringLiteral("%1 (pair %2)").arg(source, QString::fromStdString(pair.name()))
             : QString());
   });
+}
+
+bool MainWindow::openBatch(const QString& path) {
+  try {
+    const EngineSettings& s = session_->engineSettings();
+    batch_->open(path, pare::ui::engineName(s.engine, s), s);
+  } catch (const std::exception& error) {
+    reportError(QStringLiteral("Cannot open the set"), QString::fromUtf8(error.what()));
+    return false;
+  }
+  state_->batchDock->show();
+  state_->batchDock->raise();
+  state_->status->setResult(
+      QStringLiteral("set %1: %2 pairs").arg(QFileInfo(path).fileName()).arg(batch_->size()));
+  return true;
+}
+
+bool MainWindow::runBatch() {
+  if (!batch_->isOpen()) {
+    state_->status->setResult(QStringLiteral("Open a set first (File \u2192 Open benchmark)."));
+    return false;
+  }
+  const EngineSettings& s = session_->engineSettings();
+  batch_->setEngine(pare::ui::engineName(s.engine, s), s);
+  if (!batch_->run()) {
+    state_->status->setResult(QStringLiteral("The set is already running."));
+    return false;
+  }
+  return true;
+}
+
+bool MainWindow::openBatchPair(int index) {
+  if (!batch_->isOpen() || index < 0 || static_cast<std::size_t>(index) >= batch_->size()) {
+    return false;
+  }
+  if (!openPair(batch_->set().pairs[static_cast<std::size_t>(index)])) {
+    return false;
+  }
+  std::optional<RegistrationResult> result;
+  try {
+    result = batch_->storedResult(static_cast<std::size_t>(index));
+  } catch (const std::exception& error) {
+    reportError(QStringLiteral("Cannot read the stored result"), QString::fromUtf8(error.what()));
+  }
+  if (result) {
+    session_->applyEngineResult(*result);  // shown as it was, without running again
+  }
+  state_->status->setResult(
+      QStringLiteral("pair %1 of the set (%2)%3")
+          .arg(index + 1)
+          .arg(QString::fromStdString(batch_->set().names[static_cast<std::size_t>(index)]),
+               result ? QStringLiteral(", its stored %1 result")
+                            .arg(QString::fromStdString(result->engine))
+                      : QStringLiteral(", not run yet")));
+  return true;
 }
 
 bool MainWindow::openFile(const QString& path, FileRole role) {

@@ -1,5 +1,6 @@
 #include "workbench_menus.hpp"
 
+#include <pare/widgets/batch_session.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/recent_files.hpp>
@@ -9,11 +10,13 @@
 #include <QActionGroup>
 #include <QCheckBox>
 #include <QDockWidget>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QKeySequence>
 #include <QMenu>
 #include <QMenuBar>
 
+#include "../batch/batch_panel.hpp"
 #include "../panels/point_pairs_panel.hpp"
 #include "../panels/workbench_docks.hpp"
 #include "alignment_actions.hpp"
@@ -189,6 +192,34 @@ void buildAlignmentMenu(MainWindow& window, const WorkbenchDocks& docks) {
                             window, Kind::Reset);
 }
 
+void buildBatchMenu(MainWindow& window, const WorkbenchDocks& docks) {
+  QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&Batch"));
+  QAction* open =
+      addAction(menu, QStringLiteral("&Open benchmark..."), QStringLiteral("actionOpenBenchmark"),
+                QKeySequence(QStringLiteral("Ctrl+Shift+B")));
+  QObject::connect(open, &QAction::triggered, &window, [&window] {
+    const QString path = QFileDialog::getOpenFileName(
+        &window, QStringLiteral("Open a set of pairs"), QString(),
+        QStringLiteral("Pairs files or 3DMatch gt.log (*.txt *.log);;All files (*)"));
+    if (!path.isEmpty()) window.openBatch(path);
+  });
+  QAction* run = addAction(menu, QStringLiteral("&Run the set"), QStringLiteral("actionRunBatch"),
+                           QKeySequence(QStringLiteral("Ctrl+Alt+R")));
+  QObject::connect(run, &QAction::triggered, &window, [&window] { window.runBatch(); });
+  QAction* cancel =
+      addAction(menu, QStringLiteral("&Cancel the set"), QStringLiteral("actionCancelBatch"));
+  QObject::connect(cancel, &QAction::triggered, &window.batch(), &BatchSession::cancel);
+  menu.addSeparator();
+  BatchPanel* panel = docks.batch;
+  QAction* next = addAction(menu, QStringLiteral("&Next failure"),
+                            QStringLiteral("actionNextFailure"), QKeySequence(Qt::Key_F8));
+  QObject::connect(next, &QAction::triggered, panel, [panel] { panel->openNextFailure(1); });
+  QAction* previous =
+      addAction(menu, QStringLiteral("&Previous failure"), QStringLiteral("actionPreviousFailure"),
+                QKeySequence(QStringLiteral("Shift+F8")));
+  QObject::connect(previous, &QAction::triggered, panel, [panel] { panel->openNextFailure(-1); });
+}
+
 void buildViewMenu(MainWindow& window, const WorkbenchDocks& docks) {
   QMenu& menu = *window.menuBar()->addMenu(QStringLiteral("&View"));
   auto* modes = new QActionGroup(&menu);
@@ -246,6 +277,7 @@ void buildWorkbenchMenus(MainWindow& window, const WorkbenchDocks& docks) {
   addHistoryActions(*window.menuBar()->addMenu(QStringLiteral("&Edit")), window);
   buildRegistrationMenu(window);
   buildAlignmentMenu(window, docks);
+  buildBatchMenu(window, docks);
   buildViewMenu(window, docks);
   buildHelpMenu(window);  // last: it lists the shortcuts of the menus above
 }

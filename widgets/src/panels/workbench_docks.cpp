@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QUndoView>
 
+#include "../batch/batch_panel.hpp"
 #include "data_panel.hpp"
 #include "hypothesis_panel.hpp"
 #include "layer_panel.hpp"
@@ -59,6 +60,10 @@ WorkbenchDocks buildWorkbenchDocks(MainWindow& window, Session& session) {
   window.tabifyDockWidget(docks.historyDock, docks.dataDock);
   docks.metricsDock->raise();
   window.resizeDocks({docks.layersDock, docks.hypothesesDock}, {250, 430}, Qt::Horizontal);
+  docks.batch = new BatchPanel(window);
+  docks.batchDock =
+      addDock(window, docks.batch, QStringLiteral("Batch"), "batchDock", Qt::BottomDockWidgetArea);
+  docks.batchDock->hide();
   return docks;
 }
 

@@ -11,6 +11,7 @@ class Session;
 
 namespace pare::ui::detail {
 
+class BatchPanel;
 class DataPanel;
 class HypothesisPanel;
 class LayerPanel;
@@ -30,6 +31,8 @@ struct WorkbenchDocks {
   QDockWidget* dataDock = nullptr;
   QDockWidget* pairsDock = nullptr;
   QDockWidget* nudgeDock = nullptr;
+  BatchPanel* batch = nullptr;
+  QDockWidget* batchDock = nullptr;  ///< bottom, hidden until a set is opened
 };
 
 /// Adds the docks to @p window: Layers, Point pairs and Nudge (tabbed) on the left; Hypotheses,

@@ -19,6 +19,7 @@
 
 namespace pare::ui {
 
+class BatchSession;
 class CloudView;
 class Session;
 
@@ -63,6 +64,18 @@ public:
   /// @brief Loads source, target and (when the entry has one) ground truth of one pair; on any
   ///        error nothing changes and the error is reported. False on error.
   bool openPair(const io::PairEntry& pair);
+
+  /// @brief Opens a set of pairs (pairs file, 3DMatch folder or its gt.log) in the Batch dock,
+  ///        with the results stored beside it for the current engine setup. False (reported)
+  ///        when it cannot be read.
+  bool openBatch(const QString& path);
+  /// @brief Runs the engine of the settings over the set's pairs without a result, in the
+  ///        background. False, with the reason in the status bar, without a set or while busy.
+  bool runBatch();
+  /// @brief Loads pair @p index of the set (clouds, ground truth) with its stored result, without
+  ///        running: the engine result is one history step. False when it cannot be loaded.
+  bool openBatchPair(int index);
+  [[nodiscard]] BatchSession& batch() noexcept { return *batch_; }
 
   /// @brief Opens @p path in @p role (one of the open* functions).
   bool openFile(const QString& path, FileRole role);
@@ -129,6 +142,7 @@ private:
 
   std::unique_ptr<State> state_;
   Session* session_;
+  BatchSession* batch_;
   CloudView* view_;
 };
 

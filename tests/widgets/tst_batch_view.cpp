@@ -1,0 +1,181 @@
+// The Batch dock (issue 28): a set opens with the results stored beside it, runs in the
+// background with progress and Cancel, its table filters, a pair opens from the table with its
+// stored result and without running, and F8 finds the next failure.
+
+#include <pare/io/transform_io.hpp>
+#include <pare/widgets/batch_session.hpp>
+#include <pare/widgets/main_window.hpp>
+#include <pare/widgets/session.hpp>
+#include <pare/widgets/vtk_view.hpp>
+
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QLabel>
+#include <QSignalSpy>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QUndoStack>
+
+#include <fstream>
+#include <memory>
+
+#include "batch/batch_table_model.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+/// The bundled pair @p copies times, then a pair whose source file is absent.
+QString writeSet(const QTemporaryDir& dir, const char* name, int copies) {
+  const std::filesystem::path sample = pare::test::resourcesDir() / "sample";
+  const Eigen::Isometry3d gt = pare::io::readTransform(sample / "gt.npy");
+  std::string values;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) values += " " + std::to_string(gt.matrix()(r, c));
+  const QString path = dir.filePath(QLatin1String(name));
+  std::ofstream out(path.toStdString());
+  for (int i = 0; i < copies; ++i)
+    out << (sample / "src.npy").string() << ' ' << (sample / "ref.npy").string() << " 3DMatch"
+        << values << '\n';
+  out << (sample / "absent.ply").string() << ' ' << (sample / "ref.npy").string() << values << '\n';
+  return path;
+}
+
+std::unique_ptr<pare::ui::MainWindow> fpfhWindow() {
+  auto window = std::make_unique<pare::ui::MainWindow>();
+  window->setErrorDialogsEnabled(false);
+  pare::ui::EngineSettings settings = window->session().engineSettings();
+  settings.engine = "fpfh";
+  window->session().setEngineSettings(settings);
+  window->show();
+  return window;
+}
+
+}  // namespace
+
+class TestBatchView : public QObject {
+  Q_OBJECT
+
+private Q_SLOTS:
+  void initTestCase();
+  void runFillsTheTableAndTheCache();
+  void reopenedSetShowsStoredResults();
+  void pairOpensWithItsStoredResult();
+  void filtersAndNextFailure();
+  void cancelStopsTheRun();
+
+private:
+  QTemporaryDir dir_;
+  QString set_;
+};
+
+void TestBatchView::initTestCase() {
+  QVERIFY(dir_.isValid());
+  set_ = writeSet(dir_, "set.txt", 1);
+}
+
+void TestBatchView::runFillsTheTableAndTheCache() {
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(set_));
+  pare::ui::BatchSession& batch = window->batch();
+  QCOMPARE(batch.size(), std::size_t{2});
+  QVERIFY(!batch.metrics(0) && !batch.metrics(1));
+  QSignalSpy finished(&batch, &pare::ui::BatchSession::finished);
+  QVERIFY(window->runBatch());
+  QVERIFY(!window->runBatch());  // one run at a time
+  QVERIFY(finished.wait(120000));
+  QCOMPARE(finished.at(0).at(0).toBool(), false);
+  QVERIFY(batch.metrics(0) && batch.metrics(0)->transformOk);
+  QVERIFY(batch.metrics(1) && !batch.metrics(1)->ran);
+  QVERIFY2(QString::fromStdString(batch.metrics(1)->status).contains(QStringLiteral("absent.ply")),
+           batch.metrics(1)->status.c_str());
+  auto* summary = window->findChild<QLabel*>(QStringLiteral("batchSummary"));
+  QVERIFY2(summary->text().contains(QStringLiteral("TR 50.0 % (1/2)")),
+           qPrintable(summary->text()));
+  QVERIFY(QDir(set_ + QStringLiteral(".pare-results")).exists());
+}
+
+void TestBatchView::reopenedSetShowsStoredResults() {
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(set_));
+  // Without running: the pair that ran before has its result; the error pair does not.
+  QVERIFY(window->batch().metrics(0).has_value());
+  QVERIFY(!window->batch().metrics(1).has_value());
+  QVERIFY(!window->batch().isRunning());
+  // Another setup has none.
+  pare::ui::EngineSettings settings = window->session().engineSettings();
+  pare::ui::engineCatalogue().set(settings, "fpfh", "seed", std::int64_t{99});
+  window->session().setEngineSettings(settings);
+  QVERIFY(!window->batch().metrics(0).has_value());
+}
+
+void TestBatchView::pairOpensWithItsStoredResult() {
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(set_));
+  QSignalSpy ended(window.get(), &pare::ui::MainWindow::registrationEnded);
+  QVERIFY(window->openBatchPair(0));
+  QVERIFY(!window->isRegistrationRunning());
+  QCOMPARE(ended.count(), 0);  // nothing ran
+  const pare::RegistrationResult* result = window->session().result();
+  QVERIFY(result != nullptr);
+  QCOMPARE(result->engine, std::string("fpfh"));
+  QVERIFY(!result->pointMatches.empty() && !result->hypotheses.empty());
+  QVERIFY(window->session().groundTruth().has_value());
+  PARE_EXPECT_POSE_NEAR(*window->session().groundTruth(), window->session().alignment(), 5.0, 0.2);
+  QVERIFY(window->session().undoStack().count() == 1);
+}
+
+void TestBatchView::filtersAndNextFailure() {
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(set_));
+  auto* table = window->findChild<QTableView*>(QStringLiteral("batchTable"));
+  auto* filter = window->findChild<QComboBox*>(QStringLiteral("batchFilter"));
+  QCOMPARE(table->model()->rowCount(), 2);
+  filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::NotRun));
+  QCOMPARE(table->model()->rowCount(), 1);  // the error pair is never stored
+  filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::LowOverlap));
+  QCOMPARE(table->model()->rowCount(), 0);  // 3DMatch, no overlap given
+  filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::All));
+  // Run, then F8 goes to the failure (the absent file) and tries to open it.
+  QSignalSpy finished(&window->batch(), &pare::ui::BatchSession::finished);
+  QVERIFY(window->runBatch());
+  QVERIFY(finished.wait(120000));
+  filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::Failures));
+  QCOMPARE(table->model()->rowCount(), 1);
+  filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::All));
+  window->findChild<QAction*>(QStringLiteral("actionNextFailure"))->trigger();
+  const QModelIndex current = table->currentIndex();
+  QVERIFY(current.isValid());
+  QCOMPARE(current.data(pare::ui::detail::BatchTableModel::kPairRole).toInt(), 1);
+  QVERIFY2(window->resultStatusText().contains(QStringLiteral("absent.ply")),
+           qPrintable(window->resultStatusText()));
+}
+
+void TestBatchView::cancelStopsTheRun() {
+  const QString longer = writeSet(dir_, "longer.txt", 6);
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(longer));
+  QSignalSpy finished(&window->batch(), &pare::ui::BatchSession::finished);
+  QVERIFY(window->runBatch());
+  window->batch().cancel();
+  QVERIFY(finished.wait(60000));
+  QCOMPARE(finished.at(0).at(0).toBool(), true);
+  int done = 0;
+  for (std::size_t i = 0; i < window->batch().size(); ++i)
+    done += window->batch().metrics(i) ? 1 : 0;
+  qInfo("cancelled at once: %d of %zu pairs done", done, window->batch().size());
+  QVERIFY(done < static_cast<int>(window->batch().size()));
+  // Run goes on from there.
+  QVERIFY(window->runBatch());
+  QVERIFY(finished.wait(300000));
+  for (std::size_t i = 0; i < window->batch().size(); ++i) QVERIFY(window->batch().metrics(i));
+}
+
+int main(int argc, char** argv) {
+  pare::ui::VtkView::setDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  TestBatchView test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "tst_batch_view.moc"

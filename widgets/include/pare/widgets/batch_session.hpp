@@ -1,0 +1,77 @@
+#pragma once
+/// @file batch_session.hpp
+/// @brief A set of pairs opened in the workbench (issue 28): its pairs, the result of each pair
+///        for the current engine setup (read from the results stored beside the set, or run
+///        here), and a background run over the pairs that have none, with progress and Cancel.
+
+#include <pare/engines/catalogue.hpp>
+#include <pare/eval/batch.hpp>
+
+#include <QObject>
+#include <QString>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+namespace pare::ui {
+
+/// @note GUI thread only; the run happens on a worker thread that hands each pair's result back
+///       through the event loop. Memory: metrics per pair; full results (matches, hypotheses) are
+///       read from the stored files when a pair is opened.
+class BatchSession final : public QObject {
+  Q_OBJECT
+
+public:
+  explicit BatchSession(QObject* parent = nullptr);
+  ~BatchSession() override;
+
+  /// @brief Opens @p path (pairs file or 3DMatch folder) and reads the stored results of
+  ///        @p engine / @p settings. @throws IoError naming the file; nothing changes then.
+  void open(const QString& path, const std::string& engine, const EngineSettings& settings);
+  /// @brief Uses another engine setup: the stored results of that one are shown.
+  void setEngine(const std::string& engine, const EngineSettings& settings);
+  [[nodiscard]] bool isOpen() const noexcept { return set_ != nullptr; }
+  [[nodiscard]] const QString& path() const noexcept { return path_; }
+  [[nodiscard]] const std::string& engine() const noexcept { return engine_; }
+  [[nodiscard]] std::size_t size() const noexcept;
+  [[nodiscard]] const eval::PairSet& set() const;
+  /// @brief The metrics of pair @p index, when it has a result (stored or run here).
+  [[nodiscard]] const std::optional<eval::PairMetrics>& metrics(std::size_t index) const;
+  /// @brief The pair's full result from the stored file (empty when none).
+  [[nodiscard]] std::optional<RegistrationResult> storedResult(std::size_t index) const;
+  /// @brief The label a pairs file gives the pair ("3DMatch", "3DLoMatch"), or "".
+  [[nodiscard]] std::string label(std::size_t index) const;
+  [[nodiscard]] eval::MetricsSummary summary() const;
+
+  /// @brief Runs the engine over the pairs without a result, one after the other. False when
+  ///        nothing is open or a run is going on.
+  bool run();
+  /// @brief Asks the run to stop (between pairs and inside the engine); finished() follows.
+  void cancel();
+  [[nodiscard]] bool isRunning() const noexcept { return worker_.joinable(); }
+
+Q_SIGNALS:
+  void opened();
+  /// @brief Pair @p index got its result.
+  void pairDone(int index);
+  /// @brief @p done of @p total pairs have results; @p etaSeconds left (-1 while unknown).
+  void progressed(int done, int total, double etaSeconds);
+  void finished(bool cancelled);
+
+private:
+  void loadStored();
+  void join();
+
+  QString path_;
+  std::shared_ptr<const eval::PairSet> set_;
+  std::string engine_;
+  EngineSettings settings_;
+  std::vector<std::optional<eval::PairMetrics>> metrics_;
+  std::thread worker_;
+  std::atomic<bool> cancel_{false};
+};
+
+}  // namespace pare::ui

@@ -1,0 +1,148 @@
+#include "batch_panel.hpp"
+
+#include <pare/widgets/batch_session.hpp>
+#include <pare/widgets/main_window.hpp>
+
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QTableView>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+#include "batch_table_model.hpp"
+
+namespace pare::ui::detail {
+
+namespace {
+
+QString percent(double fraction) {
+  return std::isfinite(fraction) ? QStringLiteral("%1 %").arg(100.0 * fraction, 0, 'f', 1)
+                                 : QStringLiteral("\u2014");
+}
+
+}  // namespace
+
+BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
+    : QWidget(parent),
+      window_(window),
+      model_(new BatchTableModel(window.batch(), this)),
+      proxy_(new BatchFilterProxy(window.batch(), this)),
+      summary_(new QLabel(this)),
+      progress_(new QLabel(this)),
+      filter_(new QComboBox(this)),
+      table_(new QTableView(this)),
+      run_(new QPushButton(QStringLiteral("Run"), this)),
+      cancel_(new QPushButton(QStringLiteral("Cancel"), this)) {
+  summary_->setObjectName(QStringLiteral("batchSummary"));
+  summary_->setWordWrap(true);
+  progress_->setObjectName(QStringLiteral("batchProgress"));
+  filter_->setObjectName(QStringLiteral("batchFilter"));
+  filter_->addItems({QStringLiteral("All pairs"), QStringLiteral("Failures"),
+                     QStringLiteral("Not high confidence"),
+                     QStringLiteral("Low overlap (3DLoMatch)"), QStringLiteral("Not run yet")});
+  table_->setObjectName(QStringLiteral("batchTable"));
+  proxy_->setSourceModel(model_);
+  table_->setModel(proxy_);
+  table_->setSortingEnabled(true);
+  table_->sortByColumn(BatchTableModel::Pair, Qt::AscendingOrder);
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->horizontalHeader()->setSectionResizeMode(BatchTableModel::Pair,
+                                                   QHeaderView::ResizeToContents);
+  table_->setWordWrap(false);
+  run_->setObjectName(QStringLiteral("batchRun"));
+  run_->setToolTip(QStringLiteral("Run the engine of the settings on every pair without a result"));
+  cancel_->setObjectName(QStringLiteral("batchCancel"));
+  cancel_->setEnabled(false);
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(filter_);
+  bar->addWidget(run_);
+  bar->addWidget(cancel_);
+  bar->addWidget(progress_, 1);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(summary_);
+  layout->addLayout(bar);
+  layout->addWidget(table_, 1);
+
+  BatchSession& batch = window.batch();
+  connect(filter_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { proxy_->setFilter(static_cast<BatchFilter>(i)); });
+  connect(run_, &QPushButton::clicked, this, [this] { window_.runBatch(); });
+  connect(cancel_, &QPushButton::clicked, &batch, &BatchSession::cancel);
+  connect(table_, &QTableView::activated, this, &BatchPanel::openRow);  // double click, Enter
+  connect(&batch, &BatchSession::opened, this, &BatchPanel::refreshSummary);
+  connect(&batch, &BatchSession::pairDone, this, &BatchPanel::refreshSummary);
+  connect(&batch, &BatchSession::progressed, this, [this](int done, int total, double eta) {
+    progress_->setText(eta >= 0.0 ? QStringLiteral("%1 of %2 pairs, about %3 s left")
+                                        .arg(done)
+                                        .arg(total)
+                                        .arg(eta, 0, 'f', 0)
+                                  : QStringLiteral("%1 of %2 pairs").arg(done).arg(total));
+    run_->setEnabled(false);
+    cancel_->setEnabled(true);
+  });
+  connect(&batch, &BatchSession::finished, this, [this](bool cancelled) {
+    progress_->setText(cancelled ? QStringLiteral("cancelled; Run goes on from here")
+                                 : QStringLiteral("done"));
+    run_->setEnabled(true);
+    cancel_->setEnabled(false);
+  });
+  refreshSummary();
+}
+
+void BatchPanel::refreshSummary() {
+  BatchSession& batch = window_.batch();
+  if (!batch.isOpen()) {
+    summary_->setText(QStringLiteral("No set open: File \u2192 Open benchmark\u2026"));
+    return;
+  }
+  std::size_t have = 0;
+  for (std::size_t i = 0; i < batch.size(); ++i) have += batch.metrics(i) ? 1 : 0;
+  const eval::MetricsSummary s = batch.summary();
+  QString text = QStringLiteral("<b>%1</b> \u00b7 engine %2 \u00b7 %3 of %4 pairs have results")
+                     .arg(batch.path().toHtmlEscaped(), QString::fromStdString(batch.engine()))
+                     .arg(have)
+                     .arg(batch.size());
+  if (s.numPairs > 0) {
+    text += QStringLiteral(
+                "<br>TR %1 (%2/%3) \u00b7 RR %4 \u00b7 IR %5 \u00b7 FMR %6 \u00b7 median "
+                "RE %7\u00b0, TE %8 m, %9 s")
+                .arg(percent(s.trPair))
+                .arg(s.numTransformOk)
+                .arg(s.numPairs)
+                .arg(percent(s.rrPair), percent(s.irPair), percent(s.fmrPair))
+                .arg(s.medianRe, 0, 'f', 2)
+                .arg(s.medianTe, 0, 'f', 3)
+                .arg(s.medianSeconds, 0, 'f', 2);
+  }
+  summary_->setText(text);
+}
+
+void BatchPanel::openRow(const QModelIndex& index) {
+  if (!index.isValid()) return;
+  window_.openBatchPair(index.data(BatchTableModel::kPairRole).toInt());
+}
+
+bool BatchPanel::openNextFailure(int step) {
+  const int rows = proxy_->rowCount();
+  const QModelIndex current = table_->currentIndex();
+  int row = current.isValid() ? current.row() : (step > 0 ? -1 : rows);
+  for (row += step; row >= 0 && row < rows; row += step) {
+    const QModelIndex index = proxy_->index(row, 0);
+    if (index.data(BatchTableModel::kFailedRole).toBool()) {
+      table_->setCurrentIndex(index);
+      table_->selectRow(row);
+      openRow(index);
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace pare::ui::detail

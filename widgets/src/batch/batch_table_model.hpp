@@ -1,0 +1,66 @@
+#pragma once
+// Private: the batch view's results table (one row per pair of the open set) and its filters.
+
+#include <QAbstractTableModel>
+#include <QSortFilterProxyModel>
+
+namespace pare::ui {
+class BatchSession;
+}
+
+namespace pare::ui::detail {
+
+/// Rows follow the BatchSession (opened, pairDone). Sort with kSortRole (numbers).
+class BatchTableModel final : public QAbstractTableModel {
+  Q_OBJECT
+
+public:
+  enum Column {
+    Pair,
+    Label,
+    RotationError,
+    TranslationError,
+    Rmse,
+    InlierRatio,
+    Inliers,
+    Confidence,
+    Seconds,
+    Registered,
+    ColumnCount
+  };
+  static constexpr int kSortRole = Qt::UserRole;
+  static constexpr int kPairRole = Qt::UserRole + 1;    ///< the pair's index in the set
+  static constexpr int kFailedRole = Qt::UserRole + 2;  ///< ran and not registered, or error
+
+  explicit BatchTableModel(BatchSession& batch, QObject* parent = nullptr);
+
+  [[nodiscard]] int rowCount(const QModelIndex& parent = {}) const override;
+  [[nodiscard]] int columnCount(const QModelIndex& parent = {}) const override;
+  [[nodiscard]] QVariant data(const QModelIndex& index, int role) const override;
+  [[nodiscard]] QVariant headerData(int section, Qt::Orientation orientation,
+                                    int role) const override;
+
+private:
+  BatchSession& batch_;
+};
+
+/// Which rows the table shows.
+enum class BatchFilter { All, Failures, LowConfidence, LowOverlap, NotRun };
+
+class BatchFilterProxy final : public QSortFilterProxyModel {
+  Q_OBJECT
+
+public:
+  explicit BatchFilterProxy(BatchSession& batch, QObject* parent = nullptr);
+  void setFilter(BatchFilter filter);
+  [[nodiscard]] BatchFilter filter() const noexcept { return filter_; }
+
+protected:
+  [[nodiscard]] bool filterAcceptsRow(int row, const QModelIndex& parent) const override;
+
+private:
+  BatchSession& batch_;
+  BatchFilter filter_ = BatchFilter::All;
+};
+
+}  // namespace pare::ui::detail
