@@ -2,6 +2,8 @@
 // background with progress and Cancel, its table filters, a pair opens from the table with its
 // stored result and without running, and F8 finds the next failure.
 
+#include <pare/error.hpp>
+#include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/batch_session.hpp>
 #include <pare/widgets/main_window.hpp>
@@ -11,6 +13,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QFile>
 #include <QLabel>
 #include <QSignalSpy>
 #include <QTableView>
@@ -63,6 +66,7 @@ private Q_SLOTS:
   void pairOpensWithItsStoredResult();
   void filtersAndNextFailure();
   void cancelStopsTheRun();
+  void correctedPosesAreKeptAndExported();
 
 private:
   QTemporaryDir dir_;
@@ -169,6 +173,61 @@ void TestBatchView::cancelStopsTheRun() {
   QVERIFY(window->runBatch());
   QVERIFY(finished.wait(300000));
   for (std::size_t i = 0; i < window->batch().size(); ++i) QVERIFY(window->batch().metrics(i));
+}
+
+void TestBatchView::correctedPosesAreKeptAndExported() {
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(set_));
+  pare::ui::BatchSession& batch = window->batch();
+  QVERIFY(window->openBatchPair(0));
+  const Eigen::Isometry3d stored = window->session().alignment();
+  QVERIFY(!batch.corrected(0));
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation().x() = 0.05;
+  window->session().nudgeAlignment(shift);  // fixed by hand in the pair view
+  QVERIFY(batch.corrected(0).has_value());
+  QVERIFY(batch.corrected(0)->isApprox(window->session().alignment()));
+  auto* table = window->findChild<QTableView*>(QStringLiteral("batchTable"));
+  bool marked = false;
+  for (int row = 0; row < table->model()->rowCount(); ++row) {
+    const QModelIndex index =
+        table->model()->index(row, pare::ui::detail::BatchTableModel::Corrected);
+    marked |= index.data().toString() == QStringLiteral("corrected");
+  }
+  QVERIFY(marked);
+  // Kept beside the set: a new window has it.
+  {
+    auto again = fpfhWindow();
+    QVERIFY(again->openBatch(set_));
+    QVERIFY(again->batch().corrected(0).has_value());
+  }
+  // Exports: the corrected pose for pair 0; a .log needs fragment ids, which this set lacks.
+  const QString csv = dir_.filePath(QStringLiteral("poses.csv"));
+  batch.exportPoses(csv.toStdString(), pare::ui::BatchSession::PoseFormat::Csv);
+  QFile file(csv);
+  QVERIFY(file.open(QIODevice::ReadOnly));
+  const QStringList lines = QString::fromUtf8(file.readAll()).split(QLatin1Char('\n'));
+  const QStringList row0 = lines[1].split(QLatin1Char(','));
+  QCOMPARE(row0[3], QStringLiteral("1"));
+  QCOMPARE(row0[4 + 3].toDouble(), batch.corrected(0)->translation().x());
+  try {
+    batch.exportPoses(dir_.filePath(QStringLiteral("poses.log")).toStdString(),
+                      pare::ui::BatchSession::PoseFormat::Log);
+    QFAIL("a .log without fragment ids was written");
+  } catch (const pare::InvalidInput& error) {
+    QVERIFY2(QString::fromUtf8(error.what()).contains(QStringLiteral("fragment ids")),
+             error.what());
+  }
+  QVERIFY(!QFile::exists(dir_.filePath(QStringLiteral("poses.log"))));
+  const QString pairs = dir_.filePath(QStringLiteral("poses.txt"));
+  batch.exportPoses(pairs.toStdString(), pare::ui::BatchSession::PoseFormat::PairsFile);
+  const auto entries = pare::io::readPairsFile(pairs.toStdString());
+  QCOMPARE(entries.size(), std::size_t{1});  // the error pair has no pose
+  QVERIFY(entries[0].T_target_source.isApprox(*batch.corrected(0), 1e-12));
+  // Undo to the stored pose: no correction.
+  window->session().undoStack().undo();
+  QVERIFY(window->session().alignment().isApprox(stored));
+  QVERIFY(!batch.corrected(0));
 }
 
 int main(int argc, char** argv) {

@@ -47,6 +47,8 @@ struct MainWindow::State {
   bool errorDialogs = true;
   QDockWidget* leftDock = nullptr;
   QDockWidget* batchDock = nullptr;
+  int batchPair = -1;  ///< the pair of the set on display (openBatchPair), else -1
+  Eigen::Isometry3d batchPose = Eigen::Isometry3d::Identity();  ///< its stored pose
   detail::BatchPanel* batchPanel = nullptr;
   QDockWidget* rightDock = nullptr;
 };
@@ -104,6 +106,7 @@ MainWindow::MainWindow(QWidget* parent)
   // writes its own line right after).
   connect(session_, &Session::alignmentChanged, this, [this] {
     state_->status->setResult(QStringLiteral("showing: %1").arg(session_->state().label));
+    recordBatchCorrection();
   });
   connect(session_, &Session::cloudsChanged, this, &MainWindow::refreshCounts);
   connect(session_, &Session::groundTruthChanged, this, &MainWindow::refreshCounts);
@@ -119,6 +122,7 @@ void MainWindow::replaceClouds(std::shared_ptr<const PointCloud> source, const Q
                                const QString& targetPath) {
   abandonJob();  // a running job would be about the old pair
   state_->lastResult.reset();
+  state_->batchPair = -1;
   if (source) {
     session_->setSource(std::move(source), sourcePath);
     RecentFiles::add(FileRole::Source, sourcePath);
@@ -240,6 +244,22 @@ bool MainWindow::runBatch() {
   return true;
 }
 
+void MainWindow::recordBatchCorrection() {
+  // A pose fixed in the pair view is the set's pose for that pair; back at the stored pose, the
+  // correction goes.
+  if (state_->batchPair < 0) return;
+  const auto index = static_cast<std::size_t>(state_->batchPair);
+  try {
+    if (session_->alignment().isApprox(state_->batchPose, 1e-12)) {
+      batch_->clearCorrected(index);
+    } else {
+      batch_->setCorrected(index, session_->alignment());
+    }
+  } catch (const std::exception& error) {
+    reportError(QStringLiteral("Cannot store the corrected pose"), QString::fromUtf8(error.what()));
+  }
+}
+
 bool MainWindow::openBatchPair(int index) {
   if (!batch_->isOpen() || index < 0 || static_cast<std::size_t>(index) >= batch_->size()) {
     return false;
@@ -256,6 +276,8 @@ bool MainWindow::openBatchPair(int index) {
   if (result) {
     session_->applyEngineResult(*result);  // shown as it was, without running again
   }
+  state_->batchPair = index;
+  state_->batchPose = session_->alignment();
   state_->status->setResult(
       QStringLiteral("pair %1 of the set (%2)%3")
           .arg(index + 1)

@@ -210,6 +210,35 @@ void buildBatchMenu(MainWindow& window, const WorkbenchDocks& docks) {
       addAction(menu, QStringLiteral("&Cancel the set"), QStringLiteral("actionCancelBatch"));
   QObject::connect(cancel, &QAction::triggered, &window.batch(), &BatchSession::cancel);
   menu.addSeparator();
+  using Format = BatchSession::PoseFormat;
+  const struct {
+    const char* text;
+    const char* name;
+    Format format;
+    const char* filter;
+  } exports[] = {
+      {"Export poses as 3DMatch .log...", "actionExportBatchLog", Format::Log,
+       "3DMatch log (*.log)"},
+      {"Export poses as pairs file...", "actionExportBatchPairs", Format::PairsFile,
+       "Pairs file (*.txt)"},
+      {"Export poses as CSV...", "actionExportBatchCsv", Format::Csv, "CSV (*.csv)"},
+  };
+  for (const auto& item : exports) {
+    QAction* action = addAction(menu, QLatin1String(item.text), QLatin1String(item.name));
+    const Format format = item.format;
+    const QString filter = QLatin1String(item.filter);
+    QObject::connect(action, &QAction::triggered, &window, [&window, format, filter] {
+      const QString path = QFileDialog::getSaveFileName(
+          &window, QStringLiteral("Export the set's poses"), {}, filter);
+      if (path.isEmpty()) return;
+      try {
+        window.batch().exportPoses(path.toStdString(), format);
+      } catch (const std::exception& error) {
+        window.reportError(QStringLiteral("Export failed"), QString::fromUtf8(error.what()));
+      }
+    });
+  }
+  menu.addSeparator();
   BatchPanel* panel = docks.batch;
   QAction* next = addAction(menu, QStringLiteral("&Next failure"),
                             QStringLiteral("actionNextFailure"), QKeySequence(Qt::Key_F8));

@@ -1,11 +1,20 @@
 #include <pare/error.hpp>
 #include <pare/eval/batch_cache.hpp>
+#include <pare/io/atomic_file.hpp>
 #include <pare/widgets/batch_session.hpp>
 #include <pare/widgets/engine_settings.hpp>
+#include <pare/widgets/exports.hpp>
 
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QMetaObject>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 namespace pare::ui {
@@ -43,6 +52,7 @@ void BatchSession::open(const QString& path, const std::string& engine,
   engine_ = engine;
   settings_ = settings;
   loadStored();
+  loadCorrected();
   Q_EMIT opened();
 }
 
@@ -159,5 +169,133 @@ bool BatchSession::run() {
 }
 
 void BatchSession::cancel() { cancel_ = true; }
+
+std::filesystem::path BatchSession::correctedFile() const {
+  return eval::BatchCache::folderFor(path_.toStdString()) / "corrected.json";
+}
+
+void BatchSession::loadCorrected() {
+  corrected_.clear();
+  QFile file(QString::fromStdString(correctedFile().string()));
+  if (!file.open(QIODevice::ReadOnly)) return;
+  const QJsonArray entries =
+      QJsonDocument::fromJson(file.readAll()).object()[QStringLiteral("pairs")].toArray();
+  for (const QJsonValue& value : entries) {
+    const QJsonObject entry = value.toObject();
+    const int index = entry[QStringLiteral("index")].toInt(-1);
+    const QJsonArray m = entry[QStringLiteral("T_target_source")].toArray();
+    if (index < 0 || static_cast<std::size_t>(index) >= set_->pairs.size() || m.size() != 16)
+      continue;
+    // Only for the same clouds at that place of the set.
+    if (entry[QStringLiteral("source")].toString().toStdString() !=
+        set_->pairs[index].source.string())
+      continue;
+    Eigen::Isometry3d T;
+    for (int k = 0; k < 16; ++k) T.matrix()(k / 4, k % 4) = m[k].toDouble();
+    corrected_[static_cast<std::size_t>(index)] = T;
+  }
+}
+
+void BatchSession::storeCorrected() const {
+  QJsonArray entries;
+  for (const auto& [index, T] : corrected_) {
+    QJsonArray m;
+    for (int k = 0; k < 16; ++k) m.append(T.matrix()(k / 4, k % 4));
+    entries.append(QJsonObject{
+        {QStringLiteral("index"), static_cast<int>(index)},
+        {QStringLiteral("source"), QString::fromStdString(set_->pairs[index].source.string())},
+        {QStringLiteral("target"), QString::fromStdString(set_->pairs[index].target.string())},
+        {QStringLiteral("T_target_source"), m}});
+  }
+  const QByteArray text = QJsonDocument(QJsonObject{{QStringLiteral("pairs"), entries}})
+                              .toJson(QJsonDocument::Indented);
+  std::error_code error;
+  std::filesystem::create_directories(correctedFile().parent_path(), error);
+  io::writeFileAtomically(correctedFile(),
+                          [&text](std::ostream& out) { out.write(text.constData(), text.size()); });
+}
+
+void BatchSession::setCorrected(std::size_t index, const Eigen::Isometry3d& T_target_source) {
+  if (!set_ || index >= set_->pairs.size()) return;
+  corrected_[index] = T_target_source;
+  storeCorrected();
+  Q_EMIT correctedChanged(static_cast<int>(index));
+}
+
+void BatchSession::clearCorrected(std::size_t index) {
+  if (corrected_.erase(index) == 0) return;
+  storeCorrected();
+  Q_EMIT correctedChanged(static_cast<int>(index));
+}
+
+std::optional<Eigen::Isometry3d> BatchSession::corrected(std::size_t index) const {
+  const auto it = corrected_.find(index);
+  return it != corrected_.end() ? std::optional(it->second) : std::nullopt;
+}
+
+std::vector<std::optional<Eigen::Isometry3d>> BatchSession::poses() const {
+  std::vector<std::optional<Eigen::Isometry3d>> out(size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (auto T = corrected(i)) {
+      out[i] = T;
+    } else if (metrics_[i] && metrics_[i]->ran) {
+      if (auto result = storedResult(i)) out[i] = result->T_target_source;
+    }
+  }
+  return out;
+}
+
+void BatchSession::exportPoses(const std::filesystem::path& file, PoseFormat format) const {
+  if (!set_) throw InvalidInput("no set is open");
+  const auto all = poses();
+  const auto any = std::any_of(all.begin(), all.end(), [](const auto& T) { return T.has_value(); });
+  if (!any) throw InvalidInput("no pair of the set has a pose yet: run it first");
+  std::ostringstream out;
+  switch (format) {
+    case PoseFormat::Log:
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        if (!all[i]) continue;
+        const io::PairEntry& p = set_->pairs[i];
+        if (p.sourceId < 0 || p.targetId < 0)
+          throw InvalidInput("a 3DMatch .log needs fragment ids, and pair " + set_->names[i] +
+                             " has none: export a pairs file or CSV instead");
+        out << formatLogEntry({p.targetId, p.sourceId, std::max(p.sourceId, p.targetId) + 1},
+                              *all[i]);
+      }
+      break;
+    case PoseFormat::PairsFile: {
+      std::vector<io::PairEntry> entries;
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        if (!all[i]) continue;
+        io::PairEntry e = set_->pairs[i];
+        e.T_target_source = *all[i];
+        e.hasGroundTruth = true;
+        entries.push_back(std::move(e));
+      }
+      io::writePairsFile(file, entries);
+      return;
+    }
+    case PoseFormat::Csv:
+      out << "pair,source,target,corrected";
+      for (int k = 0; k < 16; ++k) out << ",t" << k / 4 << k % 4;
+      out << '\n';
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        out << set_->names[i] << ',' << set_->pairs[i].source.string() << ','
+            << set_->pairs[i].target.string() << ',' << (corrected(i) ? 1 : 0);
+        for (int k = 0; k < 16; ++k) {
+          out << ',';
+          if (all[i]) {
+            char number[32];
+            std::snprintf(number, sizeof number, "%.17g", all[i]->matrix()(k / 4, k % 4));
+            out << number;
+          }
+        }
+        out << '\n';
+      }
+      break;
+  }
+  const std::string text = out.str();
+  io::writeFileAtomically(file, [&text](std::ostream& o) { o << text; });
+}
 
 }  // namespace pare::ui

@@ -86,6 +86,10 @@ QVariant BatchTableModel::data(const QModelIndex& index, int role) const {
         return sort ? QVariant(2) : QVariant(QStringLiteral("no ground truth"));
       return sort ? QVariant(m->transformOk ? 3 : 1)
                   : QVariant(m->transformOk ? QStringLiteral("yes") : QStringLiteral("no"));
+    case Corrected:
+      if (role == Qt::ToolTipRole) return QStringLiteral("a pose fixed by hand in the pair view");
+      return batch_.corrected(row) ? (sort ? QVariant(1) : QVariant(QStringLiteral("corrected")))
+                                   : (sort ? QVariant(0) : QVariant());
     default:
       return {};
   }

@@ -26,6 +26,7 @@ public:
     Confidence,
     Seconds,
     Registered,
+    Corrected,
     ColumnCount
   };
   static constexpr int kSortRole = Qt::UserRole;

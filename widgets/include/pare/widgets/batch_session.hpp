@@ -11,6 +11,8 @@
 #include <QString>
 
 #include <atomic>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -46,6 +48,26 @@ public:
   [[nodiscard]] std::string label(std::size_t index) const;
   [[nodiscard]] eval::MetricsSummary summary() const;
 
+  /// @brief A pose fixed by hand in the pair view (accepted hypothesis, manual pairs, nudge, ICP)
+  ///        for pair @p index; kept beside the set (corrected.json, for any engine setup).
+  ///        @throws IoError when it cannot be stored.
+  void setCorrected(std::size_t index, const Eigen::Isometry3d& T_target_source);
+  void clearCorrected(std::size_t index);
+  [[nodiscard]] std::optional<Eigen::Isometry3d> corrected(std::size_t index) const;
+  /// @brief The pose of each pair: the corrected one, else the stored result's; empty for a pair
+  ///        with neither.
+  [[nodiscard]] std::vector<std::optional<Eigen::Isometry3d>> poses() const;
+
+  enum class PoseFormat {
+    Log,        ///< 3DMatch .log (needs fragment ids)
+    PairsFile,  ///< the set's pairs file with the poses as T
+    Csv,        ///< pair, source, target, corrected, the 16 values
+  };
+  /// @brief Writes every pair's pose (poses()) to @p file, whole or not at all. Pairs without a
+  ///        pose are left out (Log, PairsFile) or get an empty row (Csv).
+  /// @throws InvalidInput (a .log of pairs without fragment ids, no pose at all), IoError.
+  void exportPoses(const std::filesystem::path& file, PoseFormat format) const;
+
   /// @brief Runs the engine over the pairs without a result, one after the other. False when
   ///        nothing is open or a run is going on.
   bool run();
@@ -59,10 +81,15 @@ Q_SIGNALS:
   void pairDone(int index);
   /// @brief @p done of @p total pairs have results; @p etaSeconds left (-1 while unknown).
   void progressed(int done, int total, double etaSeconds);
+  /// @brief Pair @p index got or lost a corrected pose.
+  void correctedChanged(int index);
   void finished(bool cancelled);
 
 private:
   void loadStored();
+  void loadCorrected();
+  void storeCorrected() const;
+  [[nodiscard]] std::filesystem::path correctedFile() const;
   void join();
 
   QString path_;
@@ -70,6 +97,7 @@ private:
   std::string engine_;
   EngineSettings settings_;
   std::vector<std::optional<eval::PairMetrics>> metrics_;
+  std::map<std::size_t, Eigen::Isometry3d> corrected_;
   std::thread worker_;
   std::atomic<bool> cancel_{false};
 };

@@ -135,6 +135,7 @@ private:
   void abandonJob();
   /// True when nothing runs, or the user agreed to stop the run to open @p opening.
   bool mayStopTheRun(const QString& opening);
+  void recordBatchCorrection();
   /// Abandons any job, forgets the last result and installs the given clouds (null = keep that
   /// slot), recording them as recent files. Callers read the files first.
   void replaceClouds(std::shared_ptr<const PointCloud> source, const QString& sourcePath,
