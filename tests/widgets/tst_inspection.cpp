@@ -13,6 +13,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QHeaderView>
 #include <QLabel>
 #include <QRegularExpression>
 #include <QTableView>
@@ -38,6 +39,7 @@ private Q_SLOTS:
   void aRunSwitchesToDistanceColours();
   void matchLinesAreFilteredAndLimited();
   void chosenPoseIsPinnedOnScreen();
+  void hypothesisSortSurvivesANewRun();
 
 private:
   void loadSample();
@@ -354,6 +356,30 @@ void TestInspection::chosenPoseIsPinnedOnScreen() {
   qInfo("chosen background: %d px in row 1, %d px in row 2", first, second);
   QVERIFY(first > 10 * rowHeight);
   QCOMPARE(second, 0);
+}
+
+void TestInspection::hypothesisSortSurvivesANewRun() {
+  loadSample();
+  runAndWait("fpfh");
+  auto* table = window_->findChild<QTableView*>(QStringLiteral("hypothesisTable"));
+  // Default: by group support, descending.
+  QCOMPARE(table->horizontalHeader()->sortIndicatorSection(),
+           int(pare::ui::HypothesisTableModel::Support));
+  QCOMPARE(table->horizontalHeader()->sortIndicatorOrder(), Qt::DescendingOrder);
+  table->sortByColumn(pare::ui::HypothesisTableModel::Inliers, Qt::AscendingOrder);
+  runAndWait("fpfh");
+  QCOMPARE(table->horizontalHeader()->sortIndicatorSection(),
+           int(pare::ui::HypothesisTableModel::Inliers));
+  // The rows follow it: ascending inliers after the pinned row (none pinned: the pose is refined).
+  int last = -1;
+  for (int row = 0; row < table->model()->rowCount(); ++row) {
+    if (table->model()->index(row, 0).data(pare::ui::HypothesisTableModel::kChosenRole).toBool())
+      continue;
+    const int inliers =
+        table->model()->index(row, pare::ui::HypothesisTableModel::Inliers).data().toInt();
+    QVERIFY(inliers >= last);
+    last = inliers;
+  }
 }
 
 int main(int argc, char** argv) {
