@@ -155,9 +155,17 @@ void TestBatchReport::storedResultsResumeTheRun() {
 }
 
 void TestBatchReport::badUsageIsRefused() {
-  Run r = run(QStringLiteral(PARE_WORKBENCH), {QStringLiteral("--batch"), pairs_});
+  Run r = run(QStringLiteral(PARE_WORKBENCH),
+              {QStringLiteral("--batch"), pairs_, QStringLiteral("--report"),
+               dir_.filePath(QStringLiteral("r1"))});
   QCOMPARE(r.exitCode, 2);
-  QVERIFY2(r.err.contains(QStringLiteral("--batch needs --run --report DIR")), qPrintable(r.err));
+  QVERIFY2(r.err.contains(QStringLiteral("--report needs --run")), qPrintable(r.err));
+  r = run(
+      QStringLiteral(PARE_WORKBENCH),
+      {QStringLiteral("--batch"), pairs_, QStringLiteral("a.ply"), QStringLiteral("b.ply"),
+       QStringLiteral("--run"), QStringLiteral("--report"), dir_.filePath(QStringLiteral("r1"))});
+  QCOMPARE(r.exitCode, 2);
+  QVERIFY2(r.err.contains(QStringLiteral("not SRC TGT")), qPrintable(r.err));
   r = run(
       QStringLiteral(PARE_WORKBENCH),
       {QStringLiteral("--batch"), dir_.filePath(QStringLiteral("none.txt")),

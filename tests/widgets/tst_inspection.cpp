@@ -24,6 +24,9 @@
 
 #include "length_text.hpp"
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
+
+using pare::test::samplePath;
 
 class TestInspection : public QObject {
   Q_OBJECT
@@ -51,10 +54,6 @@ private:
 
 namespace {
 
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
-}
-
 /// "A of B (r = ...)" -> {A, B}.
 std::pair<long, long> counts(const QString& text) {
   const auto m = QRegularExpression(QStringLiteral("^(\\d+) of (\\d+)")).match(text);
@@ -81,11 +80,7 @@ void TestInspection::init() {
 
 void TestInspection::cleanup() { window_.reset(); }
 
-void TestInspection::loadSample() {
-  window_->loadSource(samplePath("src.npy"));
-  window_->loadTarget(samplePath("ref.npy"));
-  window_->loadGroundTruth(samplePath("gt.npy"));
-}
+void TestInspection::loadSample() { pare::test::loadSample(*window_); }
 
 void TestInspection::runAndWait(const char* engine) {
   QVERIFY(window_->runRegistration(QString::fromLatin1(engine)));

@@ -21,14 +21,11 @@
 #include <memory>
 
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
 
-namespace {
+using pare::test::samplePath;
 
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
-}
-
-}  // namespace
+namespace {}  // namespace
 
 class TestMainWindow : public QObject {
   Q_OBJECT

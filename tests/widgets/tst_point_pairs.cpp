@@ -25,16 +25,15 @@
 #include <vector>
 
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
+
+using pare::test::samplePath;
 
 using pare::ui::PickedCloud;
 using pare::ui::PickedPoint;
 using pare::ui::PointPairs;
 
 namespace {
-
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
-}
 
 PickedPoint at(PickedCloud cloud, float x, float y, float z, int index = 0) {
   return {cloud, index, Eigen::Vector3f(x, y, z)};

@@ -21,17 +21,14 @@
 #include <memory>
 
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
+
+using pare::test::samplePath;
 
 using pare::ui::FileRole;
 using pare::ui::RecentFiles;
 
-namespace {
-
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
-}
-
-}  // namespace
+namespace {}  // namespace
 
 class TestRecentFiles : public QObject {
   Q_OBJECT

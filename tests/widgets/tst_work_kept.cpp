@@ -14,12 +14,11 @@
 #include <memory>
 
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
+
+using pare::test::samplePath;
 
 namespace {
-
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
-}
 
 Eigen::Isometry3d shifted(double x) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -54,11 +53,7 @@ void TestWorkKept::init() {
 
 void TestWorkKept::cleanup() { window_.reset(); }
 
-void TestWorkKept::loadSample() {
-  window_->loadSource(samplePath("src.npy"));
-  window_->loadTarget(samplePath("ref.npy"));
-  window_->loadGroundTruth(samplePath("gt.npy"));
-}
+void TestWorkKept::loadSample() { pare::test::loadSample(*window_); }
 
 void TestWorkKept::openingDuringARunIsRefused() {
   loadSample();

@@ -32,12 +32,11 @@
 #include <vector>
 
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
+
+using pare::test::samplePath;
 
 namespace {
-
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
-}
 
 bool identical(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return std::memcmp(a.matrix().data(), b.matrix().data(), sizeof(double) * 16) == 0;

@@ -21,14 +21,11 @@
 
 #include "actions/help_menu.hpp"
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
 
-namespace {
+using pare::test::samplePath;
 
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
-}
-
-}  // namespace
+namespace {}  // namespace
 
 class TestWorkbenchExtras : public QObject {
   Q_OBJECT
@@ -56,10 +53,7 @@ void TestWorkbenchExtras::init() {
 
 void TestWorkbenchExtras::cleanup() { window_.reset(); }
 
-void TestWorkbenchExtras::loadSample() {
-  window_->loadSource(samplePath("src.npy"));
-  window_->loadTarget(samplePath("ref.npy"));
-}
+void TestWorkbenchExtras::loadSample() { pare::test::loadSample(*window_, false); }
 
 void TestWorkbenchExtras::exportsGetNamesAndExtensions() {
   using pare::ui::ExportKind;

@@ -14,6 +14,9 @@
 #include <cstring>
 
 #include "test_support.hpp"
+#include "workbench_fixture.hpp"
+
+using pare::test::samplePath;
 
 namespace {
 
@@ -38,7 +41,7 @@ Workspace sampleWorkspace() {
   w.targetPath = QStringLiteral("/data/scene/cloud_bin_0.ply");
   w.groundTruthPath = QStringLiteral("/data/scene/gt.txt");
   for (int i = 0; i < 4; ++i) {
-    w.history.push_back({QStringLiteral("step %1 \u00b0").arg(i), awkwardPose(i)});
+    w.history.push_back({QStringLiteral("step %1 \u00b0").arg(i), awkwardPose(i), nullptr, -1});
   }
   w.historyIndex = 2;
   w.engineSettings.engine = "icp";
@@ -64,10 +67,6 @@ Workspace sampleWorkspace() {
   w.viewConfig.inlierRadius = 0.075;
   w.viewConfig.layerVisible = {true, false, true, true, false, true};
   return w;
-}
-
-QString samplePath(const char* name) {
-  return QString::fromStdString((pare::test::resourcesDir() / "sample" / name).string());
 }
 
 }  // namespace
@@ -227,9 +226,9 @@ void TestWorkspace::sessionSaveAndRestore() {
   input.sourcePath = samplePath("src.npy");
   input.targetPath = samplePath("ref.npy");
   input.groundTruthPath = samplePath("gt.npy");
-  input.history = {{QStringLiteral("initial"), Eigen::Isometry3d::Identity()},
-                   {QStringLiteral("manual"), awkwardPose(1)},
-                   {QStringLiteral("accept hypothesis #4"), awkwardPose(2)}};
+  input.history = {{QStringLiteral("initial"), Eigen::Isometry3d::Identity(), nullptr, -1},
+                   {QStringLiteral("manual"), awkwardPose(1), nullptr, -1},
+                   {QStringLiteral("accept hypothesis #4"), awkwardPose(2), nullptr, -1}};
   input.historyIndex = 1;
   input.viewConfig.mode = pare::ui::ViewMode::SideBySide;
   pare::ui::applyWorkspace(original, input);
