@@ -25,7 +25,8 @@ find_package(nlohmann_json 3.10 REQUIRED)  # header-only, PRIVATE to pare_core
 if(PARE_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore
-               RenderingOpenGL2 InteractionStyle RenderingAnnotation RenderingFreeType FiltersSources)
+               RenderingOpenGL2 InteractionStyle RenderingAnnotation RenderingFreeType FiltersSources
+               ChartsCore RenderingContext2D RenderingContextOpenGL2)
 else()
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
 endif()

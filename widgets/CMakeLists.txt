@@ -12,9 +12,11 @@ target_include_directories(pare_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(pare_widgets PUBLIC pare_core pare_learned Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL
                                    PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore
                                            VTK::RenderingOpenGL2 VTK::InteractionStyle
-                                           VTK::RenderingAnnotation VTK::RenderingFreeType VTK::FiltersSources)
+                                           VTK::RenderingAnnotation VTK::RenderingFreeType VTK::FiltersSources
+                                           VTK::ChartsCore VTK::RenderingContext2D
+                                           VTK::RenderingContextOpenGL2)
 vtk_module_autoinit(TARGETS pare_widgets MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
-                                               VTK::RenderingFreeType)
+                                               VTK::RenderingFreeType VTK::RenderingContextOpenGL2)
 # Where the bundled model is found in a build tree (installed: <prefix>/share/pare-workbench).
 target_compile_definitions(pare_widgets PRIVATE
   PARE_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")

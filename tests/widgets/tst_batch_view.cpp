@@ -14,6 +14,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QFile>
+#include <QImage>
 #include <QLabel>
 #include <QSignalSpy>
 #include <QTableView>
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <memory>
 
+#include "batch/batch_plot.hpp"
 #include "batch/batch_table_model.hpp"
 #include "test_support.hpp"
 
@@ -67,6 +69,7 @@ private Q_SLOTS:
   void filtersAndNextFailure();
   void cancelStopsTheRun();
   void correctedPosesAreKeptAndExported();
+  void plotsDrawTheResults();
 
 private:
   QTemporaryDir dir_;
@@ -228,6 +231,43 @@ void TestBatchView::correctedPosesAreKeptAndExported() {
   window->session().undoStack().undo();
   QVERIFY(window->session().alignment().isApprox(stored));
   QVERIFY(!batch.corrected(0));
+}
+
+void TestBatchView::plotsDrawTheResults() {
+  // vtkChartXY in the Batch dock: bars of the registration rate, then the cumulative RE line.
+  const QString fresh = writeSet(dir_, "plots.txt", 2);
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(fresh));
+  auto* plot = window->findChild<pare::ui::detail::BatchPlot*>(QStringLiteral("batchPlot"));
+  QVERIFY(plot != nullptr);
+  QTRY_VERIFY(plot->isVisible());
+  const auto count = [plot](int r, int g, int b) {
+    const QImage image = plot->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) {
+        const QRgb p = image.pixel(x, y);
+        n += std::abs(qRed(p) - r) < 12 && std::abs(qGreen(p) - g) < 12 &&
+                     std::abs(qBlue(p) - b) < 12
+                 ? 1
+                 : 0;
+      }
+    return n;
+  };
+  plot->setKind(pare::ui::detail::BatchPlotKind::CumulativeRe);
+  QCOMPARE(plot->pointCount(), 0);  // nothing run yet
+  const int before = count(40, 90, 200);
+  QSignalSpy finished(&window->batch(), &pare::ui::BatchSession::finished);
+  QVERIFY(window->runBatch());
+  QVERIFY(finished.wait(120000));
+  QCOMPARE(plot->pointCount(), 2);  // two pairs ran (the absent file has no RE)
+  const int line = count(40, 90, 200);
+  plot->setKind(pare::ui::detail::BatchPlotKind::ConfidenceVsSuccess);
+  const int bars = count(200, 120, 30);
+  qInfo("cumulative RE line: %d px (before the run %d); confidence bars: %d px", line, before,
+        bars);
+  QVERIFY(line > 30 && before == 0);
+  QVERIFY(bars > 200);
 }
 
 int main(int argc, char** argv) {

@@ -8,11 +8,13 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QSplitter>
 #include <QTableView>
 #include <QVBoxLayout>
 
 #include <cmath>
 
+#include "batch_plot.hpp"
 #include "batch_table_model.hpp"
 
 namespace pare::ui::detail {
@@ -65,10 +67,30 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   bar->addWidget(run_);
   bar->addWidget(cancel_);
   bar->addWidget(progress_, 1);
+  plot_ = new BatchPlot(window.batch(), this);
+  plot_->setObjectName(QStringLiteral("batchPlot"));
+  plot_->setMinimumSize(260, 180);
+  auto* plotKind = new QComboBox(this);
+  plotKind->setObjectName(QStringLiteral("batchPlotKind"));
+  plotKind->addItems({QStringLiteral("Registration rate vs overlap"),
+                      QStringLiteral("Cumulative RE"), QStringLiteral("Cumulative TE"),
+                      QStringLiteral("Confidence vs success")});
+  connect(plotKind, &QComboBox::currentIndexChanged, this,
+          [this](int i) { plot_->setKind(static_cast<BatchPlotKind>(i)); });
+  auto* plotSide = new QWidget(this);
+  auto* plotLayout = new QVBoxLayout(plotSide);
+  plotLayout->setContentsMargins(0, 0, 0, 0);
+  plotLayout->addWidget(plotKind);
+  plotLayout->addWidget(plot_, 1);
+  auto* split = new QSplitter(this);
+  split->addWidget(table_);
+  split->addWidget(plotSide);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 1);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(summary_);
   layout->addLayout(bar);
-  layout->addWidget(table_, 1);
+  layout->addWidget(split, 1);
 
   BatchSession& batch = window.batch();
   connect(filter_, &QComboBox::currentIndexChanged, this,

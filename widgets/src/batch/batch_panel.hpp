@@ -16,6 +16,7 @@ class MainWindow;
 namespace pare::ui::detail {
 
 class BatchFilterProxy;
+class BatchPlot;
 class BatchTableModel;
 
 class BatchPanel final : public QWidget {
@@ -42,6 +43,7 @@ private:
   QTableView* table_;
   QPushButton* run_;
   QPushButton* cancel_;
+  BatchPlot* plot_ = nullptr;
 };
 
 }  // namespace pare::ui::detail
