@@ -268,6 +268,35 @@ void TestBatchView::plotsDrawTheResults() {
         bars);
   QVERIFY(line > 30 && before == 0);
   QVERIFY(bars > 200);
+  // Clicking a point of the cumulative RE plot opens its pair.
+  plot->setKind(pare::ui::detail::BatchPlotKind::CumulativeRe);
+  QTest::qWait(50);
+  const auto at = plot->pointPosition(1);
+  QVERIFY(at.has_value());
+  // The point is where the line is drawn: a line pixel within 4 px of it.
+  const QImage shot = plot->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+  const double ratio = plot->devicePixelRatioF();
+  bool onLine = false;
+  for (int dy = -4; dy <= 4; ++dy)
+    for (int dx = -4; dx <= 4; ++dx) {
+      const int px = static_cast<int>(at->x() * ratio) + dx;
+      const int py = static_cast<int>(at->y() * ratio) + dy;
+      if (px < 0 || py < 0 || px >= shot.width() || py >= shot.height()) continue;
+      const QRgb p = shot.pixel(px, py);
+      onLine |= std::abs(qRed(p) - 40) < 12 && std::abs(qGreen(p) - 90) < 12 &&
+                std::abs(qBlue(p) - 200) < 12;
+    }
+  QVERIFY2(onLine, qPrintable(QStringLiteral("no line at %1, %2").arg(at->x()).arg(at->y())));
+  QSignalSpy clicked(plot, &pare::ui::detail::BatchPlot::pairClicked);
+  QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, at->toPoint());
+  QCOMPARE(clicked.count(), 1);
+  const int pair = clicked.at(0).at(0).toInt();
+  QVERIFY(pair == 0 || pair == 1);
+  QVERIFY(window->session().result() != nullptr);  // opened with its stored result
+  QVERIFY2(window->resultStatusText().contains(QStringLiteral("pair %1 of the set").arg(pair + 1)),
+           qPrintable(window->resultStatusText()));
+  QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, QPoint(2, 2));  // no point there
+  QCOMPARE(clicked.count(), 1);
 }
 
 int main(int argc, char** argv) {

@@ -75,6 +75,18 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   plotKind->addItems({QStringLiteral("Registration rate vs overlap"),
                       QStringLiteral("Cumulative RE"), QStringLiteral("Cumulative TE"),
                       QStringLiteral("Confidence vs success")});
+  connect(plot_, &BatchPlot::pairClicked, this, [this](int pair) {
+    // Select the pair's row (whatever the sort and filter) and open it.
+    for (int row = 0; row < proxy_->rowCount(); ++row) {
+      const QModelIndex index = proxy_->index(row, 0);
+      if (index.data(BatchTableModel::kPairRole).toInt() == pair) {
+        table_->setCurrentIndex(index);
+        table_->selectRow(row);
+        break;
+      }
+    }
+    window_.openBatchPair(pair);
+  });
   connect(plotKind, &QComboBox::currentIndexChanged, this,
           [this](int i) { plot_->setKind(static_cast<BatchPlotKind>(i)); });
   auto* plotSide = new QWidget(this);

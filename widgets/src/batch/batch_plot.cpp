@@ -2,6 +2,8 @@
 
 #include <pare/widgets/batch_session.hpp>
 
+#include <QMouseEvent>
+
 #include <vtkAxis.h>
 #include <vtkChartXY.h>
 #include <vtkContextActor.h>
@@ -15,6 +17,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,7 @@ struct Series {
   std::vector<float> x;
   std::vector<float> y;
   std::array<unsigned char, 3> colour;
+  std::vector<int> pairs;  ///< per point, the pair it stands for (cumulative plots)
 };
 
 /// Fraction of registered pairs per overlap bin of 0.1 (pairs whose overlap the set records).
@@ -43,7 +47,7 @@ Series rateByOverlap(const BatchSession& batch) {
     ++all[bin];
     ok[bin] += m->ran && m->transformOk ? 1 : 0;
   }
-  Series s{"registered", {}, {}, {40, 160, 70}};
+  Series s{"registered", {}, {}, {40, 160, 70}, {}};
   for (std::size_t b = 0; b < all.size(); ++b) {
     if (all[b] == 0) continue;
     s.x.push_back(0.1f * static_cast<float>(b) + 0.05f);
@@ -54,19 +58,21 @@ Series rateByOverlap(const BatchSession& batch) {
 
 /// Sorted errors against the fraction of pairs at or below them.
 Series cumulative(const BatchSession& batch, bool rotation) {
-  std::vector<float> values;
+  std::vector<std::pair<float, int>> values;
   std::size_t graded = 0;
   for (std::size_t i = 0; i < batch.size(); ++i) {
     const auto& m = batch.metrics(i);
     if (!m || !m->hasGroundTruth) continue;
     ++graded;
-    if (m->ran) values.push_back(static_cast<float>(rotation ? m->re : m->te));
+    if (m->ran)
+      values.emplace_back(static_cast<float>(rotation ? m->re : m->te), static_cast<int>(i));
   }
   std::sort(values.begin(), values.end());
-  Series s{rotation ? "RE" : "TE", {}, {}, {40, 90, 200}};
+  Series s{rotation ? "RE" : "TE", {}, {}, {40, 90, 200}, {}};
   for (std::size_t k = 0; k < values.size(); ++k) {
-    s.x.push_back(values[k]);
+    s.x.push_back(values[k].first);
     s.y.push_back(static_cast<float>(k + 1) / static_cast<float>(graded));
+    s.pairs.push_back(values[k].second);
   }
   return s;
 }
@@ -82,7 +88,7 @@ Series confidenceVsSuccess(const BatchSession& batch) {
     ++all[static_cast<std::size_t>(level)];
     ok[static_cast<std::size_t>(level)] += m->transformOk ? 1 : 0;
   }
-  Series s{"registered", {}, {}, {200, 120, 30}};
+  Series s{"registered", {}, {}, {200, 120, 30}, {}};
   for (std::size_t l = 0; l < all.size(); ++l) {
     if (all[l] == 0) continue;
     s.x.push_back(static_cast<float>(l));
@@ -140,6 +146,9 @@ void BatchPlot::refresh() {
   vtkChartXY& chart = *chart_->chart;
   chart.ClearPlots();
   points_ = static_cast<int>(s.x.size());
+  pairOf_ = s.pairs;
+  data_.clear();
+  for (std::size_t i = 0; i < s.x.size(); ++i) data_.emplace_back(s.x[i], s.y[i]);
   auto table = vtkSmartPointer<vtkTable>::New();
   auto x = vtkSmartPointer<vtkFloatArray>::New();
   x->SetName("x");
@@ -169,5 +178,46 @@ void BatchPlot::refresh() {
   chart.SetTitle(s.x.empty() ? "no results to plot yet" : "");
   update();
 }
+
+std::optional<QPointF> BatchPlot::pointPosition(int k) const {
+  if (k < 0 || static_cast<std::size_t>(k) >= pairOf_.size()) return std::nullopt;
+  vtkChartXY& chart = *chart_->chart;
+  vtkAxis* x = chart.GetAxis(vtkAxis::BOTTOM);
+  vtkAxis* y = chart.GetAxis(vtkAxis::LEFT);
+  // The axes' ends in scene pixels (origin bottom left), and their data ranges.
+  const float* x0 = x->GetPoint1();
+  const float* x1 = x->GetPoint2();
+  const float* y0 = y->GetPoint1();
+  const float* y1 = y->GetPoint2();
+  const double xSpan = x->GetMaximum() - x->GetMinimum();
+  const double ySpan = y->GetMaximum() - y->GetMinimum();
+  if (xSpan <= 0.0 || ySpan <= 0.0) return std::nullopt;
+  const QPointF& p = data_[static_cast<std::size_t>(k)];
+  const double sx = x0[0] + (p.x() - x->GetMinimum()) / xSpan * (x1[0] - x0[0]);
+  const double sy = y0[1] + (p.y() - y->GetMinimum()) / ySpan * (y1[1] - y0[1]);
+  const double scale = devicePixelRatioF();
+  return QPointF(sx / scale, height() - sy / scale);
+}
+
+void BatchPlot::mousePressEvent(QMouseEvent* event) {
+  int best = -1;
+  double bestDistance = 8.0;  // pixels
+  for (int k = 0; k < static_cast<int>(pairOf_.size()); ++k) {
+    if (const auto at = pointPosition(k)) {
+      const QPointF d = *at - event->position();
+      const double distance = std::hypot(d.x(), d.y());
+      if (distance < bestDistance) {
+        bestDistance = distance;
+        best = k;
+      }
+    }
+  }
+  if (best >= 0) Q_EMIT pairClicked(pairOf_[static_cast<std::size_t>(best)]);
+  event->accept();
+}
+
+// A plot does not orbit.
+void BatchPlot::mouseMoveEvent(QMouseEvent* event) { event->accept(); }
+void BatchPlot::mouseReleaseEvent(QMouseEvent* event) { event->accept(); }
 
 }  // namespace pare::ui::detail

@@ -4,7 +4,11 @@
 
 #include <pare/widgets/vtk_view.hpp>
 
+#include <QPointF>
+
 #include <memory>
+#include <optional>
+#include <vector>
 
 namespace pare::ui {
 class BatchSession;
@@ -27,6 +31,17 @@ public:
   [[nodiscard]] int pointCount() const noexcept { return points_; }
   /// @brief Rebuilds the plot from the session's results.
   void refresh();
+  /// @brief Where point @p k of a cumulative plot is drawn (widget pixels), when it is.
+  [[nodiscard]] std::optional<QPointF> pointPosition(int k) const;
+
+Q_SIGNALS:
+  /// @brief A click on a point of a cumulative plot: its pair's index in the set.
+  void pairClicked(int index);
+
+protected:
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
 
 private:
   struct Chart;
@@ -34,6 +49,8 @@ private:
   std::unique_ptr<Chart> chart_;
   BatchPlotKind kind_ = BatchPlotKind::RateByOverlap;
   int points_ = 0;
+  std::vector<int> pairOf_;    ///< per point of a cumulative plot, the pair it is
+  std::vector<QPointF> data_;  ///< the points in data units
 };
 
 }  // namespace pare::ui::detail
