@@ -159,12 +159,7 @@ void TestInspection::inlierRadiusFollowsTheData() {
   QCOMPARE(session.viewConfig().inlierRadius, 2.0 * voxel);
   // A room scan shrunk to a 4 cm object: the radius shrinks with it (a fixed 0.1 m would call
   // every match of any pose an inlier).
-  auto small = std::make_shared<pare::PointCloud>(*session.source());
-  for (auto& p : small->points) p *= 0.01f;
-  auto smallTarget = std::make_shared<pare::PointCloud>(*session.target());
-  for (auto& p : smallTarget->points) p *= 0.01f;
-  session.setSource(small, QStringLiteral("small-src"));
-  session.setTarget(smallTarget, QStringLiteral("small-tgt"));
+  pare::test::scaleClouds(session, 0.01f);
   QVERIFY2(session.viewConfig().inlierRadius < 0.005,
            qPrintable(QString::number(session.viewConfig().inlierRadius)));
   // The user's radius stays for this pair and goes with the next one.

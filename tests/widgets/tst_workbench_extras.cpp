@@ -133,12 +133,7 @@ void TestWorkbenchExtras::objectRefusalOffersFpfh() {
   // offers the engine that adapts its voxel.
   loadSample();
   pare::ui::Session& session = window_->session();
-  auto small = std::make_shared<pare::PointCloud>(*session.source());
-  for (auto& p : small->points) p *= 0.01f;
-  auto smallTarget = std::make_shared<pare::PointCloud>(*session.target());
-  for (auto& p : smallTarget->points) p *= 0.01f;
-  session.setSource(small, QStringLiteral("small-src"));
-  session.setTarget(smallTarget, QStringLiteral("small-tgt"));
+  pare::test::scaleClouds(session, 0.01f);
   window_->setErrorDialogsEnabled(true);
   bool offered = false;
   QTimer poll;
