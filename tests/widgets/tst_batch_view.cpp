@@ -139,7 +139,11 @@ void TestBatchView::filtersAndNextFailure() {
   auto* filter = window->findChild<QComboBox*>(QStringLiteral("batchFilter"));
   QCOMPARE(table->model()->rowCount(), 2);
   filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::NotRun));
-  QCOMPARE(table->model()->rowCount(), 1);  // the error pair is never stored
+  int notRun = 0;  // the error pair is never stored; the other one is after an earlier run
+  for (std::size_t i = 0; i < window->batch().size(); ++i)
+    notRun += window->batch().metrics(i) ? 0 : 1;
+  QVERIFY(notRun >= 1);
+  QCOMPARE(table->model()->rowCount(), notRun);
   filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::LowOverlap));
   QCOMPARE(table->model()->rowCount(), 0);  // 3DMatch, no overlap given
   filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::All));
@@ -147,6 +151,26 @@ void TestBatchView::filtersAndNextFailure() {
   QSignalSpy finished(&window->batch(), &pare::ui::BatchSession::finished);
   QVERIFY(window->runBatch());
   QVERIFY(finished.wait(120000));
+  // On screen: the failing row is red, the registered one is not.
+  QTest::qWait(50);
+  const QImage shot = table->viewport()->grab().toImage().convertToFormat(QImage::Format_RGB32);
+  const auto redRows = [&shot, table] {
+    int rows = 0;
+    for (int row = 0; row < table->model()->rowCount(); ++row) {
+      const int y = table->rowViewportPosition(row) + table->rowHeight(row) / 2;
+      int red = 0;
+      for (int x = 0; x < shot.width(); ++x) {
+        const QRgb p = shot.pixel(x, y);
+        red += std::abs(qRed(p) - 255) < 6 && std::abs(qGreen(p) - 215) < 6 &&
+                       std::abs(qBlue(p) - 215) < 6
+                   ? 1
+                   : 0;
+      }
+      rows += red > shot.width() / 4 ? 1 : 0;
+    }
+    return rows;
+  };
+  QCOMPARE(redRows(), 1);
   filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::Failures));
   QCOMPARE(table->model()->rowCount(), 1);
   filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::All));
