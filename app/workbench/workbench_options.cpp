@@ -86,7 +86,7 @@ struct OptionSet {
   QCommandLineOption transform{
       QStringLiteral("transform"),
       QStringLiteral("show the source under this T_target_source (text, JSON or NPY) after "
-                     "loading, as File > Alignment > Load transform does"),
+                     "loading, as Alignment > Load transform file does"),
       QStringLiteral("T.txt")};
   QCommandLineOption colour{
       QStringLiteral("colour"),
