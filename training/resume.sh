@@ -148,9 +148,10 @@ low_weight=${LOW_OVERLAP_WEIGHT:-1}
 [[ $low_weight =~ ^[0-9]+$ ]] || { echo "resume.sh: LOW_OVERLAP_WEIGHT must be a whole number >= 0, not '$low_weight'" >&2; exit 2; }
 low=()
 for d in "${data[@]}"; do
-  [[ -f $d/low-overlap.txt ]] ||
-    awk '/^#/ || (NF > 4 && $4 >= 0.1 && $4 < 0.3)' "$d/pairs.txt" > "$d/low-overlap.tmp" &&
+  if [[ ! -f $d/low-overlap.txt ]]; then
+    awk '/^#/ || (NF > 4 && $4 >= 0.1 && $4 < 0.3)' "$d/pairs.txt" > "$d/low-overlap.tmp"
     mv "$d/low-overlap.tmp" "$d/low-overlap.txt"
+  fi
   for ((k = 0; k < low_weight; ++k)); do low+=("$d/low-overlap.txt"); done
 done
 data+=("${low[@]}")
