@@ -131,19 +131,21 @@ void copyMatrixToClipboard(const Eigen::Isometry3d& T_target_source) {
       QString::fromStdString(io::formatTransform(T_target_source)));
 }
 
-QString exportExtension(ExportKind kind) {
+ExportFormat exportFormat(ExportKind kind) {
   switch (kind) {
     case ExportKind::TransformText:
-      return QStringLiteral(".txt");
+      return {QStringLiteral("4x4 text"), QStringLiteral(".txt")};
     case ExportKind::TransformJson:
     case ExportKind::ResultJson:
-      return QStringLiteral(".json");
+      return {QStringLiteral("JSON"), QStringLiteral(".json")};
     case ExportKind::LogEntry:
-      return QStringLiteral(".log");
+      return {QStringLiteral("3DMatch log"), QStringLiteral(".log")};
     default:
-      return QStringLiteral(".ply");
+      return {QStringLiteral("PLY"), QStringLiteral(".ply")};
   }
 }
+
+QString exportExtension(ExportKind kind) { return exportFormat(kind).extension; }
 
 QString suggestedExportName(ExportKind kind, const QString& sourcePath, const QString& targetPath) {
   const QString source =

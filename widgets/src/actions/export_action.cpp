@@ -18,17 +18,8 @@ namespace pare::ui::detail {
 namespace {
 
 QString filterOf(ExportKind kind) {
-  switch (kind) {
-    case ExportKind::TransformText:
-      return QStringLiteral("4x4 text (*.txt);;All files (*)");
-    case ExportKind::TransformJson:
-    case ExportKind::ResultJson:
-      return QStringLiteral("JSON (*.json);;All files (*)");
-    case ExportKind::LogEntry:
-      return QStringLiteral("3DMatch log (*.log);;All files (*)");
-    default:
-      return QStringLiteral("PLY (*.ply);;All files (*)");
-  }
+  const ExportFormat format = exportFormat(kind);
+  return QStringLiteral("%1 (*%2);;All files (*)").arg(format.label, format.extension);
 }
 
 }  // namespace

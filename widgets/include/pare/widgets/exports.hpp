@@ -67,6 +67,12 @@ enum class ExportKind {
   LogEntry,                ///< writeLogEntry()
 };
 
+/// @brief What a file of @p kind is called in a file dialog ("PLY") and its extension (".ply").
+struct ExportFormat {
+  QString label;
+  QString extension;
+};
+[[nodiscard]] ExportFormat exportFormat(ExportKind kind);
 /// @brief The extension @p kind is written with (".ply", ".txt", ".json", ".log").
 [[nodiscard]] QString exportExtension(ExportKind kind);
 /// @brief The file name the export dialog suggests: from the clouds' names, e.g.
