@@ -183,9 +183,9 @@ void TestAlignmentHistory::historyListsEveryTransform() {
 
 void TestAlignmentHistory::restoreHistoryRebuildsTheStack() {
   const std::vector<pare::ui::HistoryEntry> entries{
-      {QStringLiteral("initial"), pose(1.0, {0, 0, 1})},
-      {QStringLiteral("fpfh: ok"), pose(2.0, {0, 1, 0})},
-      {QStringLiteral("accept hypothesis #7"), pose(3.0, {1, 0, 0})}};
+      {QStringLiteral("initial"), pose(1.0, {0, 0, 1}), nullptr, -1},
+      {QStringLiteral("fpfh: ok"), pose(2.0, {0, 1, 0}), nullptr, -1},
+      {QStringLiteral("accept hypothesis #7"), pose(3.0, {1, 0, 0}), nullptr, -1}};
   session_->restoreHistory(entries, 1);
   QCOMPARE(session_->undoStack().count(), 2);
   QCOMPARE(session_->historyIndex(), 1);

@@ -21,7 +21,9 @@
 
 #include <algorithm>
 #include <memory>
+#include <random>
 
+#include "home_view.hpp"
 #include "length_text.hpp"
 #include "test_support.hpp"
 #include "workbench_fixture.hpp"
@@ -43,6 +45,7 @@ private Q_SLOTS:
   void matchLinesAreFilteredAndLimited();
   void chosenPoseIsPinnedOnScreen();
   void hypothesisSortSurvivesANewRun();
+  void homeViewFollowsTheDataFrame();
 
 private:
   void loadSample();
@@ -302,6 +305,23 @@ void TestInspection::matchLinesAreFilteredAndLimited() {
   const auto expected = static_cast<std::size_t>(
       scores.end() - std::lower_bound(scores.begin(), scores.end(), median));
   QCOMPARE(binder->pointMatchLines().size(), expected);
+  // Clicking a drawn line names it in the status bar; clicking beside every line does not.
+  auto* view = window_->findChild<pare::ui::CloudView*>();
+  auto* status = window_->findChild<QLabel*>(QStringLiteral("registrationResult"));
+  QTest::qWait(50);
+  const pare::ui::MatchLine& line = binder->pointMatchLines().front();
+  const auto a = view->projectToWidget(view->viewFromSource() * line.source.cast<double>());
+  const auto b = view->projectToWidget(line.target.cast<double>());
+  QVERIFY(a && b);
+  const QPoint middle = ((*a + *b) / 2.0).toPoint();
+  const auto clicked = binder->matchLineAt(middle);
+  QVERIFY(clicked.has_value());
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, middle);
+  QVERIFY2(status->text() == binder->matchLineText(*clicked), qPrintable(status->text()));
+  QVERIFY(status->text().startsWith(QStringLiteral("match #")));
+  status->clear();
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, QPoint(2, 2));
+  QVERIFY2(status->text().isEmpty(), qPrintable(status->text()));
 }
 
 void TestInspection::chosenPoseIsPinnedOnScreen() {
@@ -370,6 +390,55 @@ void TestInspection::hypothesisSortSurvivesANewRun() {
     QVERIFY(inliers >= last);
     last = inliers;
   }
+}
+
+void TestInspection::homeViewFollowsTheDataFrame() {
+  using pare::ui::detail::homeDirection;
+  std::mt19937 rng(3);  // fixed seed
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  // Points at origin + a * u + b * v + c * w, a, b, c uniform in [0, 1].
+  const auto box = [&](const Eigen::Vector3f& origin, const Eigen::Vector3f& u,
+                       const Eigen::Vector3f& v, const Eigen::Vector3f& w) {
+    pare::PointCloud cloud;
+    for (int i = 0; i < 5000; ++i) {
+      cloud.points.push_back(origin + unit(rng) * u + unit(rng) * v + unit(rng) * w);
+    }
+    return cloud;
+  };
+  const auto expect = [](const pare::PointCloud& cloud, const Eigen::Vector3d& forward,
+                         const Eigen::Vector3d& up, const char* what) {
+    const auto home = homeDirection(cloud);
+    QVERIFY2(home.forward.isApprox(forward, 0.05) && home.up.isApprox(up, 0.05),
+             qPrintable(QStringLiteral("%1: forward %2 %3 %4, up %5 %6 %7")
+                            .arg(QLatin1String(what))
+                            .arg(home.forward.x(), 0, 'f', 2)
+                            .arg(home.forward.y(), 0, 'f', 2)
+                            .arg(home.forward.z(), 0, 'f', 2)
+                            .arg(home.up.x(), 0, 'f', 2)
+                            .arg(home.up.y(), 0, 'f', 2)
+                            .arg(home.up.z(), 0, 'f', 2)));
+    QVERIFY(std::abs(home.forward.dot(home.up)) < 1e-9);
+  };
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  // A room seen by an RGB-D camera: in front of it, the camera's own view.
+  expect(box({-2, -1.5f, 1}, {4, 0, 0}, {0, 3, 0}, {0, 0, 3}), z, -y, "room");
+  // A floor in that frame would be edge-on from the camera: seen from above (camera y is down).
+  expect(box({-2, 1.4f, 1}, {4, 0, 0}, {0, 0.05f, 0}, {0, 0, 3}), y, x, "floor");
+  // A LiDAR sweep (z up, sensor above the ground): from above.
+  expect(box({-20, -10, -1.7f}, {40, 0, 0}, {0, 20, 0}, {0, 0, 3}), -z, y, "lidar");
+  // A scanned object about the origin: the front view, y up.
+  expect(box({-0.05f, -0.07f, -0.04f}, {0.1f, 0, 0}, {0, 0.15f, 0}, {0, 0, 0.08f}), -z, y,
+         "object");
+  // A flat object standing in the y-z plane, 0.3 m in front of the origin: face-on, y up.
+  expect(box({0.29f, -0.5f, -0.5f}, {0.02f, 0, 0}, {0, 1, 0}, {0, 0, 1}), x, y, "panel");
+  // Georeferenced: from above whatever the shape.
+  pare::PointCloud geo = box({-5, -5, 0}, {10, 0, 0}, {0, 0, 10}, {0, 10, 0});
+  geo.origin = Eigen::Vector3d(500000.0, 4100000.0, 300.0);
+  expect(geo, -z, y, "georeferenced");
+  // Too few points to say: the camera convention.
+  expect(pare::PointCloud{}, z, -y, "empty");
 }
 
 int main(int argc, char** argv) {

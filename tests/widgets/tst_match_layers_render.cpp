@@ -101,6 +101,7 @@ private Q_SLOTS:
   void hoveringALineNamesItsMatch();
   void overlayDrawsExactInliersAsTicks();
   void sideBySideShiftsTheSource();
+  void flatScenesAreNotSeenEdgeOn();
   void hypothesisLayerShowsInliersAndSeeds();
   void emptyLayersStayHidden();
   void superpointLayersDrawWithScoreColours();
@@ -318,6 +319,57 @@ void TestMatchLayersRender::sideBySideShiftsTheSource() {
   const int shownTarget = countNear(render(), palette::kTarget);
   QVERIFY2(shownTarget > 2 * hiddenTarget + 200,
            qPrintable(QStringLiteral("target pixels %1 vs %2").arg(shownTarget).arg(hiddenTarget)));
+}
+
+void TestMatchLayersRender::flatScenesAreNotSeenEdgeOn() {
+  // A floor in a camera frame (y down, z forward: 3 m deep, 1.5 m below the camera) and a
+  // LiDAR-like ground plane (z up, the sensor 1.7 m above it). Seen from the sensor's own axis
+  // the floor is a line; the home view must show it as an area, and side by side must put the
+  // clouds apart on screen.
+  const auto plane = [](const Eigen::Vector3f& origin, const Eigen::Vector3f& u,
+                        const Eigen::Vector3f& v) {
+    auto cloud = std::make_shared<pare::PointCloud>();
+    for (int i = 0; i < 50; ++i) {
+      for (int j = 0; j < 50; ++j) {
+        cloud->points.push_back(origin + u * (i / 49.0f) + v * (j / 49.0f));
+      }
+    }
+    return cloud;
+  };
+  const auto floor = plane({-1.0f, 1.5f, 1.0f}, {2.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 3.0f});
+  const auto ground = plane({-10.0f, -10.0f, -1.7f}, {20.0f, 0.0f, 0.0f}, {0.0f, 20.0f, 0.0f});
+  for (const auto& cloud : {floor, ground}) {
+    session_->setSource(cloud, QStringLiteral("src"));
+    session_->setTarget(cloud, QStringLiteral("tgt"));
+    for (const auto mode : {pare::ui::ViewMode::Overlay, pare::ui::ViewMode::SideBySide}) {
+      setMode(mode);
+      const QImage image = render().convertToFormat(QImage::Format_RGB32);
+      QRect source;
+      QRect target;
+      for (int y = 0; y < image.height(); ++y) {
+        for (int x = 0; x < image.width(); ++x) {
+          if (near(image.pixel(x, y), palette::kSource)) source |= QRect(x, y, 1, 1);
+          if (near(image.pixel(x, y), palette::kTarget)) target |= QRect(x, y, 1, 1);
+        }
+      }
+      const QString what = QStringLiteral("%1, %2: source %3x%4, target %5x%6 at x %7, %8")
+                               .arg(cloud == floor ? "floor" : "ground")
+                               .arg(static_cast<int>(mode))
+                               .arg(source.width())
+                               .arg(source.height())
+                               .arg(target.width())
+                               .arg(target.height())
+                               .arg(source.left())
+                               .arg(target.left());
+      // Not edge-on: the clouds cover a good part of the view in both directions.
+      QVERIFY2(source.height() > image.height() / 5, qPrintable(what));
+      QVERIFY2(source.width() > image.width() / 5, qPrintable(what));
+      if (mode == pare::ui::ViewMode::SideBySide) {
+        QVERIFY2(target.height() > image.height() / 5, qPrintable(what));
+        QVERIFY2(!source.intersects(target), qPrintable(what));
+      }
+    }
+  }
 }
 
 void TestMatchLayersRender::hypothesisLayerShowsInliersAndSeeds() {

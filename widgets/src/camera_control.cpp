@@ -1,5 +1,6 @@
 #include "camera_control.hpp"
 
+#include <Eigen/Geometry>
 #include <vtkCamera.h>
 #include <vtkMath.h>
 #include <vtkRenderer.h>
@@ -25,19 +26,24 @@ double worldPerPixel(vtkCamera& camera, int heightPixels) {
 }
 
 /// Camera distance from the box centre at which every corner of @p bounds is inside the view
-/// frustum looking along +z with -y up (perspective, vertical view angle @p angleDeg).
-double fitDistance(const double bounds[6], double angleDeg, double aspect) {
+/// frustum looking along @p forward with @p up on top (perspective, vertical view angle
+/// @p angleDeg).
+double fitDistance(const double bounds[6], const Eigen::Vector3d& forward,
+                   const Eigen::Vector3d& up, double angleDeg, double aspect) {
   const double tanV = std::tan(vtkMath::RadiansFromDegrees(angleDeg) / 2.0) * kFitMargin;
   const double tanH = tanV * std::max(aspect, 1e-3);
-  const double cx = (bounds[0] + bounds[1]) / 2.0;
-  const double cy = (bounds[2] + bounds[3]) / 2.0;
-  const double cz = (bounds[4] + bounds[5]) / 2.0;
+  const Eigen::Vector3d centre((bounds[0] + bounds[1]) / 2.0, (bounds[2] + bounds[3]) / 2.0,
+                               (bounds[4] + bounds[5]) / 2.0);
+  const Eigen::Vector3d right = forward.cross(up);
   double distance = 0.0;
   for (int corner = 0; corner < 8; ++corner) {
-    const double x = bounds[(corner & 1) != 0 ? 1 : 0] - cx;
-    const double y = bounds[(corner & 2) != 0 ? 3 : 2] - cy;
-    const double z = bounds[(corner & 4) != 0 ? 5 : 4] - cz;  // depth: +z looks away
-    distance = std::max({distance, std::abs(x) / tanH - z, std::abs(y) / tanV - z});
+    const Eigen::Vector3d d =
+        Eigen::Vector3d(bounds[(corner & 1) != 0 ? 1 : 0], bounds[(corner & 2) != 0 ? 3 : 2],
+                        bounds[(corner & 4) != 0 ? 5 : 4]) -
+        centre;
+    const double depth = d.dot(forward);  // positive: further from the camera than the centre
+    distance = std::max(
+        {distance, std::abs(d.dot(right)) / tanH - depth, std::abs(d.dot(up)) / tanV - depth});
   }
   return distance;
 }
@@ -95,22 +101,23 @@ void zoomCamera(vtkRenderer& renderer, double factor) {
   renderer.ResetCameraClippingRange();
 }
 
-void resetCamera(vtkRenderer& renderer, double aspect) {
+void resetCamera(vtkRenderer& renderer, double aspect, const Eigen::Vector3d& forward,
+                 const Eigen::Vector3d& up) {
   vtkCamera* camera = renderer.GetActiveCamera();
   camera->SetFocalPoint(0.0, 0.0, 0.0);
-  camera->SetPosition(0.0, 0.0, -1.0);
-  camera->SetViewUp(0.0, -1.0, 0.0);
+  camera->SetPosition(-forward.x(), -forward.y(), -forward.z());
+  camera->SetViewUp(up.x(), up.y(), up.z());
   renderer.ResetCamera();  // keeps the direction, fits the bounding sphere of the visible props
   double bounds[6];
   renderer.ComputeVisiblePropBounds(bounds);
   if (vtkMath::AreBoundsInitialized(bounds) && camera->GetParallelProjection() == 0) {
     // The sphere leaves wide margins (and cuts wide scenes in narrow views): fit the box.
-    const double distance = fitDistance(bounds, camera->GetViewAngle(), aspect);
-    const double cx = (bounds[0] + bounds[1]) / 2.0;
-    const double cy = (bounds[2] + bounds[3]) / 2.0;
-    const double cz = (bounds[4] + bounds[5]) / 2.0;
-    camera->SetFocalPoint(cx, cy, cz);
-    camera->SetPosition(cx, cy, cz - std::max(distance, 1e-6));
+    const double distance = fitDistance(bounds, forward, up, camera->GetViewAngle(), aspect);
+    const Eigen::Vector3d centre((bounds[0] + bounds[1]) / 2.0, (bounds[2] + bounds[3]) / 2.0,
+                                 (bounds[4] + bounds[5]) / 2.0);
+    const Eigen::Vector3d position = centre - std::max(distance, 1e-6) * forward;
+    camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
+    camera->SetPosition(position.x(), position.y(), position.z());
   }
   renderer.ResetCameraClippingRange();
 }

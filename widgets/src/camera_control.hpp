@@ -1,6 +1,8 @@
 #pragma once
 // Private: camera moves for VtkView, written against vtkCamera directly (no VTK interactor).
 
+#include <Eigen/Core>
+
 class vtkRenderer;
 
 namespace pare::ui::detail {
@@ -15,8 +17,10 @@ void orbitCamera(vtkRenderer& renderer, double azimuthDeg, double elevationDeg);
 void panCamera(vtkRenderer& renderer, double dxPixels, double dyPixels, int heightPixels);
 /// Dollies the camera (factor > 1 moves closer); parallel projection scales instead.
 void zoomCamera(vtkRenderer& renderer, double factor);
-/// Looks along +z with -y up at the bounds of every visible prop, for a viewport of
-/// @p aspect = width / height (the widget's, which is current even before VTK sees a resize).
-void resetCamera(vtkRenderer& renderer, double aspect);
+/// Looks along @p forward with @p up on top (unit, orthogonal) at the bounds of every visible
+/// prop, for a viewport of @p aspect = width / height (the widget's, which is current even
+/// before VTK sees a resize).
+void resetCamera(vtkRenderer& renderer, double aspect, const Eigen::Vector3d& forward,
+                 const Eigen::Vector3d& up);
 
 }  // namespace pare::ui::detail

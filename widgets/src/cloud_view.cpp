@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "cloud_actor.hpp"
 #include "scene/line_layer.hpp"
@@ -381,33 +382,38 @@ std::size_t CloudView::layerSize(LayerId layer) const {
 
 void CloudView::setViewMode(ViewMode mode, int axis) {
   mode_ = mode;
-  axis_ = std::clamp(axis, 0, 2);
+  axis_ = std::clamp(axis, -1, 2);
   applySourceTransform();
 }
 
 Eigen::Vector3d CloudView::sourceOffset() const {
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   const PointLayer& source = layers_->source;
   const PointLayer& target = layers_->target;
   if (mode_ != ViewMode::SideBySide || source.count == 0 || target.count == 0) {
-    return offset;
+    return Eigen::Vector3d::Zero();
   }
-  // The source's box under the pose (its eight corners), moved past the target's box along the
-  // axis with a gap, so the two never overlap whatever the pose.
-  double sourceLow = std::numeric_limits<double>::infinity();
-  double sourceHigh = -sourceLow;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p((corner & 1) ? source.box.max.x() : source.box.min.x(),
-                            (corner & 2) ? source.box.max.y() : source.box.min.y(),
-                            (corner & 4) ? source.box.max.z() : source.box.min.z());
-    const double v = (T_target_source_ * p)[axis_];
-    sourceLow = std::min(sourceLow, v);
-    sourceHigh = std::max(sourceHigh, v);
-  }
-  const double largest =
-      std::max(sourceHigh - sourceLow, static_cast<double>(target.extent[axis_]));
-  offset[axis_] = static_cast<double>(target.box.max[axis_]) - sourceLow + kSideBySideGap * largest;
-  return offset;
+  const Eigen::Vector3d along =
+      axis_ < 0 ? homeForward().cross(homeUp()).normalized() : Eigen::Vector3d::Unit(axis_);
+  // Both boxes' eight corners (the source's under the pose) projected on the direction; the
+  // source moves until its box starts past the target's with a gap, so the two never overlap
+  // whatever the pose.
+  const auto range = [&along](const PointLayer& layer, const Eigen::Isometry3d& T) {
+    double low = std::numeric_limits<double>::infinity();
+    double high = -low;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p((corner & 1) ? layer.box.max.x() : layer.box.min.x(),
+                              (corner & 2) ? layer.box.max.y() : layer.box.min.y(),
+                              (corner & 4) ? layer.box.max.z() : layer.box.min.z());
+      const double v = along.dot(T * p);
+      low = std::min(low, v);
+      high = std::max(high, v);
+    }
+    return std::pair{low, high};
+  };
+  const auto [sourceLow, sourceHigh] = range(source, T_target_source_);
+  const auto [targetLow, targetHigh] = range(target, Eigen::Isometry3d::Identity());
+  const double largest = std::max(sourceHigh - sourceLow, targetHigh - targetLow);
+  return along * (targetHigh - sourceLow + kSideBySideGap * largest);
 }
 
 Eigen::Isometry3d CloudView::viewFromSource() const {

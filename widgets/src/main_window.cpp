@@ -20,6 +20,7 @@
 #include <QMimeData>
 #include <QPushButton>
 #include <QStatusBar>
+#include <QToolTip>
 #include <QUndoStack>
 #include <QUrl>
 
@@ -32,6 +33,7 @@
 #include "batch/batch_panel.hpp"
 #include "file_loading.hpp"
 #include "panels/data_panel.hpp"
+#include "panels/point_pairs_panel.hpp"
 #include "panels/workbench_docks.hpp"
 #include "status_panel.hpp"
 #include "status_text.hpp"
@@ -61,7 +63,7 @@ MainWindow::MainWindow(QWidget* parent)
       view_(new CloudView(this)) {
   setWindowTitle(QStringLiteral("PARE Workbench"));
   setCentralWidget(view_);
-  new SceneBinder(*session_, *view_);
+  auto* binder = new SceneBinder(*session_, *view_);
   state_->controller = new RegistrationController(this);
   state_->status = new detail::StatusPanel(*statusBar());
   const detail::WorkbenchDocks docks = detail::buildWorkbenchDocks(*this, *session_);
@@ -76,6 +78,14 @@ MainWindow::MainWindow(QWidget* parent)
     batch_->setEngine(pare::ui::engineName(s.engine, s), s);
   });
   state_->rightDock = docks.hypothesesDock;
+  // A click on a match line says what it is (and stays in the status bar), unless clicks pick.
+  detail::PointPairsPanel* pairs = docks.pairs;
+  connect(binder, &SceneBinder::matchLineClicked, this,
+          [this, pairs](std::size_t, const QString& text, const QPoint& position) {
+            if (pairs != nullptr && pairs->isPicking()) return;
+            state_->status->setResult(text);
+            QToolTip::showText(view_->mapToGlobal(position), text, view_);
+          });
   // Data warnings (units, voxel fit, memory) go to the status bar and bring the Data tab up.
   QDockWidget* dataDock = docks.dataDock;
   connect(docks.data, &detail::DataPanel::checked, this, [this, dataDock](const QStringList& w) {

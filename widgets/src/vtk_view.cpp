@@ -81,7 +81,7 @@ VtkView::VtkView(QWidget* parent)
   scene.window->AddObserver(vtkCommand::WindowMakeCurrentEvent, observer,
                             &ContextObserver::onEvent);
   scene.window->AddObserver(vtkCommand::WindowIsCurrentEvent, observer, &ContextObserver::onEvent);
-  detail::resetCamera(*scene.renderer, aspectRatio());
+  detail::resetCamera(*scene.renderer, aspectRatio(), homeForward_, homeUp_);
 }
 
 VtkView::~VtkView() {
@@ -126,8 +126,10 @@ void VtkView::resizeGL(int width, int height) {
                           static_cast<int>(std::lround(height * ratio)));
   if (fitOnResize_) {
     // The fit depends on the aspect ratio.
-    detail::resetCamera(*scene_->renderer, static_cast<double>(std::max(width, 1)) /
-                                               static_cast<double>(std::max(height, 1)));
+    detail::resetCamera(
+        *scene_->renderer,
+        static_cast<double>(std::max(width, 1)) / static_cast<double>(std::max(height, 1)),
+        homeForward_, homeUp_);
   }
 }
 
@@ -160,8 +162,18 @@ double VtkView::aspectRatio() const {
   return static_cast<double>(std::max(width(), 1)) / static_cast<double>(std::max(height(), 1));
 }
 
+void VtkView::setHomeDirection(const Eigen::Vector3d& forward, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d f = forward.normalized();
+  const Eigen::Vector3d u = (up - up.dot(f) * f).normalized();
+  if (!f.allFinite() || !u.allFinite()) {
+    return;  // a zero or parallel pair names no view: keep the current one
+  }
+  homeForward_ = f;
+  homeUp_ = u;
+}
+
 void VtkView::resetView() {
-  detail::resetCamera(*scene_->renderer, aspectRatio());
+  detail::resetCamera(*scene_->renderer, aspectRatio(), homeForward_, homeUp_);
   fitOnResize_ = true;
   cameraMoved();
 }

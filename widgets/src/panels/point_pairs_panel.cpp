@@ -100,6 +100,8 @@ void PointPairsPanel::setPicking(bool on) {
   refresh();
 }
 
+bool PointPairsPanel::isPicking() const { return picking_->isChecked(); }
+
 void PointPairsPanel::onClicked(const QPoint& position) {
   if (!picking_->isChecked()) {
     return;

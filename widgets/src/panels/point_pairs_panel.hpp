@@ -34,6 +34,8 @@ public:
   /// panel) without a valid alignment.
   bool align(bool refine);
   void setPicking(bool on);
+  /// True while clicks in the view pick points.
+  [[nodiscard]] bool isPicking() const;
 
 private:
   void onClicked(const QPoint& position);

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 
+#include "../home_view.hpp"
 #include "../length_text.hpp"
 
 namespace pare::ui {
@@ -111,6 +112,11 @@ SceneBinder::SceneBinder(Session& session, CloudView& view)
   onViewConfigChanged();
   onCloudsChanged();
   view.installEventFilter(this);  // tooltips on match lines
+  connect(&view, &CloudView::clicked, this, [this](const QPoint& position) {
+    if (const auto match = matchLineAt(position)) {
+      Q_EMIT matchLineClicked(*match, matchLineText(*match), position);
+    }
+  });
 }
 
 bool SceneBinder::eventFilter(QObject* watched, QEvent* event) {
@@ -176,6 +182,11 @@ QString SceneBinder::matchLineText(std::size_t match) const {
 void SceneBinder::onCloudsChanged() {
   sourceTree_ = {};
   targetTree_ = {};
+  // The target's frame is the frame drawn; without a target the source's is.
+  const PointCloud* frame = session_.target() ? session_.target().get() : session_.source().get();
+  const detail::HomeDirection home =
+      frame ? detail::homeDirection(*frame) : detail::HomeDirection{};
+  view_.setHomeDirection(home.forward, home.up);
   view_.setSourceCloud(session_.source() ? *session_.source() : PointCloud{});
   view_.setTargetCloud(session_.target() ? *session_.target() : PointCloud{});
   onResultChanged();

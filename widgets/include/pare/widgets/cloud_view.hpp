@@ -90,9 +90,10 @@ public:
   [[nodiscard]] std::size_t layerSize(LayerId layer) const;
 
   /// @brief Overlay, or side by side: the source, under its pose, shifted along @p axis (0 x,
-  ///        1 y, 2 z) of the target frame until its box starts past the target's box, with a gap
-  ///        of 0.15 × the larger extent of the two along it: the boxes never overlap.
-  void setViewMode(ViewMode mode, int axis = 0);
+  ///        1 y, 2 z of the target frame; -1: to the right of the home view) until its box
+  ///        starts past the target's box, with a gap of 0.15 × the larger extent of the two
+  ///        along it: the boxes never overlap.
+  void setViewMode(ViewMode mode, int axis = -1);
   [[nodiscard]] ViewMode viewMode() const noexcept { return mode_; }
   /// @brief The translation added to the source in side-by-side mode (zero in overlay).
   [[nodiscard]] Eigen::Vector3d sourceOffset() const;
@@ -141,7 +142,7 @@ private:
   std::unique_ptr<Layers> layers_;
   Eigen::Isometry3d T_target_source_ = Eigen::Isometry3d::Identity();
   ViewMode mode_ = ViewMode::Overlay;
-  int axis_ = 0;
+  int axis_ = -1;
   std::size_t lodBudget_ = kDefaultLodBudget;
 
 public:

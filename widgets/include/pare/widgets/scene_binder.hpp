@@ -54,6 +54,11 @@ public:
     return targetDistances_;
   }
 
+Q_SIGNALS:
+  /// @brief A click landed on a drawn match line: @p text is matchLineText() of that match,
+  ///        @p position the click in widget pixels.
+  void matchLineClicked(std::size_t match, const QString& text, const QPoint& position);
+
 protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
 

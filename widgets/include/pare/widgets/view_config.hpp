@@ -57,8 +57,9 @@ struct ViewConfig {
   /// unless inlierRadiusByUser.
   double inlierRadius = 0.1;
   bool inlierRadiusByUser = false;  ///< the user set inlierRadius; kept until the next pair
-  int sideBySideAxis = 0;           ///< 0 = x, 1 = y, 2 = z (target frame)
-  int heightAxis = 2;               ///< axis of ColorMode::Height
+  /// Side by side along 0 = x, 1 = y, 2 = z (target frame), or -1 = across the home view.
+  int sideBySideAxis = -1;
+  int heightAxis = 2;  ///< axis of ColorMode::Height
   /// With ColorMode::Distance: draw only the points within the inlier radius of the other cloud.
   bool overlapOnly = false;
   /// The match layer draws at most this many point matches, the best by score (0 = all) ...

@@ -6,6 +6,8 @@
 #include <QOpenGLWidget>
 #include <QPoint>
 
+#include <Eigen/Core>
+
 #include <memory>
 
 class QKeyEvent;
@@ -38,8 +40,13 @@ public:
   ///        Call it once before constructing the QApplication.
   static void setDefaultSurfaceFormat();
 
-  /// @brief Looks along +z with -y up (the sensor view of RGB-D / 3DMatch fragments) and fits
-  ///        every visible prop. Until the camera is moved, a resize fits again.
+  /// @brief The view resetView() opens: looking along @p forward with @p up on top (made unit
+  ///        and orthogonal). Default: +z with -y up, the sensor view of RGB-D / 3DMatch data.
+  void setHomeDirection(const Eigen::Vector3d& forward, const Eigen::Vector3d& up);
+  [[nodiscard]] const Eigen::Vector3d& homeForward() const noexcept { return homeForward_; }
+  [[nodiscard]] const Eigen::Vector3d& homeUp() const noexcept { return homeUp_; }
+  /// @brief Looks along the home direction and fits every visible prop. Until the camera is
+  ///        moved, a resize fits again.
   void resetView();
   /// @brief True while resetView() was the last camera change (no orbit, pan or zoom since):
   ///        then resizes fit again, and so may owners when the scene moves.
@@ -91,6 +98,8 @@ private:
   std::unique_ptr<detail::VtkScene> scene_;
   Drag drag_ = Drag::None;
   bool fitOnResize_ = true;  ///< resetView() was the last camera change
+  Eigen::Vector3d homeForward_ = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d homeUp_ = -Eigen::Vector3d::UnitY();
   QPoint lastMousePos_;
   QPoint pressPos_;
   bool clickCandidate_ = false;  ///< a plain left press not yet dragged away
