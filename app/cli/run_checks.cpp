@@ -2,12 +2,10 @@
 
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
-#include <pare/system_memory.hpp>
 
 #include "args.hpp"
 #ifdef PARE_WITH_TORCH
-#include <pare/learned/auto_engine.hpp>
-#include <pare/learned/parenet.hpp>
+#include <pare/learned/memory_budget.hpp>
 #endif
 
 #include <algorithm>
@@ -33,30 +31,7 @@ void checkMemoryBudget([[maybe_unused]] const Engine& engine,
                        [[maybe_unused]] const PointCloud& source,
                        [[maybe_unused]] const PointCloud& target) {
 #ifdef PARE_WITH_TORCH
-  const ParenetConfig* config = nullptr;
-  if (const auto* parenet = dynamic_cast<const ParenetEngine*>(&engine))
-    config = &parenet->networkConfig();
-  if (const auto* automatic = dynamic_cast<const AutoEngine*>(&engine)) {
-    // Where the auto engine runs FPFH alone there is no network to fit in memory.
-    const AutoEngineConfig& a = automatic->config();
-    if (parenetScaleProblem(automatic->networkConfig(), source, target, a.fewestSuperpoints,
-                            a.mostSuperpoints)
-            .empty()) {
-      config = &automatic->networkConfig();
-    }
-  }
-  if (!config) return;
-  const double need = estimateParenetRun(*config, source, target).peakMemoryBytes;
-  const double have = availableMemoryBytes();
-  if (have > 0.0 && need > 0.9 * have) {
-    char text[400];
-    std::snprintf(text, sizeof text,
-                  "PARE-Net would need about %.1f GiB for these clouds (predicted peak), more than "
-                  "the %.1f GiB "
-                  "this process can use: crop or subsample the scans, or use --engine fpfh",
-                  need / 1073741824.0, have / 1073741824.0);
-    throw InvalidInput(text);
-  }
+  checkParenetMemory(engine, source, target);
 #endif
 }
 

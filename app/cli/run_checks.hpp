@@ -17,9 +17,7 @@ namespace pare::cli {
 /// (symbolic links followed). @throws UsageError / pare::IoError naming the option and file.
 void checkOutputs(const std::vector<std::pair<std::string, std::optional<std::string>>>& outputs);
 
-/// PARE-Net's predicted peak memory for these clouds (estimateParenetRun) against
-/// availableMemoryBytes(). @throws pare::InvalidInput when the run would not fit. Other engines
-/// pass.
+/// checkParenetMemory() where PARE-Net is built in; without it every engine passes.
 void checkMemoryBudget(const Engine& engine, const PointCloud& source, const PointCloud& target);
 
 /// engine.run(), with a rejection of one cloud ("source cloud has 2 points") reported as an

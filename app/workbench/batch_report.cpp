@@ -4,6 +4,7 @@
 #include <pare/eval/batch.hpp>
 #include <pare/eval/batch_cache.hpp>
 #include <pare/io/atomic_file.hpp>
+#include <pare/learned/memory_budget.hpp>
 #include <pare/widgets/engine_settings.hpp>
 
 #include <QDir>
@@ -163,12 +164,15 @@ int runBatchReport(const QString& set, const std::string& engineName,
     const eval::BatchCache cache(eval::BatchCache::folderFor(set.toStdString()), name, settings);
     bool storing = true;
     std::vector<Row> rows;
+    eval::PairRunHooks hooks;
+    hooks.check = &checkParenetMemory;  // a pair that would not fit is a row saying so
     for (std::size_t i = 0; i < pairs.pairs.size(); ++i) {
       std::optional<eval::PairRun> stored = rerun ? std::nullopt : cache.load(pairs, i);
       std::fprintf(stderr, "[%zu/%zu] %s%s\n", i + 1, pairs.pairs.size(), pairs.names[i].c_str(),
                    stored ? " (stored result)" : "");
       eval::PairRun run =
-          stored ? std::move(*stored) : eval::runSetPair(*engine, pairs, i, clouds, mc, {});
+          stored ? std::move(*stored)
+                 : eval::runSetPair(*engine, pairs, i, clouds, mc, {}, std::nullopt, hooks);
       if (!stored && storing && run.metrics.ran) {
         try {
           cache.store(pairs, i, run);

@@ -61,6 +61,7 @@ private Q_SLOTS:
   void reportMatchesPareEval();
   void storedResultsResumeTheRun();
   void badUsageIsRefused();
+  void pairThatWouldNotFitInMemoryIsARow();
 
 private:
   QTemporaryDir dir_;
@@ -173,6 +174,33 @@ void TestBatchReport::badUsageIsRefused() {
   QCOMPARE(r.exitCode, 2);
   QVERIFY2(r.err.contains(QStringLiteral("none.txt")), qPrintable(r.err));
   QVERIFY(!QFile::exists(dir_.filePath(QStringLiteral("r2/report.csv"))));
+}
+
+void TestBatchReport::pairThatWouldNotFitInMemoryIsARow() {
+  // Under a 300 MB data limit PARE-Net's predicted peak on the sample pair (about 400 MB) does
+  // not fit: the pair is refused before the run, with the numbers, and the report is written.
+  const QString report = dir_.filePath(QStringLiteral("memory"));
+  QProcess p;
+  p.setProcessEnvironment([] {
+    QProcessEnvironment e = QProcessEnvironment::systemEnvironment();
+    e.remove(QStringLiteral("DISPLAY"));
+    return e;
+  }());
+  p.start(QStringLiteral("/bin/sh"),
+          {QStringLiteral("-c"),
+           QStringLiteral("ulimit -d 300000 && exec '%1' --batch '%2' --engine parenet --run "
+                          "--rerun --report '%3'")
+               .arg(QStringLiteral(PARE_WORKBENCH), pairs_, report)});
+  QVERIFY(p.waitForFinished(600000));
+  const QString err = QString::fromUtf8(p.readAllStandardError());
+  QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0, qPrintable(err));
+  const QList<QStringList> rows = csvRows(QDir(report).filePath(QStringLiteral("report.csv")));
+  QCOMPARE(rows.size(), 3);
+  for (const int i : {0, 2}) {
+    const QString row = rows[i].join(QLatin1Char(','));
+    QVERIFY2(row.contains(QStringLiteral("PARE-Net would need about")), qPrintable(row));
+    QVERIFY(rows[i][3].isEmpty() && rows[i][10].isEmpty());  // no numbers, not graded
+  }
 }
 
 QTEST_GUILESS_MAIN(TestBatchReport)

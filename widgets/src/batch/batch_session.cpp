@@ -1,6 +1,7 @@
 #include <pare/error.hpp>
 #include <pare/eval/batch_cache.hpp>
 #include <pare/io/atomic_file.hpp>
+#include <pare/learned/memory_budget.hpp>
 #include <pare/widgets/batch_session.hpp>
 #include <pare/widgets/engine_settings.hpp>
 #include <pare/widgets/exports.hpp>
@@ -22,6 +23,14 @@ namespace pare::ui {
 namespace {
 
 const std::optional<eval::PairMetrics> kNone;
+
+/// A pair PARE-Net could not run within the memory is refused before it starts: a row that says
+/// so, not a process killed halfway through a set.
+eval::PairRunHooks memoryChecked() {
+  eval::PairRunHooks hooks;
+  hooks.check = &checkParenetMemory;
+  return hooks;
+}
 
 eval::BatchCache cacheOf(const QString& path, const std::string& engine,
                          const EngineSettings& settings) {
@@ -129,8 +138,8 @@ bool BatchSession::run() {
     const ProgressFn progress = [this](float, const std::string&) { return !cancel_.load(); };
     for (const std::size_t i : todo) {
       if (cancel_) break;
-      eval::PairRun run =
-          eval::runSetPair(*engine, *set, i, clouds, eval::MetricsConfig{}, progress);
+      eval::PairRun run = eval::runSetPair(*engine, *set, i, clouds, eval::MetricsConfig{},
+                                           progress, std::nullopt, memoryChecked());
       if (cancel_ && run.result && run.result->status == RegistrationStatus::Cancelled) break;
       if (run.metrics.ran) {
         try {
