@@ -126,6 +126,7 @@ int runBatchView(QApplication& app, pare::ui::MainWindow& window,
     window.setFixedSize(kScreenshotWidth, kScreenshotHeight);
   }
   window.show();
+  window.batch().setSecondEngine(options.compare.toStdString());
   if (!window.openBatch(options.batch)) {
     if (capture) {
       std::fprintf(stderr, "pare-workbench: %s\n",
@@ -187,8 +188,10 @@ int main(int argc, char** argv) {
       pare::ui::engineCatalogue().set(settings, "parenet", "weights",
                                       options->weights.toStdString());
     }
-    return pare::app::runBatchReport(options->batch, options->engine.toStdString(), settings,
-                                     options->report, options->rerun);
+    std::vector<std::string> engines{options->engine.toStdString()};
+    if (!options->compare.isEmpty()) engines.push_back(options->compare.toStdString());
+    return pare::app::runBatchReport(options->batch, engines, settings, options->report,
+                                     options->rerun);
   }
   pare::ui::MainWindow window;
   applyOptions(window, *options);

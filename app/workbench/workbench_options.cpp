@@ -68,7 +68,8 @@ struct OptionSet {
                         QStringLiteral("T.txt")};
   QCommandLineOption engine{
       QStringLiteral("engine"),
-      QStringLiteral("engine of --run: %1 (default: %2)")
+      QStringLiteral("engine of --run: %1 (default: %2); with --batch two as A,B run side by "
+                     "side (e.g. auto,fpfh)")
           .arg(engineNames(", "),
                QString::fromStdString(pare::ui::engineCatalogue().defaultRuleDescription())),
       engineNames("|")};
@@ -137,6 +138,15 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set, Workbenc
   options.groundTruth = parser.value(set.gt);
   options.run = parser.isSet(set.run);
   options.engine = parser.value(set.engine);
+  if (const QStringList two = options.engine.split(QLatin1Char(',')); two.size() == 2) {
+    options.engine = two[0];
+    options.compare = two[1];
+    if (parser.value(set.batch).isEmpty()) {
+      printError(QStringLiteral("--engine %1,%2: two engines side by side need --batch")
+                     .arg(two[0], two[1]));
+      return false;
+    }
+  }
   options.weights = parser.value(set.weights);
   options.view = parser.value(set.view);
   options.screenshot = parser.value(set.screenshot);
@@ -169,11 +179,13 @@ bool readValues(const QCommandLineParser& parser, const OptionSet& set, Workbenc
                    .arg(parser.value(set.benchFrames)));
     return false;
   }
-  if (!options.engine.isEmpty() &&
-      pare::ui::engineCatalogue().find(options.engine.toStdString()) == nullptr) {
-    printError(QStringLiteral("--engine: expected one of %1, got %2")
-                   .arg(engineNames(", "), options.engine));
-    return false;
+  for (const QString& name : {options.engine, options.compare}) {
+    if (!name.isEmpty() && pare::ui::engineCatalogue().find(name.toStdString()) == nullptr) {
+      printError(QStringLiteral("--engine: expected one of %1 (or, with --batch, two of them "
+                                "as A,B), got %2")
+                     .arg(engineNames(", "), parser.value(set.engine)));
+      return false;
+    }
   }
   if (options.view != QLatin1String("overlay") && options.view != QLatin1String("side-by-side")) {
     printError(

@@ -17,6 +17,8 @@ struct WorkbenchOptions {
   /// Engine of --run and of Registration > Run: parenet when a model is bundled (or given with
   /// --weights), else fpfh; --engine overrides.
   QString engine;
+  /// With --batch, `--engine A,B`: B, run side by side with A (engine holds A).
+  QString compare;
   QString weights;   ///< PARE-Net model file (or "random"); empty = the bundled one
   bool run = false;  ///< start the engine right after loading
   QString view = QStringLiteral("overlay");  ///< "overlay" or "side-by-side"

@@ -6,6 +6,7 @@
 
 #include <QDir>
 #include <QFile>
+#include <QImage>
 #include <QProcess>
 #include <QStringList>
 #include <QTemporaryDir>
@@ -23,10 +24,11 @@ struct Run {
   QString err;
 };
 
-Run run(const QString& program, const QStringList& arguments) {
+Run run(const QString& program, const QStringList& arguments, bool offscreen = false) {
   QProcess process;
   QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
   environment.remove(QStringLiteral("DISPLAY"));  // the report needs no display
+  if (offscreen) environment.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
   process.setProcessEnvironment(environment);
   process.start(program, arguments);
   Run r;
@@ -62,6 +64,7 @@ private Q_SLOTS:
   void storedResultsResumeTheRun();
   void badUsageIsRefused();
   void pairThatWouldNotFitInMemoryIsARow();
+  void twoEnginesSideBySideWithPlots();
 
 private:
   QTemporaryDir dir_;
@@ -201,6 +204,57 @@ void TestBatchReport::pairThatWouldNotFitInMemoryIsARow() {
     QVERIFY2(row.contains(QStringLiteral("PARE-Net would need about")), qPrintable(row));
     QVERIFY(rows[i][3].isEmpty() && rows[i][10].isEmpty());  // no numbers, not graded
   }
+}
+
+void TestBatchReport::twoEnginesSideBySideWithPlots() {
+  const QString report = dir_.filePath(QStringLiteral("two"));
+  const Run r = run(
+      QStringLiteral(PARE_WORKBENCH),
+      {QStringLiteral("--batch"), pairs_, QStringLiteral("--engine"), QStringLiteral("fpfh,icp"),
+       QStringLiteral("--run"), QStringLiteral("--report"), report});
+  QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  const QList<QStringList> rows = csvRows(QDir(report).filePath(QStringLiteral("report.csv")));
+  QCOMPARE(rows.size(), 6);  // three pairs under two engines, pair by pair
+  for (int i = 0; i < rows.size(); ++i)
+    QCOMPARE(rows[i][2], i % 2 == 0 ? QStringLiteral("fpfh") : QStringLiteral("icp"));
+  // fpfh's rows are those of the one-engine report (the same engine and seed; the seconds are
+  // of a later run, --rerun above).
+  const QList<QStringList> one = csvRows(dir_.filePath(QStringLiteral("report/report.csv")));
+  const auto withoutSeconds = [](QStringList row) {
+    row.removeAt(9);
+    return row;
+  };
+  QCOMPARE(withoutSeconds(rows[0]), withoutSeconds(one[0]));
+  QCOMPARE(withoutSeconds(rows[4]), withoutSeconds(one[2]));
+  QFile html(QDir(report).filePath(QStringLiteral("report.html")));
+  QVERIFY(html.open(QIODevice::ReadOnly));
+  const QString page = QString::fromUtf8(html.readAll());
+  QVERIFY(page.contains(QStringLiteral("<h2>fpfh</h2>")) &&
+          page.contains(QStringLiteral("<h2>icp</h2>")));
+  for (const char* plot : {"rate-vs-overlap", "cumulative-re", "cumulative-te",
+                           "confidence-vs-success", "engine-vs-engine"}) {
+    const QString png = QStringLiteral("%1.png").arg(QLatin1String(plot));
+    QVERIFY2(page.contains(QStringLiteral("<img src=\"%1\"").arg(png)), plot);
+    QVERIFY2(r.out.contains(png), qPrintable(r.out));
+    const QImage image(QDir(report).filePath(png));  // drawn without a display
+    QVERIFY2(!image.isNull() && image.width() > 400, plot);
+  }
+  // One engine: nothing to set against it, so no engine-against-engine plot.
+  QVERIFY(!QFile::exists(dir_.filePath(QStringLiteral("report/engine-vs-engine.png"))));
+  QVERIFY(QFile::exists(dir_.filePath(QStringLiteral("report/cumulative-re.png"))));
+  // Two engines only for a set.
+  const Run bad = run(QStringLiteral(PARE_WORKBENCH),
+                      {QStringLiteral("--engine"), QStringLiteral("fpfh,icp"),
+                       QStringLiteral("--screenshot"), dir_.filePath(QStringLiteral("x.png"))},
+                      true);
+  QCOMPARE(bad.exitCode, 2);
+  QVERIFY2(bad.err.contains(QStringLiteral("need --batch")), qPrintable(bad.err));
+  const Run unknown = run(
+      QStringLiteral(PARE_WORKBENCH),
+      {QStringLiteral("--batch"), pairs_, QStringLiteral("--engine"), QStringLiteral("fpfh,nope"),
+       QStringLiteral("--run"), QStringLiteral("--report"), dir_.filePath(QStringLiteral("r3"))});
+  QCOMPARE(unknown.exitCode, 2);
+  QVERIFY2(unknown.err.contains(QStringLiteral("fpfh,nope")), qPrintable(unknown.err));
 }
 
 QTEST_GUILESS_MAIN(TestBatchReport)

@@ -3,6 +3,7 @@
 // stored result and without running, and F8 finds the next failure.
 
 #include <pare/error.hpp>
+#include <pare/eval/batch_results.hpp>
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/batch_session.hpp>
@@ -70,6 +71,8 @@ private Q_SLOTS:
   void cancelStopsTheRun();
   void correctedPosesAreKeptAndExported();
   void plotsDrawTheResults();
+  void twoEnginesSideBySide();
+  void reportFromTheWindow();
 
 private:
   QTemporaryDir dir_;
@@ -287,7 +290,7 @@ void TestBatchView::plotsDrawTheResults() {
   QCOMPARE(plot->pointCount(), 2);  // two pairs ran (the absent file has no RE)
   const int line = count(40, 90, 200);
   plot->setKind(pare::ui::detail::BatchPlotKind::ConfidenceVsSuccess);
-  const int bars = count(200, 120, 30);
+  const int bars = count(40, 90, 200);  // the first engine's colour
   qInfo("cumulative RE line: %d px (before the run %d); confidence bars: %d px", line, before,
         bars);
   QVERIFY(line > 30 && before == 0);
@@ -321,6 +324,119 @@ void TestBatchView::plotsDrawTheResults() {
            qPrintable(window->resultStatusText()));
   QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, QPoint(2, 2));  // no point there
   QCOMPARE(clicked.count(), 1);
+}
+
+void TestBatchView::twoEnginesSideBySide() {
+  // fpfh and ICP (from the identity: 18 deg and 0.5 m off on the sample pair) side by side.
+  const QString two = writeSet(dir_, "two.txt", 1);
+  auto window = fpfhWindow();
+  QVERIFY(window->openBatch(two));
+  auto* compare = window->findChild<QComboBox*>(QStringLiteral("batchCompare"));
+  QVERIFY(compare != nullptr);
+  compare->setCurrentIndex(compare->findData(QStringLiteral("icp")));
+  pare::ui::BatchSession& batch = window->batch();
+  QCOMPARE(batch.engines(), (std::vector<std::string>{"fpfh", "icp"}));
+  auto* table = window->findChild<QTableView*>(QStringLiteral("batchTable"));
+  auto* model = table->model();
+  QCOMPARE(model->columnCount(), 2 + 2 * pare::ui::detail::BatchTableModel::kPerEngine + 1);
+  const int icpRe = 2 + pare::ui::detail::BatchTableModel::kPerEngine;
+  QCOMPARE(model->headerData(icpRe, Qt::Horizontal).toString(), QStringLiteral("icp RE [\u00b0]"));
+  QCOMPARE(model->headerData(2, Qt::Horizontal).toString(), QStringLiteral("fpfh RE [\u00b0]"));
+  QCOMPARE(model->headerData(model->columnCount() - 1, Qt::Horizontal).toString(),
+           QStringLiteral("Corrected"));
+  QSignalSpy finished(&batch, &pare::ui::BatchSession::finished);
+  QVERIFY(window->runBatch());
+  QVERIFY(finished.wait(240000));
+  QVERIFY(batch.metrics(0, 0) && batch.metrics(0, 1));
+  QVERIFY(batch.metrics(0, 0)->transformOk);
+  QCOMPARE(batch.metrics(0, 1)->name, batch.metrics(0, 0)->name);
+  // The table shows each engine's numbers in its own block (the sample pair's row).
+  int row = 0;
+  while (model->index(row, 0).data(pare::ui::detail::BatchTableModel::kPairRole).toInt() != 0)
+    ++row;
+  QCOMPARE(model->index(row, icpRe).data().toString(),
+           QString::number(batch.metrics(0, 1)->re, 'f', 2));
+  QCOMPARE(model->index(row, 2).data().toString(),
+           QString::number(batch.metrics(0, 0)->re, 'f', 2));
+  // "Engines disagree": the pairs where exactly one of them failed.
+  int disagree = 0;
+  for (std::size_t i = 0; i < batch.size(); ++i)
+    disagree += pare::eval::failed(batch.metrics(i, 0)) != pare::eval::failed(batch.metrics(i, 1));
+  auto* filter = window->findChild<QComboBox*>(QStringLiteral("batchFilter"));
+  filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::Disagreeing));
+  QCOMPARE(model->rowCount(), disagree);
+  filter->setCurrentIndex(static_cast<int>(pare::ui::detail::BatchFilter::All));
+  auto* summary = window->findChild<QLabel*>(QStringLiteral("batchSummary"));
+  QVERIFY2(summary->text().contains(QStringLiteral("<b>icp</b>: 2 of 2 have results")),
+           qPrintable(summary->text()));
+  QVERIFY2(
+      summary->text().contains(QStringLiteral("the engines disagree on %1 pairs").arg(disagree)),
+      qPrintable(summary->text()));
+  // Engine against engine: one point per pair graded by both, drawn where its REs are.
+  auto* plot = window->findChild<pare::ui::detail::BatchPlot*>(QStringLiteral("batchPlot"));
+  plot->setKind(pare::ui::detail::BatchPlotKind::EngineVsEngine);
+  QCOMPARE(plot->pointCount(), 2);  // the absent file is an error of both: drawn at 45, 45
+  QTest::qWait(50);
+  const auto at = plot->pointPosition(0);
+  QVERIFY(at.has_value());
+  QSignalSpy clicked(plot, &pare::ui::detail::BatchPlot::pairClicked);
+  QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, at->toPoint());
+  QCOMPARE(clicked.count(), 1);
+  QCOMPARE(clicked.at(0).at(0).toInt(), plot->pairOf(0));
+  // Both engines' results are stored: a reopened window shows them without running.
+  auto again = fpfhWindow();
+  again->batch().setSecondEngine("icp");
+  QVERIFY(again->openBatch(two));
+  QVERIFY(again->batch().metrics(0, 1).has_value());
+  QCOMPARE(again->batch().metrics(0, 1)->re, batch.metrics(0, 1)->re);
+  QCOMPARE(again->findChild<QComboBox*>(QStringLiteral("batchCompare"))->currentData().toString(),
+           QStringLiteral("icp"));
+}
+
+void TestBatchView::reportFromTheWindow() {
+  // The two-engine set of the test before, from its stored results.
+  auto window = fpfhWindow();
+  window->batch().setSecondEngine("icp");
+  QVERIFY(window->openBatch(dir_.filePath(QStringLiteral("two.txt"))));
+  QVERIFY(window->batch().metrics(0, 0) && window->batch().metrics(0, 1));
+  const QString dir = dir_.filePath(QStringLiteral("window-report"));
+  QVERIFY(window->writeBatchReport(dir));
+  QFile csv(dir + QStringLiteral("/report.csv"));
+  QVERIFY(csv.open(QIODevice::ReadOnly));
+  const QStringList lines = QString::fromUtf8(csv.readAll()).trimmed().split(QLatin1Char('\n'));
+  // The header, then each pair under each engine that has a result (errors are not stored, so
+  // the absent file's pair has none here).
+  int rows = 0;
+  for (std::size_t i = 0; i < window->batch().size(); ++i)
+    for (std::size_t e = 0; e < 2; ++e) rows += window->batch().metrics(i, e) ? 1 : 0;
+  QCOMPARE(rows, 2);
+  QCOMPARE(lines.size(), 1 + rows);
+  QVERIFY2(
+      lines[1].contains(QStringLiteral(",fpfh,")) && lines[2].contains(QStringLiteral(",icp,")),
+      qPrintable(lines.join(QLatin1Char('\n'))));
+  QFile html(dir + QStringLiteral("/report.html"));
+  QVERIFY(html.open(QIODevice::ReadOnly));
+  const QString page = QString::fromUtf8(html.readAll());
+  for (const char* plot : {"rate-vs-overlap", "cumulative-re", "cumulative-te",
+                           "confidence-vs-success", "engine-vs-engine"}) {
+    const QString png = QStringLiteral("%1.png").arg(QLatin1String(plot));
+    QVERIFY2(page.contains(QStringLiteral("<img src=\"%1\"").arg(png)), plot);
+    const QImage image(dir + QLatin1Char('/') + png);
+    QVERIFY2(!image.isNull() && image.width() > 400, plot);
+  }
+  // The cumulative RE plot draws both engines: pixels of each one's colour.
+  const QImage image =
+      QImage(dir + QStringLiteral("/cumulative-re.png")).convertToFormat(QImage::Format_RGB32);
+  int first = 0;
+  int second = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb p = image.pixel(x, y);
+      first += qRed(p) == 40 && qGreen(p) == 90 && qBlue(p) == 200;
+      second += qRed(p) == 230 && qGreen(p) == 130 && qBlue(p) == 20;
+    }
+  QVERIFY2(first > 50 && second > 50, qPrintable(QStringLiteral("%1, %2").arg(first).arg(second)));
+  QVERIFY(page.contains(QStringLiteral("The engines disagree on")));
 }
 
 int main(int argc, char** argv) {

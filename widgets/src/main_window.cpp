@@ -1,5 +1,6 @@
 #include <pare/error.hpp>
 #include <pare/eval/pair_list.hpp>
+#include <pare/widgets/batch_report.hpp>
 #include <pare/widgets/batch_session.hpp>
 #include <pare/widgets/cloud_view.hpp>
 #include <pare/widgets/main_window.hpp>
@@ -252,6 +253,24 @@ bool MainWindow::runBatch() {
     return false;
   }
   return true;
+}
+
+bool MainWindow::writeBatchReport(const QString& dir) {
+  if (!batch_->isOpen()) {
+    state_->status->setResult(QStringLiteral("Open a set first (File \u2192 Open benchmark)."));
+    return false;
+  }
+  try {
+    const auto files = pare::ui::writeBatchReport(
+        batch_->results(), dir.toStdString(), QFileInfo(batch_->path()).fileName().toStdString());
+    state_->status->setResult(QStringLiteral("report written: %1 (%2 files)")
+                                  .arg(QString::fromStdString(files[1].string()))
+                                  .arg(files.size()));
+    return true;
+  } catch (const std::exception& error) {
+    reportError(QStringLiteral("Report not written"), QString::fromUtf8(error.what()));
+    return false;
+  }
 }
 
 void MainWindow::recordBatchCorrection() {

@@ -238,6 +238,13 @@ void buildBatchMenu(MainWindow& window, const WorkbenchDocks& docks) {
       }
     });
   }
+  QAction* report =
+      addAction(menu, QStringLiteral("Write &report..."), QStringLiteral("actionWriteBatchReport"));
+  QObject::connect(report, &QAction::triggered, &window, [&window] {
+    const QString dir = QFileDialog::getExistingDirectory(
+        &window, QStringLiteral("Folder for the report (report.html, report.csv, plots)"));
+    if (!dir.isEmpty()) window.writeBatchReport(dir);
+  });
   menu.addSeparator();
   BatchPanel* panel = docks.batch;
   QAction* next = addAction(menu, QStringLiteral("&Next failure"),

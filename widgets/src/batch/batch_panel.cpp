@@ -8,10 +8,12 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSplitter>
 #include <QTableView>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 #include "batch_plot.hpp"
@@ -36,6 +38,7 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
       summary_(new QLabel(this)),
       progress_(new QLabel(this)),
       filter_(new QComboBox(this)),
+      compare_(new QComboBox(this)),
       table_(new QTableView(this)),
       run_(new QPushButton(QStringLiteral("Run"), this)),
       cancel_(new QPushButton(QStringLiteral("Cancel"), this)) {
@@ -45,7 +48,11 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   filter_->setObjectName(QStringLiteral("batchFilter"));
   filter_->addItems({QStringLiteral("All pairs"), QStringLiteral("Failures"),
                      QStringLiteral("Not high confidence"),
-                     QStringLiteral("Low overlap (3DLoMatch)"), QStringLiteral("Not run yet")});
+                     QStringLiteral("Low overlap (3DLoMatch)"), QStringLiteral("Not run yet"),
+                     QStringLiteral("Engines disagree")});
+  filter_->setToolTip(QStringLiteral(
+      "Failures and confidence are the first engine's; engines disagree where one registered and "
+      "the other did not (or, without ground truth, their poses are 15\u00b0 / 0.3 m apart)"));
   table_->setObjectName(QStringLiteral("batchTable"));
   proxy_->setSourceModel(model_);
   table_->setModel(proxy_);
@@ -62,8 +69,21 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   run_->setToolTip(QStringLiteral("Run the engine of the settings on every pair without a result"));
   cancel_->setObjectName(QStringLiteral("batchCancel"));
   cancel_->setEnabled(false);
+  compare_->setObjectName(QStringLiteral("batchCompare"));
+  compare_->setToolTip(QStringLiteral(
+      "A second engine run side by side with the first (the same settings): its columns follow "
+      "the first engine's, and Engine vs engine plots one against the other"));
+  compare_->addItem(QStringLiteral("No second engine"), QString());
+  for (const char* name : {"fpfh", "parenet", "auto", "icp"}) {
+    compare_->addItem(QStringLiteral("Compare with %1").arg(QLatin1String(name)),
+                      QString::fromLatin1(name));
+  }
+  connect(compare_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    window_.batch().setSecondEngine(compare_->itemData(i).toString().toStdString());
+  });
   auto* bar = new QHBoxLayout;
   bar->addWidget(filter_);
+  bar->addWidget(compare_);
   bar->addWidget(run_);
   bar->addWidget(cancel_);
   bar->addWidget(progress_, 1);
@@ -74,7 +94,8 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   plotKind->setObjectName(QStringLiteral("batchPlotKind"));
   plotKind->addItems({QStringLiteral("Registration rate vs overlap"),
                       QStringLiteral("Cumulative RE"), QStringLiteral("Cumulative TE"),
-                      QStringLiteral("Confidence vs success")});
+                      QStringLiteral("Confidence vs success"),
+                      QStringLiteral("Engine vs engine (RE per pair)")});
   connect(plot_, &BatchPlot::pairClicked, this, [this](int pair) {
     // Select the pair's row (whatever the sort and filter) and open it.
     for (int row = 0; row < proxy_->rowCount(); ++row) {
@@ -111,6 +132,11 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   connect(cancel_, &QPushButton::clicked, &batch, &BatchSession::cancel);
   connect(table_, &QTableView::activated, this, &BatchPanel::openRow);  // double click, Enter
   connect(&batch, &BatchSession::opened, this, &BatchPanel::refreshSummary);
+  connect(&batch, &BatchSession::opened, this, [this] {
+    const QSignalBlocker quiet(compare_);  // follow a second engine set elsewhere (--engine A,B)
+    compare_->setCurrentIndex(
+        std::max(0, compare_->findData(QString::fromStdString(window_.batch().secondEngine()))));
+  });
   connect(&batch, &BatchSession::pairDone, this, &BatchPanel::refreshSummary);
   connect(&batch, &BatchSession::progressed, this, [this](int done, int total, double eta) {
     progress_->setText(eta >= 0.0 ? QStringLiteral("%1 of %2 pairs, about %3 s left")
@@ -136,24 +162,35 @@ void BatchPanel::refreshSummary() {
     summary_->setText(QStringLiteral("No set open: File \u2192 Open benchmark\u2026"));
     return;
   }
-  std::size_t have = 0;
-  for (std::size_t i = 0; i < batch.size(); ++i) have += batch.metrics(i) ? 1 : 0;
-  const eval::MetricsSummary s = batch.summary();
-  QString text = QStringLiteral("<b>%1</b> \u00b7 engine %2 \u00b7 %3 of %4 pairs have results")
-                     .arg(batch.path().toHtmlEscaped(), QString::fromStdString(batch.engine()))
-                     .arg(have)
+  QString text = QStringLiteral("<b>%1</b> \u00b7 %2 pairs")
+                     .arg(batch.path().toHtmlEscaped())
                      .arg(batch.size());
-  if (s.numPairs > 0) {
-    text += QStringLiteral(
-                "<br>TR %1 (%2/%3) \u00b7 RR %4 \u00b7 IR %5 \u00b7 FMR %6 \u00b7 median "
-                "RE %7\u00b0, TE %8 m, %9 s")
-                .arg(percent(s.trPair))
-                .arg(s.numTransformOk)
-                .arg(s.numPairs)
-                .arg(percent(s.rrPair), percent(s.irPair), percent(s.fmrPair))
-                .arg(s.medianRe, 0, 'f', 2)
-                .arg(s.medianTe, 0, 'f', 3)
-                .arg(s.medianSeconds, 0, 'f', 2);
+  for (std::size_t e = 0; e < batch.engines().size(); ++e) {
+    std::size_t have = 0;
+    for (std::size_t i = 0; i < batch.size(); ++i) have += batch.metrics(i, e) ? 1 : 0;
+    const eval::MetricsSummary s = batch.summary(e);
+    text += QStringLiteral("<br><b>%1</b>: %2 of %3 have results")
+                .arg(QString::fromStdString(batch.engines()[e]))
+                .arg(have)
+                .arg(batch.size());
+    if (s.numPairs > 0) {
+      text += QStringLiteral(
+                  " \u00b7 TR %1 (%2/%3) \u00b7 RR %4 \u00b7 IR %5 \u00b7 FMR %6 \u00b7 median "
+                  "RE %7\u00b0, TE %8 m, %9 s")
+                  .arg(percent(s.trPair))
+                  .arg(s.numTransformOk)
+                  .arg(s.numPairs)
+                  .arg(percent(s.rrPair), percent(s.irPair), percent(s.fmrPair))
+                  .arg(s.medianRe, 0, 'f', 2)
+                  .arg(s.medianTe, 0, 'f', 3)
+                  .arg(s.medianSeconds, 0, 'f', 2);
+    }
+  }
+  if (batch.engines().size() > 1) {
+    int disagree = 0;
+    for (std::size_t i = 0; i < batch.size(); ++i)
+      disagree += eval::enginesDisagree(batch.results(), i, eval::MetricsConfig{}) ? 1 : 0;
+    text += QStringLiteral("<br>the engines disagree on %1 pairs").arg(disagree);
   }
   summary_->setText(text);
 }

@@ -40,6 +40,7 @@ private:
   QLabel* summary_;
   QLabel* progress_;
   QComboBox* filter_;
+  QComboBox* compare_;
   QTableView* table_;
   QPushButton* run_;
   QPushButton* cancel_;

@@ -25,84 +25,10 @@
 
 namespace pare::ui::detail {
 
-namespace {
-
-struct Series {
-  std::string name;
-  std::vector<float> x;
-  std::vector<float> y;
-  std::array<unsigned char, 3> colour;
-  std::vector<int> pairs;  ///< per point, the pair it stands for (cumulative plots)
-};
-
-/// Fraction of registered pairs per overlap bin of 0.1 (pairs whose overlap the set records).
-Series rateByOverlap(const BatchSession& batch) {
-  std::array<int, 10> all{};
-  std::array<int, 10> ok{};
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const auto& m = batch.metrics(i);
-    const double overlap = batch.set().pairs[i].overlap;
-    if (!m || !m->hasGroundTruth || overlap < 0.0) continue;
-    const auto bin = static_cast<std::size_t>(std::clamp(overlap * 10.0, 0.0, 9.0));
-    ++all[bin];
-    ok[bin] += m->ran && m->transformOk ? 1 : 0;
-  }
-  Series s{"registered", {}, {}, {40, 160, 70}, {}};
-  for (std::size_t b = 0; b < all.size(); ++b) {
-    if (all[b] == 0) continue;
-    s.x.push_back(0.1f * static_cast<float>(b) + 0.05f);
-    s.y.push_back(static_cast<float>(ok[b]) / static_cast<float>(all[b]));
-  }
-  return s;
-}
-
-/// Sorted errors against the fraction of pairs at or below them.
-Series cumulative(const BatchSession& batch, bool rotation) {
-  std::vector<std::pair<float, int>> values;
-  std::size_t graded = 0;
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const auto& m = batch.metrics(i);
-    if (!m || !m->hasGroundTruth) continue;
-    ++graded;
-    if (m->ran)
-      values.emplace_back(static_cast<float>(rotation ? m->re : m->te), static_cast<int>(i));
-  }
-  std::sort(values.begin(), values.end());
-  Series s{rotation ? "RE" : "TE", {}, {}, {40, 90, 200}, {}};
-  for (std::size_t k = 0; k < values.size(); ++k) {
-    s.x.push_back(values[k].first);
-    s.y.push_back(static_cast<float>(k + 1) / static_cast<float>(graded));
-    s.pairs.push_back(values[k].second);
-  }
-  return s;
-}
-
-/// Per confidence level (0 low, 1 medium, 2 high): the fraction registered.
-Series confidenceVsSuccess(const BatchSession& batch) {
-  std::array<int, 3> all{};
-  std::array<int, 3> ok{};
-  for (std::size_t i = 0; i < batch.size(); ++i) {
-    const auto& m = batch.metrics(i);
-    if (!m || !m->ran || !m->hasGroundTruth) continue;
-    const int level = m->confidence == "high" ? 2 : m->confidence == "medium" ? 1 : 0;
-    ++all[static_cast<std::size_t>(level)];
-    ok[static_cast<std::size_t>(level)] += m->transformOk ? 1 : 0;
-  }
-  Series s{"registered", {}, {}, {200, 120, 30}, {}};
-  for (std::size_t l = 0; l < all.size(); ++l) {
-    if (all[l] == 0) continue;
-    s.x.push_back(static_cast<float>(l));
-    s.y.push_back(static_cast<float>(ok[l]) / static_cast<float>(all[l]));
-  }
-  return s;
-}
-
-}  // namespace
-
 struct BatchPlot::Chart {
   vtkSmartPointer<vtkContextActor> actor = vtkSmartPointer<vtkContextActor>::New();
   vtkSmartPointer<vtkChartXY> chart = vtkSmartPointer<vtkChartXY>::New();
-  vtkSmartPointer<vtkTable> table;
+  std::vector<vtkSmartPointer<vtkTable>> tables;  ///< the plots' data, kept alive
 };
 
 BatchPlot::BatchPlot(BatchSession& batch, QWidget* parent)
@@ -123,60 +49,63 @@ void BatchPlot::setKind(BatchPlotKind kind) {
 }
 
 void BatchPlot::refresh() {
-  Series s;
-  const char* xTitle = "";
-  switch (kind_) {
-    case BatchPlotKind::RateByOverlap:
-      s = rateByOverlap(batch_);
-      xTitle = "overlap";
-      break;
-    case BatchPlotKind::CumulativeRe:
-      s = cumulative(batch_, true);
-      xTitle = "RE [deg]";
-      break;
-    case BatchPlotKind::CumulativeTe:
-      s = cumulative(batch_, false);
-      xTitle = "TE [m]";
-      break;
-    case BatchPlotKind::ConfidenceVsSuccess:
-      s = confidenceVsSuccess(batch_);
-      xTitle = "confidence (0 low, 1 medium, 2 high)";
-      break;
-  }
+  const eval::BatchPlotData d = eval::batchPlot(batch_.results(), kind_);
   vtkChartXY& chart = *chart_->chart;
   chart.ClearPlots();
-  points_ = static_cast<int>(s.x.size());
-  pairOf_ = s.pairs;
+  chart_->tables.clear();
+  points_ = 0;
+  seriesCount_ = static_cast<int>(d.series.size());
+  pairOf_.clear();
   data_.clear();
-  for (std::size_t i = 0; i < s.x.size(); ++i) data_.emplace_back(s.x[i], s.y[i]);
-  auto table = vtkSmartPointer<vtkTable>::New();
-  auto x = vtkSmartPointer<vtkFloatArray>::New();
-  x->SetName("x");
-  auto y = vtkSmartPointer<vtkFloatArray>::New();
-  y->SetName(s.name.c_str());
-  table->AddColumn(x);
-  table->AddColumn(y);
-  table->SetNumberOfRows(static_cast<vtkIdType>(s.x.size()));
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    table->SetValue(static_cast<vtkIdType>(i), 0, s.x[i]);
-    table->SetValue(static_cast<vtkIdType>(i), 1, s.y[i]);
-  }
-  chart_->table = table;
-  if (!s.x.empty()) {
-    vtkPlot* plot = chart.AddPlot(kind_ == BatchPlotKind::RateByOverlap ||
-                                          kind_ == BatchPlotKind::ConfidenceVsSuccess
-                                      ? vtkChart::BAR
-                                      : vtkChart::LINE);
+  for (const eval::PlotSeries& s : d.series) {
+    auto table = vtkSmartPointer<vtkTable>::New();
+    auto x = vtkSmartPointer<vtkFloatArray>::New();
+    x->SetName("x");
+    auto y = vtkSmartPointer<vtkFloatArray>::New();
+    y->SetName(s.name.c_str());  // the legend's entry
+    table->AddColumn(x);
+    table->AddColumn(y);
+    table->SetNumberOfRows(static_cast<vtkIdType>(s.x.size()));
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      table->SetValue(static_cast<vtkIdType>(i), 0, s.x[i]);
+      table->SetValue(static_cast<vtkIdType>(i), 1, s.y[i]);
+      if (!s.pairs.empty()) {
+        pairOf_.push_back(s.pairs[i]);
+        data_.emplace_back(s.x[i], s.y[i]);
+      }
+    }
+    points_ += static_cast<int>(s.x.size());
+    // A line needs two points; one is drawn as a point.
+    const bool dots = d.points || s.x.size() < 2;
+    vtkPlot* plot = chart.AddPlot(d.bars ? vtkChart::BAR
+                                  : dots ? vtkChart::POINTS
+                                         : vtkChart::LINE);
     plot->SetInputData(table, 0, 1);
-    plot->SetColor(s.colour[0], s.colour[1], s.colour[2], 255);
-    plot->SetWidth(3.0);
+    plot->SetColor(s.rgb[0], s.rgb[1], s.rgb[2], 255);
+    plot->SetWidth(d.points ? 6.0f : 3.0f);
+    chart_->tables.push_back(table);
   }
-  chart.GetAxis(vtkAxis::BOTTOM)->SetTitle(xTitle);
-  chart.GetAxis(vtkAxis::LEFT)->SetTitle("fraction of pairs");
-  chart.GetAxis(vtkAxis::LEFT)->SetBehavior(vtkAxis::FIXED);
-  chart.GetAxis(vtkAxis::LEFT)->SetRange(0.0, 1.0);
-  chart.SetTitle(s.x.empty() ? "no results to plot yet" : "");
+  chart.SetShowLegend(d.series.size() > 1);
+  vtkAxis* bottom = chart.GetAxis(vtkAxis::BOTTOM);
+  vtkAxis* left = chart.GetAxis(vtkAxis::LEFT);
+  bottom->SetTitle(d.xTitle);
+  left->SetTitle(d.yTitle);
+  left->SetBehavior(vtkAxis::FIXED);
+  left->SetRange(d.yMin, d.yMax);
+  if (d.points || d.bars) {
+    bottom->SetBehavior(vtkAxis::FIXED);
+    bottom->SetRange(d.xMin, d.xMax);
+  } else {
+    bottom->SetBehavior(vtkAxis::AUTO);
+  }
+  chart.SetTitle(d.series.empty() ? d.empty : std::string());
   update();
+}
+
+int BatchPlot::pairOf(int k) const {
+  return k >= 0 && static_cast<std::size_t>(k) < pairOf_.size()
+             ? pairOf_[static_cast<std::size_t>(k)]
+             : -1;
 }
 
 std::optional<QPointF> BatchPlot::pointPosition(int k) const {

@@ -1,7 +1,9 @@
 #pragma once
-// Private: the Batch dock's plots, drawn with VTK's charts module (vtkChartXY) in a VtkView:
-// registration rate against overlap, cumulative RE and TE, confidence against success.
+// Private: the Batch dock's plots (eval::batchPlot(): rate against overlap, cumulative RE and
+// TE, confidence against success, engine against engine), drawn with VTK's charts module
+// (vtkChartXY) in a VtkView.
 
+#include <pare/eval/batch_results.hpp>
 #include <pare/widgets/vtk_view.hpp>
 
 #include <QPointF>
@@ -16,7 +18,7 @@ class BatchSession;
 
 namespace pare::ui::detail {
 
-enum class BatchPlotKind { RateByOverlap, CumulativeRe, CumulativeTe, ConfidenceVsSuccess };
+using eval::BatchPlotKind;
 
 class BatchPlot final : public VtkView {
   Q_OBJECT
@@ -27,15 +29,19 @@ public:
 
   void setKind(BatchPlotKind kind);
   [[nodiscard]] BatchPlotKind kind() const noexcept { return kind_; }
-  /// @brief Points drawn in the current plot (for tests).
+  /// @brief Points drawn in the current plot, over all its series (for tests).
   [[nodiscard]] int pointCount() const noexcept { return points_; }
+  /// @brief Series drawn in the current plot.
+  [[nodiscard]] int seriesCount() const noexcept { return seriesCount_; }
   /// @brief Rebuilds the plot from the session's results.
   void refresh();
-  /// @brief Where point @p k of a cumulative plot is drawn (widget pixels), when it is.
+  /// @brief Where per-pair point @p k (over the series in order) is drawn (widget pixels).
   [[nodiscard]] std::optional<QPointF> pointPosition(int k) const;
+  /// @brief The pair per-pair point @p k stands for, or -1.
+  [[nodiscard]] int pairOf(int k) const;
 
 Q_SIGNALS:
-  /// @brief A click on a point of a cumulative plot: its pair's index in the set.
+  /// @brief A click on a per-pair point (cumulative, engine against engine): its pair's index.
   void pairClicked(int index);
 
 protected:
@@ -49,8 +55,9 @@ private:
   std::unique_ptr<Chart> chart_;
   BatchPlotKind kind_ = BatchPlotKind::RateByOverlap;
   int points_ = 0;
-  std::vector<int> pairOf_;    ///< per point of a cumulative plot, the pair it is
-  std::vector<QPointF> data_;  ///< the points in data units
+  int seriesCount_ = 0;
+  std::vector<int> pairOf_;    ///< per per-pair point, the pair it is
+  std::vector<QPointF> data_;  ///< those points in data units
 };
 
 }  // namespace pare::ui::detail

@@ -77,14 +77,37 @@ void BatchSession::setEngine(const std::string& engine, const EngineSettings& se
   }
 }
 
+void BatchSession::setSecondEngine(const std::string& engine) {
+  if (engine == secondEngine_) return;
+  cancel_ = true;
+  join();
+  secondEngine_ = engine;
+  if (set_) {
+    loadStored();
+    Q_EMIT opened();
+  }
+}
+
 void BatchSession::loadStored() {
-  metrics_.assign(set_->pairs.size(), std::nullopt);
-  const eval::BatchCache cache = cacheOf(path_, engine_, settings_);
-  for (std::size_t i = 0; i < metrics_.size(); ++i) {
-    try {
-      if (auto stored = cache.load(*set_, i)) metrics_[i] = std::move(stored->metrics);
-    } catch (const IoError&) {
-      // A damaged stored file: the pair shows no result and runs again.
+  ++generation_;
+  results_ = eval::BatchResults{};
+  results_.set = set_;
+  results_.addEngine(engineName(engine_, settings_));
+  if (!secondEngine_.empty()) {
+    const std::string second = engineName(secondEngine_, settings_);
+    if (second != results_.engines.front()) results_.addEngine(second);
+  }
+  for (std::size_t e = 0; e < results_.engines.size(); ++e) {
+    const eval::BatchCache cache = cacheOf(path_, results_.engines[e], settings_);
+    for (std::size_t i = 0; i < set_->pairs.size(); ++i) {
+      try {
+        if (auto stored = cache.load(*set_, i)) {
+          results_.metrics[e][i] = std::move(stored->metrics);
+          if (stored->result) results_.poses[e][i] = stored->result->T_target_source;
+        }
+      } catch (const IoError&) {
+        // A damaged stored file: the pair shows no result and runs again.
+      }
     }
   }
 }
@@ -96,26 +119,28 @@ const eval::PairSet& BatchSession::set() const {
   return *set_;
 }
 
-const std::optional<eval::PairMetrics>& BatchSession::metrics(std::size_t index) const {
-  return index < metrics_.size() ? metrics_[index] : kNone;
+const std::optional<eval::PairMetrics>& BatchSession::metrics(std::size_t index,
+                                                              std::size_t engine) const {
+  if (engine >= results_.metrics.size() || index >= results_.metrics[engine].size()) return kNone;
+  return results_.metrics[engine][index];
 }
 
-std::optional<RegistrationResult> BatchSession::storedResult(std::size_t index) const {
-  if (!set_ || index >= set_->pairs.size()) return std::nullopt;
-  auto stored = cacheOf(path_, engine_, settings_).load(*set_, index);
+std::optional<RegistrationResult> BatchSession::storedResult(std::size_t index,
+                                                             std::size_t engine) const {
+  if (!set_ || index >= set_->pairs.size() || engine >= results_.engines.size())
+    return std::nullopt;
+  auto stored = cacheOf(path_, results_.engines[engine], settings_).load(*set_, index);
   return stored ? std::move(stored->result) : std::nullopt;
 }
 
-std::string BatchSession::label(std::size_t index) const {
-  if (!set_ || index >= set_->pairs.size()) return {};
-  const auto& labels = set_->pairs[index].labels;
-  return labels.empty() ? std::string() : labels.front();
-}
+std::string BatchSession::label(std::size_t index) const { return results_.label(index); }
 
-eval::MetricsSummary BatchSession::summary() const {
+eval::MetricsSummary BatchSession::summary(std::size_t engine) const {
   std::vector<eval::PairMetrics> rows;
-  for (const auto& m : metrics_) {
-    if (m) rows.push_back(*m);
+  if (engine < results_.metrics.size()) {
+    for (const auto& m : results_.metrics[engine]) {
+      if (m) rows.push_back(*m);
+    }
   }
   return eval::summarize(rows, eval::MetricsConfig{});
 }
@@ -123,56 +148,73 @@ eval::MetricsSummary BatchSession::summary() const {
 bool BatchSession::run() {
   if (!set_ || isRunning()) return false;
   cancel_ = false;
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < metrics_.size(); ++i) {
-    if (!metrics_[i]) todo.push_back(i);
-  }
-  const int total = static_cast<int>(metrics_.size());
-  const int alreadyDone = total - static_cast<int>(todo.size());
-  std::shared_ptr<const Engine> engine = makeEngine(engineName(engine_, settings_), settings_);
-  worker_ = std::thread([this, engine, todo, total, alreadyDone, set = set_,
-                         cache = cacheOf(path_, engine_, settings_)] {
-    eval::CloudCache clouds;  // on this thread; freed when the run ends
-    const auto start = std::chrono::steady_clock::now();
-    int done = 0;
-    const ProgressFn progress = [this](float, const std::string&) { return !cancel_.load(); };
-    for (const std::size_t i : todo) {
-      if (cancel_) break;
-      eval::PairRun run = eval::runSetPair(*engine, *set, i, clouds, eval::MetricsConfig{},
-                                           progress, std::nullopt, memoryChecked());
-      if (cancel_ && run.result && run.result->status == RegistrationStatus::Cancelled) break;
-      if (run.metrics.ran) {
-        try {
-          cache.store(*set, i, run);
-        } catch (const IoError&) {
-          // A read-only set: the result stays in this session only.
-        }
-      }
-      ++done;
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = elapsed / done * static_cast<double>(todo.size() - done);
-      QMetaObject::invokeMethod(
-          this,
-          [this, i, metrics = run.metrics, doneNow = alreadyDone + done, total, eta, set] {
-            if (set != set_) return;  // another set was opened meanwhile
-            metrics_[i] = metrics;
-            Q_EMIT pairDone(static_cast<int>(i));
-            Q_EMIT progressed(doneNow, total, eta);
-          },
-          Qt::QueuedConnection);
-      // Clouds of finished pairs are not kept: memory stays bounded on long sets.
-      clouds = eval::CloudCache{};
+  struct Job {
+    std::size_t pair;
+    std::size_t engine;
+  };
+  std::vector<Job> todo;
+  std::size_t jobs = 0;
+  for (std::size_t i = 0; i < set_->pairs.size(); ++i) {
+    for (std::size_t e = 0; e < results_.engines.size(); ++e, ++jobs) {
+      if (!results_.metrics[e][i]) todo.push_back({i, e});
     }
-    const bool cancelled = cancel_.load();
-    QMetaObject::invokeMethod(
-        this,
-        [this, cancelled] {
-          join();
-          Q_EMIT finished(cancelled);
-        },
-        Qt::QueuedConnection);
-  });
+  }
+  const int total = static_cast<int>(jobs);
+  const int alreadyDone = total - static_cast<int>(todo.size());
+  std::vector<std::shared_ptr<const Engine>> engines;
+  std::vector<eval::BatchCache> caches;
+  for (const std::string& name : results_.engines) {
+    engines.push_back(makeEngine(name, settings_));
+    caches.push_back(cacheOf(path_, name, settings_));
+  }
+  worker_ = std::thread(
+      [this, engines, caches, todo, total, alreadyDone, set = set_, generation = generation_] {
+        eval::CloudCache clouds;  // on this thread; freed when the run ends
+        const auto start = std::chrono::steady_clock::now();
+        int done = 0;
+        const ProgressFn progress = [this](float, const std::string&) { return !cancel_.load(); };
+        for (std::size_t j = 0; j < todo.size(); ++j) {
+          if (cancel_) break;
+          const auto [i, e] = todo[j];
+          eval::PairRun run = eval::runSetPair(*engines[e], *set, i, clouds, eval::MetricsConfig{},
+                                               progress, std::nullopt, memoryChecked());
+          if (cancel_ && run.result && run.result->status == RegistrationStatus::Cancelled) break;
+          if (run.metrics.ran) {
+            try {
+              caches[e].store(*set, i, run);
+            } catch (const IoError&) {
+              // A read-only set: the result stays in this session only.
+            }
+          }
+          ++done;
+          const double elapsed =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double eta = elapsed / done * static_cast<double>(todo.size() - done);
+          std::optional<Eigen::Isometry3d> pose;
+          if (run.metrics.ran && run.result) pose = run.result->T_target_source;
+          QMetaObject::invokeMethod(
+              this,
+              [this, i = i, e = e, metrics = run.metrics, pose, doneNow = alreadyDone + done, total,
+               eta, generation] {
+                if (generation != generation_) return;  // another set or setup meanwhile
+                results_.metrics[e][i] = metrics;
+                results_.poses[e][i] = pose;
+                Q_EMIT pairDone(static_cast<int>(i));
+                Q_EMIT progressed(doneNow, total, eta);
+              },
+              Qt::QueuedConnection);
+          // Clouds are kept only while the next job is on the same pair: memory stays bounded.
+          if (j + 1 == todo.size() || todo[j + 1].pair != i) clouds = eval::CloudCache{};
+        }
+        const bool cancelled = cancel_.load();
+        QMetaObject::invokeMethod(
+            this,
+            [this, cancelled] {
+              join();
+              Q_EMIT finished(cancelled);
+            },
+            Qt::QueuedConnection);
+      });
   Q_EMIT progressed(alreadyDone, total, -1.0);
   return true;
 }
@@ -247,8 +289,8 @@ std::vector<std::optional<Eigen::Isometry3d>> BatchSession::poses() const {
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (auto T = corrected(i)) {
       out[i] = T;
-    } else if (metrics_[i] && metrics_[i]->ran) {
-      if (auto result = storedResult(i)) out[i] = result->T_target_source;
+    } else {
+      out[i] = results_.poses.front()[i];
     }
   }
   return out;

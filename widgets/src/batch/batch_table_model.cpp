@@ -10,13 +10,7 @@
 
 namespace pare::ui::detail {
 
-namespace {
-
-bool failed(const std::optional<eval::PairMetrics>& m) {
-  return m && (!m->ran || (m->hasGroundTruth && !m->transformOk));
-}
-
-}  // namespace
+using eval::failed;
 
 BatchTableModel::BatchTableModel(BatchSession& batch, QObject* parent)
     : QAbstractTableModel(parent), batch_(batch) {
@@ -25,7 +19,17 @@ BatchTableModel::BatchTableModel(BatchSession& batch, QObject* parent)
     endResetModel();
   });
   connect(&batch, &BatchSession::pairDone, this,
-          [this](int row) { Q_EMIT dataChanged(index(row, 0), index(row, ColumnCount - 1)); });
+          [this](int row) { Q_EMIT dataChanged(index(row, 0), index(row, columnCount() - 1)); });
+  connect(&batch, &BatchSession::correctedChanged, this, [this](int row) {
+    Q_EMIT dataChanged(index(row, column(Corrected)), index(row, column(Corrected)));
+  });
+}
+
+int BatchTableModel::column(Column kind, int engine) const {
+  if (kind == Pair || kind == Label) return kind;
+  const int engines = static_cast<int>(batch_.engines().size());
+  if (kind == Corrected) return RotationError + kPerEngine * engines;
+  return kind + kPerEngine * engine;
 }
 
 int BatchTableModel::rowCount(const QModelIndex& parent) const {
@@ -33,22 +37,36 @@ int BatchTableModel::rowCount(const QModelIndex& parent) const {
 }
 
 int BatchTableModel::columnCount(const QModelIndex& parent) const {
-  return parent.isValid() ? 0 : ColumnCount;
+  return parent.isValid() ? 0 : column(Corrected) + 1;
 }
 
 QVariant BatchTableModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid() || index.row() >= rowCount()) return {};
   const auto row = static_cast<std::size_t>(index.row());
-  const std::optional<eval::PairMetrics>& m = batch_.metrics(row);
+  // Which engine's block the column is in, and which of its columns.
+  int kind = index.column();
+  std::size_t engine = 0;
+  if (kind >= RotationError && kind < column(Corrected)) {
+    engine = static_cast<std::size_t>((kind - RotationError) / kPerEngine);
+    kind = RotationError + (kind - RotationError) % kPerEngine;
+  } else if (kind == column(Corrected)) {
+    kind = Corrected;
+  }
+  const std::optional<eval::PairMetrics>& m = batch_.metrics(row, engine);
   const bool graded = m && m->ran && m->hasGroundTruth;
   if (role == kPairRole) return index.row();
-  if (role == kFailedRole) return failed(m);
-  if (role == Qt::BackgroundRole) return failed(m) ? QVariant(QColor(255, 215, 215)) : QVariant();
+  if (role == kFailedRole) return failed(batch_.metrics(row));
+  if (role == Qt::BackgroundRole) {
+    if (kind == Pair || kind == Label || kind == Corrected) {
+      return failed(batch_.metrics(row)) ? QVariant(QColor(255, 215, 215)) : QVariant();
+    }
+    return failed(m) ? QVariant(QColor(255, 215, 215)) : QVariant();
+  }
   if (role == Qt::TextAlignmentRole)
-    return index.column() <= Label ? QVariant() : QVariant(Qt::AlignRight | Qt::AlignVCenter);
+    return kind <= Label ? QVariant() : QVariant(Qt::AlignRight | Qt::AlignVCenter);
   if (role != Qt::DisplayRole && role != kSortRole && role != Qt::ToolTipRole) return {};
   const bool sort = role == kSortRole;
-  switch (index.column()) {
+  switch (kind) {
     case Pair:
       if (role == Qt::ToolTipRole)
         return QStringLiteral("%1\n%2").arg(
@@ -98,27 +116,39 @@ QVariant BatchTableModel::data(const QModelIndex& index, int role) const {
 QVariant BatchTableModel::headerData(int section, Qt::Orientation orientation, int role) const {
   if (orientation != Qt::Horizontal || role != Qt::DisplayRole)
     return QAbstractTableModel::headerData(section, orientation, role);
-  switch (section) {
+  if (section == column(Corrected)) return QStringLiteral("Corrected");
+  int kind = section;
+  QString engine;
+  if (section >= RotationError) {
+    kind = RotationError + (section - RotationError) % kPerEngine;
+    // Two engines: each block's headers name its engine.
+    if (batch_.engines().size() > 1)
+      engine =
+          QString::fromStdString(
+              batch_.engines()[static_cast<std::size_t>((section - RotationError) / kPerEngine)]) +
+          QLatin1Char(' ');
+  }
+  switch (kind) {
     case Pair:
       return QStringLiteral("Pair");
     case Label:
       return QStringLiteral("Set");
     case RotationError:
-      return QStringLiteral("RE [\u00b0]");
+      return engine + QStringLiteral("RE [\u00b0]");
     case TranslationError:
-      return QStringLiteral("TE");
+      return engine + QStringLiteral("TE");
     case Rmse:
-      return QStringLiteral("RMSE");
+      return engine + QStringLiteral("RMSE");
     case InlierRatio:
-      return QStringLiteral("IR");
+      return engine + QStringLiteral("IR");
     case Inliers:
-      return QStringLiteral("Inliers");
+      return engine + QStringLiteral("Inliers");
     case Confidence:
-      return QStringLiteral("Confidence");
+      return engine + QStringLiteral("Confidence");
     case Seconds:
-      return QStringLiteral("Time [s]");
+      return engine + QStringLiteral("Time [s]");
     case Registered:
-      return QStringLiteral("Registered");
+      return engine + QStringLiteral("Registered");
     default:
       return {};
   }
@@ -137,6 +167,12 @@ void BatchFilterProxy::setFilter(BatchFilter filter) {
 bool BatchFilterProxy::filterAcceptsRow(int row, const QModelIndex&) const {
   const auto i = static_cast<std::size_t>(row);
   const std::optional<eval::PairMetrics>& m = batch_.metrics(i);
+  const auto anyNotRun = [&] {
+    for (std::size_t e = 0; e < batch_.engines().size(); ++e) {
+      if (!batch_.metrics(i, e)) return true;
+    }
+    return false;
+  };
   switch (filter_) {
     case BatchFilter::All:
       return true;
@@ -149,7 +185,9 @@ bool BatchFilterProxy::filterAcceptsRow(int row, const QModelIndex&) const {
       return batch_.label(i) == "3DLoMatch" || (pair.overlap >= 0.0 && pair.overlap < 0.3);
     }
     case BatchFilter::NotRun:
-      return !m;
+      return anyNotRun();
+    case BatchFilter::Disagreeing:
+      return eval::enginesDisagree(batch_.results(), i, eval::MetricsConfig{});
   }
   return true;
 }

@@ -10,7 +10,9 @@ class BatchSession;
 
 namespace pare::ui::detail {
 
-/// Rows follow the BatchSession (opened, pairDone). Sort with kSortRole (numbers).
+/// Rows follow the BatchSession (opened, pairDone). Sort with kSortRole (numbers). Columns:
+/// pair, set, then RotationError..Registered for each engine (the second engine's block after
+/// the first's, headers naming the engine), then Corrected.
 class BatchTableModel final : public QAbstractTableModel {
   Q_OBJECT
 
@@ -26,14 +28,17 @@ public:
     Confidence,
     Seconds,
     Registered,
-    Corrected,
-    ColumnCount
+    Corrected,  ///< with one engine; column(Corrected) in general
   };
+  static constexpr int kPerEngine = Registered - RotationError + 1;
   static constexpr int kSortRole = Qt::UserRole;
   static constexpr int kPairRole = Qt::UserRole + 1;    ///< the pair's index in the set
   static constexpr int kFailedRole = Qt::UserRole + 2;  ///< ran and not registered, or error
 
   explicit BatchTableModel(BatchSession& batch, QObject* parent = nullptr);
+
+  /// @brief The column showing @p kind for engine @p engine (Pair, Label, Corrected: once).
+  [[nodiscard]] int column(Column kind, int engine = 0) const;
 
   [[nodiscard]] int rowCount(const QModelIndex& parent = {}) const override;
   [[nodiscard]] int columnCount(const QModelIndex& parent = {}) const override;
@@ -45,8 +50,8 @@ private:
   BatchSession& batch_;
 };
 
-/// Which rows the table shows.
-enum class BatchFilter { All, Failures, LowConfidence, LowOverlap, NotRun };
+/// Which rows the table shows (failures and confidence: of the first engine).
+enum class BatchFilter { All, Failures, LowConfidence, LowOverlap, NotRun, Disagreeing };
 
 class BatchFilterProxy final : public QSortFilterProxyModel {
   Q_OBJECT

@@ -1,16 +1,19 @@
 #pragma once
 /// @file batch_session.hpp
 /// @brief A set of pairs opened in the workbench (issue 28): its pairs, the result of each pair
-///        for the current engine setup (read from the results stored beside the set, or run
-///        here), and a background run over the pairs that have none, with progress and Cancel.
+///        for the current engine setup and optionally a second engine side by side (read from
+///        the results stored beside the set, or run here), and a background run over the pairs
+///        that have none, with progress and Cancel.
 
 #include <pare/engines/catalogue.hpp>
 #include <pare/eval/batch.hpp>
+#include <pare/eval/batch_results.hpp>
 
 #include <QObject>
 #include <QString>
 
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -35,18 +38,31 @@ public:
   void open(const QString& path, const std::string& engine, const EngineSettings& settings);
   /// @brief Uses another engine setup: the stored results of that one are shown.
   void setEngine(const std::string& engine, const EngineSettings& settings);
+  /// @brief A second engine run side by side with the first, with the same settings (e.g. fpfh
+  ///        beside auto); "" (or the first engine's name) for none. Its stored results are read.
+  void setSecondEngine(const std::string& engine);
+  [[nodiscard]] const std::string& secondEngine() const noexcept { return secondEngine_; }
   [[nodiscard]] bool isOpen() const noexcept { return set_ != nullptr; }
   [[nodiscard]] const QString& path() const noexcept { return path_; }
+  /// @brief The engine names (engine makeEngine() builds) of the setups: one, or two.
+  [[nodiscard]] const std::vector<std::string>& engines() const noexcept {
+    return results_.engines;
+  }
   [[nodiscard]] const std::string& engine() const noexcept { return engine_; }
   [[nodiscard]] std::size_t size() const noexcept;
   [[nodiscard]] const eval::PairSet& set() const;
-  /// @brief The metrics of pair @p index, when it has a result (stored or run here).
-  [[nodiscard]] const std::optional<eval::PairMetrics>& metrics(std::size_t index) const;
+  /// @brief Everything shown: per engine, each pair's metrics and pose.
+  [[nodiscard]] const eval::BatchResults& results() const noexcept { return results_; }
+  /// @brief The metrics of pair @p index under engine @p engine (0 the first), when it has a
+  ///        result (stored or run here).
+  [[nodiscard]] const std::optional<eval::PairMetrics>& metrics(std::size_t index,
+                                                                std::size_t engine = 0) const;
   /// @brief The pair's full result from the stored file (empty when none).
-  [[nodiscard]] std::optional<RegistrationResult> storedResult(std::size_t index) const;
+  [[nodiscard]] std::optional<RegistrationResult> storedResult(std::size_t index,
+                                                               std::size_t engine = 0) const;
   /// @brief The label a pairs file gives the pair ("3DMatch", "3DLoMatch"), or "".
   [[nodiscard]] std::string label(std::size_t index) const;
-  [[nodiscard]] eval::MetricsSummary summary() const;
+  [[nodiscard]] eval::MetricsSummary summary(std::size_t engine = 0) const;
 
   /// @brief A pose fixed by hand in the pair view (accepted hypothesis, manual pairs, nudge, ICP)
   ///        for pair @p index; kept beside the set (corrected.json, for any engine setup).
@@ -68,8 +84,8 @@ public:
   /// @throws InvalidInput (a .log of pairs without fragment ids, no pose at all), IoError.
   void exportPoses(const std::filesystem::path& file, PoseFormat format) const;
 
-  /// @brief Runs the engine over the pairs without a result, one after the other. False when
-  ///        nothing is open or a run is going on.
+  /// @brief Runs the engines over the pairs without a result, one pair after the other (both
+  ///        engines on a pair before the next). False when nothing is open or a run is going on.
   bool run();
   /// @brief Asks the run to stop (between pairs and inside the engine); finished() follows.
   void cancel();
@@ -77,7 +93,7 @@ public:
 
 Q_SIGNALS:
   void opened();
-  /// @brief Pair @p index got its result.
+  /// @brief Pair @p index got a result (of either engine).
   void pairDone(int index);
   /// @brief @p done of @p total pairs have results; @p etaSeconds left (-1 while unknown).
   void progressed(int done, int total, double etaSeconds);
@@ -94,9 +110,12 @@ private:
 
   QString path_;
   std::shared_ptr<const eval::PairSet> set_;
-  std::string engine_;
+  std::string engine_;        ///< the first setup's engine, as the caller named it
+  std::string secondEngine_;  ///< "" for none
   EngineSettings settings_;
-  std::vector<std::optional<eval::PairMetrics>> metrics_;
+  eval::BatchResults results_;
+  std::uint64_t generation_ = 0;  ///< counts loadStored(): a run's late results of an older one
+                                  ///< are dropped
   std::map<std::size_t, Eigen::Isometry3d> corrected_;
   std::thread worker_;
   std::atomic<bool> cancel_{false};

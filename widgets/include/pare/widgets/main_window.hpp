@@ -75,6 +75,9 @@ public:
   /// @brief Loads pair @p index of the set (clouds, ground truth) with its stored result, without
   ///        running: the engine result is one history step. False when it cannot be loaded.
   bool openBatchPair(int index);
+  /// @brief Writes the set's report into folder @p dir (writeBatchReport(): CSV, HTML, the plots
+  ///        as PNG) with the results shown. False, with the reason reported, when it cannot.
+  bool writeBatchReport(const QString& dir);
   [[nodiscard]] BatchSession& batch() noexcept { return *batch_; }
 
   /// @brief Opens @p path in @p role (one of the open* functions).
