@@ -139,11 +139,15 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   });
   connect(&batch, &BatchSession::pairDone, this, &BatchPanel::refreshSummary);
   connect(&batch, &BatchSession::progressed, this, [this](int done, int total, double eta) {
-    progress_->setText(eta >= 0.0 ? QStringLiteral("%1 of %2 pairs, about %3 s left")
+    // With two engines each pair is two runs.
+    const QString unit =
+        window_.batch().engines().size() > 1 ? QStringLiteral("runs") : QStringLiteral("pairs");
+    progress_->setText(eta >= 0.0 ? QStringLiteral("%1 of %2 %3, about %4 s left")
                                         .arg(done)
                                         .arg(total)
+                                        .arg(unit)
                                         .arg(eta, 0, 'f', 0)
-                                  : QStringLiteral("%1 of %2 pairs").arg(done).arg(total));
+                                  : QStringLiteral("%1 of %2 %3").arg(done).arg(total).arg(unit));
     run_->setEnabled(false);
     cancel_->setEnabled(true);
   });

@@ -95,7 +95,8 @@ Q_SIGNALS:
   void opened();
   /// @brief Pair @p index got a result (of either engine).
   void pairDone(int index);
-  /// @brief @p done of @p total pairs have results; @p etaSeconds left (-1 while unknown).
+  /// @brief @p done of @p total runs (pairs times engines) have results; @p etaSeconds left
+  ///        (-1 while unknown).
   void progressed(int done, int total, double etaSeconds);
   /// @brief Pair @p index got or lost a corrected pose.
   void correctedChanged(int index);
