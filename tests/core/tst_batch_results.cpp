@@ -56,6 +56,7 @@ private Q_SLOTS:
   void cumulativeCountsEveryGradedPair();
   void rateByOverlapBinsPerEngine();
   void engineAgainstEngineGroupsThePairs();
+  void confidenceTableCountsRegisteredPerLevel();
 };
 
 void TestBatchResults::failuresAreErrorsAndMisses() {
@@ -92,7 +93,7 @@ void TestBatchResults::enginesDisagreeOnOutcomeOrPose() {
   r.poses[1][3] = Eigen::Isometry3d(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
   QVERIFY(pare::eval::enginesDisagree(r, 3, config));  // 28.6 deg apart
   r.poses[1][3] = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.4, 0.0));
-  QVERIFY(pare::eval::enginesDisagree(r, 3, config));  // 0.4 m apart
+  QVERIFY(pare::eval::enginesDisagree(r, 3, config));               // 0.4 m apart
   QVERIFY(!pare::eval::enginesDisagree(results(4, 1), 0, config));  // one engine
 }
 
@@ -147,6 +148,24 @@ void TestBatchResults::engineAgainstEngineGroupsThePairs() {
   QCOMPARE(d.series[2].name, std::string("only the second"));
   QCOMPARE(d.series[2].x, (std::vector<double>{pare::eval::kEngineVsEngineMaxRe}));
   QCOMPARE(d.series[2].pairs, (std::vector<int>{2}));
+}
+
+void TestBatchResults::confidenceTableCountsRegisteredPerLevel() {
+  BatchResults r = results(5, 1);
+  r.metrics[0][0] = graded(2.0, 0.05, "high");
+  r.metrics[0][1] = graded(40.0, 0.05, "high");  // a confident failure: it must show
+  r.metrics[0][2] = graded(2.0, 0.05, "low");
+  r.metrics[0][3] = graded(2.0, 0.05, "");  // no level: unknown
+  r.metrics[0][4] = PairMetrics{};          // an error: not graded
+  const auto rows = pare::eval::confidenceTable(r, 0);
+  QCOMPARE(rows.size(), std::size_t{3});
+  QCOMPARE(rows[0].level, std::string("high"));
+  QCOMPARE(rows[0].pairs, 2);
+  QCOMPARE(rows[0].registered, 1);
+  QCOMPARE(rows[1].level, std::string("low"));
+  QCOMPARE(rows[1].registered, 1);
+  QCOMPARE(rows[2].level, std::string("unknown"));
+  QVERIFY(pare::eval::confidenceTable(r, 1).empty());  // no such engine
 }
 
 QTEST_GUILESS_MAIN(TestBatchResults)

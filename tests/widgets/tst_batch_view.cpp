@@ -102,6 +102,10 @@ void TestBatchView::runFillsTheTableAndTheCache() {
   auto* summary = window->findChild<QLabel*>(QStringLiteral("batchSummary"));
   QVERIFY2(summary->text().contains(QStringLiteral("TR 50.0 % (1/2)")),
            qPrintable(summary->text()));
+  // The confidence against success: the one graded pair that ran registered, at its level.
+  QVERIFY2(summary->text().contains(QStringLiteral("registered per confidence: %1 1/1")
+                                        .arg(QString::fromStdString(batch.metrics(0)->confidence))),
+           qPrintable(summary->text()));
   QVERIFY(QDir(set_ + QStringLiteral(".pare-results")).exists());
 }
 

@@ -189,6 +189,23 @@ bool enginesDisagree(const BatchResults& r, std::size_t i, const MetricsConfig& 
          (Ta->translation() - Tb->translation()).norm() >= config.teThreshold;
 }
 
+std::vector<ConfidenceRow> confidenceTable(const BatchResults& r, std::size_t engine) {
+  std::vector<ConfidenceRow> rows;
+  if (engine >= r.metrics.size()) return rows;
+  for (const char* level : {"high", "medium", "low", "unknown"}) {
+    ConfidenceRow row{level, 0, 0};
+    for (const auto& m : r.metrics[engine]) {
+      if (!graded(m)) continue;
+      // A result without a level is "unknown" too.
+      if ((m->confidence.empty() ? std::string("unknown") : m->confidence) != row.level) continue;
+      ++row.pairs;
+      row.registered += m->transformOk ? 1 : 0;
+    }
+    if (row.pairs > 0) rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 BatchPlotData batchPlot(const BatchResults& results, BatchPlotKind kind) {
   switch (kind) {
     case BatchPlotKind::RateByOverlap:

@@ -189,6 +189,17 @@ void BatchPanel::refreshSummary() {
                   .arg(s.medianTe, 0, 'f', 3)
                   .arg(s.medianSeconds, 0, 'f', 2);
     }
+    // Whether its confidence can be trusted: per level, how many of its pairs registered.
+    QStringList levels;
+    for (const eval::ConfidenceRow& row : eval::confidenceTable(batch.results(), e)) {
+      levels << QStringLiteral("%1 %2/%3")
+                    .arg(QString::fromStdString(row.level))
+                    .arg(row.registered)
+                    .arg(row.pairs);
+    }
+    if (!levels.isEmpty())
+      text += QStringLiteral(" \u00b7 registered per confidence: %1")
+                  .arg(levels.join(QStringLiteral(", ")));
   }
   if (batch.engines().size() > 1) {
     int disagree = 0;

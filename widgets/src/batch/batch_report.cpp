@@ -246,18 +246,9 @@ void writeHtml(const std::filesystem::path& file, const eval::BatchResults& r,
         o << "<li>IR: " << percent(s.irPair) << ", FMR: " << percent(s.fmrPair) << "</li>\n";
       o << "<li>median RE " << s.medianRe << "&deg;, median TE " << s.medianTe << " m, median time "
         << s.medianSeconds << " s</li>\n";
-      for (const char* level : {"high", "medium", "low", "unknown"}) {
-        int n = 0;
-        int ok = 0;
-        for (const auto& m : metrics) {
-          if (m.ran && m.hasGroundTruth && m.confidence == level) {
-            ++n;
-            ok += m.transformOk ? 1 : 0;
-          }
-        }
-        if (n > 0)
-          o << "<li>confidence " << level << ": " << n << " pairs, " << ok << " registered</li>\n";
-      }
+      for (const eval::ConfidenceRow& row : eval::confidenceTable(r, e))
+        o << "<li>confidence " << row.level << ": " << row.pairs << " pairs, " << row.registered
+          << " registered</li>\n";
       o << "</ul>\n";
     }
     if (r.engines.size() > 1) {

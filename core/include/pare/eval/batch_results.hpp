@@ -41,6 +41,19 @@ struct BatchResults {
 [[nodiscard]] bool enginesDisagree(const BatchResults& results, std::size_t i,
                                    const MetricsConfig& config);
 
+/// @brief One confidence level of an engine's graded pairs: how many, how many registered.
+struct ConfidenceRow {
+  std::string level;  ///< "high", "medium", "low", "unknown"
+  int pairs = 0;
+  int registered = 0;
+};
+
+/// @brief Per confidence level (high first) the graded pairs of engine @p engine and how many of
+///        them registered: whether the confidence can be trusted. Levels without pairs are left
+///        out.
+[[nodiscard]] std::vector<ConfidenceRow> confidenceTable(const BatchResults& results,
+                                                         std::size_t engine);
+
 enum class BatchPlotKind {
   RateByOverlap,        ///< registered fraction per overlap bin of 0.1, per engine
   CumulativeRe,         ///< fraction of pairs at or below each RE, per engine
