@@ -168,6 +168,11 @@ void TestPoseClusters::confidenceWithoutHypothesesUsesFitness() {
   icp.fitness = 0.01;
   QCOMPARE(pare::eval::estimateConfidence(icp, std::nullopt).level,
            pare::eval::ConfidenceLevel::Low);
+  // ICP that ran out of iterations has not settled anywhere: Low, however many inliers.
+  icp.fitness = 0.6;
+  icp.status = pare::RegistrationStatus::NotConverged;
+  QCOMPARE(pare::eval::estimateConfidence(icp, std::nullopt).level,
+           pare::eval::ConfidenceLevel::Low);
 }
 
 void TestPoseClusters::confidenceUnknownWithoutTransform() {

@@ -205,7 +205,11 @@ Confidence estimateConfidence(const RegistrationResult& result,
   const auto inliers = static_cast<long>(result.numInliers);
   const double ratio = out.inlierRatio.value_or(1.0);
   const double runnerUp = out.runnerUpRatio.value_or(0.0);
-  if (inliers < config.minInliers || ratio < config.minInlierRatio || ambiguous) {
+  // A local refinement alone (no hypotheses to rule out another basin) that ran out of
+  // iterations has not even found a local optimum.
+  const bool unsettled =
+      result.hypotheses.empty() && result.status == RegistrationStatus::NotConverged;
+  if (inliers < config.minInliers || ratio < config.minInlierRatio || ambiguous || unsettled) {
     out.level = ConfidenceLevel::Low;
   } else if (inliers >= config.goodInliers && ratio >= config.goodInlierRatio &&
              out.runnerUpRatio && runnerUp < config.separatedRatio &&

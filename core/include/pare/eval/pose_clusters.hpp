@@ -110,8 +110,9 @@ struct Confidence {
 ///        (runner-up fit / chosen fit), not how many hypotheses voted for it;
 ///        High when inliers are plentiful and the winner is well separated from the runner-up;
 ///        else Medium. Without hypotheses (a refiner such as ICP: no runner-up to compare
-///        with) or with status NotConverged it is at most Medium. Unknown for a result without
-///        a transform (TooFewMatches, Cancelled).
+///        with) or with status NotConverged it is at most Medium, and both together (ICP that
+///        ran out of iterations) are Low. Unknown for a result without a transform
+///        (TooFewMatches, Cancelled).
 [[nodiscard]] Confidence estimateConfidence(const RegistrationResult& result,
                                             const std::optional<PoseAmbiguity>& ambiguity,
                                             const ConfidenceConfig& config = {});
