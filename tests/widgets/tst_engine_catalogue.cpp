@@ -114,7 +114,7 @@ std::vector<double> fingerprint(const pare::EngineSettings& s) {
   const auto& a = dynamic_cast<const pare::AutoEngine&>(*engine).config();
   v.insert(v.end(), {double(a.startsPerEngine), double(a.fewestSuperpoints),
                      double(a.mostSuperpoints), double(a.parenet.gridPlacements),
-                     double(a.fpfh.voxelSize), double(a.parenet.numThreads)});
+                     double(a.fpfh.voxelSize), double(a.parenet.numThreads), a.ownPoseMargin});
   return v;
 }
 

@@ -195,6 +195,20 @@ RegistrationResult AutoEngine::run(const RegistrationInput& input,
   for (std::size_t i = 1; i < v.poses.size(); ++i) {
     if (support[i] > support[chosen]) chosen = i;
   }
+  // Within one engine, its own pose outranks its other hypotheses unless they are clearly better
+  // supported: the engine chose it on evidence (all its matches) the support count does not see.
+  const auto own = [&](std::size_t i) { return starts[v.poses[i].start].hypothesis < 0; };
+  if (config_.ownPoseMargin > 1.0 && !own(chosen)) {
+    for (std::size_t i = 0; i < v.poses.size(); ++i) {
+      if (own(i) &&
+          std::string(starts[v.poses[i].start].engine) == starts[v.poses[chosen].start].engine &&
+          static_cast<double>(support[chosen]) <=
+              config_.ownPoseMargin * static_cast<double>(support[i])) {
+        chosen = i;
+        break;
+      }
+    }
+  }
   const VerifiedPose& best = v.poses[chosen];
   const Start& won = starts[best.start];
   out.T_target_source = best.T_target_source;

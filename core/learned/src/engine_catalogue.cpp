@@ -105,6 +105,11 @@ const OptionTable<AutoEngineConfig>& autoTable() {
                     "distinct candidate poses each engine brings to the joint verification")
                 .range(1, 100),
             &C::startsPerEngine);
+    t.field(O::make("own_pose_margin", "--auto-own-pose-margin", "Own-pose margin", T::Double,
+                    "an engine's own pose keeps the pick against another candidate of that engine "
+                    "unless it has more than this many times the support")
+                .range(1.0, 10.0),
+            &C::ownPoseMargin);
     t.field(O::make("fewest_superpoints", "--auto-fewest-superpoints", "Fewest superpoints", T::Int,
                     "below this many superpoints per cloud (objects) FPFH runs alone")
                 .range(1, 100000),

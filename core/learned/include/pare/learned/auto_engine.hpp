@@ -19,6 +19,9 @@ struct AutoEngineConfig {
   ParenetEngineConfig parenet;
   /// Distinct candidate poses each engine contributes: its pose, then its hypotheses by support.
   int startsPerEngine = 8;
+  /// An engine's own pose keeps the pick against another candidate of the same engine unless
+  /// that one has more than this many times its FPFH support (1: the most support wins).
+  double ownPoseMargin = 1.5;
   /// Superpoints (at the model's voxel) per cloud within which the model runs; outside them
   /// (objects, LiDAR sweeps) FPFH runs alone, with its own ICP.
   std::size_t fewestSuperpoints = kFewestSuperpoints, mostSuperpoints = 1000;
@@ -27,7 +30,9 @@ struct AutoEngineConfig {
 /// @brief Runs FPFH + RANSAC and PARE-Net (the model given), refines the candidates (each engine's
 ///        pose and best distinct hypotheses) together with verifyPoses() at the model's input
 ///        voxel and returns the refined pose that most FPFH feature matches support (ties: the
-///        better fit). The result pools both engines'
+///        better fit; an engine's own pose keeps the pick against its other hypotheses unless
+///        they have more than AutoEngineConfig::ownPoseMargin times its support). The result
+///        pools both engines'
 ///        point matches and hypotheses (Hypothesis::engine says whose), names the winning
 ///        engine and the margin in its notes and in RegistrationResult::pick, and carries the
 ///        fit check the confidence reads. FPFH runs first, then the network: each already
