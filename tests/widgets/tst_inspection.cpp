@@ -187,8 +187,19 @@ void TestInspection::legendFollowsTheColourMode() {
   view.colorMode = pare::ui::ColorMode::Height;
   window_->session().setViewConfig(view);
   QVERIFY2(!legend->text().contains(QStringLiteral("orange")) &&
-               legend->text().contains(QStringLiteral("height along z")),
+               legend->text().contains(QStringLiteral("height along the data's up")),
            qPrintable(legend->text()));
+  // The sample pair is a 3DMatch fragment (a camera frame): its up is -y, not z (the depth).
+  auto* cloudView = window_->findChild<pare::ui::CloudView*>();
+  QVERIFY(cloudView->colorBar().has_value());
+  QVERIFY2(cloudView->colorBar()->title.contains(QStringLiteral("-y")),
+           qPrintable(cloudView->colorBar()->title));
+  pare::ui::ViewConfig byAxis = window_->session().viewConfig();
+  byAxis.heightAxis = 2;
+  window_->session().setViewConfig(byAxis);
+  QVERIFY2(legend->text().contains(QStringLiteral("height along z")), qPrintable(legend->text()));
+  QVERIFY2(cloudView->colorBar()->title.contains(QStringLiteral("+z")),
+           qPrintable(cloudView->colorBar()->title));
   view.colorMode = pare::ui::ColorMode::Own;
   window_->session().setViewConfig(view);
   QVERIFY2(legend->text().contains(QStringLiteral("own colours")), qPrintable(legend->text()));
@@ -308,8 +319,8 @@ void TestInspection::matchLinesAreFilteredAndLimited() {
   // Clicking a drawn line names it in the status bar; clicking beside every line does not.
   auto* view = window_->findChild<pare::ui::CloudView*>();
   auto* status = window_->findChild<QLabel*>(QStringLiteral("registrationResult"));
-  QTest::qWait(50);
-  const pare::ui::MatchLine& line = binder->pointMatchLines().front();
+  (void)view->grabFramebuffer();  // the frame the user clicks on (camera clipping range set)
+  const pare::ui::MatchLine line = binder->pointMatchLines().front();
   const auto a = view->projectToWidget(view->viewFromSource() * line.source.cast<double>());
   const auto b = view->projectToWidget(line.target.cast<double>());
   QVERIFY(a && b);

@@ -69,7 +69,7 @@ void TestMatchAnalysis::heightColoursFollowThePose() {
   const pare::PointCloud cloud = line(3);  // z = 0, 1, 2
   pare::ui::ColorRequest request;
   request.mode = pare::ui::ColorMode::Height;
-  request.axis = 2;
+  request.up = Eigen::Vector3d::UnitZ();
   request.heights = pare::ui::axisRange(cloud.points, Eigen::Isometry3d::Identity(), 2);
   QCOMPARE(request.heights.min, 0.0);
   QCOMPARE(request.heights.max, 2.0);
@@ -83,6 +83,14 @@ void TestMatchAnalysis::heightColoursFollowThePose() {
   QVERIFY(colors[0] == pare::ui::rampColor(0.5));
   QVERIFY(colors[2] == pare::ui::rampColor(1.0));  // clamped
   QVERIFY(pare::ui::axisRange({}, Eigen::Isometry3d::Identity(), 2).empty());
+  // Up is -z (as -y is in a camera frame): the ramp runs the other way.
+  request.up = -Eigen::Vector3d::UnitZ();
+  request.T_view_cloud = Eigen::Isometry3d::Identity();
+  request.heights = pare::ui::heightRange(cloud.points, Eigen::Isometry3d::Identity(), request.up);
+  QCOMPARE(request.heights.min, -2.0);
+  colors = pare::ui::pointColors(cloud, request);
+  QVERIFY(colors[0] == pare::ui::rampColor(1.0));
+  QVERIFY(colors[2] == pare::ui::rampColor(0.0));
 }
 
 void TestMatchAnalysis::intensityScalesTheCloudColour() {

@@ -28,14 +28,16 @@ Eigen::Vector3d projectedUp(const Eigen::Vector3d& forward, const Eigen::Vector3
   return up.normalized();
 }
 
-/// From above for z-up data, the front for y-up objects.
-HomeDirection alongMinusZ() { return {-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY()}; }
+/// From above for z-up data (vertical +z), the front for y-up objects (vertical +y).
+HomeDirection alongMinusZ(const Eigen::Vector3d& vertical) {
+  return {-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), vertical};
+}
 
 }  // namespace
 
 HomeDirection homeDirection(const PointCloud& cloud) {
   if (!cloud.origin.isZero()) {
-    return alongMinusZ();
+    return alongMinusZ(Eigen::Vector3d::UnitZ());
   }
   HomeDirection home;
   if (cloud.size() < 3) {
@@ -66,10 +68,10 @@ HomeDirection homeDirection(const PointCloud& cloud) {
   const bool cameraFrame =
       static_cast<double>(inFront) >= kInFrontShare * static_cast<double>(count);
   if (!cameraFrame) {
-    home = alongMinusZ();
     if (flat && std::abs(thinnest.z()) > kUpCosine) {
-      return home;
+      return alongMinusZ(Eigen::Vector3d::UnitZ());
     }
+    home = alongMinusZ(Eigen::Vector3d::UnitY());
   }
   if (flat && std::abs(thinnest.dot(home.forward)) < kEdgeOnCosine) {
     const Eigen::Vector3d wantedUp = home.up;

@@ -12,6 +12,9 @@ namespace pare::ui::detail {
 struct HomeDirection {
   Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d up = -Eigen::Vector3d::UnitY();
+  /// The data's own up (what "height" means): -y in a camera frame, +z for LiDAR and maps, +y
+  /// for a scanned object. Not always the view's up: a map seen from above has +y on top.
+  Eigen::Vector3d vertical = -Eigen::Vector3d::UnitY();
 };
 
 /// The view a cloud is best opened at, from the conventions of its frame:

@@ -188,8 +188,9 @@ QString pointsLegend(const ViewConfig& view, bool source) {
       return QStringLiteral(
                  "%1: height along %2, blue low \u2192 green \u2192 yellow high (one scale "
                  "for both clouds)")
-          .arg(role,
-               QString(QLatin1Char(static_cast<char>('x' + std::clamp(view.heightAxis, 0, 2)))));
+          .arg(role, view.heightAxis < 0 ? QStringLiteral("the data's up")
+                                         : QString(QLatin1Char(static_cast<char>(
+                                               'x' + std::clamp(view.heightAxis, 0, 2)))));
     case ColorMode::Intensity:
       return QStringLiteral("%1: %2, darker = lower intensity (plain %2 without intensity)")
           .arg(role, cloudColour);

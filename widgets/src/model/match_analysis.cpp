@@ -133,10 +133,14 @@ double Range::normalized(double v) const noexcept {
 }
 
 Range axisRange(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T, int axis) {
+  return heightRange(points, T, Eigen::Vector3d::Unit(std::clamp(axis, 0, 2)));
+}
+
+Range heightRange(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T,
+                  const Eigen::Vector3d& up) {
   Range range;
-  const int a = std::clamp(axis, 0, 2);
   for (const auto& p : points) {
-    range.include((T * p.cast<double>())[a]);
+    range.include(up.dot(T * p.cast<double>()));
   }
   return range;
 }
@@ -144,9 +148,8 @@ Range axisRange(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometr
 std::vector<Rgb> pointColors(const PointCloud& cloud, const ColorRequest& request) {
   std::vector<Rgb> colors(cloud.size(), request.cloudColor);
   if (request.mode == ColorMode::Height) {
-    const int a = std::clamp(request.axis, 0, 2);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const double h = (request.T_view_cloud * cloud.points[i].cast<double>())[a];
+      const double h = request.up.dot(request.T_view_cloud * cloud.points[i].cast<double>());
       colors[i] = rampColor(request.heights.normalized(h));
     }
   } else if (request.mode == ColorMode::Intensity && cloud.hasIntensity()) {

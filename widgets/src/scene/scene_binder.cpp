@@ -89,9 +89,20 @@ ColorBar distanceBar(double radius) {
   return bar;
 }
 
-ColorBar heightBar(const Range& heights, int axis) {
+/// "+z", "-y", or "up" for a direction off the axes.
+QString directionName(const Eigen::Vector3d& up) {
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(up[a]) > 0.999) {
+      QString name(up[a] > 0 ? QLatin1Char('+') : QLatin1Char('-'));
+      return name + QLatin1Char(static_cast<char>('x' + a));
+    }
+  }
+  return QStringLiteral("up");
+}
+
+ColorBar heightBar(const Range& heights, const Eigen::Vector3d& up) {
   ColorBar bar;
-  bar.title = QStringLiteral("height\n%1 [m]").arg(QLatin1Char(static_cast<char>('x' + axis)));
+  bar.title = QStringLiteral("height\n%1 [m]").arg(directionName(up));
   bar.min = heights.empty() ? 0.0 : heights.min;
   bar.max = heights.empty() ? 1.0 : heights.max;
   bar.ramp = sampleRamp(rampColor);
@@ -187,6 +198,7 @@ void SceneBinder::onCloudsChanged() {
   const detail::HomeDirection home =
       frame ? detail::homeDirection(*frame) : detail::HomeDirection{};
   view_.setHomeDirection(home.forward, home.up);
+  vertical_ = home.vertical;
   view_.setSourceCloud(session_.source() ? *session_.source() : PointCloud{});
   view_.setTargetCloud(session_.target() ? *session_.target() : PointCloud{});
   onResultChanged();
@@ -250,21 +262,21 @@ void SceneBinder::refreshColors() {
   const PointCloud& source = session_.source() ? *session_.source() : empty;
   const PointCloud& target = session_.target() ? *session_.target() : empty;
   const Eigen::Isometry3d T = session_.displayedPose();
-  Range heights = axisRange(target.points, Eigen::Isometry3d::Identity(), config.heightAxis);
-  const Range sourceHeights = axisRange(source.points, T, config.heightAxis);
+  const Eigen::Vector3d up = config.heightAxis < 0
+                                 ? vertical_
+                                 : Eigen::Vector3d::Unit(std::clamp(config.heightAxis, 0, 2));
+  Range heights = heightRange(target.points, Eigen::Isometry3d::Identity(), up);
+  const Range sourceHeights = heightRange(source.points, T, up);
   if (!sourceHeights.empty()) {
     heights.include(sourceHeights.min);
     heights.include(sourceHeights.max);
   }
-  view_.setSourceColors(
-      pointColors(source, {config.colorMode, palette::kSource, T, config.heightAxis, heights}));
-  view_.setTargetColors(
-      pointColors(target, {config.colorMode, palette::kTarget, Eigen::Isometry3d::Identity(),
-                           config.heightAxis, heights}));
-  view_.setColorBar(
-      config.colorMode == ColorMode::Height
-          ? std::optional<ColorBar>(heightBar(heights, std::clamp(config.heightAxis, 0, 2)))
-          : std::nullopt);
+  view_.setSourceColors(pointColors(source, {config.colorMode, palette::kSource, T, up, heights}));
+  view_.setTargetColors(pointColors(
+      target, {config.colorMode, palette::kTarget, Eigen::Isometry3d::Identity(), up, heights}));
+  view_.setColorBar(config.colorMode == ColorMode::Height
+                        ? std::optional<ColorBar>(heightBar(heights, up))
+                        : std::nullopt);
 }
 
 const KdTree& SceneBinder::treeOf(const std::shared_ptr<const PointCloud>& cloud, bool source) {

@@ -6,6 +6,8 @@
 #include <QPoint>
 #include <QString>
 
+#include <Eigen/Core>
+
 #include <memory>
 #include <optional>
 #include <vector>
@@ -86,6 +88,7 @@ private:
   CachedTree sourceTree_;
   CachedTree targetTree_;
   mutable std::vector<std::size_t> shownMatches_;  ///< point matches drawn (pointMatchLines())
+  Eigen::Vector3d vertical_ = -Eigen::Vector3d::UnitY();  ///< the data's up (heights)
   std::vector<float> sourceDistances_;
   std::vector<float> targetDistances_;
 };

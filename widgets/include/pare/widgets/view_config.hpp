@@ -59,7 +59,9 @@ struct ViewConfig {
   bool inlierRadiusByUser = false;  ///< the user set inlierRadius; kept until the next pair
   /// Side by side along 0 = x, 1 = y, 2 = z (target frame), or -1 = across the home view.
   int sideBySideAxis = -1;
-  int heightAxis = 2;  ///< axis of ColorMode::Height
+  /// ColorMode::Height along 0 = x, 1 = y, 2 = z, or -1 = the data's own up (-y in a camera
+  /// frame such as 3DMatch, +z for LiDAR, +y for a scanned object).
+  int heightAxis = -1;
   /// With ColorMode::Distance: draw only the points within the inlier radius of the other cloud.
   bool overlapOnly = false;
   /// The match layer draws at most this many point matches, the best by score (0 = all) ...

@@ -46,6 +46,9 @@ struct Range {
 };
 [[nodiscard]] Range axisRange(const std::vector<Eigen::Vector3f>& points,
                               const Eigen::Isometry3d& T, int axis);
+/// @brief [min, max] of up · (T p) over the points (@p up a unit vector).
+[[nodiscard]] Range heightRange(const std::vector<Eigen::Vector3f>& points,
+                                const Eigen::Isometry3d& T, const Eigen::Vector3d& up);
 
 /// @brief Per point of @p points (mapped by @p T_other_points): the distance [m] to the nearest
 ///        point of the cloud in @p other; +inf when @p other is empty.
@@ -68,11 +71,12 @@ struct ColorRequest {
   ColorMode mode = ColorMode::Cloud;
   Rgb cloudColor{200, 200, 200};
   Eigen::Isometry3d T_view_cloud = Eigen::Isometry3d::Identity();  ///< for Height
-  int axis = 2;                                                    ///< for Height
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();                   ///< for Height
   Range heights;                                                   ///< for Height
 };
 
-/// @brief The colour of every point of @p cloud. Height uses coordinate `axis` of the points
+/// @brief The colour of every point of @p cloud. Height uses the coordinate along `up` of the
+/// points
 ///        mapped by `T_view_cloud`, normalised by `heights`; Intensity scales `cloudColor` by the
 ///        normalised intensity (25 % .. 100 %); Own uses the cloud's RGB. Without the needed
 ///        attribute, every point gets `cloudColor`.
