@@ -18,6 +18,7 @@
 #include <QImage>
 #include <QLabel>
 #include <QSignalSpy>
+#include <QStandardItemModel>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QUndoStack>
@@ -337,6 +338,10 @@ void TestBatchView::twoEnginesSideBySide() {
   QVERIFY(window->openBatch(two));
   auto* compare = window->findChild<QComboBox*>(QStringLiteral("batchCompare"));
   QVERIFY(compare != nullptr);
+  // The first engine cannot be its own second.
+  const auto* items = qobject_cast<const QStandardItemModel*>(compare->model());
+  QVERIFY(!items->item(compare->findData(QStringLiteral("fpfh")))->isEnabled());
+  QVERIFY(items->item(compare->findData(QStringLiteral("icp")))->isEnabled());
   compare->setCurrentIndex(compare->findData(QStringLiteral("icp")));
   pare::ui::BatchSession& batch = window->batch();
   QCOMPARE(batch.engines(), (std::vector<std::string>{"fpfh", "icp"}));

@@ -10,6 +10,7 @@
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSplitter>
+#include <QStandardItemModel>
 #include <QTableView>
 #include <QVBoxLayout>
 
@@ -134,8 +135,16 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
   connect(&batch, &BatchSession::opened, this, &BatchPanel::refreshSummary);
   connect(&batch, &BatchSession::opened, this, [this] {
     const QSignalBlocker quiet(compare_);  // follow a second engine set elsewhere (--engine A,B)
-    compare_->setCurrentIndex(
-        std::max(0, compare_->findData(QString::fromStdString(window_.batch().secondEngine()))));
+    const BatchSession& b = window_.batch();
+    // The first engine cannot be its own second: its entry is off, and shown as none.
+    auto* items = qobject_cast<QStandardItemModel*>(compare_->model());
+    for (int i = 1; i < compare_->count() && items != nullptr; ++i) {
+      items->item(i)->setEnabled(b.engines().empty() ||
+                                 compare_->itemData(i).toString().toStdString() != b.engines()[0]);
+    }
+    const int second =
+        b.engines().size() > 1 ? compare_->findData(QString::fromStdString(b.secondEngine())) : 0;
+    compare_->setCurrentIndex(std::max(0, second));
   });
   connect(&batch, &BatchSession::pairDone, this, &BatchPanel::refreshSummary);
   connect(&batch, &BatchSession::progressed, this, [this](int done, int total, double eta) {
