@@ -34,7 +34,8 @@ int runBatchReport(const QString& set, const std::vector<std::string>& engineNam
     for (const std::string& requested : engineNames) {
       const std::string name = ui::engineName(requested, settings);
       engines.push_back(ui::makeEngine(name, settings));
-      caches.emplace_back(eval::BatchCache::folderFor(set.toStdString()), name, settings);
+      caches.emplace_back(eval::BatchCache::folderFor(set.toStdString()),
+                          ui::batchSetupFingerprint(name, settings));
       results.addEngine(name);
     }
     if (pairs.missing > 0)

@@ -7,6 +7,7 @@
 #include <pare/io/pairs_file.hpp>
 #include <pare/io/transform_io.hpp>
 #include <pare/widgets/batch_session.hpp>
+#include <pare/widgets/engine_settings.hpp>
 #include <pare/widgets/main_window.hpp>
 #include <pare/widgets/session.hpp>
 #include <pare/widgets/vtk_view.hpp>
@@ -23,6 +24,8 @@
 #include <QTemporaryDir>
 #include <QUndoStack>
 
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
@@ -74,6 +77,7 @@ private Q_SLOTS:
   void plotsDrawTheResults();
   void twoEnginesSideBySide();
   void reportFromTheWindow();
+  void setupCoversDefaultsAndTheModel();
 
 private:
   QTemporaryDir dir_;
@@ -446,6 +450,34 @@ void TestBatchView::reportFromTheWindow() {
     }
   QVERIFY2(first > 50 && second > 50, qPrintable(QStringLiteral("%1, %2").arg(first).arg(second)));
   QVERIFY(page.contains(QStringLiteral("The engines disagree on")));
+}
+
+void TestBatchView::setupCoversDefaultsAndTheModel() {
+  // Stored results are reused only for the same setup: every option counts, defaults included
+  // (a later version's defaults must not reuse them), and for the model engines the model file.
+  pare::ui::EngineSettings settings;
+  const std::string fpfh = pare::ui::batchSetupFingerprint("fpfh", settings);
+  QVERIFY2(fpfh.find("|fpfh.seed=") != std::string::npos, fpfh.c_str());
+  QVERIFY(fpfh.find("parenet.") == std::string::npos);  // fpfh does not use the model
+  pare::ui::engineCatalogue().set(settings, "fpfh", "seed", std::int64_t{99});
+  QVERIFY(pare::ui::batchSetupFingerprint("fpfh", settings) != fpfh);
+  // auto uses PARE-Net and FPFH: both engines' options, and the model file.
+  QTemporaryDir dir;
+  const QString model = dir.filePath(QStringLiteral("model.pt"));
+  const std::filesystem::path bundled = pare::ui::parenetModelFile(pare::ui::EngineSettings{});
+  if (bundled.empty()) QSKIP("no bundled model");
+  QVERIFY(QFile::copy(QString::fromStdString(bundled.string()), model));
+  pare::ui::engineCatalogue().set(settings, "parenet", "weights", model.toStdString());
+  const std::string before = pare::ui::batchSetupFingerprint("auto", settings);
+  QVERIFY2(before.find("|parenet.") != std::string::npos &&
+               before.find("|fpfh.seed=99") != std::string::npos &&
+               before.find("|model=" + model.toStdString()) != std::string::npos,
+           before.c_str());
+  // Another model in the same file (here: the same bytes written again, later) is another setup.
+  std::filesystem::last_write_time(
+      model.toStdString(),
+      std::filesystem::last_write_time(model.toStdString()) + std::chrono::seconds(5));
+  QVERIFY(pare::ui::batchSetupFingerprint("auto", settings) != before);
 }
 
 int main(int argc, char** argv) {

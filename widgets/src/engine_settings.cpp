@@ -1,7 +1,11 @@
 #include <pare/widgets/engine_settings.hpp>
 
+#include <cstdint>
+#include <filesystem>
 #include <mutex>
+#include <string>
 #include <system_error>
+#include <vector>
 
 namespace pare::ui {
 
@@ -60,6 +64,35 @@ const Catalogue& engineCatalogue() {
 
 std::string engineName(const std::string& name, const EngineSettings& settings) {
   return name.empty() ? engineCatalogue().engineName(settings) : name;
+}
+
+std::string batchSetupFingerprint(const std::string& name, const EngineSettings& settings) {
+  const Catalogue& catalogue = engineCatalogue();
+  const std::string engine = engineName(name, settings);
+  std::string text = "setup 2|" + engine;
+  const EngineSpec* spec = catalogue.find(engine);
+  if (spec == nullptr) return text;
+  std::vector<std::string> engines{engine};
+  engines.insert(engines.end(), spec->uses.begin(), spec->uses.end());
+  bool model = false;
+  for (const std::string& e : engines) {
+    const EngineSpec* s = catalogue.find(e);
+    if (s == nullptr) continue;
+    model = model || e == "parenet";
+    for (const OptionSpec& o : s->options)
+      text += "|" + e + "." + o.key + "=" + pare::toString(catalogue.value(settings, e, o.key));
+  }
+  if (model) {
+    const std::filesystem::path file = parenetModelFile(settings);
+    std::error_code sizeError;
+    std::error_code timeError;
+    const std::uintmax_t size = file.empty() ? 0 : std::filesystem::file_size(file, sizeError);
+    const auto time = file.empty() ? std::filesystem::file_time_type{}
+                                   : std::filesystem::last_write_time(file, timeError);
+    text += "|model=" + file.string() + ":" + std::to_string(sizeError ? 0 : size) + ":" +
+            std::to_string(timeError ? 0 : time.time_since_epoch().count());
+  }
+  return text;
 }
 
 std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineSettings& settings) {

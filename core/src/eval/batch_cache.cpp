@@ -92,6 +92,9 @@ BatchCache::BatchCache(std::filesystem::path folder, const std::string& engine,
                        const EngineSettings& settings)
     : folder_(std::move(folder)), fingerprint_(settingsFingerprint(engine, settings)) {}
 
+BatchCache::BatchCache(std::filesystem::path folder, std::string fingerprint)
+    : folder_(std::move(folder)), fingerprint_(std::move(fingerprint)) {}
+
 std::filesystem::path BatchCache::fileOf(const PairSet& set, std::size_t index) const {
   const io::PairEntry& pair = set.pairs.at(index);
   // One folder per setup; one file per pair, named by its number and its files.

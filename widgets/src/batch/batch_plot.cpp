@@ -5,6 +5,7 @@
 #include <QMouseEvent>
 
 #include <vtkAxis.h>
+#include <vtkChartLegend.h>
 #include <vtkChartXY.h>
 #include <vtkContextActor.h>
 #include <vtkContextScene.h>
@@ -86,6 +87,7 @@ void BatchPlot::refresh() {
     chart_->tables.push_back(table);
   }
   chart.SetShowLegend(d.series.size() > 1);
+  chart.GetLegend()->SetInline(false);  // beside the plot area: over it, it hides bars
   vtkAxis* bottom = chart.GetAxis(vtkAxis::BOTTOM);
   vtkAxis* left = chart.GetAxis(vtkAxis::LEFT);
   bottom->SetTitle(d.xTitle);

@@ -35,7 +35,7 @@ eval::PairRunHooks memoryChecked() {
 eval::BatchCache cacheOf(const QString& path, const std::string& engine,
                          const EngineSettings& settings) {
   return eval::BatchCache(eval::BatchCache::folderFor(path.toStdString()),
-                          engineName(engine, settings), settings);
+                          batchSetupFingerprint(engine, settings));
 }
 
 }  // namespace

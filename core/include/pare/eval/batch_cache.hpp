@@ -27,6 +27,9 @@ public:
   /// @brief The results of @p engine under @p settings in @p folder (made on the first store).
   BatchCache(std::filesystem::path folder, const std::string& engine,
              const EngineSettings& settings);
+  /// @brief The results of the setup @p fingerprint describes (e.g. every option's value and
+  ///        the model file's identity: ui::batchSetupFingerprint()).
+  BatchCache(std::filesystem::path folder, std::string fingerprint);
 
   /// @brief The stored run of pair @p index of @p set, when there is one for these files and this
   ///        setup (a file for other clouds or another setup is not used).

@@ -30,6 +30,13 @@ using pare::EngineSettings;
 /// @brief The engine makeEngine(name, settings) builds, by name.
 [[nodiscard]] std::string engineName(const std::string& name, const EngineSettings& settings);
 
+/// @brief What a stored batch result of engine @p name was made with: every option of the
+///        engine and of those it uses, defaults included (a later version's defaults do not reuse
+///        older results), and for an engine that runs the model, the model file's path, size and
+///        time of change (another model is another setup).
+[[nodiscard]] std::string batchSetupFingerprint(const std::string& name,
+                                                const EngineSettings& settings);
+
 /// @brief Loads @p file, or returns the model loaded last when the file is unchanged since.
 /// @throws pare::ModelLoadError naming the file.
 [[nodiscard]] std::shared_ptr<const ParenetModel> loadCachedParenetModel(
