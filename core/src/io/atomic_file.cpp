@@ -161,13 +161,18 @@ void checkWritable(const fs::path& file) {
     throw IoError(file, "cannot write: folder " + folder.string() + " does not exist");
   }
   // Creating a file there is the only test that sees permissions, read-only mounts and /proc.
+  // The probe is a temporary too: a signal while it exists must not leave it behind.
   const fs::path probe = temporaryPathFor(real);
+  const int slot = registerTemporary(probe);
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
   if (fd < 0) {
-    throw IoError(file, "cannot write in folder " + folder.string() + ": " + std::strerror(errno));
+    const int error = errno;
+    releaseTemporary(slot);
+    throw IoError(file, "cannot write in folder " + folder.string() + ": " + std::strerror(error));
   }
   ::close(fd);
   removeQuietly(probe);
+  releaseTemporary(slot);
 }
 
 fs::path writeTarget(const fs::path& file) {
