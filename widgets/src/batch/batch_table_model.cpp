@@ -32,6 +32,13 @@ int BatchTableModel::column(Column kind, int engine) const {
   return kind + kPerEngine * engine;
 }
 
+BatchTableModel::Place BatchTableModel::place(int section) const {
+  if (section < RotationError) return {section, 0};
+  if (section >= column(Corrected)) return {Corrected, 0};
+  return {RotationError + (section - RotationError) % kPerEngine,
+          static_cast<std::size_t>((section - RotationError) / kPerEngine)};
+}
+
 int BatchTableModel::rowCount(const QModelIndex& parent) const {
   return parent.isValid() ? 0 : static_cast<int>(batch_.size());
 }
@@ -43,15 +50,7 @@ int BatchTableModel::columnCount(const QModelIndex& parent) const {
 QVariant BatchTableModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid() || index.row() >= rowCount()) return {};
   const auto row = static_cast<std::size_t>(index.row());
-  // Which engine's block the column is in, and which of its columns.
-  int kind = index.column();
-  std::size_t engine = 0;
-  if (kind >= RotationError && kind < column(Corrected)) {
-    engine = static_cast<std::size_t>((kind - RotationError) / kPerEngine);
-    kind = RotationError + (kind - RotationError) % kPerEngine;
-  } else if (kind == column(Corrected)) {
-    kind = Corrected;
-  }
+  const auto [kind, engine] = place(index.column());
   const std::optional<eval::PairMetrics>& m = batch_.metrics(row, engine);
   const bool graded = m && m->ran && m->hasGroundTruth;
   if (role == kPairRole) return index.row();
@@ -116,18 +115,11 @@ QVariant BatchTableModel::data(const QModelIndex& index, int role) const {
 QVariant BatchTableModel::headerData(int section, Qt::Orientation orientation, int role) const {
   if (orientation != Qt::Horizontal || role != Qt::DisplayRole)
     return QAbstractTableModel::headerData(section, orientation, role);
-  if (section == column(Corrected)) return QStringLiteral("Corrected");
-  int kind = section;
-  QString engine;
-  if (section >= RotationError) {
-    kind = RotationError + (section - RotationError) % kPerEngine;
-    // Two engines: each block's headers name its engine.
-    if (batch_.engines().size() > 1)
-      engine =
-          QString::fromStdString(
-              batch_.engines()[static_cast<std::size_t>((section - RotationError) / kPerEngine)]) +
-          QLatin1Char(' ');
-  }
+  const auto [kind, block] = place(section);
+  // Two engines: each block's headers name its engine.
+  const QString engine = batch_.engines().size() > 1 && kind >= RotationError && kind <= Registered
+                             ? QString::fromStdString(batch_.engines()[block]) + QLatin1Char(' ')
+                             : QString();
   switch (kind) {
     case Pair:
       return QStringLiteral("Pair");
@@ -149,6 +141,8 @@ QVariant BatchTableModel::headerData(int section, Qt::Orientation orientation, i
       return engine + QStringLiteral("Time [s]");
     case Registered:
       return engine + QStringLiteral("Registered");
+    case Corrected:
+      return QStringLiteral("Corrected");
     default:
       return {};
   }

@@ -4,6 +4,8 @@
 #include <QAbstractTableModel>
 #include <QSortFilterProxyModel>
 
+#include <cstddef>
+
 namespace pare::ui {
 class BatchSession;
 }
@@ -47,6 +49,13 @@ public:
                                     int role) const override;
 
 private:
+  /// A column's kind (Pair .. Corrected) and the engine whose block it is in.
+  struct Place {
+    int kind;
+    std::size_t engine;
+  };
+  [[nodiscard]] Place place(int column) const;
+
   BatchSession& batch_;
 };
 
