@@ -206,6 +206,12 @@ std::vector<ConfidenceRow> confidenceTable(const BatchResults& r, std::size_t en
   return rows;
 }
 
+int countDisagreements(const BatchResults& results, const MetricsConfig& config) {
+  int n = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) n += enginesDisagree(results, i, config) ? 1 : 0;
+  return n;
+}
+
 BatchPlotData batchPlot(const BatchResults& results, BatchPlotKind kind) {
   switch (kind) {
     case BatchPlotKind::RateByOverlap:

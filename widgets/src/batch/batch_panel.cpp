@@ -211,10 +211,8 @@ void BatchPanel::refreshSummary() {
                   .arg(levels.join(QStringLiteral(", ")));
   }
   if (batch.engines().size() > 1) {
-    int disagree = 0;
-    for (std::size_t i = 0; i < batch.size(); ++i)
-      disagree += eval::enginesDisagree(batch.results(), i, eval::MetricsConfig{}) ? 1 : 0;
-    text += QStringLiteral("<br>the engines disagree on %1 pairs").arg(disagree);
+    text += QStringLiteral("<br>the engines disagree on %1 pairs")
+                .arg(eval::countDisagreements(batch.results(), eval::MetricsConfig{}));
   }
   summary_->setText(text);
 }

@@ -252,9 +252,8 @@ void writeHtml(const std::filesystem::path& file, const eval::BatchResults& r,
       o << "</ul>\n";
     }
     if (r.engines.size() > 1) {
-      int disagree = 0;
-      for (std::size_t i = 0; i < r.size(); ++i) disagree += eval::enginesDisagree(r, i, mc);
-      o << "<p>The engines disagree on " << disagree << " of " << r.size() << " pairs.</p>\n";
+      o << "<p>The engines disagree on " << eval::countDisagreements(r, mc) << " of " << r.size()
+        << " pairs.</p>\n";
     }
     o << "<table>\n<tr><th>pair</th>";
     for (const std::string& engine : r.engines) {

@@ -40,6 +40,8 @@ struct BatchResults {
 ///        than the registration thresholds (RE, TE of @p config). False with one engine.
 [[nodiscard]] bool enginesDisagree(const BatchResults& results, std::size_t i,
                                    const MetricsConfig& config);
+/// @brief The pairs enginesDisagree() holds for.
+[[nodiscard]] int countDisagreements(const BatchResults& results, const MetricsConfig& config);
 
 /// @brief One confidence level of an engine's graded pairs: how many, how many registered.
 struct ConfidenceRow {
