@@ -93,11 +93,12 @@ background=(
 # at a time. The second five (other seeds, twice as many pairs) make the views 19 % of the draws
 # with distinct views rather than repeats. In training from step 14 181 (19 %; 42 % from 15 291
 # to 15 981): the real pairs' IR stayed where it was (means 8.5-9.0 %), and 300 steps on the views
-# alone lowered it (docs/training-notes.md, session 16). Kept at 19 % as real geometry in the mix.
-views=("home_at-2.ply 600 11 real-ha2" "home_at-38.ply 600 12 real-ha38" "home_at-41.ply 600 13 real-ha41"
-       "hotel3-8.ply 600 14 real-h3-8" "hotel3-15.ply 600 15 real-h3-15"
-       "home_at-2.ply 1200 21 real-ha2-b" "home_at-38.ply 1200 22 real-ha38-b" "home_at-41.ply 1200 23 real-ha41-b"
-       "hotel3-8.ply 1200 24 real-h3-8-b" "hotel3-15.ply 1200 25 real-h3-15-b")
+# alone lowered it (docs/training-notes.md, session 16). Kept at 19 % as real geometry in the mix
+# until session 25. From then on only home_at-2's: home_at 41->38 and hotel3 15->8 are validation
+# pairs (3dmatch-val-voxel), so the views of fragments 38, 41, 8 and 15 no longer train (they did
+# from step 14 181 of the first lineage to step 11 880 of this one; chunks real-ha38, real-ha41,
+# real-h3-8, real-h3-15 and their -b, seeds 12-15 and 22-25).
+views=("home_at-2.ply 600 11 real-ha2" "home_at-2.ply 1200 21 real-ha2-b")
 make_views() {  # FILE PAIRS SEED DIR
   make_chunk "$4" 0 --from-scan "$here/data/real-3dmatch/$1" --pairs "$2" --seed "$3"
 }
@@ -132,7 +133,7 @@ for chunk in "${foreground[@]}" "${background[@]}"; do
   if [[ -f $d/complete ]]; then data+=("$d"); fi
 done
 # The trainer draws pairs uniformly, so a chunk listed k times has k times the share. Each view
-# chunk goes in VIEWS_WEIGHT times (default 1: 9 000 of 46 718 draws, 19 %; 3 gives 42 %). Each
+# chunk goes in VIEWS_WEIGHT times (default 1: 1 800 views, about 4 % of the draws). Each
 # listing keeps its own cache of the fragments.
 views_weight=${VIEWS_WEIGHT:-1}
 [[ $views_weight =~ ^[0-9]+$ ]] || { echo "resume.sh: VIEWS_WEIGHT must be a whole number >= 0, not '$views_weight'" >&2; exit 2; }
@@ -183,5 +184,5 @@ fi
 # engine's grid placements run them (where the grid falls decided the hard real pairs).
 exec nice -n 3 "$pare" train --config 3dmatch-5cm "${data[@]}" "${init[@]}" --out "$run" \
   --lr 5e-5 --backbone-coarse 1 --accumulate 4 --epoch 3800 --ema 0.995 --random-grids 0.5 --iterations "$iterations" \
-  --validate "$here/real_pairs.txt" --monitor simheld/sub.txt --validate-every 100 --checkpoint-every 10 \
+  --validate "$here/validation_pairs.txt" --monitor simheld/sub.txt --validate-every 100 --checkpoint-every 10 \
   --threads 2 "$@"

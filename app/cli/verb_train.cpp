@@ -19,9 +19,8 @@ const char* kHelp =
     "random rotation, noise, RandomCrop). Resumes when RUN_DIR holds a checkpoint.\n\n"
     "  --data DIR|PAIRS       training pairs: a pairs file, or a folder with pairs.txt (pare sim)\n"
     "  --out RUN_DIR          checkpoint-N.pt/.optim + checkpoint.state, log.csv (every loss term\n"
-    "                         per iteration), validation.csv, monitor.csv, best.pt (best "
-    "validation\n"
-    "                         TR), last.pt\n"
+    "                         per iteration), validation.csv, monitor.csv (+ -pairs.csv: every\n"
+    "                         pair of each pass), best.pt (best validation TR), last.pt\n"
     "  --config NAME          3dmatch (default), 3dmatch-5cm (5 cm input voxel, ~4x cheaper) or "
     "kitti\n"
     "  --iterations N         total iterations of the run (default 1000; a resumed run continues)\n"
@@ -207,12 +206,15 @@ int runTrain(const std::vector<std::string>& argv) {
     return true;
   };
   cb.onValidation = [](const TrainerValidation& v) {
+    char lowOverlap[48] = "";
+    if (v.lowOverlapPairs > 0)
+      std::snprintf(lowOverlap, sizeof lowOverlap, " (3DLoMatch %d/%d)", v.lowOverlapOk,
+                    v.lowOverlapPairs);
     std::printf(
-        "%s @%ld: TR %d/%d (%.1f%%), RR %.1f%%, IR %.1f%%, FMR %.1f%%, median RE %.2f deg TE %.3f "
-        "m, "
-        "%.2f s/pair%s\n",
+        "%s @%ld: TR %d/%d (%.1f%%)%s, RR %.1f%%, IR %.1f%%, FMR %.1f%%, median RE %.2f deg TE "
+        "%.3f m, %.2f s/pair%s\n",
         v.monitor ? "monitor" : "validation", v.iteration, v.transformOk, v.pairs, 100 * v.tr,
-        100 * v.rr, 100 * v.ir, 100 * v.fmr, v.medianRe, v.medianTe, v.medianSeconds,
+        lowOverlap, 100 * v.rr, 100 * v.ir, 100 * v.fmr, v.medianRe, v.medianTe, v.medianSeconds,
         v.best ? "  [best]" : "");
     std::fflush(stdout);
   };

@@ -370,7 +370,14 @@ void TestTrainer::monitorSetIsLoggedButNeverPicksTheBestModel() {
   c = overfitConfig("monitor-and-validation", 2);
   c.validateEvery = 0;
   c.monitor = pairs_;
-  c.validation = pairs_;
+  // The validation set lists the pair twice, once as 3DMatch and once as 3DLoMatch: both are
+  // reported per pair, and the 3DLoMatch one is counted apart.
+  auto twice = io::readPairsFile(pairs_);
+  twice.push_back(twice.front());
+  twice[0].labels = {"3DMatch"};
+  twice[1].labels = {"3DLoMatch"};
+  c.validation = pairs_.parent_path() / "validation-twice.txt";
+  io::writePairsFile(c.validation, twice);
   seen.clear();
   (void)trainParenet(c, cb);
   QCOMPARE(seen.size(), std::size_t(2));
@@ -379,6 +386,26 @@ void TestTrainer::monitorSetIsLoggedButNeverPicksTheBestModel() {
   QVERIFY(fs::exists(c.outDir / "best.pt"));
   QCOMPARE(lossRows(c.outDir / "validation.csv").size(), std::size_t(2));
   QCOMPARE(lossRows(c.outDir / "monitor.csv").size(), std::size_t(2));
+  const TrainerValidation& v = seen[0];
+  QCOMPARE(v.pairs, 2);
+  QCOMPARE(v.perPair.size(), std::size_t(2));
+  QCOMPARE(v.perPair[0].benchmark, std::string("3DMatch"));
+  QCOMPARE(v.perPair[1].benchmark, std::string("3DLoMatch"));
+  QVERIFY(v.perPair[0].name != v.perPair[1].name);
+  QCOMPARE(v.lowOverlapPairs, 1);
+  QCOMPARE(v.lowOverlapOk, v.perPair[1].transformOk ? 1 : 0);
+  QCOMPARE(int(v.perPair[0].transformOk) + int(v.perPair[1].transformOk), v.transformOk);
+  // The same pair and weights: the same errors, and an IR where the engine gave matches.
+  QCOMPARE(v.perPair[0].re, v.perPair[1].re);
+  QCOMPARE(v.perPair[0].te, v.perPair[1].te);
+  // validation-pairs.csv: a header and one row per pair, iteration first.
+  const std::string rows = fileText(c.outDir / "validation-pairs.csv");
+  QVERIFY2(rows.rfind("iteration,pair,benchmark,transform_ok,re_deg,te_m,ir\n2,", 0) == 0,
+           rows.c_str());
+  QCOMPARE(std::count(rows.begin(), rows.end(), '\n'), 3L);
+  QVERIFY(rows.find(",3DLoMatch,") != std::string::npos);
+  const std::string monitorRows = fileText(c.outDir / "monitor-pairs.csv");
+  QCOMPARE(std::count(monitorRows.begin(), monitorRows.end(), '\n'), 2L);
 }
 
 void TestTrainer::weightAverageIsValidatedAndResumes() {

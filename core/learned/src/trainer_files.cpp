@@ -94,6 +94,14 @@ void appendLine(const fs::path& file, const std::string& header, const std::stri
   if (!o) throw IoError(file, "write failed");
 }
 
+/// A text field, quoted when it holds a comma or a quote (pair names are file stems).
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + '"';
+}
+
 std::string csvIteration(const TrainerIteration& r) {
   std::ostringstream o;
   o.precision(7);
@@ -114,6 +122,14 @@ std::string csvValidation(const TrainerValidation& v) {
   return o.str();
 }
 
+std::string csvPair(long iteration, const TrainerValidationPair& p) {
+  std::ostringstream o;
+  o.precision(7);
+  o << iteration << ',' << csvField(p.name) << ',' << csvField(p.benchmark) << ','
+    << (p.transformOk ? 1 : 0) << ',' << p.re << ',' << p.te << ',' << p.ir;
+  return o.str();
+}
+
 constexpr const char* kIterationHeader =
     "iteration,lr,coarse_loss,fine_loss,rotation_loss,loss,gt_node_corr,patch_pairs,coarse_"
     "precision,ref_points,"
@@ -121,6 +137,7 @@ constexpr const char* kIterationHeader =
     "coarse_backbone_precision";
 constexpr const char* kValidationHeader =
     "iteration,pairs,transform_ok,tr,rr,ir,fmr,median_re_deg,median_te_m,median_seconds,best";
+constexpr const char* kPairHeader = "iteration,pair,benchmark,transform_ok,re_deg,te_m,ir";
 
 }  // namespace
 
@@ -128,6 +145,8 @@ void RunLog::truncate(long last) const {
   truncateCsv(dir_ / "log.csv", last);
   truncateCsv(dir_ / "validation.csv", last);
   truncateCsv(dir_ / "monitor.csv", last);
+  truncateCsv(dir_ / "validation-pairs.csv", last);
+  truncateCsv(dir_ / "monitor-pairs.csv", last);
 }
 
 void RunLog::append(const TrainerIteration& row) const {
@@ -137,6 +156,8 @@ void RunLog::append(const TrainerIteration& row) const {
 void RunLog::append(const TrainerValidation& v) const {
   appendLine(dir_ / (v.monitor ? "monitor.csv" : "validation.csv"), kValidationHeader,
              csvValidation(v));
+  const fs::path pairsFile = dir_ / (v.monitor ? "monitor-pairs.csv" : "validation-pairs.csv");
+  for (const auto& p : v.perPair) appendLine(pairsFile, kPairHeader, csvPair(v.iteration, p));
 }
 
 }  // namespace pare::trainer_detail

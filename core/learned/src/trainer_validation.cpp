@@ -53,6 +53,7 @@ TrainerValidation HeldOutSets::evaluate(const std::vector<io::PairEntry>& pairs,
   const ParenetEngine engine(weights, ec);
   const eval::MetricsConfig mc;
   std::vector<eval::PairMetrics> rows;
+  const std::vector<std::string> names = io::pairNames(pairs);
   for (const auto& pair : pairs) {
     for (const auto& f : {pair.source, pair.target}) {
       if (!clouds_.count(f)) clouds_[f] = std::make_shared<PointCloud>(io::readCloud(f));
@@ -77,6 +78,20 @@ TrainerValidation HeldOutSets::evaluate(const std::vector<io::PairEntry>& pairs,
   v.medianRe = s.medianRe;
   v.medianTe = s.medianTe;
   v.medianSeconds = s.medianSeconds;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    TrainerValidationPair p;
+    p.name = names[i];
+    p.benchmark = pairs[i].labels.empty() ? "" : pairs[i].labels.front();
+    p.transformOk = rows[i].transformOk;
+    p.re = rows[i].re;
+    p.te = rows[i].te;
+    p.ir = rows[i].ir.value_or(-1.0);
+    if (p.benchmark == "3DLoMatch") {
+      ++v.lowOverlapPairs;
+      if (p.transformOk) ++v.lowOverlapOk;
+    }
+    v.perPair.push_back(std::move(p));
+  }
   return v;
 }
 

@@ -84,11 +84,24 @@ struct TrainerIteration {
   double etaSeconds = 0.0;  ///< for the rest of the run at the recent rate
 };
 
+/// One pair of a validation pass (also a row of validation-pairs.csv or monitor-pairs.csv).
+struct TrainerValidationPair {
+  std::string name;       ///< distinct within the set (io::pairNames)
+  std::string benchmark;  ///< the pair's first label (e.g. "3DMatch", "3DLoMatch"), else ""
+  bool transformOk = false;
+  double re = 0.0, te = 0.0;  ///< [deg], [m]
+  double ir = -1.0;           ///< -1: the engine gave no correspondences
+};
+
 /// One validation pass (also appended to validation.csv, or monitor.csv for the monitor set).
 struct TrainerValidation {
   bool monitor = false;  ///< the TrainerConfig::monitor set (false: the validation set)
   long iteration = 0;
   int pairs = 0, transformOk = 0;
+  /// The pairs labelled 3DLoMatch, and those of them registered: reported apart because low
+  /// overlap is where the engines differ.
+  int lowOverlapPairs = 0, lowOverlapOk = 0;
+  std::vector<TrainerValidationPair> perPair;
   double tr = 0.0, rr = 0.0, ir = 0.0, fmr = 0.0, medianRe = 0.0, medianTe = 0.0,
          medianSeconds = 0.0;
   bool best = false;  ///< best validation TR so far (ties: lower median RE); saved as best.pt
