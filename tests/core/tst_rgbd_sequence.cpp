@@ -224,6 +224,14 @@ void TestRgbdSequence::badDepthPngsNameTheFile() {
   std::string corrupt = good;
   corrupt[corrupt.size() - 40] = static_cast<char>(corrupt[corrupt.size() - 40] ^ 0x5A);
   test::verifyFileError(dir / "corrupt.png", QByteArray::fromStdString(corrupt), "PNG", read);
+  // A header claiming 16 000 x 16 000 pixels over the 8 x 6 image's few bytes: refused as
+  // truncated before the half-gigabyte of rows is allocated.
+  std::string huge = good;
+  const std::string side{'\0', '\0', '\x3e', '\x80'};  // 16 000, big-endian
+  huge.replace(16, 4, side);
+  huge.replace(20, 4, side);
+  test::verifyFileError(dir / "huge.png", QByteArray::fromStdString(huge),
+                        "cannot hold 16000 x 16000", read);
 }
 
 void TestRgbdSequence::tumPosesAreInterpolatedAtTheDepthTimes() {

@@ -262,7 +262,14 @@ DepthImage readDepthPng(const fs::path& file) {
                             std::to_string(image.height));
   if (!ended) throw IoError(file, "truncated PNG (no IEND chunk)");
   const std::size_t stride = static_cast<std::size_t>(image.width) * 2;
-  std::vector<unsigned char> rows(static_cast<std::size_t>(image.height) * (stride + 1));
+  const std::size_t rowBytes = static_cast<std::size_t>(image.height) * (stride + 1);
+  // Deflate expands at most 1032-fold: a larger image cannot be in these bytes, and a few bytes
+  // claiming 16384 x 16384 would otherwise allocate 512 MB before zlib finds them short.
+  if (rowBytes / 1032 > compressed.size() + 16)
+    throw IoError(file, "truncated PNG (" + std::to_string(compressed.size()) +
+                            " bytes of image data cannot hold " + std::to_string(image.width) +
+                            " x " + std::to_string(image.height) + " pixels)");
+  std::vector<unsigned char> rows(rowBytes);
   uLongf size = static_cast<uLongf>(rows.size());
   const int status =
       uncompress(rows.data(), &size, reinterpret_cast<const Bytef*>(compressed.data()),
