@@ -371,6 +371,16 @@ void TestBatchView::twoEnginesSideBySide() {
            QString::number(batch.metrics(0, 1)->re, 'f', 2));
   QCOMPARE(model->index(row, 2).data().toString(),
            QString::number(batch.metrics(0, 0)->re, 'f', 2));
+  // Opening the row from a cell of an engine's block shows that engine's stored result.
+  Q_EMIT table->activated(model->index(row, icpRe));
+  QVERIFY(window->session().result() != nullptr);
+  QCOMPARE(window->session().result()->engine, std::string("icp"));
+  QVERIFY(batch.results().poses[1][0].has_value());
+  QVERIFY(window->session().alignment().isApprox(*batch.results().poses[1][0], 1e-9));
+  Q_EMIT table->activated(model->index(row, 0));  // the pair's name: the first engine
+  QCOMPARE(window->session().result()->engine, std::string("fpfh"));
+  QVERIFY(window->session().alignment().isApprox(*batch.results().poses[0][0], 1e-9));
+  QVERIFY(!window->openBatchPair(0, 2));  // no third engine
   // "Engines disagree": the pairs where exactly one of them failed.
   int disagree = 0;
   for (std::size_t i = 0; i < batch.size(); ++i)

@@ -289,8 +289,9 @@ void MainWindow::recordBatchCorrection() {
   }
 }
 
-bool MainWindow::openBatchPair(int index) {
-  if (!batch_->isOpen() || index < 0 || static_cast<std::size_t>(index) >= batch_->size()) {
+bool MainWindow::openBatchPair(int index, int engine) {
+  if (!batch_->isOpen() || index < 0 || static_cast<std::size_t>(index) >= batch_->size() ||
+      engine < 0 || static_cast<std::size_t>(engine) >= batch_->engines().size()) {
     return false;
   }
   if (!openPair(batch_->set().pairs[static_cast<std::size_t>(index)])) {
@@ -298,7 +299,8 @@ bool MainWindow::openBatchPair(int index) {
   }
   std::optional<RegistrationResult> result;
   try {
-    result = batch_->storedResult(static_cast<std::size_t>(index));
+    result =
+        batch_->storedResult(static_cast<std::size_t>(index), static_cast<std::size_t>(engine));
   } catch (const std::exception& error) {
     reportError(QStringLiteral("Cannot read the stored result"), QString::fromUtf8(error.what()));
   }

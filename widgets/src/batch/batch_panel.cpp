@@ -219,7 +219,10 @@ void BatchPanel::refreshSummary() {
 
 void BatchPanel::openRow(const QModelIndex& index) {
   if (!index.isValid()) return;
-  window_.openBatchPair(index.data(BatchTableModel::kPairRole).toInt());
+  // A cell of the second engine's block opens that engine's result (comparing them is why the
+  // set has two); any other cell the first engine's.
+  window_.openBatchPair(index.data(BatchTableModel::kPairRole).toInt(),
+                        index.data(BatchTableModel::kEngineRole).toInt());
 }
 
 bool BatchPanel::openNextFailure(int step) {

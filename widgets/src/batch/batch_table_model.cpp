@@ -54,6 +54,7 @@ QVariant BatchTableModel::data(const QModelIndex& index, int role) const {
   const std::optional<eval::PairMetrics>& m = batch_.metrics(row, engine);
   const bool graded = m && m->ran && m->hasGroundTruth;
   if (role == kPairRole) return index.row();
+  if (role == kEngineRole) return static_cast<int>(engine);
   if (role == kFailedRole) return failed(batch_.metrics(row));
   if (role == Qt::BackgroundRole) {
     if (kind == Pair || kind == Label || kind == Corrected) {

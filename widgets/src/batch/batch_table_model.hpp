@@ -36,6 +36,8 @@ public:
   static constexpr int kSortRole = Qt::UserRole;
   static constexpr int kPairRole = Qt::UserRole + 1;    ///< the pair's index in the set
   static constexpr int kFailedRole = Qt::UserRole + 2;  ///< ran and not registered, or error
+  /// The engine whose column block the cell is in (0 for the pair, set and Corrected columns).
+  static constexpr int kEngineRole = Qt::UserRole + 3;
 
   explicit BatchTableModel(BatchSession& batch, QObject* parent = nullptr);
 

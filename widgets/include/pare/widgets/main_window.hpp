@@ -72,9 +72,10 @@ public:
   /// @brief Runs the engine of the settings over the set's pairs without a result, in the
   ///        background. False, with the reason in the status bar, without a set or while busy.
   bool runBatch();
-  /// @brief Loads pair @p index of the set (clouds, ground truth) with its stored result, without
-  ///        running: the engine result is one history step. False when it cannot be loaded.
-  bool openBatchPair(int index);
+  /// @brief Loads pair @p index of the set (clouds, ground truth) with the stored result of engine
+  ///        @p engine (0 the first; 1 the second of a side-by-side set), without running: the
+  ///        engine result is one history step. False when it cannot be loaded.
+  bool openBatchPair(int index, int engine = 0);
   /// @brief Writes the set's report into folder @p dir (writeBatchReport(): CSV, HTML, the plots
   ///        as PNG) with the results shown. False, with the reason reported, when it cannot.
   bool writeBatchReport(const QString& dir);
