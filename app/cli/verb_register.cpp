@@ -35,6 +35,9 @@ const char* kHelp =
     "  --out-transform T.txt  the estimated T_target_source: T.txt 16 numbers row-major, T.json,\n"
     "                         or T.npy (4x4 float64); --init and --gt read all three back\n"
     "  --json result.json     the full result (status, timings, hypotheses...)\n"
+    "  --json-matches         with --json: also every point match (source and target points,\n"
+    "                         score, its superpoint match), the superpoints and their matches\n"
+    "                         (what the workbench shows; to study a failure headless)\n"
     "  --quiet                no progress on stderr\n\n"
     "Exit codes: 0 registered; 1 ran but found no trustworthy transform (too-few-matches,\n"
     "degenerate: planar or collinear data; nothing written but\n"
@@ -75,7 +78,8 @@ void printErrors(const Eigen::Isometry3d& T, const Eigen::Isometry3d& gt, const 
 }  // namespace
 
 int runRegister(const std::vector<std::string>& argv) {
-  ArgSpec spec{{"--init", "--gt", "--out", "--out-transform", "--json"}, {"--quiet", "--help"}};
+  ArgSpec spec{{"--init", "--gt", "--out", "--out-transform", "--json"},
+               {"--quiet", "--json-matches", "--help"}};
   addEngineOptions(spec);
   const Args args(argv, spec);
   if (args.flag("--help")) {
@@ -94,6 +98,8 @@ int runRegister(const std::vector<std::string>& argv) {
                      ": the aligned cloud is written as binary PLY; name it .ply"};
   }
   checkOutputs({{"--out", outCloud}, {"--out-transform", outTransform}, {"--json", outJson}});
+  const bool jsonMatches = args.flag("--json-matches");
+  if (jsonMatches && !outJson) throw UsageError{"--json-matches needs --json FILE"};
   // Read everything first: a bad file must stop us before any work or output.
   const std::string sourceFile = args.positional()[0], targetFile = args.positional()[1];
   std::vector<std::string> readNotes;
@@ -134,6 +140,7 @@ int runRegister(const std::vector<std::string>& argv) {
     if (gt) opt.T_groundTruth = toFileFrame(*gt, so, to);
     opt.sourceOrigin = so;
     opt.targetOrigin = to;
+    opt.includeMatches = opt.includeLayers = jsonMatches;
     json = io::resultToJson(r, opt);
     outputs.add(*outJson, [&json](std::ostream& o) { o << json; });
   }

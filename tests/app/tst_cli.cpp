@@ -161,7 +161,31 @@ void TestCli::registerDemoPairWritesOutputs() {
   QVERIFY(o["num_inliers"].toInt() > 0);
   QVERIFY(o["timings"].toObject().contains("ransac"));
   QVERIFY(o["total_seconds"].toDouble() > 0.0);
-  QVERIFY(!o.contains("pick"));  // a single engine chose nothing between engines
+  QVERIFY(!o.contains("pick"));           // a single engine chose nothing between engines
+  QVERIFY(!o.contains("point_matches"));  // only with --json-matches (they can be large)
+  // --json-matches: every point match, in the clouds' frames, so the pose can be checked on them.
+  const QString full = dir.filePath("full.json");
+  const Run m = runPare({"register", demo("src.npy"), demo("ref.npy"), "--engine", "fpfh", "--json",
+                         full, "--json-matches", "--quiet"});
+  QVERIFY2(m.exitCode == 0, qPrintable(m.err));
+  QFile fullFile(full);
+  QVERIFY(fullFile.open(QIODevice::ReadOnly));
+  const QJsonObject f = QJsonDocument::fromJson(fullFile.readAll()).object();
+  const QJsonArray matches = f["point_matches"].toArray();
+  QCOMPARE(matches.size(), f["num_point_matches"].toInt());
+  QVERIFY(!matches.isEmpty());
+  const auto point = [](const QJsonValue& v) {
+    const QJsonArray a = v.toArray();
+    return Eigen::Vector3d(a[0].toDouble(), a[1].toDouble(), a[2].toDouble());
+  };
+  int near = 0;
+  for (const QJsonValue& match : matches) {
+    const QJsonObject mo = match.toObject();
+    near += (gt * point(mo["source"]) - point(mo["target"])).norm() < 0.1;
+  }
+  QVERIFY2(near >= 10, qPrintable(QString::number(near)));  // the true matches are in the list
+  QVERIFY(f.contains("superpoint_matches"));
+  QCOMPARE(runPare({"register", demo("src.npy"), demo("ref.npy"), "--json-matches"}).exitCode, 2);
 }
 
 void TestCli::malformedInputGivesExit2_data() {
