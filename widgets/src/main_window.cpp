@@ -291,7 +291,7 @@ void MainWindow::recordBatchCorrection() {
 
 bool MainWindow::openBatchPair(int index, int engine) {
   if (!batch_->isOpen() || index < 0 || static_cast<std::size_t>(index) >= batch_->size() ||
-      engine < 0 || static_cast<std::size_t>(engine) >= batch_->engines().size()) {
+      engine < 0 || (engine > 0 && static_cast<std::size_t>(engine) >= batch_->engines().size())) {
     return false;
   }
   if (!openPair(batch_->set().pairs[static_cast<std::size_t>(index)])) {
