@@ -107,6 +107,7 @@ private Q_SLOTS:
   void superpointLayersDrawWithScoreColours();
   void colourModesRecolourThePoints();
   void pointSizeChangesTheCoverage();
+  void colourBarKeepsTheFittedCloudsClear();
 
 private:
   QImage render() { return view_->grabFramebuffer(); }
@@ -455,6 +456,63 @@ void TestMatchLayersRender::pointSizeChangesTheCoverage() {
   session_->setViewConfig(config);
   const int large = countNear(render(), palette::kSource);
   QVERIFY2(large > small * 2, qPrintable(QStringLiteral("%1 -> %2 px").arg(small).arg(large)));
+}
+
+void TestMatchLayersRender::colourBarKeepsTheFittedCloudsClear() {
+  // A strip 3 m wide and 0.5 m high: fitted, it spans the width of the view, so without room
+  // kept for the colour bar its right end lies under the bar.
+  auto strip = std::make_shared<pare::PointCloud>();
+  for (int i = 0; i <= 150; ++i) {
+    for (int j = 0; j <= 25; ++j)
+      strip->points.emplace_back(0.02f * static_cast<float>(i) - 1.5f,
+                                 0.02f * static_cast<float>(j) - 0.25f, 0.0f);
+  }
+  session_->setSource(strip, QStringLiteral("src"));
+  session_->setTarget(strip, QStringLiteral("tgt"));
+  pare::ui::ViewConfig config = session_->viewConfig();
+  config.layerVisible[pare::ui::layerIndex(LayerId::PointMatches)] = false;
+  config.mode = pare::ui::ViewMode::Overlay;
+  session_->setViewConfig(config);
+  view_->resetView();
+  // Cloud-coloured pixels in the right 14 % of the image, where the bar is drawn.
+  const auto underBar = [](const QImage& image) {
+    const QImage rgb = image.convertToFormat(QImage::Format_RGB32);
+    int count = 0;
+    for (int y = 0; y < rgb.height(); ++y) {
+      for (int x = rgb.width() * 86 / 100; x < rgb.width(); ++x) {
+        count += near(rgb.pixel(x, y), palette::kSource) || near(rgb.pixel(x, y), palette::kTarget);
+      }
+    }
+    return count;
+  };
+  const QImage bare = render();
+  const int bareUnder = underBar(bare),
+            bareAll = countNear(bare, palette::kSource) + countNear(bare, palette::kTarget);
+  QVERIFY2(bareUnder > 100, qPrintable(QString::number(bareUnder)));  // the test can fail
+  pare::ui::ColorBar bar;
+  bar.title = QStringLiteral("test");
+  bar.ramp = {pare::ui::rampColor(0.0), pare::ui::rampColor(1.0)};
+  view_->setColorBar(bar);
+  QVERIFY(view_->fitsAutomatically());
+  const QImage withBar = render();
+  const int barAll = countNear(withBar, palette::kSource) + countNear(withBar, palette::kTarget);
+  QCOMPARE(underBar(withBar), 0);
+  // Still a fit, not a shrink to a corner: the clouds keep most of their pixels.
+  QVERIFY2(barAll > bareAll * 6 / 10,
+           qPrintable(QStringLiteral("%1 -> %2").arg(bareAll).arg(barAll)));
+  // Without the bar the fit takes the whole width again.
+  view_->setColorBar(std::nullopt);
+  QCOMPARE(underBar(render()), bareUnder);
+  // A camera the user moved stays where it is when the bar comes: the image left of the bar
+  // is unchanged.
+  view_->orbit(5.0, 0.0);
+  const QImage moved = render();
+  view_->setColorBar(bar);
+  QVERIFY(!view_->fitsAutomatically());
+  const QImage after = render();
+  const QRect left(0, 0, moved.width() * 85 / 100, moved.height());
+  QCOMPARE(countNear(after.copy(left), palette::kSource),
+           countNear(moved.copy(left), palette::kSource));
 }
 
 int main(int argc, char** argv) {

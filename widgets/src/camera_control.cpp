@@ -102,8 +102,12 @@ void zoomCamera(vtkRenderer& renderer, double factor) {
 }
 
 void resetCamera(vtkRenderer& renderer, double aspect, const Eigen::Vector3d& forward,
-                 const Eigen::Vector3d& up) {
+                 const Eigen::Vector3d& up, double rightMargin) {
   vtkCamera* camera = renderer.GetActiveCamera();
+  // The frustum spans (centre -+ 1) half-widths, so a window centre of +m puts the focal point
+  // at -m in normalised coordinates: the middle of the free part [-1, 1 - 2m].
+  const double margin = std::clamp(rightMargin, 0.0, 0.5);
+  camera->SetWindowCenter(margin, 0.0);
   camera->SetFocalPoint(0.0, 0.0, 0.0);
   camera->SetPosition(-forward.x(), -forward.y(), -forward.z());
   camera->SetViewUp(up.x(), up.y(), up.z());
@@ -112,7 +116,8 @@ void resetCamera(vtkRenderer& renderer, double aspect, const Eigen::Vector3d& fo
   renderer.ComputeVisiblePropBounds(bounds);
   if (vtkMath::AreBoundsInitialized(bounds) && camera->GetParallelProjection() == 0) {
     // The sphere leaves wide margins (and cuts wide scenes in narrow views): fit the box.
-    const double distance = fitDistance(bounds, forward, up, camera->GetViewAngle(), aspect);
+    const double distance =
+        fitDistance(bounds, forward, up, camera->GetViewAngle(), aspect * (1.0 - margin));
     const Eigen::Vector3d centre((bounds[0] + bounds[1]) / 2.0, (bounds[2] + bounds[3]) / 2.0,
                                  (bounds[4] + bounds[5]) / 2.0);
     const Eigen::Vector3d position = centre - std::max(distance, 1e-6) * forward;

@@ -19,8 +19,9 @@ void panCamera(vtkRenderer& renderer, double dxPixels, double dyPixels, int heig
 void zoomCamera(vtkRenderer& renderer, double factor);
 /// Looks along @p forward with @p up on top (unit, orthogonal) at the bounds of every visible
 /// prop, for a viewport of @p aspect = width / height (the widget's, which is current even
-/// before VTK sees a resize).
+/// before VTK sees a resize). The props are fitted into the left 1 - @p rightMargin of the
+/// width (the window centre moves left with them), leaving the right edge to an overlay.
 void resetCamera(vtkRenderer& renderer, double aspect, const Eigen::Vector3d& forward,
-                 const Eigen::Vector3d& up);
+                 const Eigen::Vector3d& up, double rightMargin = 0.0);
 
 }  // namespace pare::ui::detail

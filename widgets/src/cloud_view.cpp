@@ -24,6 +24,8 @@ namespace {
 
 constexpr float kSuperpointScale = 3.0f;
 constexpr float kPickMarkerSize = 11.0f;
+/// The strip at the right edge the colour bar takes (a share of the width); fits leave it free.
+constexpr double kColorBarShare = 0.15;
 constexpr double kSideBySideGap = 0.15;  // of the larger extent along the axis
 
 Rgb lighter(const Rgb& c) {
@@ -148,8 +150,8 @@ struct CloudView::Layers {
     sourceSuperpoints.actor->GetProperty()->RenderPointsAsSpheresOn();
     targetSuperpoints.actor->GetProperty()->RenderPointsAsSpheresOn();
     colorBar->SetOrientationToVertical();
-    colorBar->SetPosition(0.86, 0.12);
-    colorBar->SetWidth(0.13);
+    colorBar->SetPosition(1.0 - kColorBarShare + 0.01, 0.12);
+    colorBar->SetWidth(kColorBarShare - 0.02);
     colorBar->SetHeight(0.76);
     colorBar->SetNumberOfLabels(3);
     colorBar->SetLabelFormat("%-#.3g");
@@ -246,6 +248,7 @@ void CloudView::setColorBar(const std::optional<ColorBar>& bar) {
   if (!bar || bar->ramp.empty()) {
     layers_->colorBarShown.reset();
     actor.VisibilityOff();
+    setRightMargin(0.0);
     update();
     return;
   }
@@ -267,6 +270,7 @@ void CloudView::setColorBar(const std::optional<ColorBar>& bar) {
   actor.SetAboveRangeAnnotation(bar->beyondLabel.toUtf8().constData());
   actor.SetTitle(bar->title.toUtf8().constData());
   actor.VisibilityOn();
+  setRightMargin(kColorBarShare);  // a fitted view keeps the clouds clear of the bar
   update();
 }
 

@@ -81,7 +81,7 @@ VtkView::VtkView(QWidget* parent)
   scene.window->AddObserver(vtkCommand::WindowMakeCurrentEvent, observer,
                             &ContextObserver::onEvent);
   scene.window->AddObserver(vtkCommand::WindowIsCurrentEvent, observer, &ContextObserver::onEvent);
-  detail::resetCamera(*scene.renderer, aspectRatio(), homeForward_, homeUp_);
+  detail::resetCamera(*scene.renderer, aspectRatio(), homeForward_, homeUp_, rightMargin_);
 }
 
 VtkView::~VtkView() {
@@ -129,7 +129,7 @@ void VtkView::resizeGL(int width, int height) {
     detail::resetCamera(
         *scene_->renderer,
         static_cast<double>(std::max(width, 1)) / static_cast<double>(std::max(height, 1)),
-        homeForward_, homeUp_);
+        homeForward_, homeUp_, rightMargin_);
   }
 }
 
@@ -173,9 +173,16 @@ void VtkView::setHomeDirection(const Eigen::Vector3d& forward, const Eigen::Vect
 }
 
 void VtkView::resetView() {
-  detail::resetCamera(*scene_->renderer, aspectRatio(), homeForward_, homeUp_);
+  detail::resetCamera(*scene_->renderer, aspectRatio(), homeForward_, homeUp_, rightMargin_);
   fitOnResize_ = true;
   cameraMoved();
+}
+
+void VtkView::setRightMargin(double share) {
+  const double margin = std::clamp(share, 0.0, 0.5);
+  if (margin == rightMargin_) return;
+  rightMargin_ = margin;
+  if (fitOnResize_) resetView();
 }
 
 void VtkView::orbit(double azimuthDeg, double elevationDeg) {

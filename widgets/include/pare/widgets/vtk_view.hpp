@@ -51,6 +51,11 @@ public:
   /// @brief True while resetView() was the last camera change (no orbit, pan or zoom since):
   ///        then resizes fit again, and so may owners when the scene moves.
   [[nodiscard]] bool fitsAutomatically() const noexcept { return fitOnResize_; }
+  /// @brief The share of the width (0 to 0.5) that resetView() keeps free on the right for an
+  ///        overlay such as a colour bar. Applied at the next fit; fits now when the view fits
+  ///        automatically.
+  void setRightMargin(double share);
+  [[nodiscard]] double rightMargin() const noexcept { return rightMargin_; }
   /// @brief Rotates the camera about the focal point [deg].
   void orbit(double azimuthDeg, double elevationDeg);
   /// @brief Moves camera and focal point in the view plane by a drag of (dx, dy) widget pixels.
@@ -97,7 +102,8 @@ private:
 
   std::unique_ptr<detail::VtkScene> scene_;
   Drag drag_ = Drag::None;
-  bool fitOnResize_ = true;  ///< resetView() was the last camera change
+  bool fitOnResize_ = true;   ///< resetView() was the last camera change
+  double rightMargin_ = 0.0;  ///< setRightMargin()
   Eigen::Vector3d homeForward_ = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d homeUp_ = -Eigen::Vector3d::UnitY();
   QPoint lastMousePos_;
