@@ -122,6 +122,7 @@ private Q_SLOTS:
   void accumulatedStepAveragesItsPairs();
   void randomGridsMoveTheNodesNotTheLoss();
   void monitorSetIsLoggedButNeverPicksTheBestModel();
+  void validationKeepsTheRunsThreadCount();
   void weightAverageIsValidatedAndResumes();
   void startsOneConfigurationFromAnother();
 
@@ -406,6 +407,25 @@ void TestTrainer::monitorSetIsLoggedButNeverPicksTheBestModel() {
   QVERIFY(rows.find(",3DLoMatch,") != std::string::npos);
   const std::string monitorRows = fileText(c.outDir / "monitor-pairs.csv");
   QCOMPARE(std::count(monitorRows.begin(), monitorRows.end(), '\n'), 2L);
+}
+
+void TestTrainer::validationKeepsTheRunsThreadCount() {
+  // --threads 1: the steps after a validation still run on one thread (the engine that
+  // validates must not leave torch on every core: two such runs side by side would spin).
+  if (std::thread::hardware_concurrency() < 2) QSKIP("needs 2 cores to tell 1 thread from all");
+  TrainerConfig c = overfitConfig("one-thread", 3);
+  c.numThreads = 1;
+  c.validation = pairs_;
+  c.validateEvery = 1;
+  std::vector<int> threads;
+  TrainerCallbacks cb;
+  cb.onIteration = [&threads](const TrainerIteration&) {
+    threads.push_back(torch::get_num_threads());
+    return true;
+  };
+  (void)trainParenet(c, cb);
+  QCOMPARE(threads, (std::vector<int>{1, 1, 1}));
+  QCOMPARE(torch::get_num_threads(), 1);
 }
 
 void TestTrainer::weightAverageIsValidatedAndResumes() {

@@ -23,6 +23,7 @@ std::vector<io::PairEntry> readHeldOut(const fs::path& file, std::size_t limit) 
 
 HeldOutSets::HeldOutSets(const TrainerConfig& config)
     : outDir_(config.outDir),
+      threads_(config.numThreads),
       validation_(readHeldOut(config.validation, config.validationLimit)),
       monitor_(readHeldOut(config.monitor, config.validationLimit)) {}
 
@@ -50,6 +51,9 @@ TrainerValidation HeldOutSets::evaluate(const std::vector<io::PairEntry>& pairs,
   // stays comparable across the run); the grid consensus is an inference-time choice.
   ParenetEngineConfig ec;
   ec.gridPlacements = 1;
+  // The engine sets the process's torch threads, and training goes on with what it leaves:
+  // all cores here would oversubscribe a run given fewer (two runs side by side, spinning).
+  ec.numThreads = threads_;
   const ParenetEngine engine(weights, ec);
   const eval::MetricsConfig mc;
   std::vector<eval::PairMetrics> rows;

@@ -36,6 +36,7 @@ private:
                              const std::shared_ptr<ParenetModel>& weights, ParenetModel& trained);
 
   std::filesystem::path outDir_;
+  int threads_ = 0;  ///< TrainerConfig::numThreads: the engine must not take more than the run
   std::vector<io::PairEntry> validation_, monitor_;
   std::map<std::filesystem::path, std::shared_ptr<const PointCloud>>
       clouds_;  // read once, kept for the run
