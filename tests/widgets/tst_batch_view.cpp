@@ -406,6 +406,22 @@ void TestBatchView::twoEnginesSideBySide() {
   QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, at->toPoint());
   QCOMPARE(clicked.count(), 1);
   QCOMPARE(clicked.at(0).at(0).toInt(), plot->pairOf(0));
+  QCOMPARE(clicked.at(0).at(1).toInt(), 0);  // engine against engine opens the first's result
+  // A point of the second engine's series (cumulative RE) opens that engine's result.
+  plot->setKind(pare::ui::detail::BatchPlotKind::CumulativeRe);
+  QTest::qWait(50);
+  int icpPoint = -1;
+  for (int k = 0; k < plot->pointCount(); ++k) {
+    if (plot->engineOf(k) == 1 && plot->pairOf(k) == 0) icpPoint = k;
+  }
+  QVERIFY(icpPoint >= 0);
+  const auto icpAt = plot->pointPosition(icpPoint);
+  QVERIFY(icpAt.has_value());
+  QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, icpAt->toPoint());
+  QCOMPARE(clicked.count(), 2);
+  QCOMPARE(clicked.at(1).at(1).toInt(), 1);
+  QVERIFY(window->session().result() != nullptr);
+  QCOMPARE(window->session().result()->engine, std::string("icp"));
   // Both engines' results are stored: a reopened window shows them without running.
   auto again = fpfhWindow();
   again->batch().setSecondEngine("icp");

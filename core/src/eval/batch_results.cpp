@@ -26,6 +26,7 @@ bool graded(const std::optional<PairMetrics>& m) { return m && m->ran && m->hasG
 PlotSeries engineSeries(const BatchResults& r, std::size_t e) {
   PlotSeries s;
   s.name = r.engines[e];
+  s.engine = e;
   std::copy(kEngineColours[e % 2].begin(), kEngineColours[e % 2].end(), s.rgb);
   return s;
 }

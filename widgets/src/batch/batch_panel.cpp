@@ -97,7 +97,7 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
                       QStringLiteral("Cumulative RE"), QStringLiteral("Cumulative TE"),
                       QStringLiteral("Confidence vs success"),
                       QStringLiteral("Engine vs engine (RE per pair)")});
-  connect(plot_, &BatchPlot::pairClicked, this, [this](int pair) {
+  connect(plot_, &BatchPlot::pairClicked, this, [this](int pair, int engine) {
     // Select the pair's row (whatever the sort and filter) and open it.
     for (int row = 0; row < proxy_->rowCount(); ++row) {
       const QModelIndex index = proxy_->index(row, 0);
@@ -107,7 +107,7 @@ BatchPanel::BatchPanel(MainWindow& window, QWidget* parent)
         break;
       }
     }
-    window_.openBatchPair(pair);
+    window_.openBatchPair(pair, engine);  // a point of the second engine's series: its result
   });
   connect(plotKind, &QComboBox::currentIndexChanged, this,
           [this](int i) { plot_->setKind(static_cast<BatchPlotKind>(i)); });

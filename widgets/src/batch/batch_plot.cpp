@@ -57,6 +57,7 @@ void BatchPlot::refresh() {
   points_ = 0;
   seriesCount_ = static_cast<int>(d.series.size());
   pairOf_.clear();
+  engineOf_.clear();
   data_.clear();
   for (const eval::PlotSeries& s : d.series) {
     auto table = vtkSmartPointer<vtkTable>::New();
@@ -72,6 +73,7 @@ void BatchPlot::refresh() {
       table->SetValue(static_cast<vtkIdType>(i), 1, s.y[i]);
       if (!s.pairs.empty()) {
         pairOf_.push_back(s.pairs[i]);
+        engineOf_.push_back(static_cast<int>(s.engine));
         data_.emplace_back(s.x[i], s.y[i]);
       }
     }
@@ -110,6 +112,12 @@ int BatchPlot::pairOf(int k) const {
              : -1;
 }
 
+int BatchPlot::engineOf(int k) const {
+  return k >= 0 && static_cast<std::size_t>(k) < engineOf_.size()
+             ? engineOf_[static_cast<std::size_t>(k)]
+             : -1;
+}
+
 std::optional<QPointF> BatchPlot::pointPosition(int k) const {
   if (k < 0 || static_cast<std::size_t>(k) >= pairOf_.size()) return std::nullopt;
   vtkChartXY& chart = *chart_->chart;
@@ -143,7 +151,10 @@ void BatchPlot::mousePressEvent(QMouseEvent* event) {
       }
     }
   }
-  if (best >= 0) Q_EMIT pairClicked(pairOf_[static_cast<std::size_t>(best)]);
+  if (best >= 0) {
+    const auto at = static_cast<std::size_t>(best);
+    Q_EMIT pairClicked(pairOf_[at], engineOf_[at]);
+  }
   event->accept();
 }
 

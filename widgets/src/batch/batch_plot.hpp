@@ -39,10 +39,13 @@ public:
   [[nodiscard]] std::optional<QPointF> pointPosition(int k) const;
   /// @brief The pair per-pair point @p k stands for, or -1.
   [[nodiscard]] int pairOf(int k) const;
+  /// @brief The engine whose result per-pair point @p k shows (0 the first), or -1.
+  [[nodiscard]] int engineOf(int k) const;
 
 Q_SIGNALS:
-  /// @brief A click on a per-pair point (cumulative, engine against engine): its pair's index.
-  void pairClicked(int index);
+  /// @brief A click on a per-pair point (cumulative, engine against engine): its pair's index,
+  ///        and the engine of the point's series (0 the first; 0 in engine against engine).
+  void pairClicked(int index, int engine);
 
 protected:
   void mousePressEvent(QMouseEvent* event) override;
@@ -57,6 +60,7 @@ private:
   int points_ = 0;
   int seriesCount_ = 0;
   std::vector<int> pairOf_;    ///< per per-pair point, the pair it is
+  std::vector<int> engineOf_;  ///< and the engine of its series
   std::vector<QPointF> data_;  ///< those points in data units
 };
 

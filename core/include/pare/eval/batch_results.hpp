@@ -71,6 +71,8 @@ struct PlotSeries {
   std::vector<double> x;
   std::vector<double> y;
   std::vector<int> pairs;  ///< empty for binned plots
+  /// The engine whose results the series shows (engine against engine: 0, the first).
+  std::size_t engine = 0;
   unsigned char rgb[3] = {40, 90, 200};
 };
 
