@@ -225,10 +225,22 @@ void TestTrainer::parallelPairsGiveTheSerialStep() {
   // step's BatchNorm statistics; gradients and statistics are combined in pair order). Then the
   // same weights, and the same BatchNorm statistics, byte for byte.
   if (std::thread::hardware_concurrency() < 2) QSKIP("needs 2 cores for pairs trained in parallel");
+  // Two pairs of different sizes, so that the workers take a step's pairs largest first, not
+  // in seed order: the result must not depend on that either.
+  const fs::path smallDir = fs::path(tmp_.path().toStdString()) / "small";
+  fs::create_directories(smallDir);
+  io::PairEntry small = io::readPairsFile(pairs_).front();
+  for (fs::path* f : {&small.source, &small.target}) {
+    PointCloud cloud = io::readCloud(*f), half;
+    for (std::size_t i = 0; i < cloud.size(); i += 2) half.points.push_back(cloud.points[i]);
+    *f = smallDir / f->filename();
+    io::writePly(*f, half);
+  }
+  io::writePairsFile(smallDir / "pairs.txt", {small});
   TrainerConfig c;
-  c.data = {pairs_};
+  c.data = {smallDir / "pairs.txt", pairs_};
   c.accumulate = 3;  // three pairs on two workers: the one free first takes the third
-  c.iterations = 2;
+  c.iterations = 3;
   c.checkpointEvery = 100;
   c.augment.pointLimit = 2000;
   c.numThreads = 1;

@@ -110,6 +110,18 @@ std::vector<Eigen::Vector3f> PairSource::load(const fs::path& file) const {
   return v.size() >= cloud.size() * 95 / 100 ? cloud.points : v;
 }
 
+std::uintmax_t PairSource::expectedCost(std::uint64_t seed) const {
+  std::mt19937_64 rng(seed);  // the first draw of trainOnePair()
+  const io::PairEntry& e = entries_[drawIndex(rng, entries_.size())];
+  std::error_code error;
+  std::uintmax_t bytes = 0;
+  for (const fs::path& f : {e.source, e.target}) {
+    const std::uintmax_t size = fs::file_size(f, error);
+    if (!error) bytes += size;
+  }
+  return bytes;
+}
+
 PairOutcome trainOnePair(ParenetModel& model, PairSource& data, std::uint64_t seed,
                          const ParenetConfig& netConfig, const TrainerConfig& config,
                          double share) {

@@ -44,6 +44,10 @@ public:
 
   /// Loads pair i on first use; safe to call from several threads (each pair loads once).
   const Stored& get(std::size_t i);
+  /// The size in bytes of the two files of the pair trainOnePair() first draws with @p seed (0
+  /// when they cannot be read): a cheap estimate of how long the pair trains, known before it
+  /// is loaded.
+  [[nodiscard]] std::uintmax_t expectedCost(std::uint64_t seed) const;
 
 private:
   [[nodiscard]] std::vector<Eigen::Vector3f> load(const std::filesystem::path& file) const;

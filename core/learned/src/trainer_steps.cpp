@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <numeric>
 #include <thread>
 
 namespace pare::trainer_detail {
@@ -97,11 +98,21 @@ std::vector<PairOutcome> StepWorkers::train(ParenetModel& model, PairSource& dat
   // its gradients and statistics are kept apart and combined in pair order afterwards.
   std::vector<PairTrace> traces(seeds.size());
   const std::vector<torch::Tensor> stepBuffers = cloneAll(model.net->buffers(true));
+  // Largest first (by file size): the step waits for its last pair, and a large pair started
+  // last leaves the other worker idle for its whole length.
+  std::vector<std::size_t> order(seeds.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (workers_ > 1) {
+    std::vector<std::uintmax_t> cost(seeds.size());
+    for (std::size_t k = 0; k < seeds.size(); ++k) cost[k] = data.expectedCost(seeds[k]);
+    std::stable_sort(order.begin(), order.end(),
+                     [&cost](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  }
   std::atomic<int> nextPair{0};
   const auto work = [&](int w) {
     ParenetModel& m = w == 0 ? model : *replicas_[static_cast<std::size_t>(w - 1)];
     for (int k = nextPair++; k < pairs; k = nextPair++) {
-      const auto at = static_cast<std::size_t>(k);
+      const std::size_t at = order[static_cast<std::size_t>(k)];
       assignAll(m.net->buffers(true), stepBuffers);
       outcomes[at] = trainOnePair(m, data, seeds[at], netConfig_, config_, share);
       traces[at] = takeTrace(m);
