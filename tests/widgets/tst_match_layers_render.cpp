@@ -497,6 +497,25 @@ void TestMatchLayersRender::colourBarKeepsTheFittedCloudsClear() {
   const QImage withBar = render();
   const int barAll = countNear(withBar, palette::kSource) + countNear(withBar, palette::kTarget);
   QCOMPARE(underBar(withBar), 0);
+  // Picking projects with the shifted window centre too: the strip's ends land on its pixels.
+  const QImage rgb = withBar.convertToFormat(QImage::Format_RGB32);
+  for (const double x : {-1.49, 1.49}) {
+    const auto at = view_->projectToWidget(Eigen::Vector3d(x, 0.0, 0.0));
+    QVERIFY(at.has_value());
+    const double scale = static_cast<double>(rgb.width()) / view_->width();
+    bool drawn = false;
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const int px = static_cast<int>(at->x() * scale) + dx,
+                  py = static_cast<int>(at->y() * scale) + dy;
+        if (px >= 0 && py >= 0 && px < rgb.width() && py < rgb.height())
+          drawn |= near(rgb.pixel(px, py), palette::kSource) ||
+                   near(rgb.pixel(px, py), palette::kTarget);
+      }
+    }
+    QVERIFY2(drawn,
+             qPrintable(QStringLiteral("nothing drawn at %1, %2").arg(at->x()).arg(at->y())));
+  }
   // Still a fit, not a shrink to a corner: the clouds keep most of their pixels.
   QVERIFY2(barAll > bareAll * 6 / 10,
            qPrintable(QStringLiteral("%1 -> %2").arg(bareAll).arg(barAll)));
