@@ -93,11 +93,8 @@ background=(
 # at a time. The second five (other seeds, twice as many pairs) make the views 19 % of the draws
 # with distinct views rather than repeats. In training from step 14 181 (19 %; 42 % from 15 291
 # to 15 981): the real pairs' IR stayed where it was (means 8.5-9.0 %), and 300 steps on the views
-# alone lowered it (docs/training-notes.md, session 16). Kept at 19 % as real geometry in the mix
-# until session 25. From then on only home_at-2's: home_at 41->38 and hotel3 15->8 are validation
-# pairs (3dmatch-val-voxel), so the views of fragments 38, 41, 8 and 15 no longer train (they did
-# from step 14 181 of the first lineage to step 11 880 of this one; chunks real-ha38, real-ha41,
-# real-h3-8, real-h3-15 and their -b, seeds 12-15 and 22-25).
+# alone lowered it (docs/training-notes.md, session 16). Only home_at-2's views train: fragments
+# 38, 41 (home_at) and 8, 15 (hotel3) make validation pairs of 3dmatch-val-voxel.
 views=("home_at-2.ply 600 11 real-ha2" "home_at-2.ply 1200 21 real-ha2-b")
 make_views() {  # FILE PAIRS SEED DIR
   make_chunk "$4" 0 --from-scan "$here/data/real-3dmatch/$1" --pairs "$2" --seed "$3"

@@ -3,6 +3,7 @@
 
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
+#include <pare/io/csv.hpp>
 
 #include <fstream>
 #include <sstream>
@@ -94,14 +95,6 @@ void appendLine(const fs::path& file, const std::string& header, const std::stri
   if (!o) throw IoError(file, "write failed");
 }
 
-/// A text field, quoted when it holds a comma or a quote (pair names are file stems).
-std::string csvField(const std::string& text) {
-  if (text.find_first_of(",\"") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + '"';
-}
-
 std::string csvIteration(const TrainerIteration& r) {
   std::ostringstream o;
   o.precision(7);
@@ -125,7 +118,7 @@ std::string csvValidation(const TrainerValidation& v) {
 std::string csvPair(long iteration, const TrainerValidationPair& p) {
   std::ostringstream o;
   o.precision(7);
-  o << iteration << ',' << csvField(p.name) << ',' << csvField(p.benchmark) << ','
+  o << iteration << ',' << io::csvField(p.name) << ',' << io::csvField(p.benchmark) << ','
     << (p.transformOk ? 1 : 0) << ',' << p.re << ',' << p.te << ',' << p.ir;
   return o.str();
 }

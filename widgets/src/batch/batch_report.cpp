@@ -1,5 +1,6 @@
 #include <pare/error.hpp>
 #include <pare/io/atomic_file.hpp>
+#include <pare/io/csv.hpp>
 #include <pare/widgets/batch_report.hpp>
 
 #include <QBuffer>
@@ -28,14 +29,6 @@ std::string optional(const std::optional<double>& v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6f", *v);
   return buffer;
-}
-
-/// A CSV field: quoted when it holds a comma, a quote or a line break.
-std::string field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
 }
 
 std::string html(const std::string& text) {
@@ -76,8 +69,8 @@ void writeCsv(const std::filesystem::path& file, const eval::BatchResults& r) {
         const auto& stored = r.metrics[e][i];
         if (!stored) continue;  // not run (a cancelled run's report)
         const eval::PairMetrics& m = *stored;
-        o << field(r.set->pairs[i].source.string()) << ',' << field(r.set->pairs[i].target.string())
-          << ',' << r.engines[e] << ',';
+        o << io::csvField(r.set->pairs[i].source.string()) << ','
+          << io::csvField(r.set->pairs[i].target.string()) << ',' << r.engines[e] << ',';
         if (m.ran && m.hasGroundTruth) {
           o << m.re << ',' << m.te << ',';
         } else {
@@ -86,7 +79,7 @@ void writeCsv(const std::filesystem::path& file, const eval::BatchResults& r) {
         o << optional(m.rmse) << ',' << optional(m.ir) << ',' << m.numInliers << ',' << m.confidence
           << ',' << m.seconds << ','
           << (m.ran && m.hasGroundTruth ? (m.transformOk ? "1" : "0") : "") << ','
-          << field(m.status) << '\n';
+          << io::csvField(m.status) << '\n';
       }
     }
   });
