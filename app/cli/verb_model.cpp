@@ -12,12 +12,14 @@ namespace pare::cli {
 namespace {
 
 const char* kInfoHelp =
-    "usage: pare model-info [--config 3dmatch|3dmatch-5cm|kitti] [--weights FILE]\n"
+    "usage: pare model-info [--config 3dmatch|3dmatch-5cm|3dmatch-5cm-dense|kitti] [--weights "
+    "FILE]\n"
     "Prints the PARE-Net parameter count per module and the total (3,839,984 for 3dmatch,\n"
     "2,078,128 for kitti), and the config stored in FILE when given.\n";
 
 const char* kConvertHelp =
-    "usage: pare convert-weights SOURCE --out FILE [--config 3dmatch|3dmatch-5cm|kitti]\n"
+    "usage: pare convert-weights SOURCE --out FILE [--config "
+    "3dmatch|3dmatch-5cm|3dmatch-5cm-dense|kitti]\n"
     "Converts weights in the reference implementation's state-dict naming into our model format.\n"
     "SOURCE: a PyTorch checkpoint of the official code (.pth / .pth.tar: a state dict, or a dict\n"
     "holding it under 'model'), or a folder of <key>.npy files (optionally with "

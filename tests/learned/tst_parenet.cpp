@@ -12,6 +12,7 @@
 #include <torch/serialize.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <tuple>
@@ -98,6 +99,7 @@ void TestParenet::parameterCounts_data() {
   QTest::newRow("3dmatch") << "3dmatch" << 3839984LL;
   QTest::newRow("kitti") << "kitti" << 2078128LL;
   QTest::newRow("3dmatch-5cm") << "3dmatch-5cm" << 3839984LL;  // same network, coarser input
+  QTest::newRow("3dmatch-5cm-dense") << "3dmatch-5cm-dense" << 3839984LL;  // denser levels
 }
 
 void TestParenet::parameterCounts() {
@@ -121,6 +123,14 @@ void TestParenet::saveLoadRoundTrip() {
   QCOMPARE(cc.initVoxelSize, 0.05);
   QCOMPARE(cc.sigmaD, 0.2);
   QCOMPARE(cc.acceptanceRadius, 0.2);
+  // So does the level spacing: the dense configuration's superpoints are 20.48 cm apart, not 40.
+  const auto d = makeParenetModel(parenetConfigByName("3dmatch-5cm-dense"));
+  saveParenetModel(*d, dir.filePath("d.pt").toStdString());
+  const ParenetConfig dc = modelConfig(*loadParenetModel(dir.filePath("d.pt").toStdString()));
+  QCOMPARE(dc.name, std::string("3dmatch-5cm-dense"));
+  QCOMPARE(dc.initVoxelSize, 0.05);
+  QVERIFY(std::abs(dc.levelVoxel(3) - 0.2048) < 1e-12);
+  QVERIFY(std::abs(cc.levelVoxel(3) - 0.4) < 1e-12);
   const auto pa = a->net->named_parameters(true), pb = b->net->named_parameters(true);
   QCOMPARE(pa.size(), pb.size());
   for (const auto& p : pa) QVERIFY2(torch::equal(p.value(), pb[p.key()]), p.key().c_str());

@@ -25,6 +25,16 @@ ParenetConfig parenetConfigByName(const std::string& name) {
     c.fineNegativeRadius = 0.4;
     return c;
   }
+  if (name == "3dmatch-5cm-dense") {
+    // The 5 cm input with the paper's superpoint spacing (about 20 cm, as its 2.5 cm input gives):
+    // the levels are 5, 8, 12.8 and 20.5 cm, about four times the superpoints of 3dmatch-5cm, so
+    // a 10-30 % overlap holds enough of them to match. Every other length is 3dmatch-5cm's, so
+    // its weights keep their metric meaning here.
+    c = parenetConfigByName("3dmatch-5cm");
+    c.name = "3dmatch-5cm-dense";
+    c.voxelRatio = 1.6;
+    return c;
+  }
   if (name != "kitti") {
     std::string known;
     for (const std::string& n : parenetConfigNames()) known += (known.empty() ? "" : ", ") + n;
@@ -49,7 +59,9 @@ ParenetConfig parenetConfigByName(const std::string& name) {
   return c;
 }
 
-std::vector<std::string> parenetConfigNames() { return {"3dmatch", "3dmatch-5cm", "kitti"}; }
+std::vector<std::string> parenetConfigNames() {
+  return {"3dmatch", "3dmatch-5cm", "3dmatch-5cm-dense", "kitti"};
+}
 
 std::vector<std::string> validate(const ParenetConfig& c) {
   std::vector<std::string> p;

@@ -60,7 +60,8 @@ struct ParenetConfig {
   [[nodiscard]] double levelVoxel(int level) const;
 };
 
-/// @brief The named configurations: the reference "3dmatch" and "kitti", and our "3dmatch-5cm".
+/// @brief The named configurations: the reference "3dmatch" and "kitti", and our "3dmatch-5cm" and
+///        "3dmatch-5cm-dense".
 /// @throws pare::InvalidInput for another name.
 [[nodiscard]] ParenetConfig parenetConfigByName(const std::string& name);
 
