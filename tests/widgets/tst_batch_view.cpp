@@ -407,6 +407,19 @@ void TestBatchView::twoEnginesSideBySide() {
   QCOMPARE(clicked.count(), 1);
   QCOMPARE(clicked.at(0).at(0).toInt(), plot->pairOf(0));
   QCOMPARE(clicked.at(0).at(1).toInt(), 0);  // engine against engine opens the first's result
+  QCOMPARE(window->session().result()->engine, std::string("fpfh"));
+  // ... and with Shift, or with the right button, the second's (as the plot's tooltip says).
+  QVERIFY2(plot->toolTip().contains(QStringLiteral("Shift+click")), qPrintable(plot->toolTip()));
+  QTest::mouseClick(plot, Qt::LeftButton, Qt::ShiftModifier, at->toPoint());
+  QCOMPARE(clicked.count(), 2);
+  QCOMPARE(clicked.at(1).at(1).toInt(), 1);
+  QCOMPARE(window->session().result()->engine, std::string("icp"));
+  QTest::mouseClick(plot, Qt::RightButton, Qt::NoModifier, at->toPoint());
+  QCOMPARE(clicked.count(), 3);
+  QCOMPARE(clicked.at(2).at(1).toInt(), 1);
+  QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, at->toPoint());
+  QCOMPARE(window->session().result()->engine, std::string("fpfh"));
+  clicked.clear();
   // A point of the second engine's series (cumulative RE) opens that engine's result.
   plot->setKind(pare::ui::detail::BatchPlotKind::CumulativeRe);
   QTest::qWait(50);
@@ -418,8 +431,8 @@ void TestBatchView::twoEnginesSideBySide() {
   const auto icpAt = plot->pointPosition(icpPoint);
   QVERIFY(icpAt.has_value());
   QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, icpAt->toPoint());
-  QCOMPARE(clicked.count(), 2);
-  QCOMPARE(clicked.at(1).at(1).toInt(), 1);
+  QCOMPARE(clicked.count(), 1);
+  QCOMPARE(clicked.at(0).at(1).toInt(), 1);
   QVERIFY(window->session().result() != nullptr);
   QCOMPARE(window->session().result()->engine, std::string("icp"));
   // Both engines' results are stored: a reopened window shows them without running.

@@ -103,6 +103,11 @@ void BatchPlot::refresh() {
     bottom->SetBehavior(vtkAxis::AUTO);
   }
   chart.SetTitle(d.series.empty() ? d.empty : std::string());
+  setToolTip(pairOf_.empty() ? QString()
+             : kind_ == BatchPlotKind::EngineVsEngine
+                 ? QStringLiteral("Click a pair's point to open the first engine's result; "
+                                  "right-click or Shift+click for the second engine's")
+                 : QStringLiteral("Click a pair's point to open its result"));
   update();
 }
 
@@ -153,7 +158,12 @@ void BatchPlot::mousePressEvent(QMouseEvent* event) {
   }
   if (best >= 0) {
     const auto at = static_cast<std::size_t>(best);
-    Q_EMIT pairClicked(pairOf_[at], engineOf_[at]);
+    // A point of engine against engine is both engines' result: a plain click opens the first's,
+    // a right or Shift+click the second's.
+    const bool second =
+        kind_ == BatchPlotKind::EngineVsEngine &&
+        (event->button() == Qt::RightButton || event->modifiers().testFlag(Qt::ShiftModifier));
+    Q_EMIT pairClicked(pairOf_[at], second ? 1 : engineOf_[at]);
   }
   event->accept();
 }

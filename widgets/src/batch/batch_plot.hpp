@@ -44,7 +44,8 @@ public:
 
 Q_SIGNALS:
   /// @brief A click on a per-pair point (cumulative, engine against engine): its pair's index,
-  ///        and the engine of the point's series (0 the first; 0 in engine against engine).
+  ///        and the engine of the point's series (0 the first); in engine against engine 0,
+  ///        or 1 for a right or Shift+click.
   void pairClicked(int index, int engine);
 
 protected:
