@@ -72,7 +72,8 @@ def main():
         run = subprocess.run(cmd, capture_output=True, text=True)
         name = f"{os.path.basename(src)}->{os.path.basename(tgt)}"
         if not os.path.exists(js):
-            print(f"| {name} | {label} | failed: {run.stderr.strip().splitlines()[-1:]} |||||")
+            why = (run.stderr.strip().splitlines() or ["no output"])[-1]
+            print(f"| {name} | {label} | failed: {why} |||||")
             continue
         with open(js) as f:
             result = json.load(f)
