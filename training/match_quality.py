@@ -56,8 +56,15 @@ def main():
     ap.add_argument("--threads", default="1")
     ap.add_argument("--keep", help="keep each pair's JSON and ground truth in this folder")
     a = ap.parse_args()
-    out = a.keep or tempfile.mkdtemp(prefix="match-quality-")
-    os.makedirs(out, exist_ok=True)
+    if a.keep:
+        os.makedirs(a.keep, exist_ok=True)
+        report(a, a.keep)
+    else:
+        with tempfile.TemporaryDirectory(prefix="match-quality-") as out:
+            report(a, out)
+
+
+def report(a, out):
     print("| pair | set | RE deg | TE m | point inliers | superpoints src/tgt | "
           f"superpoint matches within {a.radius} m |")
     print("|---|---|---|---|---|---|---|")
