@@ -28,7 +28,7 @@ ParenetConfig parenetConfigByName(const std::string& name) {
   if (name == "3dmatch-5cm-dense") {
     // The 5 cm input with the paper's superpoint spacing (about 20 cm, as its 2.5 cm input gives):
     // the levels are 5, 8, 12.8 and 20.5 cm, about four times the superpoints of 3dmatch-5cm, so
-    // a 10-30 % overlap holds enough of them to match. Every other length is 3dmatch-5cm's, so
+    // a 10-30 % overlap holds more than a handful of them. Every other length is 3dmatch-5cm's, so
     // its weights keep their metric meaning here.
     c = parenetConfigByName("3dmatch-5cm");
     c.name = "3dmatch-5cm-dense";
